@@ -1,0 +1,5 @@
+add_subdirectory(log)
+add_subdirectory(flight)
+add_subdirectory(tune)
+add_subdirectory(plot)
+add_subdirectory(dds)

@@ -1,0 +1,11 @@
+# The only library that touches Fast DDS: participants from XML profiles, typed writers / readers.
+sunfleet_library(dds
+  SOURCES
+    src/participant.cpp
+    src/endpoints.cpp
+    src/type_support.cpp
+  DEPS sunfleet::msgs
+  PRIVATE_DEPS sunfleet::log)
+
+sunfleet_share(dds_profiles FILES profiles/sunfleet_qos.xml)
+add_dependencies(sunfleet_dds dds_profiles)

@@ -1,0 +1,83 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include <sunfleet/dds/reader.hpp>
+#include <sunfleet/dds/types.hpp>
+#include <sunfleet/dds/writer.hpp>
+
+namespace sunfleet::dds_io {
+
+/// The participant profile every process uses unless told otherwise: localhost only.
+inline constexpr std::string_view default_profile = "sunfleet_localhost";
+
+/// Largest DDS domain id whose well-known UDP ports still fit in 16 bits.
+inline constexpr int max_domain = 232;
+
+/// The QoS profiles file: $SUNFLEET_QOS_FILE when set and not empty, else
+/// <directory of the running executable>/../share/sunfleet/sunfleet_qos.xml, where the build and
+/// the install put it. Whether the file exists is checked when a participant is created.
+std::filesystem::path default_qos_file();
+
+/// The domain id in $SUNFLEET_DOMAIN, or `fallback` when it is unset or empty. Throws
+/// std::invalid_argument naming the variable for a value that is not an integer in
+/// [0, max_domain], and for a fallback out of that range.
+int domain_from_env_or(int fallback);
+
+struct ParticipantConfig {
+  int domain = 0;
+  /// A participant profile of the QoS file.
+  std::string profile = std::string(default_profile);
+  /// Empty: default_qos_file().
+  std::filesystem::path qos_file{};
+  /// Shown to the other participants (PeerEvent::name); empty keeps the profile's.
+  std::string name{};
+  /// Remote participants appearing and leaving; called on a Fast DDS thread (see
+  /// WriterCallbacks for the rules).
+  std::function<void(const PeerEvent&)> on_peer{};
+};
+
+/// One DDS domain participant, created from a profile of the XML QoS file. Writers and readers
+/// made from it share its topics and keep it alive: the DDS participant is deleted when the last
+/// of the Participant, its writers and readers is destroyed. Move-only.
+class Participant {
+ public:
+  /// Throws std::invalid_argument for a missing or unreadable QoS file, an unknown profile or a
+  /// domain id outside [0, max_domain], std::runtime_error when Fast DDS cannot create it.
+  explicit Participant(ParticipantConfig config = {});
+  ~Participant();
+  Participant(Participant&&) noexcept;
+  Participant& operator=(Participant&&) noexcept;
+
+  /// A writer of T on `topic` with the data_writer profile `profile`, e.g.
+  /// `participant.writer<msg::Telemetry>("sunfleet/telemetry", "telemetry_writer")`.
+  /// Throws std::invalid_argument for an unknown profile or a topic already used with another
+  /// type.
+  template <Message T>
+  Writer<T> writer(std::string_view topic, std::string_view profile,
+                   WriterCallbacks callbacks = {}) const {
+    return Writer<T>(detail::UntypedWriter(core_, detail::type_support(std::type_identity<T>{}),
+                                           topic, profile, std::move(callbacks)));
+  }
+
+  /// A reader of T on `topic` with the data_reader profile `profile`; same errors as writer().
+  template <Message T>
+  Reader<T> reader(std::string_view topic, std::string_view profile,
+                   ReaderCallbacks<T> callbacks = {}) const {
+    return Reader<T>(detail::UntypedReader(core_, detail::type_support(std::type_identity<T>{}),
+                                           topic, profile,
+                                           Reader<T>::erase(std::move(callbacks))));
+  }
+
+  int domain() const;
+  const std::string& profile() const;
+
+ private:
+  std::shared_ptr<detail::ParticipantCore> core_;
+};
+
+}  // namespace sunfleet::dds_io

@@ -1,0 +1,108 @@
+#pragma once
+
+// Internal to common/dds: the Fast DDS side of the typed layer.
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <sunfleet/log/log.hpp>
+
+#include <sunfleet/dds/participant.hpp>
+#include <sunfleet/dds/types.hpp>
+
+namespace sunfleet::dds_io::detail {
+
+// Not `dds`: Fast DDS's headers declare a global namespace of that name.
+namespace fdds = ::eprosima::fastdds::dds;
+using ReturnCode = ::eprosima::fastrtps::types::ReturnCode_t;
+
+/// Fast DDS type support of one generated type, plus what Fast DDS does not check itself.
+class TypeSupport {
+ public:
+  TypeSupport(fdds::TypeSupport type, std::function<bool(const void*)> key_fits)
+      : type_(std::move(type)), key_fits_(std::move(key_fits)) {}
+
+  /// A handle sharing the one type object (Fast DDS's TypeSupport is a shared pointer).
+  fdds::TypeSupport fastdds() const { return type_; }
+  std::string name() const { return type_.get_type_name(); }
+
+  /// Whether the key of `sample` fits the type's key buffer; Fast DDS would throw from inside
+  /// its write path otherwise.
+  bool key_fits(const void* sample) const { return key_fits_(sample); }
+
+ private:
+  fdds::TypeSupport type_;
+  std::function<bool(const void*)> key_fits_;
+};
+
+/// Fast DDS logs from its own thread: flush it so that its explanation comes out before the
+/// exception (which may end the program).
+template <class Exception>
+[[noreturn]] void fail(const std::string& message) {
+  fdds::Log::Flush();
+  throw Exception(message);
+}
+
+Handle to_handle(const fdds::InstanceHandle_t& handle);
+
+/// Calls a user callback on a Fast DDS thread, where an escaping exception would terminate.
+template <class F, class... Args>
+void invoke_guarded(const F& callback, std::string_view what, Args&&... args) {
+  if (!callback) return;
+  try {
+    callback(std::forward<Args>(args)...);
+  } catch (const std::exception& e) {
+    sunfleet::log::get("dds")->error("{} callback threw: {}", what, e.what());
+  }
+}
+
+/// One DDS participant with one publisher, one subscriber and the topics its endpoints use.
+class ParticipantCore {
+ public:
+  explicit ParticipantCore(ParticipantConfig config);
+  ~ParticipantCore();
+  ParticipantCore(const ParticipantCore&) = delete;
+  ParticipantCore& operator=(const ParticipantCore&) = delete;
+
+  /// The topic `name` of `type`, created on first use. Thread-safe.
+  fdds::Topic* topic(std::string_view name, const TypeSupport& type);
+
+  fdds::Publisher* publisher() const { return publisher_; }
+  fdds::Subscriber* subscriber() const { return subscriber_; }
+  const ParticipantConfig& config() const { return config_; }
+
+ private:
+  class Listener final : public fdds::DomainParticipantListener {
+   public:
+    explicit Listener(std::function<void(const PeerEvent&)> on_peer)
+        : on_peer_(std::move(on_peer)) {}
+    void on_participant_discovery(fdds::DomainParticipant* participant,
+                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+
+   private:
+    std::function<void(const PeerEvent&)> on_peer_;
+  };
+
+  ParticipantConfig config_;
+  Listener listener_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex topics_mutex_;
+  std::map<std::string, fdds::Topic*, std::less<>> topics_;
+};
+
+}  // namespace sunfleet::dds_io::detail

@@ -1,0 +1,308 @@
+#include <condition_variable>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <sunfleet/dds/reader.hpp>
+#include <sunfleet/dds/writer.hpp>
+
+#include "core.hpp"
+
+namespace sunfleet::dds_io::detail {
+
+namespace {
+
+/// Matched-endpoint count kept up to date by a listener, so that callers can wait on it.
+class MatchCounter {
+ public:
+  void set(int current) {
+    {
+      const std::lock_guard lock(mutex_);
+      current_ = current;
+    }
+    changed_.notify_all();
+  }
+  int current() const {
+    const std::lock_guard lock(mutex_);
+    return current_;
+  }
+  bool wait_for(int count, std::chrono::milliseconds timeout) const {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return current_ >= count; });
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  int current_ = 0;
+};
+
+InstanceState state_of(fdds::InstanceStateKind kind) {
+  switch (kind) {
+    case fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE: return InstanceState::disposed;
+    case fdds::NOT_ALIVE_NO_WRITERS_INSTANCE_STATE: return InstanceState::no_writers;
+    default: return InstanceState::alive;
+  }
+}
+
+SampleInfo convert(const fdds::SampleInfo& info) {
+  return {
+      .valid_data = info.valid_data,
+      .instance_state = state_of(info.instance_state),
+      .instance = to_handle(info.instance_handle),
+      .writer = to_handle(info.publication_handle),
+      .source_time = std::chrono::system_clock::time_point(std::chrono::duration_cast<
+          std::chrono::system_clock::duration>(std::chrono::nanoseconds(info.source_timestamp.to_ns()))),
+  };
+}
+
+eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds timeout) {
+  const auto ms = std::max<std::chrono::milliseconds::rep>(timeout.count(), 0);
+  return {static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>(ms % 1000) * 1000000U};
+}
+
+}  // namespace
+
+// --- writer -----------------------------------------------------------------------------------
+
+struct UntypedWriter::Impl final : fdds::DataWriterListener {
+  std::shared_ptr<ParticipantCore> participant;
+  std::shared_ptr<const TypeSupport> type;
+  std::string topic;
+  WriterCallbacks callbacks;
+  MatchCounter matched;
+  fdds::DataWriter* writer = nullptr;
+
+  void on_publication_matched(fdds::DataWriter*,
+                              const fdds::PublicationMatchedStatus& status) override {
+    matched.set(status.current_count);
+    invoke_guarded(callbacks.on_matched, topic + " writer matched",
+                   MatchEvent{status.current_count, status.current_count_change});
+  }
+
+  void on_offered_incompatible_qos(fdds::DataWriter*,
+                                   const fdds::OfferedIncompatibleQosStatus& status) override {
+    sunfleet::log::get("dds")->warn("{}: a reader asks for QoS this writer does not offer "
+                                    "(policy id {}); use the matching profiles",
+                                    topic, status.last_policy_id);
+  }
+
+  void destroy() { participant->publisher()->delete_datawriter(writer); }
+
+  void check_key(const void* sample) const {
+    if (!type->key_fits(sample)) {
+      fail<std::invalid_argument>(topic + ": the key of the sample is too long for " +
+                                  type->name() + " (ids are at most 255 characters)");
+    }
+  }
+};
+
+UntypedWriter::UntypedWriter(std::shared_ptr<ParticipantCore> participant,
+                             std::shared_ptr<const TypeSupport> type, std::string_view topic,
+                             std::string_view profile, WriterCallbacks callbacks)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->participant = std::move(participant);
+  impl_->type = std::move(type);
+  impl_->topic = std::string(topic);
+  impl_->callbacks = std::move(callbacks);
+
+  fdds::Publisher* publisher = impl_->participant->publisher();
+  fdds::DataWriterQos qos;
+  if (publisher->get_datawriter_qos_from_profile(std::string(profile), qos) !=
+      ReturnCode::RETCODE_OK) {
+    fail<std::invalid_argument>("QoS profiles file " +
+                                impl_->participant->config().qos_file.string() +
+                                " has no data_writer profile '" + std::string(profile) + "'");
+  }
+  fdds::Topic* t = impl_->participant->topic(topic, *impl_->type);
+  impl_->writer = publisher->create_datawriter(
+      t, qos, impl_.get(),
+      fdds::StatusMask::publication_matched() << fdds::StatusMask::offered_incompatible_qos());
+  if (impl_->writer == nullptr) {
+    fail<std::runtime_error>("Fast DDS cannot create a writer on '" + impl_->topic +
+                             "' with profile '" + std::string(profile) + "' (see the dds log)");
+  }
+}
+
+UntypedWriter::~UntypedWriter() {
+  if (impl_) impl_->destroy();
+}
+
+UntypedWriter::UntypedWriter(UntypedWriter&&) noexcept = default;
+UntypedWriter& UntypedWriter::operator=(UntypedWriter&& other) noexcept {
+  if (this != &other) {
+    if (impl_) impl_->destroy();
+    impl_ = std::move(other.impl_);
+  }
+  return *this;
+}
+
+// Fast DDS takes samples as void* but only reads them.
+void UntypedWriter::write(const void* sample) {
+  impl_->check_key(sample);
+  if (!impl_->writer->write(const_cast<void*>(sample))) {
+    fail<std::runtime_error>(impl_->topic + ": Fast DDS refused the sample (history full?)");
+  }
+}
+
+void UntypedWriter::dispose(const void* sample) {
+  impl_->check_key(sample);
+  if (impl_->writer->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL) !=
+      ReturnCode::RETCODE_OK) {
+    fail<std::runtime_error>(impl_->topic + ": Fast DDS cannot dispose the instance");
+  }
+}
+
+int UntypedWriter::matched() const { return impl_->matched.current(); }
+
+bool UntypedWriter::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
+  return impl_->matched.wait_for(count, timeout);
+}
+
+const std::string& UntypedWriter::topic() const { return impl_->topic; }
+
+// --- reader -----------------------------------------------------------------------------------
+
+struct UntypedReader::Impl final : fdds::DataReaderListener {
+  std::shared_ptr<ParticipantCore> participant;
+  std::shared_ptr<const TypeSupport> type;
+  std::string topic;
+  ReaderHooks hooks;
+  MatchCounter matched;
+  fdds::DataReader* reader = nullptr;
+  /// Where callback mode deserialises each sample; one per reader, reused.
+  std::mutex scratch_mutex;
+  void* scratch = nullptr;
+
+  bool callback_mode() const { return hooks.on_sample || hooks.on_instance_state; }
+
+  void on_data_available(fdds::DataReader* r) override {
+    const std::lock_guard lock(scratch_mutex);
+    fdds::SampleInfo info;
+    while (r->take_next_sample(scratch, &info) == ReturnCode::RETCODE_OK) {
+      const SampleInfo converted = convert(info);
+      if (converted.valid_data) {
+        invoke_guarded(hooks.on_sample, topic + " sample", scratch, converted);
+      } else {
+        invoke_guarded(hooks.on_instance_state, topic + " instance state", converted);
+      }
+    }
+  }
+
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& status) override {
+    matched.set(status.current_count);
+    invoke_guarded(hooks.on_matched, topic + " reader matched",
+                   MatchEvent{status.current_count, status.current_count_change});
+  }
+
+  void on_liveliness_changed(fdds::DataReader*,
+                             const fdds::LivelinessChangedStatus& status) override {
+    invoke_guarded(hooks.on_liveliness_changed, topic + " liveliness",
+                   LivelinessEvent{status.alive_count, status.not_alive_count,
+                                   status.alive_count_change, status.not_alive_count_change,
+                                   to_handle(status.last_publication_handle)});
+  }
+
+  void on_requested_deadline_missed(fdds::DataReader*,
+                                    const fdds::RequestedDeadlineMissedStatus& status) override {
+    invoke_guarded(hooks.on_deadline_missed, topic + " deadline",
+                   DeadlineEvent{status.total_count, to_handle(status.last_instance_handle)});
+  }
+
+  void on_requested_incompatible_qos(fdds::DataReader*,
+                                     const fdds::RequestedIncompatibleQosStatus& status) override {
+    sunfleet::log::get("dds")->warn("{}: a writer does not offer the QoS this reader asks for "
+                                    "(policy id {}); use the matching profiles",
+                                    topic, status.last_policy_id);
+  }
+
+  void require_poll_mode(const char* what) const {
+    if (callback_mode()) {
+      throw std::logic_error(topic + ": " + what + " on a reader that delivers by callback");
+    }
+  }
+
+  void destroy() {
+    participant->subscriber()->delete_datareader(reader);
+    if (scratch != nullptr) type->fastdds().delete_data(scratch);
+  }
+};
+
+UntypedReader::UntypedReader(std::shared_ptr<ParticipantCore> participant,
+                             std::shared_ptr<const TypeSupport> type, std::string_view topic,
+                             std::string_view profile, ReaderHooks hooks)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->participant = std::move(participant);
+  impl_->type = std::move(type);
+  impl_->topic = std::string(topic);
+  impl_->hooks = std::move(hooks);
+
+  fdds::Subscriber* subscriber = impl_->participant->subscriber();
+  fdds::DataReaderQos qos;
+  if (subscriber->get_datareader_qos_from_profile(std::string(profile), qos) !=
+      ReturnCode::RETCODE_OK) {
+    fail<std::invalid_argument>("QoS profiles file " +
+                                impl_->participant->config().qos_file.string() +
+                                " has no data_reader profile '" + std::string(profile) + "'");
+  }
+  fdds::Topic* t = impl_->participant->topic(topic, *impl_->type);
+  auto mask = fdds::StatusMask::subscription_matched() << fdds::StatusMask::liveliness_changed()
+              << fdds::StatusMask::requested_deadline_missed()
+              << fdds::StatusMask::requested_incompatible_qos();
+  if (impl_->callback_mode()) {
+    impl_->scratch = impl_->type->fastdds().create_data();
+    mask << fdds::StatusMask::data_available();
+  }
+  impl_->reader = subscriber->create_datareader(t, qos, impl_.get(), mask);
+  if (impl_->reader == nullptr) {
+    if (impl_->scratch != nullptr) impl_->type->fastdds().delete_data(impl_->scratch);
+    fail<std::runtime_error>("Fast DDS cannot create a reader on '" + impl_->topic +
+                             "' with profile '" + std::string(profile) + "' (see the dds log)");
+  }
+}
+
+UntypedReader::~UntypedReader() {
+  if (impl_) impl_->destroy();
+}
+
+UntypedReader::UntypedReader(UntypedReader&&) noexcept = default;
+UntypedReader& UntypedReader::operator=(UntypedReader&& other) noexcept {
+  if (this != &other) {
+    if (impl_) impl_->destroy();
+    impl_ = std::move(other.impl_);
+  }
+  return *this;
+}
+
+bool UntypedReader::take_next(void* data, SampleInfo& info) {
+  impl_->require_poll_mode("take()");
+  fdds::SampleInfo raw;
+  if (impl_->reader->take_next_sample(data, &raw) != ReturnCode::RETCODE_OK) return false;
+  info = convert(raw);
+  return true;
+}
+
+bool UntypedReader::wait(std::chrono::milliseconds timeout) {
+  impl_->require_poll_mode("wait()");
+  return impl_->reader->wait_for_unread_message(to_duration(timeout));
+}
+
+int UntypedReader::matched() const { return impl_->matched.current(); }
+
+bool UntypedReader::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
+  return impl_->matched.wait_for(count, timeout);
+}
+
+const std::string& UntypedReader::topic() const { return impl_->topic; }
+
+}  // namespace sunfleet::dds_io::detail

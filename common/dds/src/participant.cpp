@@ -1,0 +1,235 @@
+#include <sunfleet/dds/participant.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <spdlog/logger.h>
+
+#include "core.hpp"
+
+namespace sunfleet::dds_io {
+
+namespace {
+
+using detail::fail;
+namespace fdds = detail::fdds;
+using detail::ReturnCode;
+namespace rtps = eprosima::fastrtps::rtps;
+
+void check_domain(int domain, std::string_view origin) {
+  if (domain < 0 || domain > max_domain) {
+    fail<std::invalid_argument>(std::string(origin) + ": DDS domain id " + std::to_string(domain) +
+                                " is outside [0, " + std::to_string(max_domain) + "]");
+  }
+}
+
+/// Fast DDS messages go to the "dds" logger like everything else of the process.
+class LogBridge final : public fdds::LogConsumer {
+ public:
+  void Consume(const fdds::Log::Entry& entry) override {
+    const auto level = entry.kind == fdds::Log::Kind::Error     ? spdlog::level::err
+                       : entry.kind == fdds::Log::Kind::Warning ? spdlog::level::warn
+                                                                : spdlog::level::debug;
+    logger_->log(level, "[{}] {}", entry.context.category ? entry.context.category : "fastdds",
+                 entry.message);
+  }
+
+ private:
+  std::shared_ptr<spdlog::logger> logger_ = sunfleet::log::get("dds");
+};
+
+/// Fast DDS's logging and XML profiles are process-wide; set them up once per process and file.
+void load_profiles(const std::filesystem::path& file) {
+  static std::once_flag log_once;
+  std::call_once(log_once, [] {
+    fdds::Log::ClearConsumers();
+    fdds::Log::RegisterConsumer(std::make_unique<LogBridge>());
+  });
+  if (std::error_code ec; !std::filesystem::is_regular_file(file, ec)) {
+    fail<std::invalid_argument>("QoS profiles file " + file.string() +
+                                " does not exist or is not a file (set SUNFLEET_QOS_FILE?)");
+  }
+  if (!std::ifstream(file)) {
+    fail<std::invalid_argument>("QoS profiles file " + file.string() + " cannot be read");
+  }
+  // Fast DDS remembers the files it parsed and answers OK again for the same one.
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file.string()) !=
+      ReturnCode::RETCODE_OK) {
+    fail<std::invalid_argument>("QoS profiles file " + file.string() +
+                                " is not valid Fast DDS XML (see the dds log above)");
+  }
+}
+
+LocatorKind kind_of(const rtps::Locator_t& locator) {
+  switch (locator.kind) {
+    case LOCATOR_KIND_UDPv4: return LocatorKind::udp_v4;
+    case LOCATOR_KIND_UDPv6: return LocatorKind::udp_v6;
+    case LOCATOR_KIND_TCPv4: return LocatorKind::tcp_v4;
+    case LOCATOR_KIND_TCPv6: return LocatorKind::tcp_v6;
+    case LOCATOR_KIND_SHM: return LocatorKind::shm;
+    default: return LocatorKind::other;
+  }
+}
+
+template <class Locators>
+std::vector<Locator> convert(const Locators& locators) {
+  std::vector<Locator> out;
+  for (const rtps::Locator_t& l : locators) {
+    const LocatorKind kind = kind_of(l);
+    const bool ip = kind != LocatorKind::shm && kind != LocatorKind::other;
+    out.push_back({kind, ip ? rtps::IPLocator::ip_to_string(l) : std::string(), l.port});
+  }
+  return out;
+}
+
+PeerStatus status_of(rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS status) {
+  using S = rtps::ParticipantDiscoveryInfo;
+  switch (status) {
+    case S::DISCOVERED_PARTICIPANT: return PeerStatus::discovered;
+    case S::CHANGED_QOS_PARTICIPANT: return PeerStatus::changed;
+    case S::REMOVED_PARTICIPANT: return PeerStatus::removed;
+    case S::DROPPED_PARTICIPANT: return PeerStatus::dropped;
+  }
+  return PeerStatus::changed;
+}
+
+}  // namespace
+
+std::filesystem::path default_qos_file() {
+  if (const char* env = std::getenv("SUNFLEET_QOS_FILE"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) {
+    fail<std::runtime_error>("cannot locate the running executable through /proc/self/exe (" +
+                             ec.message() + "); set SUNFLEET_QOS_FILE");
+  }
+  return (exe.parent_path() / ".." / "share" / "sunfleet" / "sunfleet_qos.xml").lexically_normal();
+}
+
+int domain_from_env_or(int fallback) {
+  check_domain(fallback, "default domain");
+  const char* env = std::getenv("SUNFLEET_DOMAIN");
+  if (env == nullptr || *env == '\0') return fallback;
+  const std::string_view text(env);
+  int domain = -1;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), domain);
+  if (ec != std::errc() || end != text.data() + text.size()) {
+    fail<std::invalid_argument>("SUNFLEET_DOMAIN='" + std::string(text) +
+                                "' is not an integer DDS domain id");
+  }
+  check_domain(domain, "SUNFLEET_DOMAIN");
+  return domain;
+}
+
+namespace detail {
+
+Handle to_handle(const fdds::InstanceHandle_t& handle) {
+  Handle out{};
+  const rtps::octet* bytes = handle.value;
+  std::copy_n(bytes, out.size(), out.begin());
+  return out;
+}
+
+void ParticipantCore::Listener::on_participant_discovery(
+    fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) {
+  if (!on_peer_) return;
+  const rtps::ParticipantProxyData& peer = info.info;
+  const PeerEvent event{
+      .status = status_of(info.status),
+      .name = peer.m_participantName.to_string(),
+      .id = to_handle(fdds::InstanceHandle_t(peer.m_guid)),
+      .metatraffic_unicast = convert(peer.metatraffic_locators.unicast),
+      .metatraffic_multicast = convert(peer.metatraffic_locators.multicast),
+      .default_unicast = convert(peer.default_locators.unicast),
+      .default_multicast = convert(peer.default_locators.multicast),
+  };
+  invoke_guarded(on_peer_, "peer", event);
+}
+
+ParticipantCore::ParticipantCore(ParticipantConfig config)
+    : config_(std::move(config)), listener_(config_.on_peer) {
+  if (config_.qos_file.empty()) config_.qos_file = default_qos_file();
+  check_domain(config_.domain, "participant");
+  load_profiles(config_.qos_file);
+
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(config_.profile, qos) !=
+      ReturnCode::RETCODE_OK) {
+    fail<std::invalid_argument>("QoS profiles file " + config_.qos_file.string() +
+                                " has no participant profile '" + config_.profile + "'");
+  }
+  if (!config_.name.empty()) qos.name(config_.name);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(config_.domain), qos,
+                                             &listener_, fdds::StatusMask::none());
+  if (participant_ == nullptr) {
+    fail<std::runtime_error>("Fast DDS cannot create a participant with profile '" +
+                             config_.profile + "' on domain " + std::to_string(config_.domain) +
+                             " (see the dds log above)");
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    fail<std::runtime_error>("Fast DDS cannot create the publisher and subscriber of profile '" +
+                             config_.profile + "'");
+  }
+  sunfleet::log::get("dds")->debug("participant '{}' on domain {} from {}", config_.profile,
+                                   config_.domain, config_.qos_file.string());
+}
+
+ParticipantCore::~ParticipantCore() {
+  // Every writer and reader is gone (they own a reference to this), so only the topics, the
+  // publisher and the subscriber are left.
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* ParticipantCore::topic(std::string_view name, const TypeSupport& type) {
+  const std::lock_guard lock(topics_mutex_);
+  if (const auto it = topics_.find(name); it != topics_.end()) {
+    if (it->second->get_type_name() != type.name()) {
+      fail<std::invalid_argument>("topic '" + std::string(name) + "' already carries " +
+                                  it->second->get_type_name() + ", not " + type.name());
+    }
+    return it->second;
+  }
+  if (participant_->find_type(type.name()).empty() &&
+      type.fastdds().register_type(participant_) != ReturnCode::RETCODE_OK) {
+    fail<std::runtime_error>("Fast DDS cannot register type " + type.name());
+  }
+  fdds::Topic* topic =
+      participant_->create_topic(std::string(name), type.name(), fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    fail<std::invalid_argument>("Fast DDS cannot create topic '" + std::string(name) + "' of " +
+                                type.name() + " (see the dds log above)");
+  }
+  topics_.emplace(std::string(name), topic);
+  return topic;
+}
+
+}  // namespace detail
+
+Participant::Participant(ParticipantConfig config)
+    : core_(std::make_shared<detail::ParticipantCore>(std::move(config))) {}
+
+Participant::~Participant() = default;
+Participant::Participant(Participant&&) noexcept = default;
+Participant& Participant::operator=(Participant&&) noexcept = default;
+
+int Participant::domain() const { return core_->config().domain; }
+const std::string& Participant::profile() const { return core_->config().profile; }
+
+}  // namespace sunfleet::dds_io

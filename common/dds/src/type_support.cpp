@@ -1,0 +1,56 @@
+#include <vector>
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fastcdr/exceptions/NotEnoughMemoryException.h>
+
+#include <sunfleet/msg/sunfleetPubSubTypes.h>
+
+#include "core.hpp"
+
+namespace sunfleet::dds_io::detail {
+
+namespace {
+
+/// Serialises the key into a buffer of the size fastddsgen allots to it, as Fast DDS's getKey()
+/// does, but catches the overflow that would escape from getKey() inside DataWriter::write().
+template <class T>
+bool key_fits(const void* sample) {
+  std::vector<char> buffer(T::getKeyMaxCdrSerializedSize());
+  eprosima::fastcdr::FastBuffer fast_buffer(buffer.data(), buffer.size());
+  eprosima::fastcdr::Cdr cdr(fast_buffer, eprosima::fastcdr::Cdr::BIG_ENDIANNESS);
+  try {
+    static_cast<const T*>(sample)->serializeKey(cdr);
+  } catch (const eprosima::fastcdr::exception::NotEnoughMemoryException&) {
+    return false;
+  }
+  return true;
+}
+
+template <class T, class PubSubType>
+std::shared_ptr<const TypeSupport> make() {
+  return std::make_shared<const TypeSupport>(fdds::TypeSupport(new PubSubType()), &key_fits<T>);
+}
+
+}  // namespace
+
+std::shared_ptr<const TypeSupport> type_support(std::type_identity<msg::Telemetry>) {
+  return make<msg::Telemetry, msg::TelemetryPubSubType>();
+}
+std::shared_ptr<const TypeSupport> type_support(std::type_identity<msg::CameraFrame>) {
+  return make<msg::CameraFrame, msg::CameraFramePubSubType>();
+}
+std::shared_ptr<const TypeSupport> type_support(std::type_identity<msg::MissionPlan>) {
+  return make<msg::MissionPlan, msg::MissionPlanPubSubType>();
+}
+std::shared_ptr<const TypeSupport> type_support(std::type_identity<msg::MissionAck>) {
+  return make<msg::MissionAck, msg::MissionAckPubSubType>();
+}
+std::shared_ptr<const TypeSupport> type_support(std::type_identity<msg::Command>) {
+  return make<msg::Command, msg::CommandPubSubType>();
+}
+std::shared_ptr<const TypeSupport> type_support(std::type_identity<msg::AnomalyReport>) {
+  return make<msg::AnomalyReport, msg::AnomalyReportPubSubType>();
+}
+
+}  // namespace sunfleet::dds_io::detail

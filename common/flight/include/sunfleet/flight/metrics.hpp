@@ -1,0 +1,52 @@
+#pragma once
+// Figures of merit over a closed-loop run: the paper's Table 2 and cost (12), plus the
+// figures an engineer tuning a controller looks at.
+
+#include "sunfleet/flight/controller.hpp"
+#include "sunfleet/flight/params.hpp"
+
+namespace sunfleet::flight {
+
+struct Metrics {
+  double je = 0;        ///< Table 2 J(e) = Σ over 6 channels of ∫e² dt (m² s, rad² s)
+  double ju = 0;        ///< Table 2 J(u) = Σ over u1..u4, ux, uy of ∫u² dt
+  double ju_floor = 0;  ///< the part of J(u) that hovering alone costs: (m g)² T
+  double j1 = 0;        ///< (1/K) Σ_k t_k Σ_i e_i², time-weighted squared error, cost (12)
+  double j2 = 0;        ///< (1/K) Σ_k Σ_i u_i², cost (12)
+  double j2_floor = 0;  ///< (m g)², the hover-thrust floor of J2
+  double rms_position_error = 0;  ///< m, over the run
+  double max_position_error = 0;  ///< m
+  double settling_time = 0;  ///< s, after which the position error stays under the threshold
+  bool settled = false;      ///< false when the error never stayed under the threshold
+  double energy = 0;         ///< J, rotor shaft energy Σ∫ d ωi³ dt
+  double chattering = 0;     ///< total variation of u1..u4 per second of flight (N/s, N m/s)
+  double duration = 0;       ///< s of flight actually simulated
+  bool diverged = false;     ///< the run was stopped because the state ran away
+  /// J = α J1 + (1 − α) J2 of equation (12).
+  double cost(double alpha) const { return alpha * j1 + (1.0 - alpha) * j2; }
+};
+
+/// Accumulates Metrics one sample at a time without storing the run.
+class MetricsAccumulator {
+ public:
+  /// `settle_threshold` is the position error (m) under which the run counts as settled.
+  explicit MetricsAccumulator(const Params& p, double settle_threshold = 0.05);
+  /// One step of `dt` seconds at time t: state, reference, the controller's command, and
+  /// the rotor speeds achieved (rad/s) after saturation.
+  void add(double t, double dt, const State& x, const Reference& r, const Command& c,
+           const RotorSpeeds& achieved);
+  void mark_diverged() { diverged_ = true; }
+  Metrics finish() const;
+
+ private:
+  double mg_, drag_factor_, threshold_;
+  Metrics m_;
+  std::size_t samples_ = 0;
+  double sq_position_error_ = 0;
+  double last_unsettled_ = 0;
+  bool have_last_ = false;
+  Inputs last_u_ = Inputs::Zero();
+  bool diverged_ = false;
+};
+
+}  // namespace sunfleet::flight

@@ -1,0 +1,63 @@
+#pragma once
+// Newton–Euler quadrotor of the paper's equation (1) with rotor mixing and saturation.
+
+#include "sunfleet/flight/params.hpp"
+#include "sunfleet/flight/state.hpp"
+
+namespace sunfleet::flight {
+
+/// Maps between rotor speeds and the inputs u1..u4:
+///   u1 = b Σωi²,  u2 = l b (ω4² − ω2²),  u3 = l b (ω3² − ω1²),  u4 = d (ω1² − ω2² + ω3² − ω4²).
+class Mixer {
+ public:
+  explicit Mixer(const Params& p);
+  /// Rotor speeds that realise `u` as closely as the motors allow: ωi² from the inverse
+  /// mixing matrix, each clamped to [0, ω_max²]. rad/s.
+  RotorSpeeds rotor_speeds(const Inputs& u) const;
+  /// Inputs that the given rotor speeds actually produce.
+  Inputs inputs(const RotorSpeeds& omega) const;
+
+ private:
+  Eigen::Matrix4d mix_;
+  Eigen::Matrix4d unmix_;
+  double omega_max_sq_;
+};
+
+/// Air the vehicle flies through: a wind velocity (world frame, m/s) and the airframe's
+/// quadratic drag coefficient ½ρCdA (kg/m) that turns relative airspeed into force.
+/// The paper's linear friction terms act on ground velocity as in equation (1); this
+/// term is the extra force of wind and is zero in still air by default.
+struct Air {
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();
+  double drag_coefficient = 0.0;
+};
+
+class Quadrotor {
+ public:
+  explicit Quadrotor(const Params& p);
+  const Params& params() const { return p_; }
+  const Mixer& mixer() const { return mixer_; }
+
+  /// Ẋ of equation (1) for achieved inputs `u` and gyroscopic rotor speed
+  /// Ω_r = ω1 − ω2 + ω3 − ω4 (rad/s).
+  State derivative(const State& x, const Inputs& u, double omega_r, const Air& air) const;
+
+  /// One RK4 step of `h` seconds with the rotor speeds held over the step.
+  State step(const State& x, const RotorSpeeds& omega, double h, const Air& air) const;
+
+ private:
+  Params p_;
+  Mixer mixer_;
+  // Ratios of equation (1), precomputed because derivative() runs four times per step.
+  double inv_mass_;                 ///< 1/m, 1/kg
+  Eigen::Vector3d inv_inertia_;     ///< 1/Ix, 1/Iy, 1/Iz, 1/(kg m²)
+  Eigen::Vector3d coupling_;        ///< (Iy−Iz)/Ix, (Iz−Ix)/Iy, (Ix−Iy)/Iz
+  Eigen::Vector2d gyro_;            ///< Jr/Ix, Jr/Iy, dimensionless
+  Eigen::Vector3d rotational_drag_;     ///< Kfax/Ix, Kfay/Iy, Kfaz/Iz, 1/rad
+  Eigen::Vector3d translational_drag_;  ///< Kftx/m, Kfty/m, Kftz/m, 1/s
+};
+
+/// Ω_r = ω1 − ω2 + ω3 − ω4.
+inline double gyro_speed(const RotorSpeeds& w) { return w[0] - w[1] + w[2] - w[3]; }
+
+}  // namespace sunfleet::flight

@@ -1,0 +1,106 @@
+#pragma once
+// The cascade every controller shares: the model inversion of equation (1) around a
+// per-channel law that turns a tracking error into the error acceleration it wants.
+// Keeping the inversion in one place is what lets NTSMC, SMC and PID be compared on
+// their laws alone.
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "sunfleet/flight/gains.hpp"
+#include "sunfleet/flight/reference_filter.hpp"
+
+namespace sunfleet::flight::detail {
+
+/// A Law provides `double accel(int channel, double e, double de, double dt)` — the
+/// error acceleration ë (m/s², rad/s²) channel `channel` asks for given its error e and
+/// error rate ė — and `void reset()`.
+template <class Law>
+class Cascade final : public Controller {
+ public:
+  Cascade(std::string name, Law law, const ControllerConfig& c, const Params& nominal)
+      : name_(std::move(name)),
+        law_(std::move(law)),
+        phi_filter_(c.attitude_reference),
+        theta_filter_(c.attitude_reference),
+        m_(nominal.mass),
+        g_(nominal.gravity),
+        inertia_(nominal.inertia),
+        jr_(nominal.rotor_inertia),
+        kft_(nominal.translational_friction),
+        kfa_(nominal.rotational_drag),
+        sin_max_tilt_(std::sin(c.max_tilt)),
+        // Past this tilt the thrust needed to hold altitude grows without bound; the
+        // outer loop never asks for more than max_tilt, so only transients reach it.
+        min_cos_tilt_(std::cos(c.max_tilt) * std::cos(c.max_tilt)),
+        max_thrust_(4.0 * nominal.thrust_factor * nominal.rotor_speed_max * nominal.rotor_speed_max) {}
+
+  Command update(const State& s, const Reference& r, double omega_r, double dt) override {
+    using namespace idx;
+    Command out;
+    const double cphi = std::cos(s[phi]), ctheta = std::cos(s[theta]);
+    const double spsi = std::sin(s[psi]), cpsi = std::cos(s[psi]);
+
+    // Outer loop: z → u1, then x, y → ux, uy (which carry m / u1).
+    const double az = r.acceleration.z() + law_.accel(2, s[z] - r.position.z(), s[vz] - r.velocity.z(), dt);
+    const double u1 = std::clamp(m_ * (az + g_ + kft_.z() / m_ * s[vz]) / std::max(cphi * ctheta, min_cos_tilt_),
+                                 0.0, max_thrust_);
+    const double ax = r.acceleration.x() + law_.accel(0, s[x] - r.position.x(), s[vx] - r.velocity.x(), dt);
+    const double ay = r.acceleration.y() + law_.accel(1, s[y] - r.position.y(), s[vy] - r.velocity.y(), dt);
+    const double inv_u1 = u1 > 1e-6 ? 1.0 / u1 : 0.0;
+    const double ux = m_ * (ax + kft_.x() / m_ * s[vx]) * inv_u1;
+    const double uy = m_ * (ay + kft_.y() / m_ * s[vy]) * inv_u1;
+
+    // ux = cφ sθ cψ + sφ sψ and uy = cφ sθ sψ − sφ cψ solved for the desired φ, θ.
+    const double sphi_d = std::clamp(ux * spsi - uy * cpsi, -sin_max_tilt_, sin_max_tilt_);
+    const double phi_d = std::asin(sphi_d);
+    const double stheta_d =
+        std::clamp((ux * cpsi + uy * spsi) / std::sqrt(1.0 - sphi_d * sphi_d), -sin_max_tilt_, sin_max_tilt_);
+    const double theta_d = std::asin(stheta_d);
+    const Filtered fphi = phi_filter_.update(phi_d, dt);
+    const Filtered ftheta = theta_filter_.update(theta_d, dt);
+
+    // Inner loop: the attitude rows of equation (1) inverted for u2, u3, u4 (torques).
+    const double p = s[dphi], q = s[dtheta], rr = s[dpsi];
+    const double aphi = fphi.acceleration + law_.accel(3, s[phi] - fphi.value, p - fphi.rate, dt);
+    const double atheta = ftheta.acceleration + law_.accel(4, s[theta] - ftheta.value, q - ftheta.rate, dt);
+    const double apsi = r.yaw_acceleration + law_.accel(5, wrap(s[psi] - r.yaw), rr - r.yaw_rate, dt);
+    const double u2 = inertia_.x() * aphi - (inertia_.y() - inertia_.z()) * q * rr + jr_ * omega_r * q +
+                      kfa_.x() * p * std::abs(p);
+    const double u3 = inertia_.y() * atheta - (inertia_.z() - inertia_.x()) * p * rr - jr_ * omega_r * p +
+                      kfa_.y() * q * std::abs(q);
+    const double u4 = inertia_.z() * apsi - (inertia_.x() - inertia_.y()) * p * q + kfa_.z() * rr * std::abs(rr);
+
+    out.u << u1, u2, u3, u4;
+    out.virtual_xy << ux, uy;
+    out.attitude_ref << fphi.value, ftheta.value, r.yaw;
+    return out;
+  }
+
+  void reset() override {
+    law_.reset();
+    phi_filter_.reset();
+    theta_filter_.reset();
+  }
+
+  std::string_view name() const override { return name_; }
+
+ private:
+  /// Yaw error onto (−π, π]; the common case needs no libm call.
+  static double wrap(double a) { return std::abs(a) <= M_PI ? a : std::remainder(a, 2.0 * M_PI); }
+
+  std::string name_;
+  Law law_;
+  ReferenceFilter phi_filter_, theta_filter_;
+  double m_, g_;
+  Eigen::Vector3d inertia_;
+  double jr_;
+  Eigen::Vector3d kft_, kfa_;
+  double sin_max_tilt_, min_cos_tilt_, max_thrust_;
+};
+
+std::unique_ptr<Controller> make_sliding_mode(const ControllerConfig& c, const Params& nominal);
+std::unique_ptr<Controller> make_pid(const ControllerConfig& c, const Params& nominal);
+
+}  // namespace sunfleet::flight::detail

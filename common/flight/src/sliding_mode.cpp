@@ -1,0 +1,74 @@
+// NTSMC (the paper's equations (6)–(9), corrected) and classical SMC as channel laws of
+// the shared cascade. DERIVATION.md derives both.
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "cascade.hpp"
+#include "sunfleet/flight/channel_laws.hpp"
+
+namespace sunfleet::flight {
+namespace {
+
+double ipow(double b, int n) {
+  double r = 1.0;
+  for (int i = 0; i < n; ++i) r *= b;
+  return r;
+}
+
+double sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+
+}  // namespace
+
+// An exponent-thirding bit guess (within a few percent) refined by two Halley steps,
+// each of which cubes the relative error. glibc's cbrt costs more than the rest of the
+// NTSMC law together, and the law runs six times per step of the PSO protocol.
+double cbrt_nonnegative(double a) {
+  // The bit guess needs a normal number; the rare others go to libm.
+  if (!std::isnormal(a)) return std::cbrt(a);
+  double y = std::bit_cast<double>(std::bit_cast<std::uint64_t>(a) / 3 + 0x2A9F7893782DA1CEull);
+  for (int i = 0; i < 2; ++i) {
+    const double y3 = y * y * y;
+    y *= (y3 + 2.0 * a) / (2.0 * y3 + a);
+  }
+  return y;
+}
+
+NtsmcLaw::NtsmcLaw(const SlidingModeGains& g)
+    : k_(g.k), lambda_(g.lambda), p_(g.p), q_(g.q), two_q_minus_p_(2 * g.q - g.p), inv_q_(1.0 / g.q),
+      switching_(Switching::from_boundary_layer(g.boundary_layer)) {
+  const double gamma = static_cast<double>(g.p) / g.q;
+  inv_lambda_gamma_ = (lambda_ * gamma).cwiseInverse();
+}
+
+double NtsmcLaw::surface(int i, double e, double de) const {
+  const double r = q_ == 3 ? cbrt_nonnegative(std::abs(de)) : std::pow(std::abs(de), inv_q_);
+  return e + lambda_[i] * sign(de) * ipow(r, p_);
+}
+
+double NtsmcLaw::accel(int i, double e, double de, double /*dt*/) const {
+  // |ė|^(1/q) once, then integer powers: |ė|^γ = r^p and |ė|^(2−γ) = r^(2q−p).
+  const double r = q_ == 3 ? cbrt_nonnegative(std::abs(de)) : std::pow(std::abs(de), inv_q_);
+  const double sgn = sign(de);
+  const double s = e + lambda_[i] * sgn * ipow(r, p_);
+  return -sgn * ipow(r, two_q_minus_p_) * inv_lambda_gamma_[i] - k_[i] * switching_(s);
+}
+
+SmcLaw::SmcLaw(const SlidingModeGains& g)
+    : k_(g.k), c_(g.lambda), switching_(Switching::from_boundary_layer(g.boundary_layer)) {}
+
+double SmcLaw::accel(int i, double e, double de, double /*dt*/) const {
+  return -c_[i] * de - k_[i] * switching_(de + c_[i] * e);
+}
+
+namespace detail {
+
+std::unique_ptr<Controller> make_sliding_mode(const ControllerConfig& c, const Params& nominal) {
+  if (c.type == ControllerType::ntsmc)
+    return std::make_unique<Cascade<NtsmcLaw>>("ntsmc", NtsmcLaw(c.sliding), c, nominal);
+  return std::make_unique<Cascade<SmcLaw>>("smc", SmcLaw(c.sliding), c, nominal);
+}
+
+}  // namespace detail
+}  // namespace sunfleet::flight

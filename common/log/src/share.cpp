@@ -1,0 +1,24 @@
+#include "sunfleet/log/share.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace sunfleet::log {
+
+std::filesystem::path share_dir() {
+  if (const char* env = std::getenv("SUNFLEET_SHARE_DIR"); env && *env) return env;
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot locate the running program (/proc/self/exe): " + ec.message());
+  return exe.parent_path().parent_path() / "share" / "sunfleet";
+}
+
+std::filesystem::path share_file(std::string_view name) {
+  auto p = share_dir() / name;
+  if (!std::filesystem::exists(p))
+    throw std::runtime_error(p.string() + ": shipped data file not found (set SUNFLEET_SHARE_DIR to the folder that holds it)");
+  return p;
+}
+
+}  // namespace sunfleet::log

@@ -1,0 +1,3 @@
+sunfleet_library(plot
+  SOURCES src/plot.cpp
+  PRIVATE_DEPS Qt6::Gui Qt6::Widgets Qt6::Charts Eigen3::Eigen sunfleet::log)

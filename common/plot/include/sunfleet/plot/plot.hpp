@@ -1,0 +1,49 @@
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sunfleet::plot {
+
+/// One curve y(x); x and y in the units of the chart's axes.
+struct Series {
+  std::string name;  ///< legend entry
+  std::vector<double> x, y;
+  bool dashed = false;  ///< for references and set-points
+};
+
+/// One panel of a figure.
+struct Chart {
+  std::string title, x_label, y_label;
+  std::vector<Series> series;
+  bool log_y = false;  ///< logarithmic y axis (base 10); every y must then be > 0
+};
+
+/// Points a series is thinned to before drawing; a 20 s run at 1 kHz has 20 000.
+inline constexpr std::size_t kMaxDrawnPoints = 4000;
+
+/// `series` thinned to at most `max_points` (≥ 2) points: the samples are cut into
+/// max_points / 2 consecutive buckets and each bucket keeps its minimum and its maximum, in
+/// sample order, so a one-sample spike (chattering) survives. Returned unchanged when it is
+/// short enough. Throws std::invalid_argument for max_points < 2 or mismatched x/y sizes.
+Series decimate(const Series& series, std::size_t max_points = kMaxDrawnPoints);
+
+/// Renders `charts` with Qt Charts in a grid of `columns` columns (filled row by row) and saves
+/// the figure as a PNG of width × height px.
+///
+/// Throws std::invalid_argument, naming the chart and series, for a series whose x and y sizes
+/// differ, that holds a non-finite value, or a non-positive y on a log_y chart; also for no
+/// charts, columns < 1 or a non-positive size. Throws std::runtime_error naming the file when it
+/// cannot be written (the parent directory is not created).
+///
+/// Needs a QApplication. If there is none, one is created on first use and kept for the life of
+/// the process, with QT_QPA_PLATFORM=offscreen when no display is available and the variable is
+/// unset, so command-line programs work headless. Qt widgets belong to the thread that created
+/// the application: call this from that thread (the main thread of a GUI), or
+/// std::runtime_error is thrown.
+void save_png(const std::vector<Chart>& charts, const std::filesystem::path& file, int columns = 1,
+              int width = 1200, int height = 800);
+
+}  // namespace sunfleet::plot

@@ -1,0 +1,283 @@
+#include "sunfleet/plot/plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include <Eigen/Core>
+#include <QApplication>
+#include <QFile>
+#include <QGraphicsLayout>
+#include <QGraphicsScene>
+#include <QImage>
+#include <QImageWriter>
+#include <QLineSeries>
+#include <QLogValueAxis>
+#include <QPainter>
+#include <QThread>
+#include <QValueAxis>
+#include <QtCharts/QChart>
+#include <QtCharts/QLegend>
+
+#include "sunfleet/log/log.hpp"
+
+namespace sunfleet::plot {
+namespace {
+
+/// A closed interval of axis values.
+struct Range {
+  double lo, hi;
+};
+
+Eigen::Map<const Eigen::ArrayXd> view(const std::vector<double>& v) {
+  return {v.data(), static_cast<Eigen::Index>(v.size())};
+}
+
+std::string describe(const Chart& chart, std::size_t chart_index, const Series& series,
+                     std::size_t series_index) {
+  return "series '" + series.name + "' (#" + std::to_string(series_index) + ") of chart '" +
+         chart.title + "' (#" + std::to_string(chart_index) + ")";
+}
+
+void validate(const std::vector<Chart>& charts, int columns, int width, int height) {
+  if (charts.empty()) throw std::invalid_argument("sunfleet::plot::save_png: no charts to draw");
+  if (columns < 1)
+    throw std::invalid_argument("sunfleet::plot::save_png: columns = " + std::to_string(columns) +
+                                ", must be >= 1");
+  if (width <= 0 || height <= 0)
+    throw std::invalid_argument("sunfleet::plot::save_png: image size " + std::to_string(width) +
+                                "x" + std::to_string(height) + " px must be positive");
+  for (std::size_t c = 0; c < charts.size(); ++c) {
+    const Chart& chart = charts[c];
+    for (std::size_t s = 0; s < chart.series.size(); ++s) {
+      const Series& series = chart.series[s];
+      const auto fail = [&](const std::string& why) {
+        throw std::invalid_argument("sunfleet::plot::save_png: " + describe(chart, c, series, s) +
+                                    ": " + why);
+      };
+      if (series.x.size() != series.y.size())
+        fail(std::to_string(series.x.size()) + " x values but " + std::to_string(series.y.size()) +
+             " y values");
+      if (!view(series.x).allFinite()) fail("non-finite x value");
+      if (!view(series.y).allFinite()) fail("non-finite y value");
+      if (chart.log_y && !series.y.empty() && view(series.y).minCoeff() <= 0.0)
+        fail("y value " + std::to_string(view(series.y).minCoeff()) + " <= 0 on a log_y chart");
+    }
+  }
+}
+
+/// The application Qt widgets need. One created here is leaked on purpose: destroying a
+/// QApplication during static destruction, after Qt's own globals may be gone, can crash at exit.
+QApplication& application() {
+  if (QCoreApplication* existing = QCoreApplication::instance()) {
+    auto* app = qobject_cast<QApplication*>(existing);
+    if (app == nullptr)
+      throw std::runtime_error(
+          "sunfleet::plot::save_png needs a QApplication, but the process runs a "
+          "QCoreApplication or QGuiApplication");
+    return *app;
+  }
+  static QApplication* created = [] {
+    if (!qEnvironmentVariableIsSet("DISPLAY") && !qEnvironmentVariableIsSet("WAYLAND_DISPLAY") &&
+        !qEnvironmentVariableIsSet("QT_QPA_PLATFORM"))
+      qputenv("QT_QPA_PLATFORM", "offscreen");
+    // QApplication keeps references to argc and argv, so they must live as long as it does.
+    static int argc = 1;
+    static char name[] = "sunfleet";
+    static char* argv[] = {name, nullptr};
+    return new QApplication(argc, argv);
+  }();
+  return *created;
+}
+
+std::optional<Range> extent(const std::vector<Series>& series,
+                            std::vector<double> Series::*values) {
+  std::optional<Range> range;
+  for (const Series& s : series) {
+    if ((s.*values).empty()) continue;
+    const auto v = view(s.*values);
+    const Range r{v.minCoeff(), v.maxCoeff()};
+    range = range ? Range{std::min(range->lo, r.lo), std::max(range->hi, r.hi)} : r;
+  }
+  return range;
+}
+
+/// `r` widened by 5 % of its span on each side; a flat range gets ±10 % of its value (±1 at 0)
+/// so the curve does not sit on the frame.
+Range padded(Range r) {
+  const double span = r.hi - r.lo;
+  const double pad = span > 0.0 ? 0.05 * span : (r.lo != 0.0 ? 0.1 * std::abs(r.lo) : 1.0);
+  return {r.lo - pad, r.hi + pad};
+}
+
+/// The logarithmic counterpart of padded(), in decades; a range holding fewer than two powers
+/// of ten (a flat one included) is first widened to whole decades so that two get labelled.
+Range padded_log(Range r) {
+  double lo = std::log10(r.lo);
+  double hi = std::log10(r.hi);
+  if (std::floor(hi) - std::ceil(lo) < 1.0) {
+    lo = std::floor(lo);
+    hi = std::max(std::ceil(hi), lo + 1.0);
+  }
+  const double pad = 0.05 * (hi - lo);
+  return {std::pow(10.0, lo - pad), std::pow(10.0, hi + pad)};
+}
+
+/// A tick interval of 1, 2 or 5 × 10^k giving about five intervals over `span` (> 0).
+double nice_step(double span) {
+  const double raw = span / 5.0;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / magnitude;
+  return magnitude * (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0);
+}
+
+/// A linear axis over exactly `r` with ticks on round multiples, so padding needs no rounding.
+QValueAxis* linear_axis(Range r) {
+  auto* axis = new QValueAxis;
+  axis->setRange(r.lo, r.hi);
+  axis->setTickType(QValueAxis::TicksDynamic);
+  axis->setTickAnchor(0.0);
+  axis->setTickInterval(nice_step(r.hi - r.lo));
+  axis->setLabelFormat("%g");
+  return axis;
+}
+
+QAbstractAxis* make_y_axis(const Chart& chart) {
+  const auto data = extent(chart.series, &Series::y);
+  if (!chart.log_y) return linear_axis(data ? padded(*data) : Range{0.0, 1.0});
+  auto* axis = new QLogValueAxis;
+  const Range r = padded_log(data.value_or(Range{1.0, 10.0}));
+  axis->setRange(r.lo, r.hi);
+  axis->setLabelFormat("%g");
+  axis->setMinorTickCount(8);
+  return axis;
+}
+
+QAbstractAxis* make_x_axis(const Chart& chart) {
+  // Tight on the data: time axes read best from their first to their last sample.
+  const auto data = extent(chart.series, &Series::x);
+  return linear_axis(!data ? Range{0.0, 1.0} : data->hi > data->lo ? *data : padded(*data));
+}
+
+QChart* make_chart(const Chart& spec) {
+  auto* chart = new QChart;
+  chart->setTitle(QString::fromStdString(spec.title));
+  QFont title_font = chart->titleFont();
+  title_font.setPointSizeF(11.0);
+  title_font.setBold(true);
+  chart->setTitleFont(title_font);
+  chart->setBackgroundRoundness(0.0);
+  chart->setMargins(QMargins(4, 4, 4, 4));
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  chart->legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);
+
+  QAbstractAxis* x_axis = make_x_axis(spec);
+  QAbstractAxis* y_axis = make_y_axis(spec);
+  x_axis->setTitleText(QString::fromStdString(spec.x_label));
+  y_axis->setTitleText(QString::fromStdString(spec.y_label));
+  chart->addAxis(x_axis, Qt::AlignBottom);
+  chart->addAxis(y_axis, Qt::AlignLeft);
+
+  for (const Series& spec_series : spec.series) {
+    const Series drawn = decimate(spec_series);
+    QList<QPointF> points;
+    points.reserve(static_cast<qsizetype>(drawn.x.size()));
+    for (std::size_t i = 0; i < drawn.x.size(); ++i) points.append(QPointF(drawn.x[i], drawn.y[i]));
+    auto* series = new QLineSeries;
+    series->setName(QString::fromStdString(drawn.name));
+    series->replace(points);
+    // A line through one point draws nothing.
+    series->setPointsVisible(points.size() == 1);
+    chart->addSeries(series);
+    series->attachAxis(x_axis);
+    series->attachAxis(y_axis);
+    // The theme picks the colour when the series is added, so the pen is styled afterwards.
+    QPen pen = series->pen();
+    pen.setWidthF(1.5);
+    pen.setStyle(drawn.dashed ? Qt::DashLine : Qt::SolidLine);
+    series->setPen(pen);
+  }
+  return chart;
+}
+
+}  // namespace
+
+Series decimate(const Series& series, std::size_t max_points) {
+  if (max_points < 2)
+    throw std::invalid_argument(
+        "sunfleet::plot::decimate: max_points = " + std::to_string(max_points) + ", must be >= 2");
+  if (series.x.size() != series.y.size())
+    throw std::invalid_argument("sunfleet::plot::decimate: series '" + series.name + "' has " +
+                                std::to_string(series.x.size()) + " x values but " +
+                                std::to_string(series.y.size()) + " y values");
+  const std::size_t n = series.y.size();
+  if (n <= max_points) return series;
+
+  const std::size_t buckets = max_points / 2;
+  const auto y = view(series.y);
+  Series out{series.name, {}, {}, series.dashed};
+  out.x.reserve(2 * buckets);
+  out.y.reserve(2 * buckets);
+  const auto keep = [&](std::size_t i) {
+    out.x.push_back(series.x[i]);
+    out.y.push_back(series.y[i]);
+  };
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::size_t begin = b * n / buckets;
+    const std::size_t end = (b + 1) * n / buckets;
+    Eigen::Index lo = 0;
+    Eigen::Index hi = 0;
+    const auto bucket =
+        y.segment(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin));
+    bucket.minCoeff(&lo);
+    bucket.maxCoeff(&hi);
+    keep(begin + static_cast<std::size_t>(std::min(lo, hi)));
+    if (lo != hi) keep(begin + static_cast<std::size_t>(std::max(lo, hi)));
+  }
+  return out;
+}
+
+void save_png(const std::vector<Chart>& charts, const std::filesystem::path& file, int columns,
+              int width, int height) {
+  validate(charts, columns, width, height);
+  QApplication& app = application();
+  if (QThread::currentThread() != app.thread())
+    throw std::runtime_error("sunfleet::plot::save_png('" + file.string() +
+                             "') called from a thread other than the one owning the QApplication");
+
+  const int count = static_cast<int>(charts.size());
+  const int cols = std::min(columns, count);
+  const int rows = (count + cols - 1) / cols;
+  const double cell_width = static_cast<double>(width) / cols;
+  const double cell_height = static_cast<double>(height) / rows;
+
+  QGraphicsScene scene(0.0, 0.0, width, height);
+  scene.setBackgroundBrush(Qt::white);
+  for (int i = 0; i < count; ++i) {
+    QChart* chart = make_chart(charts[static_cast<std::size_t>(i)]);
+    scene.addItem(chart);
+    chart->setGeometry(
+        QRectF((i % cols) * cell_width, (i / cols) * cell_height, cell_width, cell_height));
+    // Lay out axes and legend now instead of on a posted event: no event loop is needed, and a
+    // GUI calling this does not get its other events dispatched from inside it.
+    chart->layout()->activate();
+  }
+
+  QImage image(width, height, QImage::Format_RGB32);
+  image.fill(Qt::white);
+  {
+    QPainter painter(&image);
+    painter.setRenderHint(QPainter::Antialiasing);
+    painter.setRenderHint(QPainter::TextAntialiasing);
+    scene.render(&painter, QRectF(image.rect()), scene.sceneRect());
+  }
+
+  QImageWriter writer(QFile::decodeName(file.c_str()), "png");
+  if (!writer.write(image))
+    throw std::runtime_error("sunfleet::plot::save_png: cannot write '" + file.string() +
+                             "': " + writer.errorString().toStdString());
+  log::get("plot")->debug("wrote {} ({} charts, {}x{} px)", file.string(), count, width, height);
+}
+
+}  // namespace sunfleet::plot

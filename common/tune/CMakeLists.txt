@@ -1,0 +1,4 @@
+sunfleet_library(tune
+  SOURCES src/pso.cpp src/cost.cpp
+  DEPS sunfleet::flight Eigen3::Eigen Threads::Threads
+  PRIVATE_DEPS sunfleet::log)

@@ -1,0 +1,24 @@
+# sunfleet_test(NAME SOURCES ... DEPS ... [LABELS ...]): a GoogleTest program whose
+# cases ctest discovers one by one.
+function(sunfleet_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE sunfleet_warnings GTest::gtest_main ${ARG_DEPS})
+  target_compile_definitions(${name} PRIVATE
+    SUNFLEET_SHARE_DIR="${SUNFLEET_SHARE_DIR}"
+    SUNFLEET_ARTIFACT_DIR="${SUNFLEET_ARTIFACT_DIR}"
+    SUNFLEET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()
+
+add_subdirectory(flight)
+add_subdirectory(tune)
+add_subdirectory(plot)
+add_subdirectory(dds)
+if(SUNFLEET_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

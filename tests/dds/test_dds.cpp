@@ -1,0 +1,603 @@
+// The DDS layer against real Fast DDS on loopback: every test runs its own participants on a
+// random domain so that parallel runs never see each other.
+#include <gtest/gtest.h>
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <sunfleet/dds/participant.hpp>
+
+namespace {
+
+namespace sd = sunfleet::dds_io;
+namespace msg = sunfleet::msg;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+int random_domain() {
+  std::random_device device;
+  return std::uniform_int_distribution<int>(100, 200)(device);
+}
+
+/// Polls `done` every 5 ms until it holds or `timeout` passes; returns its last value.
+template <class Predicate>
+bool eventually(Predicate done, std::chrono::milliseconds timeout) {
+  const auto end = Clock::now() + timeout;
+  while (!done()) {
+    if (Clock::now() > end) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+/// Values handed over from listener threads to the test thread.
+template <class T>
+class Inbox {
+ public:
+  void push(T value) {
+    const std::lock_guard lock(mutex_);
+    values_.push_back(std::move(value));
+  }
+  std::vector<T> values() const {
+    const std::lock_guard lock(mutex_);
+    return values_;
+  }
+  std::size_t size() const {
+    const std::lock_guard lock(mutex_);
+    return values_.size();
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<T> values_;
+};
+
+double percentile(std::vector<double> values, double fraction) {
+  std::sort(values.begin(), values.end());
+  const auto index = static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1));
+  return values.at(index);
+}
+
+bool loopback(const sd::Locator& l) {
+  return l.kind == sd::LocatorKind::udp_v4 && l.address.starts_with("127.");
+}
+
+msg::Telemetry sample_telemetry(const std::string& id) {
+  msg::Telemetry t;
+  t.vehicle_id(id);
+  t.stamp_s(12.5);
+  t.state(msg::FLIGHT_STATE_FLYING_PLAN);
+  t.position_m({10.0, -4.25, 12.0});
+  t.velocity_mps({1.5, 0.0, -0.25});
+  t.attitude_rad({0.01, -0.02, 1.5707963267948966});
+  t.body_rates_radps({0.1, 0.2, -0.3});
+  t.battery_percent(87.5);
+  t.battery_voltage_v(15.8);
+  t.battery_energy_wh(61.25);
+  t.plan_id("row-3-sweep");
+  t.waypoint_index(4);
+  t.tracking_error_m(0.042);
+  return t;
+}
+
+TEST(Dds, TelemetryRoundTripKeepsEveryField) {
+  const int domain = random_domain();
+  const sd::Participant vehicle({.domain = domain});
+  const sd::Participant station({.domain = domain});
+  Inbox<msg::Telemetry> inbox;
+  auto reader = station.reader<msg::Telemetry>(
+      "sunfleet/telemetry", "telemetry_reader",
+      {.on_sample = [&](const msg::Telemetry& t, const sd::SampleInfo&) { inbox.push(t); }});
+  auto writer = vehicle.writer<msg::Telemetry>("sunfleet/telemetry", "telemetry_writer");
+  ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+  ASSERT_TRUE(reader.wait_for_writers(1, 5s));
+
+  const msg::Telemetry sent = sample_telemetry("uav1");
+  // Best effort: repeat until one arrives rather than trusting the first packet.
+  ASSERT_TRUE(eventually(
+      [&] {
+        writer.write(sent);
+        return inbox.size() > 0;
+      },
+      5s));
+  const msg::Telemetry got = inbox.values().front();
+  EXPECT_TRUE(got == sent);
+  EXPECT_EQ(got.vehicle_id(), "uav1");
+  EXPECT_EQ(got.state(), msg::FLIGHT_STATE_FLYING_PLAN);
+  EXPECT_EQ(got.position_m()[1], -4.25);
+  EXPECT_EQ(got.attitude_rad()[2], 1.5707963267948966);
+  EXPECT_EQ(got.plan_id(), "row-3-sweep");
+  EXPECT_EQ(got.waypoint_index(), 4);
+}
+
+// Fast DDS's default resource limits would stop a reader at 10 instances, i.e. 10 vehicles.
+TEST(Dds, TelemetryReaderTracksMoreThanTenVehicles) {
+  const int domain = random_domain();
+  const sd::Participant fleet({.domain = domain});
+  const sd::Participant station({.domain = domain});
+  auto reader = station.reader<msg::Telemetry>("sunfleet/telemetry", "telemetry_reader");
+  auto writer = fleet.writer<msg::Telemetry>("sunfleet/telemetry", "telemetry_writer");
+  ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+  ASSERT_TRUE(reader.wait_for_writers(1, 5s));
+
+  constexpr int vehicles = 32;
+  std::set<std::string> seen;
+  ASSERT_TRUE(eventually(
+      [&] {
+        for (int i = 0; i < vehicles; ++i) writer.write(sample_telemetry("uav" + std::to_string(i)));
+        reader.wait(50ms);
+        for (const auto& s : reader.take()) {
+          if (s.info.valid_data) seen.insert(s.data.vehicle_id());
+        }
+        return seen.size() == vehicles;
+      },
+      5s))
+      << "saw " << seen.size() << " of " << vehicles;
+}
+
+// What the default profile announces is what every peer will send to: it must be loopback or
+// shared memory only, with no multicast anywhere.
+TEST(Dds, DefaultProfileAnnouncesLoopbackAndSharedMemoryOnly) {
+  const int domain = random_domain();
+  Inbox<sd::PeerEvent> peers;
+  const sd::Participant observer(
+      {.domain = domain, .on_peer = [&](const sd::PeerEvent& e) { peers.push(e); }});
+  const sd::Participant localhost({.domain = domain, .name = "check-localhost"});
+  const sd::Participant udp_only(
+      {.domain = domain, .profile = "sunfleet_udp_only", .name = "check-udp-only"});
+
+  const auto find = [&](const std::string& name) {
+    for (const auto& e : peers.values()) {
+      if (e.name == name && e.status == sd::PeerStatus::discovered) return std::optional(e);
+    }
+    return std::optional<sd::PeerEvent>();
+  };
+  ASSERT_TRUE(eventually([&] { return find("check-localhost") && find("check-udp-only"); }, 10s));
+
+  const sd::PeerEvent local = *find("check-localhost");
+  ASSERT_FALSE(local.metatraffic_unicast.empty());
+  for (const auto& l : local.metatraffic_unicast) {
+    EXPECT_TRUE(loopback(l)) << "metatraffic locator " << l.address << ":" << l.port;
+  }
+  EXPECT_TRUE(local.metatraffic_multicast.empty());
+  EXPECT_TRUE(local.default_multicast.empty());
+  ASSERT_FALSE(local.default_unicast.empty());
+  bool shm = false;
+  for (const auto& l : local.default_unicast) {
+    shm = shm || l.kind == sd::LocatorKind::shm;
+    EXPECT_TRUE(loopback(l) || l.kind == sd::LocatorKind::shm)
+        << "default locator " << l.address << ":" << l.port;
+  }
+  EXPECT_TRUE(shm) << "the default profile should offer shared memory";
+
+  const sd::PeerEvent udp = *find("check-udp-only");
+  EXPECT_TRUE(udp.metatraffic_multicast.empty());
+  EXPECT_TRUE(udp.default_multicast.empty());
+  ASSERT_FALSE(udp.default_unicast.empty());
+  for (const auto& l : udp.default_unicast) EXPECT_TRUE(loopback(l)) << l.address;
+}
+
+class LargeFrame : public testing::TestWithParam<const char*> {};
+
+// A raw 640x480 rgb8 frame, best effort: every frame must arrive whole, over shared memory
+// (default profile) and over UDP alone.
+TEST_P(LargeFrame, ArrivesWholeBestEffort) {
+  const int domain = random_domain();
+  const std::string profile = GetParam();
+  const sd::Participant camera({.domain = domain, .profile = profile});
+  const sd::Participant detector({.domain = domain, .profile = profile});
+
+  struct Arrival {
+    msg::CameraFrame frame;
+    double latency_ms;
+  };
+  std::mutex mutex;
+  std::condition_variable arrived;
+  std::vector<Arrival> arrivals;
+  auto reader = detector.reader<msg::CameraFrame>(
+      "sunfleet/camera", "camera_reader",
+      {.on_sample = [&](const msg::CameraFrame& f, const sd::SampleInfo& info) {
+        const auto latency = std::chrono::system_clock::now() - info.source_time;
+        {
+          const std::lock_guard lock(mutex);
+          arrivals.push_back({f, std::chrono::duration<double, std::milli>(latency).count()});
+        }
+        arrived.notify_all();
+      }});
+  auto writer = camera.writer<msg::CameraFrame>("sunfleet/camera", "camera_writer");
+  ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+  ASSERT_TRUE(reader.wait_for_writers(1, 5s));
+
+  constexpr std::size_t width = 640;
+  constexpr std::size_t height = 480;
+  constexpr int frames = 20;
+  const auto pixel = [](std::size_t i, int seq) {
+    return static_cast<std::uint8_t>((i * 7 + static_cast<std::size_t>(seq) * 13) & 0xff);
+  };
+  msg::CameraFrame frame;
+  frame.vehicle_id("uav1");
+  frame.encoding("rgb8");
+  frame.intrinsics().width_px(width);
+  frame.intrinsics().height_px(height);
+  frame.data().resize(width * height * 3);
+  for (int seq = 0; seq < frames; ++seq) {
+    frame.frame_seq(static_cast<std::uint64_t>(seq));
+    for (std::size_t i = 0; i < frame.data().size(); ++i) frame.data()[i] = pixel(i, seq);
+    writer.write(frame);
+    // One frame in flight at a time: keep-last-1 must not hide a loss behind a newer frame.
+    std::unique_lock lock(mutex);
+    arrived.wait_for(lock, 500ms, [&] { return arrivals.size() > static_cast<std::size_t>(seq); });
+  }
+
+  const std::lock_guard lock(mutex);
+  ASSERT_EQ(arrivals.size(), static_cast<std::size_t>(frames)) << "frames lost over " << profile;
+  std::vector<double> latencies;
+  for (int seq = 0; seq < frames; ++seq) {
+    const msg::CameraFrame& got = arrivals[static_cast<std::size_t>(seq)].frame;
+    ASSERT_EQ(got.frame_seq(), static_cast<std::uint64_t>(seq));
+    ASSERT_EQ(got.data().size(), width * height * 3);
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < got.data().size(); ++i) wrong += got.data()[i] != pixel(i, seq);
+    ASSERT_EQ(wrong, 0U) << "frame " << seq;
+    latencies.push_back(arrivals[static_cast<std::size_t>(seq)].latency_ms);
+  }
+  // The first frame also pays for growing the reader's buffers; the steady state is the rest.
+  const double p50 = percentile(latencies, 0.5);
+  const double worst = *std::max_element(latencies.begin(), latencies.end());
+  std::cout << "921600-byte frame over " << profile << ": latency p50 " << p50 << " ms, max "
+            << worst << " ms (" << frames << " frames)\n";
+  RecordProperty("latency_p50_ms", std::to_string(p50));
+  RecordProperty("latency_max_ms", std::to_string(worst));
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, LargeFrame,
+                         testing::Values("sunfleet_localhost", "sunfleet_udp_only"));
+
+msg::MissionPlan plan(const std::string& vehicle, const std::string& id, int waypoints) {
+  msg::MissionPlan p;
+  p.vehicle_id(vehicle);
+  p.plan_id(id);
+  for (int i = 0; i < waypoints; ++i) {
+    msg::Waypoint w;
+    w.position_m({2.0 * i, 1.0, 10.0});
+    w.yaw_rad(0.5 * i);
+    w.speed_mps(3.0);
+    w.capture(i % 2 == 0);
+    w.hold_s(1.5);
+    p.waypoints().push_back(w);
+  }
+  return p;
+}
+
+// A vehicle that joins after the station published gets the newest plan for it (keep last 1 per
+// vehicle), and only its own key's newest one.
+TEST(Dds, LateReaderGetsNewestPlanPerVehicle) {
+  const int domain = random_domain();
+  const sd::Participant station({.domain = domain});
+  auto writer = station.writer<msg::MissionPlan>("sunfleet/plan", "plan_writer");
+  writer.write(plan("uav1", "first", 3));
+  writer.write(plan("uav1", "second", 5));
+  writer.write(plan("uav2", "only", 2));
+
+  const sd::Participant vehicle({.domain = domain});
+  auto reader = vehicle.reader<msg::MissionPlan>("sunfleet/plan", "plan_reader");
+  std::map<std::string, msg::MissionPlan> plans;
+  ASSERT_TRUE(eventually(
+      [&] {
+        reader.wait(50ms);
+        for (const auto& s : reader.take()) {
+          if (s.info.valid_data) plans[s.data.vehicle_id()] = s.data;
+        }
+        return plans.size() == 2;
+      },
+      5s));
+  std::this_thread::sleep_for(200ms);
+  EXPECT_TRUE(reader.take().empty()) << "the replaced plan came too";
+  EXPECT_TRUE(plans.at("uav1") == plan("uav1", "second", 5));
+  EXPECT_TRUE(plans.at("uav2") == plan("uav2", "only", 2));
+}
+
+// Every anomaly report is its own instance; keep all + transient local hands a late reader all of
+// them, beyond Fast DDS's default limit of 10 instances.
+TEST(Dds, LateReaderGetsEveryAnomalyReport) {
+  const int domain = random_domain();
+  const sd::Participant detector({.domain = domain});
+  auto writer = detector.writer<msg::AnomalyReport>("sunfleet/anomaly", "anomaly_writer");
+  constexpr int reports = 25;
+  for (int i = 0; i < reports; ++i) {
+    msg::AnomalyReport r;
+    r.report_id("r" + std::to_string(i));
+    r.anomaly_class(msg::ANOMALY_CLASS_HOT_SPOT);
+    r.confidence(0.01 * i);
+    writer.write(r);
+  }
+
+  const sd::Participant store({.domain = domain});
+  std::set<std::string> ids;
+  auto reader = store.reader<msg::AnomalyReport>("sunfleet/anomaly", "anomaly_reader");
+  ASSERT_TRUE(eventually(
+      [&] {
+        reader.wait(50ms);
+        for (const auto& s : reader.take()) {
+          EXPECT_EQ(s.data.confidence(), 0.01 * std::stoi(s.data.report_id().substr(1)));
+          ids.insert(s.data.report_id());
+        }
+        return ids.size() == reports;
+      },
+      5s))
+      << "got " << ids.size() << " of " << reports;
+}
+
+TEST(Dds, ReliableCommandsArriveInOrder) {
+  const int domain = random_domain();
+  const sd::Participant station({.domain = domain});
+  const sd::Participant vehicle({.domain = domain});
+  Inbox<std::uint64_t> seqs;
+  auto reader = vehicle.reader<msg::Command>(
+      "sunfleet/command", "command_reader",
+      {.on_sample = [&](const msg::Command& c, const sd::SampleInfo&) {
+        seqs.push(c.command_seq());
+      }});
+  auto writer = station.writer<msg::Command>("sunfleet/command", "command_writer");
+  ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+  ASSERT_TRUE(reader.wait_for_writers(1, 5s));
+
+  // A burst as deep as the profile's history (10), written back to back.
+  constexpr std::uint64_t commands = 10;
+  for (std::uint64_t seq = 1; seq <= commands; ++seq) {
+    msg::Command c;
+    c.vehicle_id("uav1");
+    c.command_seq(seq);
+    c.kind(seq % 2 == 0 ? msg::COMMAND_KIND_PAUSE : msg::COMMAND_KIND_RESUME);
+    writer.write(c);
+  }
+  ASSERT_TRUE(eventually([&] { return seqs.size() >= commands; }, 5s));
+  std::vector<std::uint64_t> expected(commands);
+  std::iota(expected.begin(), expected.end(), 1);
+  EXPECT_EQ(seqs.values(), expected);
+}
+
+/// Liveliness and instance events of a telemetry reader, with the time each came.
+struct Watch {
+  Inbox<sd::LivelinessEvent> liveliness;
+  Inbox<sd::SampleInfo> instance_states;
+  Inbox<sd::MatchEvent> matches;
+  Inbox<sd::Handle> instances;
+
+  sd::ReaderCallbacks<msg::Telemetry> callbacks() {
+    return {
+        .on_sample = [this](const msg::Telemetry&, const sd::SampleInfo& i) {
+          instances.push(i.instance);
+        },
+        .on_instance_state = [this](const sd::SampleInfo& i) { instance_states.push(i); },
+        .on_matched = [this](const sd::MatchEvent& e) { matches.push(e); },
+        .on_liveliness_changed = [this](const sd::LivelinessEvent& e) { liveliness.push(e); },
+        .on_deadline_missed = {},
+    };
+  }
+
+  bool instance_gone(const sd::Handle& instance) const {
+    for (const auto& i : instance_states.values()) {
+      if (i.instance == instance && i.instance_state == sd::InstanceState::no_writers) return true;
+    }
+    return false;
+  }
+};
+
+constexpr auto lease = 1s;  // telemetry liveliness lease of the profiles
+
+TEST(Dds, DeletedWriterParticipantLeavesItsVehicleNotAlive) {
+  const int domain = random_domain();
+  const sd::Participant station({.domain = domain});
+  Watch watch;
+  auto reader = station.reader<msg::Telemetry>("sunfleet/telemetry", "telemetry_reader",
+                                               watch.callbacks());
+  auto vehicle = std::make_unique<sd::Participant>(sd::ParticipantConfig{.domain = domain});
+  auto writer = std::make_unique<sd::Writer<msg::Telemetry>>(
+      vehicle->writer<msg::Telemetry>("sunfleet/telemetry", "telemetry_writer"));
+  ASSERT_TRUE(eventually(
+      [&] {
+        writer->write(sample_telemetry("uav7"));
+        return watch.instances.size() > 0;
+      },
+      5s));
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto l = watch.liveliness.values();
+        return !l.empty() && l.back().alive == 1;
+      },
+      2s));
+  const sd::Handle instance = watch.instances.values().front();
+
+  const auto gone_at = Clock::now();
+  writer.reset();
+  vehicle.reset();
+  ASSERT_TRUE(eventually([&] { return watch.instance_gone(instance); }, 2 * lease));
+  ASSERT_TRUE(eventually([&] { return reader.matched_writers() == 0; }, 2 * lease));
+  ASSERT_TRUE(eventually([&] { return watch.liveliness.values().back().alive == 0; }, 2 * lease));
+  const double seen_ms = std::chrono::duration<double, std::milli>(Clock::now() - gone_at).count();
+  std::cout << "deleted participant seen gone after " << seen_ms << " ms\n";
+}
+
+/// A child process, SIGKILLed and reaped however the test ends.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> argv) {
+    std::vector<char*> args;
+    for (auto& a : argv) args.push_back(a.data());
+    args.push_back(nullptr);
+    if (posix_spawn(&pid_, args[0], nullptr, nullptr, args.data(), environ) != 0) pid_ = -1;
+  }
+  ~Child() { kill(); }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  bool running() const { return pid_ > 0; }
+  void kill() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// A vehicle process that dies without a word: its writer misses its liveliness lease, which is the
+// station's "vehicle lost" signal.
+TEST(Dds, KilledVehicleProcessLosesLivelinessWithinTwoLeases) {
+  const int domain = random_domain();
+  const sd::Participant station({.domain = domain});
+  Watch watch;
+  auto reader = station.reader<msg::Telemetry>("sunfleet/telemetry", "telemetry_reader",
+                                               watch.callbacks());
+  const auto peer = std::filesystem::read_symlink("/proc/self/exe").parent_path() /
+                    "dds_liveliness_peer";
+  Child child({peer.string(), std::to_string(domain), "uav9"});
+  ASSERT_TRUE(child.running()) << peer;
+  ASSERT_TRUE(eventually([&] { return watch.instances.size() > 0; }, 10s));
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto l = watch.liveliness.values();
+        return !l.empty() && l.back().alive == 1;
+      },
+      2s));
+
+  const auto killed_at = Clock::now();
+  child.kill();
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto l = watch.liveliness.values();
+        return l.back().alive == 0 && l.back().not_alive == 1;
+      },
+      2 * lease));
+  const double lost_ms = std::chrono::duration<double, std::milli>(Clock::now() - killed_at).count();
+  std::cout << "killed vehicle's liveliness lost after " << lost_ms << " ms (lease "
+            << std::chrono::milliseconds(lease).count() << " ms)\n";
+  RecordProperty("liveliness_lost_ms", std::to_string(lost_ms));
+  EXPECT_EQ(watch.liveliness.values().back().writer, watch.liveliness.values().front().writer);
+}
+
+// --- bad input --------------------------------------------------------------------------------
+
+/// Sets an environment variable for one scope.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
+  ~ScopedEnv() { ::unsetenv(name_); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+};
+
+template <class Exception, class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const Exception& e) {
+    return e.what();
+  }
+  return "<no exception>";
+}
+
+TEST(DdsErrors, UnknownParticipantProfileIsNamed) {
+  const auto what = error_of<std::invalid_argument>(
+      [] { sd::Participant({.domain = random_domain(), .profile = "sunfleet_nope"}); });
+  EXPECT_NE(what.find("'sunfleet_nope'"), std::string::npos) << what;
+}
+
+TEST(DdsErrors, MissingQosFileIsNamed) {
+  const auto what = error_of<std::invalid_argument>([] {
+    sd::Participant({.domain = random_domain(), .qos_file = "/nonexistent/sunfleet_qos.xml"});
+  });
+  EXPECT_NE(what.find("/nonexistent/sunfleet_qos.xml"), std::string::npos) << what;
+}
+
+TEST(DdsErrors, BrokenQosFileIsNamed) {
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("sunfleet_broken_qos_" + std::to_string(::getpid()) + ".xml");
+  std::ofstream(file) << "<dds><profiles><participant profile_name=\"x\"><rtps>";
+  const auto what = error_of<std::invalid_argument>(
+      [&] { sd::Participant({.domain = random_domain(), .qos_file = file}); });
+  std::filesystem::remove(file);
+  EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+}
+
+TEST(DdsErrors, DomainOutOfRangeIsRejected) {
+  for (const int domain : {-1, sd::max_domain + 1}) {
+    const auto what = error_of<std::invalid_argument>([&] { sd::Participant({.domain = domain}); });
+    EXPECT_NE(what.find(std::to_string(domain)), std::string::npos) << what;
+  }
+}
+
+TEST(DdsErrors, DomainFromEnvironment) {
+  {
+    const ScopedEnv env("SUNFLEET_DOMAIN", "");
+    EXPECT_EQ(sd::domain_from_env_or(7), 7);
+  }
+  {
+    const ScopedEnv env("SUNFLEET_DOMAIN", "42");
+    EXPECT_EQ(sd::domain_from_env_or(7), 42);
+  }
+  for (const char* bad : {"abc", "12x", "233", "-3"}) {
+    const ScopedEnv env("SUNFLEET_DOMAIN", bad);
+    const auto what = error_of<std::invalid_argument>([] { sd::domain_from_env_or(0); });
+    EXPECT_NE(what.find("SUNFLEET_DOMAIN"), std::string::npos) << bad << ": " << what;
+  }
+  EXPECT_THROW(sd::domain_from_env_or(500), std::invalid_argument);
+}
+
+TEST(DdsErrors, QosFileFromEnvironmentOrNextToTheExecutable) {
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe");
+  EXPECT_EQ(sd::default_qos_file(),
+            (exe.parent_path().parent_path() / "share" / "sunfleet" / "sunfleet_qos.xml"));
+  EXPECT_TRUE(std::filesystem::exists(sd::default_qos_file()));
+  const ScopedEnv env("SUNFLEET_QOS_FILE", "/etc/fleet/qos.xml");
+  EXPECT_EQ(sd::default_qos_file(), std::filesystem::path("/etc/fleet/qos.xml"));
+}
+
+TEST(DdsErrors, EndpointMistakesAreNamed) {
+  const sd::Participant p({.domain = random_domain()});
+  auto what = error_of<std::invalid_argument>(
+      [&] { p.writer<msg::Telemetry>("sunfleet/telemetry", "telemetry_writter"); });
+  EXPECT_NE(what.find("'telemetry_writter'"), std::string::npos) << what;
+  what = error_of<std::invalid_argument>(
+      [&] { p.reader<msg::Telemetry>("sunfleet/telemetry", "no_such_reader"); });
+  EXPECT_NE(what.find("'no_such_reader'"), std::string::npos) << what;
+
+  auto telemetry = p.writer<msg::Telemetry>("sunfleet/telemetry", "telemetry_writer");
+  what = error_of<std::invalid_argument>(
+      [&] { p.reader<msg::Command>("sunfleet/telemetry", "command_reader"); });
+  EXPECT_NE(what.find("sunfleet::msg::Telemetry"), std::string::npos) << what;
+
+  what = error_of<std::invalid_argument>(
+      [&] { telemetry.write(sample_telemetry(std::string(300, 'x'))); });
+  EXPECT_NE(what.find("key"), std::string::npos) << what;
+
+  auto callback_reader = p.reader<msg::Telemetry>(
+      "sunfleet/telemetry", "telemetry_reader",
+      {.on_sample = [](const msg::Telemetry&, const sd::SampleInfo&) {}});
+  EXPECT_THROW(callback_reader.take(), std::logic_error);
+  EXPECT_THROW(callback_reader.wait(1ms), std::logic_error);
+}
+
+}  // namespace

@@ -1,0 +1,199 @@
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "sunfleet/flight/channel_laws.hpp"
+#include "sunfleet/flight/gains.hpp"
+#include "sunfleet/flight/simulation.hpp"
+
+using namespace sunfleet::flight;
+
+namespace {
+
+const std::string kShare = SUNFLEET_SHARE_DIR;
+
+ControllerConfig shipped(const std::string& name) { return load_controller_config(kShare + "/" + name); }
+
+struct Flight {
+  Metrics metrics;
+  double max_tilt = 0;  ///< rad
+};
+
+Flight fly(const ControllerConfig& c, const Scenario& s, const Params& p = {}) {
+  const auto controller = make_controller(c, p);
+  Flight f;
+  f.metrics = simulate(p, *controller, s, [&](const Sample& k) {
+    f.max_tilt = std::max({f.max_tilt, std::abs(k.x[idx::phi]), std::abs(k.x[idx::theta])});
+  });
+  return f;
+}
+
+void print_row(const char* label, const Metrics& m) {
+  std::printf("  %-28s J(e) %-10.4g J(u) %-10.5g (floor %.5g)  rms %.4f m  max %.4f m  chatter %-9.4g %s\n", label,
+              m.je, m.ju, m.ju_floor, m.rms_position_error, m.max_position_error, m.chattering,
+              m.diverged ? "DIVERGED" : "");
+}
+
+}  // namespace
+
+TEST(CubeRoot, MatchesLibmToFourteenDigits) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> exponent(-30, 10);
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double a = std::exp(exponent(rng));
+    worst = std::max(worst, std::abs(cbrt_nonnegative(a) / std::cbrt(a) - 1.0));
+  }
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_EQ(cbrt_nonnegative(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(cbrt_nonnegative(27.0), 3.0);
+  EXPECT_NEAR(cbrt_nonnegative(1e-310), std::cbrt(1e-310), 1e-115);  // subnormal
+}
+
+// One channel, a pure double integrator ë = v: the law must reach S = 0 and then
+// bring e to zero in the finite time the sliding dynamics predict.
+TEST(Ntsmc, OneChannelReachesTheSurfaceAndConvergesInFiniteTime) {
+  SlidingModeGains g;
+  g.k.setConstant(2.0);
+  g.lambda.setConstant(0.5);
+  const NtsmcLaw law(g);
+  const double gamma = 5.0 / 3.0, dt = 1e-5;
+  double e = 1.0, de = 0.0, t = 0, t_surface = -1, t_zero = -1, e_at_surface = 0;
+  while (t < 10.0) {
+    const double a = law.accel(0, e, de, dt);
+    de += a * dt;
+    e += de * dt;
+    t += dt;
+    if (t_surface < 0 && std::abs(law.surface(0, e, de)) < 1e-3) {
+      t_surface = t;
+      e_at_surface = e;
+    }
+    if (t_surface > 0 && t_zero < 0 && std::abs(e) < 1e-4) t_zero = t;
+  }
+  ASSERT_GT(t_surface, 0) << "never reached S = 0";
+  ASSERT_GT(t_zero, 0) << "never reached e = 0";
+  // On S = 0: ė = −sign(e)(|e|/λ)^(1/γ), which reaches zero at
+  // t = λ^(1/γ) |e|^(1 − 1/γ) / (1 − 1/γ) — finite, unlike any linear surface.
+  const double predicted = std::pow(0.5, 1 / gamma) * std::pow(std::abs(e_at_surface), 1 - 1 / gamma) / (1 - 1 / gamma);
+  std::printf("  surface reached at %.3f s (e = %.3f); e = 0 at %.3f s, sliding-phase prediction %.3f s\n",
+              t_surface, e_at_surface, t_zero, t_surface + predicted);
+  EXPECT_LT(t_zero, t_surface + 1.1 * predicted);
+  EXPECT_LT(std::abs(e), 1e-4);
+  EXPECT_LT(std::abs(de), 1e-3);
+}
+
+TEST(Smc, OneChannelConvergesExponentiallyOnTheSurface) {
+  SlidingModeGains g;
+  g.k.setConstant(2.0);
+  g.lambda.setConstant(1.5);
+  const SmcLaw law(g);
+  double e = 1.0, de = 0.0;
+  const double dt = 1e-5;
+  for (double t = 0; t < 8.0; t += dt) {
+    de += law.accel(0, e, de, dt) * dt;
+    e += de * dt;
+  }
+  EXPECT_LT(std::abs(e), 1e-3);
+}
+
+TEST(Cascade, DefaultGainsTrackTheSweepAndTheHelixWithBoundedAttitude) {
+  const ControllerConfig c = shipped("gains_ntsmc.json");
+  for (const char* name : {"sweep", "helix"}) {
+    const Flight f = fly(c, make_scenario(name));
+    print_row(name, f.metrics);
+    std::printf("  %-28s max tilt %.3f rad\n", name, f.max_tilt);
+    EXPECT_FALSE(f.metrics.diverged) << name;
+    EXPECT_LT(f.metrics.rms_position_error, 0.02) << name;
+    EXPECT_LT(f.metrics.max_position_error, 0.05) << name;
+    EXPECT_LT(f.max_tilt, c.max_tilt + 0.05) << name;
+  }
+}
+
+TEST(Cascade, EveryControllerFliesTheSweep) {
+  for (const char* file : {"gains_ntsmc.json", "gains_smc.json", "gains_pid.json"}) {
+    const Flight f = fly(shipped(file), make_scenario("sweep"));
+    print_row(file, f.metrics);
+    EXPECT_FALSE(f.metrics.diverged) << file;
+    EXPECT_LT(f.metrics.rms_position_error, 0.05) << file;
+  }
+}
+
+// The paper does not say where φ̇d, φ̈d, θ̇d, θ̈d come from. Finite differences of the
+// non-smooth φd, θd blow the torques up; zero derivatives leave the inner loop a lagging
+// regulator, which a fast inner loop tolerates and a slow one does not; the command
+// filter flies both.
+TEST(Cascade, AttitudeReferenceDerivativesDecideWhetherTheCascadeFlies) {
+  const Scenario s = make_scenario("sweep");
+  ControllerConfig fast = shipped("gains_ntsmc.json");
+  ControllerConfig slow = fast;
+  // An inner loop ten times softer, closer to the paper's Table 1 pitch gains.
+  slow.sliding.k[3] = slow.sliding.k[4] = 6.0;
+  slow.sliding.lambda[3] = slow.sliding.lambda[4] = 0.8;
+  std::printf("  attitude reference derivatives on the sweep:\n");
+  Metrics m[2][3];
+  const char* modes[] = {"filter", "finite_difference", "zero"};
+  for (int inner = 0; inner < 2; ++inner) {
+    for (int mode = 0; mode < 3; ++mode) {
+      ControllerConfig c = inner == 0 ? fast : slow;
+      c.attitude_reference.mode = static_cast<ReferenceDerivatives>(mode);
+      m[inner][mode] = fly(c, s).metrics;
+      const std::string label = std::string(inner == 0 ? "fast inner, " : "slow inner, ") + modes[mode];
+      print_row(label.c_str(), m[inner][mode]);
+    }
+  }
+  for (int inner = 0; inner < 2; ++inner) {
+    EXPECT_FALSE(m[inner][0].diverged);
+    EXPECT_LT(m[inner][0].rms_position_error, 0.05);
+    // Finite differences: far worse tracking, and chattering orders of magnitude up.
+    EXPECT_TRUE(m[inner][1].diverged || m[inner][1].rms_position_error > 10 * m[inner][0].rms_position_error);
+    EXPECT_GT(m[inner][1].chattering, 20 * m[inner][0].chattering);
+  }
+  EXPECT_TRUE(m[1][2].diverged || m[1][2].rms_position_error > 5 * m[1][0].rms_position_error)
+      << "zero derivatives flew a slow inner loop";
+}
+
+TEST(Cascade, BoundaryLayerRemovesTheChattering) {
+  ControllerConfig c = shipped("gains_ntsmc.json");
+  c.sliding.boundary_layer = 0.0;
+  const Metrics sign = fly(c, make_scenario("sweep")).metrics;
+  c.sliding.boundary_layer = 0.05;
+  const Metrics sat = fly(c, make_scenario("sweep")).metrics;
+  print_row("sign(S)", sign);
+  print_row("sat(S/0.05)", sat);
+  EXPECT_GT(sign.chattering, 10 * sat.chattering);
+}
+
+// The paper's Table 1 on this plant, reported as it is: its plant and trajectory are
+// unpublished, so the gains need not fly here. The shipped PSO gains must do clearly
+// better.
+TEST(Paper, Table1AgainstThePsoGains) {
+  const Scenario s = make_scenario("sweep");
+  const Flight paper = fly(shipped("paper_table1.json"), s);
+  const Flight pso = fly(shipped("gains_ntsmc.json"), s);
+  print_row("paper Table 1", paper.metrics);
+  print_row("PSO (shipped)", pso.metrics);
+  EXPECT_FALSE(pso.metrics.diverged);
+  EXPECT_TRUE(paper.metrics.diverged || pso.metrics.je * 10 < paper.metrics.je);
+}
+
+// The paper's Table 2 claim: NTSMC beats SMC on both J(e) and J(u). On the inspection
+// sweep it must hold with the shipped gains; on the offset start it is reported.
+TEST(Paper, Table2NtsmcAgainstSmc) {
+  const ControllerConfig ntsmc = shipped("gains_ntsmc.json"), smc = shipped("gains_smc.json");
+  for (const char* name : {"sweep", "offset", "helix"}) {
+    const Metrics a = fly(ntsmc, make_scenario(name)).metrics;
+    const Metrics b = fly(smc, make_scenario(name)).metrics;
+    std::printf("  %s:\n", name);
+    print_row("NTSMC", a);
+    print_row("SMC", b);
+    const bool both = a.je < b.je && a.ju < b.ju;
+    std::printf("  -> NTSMC %s SMC on both J(e) and J(u)%s\n", both ? "beats" : "does NOT beat",
+                both ? "" : (a.je < b.je ? " (better J(e) only)" : (a.ju < b.ju ? " (better J(u) only)" : "")));
+    if (std::string(name) == "sweep") {
+      EXPECT_LT(a.je, b.je);
+      EXPECT_LT(a.ju, b.ju);
+    }
+  }
+}

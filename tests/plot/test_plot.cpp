@@ -1,0 +1,268 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <QGuiApplication>
+#include <QImage>
+#include <QString>
+
+#include "sunfleet/plot/plot.hpp"
+
+namespace {
+
+using sunfleet::plot::Chart;
+using sunfleet::plot::decimate;
+using sunfleet::plot::save_png;
+using sunfleet::plot::Series;
+
+std::filesystem::path artifact(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "plot";
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+QImage load(const std::filesystem::path& file) {
+  QImage image(QString::fromStdString(file.string()));
+  EXPECT_FALSE(image.isNull()) << file << " is not a readable image";
+  return image;
+}
+
+/// Series are the only coloured things on a light-theme chart: title, labels, axes and grid are
+/// shades of grey, whose channels are nearly equal.
+bool coloured(QRgb p) {
+  const int hi = std::max({qRed(p), qGreen(p), qBlue(p)});
+  const int lo = std::min({qRed(p), qGreen(p), qBlue(p)});
+  return hi - lo > 60;
+}
+
+int count_pixels(const QImage& image, const QRect& area, const std::function<bool(QRgb)>& pred) {
+  int n = 0;
+  for (int y = area.top(); y <= area.bottom(); ++y)
+    for (int x = area.left(); x <= area.right(); ++x) n += pred(image.pixel(x, y)) ? 1 : 0;
+  return n;
+}
+
+int rows_with_colour(const QImage& image) {
+  int rows = 0;
+  for (int y = 0; y < image.height(); ++y)
+    rows += count_pixels(image, QRect(0, y, image.width(), 1), coloured) > 0 ? 1 : 0;
+  return rows;
+}
+
+/// R² of a least-squares line through the topmost coloured pixel of every column that has one.
+double straightness_of_curve(const QImage& image) {
+  std::vector<double> xs, ys;
+  for (int x = 0; x < image.width(); ++x)
+    for (int y = 0; y < image.height(); ++y)
+      if (coloured(image.pixel(x, y))) {
+        xs.push_back(x);
+        ys.push_back(y);
+        break;
+      }
+  const double n = static_cast<double>(xs.size());
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < xs.size(); ++i) mx += xs[i] / n, my += ys[i] / n;
+  double sxx = 0, syy = 0, sxy = 0;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    sxx += (xs[i] - mx) * (xs[i] - mx);
+    syy += (ys[i] - my) * (ys[i] - my);
+    sxy += (xs[i] - mx) * (ys[i] - my);
+  }
+  return sxy * sxy / (sxx * syy);
+}
+
+Series sampled(const std::string& name, std::size_t n, double t_end,
+               const std::function<double(double)>& f) {
+  Series s{name, {}, {}};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = t_end * static_cast<double>(i) / static_cast<double>(n - 1);
+    s.x.push_back(t);
+    s.y.push_back(f(t));
+  }
+  return s;
+}
+
+/// A 20 000-sample (20 s at 1 kHz) altitude step response with its dashed set-point.
+Chart altitude_chart() {
+  Series z =
+      sampled("z", 20000, 20.0, [](double t) { return 1.0 - std::exp(-t) * std::cos(3.0 * t); });
+  Series ref = sampled("z_ref", 20000, 20.0, [](double) { return 1.0; });
+  ref.dashed = true;
+  return Chart{"Altitude", "t [s]", "z [m]", {z, ref}};
+}
+
+void expect_message(const std::function<void()>& call, const std::string& needle) {
+  try {
+    call();
+    ADD_FAILURE() << "no exception; expected one mentioning '" << needle << "'";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Decimate, KeepsExtremesAndOrderWithinTheLimit) {
+  // Flat chattering-free signal with one single-sample spike up and one down.
+  Series s = sampled("u", 20000, 20.0, [](double t) { return std::sin(t); });
+  s.y[7777] = 50.0;
+  s.y[12345] = -40.0;
+  const Series d = decimate(s);
+  std::cout << "20000 samples -> " << d.x.size() << " drawn\n";
+  ASSERT_EQ(d.x.size(), d.y.size());
+  EXPECT_LE(d.x.size(), sunfleet::plot::kMaxDrawnPoints);
+  EXPECT_GE(d.x.size(), sunfleet::plot::kMaxDrawnPoints - 2);
+  EXPECT_EQ(d.name, "u");
+  EXPECT_TRUE(std::is_sorted(d.x.begin(), d.x.end()));
+  EXPECT_EQ(*std::max_element(d.y.begin(), d.y.end()), 50.0);
+  EXPECT_EQ(*std::min_element(d.y.begin(), d.y.end()), -40.0);
+  const auto spike = std::find(d.y.begin(), d.y.end(), 50.0) - d.y.begin();
+  EXPECT_EQ(d.x[static_cast<std::size_t>(spike)], s.x[7777]);
+  // Every kept sample is a real sample, not an interpolation.
+  for (std::size_t i = 0; i < d.x.size(); i += 97) {
+    const auto j = static_cast<std::size_t>(std::lround(d.x[i] / 20.0 * 19999.0));
+    EXPECT_EQ(d.y[i], s.y[j]);
+  }
+}
+
+TEST(Decimate, LeavesShortSeriesAloneAndRejectsBadInput) {
+  const Series s = sampled("short", 4000, 1.0, [](double t) { return t * t; });
+  const Series d = decimate(s);
+  EXPECT_EQ(d.x, s.x);
+  EXPECT_EQ(d.y, s.y);
+  EXPECT_EQ(decimate(s, 2).x.size(), 2U);
+  EXPECT_THROW(decimate(s, 1), std::invalid_argument);
+  expect_message([] { decimate(Series{"bent", {1, 2}, {1}}); }, "'bent'");
+}
+
+TEST(SavePng, WritesAPngOfTheRequestedSizeWithTheCurvesOnIt) {
+  const auto file = artifact("altitude.png");
+  save_png({altitude_chart()}, file, 1, 1000, 600);
+  const QImage image = load(file);
+  EXPECT_EQ(image.width(), 1000);
+  EXPECT_EQ(image.height(), 600);
+  const int curve = count_pixels(image, image.rect(), coloured);
+  const int ink = count_pixels(image, image.rect(), [](QRgb p) { return qGray(p) < 200; });
+  std::cout << "coloured pixels " << curve << ", dark pixels " << ink << "\n";
+  RecordProperty("coloured_pixels", curve);
+  EXPECT_GT(curve, 1000);  // two curves ~1000 px long
+  EXPECT_GT(ink, 2000);    // axes, tick labels, title
+  if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")) {
+    EXPECT_EQ(QGuiApplication::platformName(),
+              qEnvironmentVariable("QT_QPA_PLATFORM", "offscreen"));
+  }
+}
+
+TEST(SavePng, AOneSampleSpikeInTwentyThousandStaysVisible) {
+  Series flat = sampled("u", 20000, 20.0, [](double) { return 0.0; });
+  const auto without = artifact("flat.png");
+  save_png({Chart{"Flat", "t [s]", "u", {flat}}}, without, 1, 800, 500);
+  flat.y[10001] = 1.0;
+  const auto with = artifact("spike.png");
+  save_png({Chart{"Spike", "t [s]", "u", {flat}}}, with, 1, 800, 500);
+  const int flat_rows = rows_with_colour(load(without));
+  const int spike_rows = rows_with_colour(load(with));
+  std::cout << "rows with curve colour: flat " << flat_rows << ", spike " << spike_rows
+            << " of 500\n";
+  EXPECT_LT(flat_rows, 25);    // the line and the legend marker
+  EXPECT_GT(spike_rows, 200);  // the spike spans most of the plot's height
+}
+
+TEST(SavePng, GridIsFilledRowByRow) {
+  std::vector<Chart> charts;
+  for (int k = 1; k <= 3; ++k) {
+    const double w = k;
+    charts.push_back(Chart{"sin(" + std::to_string(k) + "t)",
+                           "t [s]",
+                           "y",
+                           {sampled("y", 2000, 10.0, [w](double t) { return std::sin(w * t); })}});
+  }
+  const auto three = artifact("grid_3_of_4.png");
+  save_png(charts, three, 2, 1200, 800);
+  const QImage image = load(three);
+  ASSERT_EQ(image.size(), QSize(1200, 800));
+  const auto cell = [](int col, int row) { return QRect(col * 600, row * 400, 600, 400); };
+  for (const auto& [col, row] : {std::pair{0, 0}, {1, 0}, {0, 1}})
+    EXPECT_GT(count_pixels(image, cell(col, row), coloured), 500) << "cell " << col << "," << row;
+  EXPECT_EQ(count_pixels(image, cell(1, 1), [](QRgb p) { return p != qRgb(255, 255, 255); }), 0);
+
+  charts.push_back(altitude_chart());
+  const auto four = artifact("grid_2x2.png");
+  save_png(charts, four, 2, 1200, 800);
+  EXPECT_GT(count_pixels(load(four), cell(1, 1), coloured), 500);
+}
+
+TEST(SavePng, LogAxisStraightensAnExponentialDecay) {
+  // Cost of a converging PSO run: 10^3 down to 10^-3, a straight line on a log axis only.
+  const auto decay = [](double t) { return std::pow(10.0, 3.0 - 6.0 * t / 100.0); };
+  Chart chart{"Best cost", "iteration", "J", {sampled("J", 101, 100.0, decay)}, true};
+  const auto log_file = artifact("cost_log.png");
+  save_png({chart}, log_file, 1, 800, 500);
+  chart.log_y = false;
+  const auto linear_file = artifact("cost_linear.png");
+  save_png({chart}, linear_file, 1, 800, 500);
+  const double r2_log = straightness_of_curve(load(log_file));
+  const double r2_linear = straightness_of_curve(load(linear_file));
+  std::cout << "R^2 of the drawn curve: log axis " << r2_log << ", linear axis " << r2_linear
+            << "\n";
+  EXPECT_GT(r2_log, 0.995);
+  EXPECT_LT(r2_linear, 0.8);
+}
+
+TEST(SavePng, FlatAndEmptySeriesStillGetARange) {
+  const auto file = artifact("flat_and_empty.png");
+  save_png({Chart{"Hover", "t [s]", "z [m]", {sampled("z", 100, 5.0, [](double) { return 2.0; })}},
+            Chart{"Nothing yet", "t [s]", "", {Series{"none", {}, {}}}},
+            Chart{"Single", "t", "J", {Series{"one", {3.0}, {0.5}}}, true}},
+           file, 3, 1200, 400);
+  const QImage image = load(file);
+  EXPECT_GT(count_pixels(image, QRect(0, 0, 400, 400), coloured), 300);
+}
+
+TEST(SavePng, RejectsBadSeriesNamingThem) {
+  const auto file = artifact("never.png");
+  const auto one = [&](Series s, bool log_y = false) {
+    return [&file, s, log_y] {
+      save_png({altitude_chart(), Chart{"Thrust", "t", "T", {s}, log_y}}, file);
+    };
+  };
+  expect_message(one(Series{"T1", {0, 1, 2}, {1, 2}}), "series 'T1' (#0) of chart 'Thrust' (#1)");
+  expect_message(one(Series{"T2", {0, 1}, {1, std::nan("")}}), "'T2'");
+  expect_message(one(Series{"T3", {0, std::numeric_limits<double>::infinity()}, {1, 2}}), "'T3'");
+  expect_message(one(Series{"T4", {0, 1}, {1, 0}}, true), "'T4'");
+  expect_message(one(Series{"T5", {0, 1}, {1, -2}}, true), "'T5'");
+  EXPECT_THROW(save_png({}, file), std::invalid_argument);
+  EXPECT_THROW(save_png({altitude_chart()}, file, 0), std::invalid_argument);
+  EXPECT_THROW(save_png({altitude_chart()}, file, 1, 0, 10), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(file));
+}
+
+TEST(SavePng, UnwritableFileIsNamed) {
+  const std::string missing_dir = artifact("no-such-dir").string() + "/fig.png";
+  expect_message([&] { save_png({altitude_chart()}, missing_dir); }, missing_dir);
+  const auto dir = artifact("a-directory.png");
+  std::filesystem::create_directories(dir);
+  expect_message([&] { save_png({altitude_chart()}, dir); }, dir.string());
+}
+
+TEST(SavePng, RefusesAThreadThatDoesNotOwnTheApplication) {
+  save_png({altitude_chart()}, artifact("main_thread.png"));  // the application now exists
+  std::string error;
+  std::thread worker([&] {
+    try {
+      save_png({altitude_chart()}, artifact("worker_thread.png"));
+    } catch (const std::runtime_error& e) {
+      error = e.what();
+    }
+  });
+  worker.join();
+  EXPECT_NE(error.find("thread"), std::string::npos) << error;
+}
+
+}  // namespace
