@@ -144,11 +144,15 @@ struct TuneOptions {
   double alpha = 0.99;
   std::vector<std::string> seed_gains;
   std::vector<std::string> scenarios{"offset"};
+  std::string base;
 };
 
 int run_tune(const Common& common, const TuneOptions& o) {
   const ControllerType type = flight::controller_type_from_string(o.controller);
-  tune::CostConfig cost = tune::default_cost(type);
+  const ControllerConfig base = gains_for(type, o.base);
+  if (base.type != type)
+    throw std::invalid_argument(o.base + ": holds " + std::string(flight::to_string(base.type)) + " gains, not " + o.controller);
+  tune::CostConfig cost = tune::default_cost(base);
   cost.nominal = common.params();
   cost.alpha = o.alpha;
   cost.scenarios.clear();
@@ -334,6 +338,9 @@ int main(int argc, char** argv) {
   tn->add_option("--w-end", t.pso.w_end, "inertia weight at the last iteration")->capture_default_str();
   tn->add_option("--velocity-clamp", t.pso.velocity_clamp, "max |v| as a fraction of each bound's range (0 = off)")
       ->capture_default_str();
+  tn->add_option("--base", t.base,
+                 "gains JSON whose gamma, boundary layer, reference filter and tilt limit the tuned controller keeps "
+                 "(default: the shipped gains of --controller)");
   tn->add_option("--seed-gains", t.seed_gains, "gains JSON placed in the initial swarm (repeatable)");
   tn->add_option("--scenario", t.scenarios, "scenarios the cost flies (repeatable)")->capture_default_str();
 

@@ -1,0 +1,86 @@
+// Flight-core speed: one closed-loop step against the plain model step it is built on,
+// and the paper's whole PSO protocol.
+
+#include <benchmark/benchmark.h>
+
+#include "sunfleet/flight/gains.hpp"
+#include "sunfleet/flight/model.hpp"
+#include "sunfleet/flight/simulation.hpp"
+#include "sunfleet/tune/cost.hpp"
+#include "sunfleet/tune/pso.hpp"
+
+using namespace sunfleet;
+
+namespace {
+
+const flight::Params kParams;
+
+flight::ControllerConfig ntsmc() {
+  return flight::load_controller_config(std::string(SUNFLEET_SHARE_DIR) + "/gains_ntsmc.json");
+}
+
+flight::State hover_state() {
+  flight::State x = flight::State::Zero();
+  x[flight::idx::z] = 2.0;
+  x[flight::idx::dphi] = 0.1;
+  x[flight::idx::dtheta] = -0.05;
+  return x;
+}
+
+}  // namespace
+
+// Baseline: the model's RK4 step alone.
+static void BM_ModelStep(benchmark::State& state) {
+  const flight::Quadrotor q(kParams);
+  flight::State x = hover_state();
+  const flight::RotorSpeeds w = q.mixer().rotor_speeds(flight::Inputs(kParams.mass * kParams.gravity, 1e-3, -1e-3, 1e-4));
+  for (auto _ : state) {
+    x = q.step(x, w, 1e-3, flight::Air{});
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_ModelStep);
+
+static void BM_NtsmcUpdate(benchmark::State& state) {
+  const auto c = flight::make_controller(ntsmc(), kParams);
+  const flight::State x = hover_state();
+  flight::Reference r;
+  r.position = Eigen::Vector3d(0.1, -0.1, 2.05);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c->update(x, r, 10.0, 1e-3));
+  }
+}
+BENCHMARK(BM_NtsmcUpdate);
+
+// One step of the closed loop as the PSO flies it (reference, controller, mixer,
+// metrics, RK4): a whole 20 s sweep, reported per step.
+static void BM_ClosedLoopStep(benchmark::State& state) {
+  const auto c = flight::make_controller(ntsmc(), kParams);
+  const flight::Scenario s = flight::make_scenario("offset");
+  const auto steps = static_cast<long>(s.duration / s.dt);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(flight::simulate(kParams, *c, s));
+  }
+  state.SetItemsProcessed(state.iterations() * steps);
+  // An inverted rate of steps·1e-9 reads as nanoseconds per step.
+  state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(state.iterations() * steps) * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ClosedLoopStep)->Unit(benchmark::kMillisecond);
+
+// The paper's protocol: 6 runs x 20 particles x 100 iterations of a 20 s sweep at
+// 1 kHz, on every core. Arg: iterations (100 = the full protocol).
+static void BM_PaperProtocol(benchmark::State& state) {
+  tune::CostConfig cost = tune::default_cost(ntsmc());
+  const tune::GainBounds gb = tune::default_bounds(flight::ControllerType::ntsmc);
+  tune::PsoConfig pso;
+  pso.iterations = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const auto result = tune::minimize_runs([&](const Eigen::VectorXd& g) { return tune::evaluate(cost, g).cost; },
+                                            tune::Bounds{gb.lower, gb.upper}, pso, 6);
+    state.counters["best_J"] = result.best().best_cost;
+  }
+}
+BENCHMARK(BM_PaperProtocol)->Arg(10)->Arg(100)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+BENCHMARK_MAIN();

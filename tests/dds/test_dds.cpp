@@ -14,6 +14,8 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <numeric>
+#include <optional>
 #include <mutex>
 #include <random>
 #include <set>
@@ -267,7 +269,7 @@ TEST_P(LargeFrame, ArrivesWholeBestEffort) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, LargeFrame,
-                         testing::Values("sunfleet_localhost", "sunfleet_udp_only"));
+                         testing::Values("sunfleet_localhost", "sunfleet_shm_only", "sunfleet_udp_only"));
 
 msg::MissionPlan plan(const std::string& vehicle, const std::string& id, int waypoints) {
   msg::MissionPlan p;
@@ -322,7 +324,10 @@ TEST(Dds, LateReaderGetsEveryAnomalyReport) {
   constexpr int reports = 25;
   for (int i = 0; i < reports; ++i) {
     msg::AnomalyReport r;
-    r.report_id("r" + std::to_string(i));
+    // Appended rather than "r" + ...: GCC 12 -O3 warns falsely (-Wrestrict) on the latter.
+    std::string id = "r";
+    id += std::to_string(i);
+    r.report_id(id);
     r.anomaly_class(msg::ANOMALY_CLASS_HOT_SPOT);
     r.confidence(0.01 * i);
     writer.write(r);
@@ -373,12 +378,12 @@ TEST(Dds, ReliableCommandsArriveInOrder) {
   EXPECT_EQ(seqs.values(), expected);
 }
 
-/// Liveliness and instance events of a telemetry reader, with the time each came.
+/// Liveliness, instance and deadline events of a telemetry reader.
 struct Watch {
   Inbox<sd::LivelinessEvent> liveliness;
   Inbox<sd::SampleInfo> instance_states;
-  Inbox<sd::MatchEvent> matches;
   Inbox<sd::Handle> instances;
+  std::atomic<int> deadlines{0};
 
   sd::ReaderCallbacks<msg::Telemetry> callbacks() {
     return {
@@ -386,23 +391,29 @@ struct Watch {
           instances.push(i.instance);
         },
         .on_instance_state = [this](const sd::SampleInfo& i) { instance_states.push(i); },
-        .on_matched = [this](const sd::MatchEvent& e) { matches.push(e); },
+        .on_matched = {},
         .on_liveliness_changed = [this](const sd::LivelinessEvent& e) { liveliness.push(e); },
-        .on_deadline_missed = {},
+        .on_deadline_missed = [this](const sd::DeadlineEvent&) { ++deadlines; },
     };
   }
 
-  bool instance_gone(const sd::Handle& instance) const {
-    for (const auto& i : instance_states.values()) {
-      if (i.instance == instance && i.instance_state == sd::InstanceState::no_writers) return true;
-    }
-    return false;
+  bool alive_writers(int count) const {
+    const auto l = liveliness.values();
+    return !l.empty() && l.back().alive == count;
+  }
+
+  /// How many times `instance` was reported no longer alive with `state`.
+  std::size_t reports(const sd::Handle& instance, sd::InstanceState state) const {
+    const auto all = instance_states.values();
+    return static_cast<std::size_t>(std::count_if(all.begin(), all.end(), [&](const auto& i) {
+      return i.instance == instance && i.instance_state == state && !i.valid_data;
+    }));
   }
 };
 
 constexpr auto lease = 1s;  // telemetry liveliness lease of the profiles
 
-TEST(Dds, DeletedWriterParticipantLeavesItsVehicleNotAlive) {
+TEST(Dds, DeletedVehicleParticipantLeavesItsInstanceWithoutWriters) {
   const int domain = random_domain();
   const sd::Participant station({.domain = domain});
   Watch watch;
@@ -414,25 +425,50 @@ TEST(Dds, DeletedWriterParticipantLeavesItsVehicleNotAlive) {
   ASSERT_TRUE(eventually(
       [&] {
         writer->write(sample_telemetry("uav7"));
-        return watch.instances.size() > 0;
+        return watch.instances.size() > 0 && watch.alive_writers(1);
       },
       5s));
-  ASSERT_TRUE(eventually(
-      [&] {
-        const auto l = watch.liveliness.values();
-        return !l.empty() && l.back().alive == 1;
-      },
-      2s));
   const sd::Handle instance = watch.instances.values().front();
 
   const auto gone_at = Clock::now();
   writer.reset();
   vehicle.reset();
-  ASSERT_TRUE(eventually([&] { return watch.instance_gone(instance); }, 2 * lease));
-  ASSERT_TRUE(eventually([&] { return reader.matched_writers() == 0; }, 2 * lease));
-  ASSERT_TRUE(eventually([&] { return watch.liveliness.values().back().alive == 0; }, 2 * lease));
+  ASSERT_TRUE(eventually(
+      [&] { return watch.reports(instance, sd::InstanceState::no_writers) > 0; }, 2 * lease));
   const double seen_ms = std::chrono::duration<double, std::milli>(Clock::now() - gone_at).count();
-  std::cout << "deleted participant seen gone after " << seen_ms << " ms\n";
+  EXPECT_TRUE(watch.alive_writers(0));
+  EXPECT_TRUE(eventually([&] { return reader.matched_writers() == 0; }, 2 * lease));
+  std::cout << "deleted vehicle participant: instance without writers after " << seen_ms
+            << " ms\n";
+
+  // Fast DDS keeps timing the deadline of the dead instance: none of it may reach the station,
+  // and the instance is reported once only.
+  const int deadlines = watch.deadlines;
+  std::this_thread::sleep_for(500ms);  // 5 deadline periods
+  EXPECT_EQ(watch.deadlines, deadlines);
+  EXPECT_EQ(watch.reports(instance, sd::InstanceState::no_writers), 1U);
+}
+
+TEST(Dds, DisposedPlanIsReportedDisposed) {
+  const int domain = random_domain();
+  const sd::Participant station({.domain = domain});
+  const sd::Participant vehicle({.domain = domain});
+  Inbox<sd::SampleInfo> samples;
+  Inbox<sd::SampleInfo> ended;
+  auto reader = vehicle.reader<msg::MissionPlan>(
+      "sunfleet/plan", "plan_reader",
+      {.on_sample = [&](const msg::MissionPlan&, const sd::SampleInfo& i) { samples.push(i); },
+       .on_instance_state = [&](const sd::SampleInfo& i) { ended.push(i); }});
+  auto writer = station.writer<msg::MissionPlan>("sunfleet/plan", "plan_writer");
+  ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+  writer.write(plan("uav1", "sweep", 2));
+  ASSERT_TRUE(eventually([&] { return samples.size() == 1; }, 5s));
+  writer.dispose(plan("uav1", "", 0));
+  ASSERT_TRUE(eventually([&] { return ended.size() == 1; }, 5s));
+  const sd::SampleInfo info = ended.values().front();
+  EXPECT_EQ(info.instance_state, sd::InstanceState::disposed);
+  EXPECT_FALSE(info.valid_data);
+  EXPECT_EQ(info.instance, samples.values().front().instance);
 }
 
 /// A child process, SIGKILLed and reaped however the test ends.
@@ -472,20 +508,17 @@ TEST(Dds, KilledVehicleProcessLosesLivelinessWithinTwoLeases) {
                     "dds_liveliness_peer";
   Child child({peer.string(), std::to_string(domain), "uav9"});
   ASSERT_TRUE(child.running()) << peer;
-  ASSERT_TRUE(eventually([&] { return watch.instances.size() > 0; }, 10s));
-  ASSERT_TRUE(eventually(
-      [&] {
-        const auto l = watch.liveliness.values();
-        return !l.empty() && l.back().alive == 1;
-      },
-      2s));
+  ASSERT_TRUE(
+      eventually([&] { return watch.instances.size() > 0 && watch.alive_writers(1); }, 10s));
+  const sd::Handle instance = watch.instances.values().front();
 
   const auto killed_at = Clock::now();
   child.kill();
   ASSERT_TRUE(eventually(
       [&] {
         const auto l = watch.liveliness.values();
-        return l.back().alive == 0 && l.back().not_alive == 1;
+        return l.back().alive == 0 && l.back().not_alive == 1 &&
+               watch.reports(instance, sd::InstanceState::no_writers) == 1;
       },
       2 * lease));
   const double lost_ms = std::chrono::duration<double, std::milli>(Clock::now() - killed_at).count();

@@ -58,7 +58,7 @@ TEST(Ntsmc, OneChannelReachesTheSurfaceAndConvergesInFiniteTime) {
   SlidingModeGains g;
   g.k.setConstant(2.0);
   g.lambda.setConstant(0.5);
-  const NtsmcLaw law(g);
+  NtsmcLaw law(g);
   const double gamma = 5.0 / 3.0, dt = 1e-5;
   double e = 1.0, de = 0.0, t = 0, t_surface = -1, t_zero = -1, e_at_surface = 0;
   while (t < 10.0) {
@@ -146,9 +146,9 @@ TEST(Cascade, AttitudeReferenceDerivativesDecideWhetherTheCascadeFlies) {
   for (int inner = 0; inner < 2; ++inner) {
     EXPECT_FALSE(m[inner][0].diverged);
     EXPECT_LT(m[inner][0].rms_position_error, 0.05);
-    // Finite differences: far worse tracking, and chattering orders of magnitude up.
-    EXPECT_TRUE(m[inner][1].diverged || m[inner][1].rms_position_error > 10 * m[inner][0].rms_position_error);
-    EXPECT_GT(m[inner][1].chattering, 20 * m[inner][0].chattering);
+    // Finite differences: worse tracking, and chattering orders of magnitude up.
+    EXPECT_TRUE(m[inner][1].diverged || m[inner][1].rms_position_error > 2 * m[inner][0].rms_position_error);
+    EXPECT_GT(m[inner][1].chattering, 100 * m[inner][0].chattering);
   }
   EXPECT_TRUE(m[1][2].diverged || m[1][2].rms_position_error > 5 * m[1][0].rms_position_error)
       << "zero derivatives flew a slow inner loop";

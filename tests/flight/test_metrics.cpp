@@ -101,7 +101,10 @@ TEST(Metrics, EveryChannelCountsInTheErrorAndEveryInputInTheEffort) {
   const double dt = 0.002;
   const Eigen::Vector3d dp(0.01, -0.02, 0.03);
   const Eigen::Vector3d dangle(0.04, -0.05, 0.06);
-  const Inputs u(3.0, 0.1, -0.2, 0.3);
+  // J(u) counts what the rotors deliver, so the inputs are feasible ones.
+  const Inputs u(3.0, 0.1, -0.2, 0.03);
+  const RotorSpeeds w = Mixer(p).rotor_speeds(u);
+  ASSERT_TRUE((Mixer(p).inputs(w) - u).norm() < 1e-9) << "inputs not feasible";
   const Eigen::Vector2d uxy(0.05, -0.04);
   const Metrics m = run(p, n, dt, [&](int, double) {
     Sample s;
@@ -115,16 +118,35 @@ TEST(Metrics, EveryChannelCountsInTheErrorAndEveryInputInTheEffort) {
     s.x[idx::psi] = 0.3 + dangle.z();
     s.c.u = u;
     s.c.virtual_xy = uxy;
+    s.omega = w;
     return s;
   });
   const double T = n * dt;
   const double e2 = 0.0001 + 0.0004 + 0.0009 + 0.0016 + 0.0025 + 0.0036;
-  const double u2 = 9.0 + 0.01 + 0.04 + 0.09 + 0.0025 + 0.0016;
+  const double u2 = 9.0 + 0.01 + 0.04 + 0.0009 + 0.0025 + 0.0016;
   EXPECT_NEAR(m.je, e2 * T, 1e-12);
   EXPECT_NEAR(m.ju, u2 * T, 1e-9);
   EXPECT_NEAR(m.j2, u2, 1e-9);
   EXPECT_NEAR(m.max_position_error, std::sqrt(0.0001 + 0.0004 + 0.0009), 1e-12);
-  EXPECT_EQ(m.energy, 0.0);
+  EXPECT_NEAR(m.energy, p.drag_factor * w.array().cube().sum() * T, 1e-9);
+}
+
+// A command the motors cannot follow costs what the saturated rotors deliver: asking
+// for no thrust while the torque request pins two rotors at full speed is not cheap.
+TEST(Metrics, EffortCountsTheAchievedNotTheCommandedInputs) {
+  const Params p;
+  const Mixer mixer(p);
+  const Inputs asked(0.5, 5.0, 0.0, 0.0);  // far beyond the roll torque the rotors have
+  const RotorSpeeds w = mixer.rotor_speeds(asked);
+  const Inputs got = mixer.inputs(w);
+  const Metrics m = run(p, 10, 0.1, [&](int, double) {
+    Sample s;
+    s.c.u = asked;
+    s.omega = w;
+    return s;
+  });
+  EXPECT_NEAR(m.ju, got.squaredNorm() * 1.0, 1e-9);
+  EXPECT_GT(m.ju, asked[0] * asked[0]);
 }
 
 TEST(Metrics, YawErrorIsWrapped) {

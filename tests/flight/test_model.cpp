@@ -165,6 +165,33 @@ TEST(Model, Rk4IsFourthOrder) {
   EXPECT_LT(ratio, 22.0);
 }
 
+TEST(Model, StepIsClassicRk4OfTheDerivative) {
+  const Params p;
+  const Quadrotor q(p);
+  const RotorSpeeds omega = hover_speed(p) * RotorSpeeds(1.03, 0.98, 1.01, 0.99);
+  const Inputs u = q.mixer().inputs(omega);
+  const double wr = gyro_speed(omega);
+  const Air air{Eigen::Vector3d(-1.0, 2.0, 0.5), 0.02};
+  // step() turns the stage angles by series up to 0.1 rad and by libm beyond: at 1 ms a
+  // 150 rad/s roll is a 0.075 rad half-step turn (series at its limit) and a 0.15 rad
+  // full-step one (libm), 400 rad/s is libm throughout. All must be the textbook scheme.
+  for (const double roll_rate : {0.7, 150.0, 400.0}) {
+    State x = State::Zero();
+    x << 1.0, 0.5, -2.0, 0.3, 3.0, -0.2, 0.3, roll_rate, -0.2, -0.6, 2.5, 1.1;
+    const double h = 1e-3;
+    const State k1 = q.derivative(x, u, wr, air);
+    const State k2 = q.derivative(x + 0.5 * h * k1, u, wr, air);
+    const State k3 = q.derivative(x + 0.5 * h * k2, u, wr, air);
+    const State k4 = q.derivative(x + h * k3, u, wr, air);
+    const State expected = x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    const State got = q.step(x, omega, h, air);
+    for (int i = 0; i < 12; ++i) {
+      EXPECT_NEAR(got[i], expected[i], 1e-14 * (1.0 + std::abs(expected[i])))
+          << "state " << i << ", roll rate " << roll_rate;
+    }
+  }
+}
+
 TEST(Model, GyroscopicAndCouplingTermsMatchEquationOne) {
   const Params p;
   const Quadrotor q(p);

@@ -1,0 +1,98 @@
+// PSO on the real objective: the paper's cost flown by the closed loop, at a size a
+// test can afford.
+
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "sunfleet/tune/cost.hpp"
+#include "sunfleet/tune/pso.hpp"
+
+using namespace sunfleet;
+using flight::ControllerType;
+
+namespace {
+
+flight::ControllerConfig shipped_config(ControllerType type) {
+  return flight::load_controller_config(std::string(SUNFLEET_SHARE_DIR) + "/gains_" +
+                                        std::string(flight::to_string(type)) + ".json");
+}
+
+flight::GainVector shipped(ControllerType type) { return flight::pack(shipped_config(type).sliding); }
+
+/// The default cost, shortened to the first 6 s of the offset start: the recovery from
+/// the offset is where the gains differ most.
+tune::CostConfig short_cost(ControllerType type) {
+  tune::CostConfig c = tune::default_cost(shipped_config(type));
+  c.scenarios.front().duration = 6.0;
+  return c;
+}
+
+tune::Objective objective(const tune::CostConfig& c) {
+  return [&c](const Eigen::VectorXd& g) { return tune::evaluate(c, g).cost; };
+}
+
+tune::Bounds bounds(ControllerType type) {
+  const tune::GainBounds b = tune::default_bounds(type);
+  return {b.lower, b.upper};
+}
+
+}  // namespace
+
+TEST(Tuning, ShippedGainsLieInsideTheSearchBounds) {
+  for (auto type : {ControllerType::ntsmc, ControllerType::smc}) {
+    const auto g = shipped(type);
+    const auto b = tune::default_bounds(type);
+    EXPECT_TRUE((g.array() >= b.lower.array()).all() && (g.array() <= b.upper.array()).all())
+        << flight::to_string(type);
+  }
+}
+
+TEST(Tuning, DivergingGainsCostMoreThanAnyFlightAndNeverThrow) {
+  const tune::CostConfig c = short_cost(ControllerType::ntsmc);
+  flight::GainVector bad = shipped(ControllerType::ntsmc);
+  bad.tail<6>().setConstant(1e-6);  // λ → 0 makes the equivalent term explode
+  const tune::Evaluation e = tune::evaluate(c, bad);
+  const tune::Evaluation ok = tune::evaluate(c, shipped(ControllerType::ntsmc));
+  std::printf("  diverging gains J = %.4g, shipped gains J = %.4g\n", e.cost, ok.cost);
+  EXPECT_TRUE(e.metrics.front().diverged);
+  EXPECT_GE(e.cost, tune::kDivergedCost);
+  EXPECT_LT(ok.cost, 10.0);
+}
+
+TEST(Tuning, SameSeedSameGainsWithOneAndTwoThreads) {
+  const tune::CostConfig c = short_cost(ControllerType::ntsmc);
+  tune::PsoConfig p;
+  p.particles = 6;
+  p.iterations = 3;
+  p.seed = 11;
+  p.threads = 1;
+  const auto one = tune::minimize(objective(c), bounds(ControllerType::ntsmc), p);
+  p.threads = 2;
+  const auto two = tune::minimize(objective(c), bounds(ControllerType::ntsmc), p);
+  EXPECT_EQ(one.best, two.best);
+  EXPECT_EQ(one.history, two.history);
+}
+
+// Swarms started purely at random can stall far from the optimum on this problem;
+// seeding with known gains and clamping the velocity are the two remedies offered.
+TEST(Tuning, SeedingAndVelocityClampingAgainstAPurelyRandomSwarm) {
+  const tune::CostConfig c = short_cost(ControllerType::ntsmc);
+  tune::PsoConfig base;
+  base.particles = 10;
+  base.iterations = 8;
+  base.seed = 5;
+  tune::PsoConfig random = base, clamped = base, seeded = base;
+  random.velocity_clamp = 0.0;
+  seeded.seeds = {shipped(ControllerType::ntsmc)};
+  const auto r = tune::minimize(objective(c), bounds(ControllerType::ntsmc), random);
+  const auto k = tune::minimize(objective(c), bounds(ControllerType::ntsmc), clamped);
+  const auto s = tune::minimize(objective(c), bounds(ControllerType::ntsmc), seeded);
+  std::printf("  best J after %d iterations of %d particles: random %.5g, clamped %.5g, seeded+clamped %.5g\n",
+              base.iterations, base.particles, r.best_cost, k.best_cost, s.best_cost);
+  const double seed_cost = tune::evaluate(c, shipped(ControllerType::ntsmc)).cost;
+  EXPECT_LE(s.best_cost, seed_cost);
+  EXPECT_LT(s.best_cost, r.best_cost);
+  // PSO improves on its own initial swarm.
+  EXPECT_LT(r.history.back(), r.history.front());
+}

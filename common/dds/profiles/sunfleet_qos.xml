@@ -128,6 +128,29 @@
     </participant>
 
     <!--
+      Shared memory only, discovery included: no socket at all. Proves that large frames travel
+      over shared memory alone (with both transports Fast DDS 2.9 sends each sample over both).
+    -->
+    <participant profile_name="sunfleet_shm_only">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>sunfleet_shm</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!--
       Real fleets across hosts: standard multicast discovery on every interface, shared memory
       between processes of one host. To pin one interface, copy this file, add its IPv4 address
       as an interfaceWhiteList entry of sunfleet_udp_lan and point SUNFLEET_QOS_FILE at the copy.

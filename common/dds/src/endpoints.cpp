@@ -1,8 +1,12 @@
+#include <algorithm>
 #include <condition_variable>
+#include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -44,6 +48,55 @@ class MatchCounter {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   int current_ = 0;
+};
+
+/// Fast DDS 2.9 turns an instance NOT_ALIVE_NO_WRITERS silently when its last writer is lost or
+/// deleted (no data-less sample is delivered) and keeps firing its deadline afterwards. Tracking
+/// which writers feed which instances lets the reader report that transition itself and drop the
+/// deadline noise of instances that nobody writes any more.
+class InstanceTracker {
+ public:
+  /// A sample with data of `instance` from `writer`.
+  void saw(const Handle& instance, const Handle& writer) {
+    const std::lock_guard lock(mutex_);
+    Instance& i = instances_[instance];
+    i.writers.insert(writer);
+    i.alive = true;
+  }
+
+  /// A data-less sample: the instance is not alive any more. True when it was alive until now.
+  bool ended(const Handle& instance) {
+    const std::lock_guard lock(mutex_);
+    Instance& i = instances_[instance];
+    return std::exchange(i.alive, false);
+  }
+
+  /// `writer` is gone or lost its liveliness; returns the instances it leaves without a writer.
+  std::vector<Handle> writer_lost(const Handle& writer) {
+    const std::lock_guard lock(mutex_);
+    std::vector<Handle> orphans;
+    for (auto& [handle, i] : instances_) {
+      if (i.writers.erase(writer) > 0 && i.writers.empty() && std::exchange(i.alive, false)) {
+        orphans.push_back(handle);
+      }
+    }
+    return orphans;
+  }
+
+  /// Instances never seen count as alive.
+  bool alive(const Handle& instance) const {
+    const std::lock_guard lock(mutex_);
+    const auto it = instances_.find(instance);
+    return it == instances_.end() || it->second.alive;
+  }
+
+ private:
+  struct Instance {
+    std::set<Handle> writers;
+    bool alive = true;
+  };
+  mutable std::mutex mutex_;
+  std::map<Handle, Instance> instances_;
 };
 
 InstanceState state_of(fdds::InstanceStateKind kind) {
@@ -179,17 +232,31 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
   ReaderHooks hooks;
   MatchCounter matched;
   fdds::DataReader* reader = nullptr;
+  InstanceTracker instances;
   /// Where callback mode deserialises each sample; one per reader, reused.
   std::mutex scratch_mutex;
   void* scratch = nullptr;
 
-  bool callback_mode() const { return hooks.on_sample || hooks.on_instance_state; }
+  bool callback_mode() const { return static_cast<bool>(hooks.on_sample); }
+
+  /// Updates the instance tracking with a taken sample; true when the sample reports news (data,
+  /// or an instance that just stopped being alive).
+  bool track(const SampleInfo& info) {
+    if (info.valid_data) {
+      instances.saw(info.instance, info.writer);
+      // Taken late, after its writer went: the sample itself tells the instance state.
+      if (info.instance_state != InstanceState::alive) instances.ended(info.instance);
+      return true;
+    }
+    return instances.ended(info.instance);
+  }
 
   void on_data_available(fdds::DataReader* r) override {
     const std::lock_guard lock(scratch_mutex);
     fdds::SampleInfo info;
     while (r->take_next_sample(scratch, &info) == ReturnCode::RETCODE_OK) {
       const SampleInfo converted = convert(info);
+      if (!track(converted)) continue;
       if (converted.valid_data) {
         invoke_guarded(hooks.on_sample, topic + " sample", scratch, converted);
       } else {
@@ -198,11 +265,25 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
     }
   }
 
+  void writer_gone(const fdds::InstanceHandle_t& handle) {
+    const Handle writer = to_handle(handle);
+    for (const Handle& instance : instances.writer_lost(writer)) {
+      invoke_guarded(hooks.on_instance_state, topic + " instance state",
+                     SampleInfo{.valid_data = false,
+                                .instance_state = InstanceState::no_writers,
+                                .instance = instance,
+                                .writer = writer,
+                                .source_time = std::chrono::system_clock::now()});
+    }
+  }
+
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& status) override {
     matched.set(status.current_count);
     invoke_guarded(hooks.on_matched, topic + " reader matched",
                    MatchEvent{status.current_count, status.current_count_change});
+    // Topics without a liveliness lease report a vanished writer only by unmatching it.
+    if (status.current_count_change < 0) writer_gone(status.last_publication_handle);
   }
 
   void on_liveliness_changed(fdds::DataReader*,
@@ -211,12 +292,15 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
                    LivelinessEvent{status.alive_count, status.not_alive_count,
                                    status.alive_count_change, status.not_alive_count_change,
                                    to_handle(status.last_publication_handle)});
+    if (status.alive_count_change < 0) writer_gone(status.last_publication_handle);
   }
 
   void on_requested_deadline_missed(fdds::DataReader*,
                                     const fdds::RequestedDeadlineMissedStatus& status) override {
+    const Handle instance = to_handle(status.last_instance_handle);
+    if (!instances.alive(instance)) return;
     invoke_guarded(hooks.on_deadline_missed, topic + " deadline",
-                   DeadlineEvent{status.total_count, to_handle(status.last_instance_handle)});
+                   DeadlineEvent{status.total_count, instance});
   }
 
   void on_requested_incompatible_qos(fdds::DataReader*,
@@ -287,9 +371,11 @@ UntypedReader& UntypedReader::operator=(UntypedReader&& other) noexcept {
 bool UntypedReader::take_next(void* data, SampleInfo& info) {
   impl_->require_poll_mode("take()");
   fdds::SampleInfo raw;
-  if (impl_->reader->take_next_sample(data, &raw) != ReturnCode::RETCODE_OK) return false;
-  info = convert(raw);
-  return true;
+  while (impl_->reader->take_next_sample(data, &raw) == ReturnCode::RETCODE_OK) {
+    info = convert(raw);
+    if (impl_->track(info)) return true;
+  }
+  return false;
 }
 
 bool UntypedReader::wait(std::chrono::milliseconds timeout) {

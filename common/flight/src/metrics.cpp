@@ -10,7 +10,7 @@
 namespace sunfleet::flight {
 
 MetricsAccumulator::MetricsAccumulator(const Params& p, double settle_threshold)
-    : mg_(p.mass * p.gravity), drag_factor_(p.drag_factor), threshold_(settle_threshold) {
+    : mixer_(p), mg_(p.mass * p.gravity), drag_factor_(p.drag_factor), threshold_(settle_threshold) {
   if (!std::isfinite(settle_threshold) || settle_threshold <= 0.0) {
     throw std::invalid_argument(
         "MetricsAccumulator: settle_threshold must be a positive number, got " +
@@ -25,7 +25,9 @@ void MetricsAccumulator::add(double t, double dt, const State& x, const Referenc
       x[idx::phi] - c.attitude_ref.x(), x[idx::theta] - c.attitude_ref.y(),
       wrap_angle(x[idx::psi] - c.attitude_ref.z());
   const double e2 = e.squaredNorm();
-  const double u2 = c.u.squaredNorm() + c.virtual_xy.squaredNorm();
+  // The inputs the rotors delivered, not those asked for: a command the motors cannot
+  // follow saturates them, and the energy it costs is what J(u) is meant to count.
+  const double u2 = mixer_.inputs(achieved).squaredNorm() + c.virtual_xy.squaredNorm();
   const double position_error = e.head<3>().norm();
   const bool over = position_error >= threshold_;
 

@@ -26,30 +26,45 @@ State start_state(const Reference& r0, const State& offset) {
 
 }  // namespace
 
+ClosedLoop::ClosedLoop(const Params& nominal, Controller& controller, const Mismatch& mismatch,
+                       const std::optional<WindConfig>& wind)
+    : plant_(apply(nominal, mismatch)), controller_(controller) {
+  if (wind) wind_.emplace(*wind);
+}
+
+void ClosedLoop::reset(const State& x) {
+  x_ = x;
+  const Params& p = plant_.params();
+  omega_ = plant_.mixer().rotor_speeds(Inputs(p.mass * p.gravity, 0, 0, 0));
+  controller_.reset();
+  if (wind_) wind_->reset();
+}
+
+Sample ClosedLoop::step(double t, const Reference& r, double dt) {
+  r_ = r;
+  c_ = controller_.update(x_, r_, gyro_speed(omega_), dt);
+  omega_ = plant_.mixer().rotor_speeds(c_.u);
+  x_prev_ = x_;
+  x_ = plant_.step(x_, omega_, dt, wind_ ? wind_->advance(dt) : Air{});
+  return Sample{t, x_prev_, r_, c_, omega_};
+}
+
 Metrics simulate(const Params& nominal, Controller& controller, const Scenario& s, const Observer& observer) {
   if (!s.trajectory) throw std::invalid_argument("scenario \"" + s.name + "\" has no trajectory");
   if (!(s.dt > 0) || !(s.duration > 0))
     throw std::invalid_argument("scenario \"" + s.name + "\": dt and duration must be positive");
-  const Params plant_params = apply(nominal, s.mismatch);
-  const Quadrotor plant(plant_params);
-  Wind wind(s.wind.value_or(WindConfig{}));
-  MetricsAccumulator metrics(plant_params);
-  controller.reset();
-
-  State x = start_state(s.trajectory->at(0.0), s.initial_offset);
-  RotorSpeeds omega = plant.mixer().rotor_speeds(Inputs(plant_params.mass * plant_params.gravity, 0, 0, 0));
+  ClosedLoop loop(nominal, controller, s.mismatch, s.wind);
+  MetricsAccumulator metrics(loop.plant());
+  loop.reset(start_state(s.trajectory->at(0.0), s.initial_offset));
   const auto steps = static_cast<long>(std::llround(s.duration / s.dt));
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * s.dt;
-    const Reference r = s.trajectory->at(t);
-    const Command c = controller.update(x, r, gyro_speed(omega), s.dt);
-    omega = plant.mixer().rotor_speeds(c.u);
-    metrics.add(t, s.dt, x, r, c, omega);
-    if (observer) observer(Sample{t, x, r, c, omega});
-    const Air air = s.wind ? wind.advance(s.dt) : Air{};
-    x = plant.step(x, omega, s.dt, air);
+    const Sample smp = loop.step(t, s.trajectory->at(t), s.dt);
+    metrics.add(t, s.dt, smp.x, smp.r, smp.command, smp.omega);
+    if (observer) observer(smp);
+    const State& x = loop.state();
     const Eigen::Vector3d p(x[idx::x], x[idx::y], x[idx::z]);
-    if (!x.allFinite() || (p - r.position).norm() > kDivergedPositionError ||
+    if (!x.allFinite() || (p - smp.r.position).norm() > kDivergedPositionError ||
         std::abs(x[idx::phi]) > kDivergedTilt || std::abs(x[idx::theta]) > kDivergedTilt) {
       metrics.mark_diverged();
       break;

@@ -37,22 +37,33 @@ double cbrt_nonnegative(double a) {
 
 NtsmcLaw::NtsmcLaw(const SlidingModeGains& g)
     : k_(g.k), lambda_(g.lambda), p_(g.p), q_(g.q), two_q_minus_p_(2 * g.q - g.p), inv_q_(1.0 / g.q),
-      switching_(Switching::from_boundary_layer(g.boundary_layer)) {
-  const double gamma = static_cast<double>(g.p) / g.q;
-  inv_lambda_gamma_ = (lambda_ * gamma).cwiseInverse();
+      gamma_(static_cast<double>(g.p) / g.q), switching_(Switching::from_boundary_layer(g.boundary_layer)),
+      regularise_(g.boundary_layer > 0) {
+  inv_lambda_gamma_ = (lambda_ * gamma_).cwiseInverse();
 }
+
+double NtsmcLaw::root(double a) const { return q_ == 3 ? cbrt_nonnegative(a) : std::pow(a, inv_q_); }
 
 double NtsmcLaw::surface(int i, double e, double de) const {
-  const double r = q_ == 3 ? cbrt_nonnegative(std::abs(de)) : std::pow(std::abs(de), inv_q_);
-  return e + lambda_[i] * sign(de) * ipow(r, p_);
+  return e + lambda_[i] * sign(de) * ipow(root(std::abs(de)), p_);
 }
 
-double NtsmcLaw::accel(int i, double e, double de, double /*dt*/) const {
+double NtsmcLaw::accel(int i, double e, double de, double dt) {
+  if (regularise_ && dt != cached_dt_) {
+    for (int c = 0; c < kChannels; ++c) {
+      band_[c] = std::pow(2.0 * dt * inv_lambda_gamma_[c], 1.0 / (gamma_ - 1.0));
+      band_slope_[c] = std::pow(band_[c], 1.0 - gamma_) * inv_lambda_gamma_[c];
+    }
+    cached_dt_ = dt;
+  }
   // |ė|^(1/q) once, then integer powers: |ė|^γ = r^p and |ė|^(2−γ) = r^(2q−p).
-  const double r = q_ == 3 ? cbrt_nonnegative(std::abs(de)) : std::pow(std::abs(de), inv_q_);
+  const double a = std::abs(de);
+  const double r = root(a);
   const double sgn = sign(de);
   const double s = e + lambda_[i] * sgn * ipow(r, p_);
-  return -sgn * ipow(r, two_q_minus_p_) * inv_lambda_gamma_[i] - k_[i] * switching_(s);
+  const double equivalent =
+      a < band_[i] ? de * band_slope_[i] : sgn * ipow(r, two_q_minus_p_) * inv_lambda_gamma_[i];
+  return -equivalent - k_[i] * switching_(s);
 }
 
 SmcLaw::SmcLaw(const SlidingModeGains& g)

@@ -42,7 +42,9 @@ void ProgressBar::update(std::size_t done, std::string_view status) {
   done = std::max(seen, done);
 
   if (interactive_) {
-    const std::int64_t now = (std::chrono::steady_clock::now() - start_).count();
+    const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::steady_clock::now() - start_)
+                                 .count();
     if (now < next_redraw_ns_.load(std::memory_order_relaxed)) return;
     const std::lock_guard lock(mutex_);
     if (finished_ || now < next_redraw_ns_.load(std::memory_order_relaxed)) return;

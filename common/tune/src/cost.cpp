@@ -7,13 +7,11 @@ namespace sunfleet::tune {
 using flight::ControllerType;
 using flight::GainVector;
 
-CostConfig default_cost(ControllerType type) {
-  if (type == ControllerType::pid) throw std::invalid_argument("PSO tunes the sliding-mode gains (ntsmc or smc), not pid");
+CostConfig default_cost(const flight::ControllerConfig& base) {
+  if (base.type == ControllerType::pid)
+    throw std::invalid_argument("PSO tunes the sliding-mode gains (ntsmc or smc), not pid");
   CostConfig c;
-  c.base.type = type;
-  // sat(S/Φ) as the paper's conclusion suggests; J2 would otherwise be dominated by
-  // the chattering that sign(S) produces at a 1 kHz loop.
-  c.base.sliding.boundary_layer = 0.05;
+  c.base = base;
   c.scenarios.push_back(flight::make_scenario("offset"));
   return c;
 }

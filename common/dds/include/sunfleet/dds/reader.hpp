@@ -14,22 +14,28 @@ namespace sunfleet::dds_io {
 
 /// Callbacks of a reader, all optional. They run on Fast DDS's listener threads, possibly before
 /// the creating call returned: keep them short, make what they touch thread-safe and never destroy
-/// the reader from inside one. Samples of one reader are delivered one at a time, in order.
-/// Exceptions they throw are logged and swallowed.
+/// the reader from inside one. on_sample calls come one at a time, in order; the other callbacks
+/// may run concurrently with it. Exceptions they throw are logged and swallowed.
 ///
-/// A reader with on_sample or on_instance_state is in callback mode: every sample is handed to
-/// them and Reader::take() / wait() are not available.
+/// A reader with on_sample is in callback mode: every sample goes to it and Reader::take() /
+/// wait() are not available. Without it, samples wait for take().
 template <class T>
 struct ReaderCallbacks {
   /// A sample with data.
   std::function<void(const T&, const SampleInfo&)> on_sample{};
-  /// An instance stopped being alive (disposed, or all its writers gone); the info's instance
-  /// says which one.
+  /// An instance stopped being alive: a writer disposed it, or its last writer lost its
+  /// liveliness or went away (the "vehicle lost" signal, per vehicle). info.instance says which
+  /// one, as seen in its earlier samples; reported once per transition. Fast DDS 2.9 delivers no
+  /// sample for a lost writer, so that case is derived from the liveliness and match events and
+  /// its source_time is the time of detection. Works in both modes, for the instances of the
+  /// samples delivered or taken so far.
   std::function<void(const SampleInfo&)> on_instance_state{};
   std::function<void(const MatchEvent&)> on_matched{};
   /// A remote writer's liveliness changed: it asserted it for the first time or again, it missed
   /// its lease (the "vehicle lost" signal), or it was deleted.
   std::function<void(const LivelinessEvent&)> on_liveliness_changed{};
+  /// An instance that is alive missed the topic's deadline (not reported for instances that are
+  /// no longer alive, for which Fast DDS keeps firing).
   std::function<void(const DeadlineEvent&)> on_deadline_missed{};
 };
 
@@ -77,8 +83,8 @@ template <Message T>
 class Reader {
  public:
   /// Takes up to `max_samples` waiting samples, oldest first, including data-less ones that
-  /// report an instance state change (info.valid_data false). Throws std::logic_error in
-  /// callback mode.
+  /// report an instance that stopped being alive (info.valid_data false). Throws
+  /// std::logic_error in callback mode.
   std::vector<Sample<T>> take(std::size_t max_samples = 64) {
     std::vector<Sample<T>> samples;
     for (Sample<T> next; samples.size() < max_samples; next = Sample<T>{}) {

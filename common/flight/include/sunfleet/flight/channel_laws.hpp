@@ -20,19 +20,32 @@ struct Switching {
 
 /// Nonsingular terminal sliding mode: S = e + λ sign(ė)|ė|^γ,
 /// ë = −sign(ė)|ė|^(2−γ)/(λγ) − k sw(S).
+///
+/// With a boundary layer (Φ > 0) the law is made continuous at both of its rough points:
+/// sign(S) becomes sat(S/Φ), and |ė|^(2−γ), whose slope is infinite at ė = 0, becomes
+/// linear for |ė| < ε, where ε is the rate at which the term's gain reaches half the
+/// sampling rate (ε^(1−γ)/(λγ) = 1/(2 dt)). Below that band a sampled loop cannot follow
+/// the term and it only chatters; above it the law is the paper's.
 class NtsmcLaw {
  public:
   explicit NtsmcLaw(const SlidingModeGains& g);
-  double accel(int channel, double e, double de, double dt) const;
+  double accel(int channel, double e, double de, double dt);
   /// The sliding variable S of a channel, in units of its error.
   double surface(int channel, double e, double de) const;
   void reset() {}
 
  private:
+  /// |ė|^(1/q), the one root the law needs.
+  double root(double a) const;
+
   ChannelVector k_, lambda_, inv_lambda_gamma_;
   int p_, q_, two_q_minus_p_;
-  double inv_q_;
+  double inv_q_, gamma_;
   Switching switching_;
+  bool regularise_;
+  double cached_dt_ = -1;
+  ChannelVector band_ = ChannelVector::Zero();       ///< ε per channel
+  ChannelVector band_slope_ = ChannelVector::Zero(); ///< ε^(1−γ)/(λγ), the slope inside it
 };
 
 /// Classical sliding mode: S = ė + c e, ë = −c ė − k sw(S).

@@ -3,16 +3,19 @@
 // figures an engineer tuning a controller looks at.
 
 #include "sunfleet/flight/controller.hpp"
+#include "sunfleet/flight/model.hpp"
 #include "sunfleet/flight/params.hpp"
 
 namespace sunfleet::flight {
 
 struct Metrics {
   double je = 0;        ///< Table 2 J(e) = Σ over 6 channels of ∫e² dt (m² s, rad² s)
-  double ju = 0;        ///< Table 2 J(u) = Σ over u1..u4, ux, uy of ∫u² dt
+  /// Table 2 J(u) = Σ over u1..u4, ux, uy of ∫u² dt, with u1..u4 as the saturated rotors
+  /// achieved them and ux, uy as commanded
+  double ju = 0;
   double ju_floor = 0;  ///< the part of J(u) that hovering alone costs: (m g)² T
   double j1 = 0;        ///< (1/K) Σ_k t_k Σ_i e_i², time-weighted squared error, cost (12)
-  double j2 = 0;        ///< (1/K) Σ_k Σ_i u_i², cost (12)
+  double j2 = 0;        ///< (1/K) Σ_k Σ_i u_i², cost (12), the same inputs as ju
   double j2_floor = 0;  ///< (m g)², the hover-thrust floor of J2
   double rms_position_error = 0;  ///< m, over the run
   double max_position_error = 0;  ///< m
@@ -39,6 +42,7 @@ class MetricsAccumulator {
   Metrics finish() const;
 
  private:
+  Mixer mixer_;
   double mg_, drag_factor_, threshold_;
   Metrics m_;
   std::size_t samples_ = 0;

@@ -46,6 +46,11 @@ class Quadrotor {
   State step(const State& x, const RotorSpeeds& omega, double h, const Air& air) const;
 
  private:
+  /// derivative() with the sines and cosines of x's φ, θ, ψ already evaluated, which
+  /// step() derives cheaply from those at the start of the step.
+  State derivative(const State& x, const Eigen::Array3d& sin, const Eigen::Array3d& cos,
+                   const Inputs& u, double omega_r, const Air& air) const;
+
   Params p_;
   Mixer mixer_;
   // Ratios of equation (1), precomputed because derivative() runs four times per step.

@@ -9,6 +9,7 @@
 #include "sunfleet/flight/controller.hpp"
 #include "sunfleet/flight/disturbance.hpp"
 #include "sunfleet/flight/metrics.hpp"
+#include "sunfleet/flight/model.hpp"
 #include "sunfleet/flight/trajectory.hpp"
 
 namespace sunfleet::flight {
@@ -32,6 +33,32 @@ struct Sample {
   const RotorSpeeds& omega;  ///< achieved rotor speeds after saturation
 };
 using Observer = std::function<void(const Sample&)>;
+
+/// A controller flying the plant, one step at a time: what a scenario run and a vehicle
+/// process both drive. The controller believes the plant is `nominal`; the plant that
+/// flies is `apply(nominal, mismatch)` in the given wind.
+class ClosedLoop {
+ public:
+  ClosedLoop(const Params& nominal, Controller& controller, const Mismatch& mismatch = {},
+             const std::optional<WindConfig>& wind = std::nullopt);
+  /// Places the vehicle at `x` with its rotors at hover speed and resets the controller.
+  void reset(const State& x);
+  /// One control and integration step of dt seconds towards reference r at time t; the
+  /// returned sample describes the state at the start of the step and what was applied.
+  Sample step(double t, const Reference& r, double dt);
+  const State& state() const { return x_; }
+  const RotorSpeeds& rotor_speeds() const { return omega_; }
+  const Params& plant() const { return plant_.params(); }
+
+ private:
+  Quadrotor plant_;
+  Controller& controller_;
+  std::optional<Wind> wind_;
+  State x_ = State::Zero(), x_prev_ = State::Zero();
+  RotorSpeeds omega_ = RotorSpeeds::Zero();
+  Reference r_;
+  Command c_;
+};
 
 /// Flies `controller` (which believes the plant is `nominal`) over the scenario. The
 /// run stops early, marked diverged, when the state turns non-finite, the position

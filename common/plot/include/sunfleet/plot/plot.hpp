@@ -27,7 +27,8 @@ inline constexpr std::size_t kMaxDrawnPoints = 4000;
 /// `series` thinned to at most `max_points` (≥ 2) points: the samples are cut into
 /// max_points / 2 consecutive buckets and each bucket keeps its minimum and its maximum, in
 /// sample order, so a one-sample spike (chattering) survives. Returned unchanged when it is
-/// short enough. Throws std::invalid_argument for max_points < 2 or mismatched x/y sizes.
+/// short enough. The values must be finite (save_png checks that before it decimates). Throws
+/// std::invalid_argument for max_points < 2 or mismatched x/y sizes.
 Series decimate(const Series& series, std::size_t max_points = kMaxDrawnPoints);
 
 /// Renders `charts` with Qt Charts in a grid of `columns` columns (filled row by row) and saves

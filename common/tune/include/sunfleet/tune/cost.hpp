@@ -17,8 +17,10 @@ struct CostConfig {
 };
 
 /// The default set: the inspection sweep from an offset start (`offset`), so every gain
-/// decides how an error is brought back and how the sweep is tracked.
-CostConfig default_cost(flight::ControllerType type);
+/// decides how an error is brought back and how the sweep is tracked. `base` supplies
+/// everything the swarm does not tune (type, γ, Φ, filter, tilt limit); it must be a
+/// sliding-mode controller.
+CostConfig default_cost(const flight::ControllerConfig& base);
 
 /// What one evaluation found, for reports and tests.
 struct Evaluation {
