@@ -198,12 +198,17 @@ int run_tune(const Common& common, const TuneOptions& o) {
   std::ofstream(gains_file) << j.dump(2) << '\n';
 
   const tune::Evaluation eval = tune::evaluate(cost, best.best);
+  // J carries the constant (1 − α)(m g)² that hovering costs whatever the gains; the
+  // plot shows what is left so the convergence is visible on a log axis.
+  double floor = 0;
+  for (const auto& m : eval.metrics) floor += (1.0 - o.alpha) * m.j2_floor;
   std::ofstream md(common.out("table1_" + o.controller + ".md"));
   md << "# " << o.controller << " gains found by PSO (the shape of the paper's Table 1)\n\n"
      << desc.str() << "\n\n"
      << table1(tuned) << "\nRuns (best J of each): ";
   for (std::size_t r = 0; r < result.runs.size(); ++r) md << (r ? ", " : "") << std::setprecision(6) << result.runs[r].best_cost;
-  md << "\n\nWall time " << std::setprecision(4) << seconds << " s.\n";
+  md << "\n\nJ includes the hover floor (1 − α)(m g)² = " << std::setprecision(6) << floor
+     << " that no gain can change.\n\nWall time " << std::setprecision(4) << seconds << " s.\n";
 
   std::ofstream csv(common.out("convergence_" + o.controller + ".csv"));
   csv << "iteration";
@@ -213,8 +218,9 @@ int run_tune(const Common& common, const TuneOptions& o) {
   for (std::size_t r = 0; r < result.runs.size(); ++r) {
     plot::Series s{"run " + std::to_string(r + 1) + (r == result.best_run ? " (best)" : ""), {}, {}};
     for (std::size_t i = 0; i < result.runs[r].history.size(); ++i) {
+      if (!(result.runs[r].history[i] - floor > 0)) continue;
       s.x.push_back(static_cast<double>(i));
-      s.y.push_back(result.runs[r].history[i]);
+      s.y.push_back(result.runs[r].history[i] - floor);
     }
     curves.push_back(std::move(s));
   }
@@ -224,7 +230,7 @@ int run_tune(const Common& common, const TuneOptions& o) {
     csv << '\n';
   }
   plot::save_png({plot::Chart{"PSO convergence, " + o.controller + " (cf. the paper's Fig. 3)", "iteration",
-                              "best cost J", curves, true}},
+                              "best J above the hover floor (1-α)(mg)²", curves, true}},
                  common.out("convergence_" + o.controller + ".png"), 1, 1000, 600);
 
   std::printf("%s", table1(tuned).c_str());

@@ -17,8 +17,7 @@ int main(int argc, char** argv) {
   try {
     namespace sd = sunfleet::dds_io;
     const sd::Participant participant({.domain = std::stoi(argv[1]), .name = argv[2]});
-    auto writer = participant.writer<sunfleet::msg::Telemetry>("sunfleet/telemetry",
-                                                               "telemetry_writer");
+    auto writer = participant.writer<sunfleet::msg::Telemetry>();
     sunfleet::msg::Telemetry telemetry;
     telemetry.vehicle_id(argv[2]);
     const auto start = std::chrono::steady_clock::now();

@@ -2,8 +2,10 @@
 // random domain so that parallel runs never see each other.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -14,9 +16,9 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <optional>
-#include <mutex>
 #include <random>
 #include <set>
 #include <string>
@@ -104,9 +106,8 @@ TEST(Dds, TelemetryRoundTripKeepsEveryField) {
   const sd::Participant station({.domain = domain});
   Inbox<msg::Telemetry> inbox;
   auto reader = station.reader<msg::Telemetry>(
-      "sunfleet/telemetry", "telemetry_reader",
       {.on_sample = [&](const msg::Telemetry& t, const sd::SampleInfo&) { inbox.push(t); }});
-  auto writer = vehicle.writer<msg::Telemetry>("sunfleet/telemetry", "telemetry_writer");
+  auto writer = vehicle.writer<msg::Telemetry>();
   ASSERT_TRUE(writer.wait_for_readers(1, 5s));
   ASSERT_TRUE(reader.wait_for_writers(1, 5s));
 
@@ -128,13 +129,34 @@ TEST(Dds, TelemetryRoundTripKeepsEveryField) {
   EXPECT_EQ(got.waypoint_index(), 4);
 }
 
+template <class T>
+void expect_topic_matches(const sd::Participant& a, const sd::Participant& b) {
+  const auto writer = a.writer<T>();
+  const auto reader = b.reader<T>();
+  EXPECT_TRUE(writer.wait_for_readers(1, 5s)) << writer.topic();
+  EXPECT_TRUE(reader.wait_for_writers(1, 5s)) << reader.topic();
+}
+
+// Every topic's writer and reader profiles exist and offer / request compatible QoS.
+TEST(Dds, EveryTopicHasMatchingProfiles) {
+  const int domain = random_domain();
+  const sd::Participant a({.domain = domain});
+  const sd::Participant b({.domain = domain});
+  expect_topic_matches<msg::Telemetry>(a, b);
+  expect_topic_matches<msg::CameraFrame>(a, b);
+  expect_topic_matches<msg::MissionPlan>(a, b);
+  expect_topic_matches<msg::MissionAck>(a, b);
+  expect_topic_matches<msg::Command>(a, b);
+  expect_topic_matches<msg::AnomalyReport>(a, b);
+}
+
 // Fast DDS's default resource limits would stop a reader at 10 instances, i.e. 10 vehicles.
 TEST(Dds, TelemetryReaderTracksMoreThanTenVehicles) {
   const int domain = random_domain();
   const sd::Participant fleet({.domain = domain});
   const sd::Participant station({.domain = domain});
-  auto reader = station.reader<msg::Telemetry>("sunfleet/telemetry", "telemetry_reader");
-  auto writer = fleet.writer<msg::Telemetry>("sunfleet/telemetry", "telemetry_writer");
+  auto reader = station.reader<msg::Telemetry>();
+  auto writer = fleet.writer<msg::Telemetry>();
   ASSERT_TRUE(writer.wait_for_readers(1, 5s));
   ASSERT_TRUE(reader.wait_for_writers(1, 5s));
 
@@ -142,7 +164,8 @@ TEST(Dds, TelemetryReaderTracksMoreThanTenVehicles) {
   std::set<std::string> seen;
   ASSERT_TRUE(eventually(
       [&] {
-        for (int i = 0; i < vehicles; ++i) writer.write(sample_telemetry("uav" + std::to_string(i)));
+        for (int i = 0; i < vehicles; ++i)
+          writer.write(sample_telemetry("uav" + std::to_string(i)));
         reader.wait(50ms);
         for (const auto& s : reader.take()) {
           if (s.info.valid_data) seen.insert(s.data.vehicle_id());
@@ -197,8 +220,8 @@ TEST(Dds, DefaultProfileAnnouncesLoopbackAndSharedMemoryOnly) {
 
 class LargeFrame : public testing::TestWithParam<const char*> {};
 
-// A raw 640x480 rgb8 frame, best effort: every frame must arrive whole, over shared memory
-// (default profile) and over UDP alone.
+// A raw 640x480 rgb8 frame, best effort: every frame must arrive whole with the default profile
+// (shared memory and UDP), over shared memory alone and over UDP alone.
 TEST_P(LargeFrame, ArrivesWholeBestEffort) {
   const int domain = random_domain();
   const std::string profile = GetParam();
@@ -213,7 +236,6 @@ TEST_P(LargeFrame, ArrivesWholeBestEffort) {
   std::condition_variable arrived;
   std::vector<Arrival> arrivals;
   auto reader = detector.reader<msg::CameraFrame>(
-      "sunfleet/camera", "camera_reader",
       {.on_sample = [&](const msg::CameraFrame& f, const sd::SampleInfo& info) {
         const auto latency = std::chrono::system_clock::now() - info.source_time;
         {
@@ -222,7 +244,7 @@ TEST_P(LargeFrame, ArrivesWholeBestEffort) {
         }
         arrived.notify_all();
       }});
-  auto writer = camera.writer<msg::CameraFrame>("sunfleet/camera", "camera_writer");
+  auto writer = camera.writer<msg::CameraFrame>();
   ASSERT_TRUE(writer.wait_for_readers(1, 5s));
   ASSERT_TRUE(reader.wait_for_writers(1, 5s));
 
@@ -269,7 +291,8 @@ TEST_P(LargeFrame, ArrivesWholeBestEffort) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, LargeFrame,
-                         testing::Values("sunfleet_localhost", "sunfleet_shm_only", "sunfleet_udp_only"));
+                         testing::Values("sunfleet_localhost", "sunfleet_shm_only",
+                                         "sunfleet_udp_only"));
 
 msg::MissionPlan plan(const std::string& vehicle, const std::string& id, int waypoints) {
   msg::MissionPlan p;
@@ -292,13 +315,13 @@ msg::MissionPlan plan(const std::string& vehicle, const std::string& id, int way
 TEST(Dds, LateReaderGetsNewestPlanPerVehicle) {
   const int domain = random_domain();
   const sd::Participant station({.domain = domain});
-  auto writer = station.writer<msg::MissionPlan>("sunfleet/plan", "plan_writer");
+  auto writer = station.writer<msg::MissionPlan>();
   writer.write(plan("uav1", "first", 3));
   writer.write(plan("uav1", "second", 5));
   writer.write(plan("uav2", "only", 2));
 
   const sd::Participant vehicle({.domain = domain});
-  auto reader = vehicle.reader<msg::MissionPlan>("sunfleet/plan", "plan_reader");
+  auto reader = vehicle.reader<msg::MissionPlan>();
   std::map<std::string, msg::MissionPlan> plans;
   ASSERT_TRUE(eventually(
       [&] {
@@ -320,7 +343,7 @@ TEST(Dds, LateReaderGetsNewestPlanPerVehicle) {
 TEST(Dds, LateReaderGetsEveryAnomalyReport) {
   const int domain = random_domain();
   const sd::Participant detector({.domain = domain});
-  auto writer = detector.writer<msg::AnomalyReport>("sunfleet/anomaly", "anomaly_writer");
+  auto writer = detector.writer<msg::AnomalyReport>();
   constexpr int reports = 25;
   for (int i = 0; i < reports; ++i) {
     msg::AnomalyReport r;
@@ -335,7 +358,7 @@ TEST(Dds, LateReaderGetsEveryAnomalyReport) {
 
   const sd::Participant store({.domain = domain});
   std::set<std::string> ids;
-  auto reader = store.reader<msg::AnomalyReport>("sunfleet/anomaly", "anomaly_reader");
+  auto reader = store.reader<msg::AnomalyReport>();
   ASSERT_TRUE(eventually(
       [&] {
         reader.wait(50ms);
@@ -354,12 +377,11 @@ TEST(Dds, ReliableCommandsArriveInOrder) {
   const sd::Participant station({.domain = domain});
   const sd::Participant vehicle({.domain = domain});
   Inbox<std::uint64_t> seqs;
-  auto reader = vehicle.reader<msg::Command>(
-      "sunfleet/command", "command_reader",
-      {.on_sample = [&](const msg::Command& c, const sd::SampleInfo&) {
+  auto reader =
+      vehicle.reader<msg::Command>({.on_sample = [&](const msg::Command& c, const sd::SampleInfo&) {
         seqs.push(c.command_seq());
       }});
-  auto writer = station.writer<msg::Command>("sunfleet/command", "command_writer");
+  auto writer = station.writer<msg::Command>();
   ASSERT_TRUE(writer.wait_for_readers(1, 5s));
   ASSERT_TRUE(reader.wait_for_writers(1, 5s));
 
@@ -387,9 +409,8 @@ struct Watch {
 
   sd::ReaderCallbacks<msg::Telemetry> callbacks() {
     return {
-        .on_sample = [this](const msg::Telemetry&, const sd::SampleInfo& i) {
-          instances.push(i.instance);
-        },
+        .on_sample = [this](const msg::Telemetry&,
+                            const sd::SampleInfo& i) { instances.push(i.instance); },
         .on_instance_state = [this](const sd::SampleInfo& i) { instance_states.push(i); },
         .on_matched = {},
         .on_liveliness_changed = [this](const sd::LivelinessEvent& e) { liveliness.push(e); },
@@ -417,11 +438,9 @@ TEST(Dds, DeletedVehicleParticipantLeavesItsInstanceWithoutWriters) {
   const int domain = random_domain();
   const sd::Participant station({.domain = domain});
   Watch watch;
-  auto reader = station.reader<msg::Telemetry>("sunfleet/telemetry", "telemetry_reader",
-                                               watch.callbacks());
+  auto reader = station.reader<msg::Telemetry>(watch.callbacks());
   auto vehicle = std::make_unique<sd::Participant>(sd::ParticipantConfig{.domain = domain});
-  auto writer = std::make_unique<sd::Writer<msg::Telemetry>>(
-      vehicle->writer<msg::Telemetry>("sunfleet/telemetry", "telemetry_writer"));
+  auto writer = std::make_unique<sd::Writer<msg::Telemetry>>(vehicle->writer<msg::Telemetry>());
   ASSERT_TRUE(eventually(
       [&] {
         writer->write(sample_telemetry("uav7"));
@@ -433,13 +452,12 @@ TEST(Dds, DeletedVehicleParticipantLeavesItsInstanceWithoutWriters) {
   const auto gone_at = Clock::now();
   writer.reset();
   vehicle.reset();
-  ASSERT_TRUE(eventually(
-      [&] { return watch.reports(instance, sd::InstanceState::no_writers) > 0; }, 2 * lease));
+  ASSERT_TRUE(eventually([&] { return watch.reports(instance, sd::InstanceState::no_writers) > 0; },
+                         2 * lease));
   const double seen_ms = std::chrono::duration<double, std::milli>(Clock::now() - gone_at).count();
   EXPECT_TRUE(watch.alive_writers(0));
   EXPECT_TRUE(eventually([&] { return reader.matched_writers() == 0; }, 2 * lease));
-  std::cout << "deleted vehicle participant: instance without writers after " << seen_ms
-            << " ms\n";
+  std::cout << "deleted vehicle participant: instance without writers after " << seen_ms << " ms\n";
 
   // Fast DDS keeps timing the deadline of the dead instance: none of it may reach the station,
   // and the instance is reported once only.
@@ -456,10 +474,9 @@ TEST(Dds, DisposedPlanIsReportedDisposed) {
   Inbox<sd::SampleInfo> samples;
   Inbox<sd::SampleInfo> ended;
   auto reader = vehicle.reader<msg::MissionPlan>(
-      "sunfleet/plan", "plan_reader",
       {.on_sample = [&](const msg::MissionPlan&, const sd::SampleInfo& i) { samples.push(i); },
        .on_instance_state = [&](const sd::SampleInfo& i) { ended.push(i); }});
-  auto writer = station.writer<msg::MissionPlan>("sunfleet/plan", "plan_writer");
+  auto writer = station.writer<msg::MissionPlan>();
   ASSERT_TRUE(writer.wait_for_readers(1, 5s));
   writer.write(plan("uav1", "sweep", 2));
   ASSERT_TRUE(eventually([&] { return samples.size() == 1; }, 5s));
@@ -490,6 +507,11 @@ class Child {
     ::kill(pid_, SIGKILL);
     ::waitpid(pid_, nullptr, 0);
     pid_ = -1;
+    // A killed Fast DDS process leaves its 8 MiB shared-memory segment in /dev/shm; Fast DDS's
+    // tool removes the segments whose owner is dead, and only those.
+    if (std::system("fastdds shm clean > /dev/null 2>&1") != 0) {
+      std::cout << "note: 'fastdds shm clean' failed; /dev/shm keeps the child's segment\n";
+    }
   }
 
  private:
@@ -502,10 +524,9 @@ TEST(Dds, KilledVehicleProcessLosesLivelinessWithinTwoLeases) {
   const int domain = random_domain();
   const sd::Participant station({.domain = domain});
   Watch watch;
-  auto reader = station.reader<msg::Telemetry>("sunfleet/telemetry", "telemetry_reader",
-                                               watch.callbacks());
-  const auto peer = std::filesystem::read_symlink("/proc/self/exe").parent_path() /
-                    "dds_liveliness_peer";
+  auto reader = station.reader<msg::Telemetry>(watch.callbacks());
+  const auto peer =
+      std::filesystem::read_symlink("/proc/self/exe").parent_path() / "dds_liveliness_peer";
   Child child({peer.string(), std::to_string(domain), "uav9"});
   ASSERT_TRUE(child.running()) << peer;
   ASSERT_TRUE(
@@ -521,7 +542,8 @@ TEST(Dds, KilledVehicleProcessLosesLivelinessWithinTwoLeases) {
                watch.reports(instance, sd::InstanceState::no_writers) == 1;
       },
       2 * lease));
-  const double lost_ms = std::chrono::duration<double, std::milli>(Clock::now() - killed_at).count();
+  const double lost_ms =
+      std::chrono::duration<double, std::milli>(Clock::now() - killed_at).count();
   std::cout << "killed vehicle's liveliness lost after " << lost_ms << " ms (lease "
             << std::chrono::milliseconds(lease).count() << " ms)\n";
   RecordProperty("liveliness_lost_ms", std::to_string(lost_ms));
@@ -530,16 +552,28 @@ TEST(Dds, KilledVehicleProcessLosesLivelinessWithinTwoLeases) {
 
 // --- bad input --------------------------------------------------------------------------------
 
-/// Sets an environment variable for one scope.
+/// Sets (or, with nullptr, unsets) an environment variable for one scope.
 class ScopedEnv {
  public:
-  ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
-  ~ScopedEnv() { ::unsetenv(name_); }
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    set(value);
+  }
+  ~ScopedEnv() { set(old_ ? old_->c_str() : nullptr); }
   ScopedEnv(const ScopedEnv&) = delete;
   ScopedEnv& operator=(const ScopedEnv&) = delete;
 
  private:
+  void set(const char* value) const {
+    if (value) {
+      ::setenv(name_, value, 1);
+    } else {
+      ::unsetenv(name_);
+    }
+  }
+
   const char* name_;
+  std::optional<std::string> old_;
 };
 
 template <class Exception, class F>
@@ -601,10 +635,11 @@ TEST(DdsErrors, DomainFromEnvironment) {
 
 TEST(DdsErrors, QosFileFromEnvironmentOrNextToTheExecutable) {
   const auto exe = std::filesystem::read_symlink("/proc/self/exe");
+  const ScopedEnv unset("SUNFLEET_QOS_FILE", nullptr);
   EXPECT_EQ(sd::default_qos_file(),
             (exe.parent_path().parent_path() / "share" / "sunfleet" / "sunfleet_qos.xml"));
   EXPECT_TRUE(std::filesystem::exists(sd::default_qos_file()));
-  const ScopedEnv env("SUNFLEET_QOS_FILE", "/etc/fleet/qos.xml");
+  const ScopedEnv set("SUNFLEET_QOS_FILE", "/etc/fleet/qos.xml");
   EXPECT_EQ(sd::default_qos_file(), std::filesystem::path("/etc/fleet/qos.xml"));
 }
 
@@ -626,9 +661,9 @@ TEST(DdsErrors, EndpointMistakesAreNamed) {
       [&] { telemetry.write(sample_telemetry(std::string(300, 'x'))); });
   EXPECT_NE(what.find("key"), std::string::npos) << what;
 
-  auto callback_reader = p.reader<msg::Telemetry>(
-      "sunfleet/telemetry", "telemetry_reader",
-      {.on_sample = [](const msg::Telemetry&, const sd::SampleInfo&) {}});
+  auto callback_reader =
+      p.reader<msg::Telemetry>("sunfleet/telemetry", "telemetry_reader",
+                               {.on_sample = [](const msg::Telemetry&, const sd::SampleInfo&) {}});
   EXPECT_THROW(callback_reader.take(), std::logic_error);
   EXPECT_THROW(callback_reader.wait(1ms), std::logic_error);
 }

@@ -18,23 +18,27 @@
     <transport_descriptors>
       <!--
         A 640x480 rgb8 camera frame is 921600 B, i.e. 15 UDP fragments sent back to back; with the
-        kernel's default 208 KiB socket buffers best-effort frames lose fragments and are dropped.
+        kernel's default 208 KiB socket buffers best-effort frames lose fragments and are dropped
+        (3 frames of 20 arrived in test_dds without the 4 MiB buffers).
         maxInitialPeersRange: the initial peer 127.0.0.1 expands to the discovery ports of the
-        participant ids 0..31 of the domain, so up to 32 participants per host find each other
-        without multicast (the default of 4 would leave the fifth and later ones blind to
-        each other).
+        participant ids 0..59 of the domain, the most whose ports still fit in 16 bits on domain
+        232, so up to 60 participants per host find each other without multicast (with the
+        default of 4, participants from the fifth on never discover each other).
       -->
       <transport_descriptor>
         <transport_id>sunfleet_udp_loopback</transport_id>
         <type>UDPv4</type>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
-        <maxInitialPeersRange>32</maxInitialPeersRange>
+        <maxInitialPeersRange>60</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
-      <!-- A segment that holds a few whole camera frames, which then travel unfragmented. -->
+      <!--
+        A segment that holds a few whole camera frames, which then travel unfragmented; with the
+        default 512 KiB segment not one frame of 20 arrived.
+      -->
       <transport_descriptor>
         <transport_id>sunfleet_shm</transport_id>
         <type>SHM</type>
@@ -55,7 +59,8 @@
       open every interface), discovery by unicast to the initial peer 127.0.0.1 instead of the
       default multicast group 239.255.0.1 (an explicit metatraffic unicast list with no multicast
       list keeps Fast DDS from adding its default multicast locators), user data over shared
-      memory or UDP on 127.0.0.1.
+      memory and UDP on 127.0.0.1 (Fast DDS 2.9 sends each sample to a peer of the same host over
+      both; the reader drops the second copy).
       Participant lease 4 s (announced every 1 s): a vanished process is cleaned up in seconds,
       not the default 20 s.
     -->
@@ -128,8 +133,8 @@
     </participant>
 
     <!--
-      Shared memory only, discovery included: no socket at all. Proves that large frames travel
-      over shared memory alone (with both transports Fast DDS 2.9 sends each sample over both).
+      Shared memory only, discovery included: no socket at all, one host. Proves that large frames
+      travel over shared memory alone.
     -->
     <participant profile_name="sunfleet_shm_only">
       <rtps>

@@ -2,6 +2,7 @@
 
 // Internal to common/dds: the Fast DDS side of the typed layer.
 
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -10,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -18,10 +20,10 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <sunfleet/log/log.hpp>
 
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/dds/types.hpp>
+#include <sunfleet/log/log.hpp>
 
 namespace sunfleet::dds_io::detail {
 
@@ -59,13 +61,15 @@ template <class Exception>
 Handle to_handle(const fdds::InstanceHandle_t& handle);
 
 /// Calls a user callback on a Fast DDS thread, where an escaping exception would terminate.
+/// `context` and `what` name it in the log (e.g. topic and "sample").
 template <class F, class... Args>
-void invoke_guarded(const F& callback, std::string_view what, Args&&... args) {
+void invoke_guarded(const F& callback, std::string_view context, std::string_view what,
+                    Args&&... args) {
   if (!callback) return;
   try {
     callback(std::forward<Args>(args)...);
   } catch (const std::exception& e) {
-    sunfleet::log::get("dds")->error("{} callback threw: {}", what, e.what());
+    sunfleet::log::get("dds")->error("{}: {} callback threw: {}", context, what, e.what());
   }
 }
 
@@ -89,8 +93,9 @@ class ParticipantCore {
    public:
     explicit Listener(std::function<void(const PeerEvent&)> on_peer)
         : on_peer_(std::move(on_peer)) {}
-    void on_participant_discovery(fdds::DomainParticipant* participant,
-                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+    void on_participant_discovery(
+        fdds::DomainParticipant* participant,
+        eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
    private:
     std::function<void(const PeerEvent&)> on_peer_;

@@ -113,8 +113,9 @@ SampleInfo convert(const fdds::SampleInfo& info) {
       .instance_state = state_of(info.instance_state),
       .instance = to_handle(info.instance_handle),
       .writer = to_handle(info.publication_handle),
-      .source_time = std::chrono::system_clock::time_point(std::chrono::duration_cast<
-          std::chrono::system_clock::duration>(std::chrono::nanoseconds(info.source_timestamp.to_ns()))),
+      .source_time = std::chrono::system_clock::time_point(
+          std::chrono::duration_cast<std::chrono::system_clock::duration>(
+              std::chrono::nanoseconds(info.source_timestamp.to_ns()))),
   };
 }
 
@@ -138,15 +139,16 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
   void on_publication_matched(fdds::DataWriter*,
                               const fdds::PublicationMatchedStatus& status) override {
     matched.set(status.current_count);
-    invoke_guarded(callbacks.on_matched, topic + " writer matched",
+    invoke_guarded(callbacks.on_matched, topic, "writer matched",
                    MatchEvent{status.current_count, status.current_count_change});
   }
 
   void on_offered_incompatible_qos(fdds::DataWriter*,
                                    const fdds::OfferedIncompatibleQosStatus& status) override {
-    sunfleet::log::get("dds")->warn("{}: a reader asks for QoS this writer does not offer "
-                                    "(policy id {}); use the matching profiles",
-                                    topic, status.last_policy_id);
+    sunfleet::log::get("dds")->warn(
+        "{}: a reader asks for QoS this writer does not offer "
+        "(policy id {}); use the matching profiles",
+        topic, status.last_policy_id);
   }
 
   void destroy() { participant->publisher()->delete_datawriter(writer); }
@@ -177,9 +179,9 @@ UntypedWriter::UntypedWriter(std::shared_ptr<ParticipantCore> participant,
                                 " has no data_writer profile '" + std::string(profile) + "'");
   }
   fdds::Topic* t = impl_->participant->topic(topic, *impl_->type);
-  impl_->writer = publisher->create_datawriter(
-      t, qos, impl_.get(),
-      fdds::StatusMask::publication_matched() << fdds::StatusMask::offered_incompatible_qos());
+  impl_->writer = publisher->create_datawriter(t, qos, impl_.get(),
+                                               fdds::StatusMask::publication_matched()
+                                                   << fdds::StatusMask::offered_incompatible_qos());
   if (impl_->writer == nullptr) {
     fail<std::runtime_error>("Fast DDS cannot create a writer on '" + impl_->topic +
                              "' with profile '" + std::string(profile) + "' (see the dds log)");
@@ -235,7 +237,7 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
   InstanceTracker instances;
   /// Where callback mode deserialises each sample; one per reader, reused.
   std::mutex scratch_mutex;
-  void* scratch = nullptr;
+  std::shared_ptr<void> scratch;
 
   bool callback_mode() const { return static_cast<bool>(hooks.on_sample); }
 
@@ -254,13 +256,13 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* r) override {
     const std::lock_guard lock(scratch_mutex);
     fdds::SampleInfo info;
-    while (r->take_next_sample(scratch, &info) == ReturnCode::RETCODE_OK) {
+    while (r->take_next_sample(scratch.get(), &info) == ReturnCode::RETCODE_OK) {
       const SampleInfo converted = convert(info);
       if (!track(converted)) continue;
       if (converted.valid_data) {
-        invoke_guarded(hooks.on_sample, topic + " sample", scratch, converted);
+        invoke_guarded(hooks.on_sample, topic, "sample", scratch.get(), converted);
       } else {
-        invoke_guarded(hooks.on_instance_state, topic + " instance state", converted);
+        invoke_guarded(hooks.on_instance_state, topic, "instance state", converted);
       }
     }
   }
@@ -268,7 +270,7 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
   void writer_gone(const fdds::InstanceHandle_t& handle) {
     const Handle writer = to_handle(handle);
     for (const Handle& instance : instances.writer_lost(writer)) {
-      invoke_guarded(hooks.on_instance_state, topic + " instance state",
+      invoke_guarded(hooks.on_instance_state, topic, "instance state",
                      SampleInfo{.valid_data = false,
                                 .instance_state = InstanceState::no_writers,
                                 .instance = instance,
@@ -280,7 +282,7 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& status) override {
     matched.set(status.current_count);
-    invoke_guarded(hooks.on_matched, topic + " reader matched",
+    invoke_guarded(hooks.on_matched, topic, "reader matched",
                    MatchEvent{status.current_count, status.current_count_change});
     // Topics without a liveliness lease report a vanished writer only by unmatching it.
     if (status.current_count_change < 0) writer_gone(status.last_publication_handle);
@@ -288,10 +290,10 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
 
   void on_liveliness_changed(fdds::DataReader*,
                              const fdds::LivelinessChangedStatus& status) override {
-    invoke_guarded(hooks.on_liveliness_changed, topic + " liveliness",
-                   LivelinessEvent{status.alive_count, status.not_alive_count,
-                                   status.alive_count_change, status.not_alive_count_change,
-                                   to_handle(status.last_publication_handle)});
+    invoke_guarded(
+        hooks.on_liveliness_changed, topic, "liveliness",
+        LivelinessEvent{status.alive_count, status.not_alive_count, status.alive_count_change,
+                        status.not_alive_count_change, to_handle(status.last_publication_handle)});
     if (status.alive_count_change < 0) writer_gone(status.last_publication_handle);
   }
 
@@ -299,15 +301,16 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
                                     const fdds::RequestedDeadlineMissedStatus& status) override {
     const Handle instance = to_handle(status.last_instance_handle);
     if (!instances.alive(instance)) return;
-    invoke_guarded(hooks.on_deadline_missed, topic + " deadline",
+    invoke_guarded(hooks.on_deadline_missed, topic, "deadline",
                    DeadlineEvent{status.total_count, instance});
   }
 
   void on_requested_incompatible_qos(fdds::DataReader*,
                                      const fdds::RequestedIncompatibleQosStatus& status) override {
-    sunfleet::log::get("dds")->warn("{}: a writer does not offer the QoS this reader asks for "
-                                    "(policy id {}); use the matching profiles",
-                                    topic, status.last_policy_id);
+    sunfleet::log::get("dds")->warn(
+        "{}: a writer does not offer the QoS this reader asks for "
+        "(policy id {}); use the matching profiles",
+        topic, status.last_policy_id);
   }
 
   void require_poll_mode(const char* what) const {
@@ -316,10 +319,7 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
     }
   }
 
-  void destroy() {
-    participant->subscriber()->delete_datareader(reader);
-    if (scratch != nullptr) type->fastdds().delete_data(scratch);
-  }
+  void destroy() { participant->subscriber()->delete_datareader(reader); }
 };
 
 UntypedReader::UntypedReader(std::shared_ptr<ParticipantCore> participant,
@@ -340,16 +340,18 @@ UntypedReader::UntypedReader(std::shared_ptr<ParticipantCore> participant,
                                 " has no data_reader profile '" + std::string(profile) + "'");
   }
   fdds::Topic* t = impl_->participant->topic(topic, *impl_->type);
-  auto mask = fdds::StatusMask::subscription_matched() << fdds::StatusMask::liveliness_changed()
+  auto mask = fdds::StatusMask::subscription_matched()
+              << fdds::StatusMask::liveliness_changed()
               << fdds::StatusMask::requested_deadline_missed()
               << fdds::StatusMask::requested_incompatible_qos();
   if (impl_->callback_mode()) {
-    impl_->scratch = impl_->type->fastdds().create_data();
+    fdds::TypeSupport data_type = impl_->type->fastdds();
+    impl_->scratch = std::shared_ptr<void>(
+        data_type.create_data(), [data_type](void* data) mutable { data_type.delete_data(data); });
     mask << fdds::StatusMask::data_available();
   }
   impl_->reader = subscriber->create_datareader(t, qos, impl_.get(), mask);
   if (impl_->reader == nullptr) {
-    if (impl_->scratch != nullptr) impl_->type->fastdds().delete_data(impl_->scratch);
     fail<std::runtime_error>("Fast DDS cannot create a reader on '" + impl_->topic +
                              "' with profile '" + std::string(profile) + "' (see the dds log)");
   }

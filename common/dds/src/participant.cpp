@@ -9,10 +9,10 @@
 #include <system_error>
 #include <utility>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/logger.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "core.hpp"
 
@@ -141,8 +141,8 @@ Handle to_handle(const fdds::InstanceHandle_t& handle) {
   return out;
 }
 
-void ParticipantCore::Listener::on_participant_discovery(
-    fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) {
+void ParticipantCore::Listener::on_participant_discovery(fdds::DomainParticipant*,
+                                                         rtps::ParticipantDiscoveryInfo&& info) {
   if (!on_peer_) return;
   const rtps::ParticipantProxyData& peer = info.info;
   const PeerEvent event{
@@ -154,19 +154,18 @@ void ParticipantCore::Listener::on_participant_discovery(
       .default_unicast = convert(peer.default_locators.unicast),
       .default_multicast = convert(peer.default_locators.multicast),
   };
-  invoke_guarded(on_peer_, "peer", event);
+  invoke_guarded(on_peer_, "participant", "peer", event);
 }
 
 ParticipantCore::ParticipantCore(ParticipantConfig config)
-    : config_(std::move(config)), listener_(config_.on_peer) {
+    : config_(std::move(config)), listener_(std::move(config_.on_peer)) {
   if (config_.qos_file.empty()) config_.qos_file = default_qos_file();
   check_domain(config_.domain, "participant");
   load_profiles(config_.qos_file);
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(config_.profile, qos) !=
-      ReturnCode::RETCODE_OK) {
+  if (factory->get_participant_qos_from_profile(config_.profile, qos) != ReturnCode::RETCODE_OK) {
     fail<std::invalid_argument>("QoS profiles file " + config_.qos_file.string() +
                                 " has no participant profile '" + config_.profile + "'");
   }

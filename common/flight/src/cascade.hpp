@@ -36,7 +36,9 @@ class Cascade final : public Controller {
         min_cos_tilt_(std::cos(c.max_tilt) * std::cos(c.max_tilt)),
         max_thrust_(4.0 * nominal.thrust_factor * nominal.rotor_speed_max * nominal.rotor_speed_max) {}
 
-  Command update(const State& s, const Reference& r, double omega_r, double dt) override {
+  // Flattened so the six law evaluations and both filters inline into one body: this
+  // runs once per step of the 240-million-step PSO protocol.
+  [[gnu::flatten]] Command update(const State& s, const Reference& r, double omega_r, double dt) override {
     using namespace idx;
     Command out;
     const double cphi = std::cos(s[phi]), ctheta = std::cos(s[theta]);

@@ -11,9 +11,14 @@
 namespace sunfleet::flight {
 namespace {
 
+/// b^n for the small odd exponents γ = p/q uses (n ≤ 2q), by squaring.
 double ipow(double b, int n) {
   double r = 1.0;
-  for (int i = 0; i < n; ++i) r *= b;
+  while (n > 0) {
+    if (n & 1) r *= b;
+    b *= b;
+    n >>= 1;
+  }
   return r;
 }
 
@@ -21,28 +26,36 @@ double sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
 
 }  // namespace
 
-// An exponent-thirding bit guess (within a few percent) refined by two Halley steps,
-// each of which cubes the relative error. glibc's cbrt costs more than the rest of the
-// NTSMC law together, and the law runs six times per step of the PSO protocol.
-double cbrt_nonnegative(double a) {
+// A bit guess (the exponent divided by q, within ~10 %) refined by Halley steps on
+// y^q = a, each of which cubes the relative error. libm's cbrt and pow cost more than
+// the rest of the NTSMC law together, and the law runs six times per step of the PSO
+// protocol.
+double root_nonnegative(double a, int q) {
+  if (a == 0.0) return 0.0;
   // The bit guess needs a normal number; the rare others go to libm.
-  if (!std::isnormal(a)) return std::cbrt(a);
-  double y = std::bit_cast<double>(std::bit_cast<std::uint64_t>(a) / 3 + 0x2A9F7893782DA1CEull);
-  for (int i = 0; i < 2; ++i) {
-    const double y3 = y * y * y;
-    y *= (y3 + 2.0 * a) / (2.0 * y3 + a);
+  if (!std::isnormal(a)) return std::pow(a, 1.0 / q);
+  constexpr std::uint64_t one = 0x3FF0000000000000ull;  // the bits of 1.0
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(a);
+  // Signed arithmetic on (bits − one) keeps numbers below 1 right.
+  double y = std::bit_cast<double>(static_cast<std::uint64_t>(
+      static_cast<std::int64_t>(one) + (static_cast<std::int64_t>(bits) - static_cast<std::int64_t>(one)) / q));
+  for (int i = 0; i < 3; ++i) {
+    const double yq = ipow(y, q);
+    y *= ((q - 1) * yq + (q + 1) * a) / ((q + 1) * yq + (q - 1) * a);
   }
   return y;
 }
 
+double cbrt_nonnegative(double a) { return root_nonnegative(a, 3); }
+
 NtsmcLaw::NtsmcLaw(const SlidingModeGains& g)
-    : k_(g.k), lambda_(g.lambda), p_(g.p), q_(g.q), two_q_minus_p_(2 * g.q - g.p), inv_q_(1.0 / g.q),
+    : k_(g.k), lambda_(g.lambda), p_(g.p), q_(g.q), two_q_minus_p_(2 * g.q - g.p),
       gamma_(static_cast<double>(g.p) / g.q), switching_(Switching::from_boundary_layer(g.boundary_layer)),
       regularise_(g.boundary_layer > 0) {
   inv_lambda_gamma_ = (lambda_ * gamma_).cwiseInverse();
 }
 
-double NtsmcLaw::root(double a) const { return q_ == 3 ? cbrt_nonnegative(a) : std::pow(a, inv_q_); }
+double NtsmcLaw::root(double a) const { return root_nonnegative(a, q_); }
 
 double NtsmcLaw::surface(int i, double e, double de) const {
   return e + lambda_[i] * sign(de) * ipow(root(std::abs(de)), p_);

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include <sunfleet/dds/reader.hpp>
+#include <sunfleet/dds/topics.hpp>
 #include <sunfleet/dds/types.hpp>
 #include <sunfleet/dds/writer.hpp>
 
@@ -69,8 +70,22 @@ class Participant {
   Reader<T> reader(std::string_view topic, std::string_view profile,
                    ReaderCallbacks<T> callbacks = {}) const {
     return Reader<T>(detail::UntypedReader(core_, detail::type_support(std::type_identity<T>{}),
-                                           topic, profile,
-                                           Reader<T>::erase(std::move(callbacks))));
+                                           topic, profile, Reader<T>::erase(std::move(callbacks))));
+  }
+
+  /// A writer of T on its sunfleet topic with its profile (topic_of), e.g.
+  /// `participant.writer<msg::Telemetry>()`.
+  template <Message T>
+  Writer<T> writer(WriterCallbacks callbacks = {}) const {
+    constexpr TopicSpec spec = topic_of(std::type_identity<T>{});
+    return writer<T>(spec.name, spec.writer_profile, std::move(callbacks));
+  }
+
+  /// A reader of T on its sunfleet topic with its profile (topic_of).
+  template <Message T>
+  Reader<T> reader(ReaderCallbacks<T> callbacks = {}) const {
+    constexpr TopicSpec spec = topic_of(std::type_identity<T>{});
+    return reader<T>(spec.name, spec.reader_profile, std::move(callbacks));
   }
 
   int domain() const;

@@ -111,6 +111,8 @@ std::shared_ptr<const TypeSupport> type_support(std::type_identity<msg::AnomalyR
 
 /// A topic type of idl/sunfleet.idl.
 template <class T>
-concept Message = requires { detail::type_support(std::type_identity<T>{}); };
+concept Message = requires {
+  detail::type_support(std::type_identity<T>{});
+};
 
 }  // namespace sunfleet::dds_io

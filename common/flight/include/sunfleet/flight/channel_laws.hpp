@@ -40,7 +40,7 @@ class NtsmcLaw {
 
   ChannelVector k_, lambda_, inv_lambda_gamma_;
   int p_, q_, two_q_minus_p_;
-  double inv_q_, gamma_;
+  double gamma_;
   Switching switching_;
   bool regularise_;
   double cached_dt_ = -1;
@@ -73,7 +73,9 @@ class PidLaw {
   ChannelVector integral_ = ChannelVector::Zero();
 };
 
-/// Cube root of a ≥ 0 to ~1e-14 relative, several times cheaper than libm's.
-double cbrt_nonnegative(double a);
+/// a^(1/q) for a ≥ 0 and a small odd q, to ~1e-14 relative, several times cheaper than
+/// libm's pow.
+double root_nonnegative(double a, int q);
+double cbrt_nonnegative(double a);  ///< root_nonnegative(a, 3)
 
 }  // namespace sunfleet::flight
