@@ -29,13 +29,34 @@ flight::State hover_state() {
 
 }  // namespace
 
-// Baseline: the model's RK4 step alone.
+// Baseline: the textbook RK4 step, four calls of the public derivative (libm trig at
+// every stage) — what Quadrotor::step computes, written the plain way.
+static void BM_PlainModelStep(benchmark::State& state) {
+  const flight::Quadrotor q(kParams);
+  const flight::State x0 = hover_state();
+  const flight::RotorSpeeds w = q.mixer().rotor_speeds(flight::Inputs(kParams.mass * kParams.gravity, 1e-3, -1e-3, 1e-4));
+  const flight::Inputs u = q.mixer().inputs(w);
+  const double h = 1e-3, wr = flight::gyro_speed(w);
+  const flight::Air air{};
+  for (auto _ : state) {
+    const flight::State k1 = q.derivative(x0, u, wr, air);
+    const flight::State k2 = q.derivative(x0 + 0.5 * h * k1, u, wr, air);
+    const flight::State k3 = q.derivative(x0 + 0.5 * h * k2, u, wr, air);
+    const flight::State k4 = q.derivative(x0 + h * k3, u, wr, air);
+    flight::State x = x0 + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_PlainModelStep);
+
+// The model's RK4 step alone.
 static void BM_ModelStep(benchmark::State& state) {
   const flight::Quadrotor q(kParams);
-  flight::State x = hover_state();
+  const flight::State x0 = hover_state();
   const flight::RotorSpeeds w = q.mixer().rotor_speeds(flight::Inputs(kParams.mass * kParams.gravity, 1e-3, -1e-3, 1e-4));
   for (auto _ : state) {
-    x = q.step(x, w, 1e-3, flight::Air{});
+    // From the same state each time, so the angles (and libm's cost) stay representative.
+    flight::State x = q.step(x0, w, 1e-3, flight::Air{});
     benchmark::DoNotOptimize(x);
   }
 }

@@ -122,38 +122,44 @@ TEST(Cascade, EveryControllerFliesTheSweep) {
   }
 }
 
-// The paper does not say where φ̇d, φ̈d, θ̇d, θ̈d come from. Finite differences of the
-// non-smooth φd, θd blow the torques up; zero derivatives leave the inner loop a lagging
-// regulator, which a fast inner loop tolerates and a slow one does not; the command
-// filter flies both.
+// The paper does not say where φ̇d, φ̈d, θ̇d, θ̈d come from. Flown over the sweep for
+// the law as printed (sign(S)) and with the boundary layer, each with the shipped inner
+// loop and one ten times softer (closer to the paper's Table 1 pitch gains):
+// - the command filter flies every variant but the soft sign(S) one, which nothing flies;
+// - finite differences of the non-smooth φd, θd blow the torques up under sign(S), and
+//   with a boundary layer they track best while the inner loop is stiff;
+// - zero derivatives leave the inner loop a lagging regulator that only a stiff inner
+//   loop tolerates.
 TEST(Cascade, AttitudeReferenceDerivativesDecideWhetherTheCascadeFlies) {
   const Scenario s = make_scenario("sweep");
-  ControllerConfig fast = shipped("gains_ntsmc.json");
-  ControllerConfig slow = fast;
-  // An inner loop ten times softer, closer to the paper's Table 1 pitch gains.
-  slow.sliding.k[3] = slow.sliding.k[4] = 6.0;
-  slow.sliding.lambda[3] = slow.sliding.lambda[4] = 0.8;
-  std::printf("  attitude reference derivatives on the sweep:\n");
-  Metrics m[2][3];
   const char* modes[] = {"filter", "finite_difference", "zero"};
-  for (int inner = 0; inner < 2; ++inner) {
-    for (int mode = 0; mode < 3; ++mode) {
-      ControllerConfig c = inner == 0 ? fast : slow;
-      c.attitude_reference.mode = static_cast<ReferenceDerivatives>(mode);
-      m[inner][mode] = fly(c, s).metrics;
-      const std::string label = std::string(inner == 0 ? "fast inner, " : "slow inner, ") + modes[mode];
-      print_row(label.c_str(), m[inner][mode]);
+  Metrics m[2][2][3];  // [boundary layer][soft inner][mode]
+  for (int bl = 0; bl < 2; ++bl) {
+    for (int soft = 0; soft < 2; ++soft) {
+      for (int mode = 0; mode < 3; ++mode) {
+        ControllerConfig c = shipped("gains_ntsmc.json");
+        c.sliding.boundary_layer = bl ? 0.05 : 0.0;
+        if (soft) {
+          c.sliding.k[3] = c.sliding.k[4] = 6.0;
+          c.sliding.lambda[3] = c.sliding.lambda[4] = 0.8;
+        }
+        c.attitude_reference.mode = static_cast<ReferenceDerivatives>(mode);
+        m[bl][soft][mode] = fly(c, s).metrics;
+        const std::string label = std::string(bl ? "sat(S/Φ), " : "sign(S), ") + (soft ? "soft inner, " : "stiff inner, ") + modes[mode];
+        print_row(label.c_str(), m[bl][soft][mode]);
+      }
     }
   }
-  for (int inner = 0; inner < 2; ++inner) {
-    EXPECT_FALSE(m[inner][0].diverged);
-    EXPECT_LT(m[inner][0].rms_position_error, 0.05);
-    // Finite differences: worse tracking, and chattering orders of magnitude up.
-    EXPECT_TRUE(m[inner][1].diverged || m[inner][1].rms_position_error > 2 * m[inner][0].rms_position_error);
-    EXPECT_GT(m[inner][1].chattering, 100 * m[inner][0].chattering);
-  }
-  EXPECT_TRUE(m[1][2].diverged || m[1][2].rms_position_error > 5 * m[1][0].rms_position_error)
-      << "zero derivatives flew a slow inner loop";
+  const auto flies = [](const Metrics& x) { return !x.diverged && x.rms_position_error < 0.05; };
+  EXPECT_TRUE(flies(m[0][0][0]));
+  EXPECT_TRUE(flies(m[1][0][0]));
+  EXPECT_TRUE(flies(m[1][1][0]));
+  // sign(S): finite differences are far worse than the filter.
+  EXPECT_GT(m[0][0][1].rms_position_error, 5 * m[0][0][0].rms_position_error);
+  EXPECT_GT(m[0][0][1].chattering, 100 * m[0][0][0].chattering);
+  // A soft inner loop with zero derivatives does not track.
+  for (int bl = 0; bl < 2; ++bl)
+    EXPECT_TRUE(m[bl][1][2].diverged || m[bl][1][2].rms_position_error > 5 * m[1][1][0].rms_position_error);
 }
 
 TEST(Cascade, BoundaryLayerRemovesTheChattering) {

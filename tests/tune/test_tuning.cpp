@@ -48,13 +48,13 @@ TEST(Tuning, ShippedGainsLieInsideTheSearchBounds) {
   }
 }
 
-TEST(Tuning, DivergingGainsCostMoreThanAnyFlightAndNeverThrow) {
-  const tune::CostConfig c = short_cost(ControllerType::ntsmc);
-  flight::GainVector bad = shipped(ControllerType::ntsmc);
-  bad.tail<6>().setConstant(1e-6);  // λ → 0 makes the equivalent term explode
-  const tune::Evaluation e = tune::evaluate(c, bad);
+TEST(Tuning, ADivergingRunCostsMoreThanAnyFlightAndNeverThrows) {
+  tune::CostConfig c = short_cost(ControllerType::ntsmc);
   const tune::Evaluation ok = tune::evaluate(c, shipped(ControllerType::ntsmc));
-  std::printf("  diverging gains J = %.4g, shipped gains J = %.4g\n", e.cost, ok.cost);
+  // A plant three times heavier than its rotors can lift falls out of the sky.
+  c.scenarios.front().mismatch.mass_scale = 3.0;
+  const tune::Evaluation e = tune::evaluate(c, shipped(ControllerType::ntsmc));
+  std::printf("  falling plant J = %.4g (flew %.2f s), shipped gains J = %.4g\n", e.cost, e.metrics.front().duration, ok.cost);
   EXPECT_TRUE(e.metrics.front().diverged);
   EXPECT_GE(e.cost, tune::kDivergedCost);
   EXPECT_LT(ok.cost, 10.0);

@@ -39,10 +39,10 @@ GainBounds default_bounds(ControllerType type) {
   // to hold the paper's Table 1, narrow enough that a random particle mostly flies.
   if (type == ControllerType::smc) {
     b.lower << 0.1, 0.1, 0.1, 1, 1, 1, 0.2, 0.2, 0.2, 2, 2, 1;
-    b.upper << 10, 10, 10, 500, 500, 100, 5, 5, 5, 60, 60, 30;
+    b.upper << 10, 10, 10, 200, 200, 100, 5, 5, 5, 60, 60, 30;
   } else {
     b.lower << 0.1, 0.1, 0.1, 1, 1, 1, 0.05, 0.05, 0.05, 0.005, 0.005, 0.01;
-    b.upper << 10, 10, 10, 500, 500, 100, 5, 5, 5, 12, 12, 5;
+    b.upper << 10, 10, 10, 200, 200, 100, 5, 5, 5, 12, 12, 5;
   }
   return b;
 }
