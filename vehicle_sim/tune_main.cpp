@@ -280,9 +280,10 @@ int run_compare(const Common& common, const std::string& scenario, const std::st
   const char* axes[] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     plot::Chart c{std::string(axes[a]) + " position", "t (s)", std::string(axes[a]) + " (m)", {}};
-    c.series.push_back(series(0, [&](std::size_t k) { return traces[0].r[k].position[a]; }, true, "reference"));
     for (std::size_t i = 0; i < controllers.size(); ++i)
       c.series.push_back(series(i, [&, i](std::size_t k) { return traces[i].x[k][2 * a]; }));
+    // Last, so each controller keeps its colour across the panels.
+    c.series.push_back(series(0, [&](std::size_t k) { return traces[0].r[k].position[a]; }, true, "reference"));
     tracking.push_back(std::move(c));
   }
   const char* controls[] = {"u1 thrust (N)", "u2 roll torque (N m)", "u3 pitch torque (N m)"};
