@@ -11,15 +11,26 @@
 namespace sunfleet::flight {
 namespace {
 
-/// b^n for the small odd exponents γ = p/q uses (n ≤ 2q), by squaring.
+/// b^n for the small exponents γ = p/q brings (n ≤ 2q). A switch rather than a loop: n
+/// is fixed for a controller, so the branch is always predicted and each case is a
+/// couple of multiplications.
 double ipow(double b, int n) {
-  double r = 1.0;
-  while (n > 0) {
-    if (n & 1) r *= b;
-    b *= b;
-    n >>= 1;
+  const double b2 = b * b;
+  switch (n) {
+    case 0: return 1.0;
+    case 1: return b;
+    case 2: return b2;
+    case 3: return b2 * b;
+    case 4: return b2 * b2;
+    case 5: return b2 * b2 * b;
+    case 6: return b2 * b2 * b2;
+    case 7: return b2 * b2 * b2 * b;
+    default: {
+      double r = b2 * b2 * b2 * b2;
+      for (int i = 8; i < n; ++i) r *= b;
+      return r;
+    }
   }
-  return r;
 }
 
 double sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
@@ -39,9 +50,10 @@ double root_nonnegative(double a, int q) {
   // Signed arithmetic on (bits − one) keeps numbers below 1 right.
   double y = std::bit_cast<double>(static_cast<std::uint64_t>(
       static_cast<std::int64_t>(one) + (static_cast<std::int64_t>(bits) - static_cast<std::int64_t>(one)) / q));
+  const double qm1 = q - 1, qp1 = q + 1;
   for (int i = 0; i < 3; ++i) {
     const double yq = ipow(y, q);
-    y *= ((q - 1) * yq + (q + 1) * a) / ((q + 1) * yq + (q - 1) * a);
+    y *= (qm1 * yq + qp1 * a) / (qp1 * yq + qm1 * a);
   }
   return y;
 }
