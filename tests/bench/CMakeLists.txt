@@ -2,3 +2,11 @@
 add_executable(bench_flight bench_flight.cpp)
 target_link_libraries(bench_flight PRIVATE sunfleet_warnings sunfleet::flight sunfleet::tune benchmark::benchmark)
 target_compile_definitions(bench_flight PRIVATE SUNFLEET_SHARE_DIR="${SUNFLEET_SHARE_DIR}")
+add_executable(bench_field bench_field.cpp)
+target_link_libraries(bench_field PRIVATE sunfleet_warnings sunfleet::field benchmark::benchmark)
+
+# DDS latency, station ingest and camera frames; compares the DDS layer with raw Fast DDS, the
+# one program besides common/dds allowed to use Fast DDS directly (as the baseline).
+add_executable(bench_dds bench_dds.cpp)
+target_link_libraries(bench_dds PRIVATE sunfleet_warnings sunfleet::dds sunfleet::station sunfleet::process
+  benchmark::benchmark)

@@ -137,6 +137,11 @@ WaypointPath::WaypointPath(std::vector<Waypoint> waypoints, const MotionLimits& 
       throw std::invalid_argument(name + " hold must not be negative, got " +
                                   std::to_string(waypoints_[i].hold));
     }
+    require_finite(waypoints_[i].max_speed, name + " max_speed");
+    if (waypoints_[i].max_speed < 0.0) {
+      throw std::invalid_argument(name + " max_speed must not be negative, got " +
+                                  std::to_string(waypoints_[i].max_speed));
+    }
   }
 
   const std::size_t segments = waypoints_.size() - 1;
@@ -148,7 +153,9 @@ WaypointPath::WaypointPath(std::vector<Waypoint> waypoints, const MotionLimits& 
   for (std::size_t i = 0; i < segments; ++i) {
     const double d = (waypoints_[i + 1].position - waypoints_[i].position).norm();
     const double dyaw = wrap_angle(waypoints_[i + 1].yaw - yaw_[i]);
-    const double T = std::max({kPeakFirstDerivative * d / limits.max_speed,
+    const double cap = waypoints_[i + 1].max_speed;
+    const double speed = cap > 0.0 ? std::min(cap, limits.max_speed) : limits.max_speed;
+    const double T = std::max({kPeakFirstDerivative * d / speed,
                                std::sqrt(kPeakSecondDerivative * d / limits.max_acceleration),
                                kPeakFirstDerivative * std::abs(dyaw) / limits.max_yaw_rate,
                                kMinSegmentTime});
@@ -185,6 +192,36 @@ double WaypointPath::arrival_time(std::size_t i) const {
                                 std::to_string(waypoints_.size()));
   }
   return i == 0 ? 0.0 : start_[i - 1] + duration_[i - 1];
+}
+
+Brake::Brake(const Reference& from, const MotionLimits& limits) : from_(from) {
+  require_finite(from.position, "Brake position");
+  require_finite(from.velocity, "Brake velocity");
+  require_finite(from.yaw, "Brake yaw");
+  require_finite(from.yaw_rate, "Brake yaw_rate");
+  require_positive(limits.max_acceleration, "Brake max_acceleration");
+  require_positive(limits.max_yaw_rate, "Brake max_yaw_rate");
+  // Velocity v0 (1 − s(τ)) decelerates at most 15/8 |v0| / T.
+  duration_ = std::max({kPeakFirstDerivative * from.velocity.norm() / limits.max_acceleration,
+                        kPeakFirstDerivative * std::abs(from.yaw_rate) / limits.max_yaw_rate,
+                        kMinSegmentTime});
+}
+
+Reference Brake::at(double t) const {
+  const double T = duration_;
+  const double tau = std::max(t, 0.0) / T;
+  const Quintic q = quintic(tau);
+  // Position is the integral of v0 (1 − s): v0 T (τ − ∫s), which is v0 T / 2 once stopped;
+  // `coast` is that as seconds at the initial velocity.
+  const double coast = T * (std::min(tau, 1.0) - std::min(q.integral, 0.5));
+  Reference r;
+  r.position = from_.position + coast * from_.velocity;
+  r.velocity = (1.0 - q.s) * from_.velocity;
+  r.acceleration = -q.ds / T * from_.velocity;
+  r.yaw = from_.yaw + coast * from_.yaw_rate;
+  r.yaw_rate = (1.0 - q.s) * from_.yaw_rate;
+  r.yaw_acceleration = -q.ds / T * from_.yaw_rate;
+  return r;
 }
 
 std::shared_ptr<const WaypointPath> inspection_sweep() {

@@ -111,13 +111,13 @@ Child::Child(const std::filesystem::path& program, SpawnOptions options) : progr
 
   const Fd stdin_fd(::open("/dev/null", O_RDONLY | O_CLOEXEC));
   if (stdin_fd.get() < 0) throw std::runtime_error("cannot open /dev/null: " + error_text(errno));
-  Fd log_fd;
-  if (!options.log_file.empty()) {
-    log_fd = Fd(::open(options.log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-    if (log_fd.get() < 0) {
-      throw std::runtime_error("cannot create the log file " + options.log_file.string() +
-                               " for " + program.string() + ": " + error_text(errno));
-    }
+  const bool logged = !options.log_file.empty();
+  const Fd log_fd(
+      logged ? ::open(options.log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644)
+             : -1);
+  if (logged && log_fd.get() < 0) {
+    throw std::runtime_error("cannot create the log file " + options.log_file.string() + " for " +
+                             program.string() + ": " + error_text(errno));
   }
   int pipe_fds[2];
   if (::pipe2(pipe_fds, O_CLOEXEC) != 0) {
@@ -128,7 +128,8 @@ Child::Child(const std::filesystem::path& program, SpawnOptions options) : progr
 
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("cannot start " + program.string() + ": fork: " + error_text(errno));
+  if (pid < 0)
+    throw std::runtime_error("cannot start " + program.string() + ": fork: " + error_text(errno));
   if (pid == 0) {
     exec_child(argv_text.front().c_str(), argv.data(), envp.data(), parent, stdin_fd.get(),
                log_fd.get(), error_write.get());
@@ -225,7 +226,9 @@ ExitStatus Child::reap_blocking() {
 std::filesystem::path sibling_program(std::string_view name) {
   std::error_code error;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (error) throw std::runtime_error("cannot locate the running program (/proc/self/exe): " + error.message());
+  if (error)
+    throw std::runtime_error("cannot locate the running program (/proc/self/exe): " +
+                             error.message());
   auto path = self.parent_path() / name;
   if (!std::filesystem::exists(path)) {
     throw std::runtime_error(path.string() + ": program not found next to " + self.string());

@@ -69,6 +69,9 @@ struct Waypoint {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< m
   double yaw = 0.0;                                     ///< rad
   double hold = 0.0;  ///< time to hover at the waypoint once reached, s
+  /// Cap on the speed of the segment towards this waypoint, m/s; 0 leaves it to
+  /// MotionLimits::max_speed, a larger value than that is capped by it.
+  double max_speed = 0.0;
 };
 
 struct MotionLimits {
@@ -99,6 +102,23 @@ class WaypointPath final : public Trajectory {
   std::vector<double> start_;     ///< start time of segment i (to waypoint i+1), s
   std::vector<double> duration_;  ///< motion time of segment i, s (hold comes after)
   std::vector<double> yaw_;       ///< continuous yaw at waypoint i, rad
+};
+
+/// Brings a moving reference to rest without a jump: from `from` (position, velocity, yaw,
+/// yaw rate) the velocity and yaw rate fall to zero along the quintic, in the shortest time
+/// for which the deceleration stays within `limits.max_acceleration` and the yaw-rate decay
+/// within `limits.max_yaw_rate` per second. It stops `velocity · duration() / 2` further on.
+/// `from`'s acceleration is not carried over: the reference acceleration may step, its
+/// velocity and position never do.
+class Brake final : public Trajectory {
+ public:
+  Brake(const Reference& from, const MotionLimits& limits);
+  Reference at(double t) const override;
+  double duration() const override { return duration_; }
+
+ private:
+  Reference from_;
+  double duration_;
 };
 
 /// The inspection sweep that `sunfleet-tune compare` and the tuning cost fly by default:

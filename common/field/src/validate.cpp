@@ -1,0 +1,236 @@
+// validate(Field): the rules a field must follow to be flown.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include "checks.hpp"
+#include "sunfleet/field/field.hpp"
+#include "sunfleet/field/grid.hpp"
+#include "sunfleet/field/polygon.hpp"
+#include "text.hpp"
+
+namespace sunfleet::field {
+
+namespace {
+
+/// Most panels a row may have.
+constexpr int kMaxPanels = 100000;
+/// Smallest common area (m²) that counts as rows overlapping: less is rounding of touching rows.
+constexpr double kMinOverlapArea = 1e-6;
+
+struct Interval {
+  double lo;
+  bool lo_closed;
+  double hi;
+  bool hi_closed;
+  std::string_view unit;
+
+  bool holds(double x) const {
+    return (lo_closed ? x >= lo : x > lo) && (hi_closed ? x <= hi : x < hi);
+  }
+  std::string describe() const {
+    std::ostringstream out;
+    out << (lo_closed ? '[' : '(') << lo << ", " << hi << (hi_closed ? ']' : ')') << ' ' << unit;
+    return out.str();
+  }
+};
+
+void check(std::vector<std::string>& out, const std::string& key, double value,
+           const Interval& allowed) {
+  if (!allowed.holds(value)) {
+    out.push_back(key + " must be in " + allowed.describe() + ", got " + text::num(value));
+  }
+}
+
+std::string pair(const Eigen::Vector2d& p) {
+  std::ostringstream out;
+  out << '[' << p.x() << ", " << p.y() << ']';
+  return out.str();
+}
+
+void append(std::vector<std::string>& out, std::vector<std::string> more) {
+  out.insert(out.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+}
+
+/// Reports each run of neighbouring panels of a row for which `bad(index)` holds, as
+/// "panel R03-P17 lies <where>" or "panels R03-P17 to R03-P24 lie <where>".
+template <typename Bad>
+void report_runs(std::vector<std::string>& out, const Row& row, int row_number, Bad&& bad,
+                 const std::string& where) {
+  for (int k = 1; k <= row.panels; ++k) {
+    if (!bad(k)) continue;
+    int end = k;
+    while (end < row.panels && bad(end + 1)) ++end;
+    const std::string first = to_string(PanelId{row_number, k});
+    out.push_back(end == k ? "panel " + first + " lies " + where
+                           : "panels " + first + " to " + to_string(PanelId{row_number, end}) +
+                                 " lie " + where);
+    k = end;
+  }
+}
+
+void check_overlaps(std::vector<std::string>& out, const Field& field,
+                    const std::vector<std::size_t>& rows) {
+  std::vector<Polygon> footprints;
+  std::vector<Eigen::AlignedBox2d> boxes;
+  for (const std::size_t i : rows) {
+    footprints.push_back(row_footprint(field.rows[i]));
+    Eigen::AlignedBox2d box;
+    for (const auto& p : footprints.back()) box.extend(p);
+    boxes.push_back(box);
+  }
+  auto pairs = BoxGrid(std::move(boxes)).overlapping_pairs();
+  std::sort(pairs.begin(), pairs.end());
+  for (const auto& [a, b] : pairs) {
+    const Polygon common = intersect_convex(footprints[a], footprints[b]);
+    if (common.empty() || std::abs(signed_area(common)) <= kMinOverlapArea) continue;
+    out.push_back("rows " + row_name(static_cast<int>(rows[a]) + 1) + " and " +
+                  row_name(static_cast<int>(rows[b]) + 1) + " overlap at " +
+                  text::point(centroid(common)));
+  }
+}
+
+void check_home(std::vector<std::string>& out, const Field& field, bool fence_ok,
+                const std::vector<bool>& zone_ok, const std::vector<std::size_t>& rows) {
+  const Eigen::Vector3d& home = field.home;
+  if (!home.allFinite()) {
+    out.push_back("home must be finite, got [" + text::num(home.x()) + ", " + text::num(home.y()) +
+                  ", " + text::num(home.z()) + "]");
+    return;
+  }
+  check(out, "home z", home.z(), {0.0, true, 100.0, true, "m"});
+  const Eigen::Vector2d xy = home.head<2>();
+  const std::string where = "home " + text::point(xy);
+  if (fence_ok && !contains(field.geofence, xy))
+    out.push_back(where + " lies outside the geofence");
+  for (std::size_t z = 0; z < field.no_fly_zones.size(); ++z) {
+    if (zone_ok[z] && contains_strictly(field.no_fly_zones[z], xy)) {
+      out.push_back(where + " lies in no_fly_zones[" + std::to_string(z) + "]");
+    }
+  }
+  for (const std::size_t i : rows) {
+    if (contains_strictly(row_footprint(field.rows[i]), xy)) {
+      out.push_back(where + " lies under row " + row_name(static_cast<int>(i) + 1));
+    }
+  }
+}
+
+void check_panel_areas(std::vector<std::string>& out, const Field& field, bool fence_ok,
+                       const std::vector<bool>& zone_ok, const std::vector<std::size_t>& rows) {
+  for (const std::size_t i : rows) {
+    const Row& row = field.rows[i];
+    const int number = static_cast<int>(i) + 1;
+    const Polygon whole = row_footprint(row);
+    const auto footprint = [&](int k) { return make_panel(row, number, k).footprint(); };
+    // Whole rows first: only a row that crosses a boundary needs its panels looked at.
+    if (fence_ok && !lies_within(whole, field.geofence)) {
+      report_runs(
+          out, row, number, [&](int k) { return !lies_within(footprint(k), field.geofence); },
+          "outside the geofence");
+    }
+    for (std::size_t z = 0; z < field.no_fly_zones.size(); ++z) {
+      const Polygon& zone = field.no_fly_zones[z];
+      if (!zone_ok[z] || !interiors_meet(whole, zone)) continue;
+      report_runs(
+          out, row, number, [&](int k) { return interiors_meet(footprint(k), zone); },
+          "in no_fly_zones[" + std::to_string(z) + "]");
+    }
+  }
+}
+
+void check_altitudes(std::vector<std::string>& out, const Field& field,
+                     const std::vector<std::size_t>& rows) {
+  const AltitudeLimits& limits = field.altitude_limits;
+  const std::size_t before = out.size();
+  check(out, "altitude_limits.min", limits.min, {0.0, true, 1000.0, true, "m"});
+  check(out, "altitude_limits.max", limits.max, {0.0, false, 1000.0, true, "m"});
+  if (out.size() != before) return;
+  if (limits.max <= limits.min) {
+    out.push_back("altitude_limits.max (" + text::num(limits.max) +
+                  " m) must be above altitude_limits.min (" + text::num(limits.min) + " m)");
+  }
+  double top = -std::numeric_limits<double>::infinity();
+  std::size_t highest = 0;
+  for (const std::size_t i : rows) {
+    if (const double z = row_bounds(field.rows[i]).max().z(); z > top) {
+      top = z;
+      highest = i;
+    }
+  }
+  if (top >= limits.max) {
+    out.push_back("altitude_limits.max (" + text::num(limits.max) +
+                  " m) must be above the highest panel edge (" + text::num(top) + " m, row " +
+                  row_name(static_cast<int>(highest) + 1) + ")");
+  }
+}
+
+}  // namespace
+
+namespace checks {
+
+std::vector<std::string> row_numbers(const Row& row, std::size_t i) {
+  std::vector<std::string> out;
+  const std::string row_key = "rows[" + std::to_string(i) + "].";
+  const std::string which = " (row " + row_name(static_cast<int>(i) + 1) + ")";
+  const auto key = [&](std::string_view name) { return row_key + std::string(name) + which; };
+  if (!row.origin.allFinite()) {
+    out.push_back(key("origin") + " must be finite, got " + pair(row.origin));
+  }
+  if (!std::isfinite(row.direction)) {
+    out.push_back(key("direction") + " must be finite, got " + text::num(row.direction));
+  }
+  if (row.panels < 1 || row.panels > kMaxPanels) {
+    out.push_back(key("panels") + " must be in [1, " + std::to_string(kMaxPanels) + "], got " +
+                  std::to_string(row.panels));
+  }
+  check(out, key("panel_width"), row.panel_width, {0.0, false, 10.0, true, "m"});
+  check(out, key("panel_length"), row.panel_length, {0.0, false, 10.0, true, "m"});
+  // Steeper than 1.2 rad (69°) the footprint thins to nothing and no camera above sees the face.
+  check(out, key("tilt"), row.tilt, {0.0, true, 1.2, true, "rad"});
+  check(out, key("gap"), row.gap, {0.0, true, 10.0, true, "m"});
+  check(out, key("height"), row.height, {0.0, true, 20.0, true, "m"});
+  return out;
+}
+
+}  // namespace checks
+
+std::vector<std::string> validate(const Field& field) {
+  std::vector<std::string> out;
+  if (field.wgs84_origin) {
+    check(out, "wgs84_origin.lat", field.wgs84_origin->lat, {-90.0, true, 90.0, true, "deg"});
+    check(out, "wgs84_origin.lon", field.wgs84_origin->lon, {-180.0, true, 180.0, true, "deg"});
+    check(out, "wgs84_origin.alt", field.wgs84_origin->alt, {-500.0, true, 10000.0, true, "m"});
+  }
+
+  auto fence_problems = shape_problems(field.geofence, "geofence");
+  const bool fence_ok = fence_problems.empty();
+  append(out, std::move(fence_problems));
+  std::vector<bool> zone_ok;
+  for (std::size_t z = 0; z < field.no_fly_zones.size(); ++z) {
+    auto problems =
+        shape_problems(field.no_fly_zones[z], "no_fly_zones[" + std::to_string(z) + "]");
+    zone_ok.push_back(problems.empty());
+    append(out, std::move(problems));
+  }
+
+  if (field.rows.empty()) out.push_back("the field has no rows");
+  // Rows with bad numbers are reported once, here, and left out of the geometric checks.
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < field.rows.size(); ++i) {
+    auto problems = checks::row_numbers(field.rows[i], i);
+    if (problems.empty()) rows.push_back(i);
+    append(out, std::move(problems));
+  }
+
+  check_home(out, field, fence_ok, zone_ok, rows);
+  check_altitudes(out, field, rows);
+  check_overlaps(out, field, rows);
+  check_panel_areas(out, field, fence_ok, zone_ok, rows);
+  return out;
+}
+
+}  // namespace sunfleet::field

@@ -1,0 +1,272 @@
+// sunfleet-station: the headless station. Sees the fleet on a DDS domain, hands plans from
+// waypoint files to vehicles, commands them and follows their missions.
+#include <chrono>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include <sunfleet/dds/participant.hpp>
+#include <sunfleet/station/station_node.hpp>
+
+#include "output.hpp"
+
+namespace {
+
+using namespace sunfleet::station;
+using namespace std::chrono_literals;
+
+namespace exit_code {
+constexpr int ok = 0;
+constexpr int failure = 1;
+constexpr int usage = 2;
+constexpr int not_seen = 3;
+constexpr int rejected = 4;
+constexpr int no_answer = 5;
+constexpr int lost = 6;
+constexpr int timed_out = 7;
+}  // namespace exit_code
+
+constexpr const char* exit_codes_help =
+    "Exit codes:\n"
+    "  0  done\n"
+    "  1  the station could not run (DDS failure)\n"
+    "  2  bad arguments or a bad file (waypoint file, QoS file)\n"
+    "  3  the vehicle (any vehicle, for status and --all) was not seen\n"
+    "  4  the vehicle rejected the plan (the reason is printed)\n"
+    "  5  the vehicle did not answer the plan\n"
+    "  6  the vehicle was lost while it was followed\n"
+    "  7  the mission did not finish within --timeout\n"
+    "Output: readable lines on stdout, or one JSON object a line with --json; logs on stderr.\n";
+
+/// Commands are volatile and the DDS layer cannot wait for their acknowledgement: a process that
+/// wrote one stays this long so that a lost packet is repaired before it exits.
+constexpr auto delivery_grace = 1s;
+
+struct Common {
+  int domain = 0;
+  bool json = false;
+};
+
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+/// Waits until `vehicle_id` is online or `deadline` passes, showing its events when `out` is
+/// given.
+bool wait_for_vehicle(StationNode& node, const std::string& vehicle_id, TimePoint deadline,
+                      const app::Output* out) {
+  for (;;) {
+    for (const FleetEvent& e : node.fleet().wait_events(100ms)) {
+      if (out && e.vehicle_id == vehicle_id) out->event(e);
+    }
+    const auto v = node.fleet().find(vehicle_id);
+    if (v && v->link == Link::online) return true;
+    if (Clock::now() >= deadline) return false;
+  }
+}
+
+int status(const Common& common, double wait_s) {
+  const app::Output out(common.json);
+  StationNode node({.domain = common.domain});
+  std::this_thread::sleep_for(seconds(wait_s));
+  const auto fleet = node.fleet().snapshot();
+  const TimePoint now = Clock::now();
+  for (const VehicleStatus& v : fleet) out.vehicle(v, now);
+  if (fleet.empty()) {
+    out.result("no vehicle", "none seen on domain " + std::to_string(common.domain),
+               exit_code::not_seen);
+    return exit_code::not_seen;
+  }
+  return exit_code::ok;
+}
+
+struct FlyOptions {
+  std::string plan_file;
+  std::string vehicle;
+  bool takeoff = false;
+  /// Commanded once the plan is flown (the vehicle holds at its last waypoint otherwise).
+  std::string then;
+  bool wait_landed = false;
+  double timeout_s = 600.0;
+  double ack_timeout_s = 2.0;
+  int attempts = 3;
+};
+
+int fly(const Common& common, const FlyOptions& o) {
+  const app::Output out(common.json);
+  const Plan plan = load_plan(o.plan_file);
+
+  const TimePoint deadline = Clock::now() + seconds(o.timeout_s);
+  StationNode node(
+      {.domain = common.domain,
+       .dispatch = {.ack_timeout = std::chrono::duration_cast<std::chrono::milliseconds>(
+                        seconds(o.ack_timeout_s)),
+                    .attempts = o.attempts}});
+  if (!wait_for_vehicle(node, o.vehicle, deadline, &out)) {
+    out.result("not seen", o.vehicle + " not seen on domain " + std::to_string(common.domain),
+               exit_code::not_seen);
+    return exit_code::not_seen;
+  }
+  const DispatchResult answer = node.dispatch(o.vehicle, plan);
+  out.dispatch(answer);
+  if (answer.outcome == DispatchOutcome::rejected) {
+    out.result("rejected", answer.reason, exit_code::rejected);
+    return exit_code::rejected;
+  }
+  if (answer.outcome == DispatchOutcome::timed_out) {
+    out.result("no answer", o.vehicle + " did not answer plan " + plan.plan_id,
+               exit_code::no_answer);
+    return exit_code::no_answer;
+  }
+  if (o.takeoff) out.command(node.command(o.vehicle, CommandKind::takeoff));
+
+  bool plan_done = false;
+  for (;;) {
+    for (const FleetEvent& e : node.fleet().wait_events(100ms)) {
+      if (e.vehicle_id == o.vehicle) out.event(e);
+    }
+    const auto v = node.fleet().find(o.vehicle);
+    if (!v || v->link == Link::lost) {
+      out.result("lost", v ? v->lost_reason : o.vehicle + " vanished", exit_code::lost);
+      return exit_code::lost;
+    }
+    if (!plan_done && v->progress.plan_id == plan.plan_id && v->progress.complete) {
+      plan_done = true;
+      if (!o.then.empty()) out.command(node.command(o.vehicle, parse_command_kind(o.then)));
+    }
+    if (plan_done && (!o.wait_landed || v->telemetry.state == FlightState::landed)) {
+      out.result("done", "plan " + plan.plan_id + (o.wait_landed ? " flown, landed" : " flown"),
+                 exit_code::ok);
+      if (!o.then.empty() && !o.wait_landed) std::this_thread::sleep_for(delivery_grace);
+      return exit_code::ok;
+    }
+    if (Clock::now() >= deadline) {
+      out.result("timed out",
+                 "plan " + plan.plan_id + (plan_done ? " flown, not landed" : " not finished"),
+                 exit_code::timed_out);
+      return exit_code::timed_out;
+    }
+  }
+}
+
+struct CommandOptions {
+  std::string kind;
+  std::string vehicle;
+  bool all = false;
+  std::optional<double> wait_s;
+};
+
+int command(const Common& common, const CommandOptions& o) {
+  const app::Output out(common.json);
+  const CommandKind kind = parse_command_kind(o.kind);
+  StationNode node({.domain = common.domain});
+  std::vector<Command> sent;
+  if (o.all) {
+    std::this_thread::sleep_for(seconds(o.wait_s.value_or(2.0)));
+    node.wait_for_endpoints(2s);
+    sent = node.command_all(kind);
+  } else if (wait_for_vehicle(node, o.vehicle, Clock::now() + seconds(o.wait_s.value_or(5.0)),
+                              nullptr)) {
+    node.wait_for_endpoints(2s);
+    sent.push_back(node.command(o.vehicle, kind));
+  }
+  if (sent.empty()) {
+    out.result("not seen",
+               (o.all ? std::string("no vehicle seen") : o.vehicle + " not seen") + " on domain " +
+                   std::to_string(common.domain),
+               exit_code::not_seen);
+    return exit_code::not_seen;
+  }
+  for (const Command& c : sent) out.command(c);
+  std::this_thread::sleep_for(delivery_grace);
+  return exit_code::ok;
+}
+
+int run(int argc, char** argv) {
+  CLI::App cli{"sunfleet-station: the headless ground station of a sunfleet fleet"};
+  cli.footer(exit_codes_help);
+  cli.require_subcommand(1);
+  Common common;
+  common.domain = sunfleet::dds_io::domain_from_env_or(0);
+  const auto add_common = [&](CLI::App* sub) {
+    sub->add_option("--domain", common.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
+        ->check(CLI::Range(0, sunfleet::dds_io::max_domain));
+    sub->add_flag("--json", common.json, "one JSON object a line instead of readable lines");
+  };
+
+  double status_wait_s = 2.0;
+  auto* status_cmd = cli.add_subcommand(
+      "status", "list the vehicles seen (id, state, battery, position, last seen)");
+  add_common(status_cmd);
+  status_cmd->add_option("--wait", status_wait_s, "seconds to listen before listing")
+      ->check(CLI::NonNegativeNumber);
+
+  FlyOptions fly_options;
+  auto* fly_cmd =
+      cli.add_subcommand("fly", "send a waypoint file to a vehicle and follow the mission");
+  add_common(fly_cmd);
+  fly_cmd->add_option("--plan", fly_options.plan_file, "waypoint file (JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  fly_cmd->add_option("--vehicle", fly_options.vehicle, "vehicle id")->required();
+  fly_cmd->add_flag("--takeoff", fly_options.takeoff, "command takeoff once the plan is accepted");
+  fly_cmd
+      ->add_option("--then", fly_options.then,
+                   "command once the plan is flown: land or return_home")
+      ->check(CLI::IsMember({"land", "return_home", "return-home"}));
+  fly_cmd->add_flag("--wait-landed", fly_options.wait_landed,
+                    "after the plan, wait until the vehicle has landed");
+  fly_cmd->add_option("--timeout", fly_options.timeout_s, "seconds for the whole mission")
+      ->check(CLI::PositiveNumber);
+  fly_cmd
+      ->add_option("--ack-timeout", fly_options.ack_timeout_s,
+                   "seconds to wait for the plan's answer")
+      ->check(CLI::PositiveNumber);
+  fly_cmd->add_option("--attempts", fly_options.attempts, "writes of the plan before giving up")
+      ->check(CLI::Range(1, 100));
+
+  CommandOptions command_options;
+  auto* command_cmd = cli.add_subcommand("command", "command one vehicle or all");
+  add_common(command_cmd);
+  command_cmd
+      ->add_option("kind", command_options.kind,
+                   "takeoff, land, return_home, pause, resume or abort")
+      ->required();
+  auto* vehicle_opt = command_cmd->add_option("--vehicle", command_options.vehicle, "vehicle id");
+  auto* all_opt = command_cmd->add_flag("--all", command_options.all, "every vehicle seen");
+  vehicle_opt->excludes(all_opt);
+  command_cmd
+      ->add_option("--wait", command_options.wait_s,
+                   "seconds to look for the vehicle (default 5), or to listen for all (default 2)")
+      ->check(CLI::NonNegativeNumber);
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? exit_code::ok : exit_code::usage;
+  }
+  if (command_cmd->parsed() && command_options.vehicle.empty() && !command_options.all) {
+    std::cerr << "sunfleet-station command: give --vehicle ID or --all\n";
+    return exit_code::usage;
+  }
+  if (status_cmd->parsed()) return status(common, status_wait_s);
+  if (fly_cmd->parsed()) return fly(common, fly_options);
+  return command(common, command_options);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "sunfleet-station: " << e.what() << '\n';
+    return exit_code::usage;
+  } catch (const std::exception& e) {
+    std::cerr << "sunfleet-station: " << e.what() << '\n';
+    return exit_code::failure;
+  }
+}

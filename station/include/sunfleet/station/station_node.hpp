@@ -1,0 +1,67 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <sunfleet/station/commands.hpp>
+#include <sunfleet/station/dispatcher.hpp>
+#include <sunfleet/station/fleet.hpp>
+#include <sunfleet/station/plan.hpp>
+
+namespace sunfleet::station {
+
+struct StationConfig {
+  /// DDS domain; the CLI takes it from --domain or SUNFLEET_DOMAIN.
+  int domain = 0;
+  /// Participant profile of the QoS file; empty: the localhost default.
+  std::string profile{};
+  RegistryConfig registry{};
+  DispatchPolicy dispatch{};
+  /// How often stale vehicles are looked for.
+  std::chrono::milliseconds housekeeping_period{100};
+  /// The first command_seq of each vehicle; 0: first_sequence_at(now).
+  std::uint64_t first_command_seq = 0;
+};
+
+/// The station on DDS: the thin shell that feeds the fleet registry from the Telemetry topic
+/// (samples and the end of each vehicle's stream), writes MissionPlan and Command samples and
+/// hands MissionAck samples to the dispatcher. The only part of the station that knows DDS.
+/// Thread-safe; not movable (DDS callbacks hold on to it).
+class StationNode {
+ public:
+  /// Throws what dds_io::Participant throws for a bad domain, profile or QoS file.
+  explicit StationNode(StationConfig config = {});
+  ~StationNode();
+  StationNode(const StationNode&) = delete;
+  StationNode& operator=(const StationNode&) = delete;
+
+  FleetRegistry& fleet();
+  const FleetRegistry& fleet() const;
+
+  /// Writes `plan` for `vehicle_id` and blocks until the vehicle answers or the dispatch policy's
+  /// attempts have all timed out (at most attempts × ack_timeout, plus up to one ack_timeout
+  /// waiting for the DDS endpoints of the vehicles already seen to match). Throws
+  /// std::invalid_argument for empty ids or while a plan for that vehicle is being dispatched.
+  DispatchResult dispatch(const std::string& vehicle_id, const Plan& plan);
+
+  /// Writes one command to one vehicle; returns it with its sequence number.
+  Command command(const std::string& vehicle_id, CommandKind kind);
+  /// The command to every vehicle online now, in id order.
+  std::vector<Command> command_all(CommandKind kind);
+
+  /// Waits until the plan and command writers reach a reader, and the ack reader a writer, of
+  /// every vehicle online (counted: DDS does not say whose endpoint matched). Commands are not
+  /// kept for late readers: call this before commanding vehicles just discovered.
+  bool wait_for_endpoints(std::chrono::milliseconds timeout) const;
+
+  int domain() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sunfleet::station

@@ -1,0 +1,181 @@
+#include "sunfleet/station/fleet.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace sunfleet::station {
+
+std::string_view to_string(FlightState state) {
+  switch (state) {
+    case FlightState::idle: return "idle";
+    case FlightState::taking_off: return "taking_off";
+    case FlightState::flying_plan: return "flying_plan";
+    case FlightState::holding: return "holding";
+    case FlightState::returning_home: return "returning_home";
+    case FlightState::landing: return "landing";
+    case FlightState::landed: return "landed";
+    case FlightState::failsafe: return "failsafe";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Link link) { return link == Link::online ? "online" : "lost"; }
+
+std::string_view to_string(FleetEventKind kind) {
+  switch (kind) {
+    case FleetEventKind::discovered: return "discovered";
+    case FleetEventKind::state_changed: return "state_changed";
+    case FleetEventKind::progress: return "progress";
+    case FleetEventKind::lost: return "lost";
+    case FleetEventKind::reappeared: return "reappeared";
+  }
+  return "unknown";
+}
+
+FleetRegistry::FleetRegistry(RegistryConfig config) : config_(config) {
+  if (config_.stale_after.count() <= 0) {
+    throw std::invalid_argument("fleet registry: stale_after must be positive, got " +
+                                std::to_string(config_.stale_after.count()) + " ms");
+  }
+}
+
+void FleetRegistry::ingest(const Telemetry& sample, TimePoint now,
+                           std::optional<StreamKey> stream) {
+  if (sample.vehicle_id.empty()) {
+    throw std::invalid_argument("fleet registry: telemetry sample without a vehicle id");
+  }
+  bool changed = false;
+  {
+    const std::lock_guard lock(mutex_);
+    if (stream) streams_[*stream] = sample.vehicle_id;
+    // A record may exist without samples, made by set_plan() for a vehicle not heard yet.
+    Record& record = vehicles_[sample.vehicle_id];
+    VehicleStatus& status = record.status;
+    const bool is_new = status.samples == 0;
+    const bool was_lost = status.link == Link::lost;
+    const FlightState state_before = status.telemetry.state;
+    const bool progressed = status.telemetry.plan_id != sample.plan_id ||
+                            status.telemetry.waypoint_index != sample.waypoint_index;
+    const std::size_t queued = events_.size();
+
+    status.telemetry = sample;
+    status.last_seen = now;
+    ++status.samples;
+    if (is_new) status.first_seen = now;
+    status.link = Link::online;
+    status.lost_reason.clear();
+    update_progress(record);
+
+    if (is_new) {
+      push(FleetEventKind::discovered, record, now);
+    } else if (was_lost) {
+      push(FleetEventKind::reappeared, record, now);
+    }
+    if (!is_new && state_before != sample.state) {
+      push(FleetEventKind::state_changed, record, now, state_before);
+    }
+    if (!is_new && progressed) push(FleetEventKind::progress, record, now);
+    changed = events_.size() > queued;
+  }
+  if (changed) queued_.notify_all();
+}
+
+void FleetRegistry::stream_ended(const StreamKey& stream, std::string_view reason, TimePoint now) {
+  {
+    const std::lock_guard lock(mutex_);
+    const auto key = streams_.find(stream);
+    if (key == streams_.end()) return;
+    const auto it = vehicles_.find(key->second);
+    if (it == vehicles_.end() || it->second.status.link == Link::lost) return;
+    lose(it->second, std::string(reason), now);
+  }
+  queued_.notify_all();
+}
+
+void FleetRegistry::expire(TimePoint now) {
+  bool any = false;
+  {
+    const std::lock_guard lock(mutex_);
+    for (auto& [id, record] : vehicles_) {
+      const auto age = now - record.status.last_seen;
+      if (record.status.samples > 0 && record.status.link == Link::online &&
+          age > config_.stale_after) {
+        const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(age).count();
+        lose(record, "telemetry stale for " + std::to_string(ms) + " ms", now);
+        any = true;
+      }
+    }
+  }
+  if (any) queued_.notify_all();
+}
+
+void FleetRegistry::set_plan(const std::string& vehicle_id, const std::string& plan_id,
+                             std::size_t waypoints) {
+  const std::lock_guard lock(mutex_);
+  Record& record = vehicles_[vehicle_id];
+  record.plan_lengths[plan_id] = waypoints;
+  record.plan_started = false;
+  // A plan for a vehicle not heard yet leaves a record without samples; snapshot() skips it.
+  if (record.status.samples > 0) update_progress(record);
+}
+
+std::vector<VehicleStatus> FleetRegistry::snapshot() const {
+  const std::lock_guard lock(mutex_);
+  std::vector<VehicleStatus> all;
+  all.reserve(vehicles_.size());
+  for (const auto& [id, record] : vehicles_) {
+    if (record.status.samples > 0) all.push_back(record.status);
+  }
+  return all;
+}
+
+std::optional<VehicleStatus> FleetRegistry::find(const std::string& vehicle_id) const {
+  const std::lock_guard lock(mutex_);
+  const auto it = vehicles_.find(vehicle_id);
+  if (it == vehicles_.end() || it->second.status.samples == 0) return std::nullopt;
+  return it->second.status;
+}
+
+std::vector<FleetEvent> FleetRegistry::drain_events() {
+  const std::lock_guard lock(mutex_);
+  return std::exchange(events_, {});
+}
+
+std::vector<FleetEvent> FleetRegistry::wait_events(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  queued_.wait_for(lock, timeout, [&] { return !events_.empty(); });
+  return std::exchange(events_, {});
+}
+
+void FleetRegistry::lose(Record& record, std::string reason, TimePoint now) {
+  record.status.link = Link::lost;
+  record.status.lost_reason = reason;
+  push(FleetEventKind::lost, record, now, {}, std::move(reason));
+}
+
+void FleetRegistry::push(FleetEventKind kind, const Record& record, TimePoint now,
+                         std::optional<FlightState> previous, std::string reason) {
+  const VehicleStatus& status = record.status;
+  events_.push_back({.kind = kind,
+                     .vehicle_id = status.telemetry.vehicle_id,
+                     .at = now,
+                     .stamp_s = status.telemetry.stamp_s,
+                     .state = status.telemetry.state,
+                     .previous = previous,
+                     .progress = status.progress,
+                     .reason = std::move(reason)});
+}
+
+void FleetRegistry::update_progress(Record& record) {
+  const Telemetry& t = record.status.telemetry;
+  PlanProgress& p = record.status.progress;
+  p.plan_id = t.plan_id;
+  p.waypoint_index = t.waypoint_index;
+  const auto length = record.plan_lengths.find(t.plan_id);
+  p.total = length == record.plan_lengths.end() ? 0 : length->second;
+  const auto total = static_cast<int>(p.total);
+  if (t.waypoint_index >= 0 && t.waypoint_index < total) record.plan_started = true;
+  p.complete = record.plan_started && total > 0 && t.waypoint_index >= total;
+}
+
+}  // namespace sunfleet::station

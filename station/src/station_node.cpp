@@ -1,0 +1,255 @@
+#include "sunfleet/station/station_node.hpp"
+
+#include <condition_variable>
+#include <mutex>
+#include <stdexcept>
+#include <stop_token>
+#include <thread>
+
+#include <sunfleet/dds/participant.hpp>
+#include <sunfleet/log/log.hpp>
+
+namespace sunfleet::station {
+namespace {
+
+namespace sd = dds_io;
+
+FlightState from_msg(msg::FlightState state) {
+  switch (state) {
+    case msg::FLIGHT_STATE_IDLE: return FlightState::idle;
+    case msg::FLIGHT_STATE_TAKING_OFF: return FlightState::taking_off;
+    case msg::FLIGHT_STATE_FLYING_PLAN: return FlightState::flying_plan;
+    case msg::FLIGHT_STATE_HOLDING: return FlightState::holding;
+    case msg::FLIGHT_STATE_RETURNING_HOME: return FlightState::returning_home;
+    case msg::FLIGHT_STATE_LANDING: return FlightState::landing;
+    case msg::FLIGHT_STATE_LANDED: return FlightState::landed;
+    case msg::FLIGHT_STATE_FAILSAFE: return FlightState::failsafe;
+  }
+  throw std::runtime_error("telemetry: unknown flight state " +
+                           std::to_string(static_cast<int>(state)));
+}
+
+msg::CommandKind to_msg(CommandKind kind) {
+  switch (kind) {
+    case CommandKind::takeoff: return msg::COMMAND_KIND_TAKEOFF;
+    case CommandKind::land: return msg::COMMAND_KIND_LAND;
+    case CommandKind::return_home: return msg::COMMAND_KIND_RETURN_HOME;
+    case CommandKind::pause: return msg::COMMAND_KIND_PAUSE;
+    case CommandKind::resume: return msg::COMMAND_KIND_RESUME;
+    case CommandKind::abort: return msg::COMMAND_KIND_ABORT;
+  }
+  throw std::invalid_argument("command: unknown kind " + std::to_string(static_cast<int>(kind)));
+}
+
+Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+Telemetry from_msg(const msg::Telemetry& t) {
+  return {.vehicle_id = t.vehicle_id(),
+          .stamp_s = t.stamp_s(),
+          .state = from_msg(t.state()),
+          .position_m = vec(t.position_m()),
+          .velocity_mps = vec(t.velocity_mps()),
+          .attitude_rad = vec(t.attitude_rad()),
+          .battery_percent = t.battery_percent(),
+          .plan_id = t.plan_id(),
+          .waypoint_index = t.waypoint_index(),
+          .tracking_error_m = t.tracking_error_m()};
+}
+
+msg::MissionPlan to_msg(const std::string& vehicle_id, const Plan& plan, double stamp_s) {
+  msg::MissionPlan m;
+  m.vehicle_id(vehicle_id);
+  m.plan_id(plan.plan_id);
+  m.stamp_s(stamp_s);
+  for (const Waypoint& w : plan.waypoints) {
+    msg::Waypoint mw;
+    mw.position_m({w.position_m.x(), w.position_m.y(), w.position_m.z()});
+    mw.yaw_rad(w.yaw_rad);
+    mw.speed_mps(w.speed_mps);
+    mw.capture(w.capture);
+    mw.hold_s(w.hold_s);
+    m.waypoints().push_back(mw);
+  }
+  return m;
+}
+
+std::string ended_reason(sd::InstanceState state) {
+  return state == sd::InstanceState::disposed ? "left: it disposed its telemetry"
+                                              : "liveliness lost: no live telemetry writer";
+}
+
+}  // namespace
+
+struct StationNode::Impl {
+  explicit Impl(StationConfig c)
+      : config(std::move(c)),
+        registry(config.registry),
+        dispatcher(config.dispatch),
+        sequencer(config.first_command_seq != 0
+                      ? config.first_command_seq
+                      : first_sequence_at(std::chrono::system_clock::now())),
+        participant(sd::ParticipantConfig{
+            .domain = config.domain,
+            .profile = config.profile.empty() ? std::string(sd::default_profile) : config.profile,
+            .qos_file = {},
+            .name = "sunfleet-station",
+            .on_peer = {}}),
+        plans(participant.writer<msg::MissionPlan>()),
+        commands(participant.writer<msg::Command>()),
+        acks(participant.reader<msg::MissionAck>(
+            {.on_sample = [this](const msg::MissionAck& a, const sd::SampleInfo&) { on_ack(a); }})),
+        telemetry(participant.reader<msg::Telemetry>(
+            {.on_sample =
+                 [this](const msg::Telemetry& t, const sd::SampleInfo& info) {
+                   registry.ingest(from_msg(t), Clock::now(), info.instance);
+                 },
+             .on_instance_state =
+                 [this](const sd::SampleInfo& info) {
+                   registry.stream_ended(info.instance, ended_reason(info.instance_state),
+                                         Clock::now());
+                 },
+             .on_matched = {},
+             .on_liveliness_changed =
+                 [this](const sd::LivelinessEvent& e) {
+                   log->debug("telemetry writers: {} alive ({:+}), {} not alive ({:+})", e.alive,
+                              e.alive_change, e.not_alive, e.not_alive_change);
+                 },
+             .on_deadline_missed = {}})),
+        housekeeping([this](std::stop_token stop) { expire_until(stop); }) {}
+
+  void on_ack(const msg::MissionAck& a) {
+    const PlanAck ack{.vehicle_id = a.vehicle_id(),
+                      .plan_id = a.plan_id(),
+                      .accepted = a.accepted(),
+                      .reason = a.reason()};
+    bool answered = false;
+    {
+      const std::lock_guard lock(mutex);
+      answered = dispatcher.on_ack(ack, Clock::now());
+    }
+    if (answered) {
+      answer.notify_all();
+    } else {
+      log->debug("ack of {} for plan '{}' answers no pending dispatch", ack.vehicle_id,
+                 ack.plan_id);
+    }
+  }
+
+  void expire_until(const std::stop_token& stop) {
+    std::mutex sleep_mutex;
+    std::condition_variable_any wake;
+    std::unique_lock lock(sleep_mutex);
+    for (;;) {
+      wake.wait_for(lock, stop, config.housekeeping_period, [] { return false; });
+      if (stop.stop_requested()) return;
+      registry.expire(Clock::now());
+    }
+  }
+
+  /// The sim time to stamp an outgoing sample with: the vehicle's latest, 0 before any.
+  double stamp_for(const std::string& vehicle_id) const {
+    const auto status = registry.find(vehicle_id);
+    return status ? status->telemetry.stamp_s : 0.0;
+  }
+
+  StationConfig config;
+  std::shared_ptr<spdlog::logger> log = sunfleet::log::get("station");
+  FleetRegistry registry;
+  /// Guards dispatcher and sequencer; `answer` signals a finished dispatch.
+  std::mutex mutex;
+  std::condition_variable answer;
+  Dispatcher dispatcher;
+  CommandSequencer sequencer;
+  // DDS last, so that no callback outlives what it touches; the thread stops first.
+  sd::Participant participant;
+  sd::Writer<msg::MissionPlan> plans;
+  sd::Writer<msg::Command> commands;
+  sd::Reader<msg::MissionAck> acks;
+  sd::Reader<msg::Telemetry> telemetry;
+  std::jthread housekeeping;
+};
+
+StationNode::StationNode(StationConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {
+  impl_->log->info("station on domain {}", impl_->participant.domain());
+}
+
+StationNode::~StationNode() = default;
+
+FleetRegistry& StationNode::fleet() { return impl_->registry; }
+const FleetRegistry& StationNode::fleet() const { return impl_->registry; }
+int StationNode::domain() const { return impl_->participant.domain(); }
+
+DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& plan) {
+  Impl& s = *impl_;
+  wait_for_endpoints(s.config.dispatch.ack_timeout);
+  const msg::MissionPlan sample = to_msg(vehicle_id, plan, s.stamp_for(vehicle_id));
+
+  std::unique_lock lock(s.mutex);
+  s.dispatcher.begin(vehicle_id, plan, Clock::now());
+  try {
+    s.plans.write(sample);
+  } catch (...) {
+    s.dispatcher.cancel(vehicle_id);
+    throw;
+  }
+  s.log->info("plan '{}' ({} waypoints) sent to {}", plan.plan_id, plan.waypoints.size(),
+              vehicle_id);
+  for (;;) {
+    if (auto result = s.dispatcher.take_result(vehicle_id)) {
+      // Only a plan the vehicle took replaces the one whose progress the registry follows.
+      if (result->outcome == DispatchOutcome::accepted) {
+        s.registry.set_plan(vehicle_id, plan.plan_id, plan.waypoints.size());
+      }
+      s.log->info("plan '{}' for {}: {}{}{} after {} attempt(s)", result->plan_id, vehicle_id,
+                  to_string(result->outcome), result->reason.empty() ? "" : ": ", result->reason,
+                  result->attempts);
+      return *result;
+    }
+    // Another thread's dispatch may be due first: whoever wakes writes every overdue plan.
+    s.answer.wait_until(lock, s.dispatcher.next_deadline().value_or(Clock::now()));
+    for (const PlanWrite& retry : s.dispatcher.poll(Clock::now())) {
+      s.log->warn("no answer from {} to plan '{}': sending it again", retry.vehicle_id,
+                  retry.plan.plan_id);
+      s.plans.write(to_msg(retry.vehicle_id, retry.plan, s.stamp_for(retry.vehicle_id)));
+    }
+  }
+}
+
+Command StationNode::command(const std::string& vehicle_id, CommandKind kind) {
+  Impl& s = *impl_;
+  const std::lock_guard lock(s.mutex);
+  const Command c = s.sequencer.next(vehicle_id, kind);
+  msg::Command m;
+  m.vehicle_id(c.vehicle_id);
+  m.command_seq(c.seq);
+  m.stamp_s(s.stamp_for(vehicle_id));
+  m.kind(to_msg(kind));
+  s.commands.write(m);
+  s.log->info("command {} #{} sent to {}", to_string(kind), c.seq, vehicle_id);
+  return c;
+}
+
+std::vector<Command> StationNode::command_all(CommandKind kind) {
+  std::vector<Command> sent;
+  for (const VehicleStatus& v : impl_->registry.snapshot()) {
+    if (v.link == Link::online) sent.push_back(command(v.telemetry.vehicle_id, kind));
+  }
+  return sent;
+}
+
+bool StationNode::wait_for_endpoints(std::chrono::milliseconds timeout) const {
+  const Impl& s = *impl_;
+  const auto end = Clock::now() + timeout;
+  for (;;) {
+    int online = 0;
+    for (const VehicleStatus& v : s.registry.snapshot()) online += v.link == Link::online;
+    if (s.plans.matched_readers() >= online && s.commands.matched_readers() >= online &&
+        s.acks.matched_writers() >= online) {
+      return true;
+    }
+    if (Clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+}  // namespace sunfleet::station

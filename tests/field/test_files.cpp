@@ -1,0 +1,319 @@
+// Field and truth files: loading, saving, and a message naming every kind of problem.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "sunfleet/field/generate.hpp"
+#include "sunfleet/field/io.hpp"
+#include "sunfleet/field/truth.hpp"
+
+namespace sunfleet::field {
+namespace {
+
+using nlohmann::json;
+using ::testing::Contains;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+/// Two rows of six 1 m × 2 m panels tilted 0.5 rad, 0.1 m gaps, inside an L-shaped fence
+/// (x ≤ 12 above y = 8), a no-fly zone east of them.
+json base_field() {
+  return json::parse(R"({
+    "name": "test",
+    "wgs84_origin": {"lat": 31.95, "lon": 5.33, "alt": 140},
+    "home": [-3, -3],
+    "geofence": [[-5, -5], [30, -5], [30, 8], [12, 8], [12, 20], [-5, 20]],
+    "no_fly_zones": [[[20, 0], [25, 0], [25, 5], [20, 5]]],
+    "altitude_limits": {"min": 1, "max": 40},
+    "rows": [
+      {"origin": [0, 0], "direction": 0, "panels": 6, "panel_width": 1, "panel_length": 2,
+       "tilt": 0.5, "gap": 0.1, "height": 0.5},
+      {"origin": [0, 5], "direction": 0, "panels": 6, "panel_width": 1, "panel_length": 2,
+       "tilt": 0.5, "gap": 0.1, "height": 0.5}
+    ]
+  })");
+}
+
+json base_truth() {
+  return json::parse(R"({
+    "field": "test",
+    "anomalies": [
+      {"id": "a01", "class": "CRACK", "panel": "R01-P02", "position": [0.5, 1.0],
+       "size": [0.3, 0.04], "severity": 0.5},
+      {"id": "a02", "class": "HOT_SPOT", "panel": "R02-P06", "position": [0.2, 0.2],
+       "size": [0.1, 0.1], "severity": 0.9}
+    ]
+  })");
+}
+
+class Files : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("sunfleet-field-files-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    const auto file = dir_ / name;
+    std::ofstream(file, std::ios::binary) << text;
+    return file;
+  }
+  std::filesystem::path write(const std::string& name, const json& j) const {
+    return write(name, j.dump(2));
+  }
+  /// The problems of a field file, each with the file's prefix taken off (and checked).
+  std::vector<std::string> field_problems(const json& j) const {
+    return unprefixed(check_field_file(write("field.json", j)), "field.json");
+  }
+  std::vector<std::string> truth_problems(const json& j, const json& field = base_field()) const {
+    const Field f = field_from_json(field, "field.json");
+    return unprefixed(check_truth_file(write("truth.json", j), f), "truth.json");
+  }
+  std::vector<std::string> unprefixed(std::vector<std::string> problems,
+                                      const std::string& name) const {
+    const std::string prefix = (dir_ / name).string() + ": ";
+    for (std::string& p : problems) {
+      EXPECT_EQ(p.rfind(prefix, 0), 0u) << p;
+      p.erase(0, prefix.size());
+    }
+    return problems;
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(Files, TheBaseFilesLoadAndRoundTrip) {
+  EXPECT_THAT(field_problems(base_field()), ElementsAre());
+  EXPECT_THAT(truth_problems(base_truth()), ElementsAre());
+  const Field f = load_field(write("field.json", base_field()));
+  EXPECT_EQ(f.name, "test");
+  EXPECT_EQ(f.rows.size(), 2u);
+  EXPECT_EQ(f.geofence.size(), 6u);
+  EXPECT_EQ(f.home, Eigen::Vector3d(-3, -3, 0));
+  EXPECT_EQ(f.altitude_limits.max, 40.0);
+  save_field(dir_ / "again.json", f);
+  EXPECT_EQ(to_json(load_field(dir_ / "again.json")), to_json(f));
+  // What a vehicle reads of the file keeps its shape: [x, y] home, {min, max} limits.
+  EXPECT_EQ(to_json(f)["home"], json::parse("[-3.0, -3.0]"));
+  EXPECT_EQ(to_json(f)["altitude_limits"], json::parse(R"({"min": 1.0, "max": 40.0})"));
+
+  const Truth t = load_truth(write("truth.json", base_truth()), f);
+  ASSERT_EQ(t.anomalies.size(), 2u);
+  EXPECT_EQ(t.anomalies[0].anomaly_class, AnomalyClass::crack);
+  EXPECT_EQ(t.anomalies[1].panel, (PanelId{2, 6}));
+  save_truth(dir_ / "truth-again.json", t);
+  EXPECT_EQ(to_json(load_truth(dir_ / "truth-again.json", f)), to_json(t));
+
+  // Optional row keys default to 0; a home may stand on a pad.
+  json j = base_field();
+  for (const char* key : {"direction", "gap", "height"}) j["rows"][0].erase(key);
+  j["home"] = {-3, -3, 1.5};
+  const Field g = field_from_json(j, "field.json");
+  EXPECT_EQ(g.rows[0].gap, 0.0);
+  EXPECT_EQ(g.rows[0].height, 0.0);
+  EXPECT_EQ(g.home.z(), 1.5);
+  EXPECT_EQ(to_json(g)["home"].size(), 3u);
+}
+
+TEST_F(Files, OverlappingRowsAreNamedWithWhereTheyOverlap) {
+  json j = base_field();
+  j["rows"][1]["origin"] = {3, 1};
+  // Row 1 covers x 0..6.5, y 0..2 cos 0.5; row 2 from (3, 1): the common part's centre is
+  // (4.75, (1 + 1.755) / 2).
+  EXPECT_THAT(field_problems(j), ElementsAre("rows R01 and R02 overlap at (4.75, 1.38)"));
+}
+
+TEST_F(Files, PanelsOutsideTheConcaveFenceAreNamedAsARun) {
+  json j = base_field();
+  // Above y = 8 the fence ends at x = 12: from (7, 10) panel 5 spans x 11.4..12.4, panel 6
+  // 12.5..13.5.
+  j["rows"][1]["origin"] = {7, 10};
+  EXPECT_THAT(field_problems(j), ElementsAre("panels R02-P05 to R02-P06 lie outside the geofence"));
+  j["rows"][1]["origin"] = {6.5, 10};
+  EXPECT_THAT(field_problems(j), ElementsAre("panel R02-P06 lies outside the geofence"));
+}
+
+TEST_F(Files, PanelsInANoFlyZoneAndAMisplacedHomeAreNamed) {
+  json j = base_field();
+  j["no_fly_zones"][0] = json::parse("[[2, 0.5], [2.5, 0.5], [2.5, 1], [2, 1]]");
+  // x 2..2.5 takes the end of panel 2 (1.1..2.1) and the start of panel 3 (2.2..3.2).
+  EXPECT_THAT(field_problems(j), ElementsAre("panels R01-P02 to R01-P03 lie in no_fly_zones[0]"));
+  j = base_field();
+  j["home"] = {40, 40};
+  EXPECT_THAT(field_problems(j), ElementsAre("home (40.00, 40.00) lies outside the geofence"));
+  j["home"] = {2, 1};
+  EXPECT_THAT(field_problems(j), ElementsAre("home (2.00, 1.00) lies under row R01"));
+  j["home"] = {22, 2};
+  EXPECT_THAT(field_problems(j), ElementsAre("home (22.00, 2.00) lies in no_fly_zones[0]"));
+}
+
+TEST_F(Files, BadNumbersAreNamedWithTheirKeyAndAllowedRange) {
+  const auto with = [](const std::string& pointer, const json& value) {
+    json j = base_field();
+    j[json::json_pointer(pointer)] = value;
+    return j;
+  };
+  EXPECT_THAT(field_problems(with("/rows/1/tilt", 3)),
+              ElementsAre("rows[1].tilt (row R02) must be in [0, 1.2] rad, got 3"));
+  EXPECT_THAT(field_problems(with("/rows/0/panel_width", -1)),
+              ElementsAre("rows[0].panel_width (row R01) must be in (0, 10] m, got -1"));
+  EXPECT_THAT(field_problems(with("/rows/0/panels", 0)),
+              ElementsAre("rows[0].panels (row R01) must be in [1, 100000], got 0"));
+  EXPECT_THAT(field_problems(with("/rows/0/panels", 2.5)),
+              ElementsAre("rows[0].panels must be a whole number, got 2.5"));
+  EXPECT_THAT(field_problems(with("/rows/0/tilt", "steep")),
+              ElementsAre("rows[0].tilt must be a number, got \"steep\""));
+  EXPECT_THAT(field_problems(with("/rows/0/origin", json::parse("[1]"))),
+              ElementsAre("rows[0].origin must be a pair [a, b] of numbers, got [1]"));
+  EXPECT_THAT(field_problems(with("/wgs84_origin/lat", 95)),
+              ElementsAre("wgs84_origin.lat must be in [-90, 90] deg, got 95"));
+  EXPECT_THAT(field_problems(with("/altitude_limits/max", 0.5)),
+              ElementsAre("altitude_limits.max (0.5 m) must be above altitude_limits.min (1 m)",
+                          HasSubstr("altitude_limits.max (0.5 m) must be above the highest panel "
+                                    "edge (1.45885 m")));
+  EXPECT_THAT(field_problems(with("/geofence", json::parse("[[0, 0], [9, 9], [9, 0], [0, 9]]"))),
+              Contains("geofence is not simple: its edges from vertex 0 and from vertex 2 meet"));
+  // A number beyond a double does not parse.
+  std::string text = base_field().dump();
+  text.replace(text.find("140"), 3, "1e999");
+  const auto overflow = check_field_file(write("field.json", text));
+  ASSERT_EQ(overflow.size(), 1u);
+  EXPECT_THAT(overflow[0], HasSubstr("field.json: not valid JSON"));
+  EXPECT_THAT(overflow[0], HasSubstr("1e999"));
+}
+
+TEST_F(Files, UnknownAndMissingKeysAreNamed) {
+  json j = base_field();
+  j["rows"][0]["tlit"] = 0.5;
+  EXPECT_THAT(field_problems(j),
+              ElementsAre("unknown key \"tlit\" in rows[0] (known keys: origin, direction, panels, "
+                          "panel_width, panel_length, tilt, gap, height)"));
+  j = base_field();
+  j["geofense"] = j["geofence"];
+  j.erase("geofence");
+  EXPECT_THAT(field_problems(j), ElementsAre(HasSubstr("unknown key \"geofense\" in the top level"),
+                                             "the top level is missing the key \"geofence\""));
+  j = base_field();
+  j["rows"][1].erase("tilt");
+  EXPECT_THAT(field_problems(j), ElementsAre("rows[1] is missing the key \"tilt\""));
+  EXPECT_THAT(field_problems(json::parse("[1, 2]")),
+              ElementsAre("the top level must be an object {...}, got [1,2]"));
+}
+
+TEST_F(Files, ATruncatedOrMissingFileIsNamed) {
+  const std::string text = base_field().dump(2);
+  const auto truncated = write("field.json", text.substr(0, text.size() * 3 / 5));
+  const auto problems = check_field_file(truncated);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_THAT(problems[0], HasSubstr(truncated.string() + ": not valid JSON (the file ends early: "
+                                                          "truncated?)"));
+  EXPECT_THROW(load_field(truncated), std::invalid_argument);
+
+  const auto missing = dir_ / "nowhere.json";
+  EXPECT_THAT(check_field_file(missing),
+              ElementsAre(missing.string() + ": cannot open: No such file or directory"));
+  EXPECT_THROW(load_field(missing), std::runtime_error);
+  EXPECT_THAT(check_truth_file(missing, field_from_json(base_field(), "f")),
+              ElementsAre(HasSubstr("nowhere.json: cannot open")));
+}
+
+TEST_F(Files, AFileWithSeveralProblemsReportsEachOfThem) {
+  json j = base_field();
+  j["rows"][0]["tilt"] = 3;
+  j["rows"][1]["origin"] = {7, 10};
+  j["colour"] = "blue";
+  const auto problems = field_problems(j);
+  EXPECT_THAT(problems, ElementsAre(HasSubstr("unknown key \"colour\""),
+                                    "rows[0].tilt (row R01) must be in [0, 1.2] rad, got 3",
+                                    "panels R02-P05 to R02-P06 lie outside the geofence"));
+  // load_field throws them all, one a line, each naming the file.
+  const auto file = write("field.json", j);
+  try {
+    load_field(file);
+    FAIL() << "nothing thrown";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 2);
+    EXPECT_THAT(what, HasSubstr(file.string() + ": rows[0].tilt"));
+    EXPECT_THAT(what, HasSubstr("\n" + file.string() + ": panels R02-P05"));
+  }
+}
+
+TEST_F(Files, TruthProblemsAreNamedByAnomaly) {
+  const auto with = [](const std::string& pointer, const json& value) {
+    json j = base_truth();
+    j[json::json_pointer(pointer)] = value;
+    return j;
+  };
+  json j = with("/anomalies/0/panel", "R09-P02");
+  j["anomalies"][0]["id"] = "a12";
+  EXPECT_THAT(truth_problems(j),
+              ElementsAre("anomaly a12 refers to panel R09-P02 which does not exist (the field "
+                          "has 2 rows)"));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/panel", "R01-P40")),
+              ElementsAre("anomaly a01 refers to panel R01-P40 which does not exist (row R01 has "
+                          "6 panels)"));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/class", "SAND")),
+              ElementsAre("anomalies[0].class \"SAND\" is not an anomaly class (SOILING, CRACK, "
+                          "BIRD, HOT_SPOT, OTHER)"));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/panel", "R1-P2")),
+              ElementsAre("anomalies[0].panel \"R1-P2\" is not a panel id like R03-P17"));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/position", {0.95, 1.0})),
+              ElementsAre("anomaly a01 (0.3 x 0.04 m at u 0.95, v 1) reaches beyond panel R01-P02 "
+                          "(1 x 2 m)"));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/severity", 2)),
+              ElementsAre("anomaly a01 severity must be in [0, 1], got 2"));
+  EXPECT_THAT(truth_problems(with("/anomalies/1/id", "a01")),
+              ElementsAre("anomaly id \"a01\" is used twice (anomalies[0] and anomalies[1])"));
+  EXPECT_THAT(truth_problems(with("/field", "elsewhere")),
+              ElementsAre("the truth is for field \"elsewhere\", not for field \"test\""));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/shape", "round")),
+              ElementsAre(HasSubstr("unknown key \"shape\" in anomalies[0]")));
+
+  // Two at once: an overlap on one panel and a missing panel.
+  j = base_truth();
+  j["anomalies"][1]["panel"] = "R01-P02";
+  j["anomalies"][1]["position"] = {0.6, 1.0};
+  j["anomalies"].push_back({{"id", "a03"},
+                            {"class", "BIRD"},
+                            {"panel", "R03-P01"},
+                            {"position", {0.5, 0.5}},
+                            {"size", {0.1, 0.1}},
+                            {"severity", 0.3}});
+  EXPECT_THAT(truth_problems(j),
+              ElementsAre("anomaly a03 refers to panel R03-P01 which does not exist (the field "
+                          "has 2 rows)",
+                          "anomalies a01 and a02 overlap on panel R01-P02"));
+}
+
+TEST(DefaultField, ShipsCleanAndIsTheGeneratorsOutput) {
+  const std::filesystem::path share(SUNFLEET_SHARE_DIR);
+  EXPECT_TRUE(check_field_file(share / "default_field.json").empty());
+  const Field field = load_field(share / "default_field.json");
+  EXPECT_TRUE(check_truth_file(share / "default_truth.json", field).empty());
+  const Truth truth = load_truth(share / "default_truth.json", field);
+  EXPECT_EQ(field.rows.size(), 4u);
+  EXPECT_EQ(panel_count(field), 48u);
+  EXPECT_EQ(truth.anomalies.size(), 10u);
+  std::set<AnomalyClass> classes;
+  for (const Anomaly& a : truth.anomalies) classes.insert(a.anomaly_class);
+  EXPECT_EQ(classes.size(), 4u);
+  // common/field/CMakeLists.txt says how the files were made; they must still be that.
+  const GeneratedField g = generate(4, 12, 10, 1);
+  EXPECT_EQ(to_json(field), to_json(g.field));
+  EXPECT_EQ(to_json(truth), to_json(g.truth));
+}
+
+}  // namespace
+}  // namespace sunfleet::field

@@ -1,0 +1,9 @@
+# The station's algorithms with a fake clock, and its DDS shell against in-process DDS vehicles.
+sunfleet_test(test_station
+  SOURCES test_fleet.cpp test_dispatcher.cpp test_commands.cpp test_plan.cpp
+  DEPS sunfleet::station
+  TIMEOUT 60 LABELS station)
+
+sunfleet_test(test_station_node SOURCES test_station_node.cpp
+  DEPS sunfleet::station sunfleet::dds
+  TIMEOUT 120 LABELS station dds)

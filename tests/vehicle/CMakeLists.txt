@@ -1,0 +1,10 @@
+sunfleet_test(test_vehicle
+  SOURCES test_geofence.cpp test_plan_validator.cpp test_battery.cpp test_mission.cpp
+  DEPS sunfleet::vehicle sunfleet::log)
+
+# The real sunfleet-vehicle process on a random domain, seen through the DDS layer.
+sunfleet_test(test_vehicle_process SOURCES test_vehicle_process.cpp
+  DEPS sunfleet::dds TIMEOUT 60 LABELS dds)
+target_compile_definitions(test_vehicle_process PRIVATE
+  SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>")
+add_dependencies(test_vehicle_process sunfleet-vehicle)

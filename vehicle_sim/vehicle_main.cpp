@@ -1,0 +1,372 @@
+// sunfleet-vehicle: one simulated quadrotor on DDS. A thin shell around vehicle::VehicleSim:
+// it paces the 1 kHz sim to the wall clock, publishes Telemetry, answers MissionPlan samples
+// with MissionAck and applies Command samples addressed to its id.
+//
+// A station counts as heard while any writer is matched on the plan or command topic (a
+// station process is there, whether or not it talks), and whenever a plan or command sample
+// for this vehicle arrives; only vehicles publish on neither topic.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <sunfleet/dds/participant.hpp>
+#include <thread>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "sunfleet/flight/gains.hpp"
+#include "sunfleet/flight/params.hpp"
+#include "sunfleet/log/log.hpp"
+#include "sunfleet/vehicle/vehicle_sim.hpp"
+
+namespace {
+
+namespace sd = sunfleet::dds_io;
+namespace msg = sunfleet::msg;
+namespace vh = sunfleet::vehicle;
+using Clock = std::chrono::steady_clock;
+
+/// Set by SIGINT / SIGTERM. A signal handler can only reach a global, and only a lock-free
+/// atomic is safe to touch from it.
+std::atomic<bool> stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void request_stop(int) { stop_requested.store(true); }
+
+/// Most steps one loop iteration runs before it looks at its inbox again; also how far (in
+/// steps) the sim may lag the wall clock before it stops trying to catch up.
+constexpr long kMaxBatch = 100;
+/// Shortest wall time between two iterations: at high --speed several steps run per wake
+/// instead of one sleep per 1 ms step, which the timer cannot resolve.
+constexpr auto kMinTick = std::chrono::milliseconds(1);
+
+struct Options {
+  std::string id;
+  std::optional<int> domain;
+  std::string field;
+  std::string params;
+  std::string gains;
+  double speed = 1.0;
+  std::vector<double> home;
+  double telemetry_rate_hz = 50.0;
+  double link_timeout_s = 5.0;
+  std::string profile{sd::default_profile};
+};
+
+/// Plans and commands for this vehicle, handed from Fast DDS threads to the sim loop.
+class Inbox {
+ public:
+  using Item = std::variant<msg::MissionPlan, msg::Command>;
+
+  void push(Item item) {
+    const std::lock_guard lock(mutex_);
+    items_.push_back(std::move(item));
+  }
+  std::vector<Item> take() {
+    const std::lock_guard lock(mutex_);
+    return std::exchange(items_, {});
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<Item> items_;
+};
+
+std::string text(const Eigen::Vector2d& v) {
+  std::ostringstream out;
+  out << '(' << v.x() << ", " << v.y() << ')';
+  return out.str();
+}
+
+vh::Plan from_msg(const msg::MissionPlan& m) {
+  vh::Plan plan{.id = m.plan_id(), .waypoints = {}};
+  for (const msg::Waypoint& w : m.waypoints()) {
+    const auto& p = w.position_m();
+    plan.waypoints.push_back({.position_m = {p[0], p[1], p[2]},
+                              .yaw_rad = w.yaw_rad(),
+                              .speed_mps = w.speed_mps(),
+                              .capture = w.capture(),
+                              .hold_s = w.hold_s()});
+  }
+  return plan;
+}
+
+std::optional<vh::CommandKind> from_msg(msg::CommandKind kind) {
+  switch (kind) {
+    case msg::COMMAND_KIND_TAKEOFF:
+      return vh::CommandKind::takeoff;
+    case msg::COMMAND_KIND_LAND:
+      return vh::CommandKind::land;
+    case msg::COMMAND_KIND_RETURN_HOME:
+      return vh::CommandKind::return_home;
+    case msg::COMMAND_KIND_PAUSE:
+      return vh::CommandKind::pause;
+    case msg::COMMAND_KIND_RESUME:
+      return vh::CommandKind::resume;
+    case msg::COMMAND_KIND_ABORT:
+      return vh::CommandKind::abort;
+  }
+  return std::nullopt;
+}
+
+msg::FlightState to_msg(vh::FlightState s) {
+  switch (s) {
+    case vh::FlightState::idle:
+      return msg::FLIGHT_STATE_IDLE;
+    case vh::FlightState::taking_off:
+      return msg::FLIGHT_STATE_TAKING_OFF;
+    case vh::FlightState::flying_plan:
+      return msg::FLIGHT_STATE_FLYING_PLAN;
+    case vh::FlightState::holding:
+      return msg::FLIGHT_STATE_HOLDING;
+    case vh::FlightState::returning_home:
+      return msg::FLIGHT_STATE_RETURNING_HOME;
+    case vh::FlightState::landing:
+      return msg::FLIGHT_STATE_LANDING;
+    case vh::FlightState::landed:
+      return msg::FLIGHT_STATE_LANDED;
+    case vh::FlightState::failsafe:
+      return msg::FLIGHT_STATE_FAILSAFE;
+  }
+  throw std::logic_error("unknown flight state " + std::to_string(static_cast<int>(s)));
+}
+
+std::array<double, 3> array(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+msg::Telemetry to_msg(const std::string& id, const vh::VehicleStatus& s) {
+  msg::Telemetry t;
+  t.vehicle_id(id);
+  t.stamp_s(s.stamp_s);
+  t.state(to_msg(s.state));
+  t.position_m(array(s.position_m));
+  t.velocity_mps(array(s.velocity_mps));
+  t.attitude_rad(array(s.attitude_rad));
+  t.body_rates_radps(array(s.body_rates_radps));
+  t.battery_percent(s.battery_percent);
+  t.battery_voltage_v(s.battery_voltage_v);
+  t.battery_energy_wh(s.battery_energy_wh);
+  t.plan_id(s.plan_id);
+  t.waypoint_index(static_cast<std::int32_t>(s.waypoint_index));
+  t.tracking_error_m(s.tracking_error_m);
+  return t;
+}
+
+/// The vehicle the options describe; throws naming the option or file that is wrong.
+vh::VehicleConfig configure(const Options& o, spdlog::logger& log) {
+  vh::VehicleConfig c = vh::shipped_config();
+  if (!o.params.empty()) c.params = sunfleet::flight::load_params(o.params);
+  if (!o.gains.empty()) c.controller = sunfleet::flight::load_controller_config(o.gains);
+  if (o.field.empty()) {
+    log.warn(
+        "{}: no --field given: no geofence, plans may go anywhere within the altitude "
+        "limits",
+        o.id);
+  } else {
+    const vh::FieldLimits field = vh::load_field_limits(o.field);
+    c.geofence = field.geofence;
+    if (field.home) c.mission.home = *field.home;
+  }
+  if (!o.home.empty()) {
+    c.mission.home = {o.home[0], o.home[1]};
+    if (!c.mission.home.allFinite() || !c.geofence.contains(c.mission.home)) {
+      throw std::invalid_argument("--home " + text(c.mission.home) + " is outside the geofence" +
+                                  (o.field.empty() ? "" : " of " + o.field));
+    }
+  }
+  c.mission.link_timeout_s = o.link_timeout_s;
+  return c;
+}
+
+/// Runs the vehicle until SIGINT / SIGTERM.
+void run(const Options& o, vh::VehicleSim sim, spdlog::logger& log) {
+  Inbox inbox;
+  std::atomic<int> plan_writers{0}, command_writers{0};
+
+  const sd::Participant participant(
+      {.domain = *o.domain, .profile = o.profile, .qos_file = {}, .name = o.id, .on_peer = {}});
+  auto telemetry = participant.writer<msg::Telemetry>();
+  auto acks = participant.writer<msg::MissionAck>();
+  sd::ReaderCallbacks<msg::MissionPlan> on_plan;
+  on_plan.on_sample = [&](const msg::MissionPlan& p, const sd::SampleInfo&) {
+    if (p.vehicle_id() == o.id) inbox.push(p);
+  };
+  on_plan.on_matched = [&](const sd::MatchEvent& e) { plan_writers = e.current; };
+  sd::ReaderCallbacks<msg::Command> on_command;
+  on_command.on_sample = [&](const msg::Command& c, const sd::SampleInfo&) {
+    if (c.vehicle_id() == o.id) inbox.push(c);
+  };
+  on_command.on_matched = [&](const sd::MatchEvent& e) { command_writers = e.current; };
+  const auto plans = participant.reader<msg::MissionPlan>(std::move(on_plan));
+  const auto commands = participant.reader<msg::Command>(std::move(on_command));
+
+  std::optional<std::uint64_t> last_command_seq;
+  const auto handle = [&](const Inbox::Item& item) {
+    if (const auto* m = std::get_if<msg::MissionPlan>(&item)) {
+      const vh::Verdict v = sim.submit_plan(from_msg(*m));
+      msg::MissionAck ack;
+      ack.vehicle_id(o.id);
+      ack.plan_id(m->plan_id());
+      ack.stamp_s(sim.time());
+      ack.accepted(v.accepted);
+      ack.reason(v.reason);
+      acks.write(ack);
+      if (v) {
+        log.info("{}: plan '{}' accepted ({} waypoints)", o.id, m->plan_id(),
+                 m->waypoints().size());
+      } else {
+        log.warn("{}: plan '{}' rejected: {}", o.id, m->plan_id(), v.reason);
+      }
+      return;
+    }
+    const auto& c = std::get<msg::Command>(item);
+    sim.heard_station();
+    if (last_command_seq == c.command_seq()) {
+      log.debug("{}: command {} repeated, ignored", o.id, c.command_seq());
+      return;
+    }
+    last_command_seq = c.command_seq();
+    const auto kind = from_msg(c.kind());
+    if (!kind) {
+      log.warn("{}: command {} has unknown kind {}, ignored", o.id, c.command_seq(),
+               static_cast<int>(c.kind()));
+      return;
+    }
+    if (const vh::Verdict v = sim.command(*kind); v) {
+      log.info("{}: command {} ({})", o.id, vh::to_string(*kind), c.command_seq());
+    } else {
+      log.warn("{}: command {} ({}) refused: {}", o.id, vh::to_string(*kind), c.command_seq(),
+               v.reason);
+    }
+  };
+
+  log.info("{}: on domain {} (profile {}), home {}, {}, speed x{}, telemetry {} Hz", o.id,
+           *o.domain, o.profile, text(sim.status().position_m.head<2>()),
+           sim.validator().geofence().bounded()
+               ? std::to_string(sim.validator().geofence().vertices().size()) + "-vertex geofence"
+               : std::string("no geofence"),
+           o.speed, o.telemetry_rate_hz);
+
+  const double telemetry_period = 1.0 / o.telemetry_rate_hz;
+  const auto wall_step = std::chrono::duration<double>(sim.dt() / o.speed);
+  const auto wall_start = Clock::now();
+  auto origin = wall_start;  // wall time at which step 0 was due
+  long done = 0;
+  double next_telemetry = 0.0;
+  bool warned_behind = false;
+  vh::FlightState state = sim.status().state;
+
+  while (!stop_requested.load()) {
+    const auto wake = Clock::now();
+    for (const auto& item : inbox.take()) handle(item);
+    if (plan_writers.load() + command_writers.load() > 0) sim.heard_station();
+
+    long due = static_cast<long>((wake - origin) / wall_step);
+    const bool behind = due - done > kMaxBatch;
+    if (behind) {
+      if (!warned_behind) {
+        log.warn("{}: cannot keep up with --speed {}: running as fast as it can", o.id, o.speed);
+        warned_behind = true;
+      }
+      origin += std::chrono::duration_cast<Clock::duration>((due - done - kMaxBatch) * wall_step);
+      due = done + kMaxBatch;
+    }
+    for (; done < due; ++done) {
+      if (sim.time() >= next_telemetry) {
+        telemetry.write(to_msg(o.id, sim.status()));
+        next_telemetry += telemetry_period;
+      }
+      sim.step();
+      if (const auto now = sim.mission().state(); now != state) {
+        log.info("{}: {} -> {} ({})", o.id, vh::to_string(state), vh::to_string(now),
+                 sim.mission().reason());
+        state = now;
+      }
+    }
+    if (behind) continue;
+    const auto next_step = origin + std::chrono::duration_cast<Clock::duration>(
+                                        static_cast<double>(done + 1) * wall_step);
+    std::this_thread::sleep_until(std::max(next_step, wake + kMinTick));
+  }
+
+  const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  log.info("{}: stopping after {:.3f} s of sim time in {:.3f} s (x{:.2f} real time)", o.id,
+           sim.time(), wall, wall > 0.0 ? sim.time() / wall : 0.0);
+  msg::Telemetry gone;
+  gone.vehicle_id(o.id);
+  telemetry.dispose(gone);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto log = sunfleet::log::get("vehicle");
+  Options o;
+  CLI::App app{"sunfleet-vehicle: one simulated quadrotor flying the NTSMC on DDS"};
+  app.add_option("--id", o.id, "vehicle id, the key of its samples")
+      ->required()
+      ->check([](const std::string& id) {
+        return id.empty() || id.size() > 255 ? std::string("must have 1 to 255 characters")
+                                             : std::string();
+      });
+  app.add_option("--domain", o.domain, "DDS domain id (default: $SUNFLEET_DOMAIN, else 0)")
+      ->check(CLI::Range(0, sd::max_domain));
+  app.add_option("--field", o.field, "field JSON file: its geofence, home and altitude limits")
+      ->check(CLI::ExistingFile);
+  app.add_option("--params", o.params, "vehicle parameters JSON (default: shipped)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--gains", o.gains, "controller gains JSON (default: shipped NTSMC)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--speed", o.speed, "sim time per wall time")->check(CLI::PositiveNumber);
+  app.add_option("--home", o.home, "home x,y in metres (default: the field's, else 0,0)")
+      ->delimiter(',')
+      ->expected(2);
+  app.add_option("--telemetry-rate", o.telemetry_rate_hz, "telemetry samples per sim second")
+      ->check(CLI::Range(1e-3, 1000.0));
+  app.add_option("--link-timeout", o.link_timeout_s,
+                 "seconds without a station before the failsafe hold")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--profile", o.profile, "participant profile of the QoS file");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  std::optional<vh::VehicleSim> sim;
+  try {
+    if (!o.domain) o.domain = sd::domain_from_env_or(0);
+    sim.emplace(configure(o, *log));
+  } catch (const std::exception& e) {
+    log->error("{}: {}", o.id, e.what());
+    return 2;
+  }
+
+  for (const int signal : {SIGINT, SIGTERM}) {
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(signal, &action, nullptr);
+  }
+  try {
+    run(o, std::move(*sim), *log);
+  } catch (const std::invalid_argument& e) {
+    log->error("{}: {}", o.id, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    log->error("{}: {}", o.id, e.what());
+    return 1;
+  }
+  return 0;
+}
