@@ -177,8 +177,15 @@ class RawPair : public fdds::DataReaderListener {
   fdds::DataReader* reader_ = nullptr;
 };
 
-void TelemetryLatency(benchmark::State& state) {
-  constexpr int pings = 3000;
+/// p50 and p99 of one round of each path, µs.
+struct RoundLatency {
+  double sunfleet_p50, sunfleet_p99, raw_p50, raw_p99;
+  int lost;
+};
+
+/// One round: fresh participants for both paths on a fresh domain, then alternating pings, so
+/// that both see the same load of a shared machine.
+RoundLatency latency_round(int pings) {
   const int domain = random_domain();
   PingLog wrapped_log;
   PingLog raw_log;
@@ -193,40 +200,54 @@ void TelemetryLatency(benchmark::State& state) {
   const auto end = Clock::now() + 10s;
   while ((!writer.wait_for_readers(1, 10ms) || !raw.matched()) && Clock::now() < end) {
   }
-
   msg::Telemetry sample = telemetry("uav1");
-  int lost_wrapped = 0;
-  int lost_raw = 0;
-  for (auto _ : state) {
-    // Alternating pings: both paths see the same load of a shared machine.
-    for (int i = 0; i < pings; ++i) {
-      lost_raw += !raw_log.ping([&](double stamp) {
-        sample.stamp_s(stamp);
-        raw.write(sample);
-      });
-      lost_wrapped += !wrapped_log.ping([&](double stamp) {
-        sample.stamp_s(stamp);
-        writer.write(sample);
-      });
-    }
+  int lost = 0;
+  for (int i = 0; i < pings; ++i) {
+    lost += !raw_log.ping([&](double stamp) {
+      sample.stamp_s(stamp);
+      raw.write(sample);
+    });
+    lost += !wrapped_log.ping([&](double stamp) {
+      sample.stamp_s(stamp);
+      writer.write(sample);
+    });
   }
   const auto wrapped = wrapped_log.latencies_us();
   const auto direct = raw_log.latencies_us();
-  const double w50 = percentile(wrapped, 0.5), w99 = percentile(wrapped, 0.99);
-  const double r50 = percentile(direct, 0.5), r99 = percentile(direct, 0.99);
+  return {percentile(wrapped, 0.5), percentile(wrapped, 0.99), percentile(direct, 0.5),
+          percentile(direct, 0.99), lost};
+}
+
+void TelemetryLatency(benchmark::State& state) {
+  // Where Fast DDS's threads land varies by tens of percent from one set of participants to the
+  // next; the median over rounds of new participants shows the layer's cost, not that luck.
+  constexpr int rounds = 7;
+  constexpr int pings = 1000;
+  std::vector<RoundLatency> all;
+  for (auto _ : state) {
+    for (int r = 0; r < rounds; ++r) all.push_back(latency_round(pings));
+  }
+  const auto median = [&](double RoundLatency::*field) {
+    std::vector<double> values;
+    for (const auto& r : all) values.push_back(r.*field);
+    return percentile(values, 0.5);
+  };
+  const double w50 = median(&RoundLatency::sunfleet_p50), w99 = median(&RoundLatency::sunfleet_p99);
+  const double r50 = median(&RoundLatency::raw_p50), r99 = median(&RoundLatency::raw_p99);
   state.counters["sunfleet_p50_us"] = w50;
   state.counters["sunfleet_p99_us"] = w99;
   state.counters["raw_p50_us"] = r50;
   state.counters["raw_p99_us"] = r99;
   state.counters["overhead_p50_pct"] = (w50 / r50 - 1.0) * 100.0;
   state.counters["overhead_p99_pct"] = (w99 / r99 - 1.0) * 100.0;
-  state.counters["lost"] = lost_wrapped + lost_raw;
-  state.counters["pings"] = static_cast<double>(wrapped.size() + direct.size());
+  int lost = 0;
+  for (const auto& r : all) lost += r.lost;
+  state.counters["lost"] = lost;
+  state.counters["pings"] = 2.0 * rounds * pings;
 }
 BENCHMARK(TelemetryLatency)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// --- station ingest
-// -------------------------------------------------------------------------------
+// --- station ingest ------------------------------------------------------------------------------
 
 constexpr const char* reliable_topic = "bench/telemetry_reliable";
 /// Reliable, keep last 10, volatile: the command profiles.
@@ -363,8 +384,7 @@ void StationIngestReliable(benchmark::State& state) {
 }
 BENCHMARK(StationIngestReliable)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// --- camera frames
-// --------------------------------------------------------------------------------
+// --- camera frames -------------------------------------------------------------------------------
 
 void CameraFrames(benchmark::State& state) {
   constexpr int cameras = 10;

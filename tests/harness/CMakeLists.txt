@@ -4,9 +4,6 @@ sunfleet_test(test_process SOURCES test_process.cpp DEPS sunfleet::process TIMEO
 
 sunfleet_test(test_harness SOURCES fleet_fixture.cpp test_fleet.cpp
   DEPS sunfleet::process sunfleet::station nlohmann_json::nlohmann_json
-  TIMEOUT 300 LABELS harness dds)
-add_dependencies(test_harness sunfleet-station)
-# The vehicle is another engineer's target; until it exists the harness builds without it.
-if(TARGET sunfleet-vehicle)
-  add_dependencies(test_harness sunfleet-vehicle)
-endif()
+  TIMEOUT 300 LABELS harness)
+# The programs it runs, found next to it in build/bin.
+add_dependencies(test_harness sunfleet-station sunfleet-vehicle)

@@ -6,4 +6,4 @@ sunfleet_test(test_station
 
 sunfleet_test(test_station_node SOURCES test_station_node.cpp
   DEPS sunfleet::station sunfleet::dds
-  TIMEOUT 120 LABELS station dds)
+  TIMEOUT 120 LABELS station)

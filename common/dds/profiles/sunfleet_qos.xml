@@ -216,15 +216,19 @@
             <nanosec>100000000</nanosec>
           </period>
         </deadline>
+        <!--
+          MANUAL_BY_TOPIC: every telemetry sample asserts the vehicle's liveliness. With
+          AUTOMATIC, Fast DDS 2.9 never expires a remote writer's lease while another
+          participant of the same kind keeps asserting its own (eProsima/Fast-DDS #4373,
+          fixed after 2.9): a SIGKILLed vehicle among three was only noticed when its
+          participant lease ran out (4 s). A vehicle must publish at least once a lease,
+          i.e. run faster than --speed 0.02 at 50 Hz telemetry.
+        -->
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration>
             <sec>1</sec>
           </lease_duration>
-          <announcement_period>
-            <sec>0</sec>
-            <nanosec>250000000</nanosec>
-          </announcement_period>
         </liveliness>
       </qos>
     </data_writer>
@@ -254,7 +258,7 @@
           </period>
         </deadline>
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration>
             <sec>1</sec>
           </lease_duration>
