@@ -1,6 +1,7 @@
 #include "sunfleet/station/station_node.hpp"
 
 #include <condition_variable>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <stop_token>
@@ -160,6 +161,8 @@ struct StationNode::Impl {
   std::condition_variable answer;
   Dispatcher dispatcher;
   CommandSequencer sequencer;
+  /// The last plan each vehicle accepted, as it was written.
+  std::map<std::string, msg::MissionPlan> accepted;
   // DDS last, so that no callback outlives what it touches; the thread stops first.
   sd::Participant participant;
   sd::Writer<msg::MissionPlan> plans;
@@ -199,6 +202,16 @@ DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& 
       // Only a plan the vehicle took replaces the one whose progress the registry follows.
       if (result->outcome == DispatchOutcome::accepted) {
         s.registry.set_plan(vehicle_id, plan.plan_id, plan.waypoints.size());
+        s.accepted[vehicle_id] = sample;
+      } else if (result->outcome == DispatchOutcome::rejected) {
+        // The plan topic keeps one sample per vehicle for whoever (re)joins: put the plan the
+        // vehicle flies back there, so a restarted vehicle resumes it instead of meeting the
+        // rejected one. The vehicle answers a plan it already flies without flying it again.
+        if (const auto it = s.accepted.find(vehicle_id); it != s.accepted.end()) {
+          s.plans.write(it->second);
+        } else {
+          s.plans.dispose(sample);
+        }
       }
       s.log->info("plan '{}' for {}: {}{}{} after {} attempt(s)", result->plan_id, vehicle_id,
                   to_string(result->outcome), result->reason.empty() ? "" : ": ", result->reason,

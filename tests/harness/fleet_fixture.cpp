@@ -89,6 +89,7 @@ void FleetFixture::start_vehicle(const VehicleSpec& spec) {
 void FleetFixture::kill_vehicle(const std::string& id) {
   ASSERT_TRUE(vehicles_.contains(id)) << "no vehicle " << id;
   vehicles_.at(id).kill();
+  vehicles_.erase(id);  // reaped; the id may be started again, as a restarted vehicle
   killed_any_ = true;
 }
 

@@ -51,7 +51,8 @@ class FleetFixture : public ::testing::Test {
   /// Starts a vehicle process on the test's domain with field_file(). Fails the test (fatal)
   /// when the program cannot start.
   void start_vehicle(const VehicleSpec& spec);
-  /// SIGKILLs a vehicle now (no clean shutdown, no goodbye on DDS).
+  /// SIGKILLs a vehicle now (no clean shutdown, no goodbye on DDS); its id may then be started
+  /// again.
   void kill_vehicle(const std::string& id);
 
   /// The station in this process, created on first use with `config` (its domain is the test's).

@@ -187,6 +187,23 @@ TEST_F(Fleet, BadPlansAreRejectedWithTheirReasonAndNothingElseChanges) {
   }
   EXPECT_EQ(station().fleet().find("uav1")->telemetry.plan_id, "good");
   EXPECT_EQ(station().fleet().find("uav2")->telemetry.plan_id, "");
+
+  // A vehicle that restarts reads the plan history of its key: it must find the plan it was
+  // flying, not the one it rejected.
+  kill_vehicle("uav1");
+  const auto lost = [&] { return station().fleet().find("uav1")->link != Link::online; };
+  auto start = Clock::now();
+  while (!lost() && Clock::now() - start < 10s) std::this_thread::sleep_for(20ms);
+  ASSERT_TRUE(lost()) << "the killed uav1 was never lost";
+  start_vehicle(fleet[0]);
+  const auto resumed = [&] {
+    const auto v = station().fleet().find("uav1");
+    return v->link == Link::online && v->telemetry.plan_id == "good";
+  };
+  start = Clock::now();
+  while (!resumed() && Clock::now() - start < 20s) std::this_thread::sleep_for(20ms);
+  EXPECT_TRUE(resumed()) << "restarted uav1 reports plan '" << station().fleet().find("uav1")->telemetry.plan_id
+                         << "'";
 }
 
 TEST_F(Fleet, KilledVehicleIsLostWithinTwoLeasesWhileTheOthersFlyOn) {
