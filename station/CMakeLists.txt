@@ -10,5 +10,5 @@ sunfleet_library(station
   DEPS Eigen3::Eigen
   PRIVATE_DEPS sunfleet::dds sunfleet::log nlohmann_json::nlohmann_json)
 
-sunfleet_program(sunfleet-station SOURCES app/main.cpp app/output.cpp
-  DEPS sunfleet::station sunfleet::dds sunfleet::log CLI11::CLI11 nlohmann_json::nlohmann_json)
+sunfleet_program(sunfleet-station SOURCES app/main.cpp app/output.cpp app/field_command.cpp
+  DEPS sunfleet::station sunfleet::field sunfleet::dds sunfleet::log CLI11::CLI11 nlohmann_json::nlohmann_json)

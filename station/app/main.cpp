@@ -11,6 +11,7 @@
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/station/station_node.hpp>
 
+#include "field_command.hpp"
 #include "output.hpp"
 
 namespace {
@@ -243,6 +244,9 @@ int run(int argc, char** argv) {
                    "seconds to look for the vehicle (default 5), or to listen for all (default 2)")
       ->check(CLI::NonNegativeNumber);
 
+  sunfleet::station_app::FieldCommands field_commands;
+  sunfleet::station_app::add_field_commands(cli, field_commands);
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -252,6 +256,7 @@ int run(int argc, char** argv) {
     std::cerr << "sunfleet-station command: give --vehicle ID or --all\n";
     return exit_code::usage;
   }
+  if (field_commands.group->parsed()) return field_commands.run();
   if (status_cmd->parsed()) return status(common, status_wait_s);
   if (fly_cmd->parsed()) return fly(common, fly_options);
   return command(common, command_options);

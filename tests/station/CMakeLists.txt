@@ -7,3 +7,8 @@ sunfleet_test(test_station
 sunfleet_test(test_station_node SOURCES test_station_node.cpp
   DEPS sunfleet::station sunfleet::dds
   TIMEOUT 120 LABELS station)
+
+sunfleet_test(test_field_cli SOURCES test_field_cli.cpp
+  DEPS sunfleet::process nlohmann_json::nlohmann_json
+  TIMEOUT 60 LABELS station)
+add_dependencies(test_field_cli sunfleet-station)
