@@ -1,3 +1,4 @@
+add_subdirectory(report_store)
 # The station core (fleet registry, dispatcher, commands, waypoint files) with its one DDS shell,
 # StationNode, and sunfleet-station, its headless command line.
 sunfleet_library(station

@@ -10,3 +10,10 @@ target_link_libraries(bench_field PRIVATE sunfleet_warnings sunfleet::field benc
 add_executable(bench_dds bench_dds.cpp)
 target_link_libraries(bench_dds PRIVATE sunfleet_warnings sunfleet::dds sunfleet::station sunfleet::process
   benchmark::benchmark)
+
+# Report store inserts: batched transactions against a plain SQLite autocommit loop (the
+# baseline, on raw sqlite3).
+find_package(SQLite3 REQUIRED)
+add_executable(bench_report_store bench_report_store.cpp)
+target_link_libraries(bench_report_store PRIVATE sunfleet_warnings sunfleet::report_store SQLite::SQLite3
+  benchmark::benchmark)

@@ -1,0 +1,24 @@
+#pragma once
+// The report store's schema, as the ordered migrations that build it. A file records the
+// migrations applied to it in its schema_version table (version, description, applied_ms);
+// opening it applies the missing ones in order, in one transaction. A released migration is
+// never edited: a change of schema is a new migration at the end.
+
+#include <span>
+#include <string_view>
+
+namespace sunfleet::report_store {
+
+struct Migration {
+  int version;  ///< 1, 2, ... in order
+  std::string_view description;
+  std::string_view sql;  ///< statements, separated by ';'
+};
+
+/// Every migration, in order; the last one's version is kSchemaVersion.
+std::span<const Migration> migrations();
+
+/// The schema this build reads and writes.
+inline constexpr int kSchemaVersion = 2;
+
+}  // namespace sunfleet::report_store

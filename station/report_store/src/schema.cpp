@@ -1,0 +1,94 @@
+#include "sunfleet/report_store/schema.hpp"
+
+#include <array>
+
+namespace sunfleet::report_store {
+namespace {
+
+// Panels are (row, index) integers so reports filter and sort by row without parsing ids.
+// Times: *_ms wall clock (ms since the Unix epoch, UTC), *_s sim time (s).
+constexpr std::string_view kReports = R"sql(
+CREATE TABLE schema_version (
+  version     INTEGER PRIMARY KEY,
+  description TEXT NOT NULL,
+  applied_ms  INTEGER NOT NULL
+);
+CREATE TABLE missions (
+  mission_id TEXT PRIMARY KEY NOT NULL,
+  name       TEXT NOT NULL,
+  field_name TEXT NOT NULL,
+  started_ms INTEGER,
+  ended_ms   INTEGER,
+  state      TEXT NOT NULL CHECK (state IN ('planned', 'running', 'paused', 'completed', 'aborted'))
+);
+CREATE TABLE vehicles (
+  vehicle_id    TEXT PRIMARY KEY NOT NULL,
+  first_seen_ms INTEGER NOT NULL,
+  last_seen_ms  INTEGER NOT NULL
+);
+CREATE TABLE reports (
+  report_id     TEXT PRIMARY KEY NOT NULL,
+  mission_id    TEXT NOT NULL REFERENCES missions (mission_id),
+  class         TEXT NOT NULL CHECK (class IN ('SOILING', 'CRACK', 'BIRD', 'HOT_SPOT', 'OTHER')),
+  panel_row     INTEGER NOT NULL,
+  panel_index   INTEGER NOT NULL,
+  x_m           REAL NOT NULL,
+  y_m           REAL NOT NULL,
+  z_m           REAL NOT NULL,
+  u_m           REAL NOT NULL,
+  v_m           REAL NOT NULL,
+  confidence    REAL NOT NULL CHECK (confidence BETWEEN 0 AND 1),
+  observations  INTEGER NOT NULL CHECK (observations >= 1),
+  first_seen_s  REAL NOT NULL,
+  last_seen_s   REAL NOT NULL,
+  first_vehicle TEXT NOT NULL,
+  thumbnail            BLOB,
+  thumbnail_width_px   INTEGER,
+  thumbnail_height_px  INTEGER,
+  thumbnail_confidence REAL,
+  CHECK ((thumbnail IS NULL) = (thumbnail_confidence IS NULL))
+);
+CREATE INDEX reports_by_mission ON reports (mission_id, panel_row, panel_index);
+CREATE TABLE observations (
+  report_id  TEXT NOT NULL REFERENCES reports (report_id),
+  vehicle_id TEXT NOT NULL,
+  frame_seq  INTEGER NOT NULL,
+  stamp_s    REAL NOT NULL,
+  x_m        REAL NOT NULL,
+  y_m        REAL NOT NULL,
+  z_m        REAL NOT NULL,
+  confidence REAL NOT NULL CHECK (confidence BETWEEN 0 AND 1),
+  PRIMARY KEY (report_id, vehicle_id, frame_seq)
+) WITHOUT ROWID;
+CREATE TABLE panels_seen (
+  mission_id        TEXT NOT NULL REFERENCES missions (mission_id),
+  panel_row         INTEGER NOT NULL,
+  panel_index       INTEGER NOT NULL,
+  first_seen_s      REAL NOT NULL,
+  best_gsd_m_per_px REAL NOT NULL,
+  times_seen        INTEGER NOT NULL,
+  PRIMARY KEY (mission_id, panel_row, panel_index)
+) WITHOUT ROWID;
+)sql";
+
+constexpr std::string_view kPlans = R"sql(
+CREATE TABLE plans (
+  mission_id TEXT NOT NULL REFERENCES missions (mission_id),
+  vehicle_id TEXT NOT NULL,
+  version    INTEGER NOT NULL CHECK (version >= 1),
+  plan_json  TEXT NOT NULL CHECK (json_valid(plan_json)),
+  PRIMARY KEY (mission_id, vehicle_id, version)
+) WITHOUT ROWID;
+)sql";
+
+constexpr std::array kMigrations{
+    Migration{1, "missions, vehicles, reports, observations, panels seen", kReports},
+    Migration{2, "mission plans per vehicle, for a station restart", kPlans},
+};
+static_assert(kMigrations.back().version == kSchemaVersion);
+
+}  // namespace
+
+std::span<const Migration> migrations() { return kMigrations; }
+
+}  // namespace sunfleet::report_store

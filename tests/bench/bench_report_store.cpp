@@ -1,0 +1,197 @@
+// Report store inserts: the store's batched writes (one Transaction per batch of upserts)
+// against a plain SQLite loop that commits every insert, in the same run, on the same schema,
+// file system and pragmas (WAL, synchronous NORMAL, foreign keys), with the same rows. The
+// argument is the thumbnail size, bytes: 0 shows what a commit costs, 2048 (a 64×48 JPEG) the
+// rows the station really writes, where moving the bytes and WAL checkpoints weigh in too.
+// Prints both rates and their ratio for each size at the end.
+
+#include <benchmark/benchmark.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sunfleet/report_store/report_store.hpp"
+
+namespace {
+
+namespace rs = sunfleet::report_store;
+
+constexpr int kBatch = 1000;
+
+/// A store file with the benchmark's mission in a fresh folder, removed with it.
+class TempStore {
+ public:
+  TempStore() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "sunfleet_bench_report_store_XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot create a folder like " + pattern);
+    dir_ = pattern;
+    rs::ReportStore store(file());
+    store.record_mission({.id = "bench", .name = "bench", .field_name = "bench"});
+  }
+  TempStore(const TempStore&) = delete;
+  TempStore& operator=(const TempStore&) = delete;
+  ~TempStore() { std::filesystem::remove_all(dir_); }
+  std::filesystem::path file() const { return dir_ / "station.db"; }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+/// `size` bytes that pass for a JPEG; none for size 0.
+std::optional<std::vector<std::uint8_t>> thumbnail_jpeg(std::int64_t size) {
+  if (size == 0) return std::nullopt;
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size), 0x5A);
+  bytes[0] = 0xFF;
+  bytes[1] = 0xD8;
+  bytes[2] = 0xFF;
+  return bytes;
+}
+
+/// Report i of a 5000-row field of 50 panels a row.
+rs::Report bench_report(std::int64_t i, const std::optional<std::vector<std::uint8_t>>& jpeg) {
+  const int panel = static_cast<int>(i % 50) + 1;
+  const int row = static_cast<int>(i / 50 % 5000) + 1;
+  std::string id = "r";  // not "r" + to_string(i): GCC 12 gives a false -Wrestrict warning
+  id += std::to_string(i);
+  return {.id = std::move(id),
+          .mission_id = "bench",
+          .anomaly_class = rs::kAnomalyClasses[static_cast<std::size_t>(i) % rs::kAnomalyClasses.size()],
+          .panel = {row, panel},
+          .position = {1.02 * panel, 5.0 * row, 1.0},
+          .panel_uv = {0.5, 1.0},
+          .confidence = 0.9,
+          .observations = 3,
+          .first_seen_s = 0.1 * static_cast<double>(i),
+          .last_seen_s = 0.1 * static_cast<double>(i) + 0.4,
+          .first_vehicle = "drone-1",
+          .thumbnail = jpeg ? std::optional(rs::Thumbnail{*jpeg, 64, 48, 0.9}) : std::nullopt};
+}
+
+void BM_StoreBatched(benchmark::State& state) {
+  const TempStore temp;
+  rs::ReportStore store(temp.file());
+  const auto jpeg = thumbnail_jpeg(state.range(0));
+  std::int64_t i = 0;
+  std::optional<rs::Transaction> batch(store.transaction());
+  for (auto _ : state) {
+    store.upsert_report(bench_report(i++, jpeg));
+    if (i % kBatch == 0) {
+      batch->commit();
+      batch.reset();
+      batch.emplace(store.transaction());
+    }
+  }
+  batch->commit();
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_StoreBatched)->Arg(0)->Arg(2048)->UseRealTime();
+
+/// The store's API with no Transaction: each upsert its own commit.
+void BM_StoreAutocommit(benchmark::State& state) {
+  const TempStore temp;
+  rs::ReportStore store(temp.file());
+  const auto jpeg = thumbnail_jpeg(state.range(0));
+  std::int64_t i = 0;
+  for (auto _ : state) store.upsert_report(bench_report(i++, jpeg));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_StoreAutocommit)->Arg(0)->Arg(2048)->UseRealTime();
+
+void check(int rc, sqlite3* db) {
+  if (rc != SQLITE_OK && rc != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db));
+}
+
+/// The baseline: one prepared INSERT, stepped once per report, sqlite committing each.
+void BM_RawSqliteAutocommit(benchmark::State& state) {
+  const TempStore temp;
+  sqlite3* db = nullptr;
+  check(sqlite3_open(temp.file().c_str(), &db), db);
+  check(sqlite3_exec(db, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON", nullptr,
+                     nullptr, nullptr),
+        db);
+  sqlite3_stmt* insert = nullptr;
+  check(sqlite3_prepare_v2(db,
+                           "INSERT INTO reports (report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, "
+                           "u_m, v_m, confidence, observations, first_seen_s, last_seen_s, first_vehicle, thumbnail, "
+                           "thumbnail_width_px, thumbnail_height_px, thumbnail_confidence) "
+                           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                           -1, &insert, nullptr),
+        db);
+  const auto jpeg = thumbnail_jpeg(state.range(0));
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    const rs::Report r = bench_report(i++, jpeg);
+    const std::string cls(sunfleet::field::to_string(r.anomaly_class));
+    sqlite3_bind_text(insert, 1, r.id.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(insert, 2, r.mission_id.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(insert, 3, cls.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int(insert, 4, r.panel.row);
+    sqlite3_bind_int(insert, 5, r.panel.index);
+    sqlite3_bind_double(insert, 6, r.position.x());
+    sqlite3_bind_double(insert, 7, r.position.y());
+    sqlite3_bind_double(insert, 8, r.position.z());
+    sqlite3_bind_double(insert, 9, r.panel_uv.x());
+    sqlite3_bind_double(insert, 10, r.panel_uv.y());
+    sqlite3_bind_double(insert, 11, r.confidence);
+    sqlite3_bind_int(insert, 12, r.observations);
+    sqlite3_bind_double(insert, 13, r.first_seen_s);
+    sqlite3_bind_double(insert, 14, r.last_seen_s);
+    sqlite3_bind_text(insert, 15, r.first_vehicle.c_str(), -1, SQLITE_TRANSIENT);
+    if (const auto& t = r.thumbnail) {
+      sqlite3_bind_blob(insert, 16, t->jpeg.data(), static_cast<int>(t->jpeg.size()), SQLITE_TRANSIENT);
+      sqlite3_bind_int(insert, 17, t->width_px);
+      sqlite3_bind_int(insert, 18, t->height_px);
+      sqlite3_bind_double(insert, 19, t->confidence);
+    } else {
+      for (int column = 16; column <= 19; ++column) sqlite3_bind_null(insert, column);
+    }
+    check(sqlite3_step(insert), db);
+    sqlite3_reset(insert);
+  }
+  sqlite3_finalize(insert);
+  sqlite3_close(db);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RawSqliteAutocommit)->Arg(0)->Arg(2048)->UseRealTime();
+
+/// The console output, remembering each benchmark's rate by function and thumbnail size.
+class RateReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& run : runs) {
+      if (const auto it = run.counters.find("items_per_second"); it != run.counters.end())
+        rates[{run.run_name.function_name, run.run_name.args}] = it->second.value;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  std::map<std::pair<std::string, std::string>, double> rates;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RateReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  for (const std::string size : {"0", "2048"}) {
+    const auto batched = reporter.rates.find({"BM_StoreBatched", size});
+    const auto raw = reporter.rates.find({"BM_RawSqliteAutocommit", size});
+    if (batched == reporter.rates.end() || raw == reporter.rates.end()) continue;
+    std::cout << "report store, " << size << " B thumbnails: " << batched->second << " reports/s batched (" << kBatch
+              << " per transaction), " << raw->second << " reports/s plain SQLite autocommit loop: ratio "
+              << batched->second / raw->second << "\n";
+  }
+  return 0;
+}

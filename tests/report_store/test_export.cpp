@@ -1,0 +1,295 @@
+// Exports read back by independent means: the CSV by an RFC 4180 parser, the GeoJSON
+// coordinates by GeographicLib's geodesics and the ellipsoid's radii of curvature, the HTML
+// by counting what it must show.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <GeographicLib/Constants.hpp>
+#include <GeographicLib/Geodesic.hpp>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "store_fixture.hpp"
+#include "sunfleet/field/generate.hpp"
+#include "sunfleet/report_store/export.hpp"
+
+namespace sunfleet::report_store {
+namespace {
+
+using ::testing::HasSubstr;
+
+/// RFC 4180 records; fails the test on a line break outside quotes that is not CRLF.
+std::vector<std::vector<std::string>> parse_csv(std::string_view text) {
+  std::vector<std::vector<std::string>> records;
+  std::vector<std::string> record;
+  std::string value;
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    const char next = i + 1 < text.size() ? text[i + 1] : '\0';
+    if (quoted) {
+      if (c != '"') {
+        value += c;
+      } else if (next == '"') {
+        value += '"';
+        ++i;
+      } else {
+        quoted = false;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      record.push_back(std::move(value));
+      value.clear();
+    } else if (c == '\r' && next == '\n') {
+      record.push_back(std::move(value));
+      value.clear();
+      records.push_back(std::move(record));
+      record.clear();
+      ++i;
+    } else {
+      EXPECT_NE(c, '\n') << "bare line feed at byte " << i;
+      value += c;
+    }
+  }
+  EXPECT_FALSE(quoted) << "unterminated quote";
+  EXPECT_TRUE(record.empty() && value.empty()) << "last record not ended by CRLF";
+  return records;
+}
+
+std::vector<std::uint8_t> decode_base64(std::string_view text) {
+  const std::string_view alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<std::uint8_t> out;
+  std::uint32_t bits = 0;
+  int count = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    bits = (bits << 6) | static_cast<std::uint32_t>(alphabet.find(c));
+    count += 6;
+    if (count >= 8) {
+      count -= 8;
+      out.push_back(static_cast<std::uint8_t>((bits >> count) & 0xFF));
+    }
+  }
+  return out;
+}
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+field::Field small_field() { return field::generate(2, 4, 0, 1).field; }
+
+TEST(Csv, ParsesBackWithQuotesCommasAndLineBreaks) {
+  auto awkward = report("r,1 \"the crack\"", "m1", AnomalyClass::crack, {2, 3});
+  awkward.first_vehicle = "drone 7,\nwest";
+  awkward.position = {0.1 + 0.2, -3.0e-7, 1.0 / 3.0};
+  awkward.thumbnail = Thumbnail{fake_jpeg(1), 10, 10, 0.875};
+  auto plain = report("r2", "m1", AnomalyClass::hot_spot, {104, 7});
+  plain.observations = 12;
+  const std::vector<Report> reports{awkward, plain};
+
+  const auto records = parse_csv(to_csv(reports));
+  ASSERT_EQ(records.size(), 3u);
+  const std::vector<std::string> header{
+      "report_id",    "mission_id",   "class",       "panel_id",      "x_m",
+      "y_m",          "z_m",          "u_m",         "v_m",           "confidence",
+      "observations", "first_seen_s", "last_seen_s", "first_vehicle", "thumbnail_confidence"};
+  EXPECT_EQ(records[0], header);
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    const Report& r = reports[i];
+    const auto& f = records[i + 1];
+    ASSERT_EQ(f.size(), header.size());
+    EXPECT_EQ(f[0], r.id);
+    EXPECT_EQ(f[1], r.mission_id);
+    EXPECT_EQ(f[2], field::to_string(r.anomaly_class));
+    EXPECT_EQ(f[3], field::to_string(r.panel));
+    // Numbers read back to the very same doubles.
+    EXPECT_EQ(std::stod(f[4]), r.position.x());
+    EXPECT_EQ(std::stod(f[5]), r.position.y());
+    EXPECT_EQ(std::stod(f[6]), r.position.z());
+    EXPECT_EQ(std::stod(f[7]), r.panel_uv.x());
+    EXPECT_EQ(std::stod(f[8]), r.panel_uv.y());
+    EXPECT_EQ(std::stod(f[9]), r.confidence);
+    EXPECT_EQ(std::stoi(f[10]), r.observations);
+    EXPECT_EQ(std::stod(f[11]), r.first_seen_s);
+    EXPECT_EQ(std::stod(f[12]), r.last_seen_s);
+    EXPECT_EQ(f[13], r.first_vehicle);
+  }
+  EXPECT_EQ(records[1][14], "0.875");
+  EXPECT_EQ(records[2][14], "");
+  EXPECT_EQ(records[2][3], "R104-P07");
+  EXPECT_EQ(parse_csv(to_csv({})).size(), 1u);
+}
+
+TEST(GeoJson, MapsTheFieldFrameToWgs84) {
+  const auto field = small_field();
+  ASSERT_TRUE(field.wgs84_origin);
+  const auto origin = *field.wgs84_origin;
+  auto at = [](std::string id, Eigen::Vector3d p) {
+    auto r = report(std::move(id), "m1", AnomalyClass::soiling, {1, 1});
+    r.position = p;
+    return r;
+  };
+  const std::vector<Report> reports{at("origin", {0, 0, 0}), at("east", {100, 0, 0}), at("north", {0, 100, 0}),
+                                    at("up", {0, 0, 10})};
+  const auto geo = nlohmann::json::parse(to_geojson(reports, field).dump());
+  ASSERT_EQ(geo["type"], "FeatureCollection");
+  ASSERT_EQ(geo["features"].size(), reports.size());
+  auto lon_lat_h = [&](std::size_t i) {
+    const auto& f = geo["features"][i];
+    EXPECT_EQ(f["type"], "Feature");
+    EXPECT_EQ(f["geometry"]["type"], "Point");
+    EXPECT_EQ(f["properties"]["report_id"], reports[i].id);
+    EXPECT_EQ(f["properties"]["class"], "SOILING");
+    EXPECT_EQ(f["properties"]["panel_id"], "R01-P01");
+    const auto& c = f["geometry"]["coordinates"];
+    return Eigen::Vector3d(c[0].get<double>(), c[1].get<double>(), c[2].get<double>());
+  };
+
+  const Eigen::Vector3d o = lon_lat_h(0);
+  EXPECT_NEAR(o.x(), origin.lon, 1e-10);
+  EXPECT_NEAR(o.y(), origin.lat, 1e-10);
+  EXPECT_NEAR(o.z(), origin.alt, 1e-6);
+
+  // WGS84 radii of curvature at the origin: prime vertical N (east) and meridian M (north).
+  // The field origin is h above the ellipsoid, so a metre there spans R / (R + h) m of the
+  // ellipsoid's surface (about 2 mm less per 100 m at 140 m up).
+  const double a = GeographicLib::Constants::WGS84_a();
+  const double f = GeographicLib::Constants::WGS84_f();
+  const double e2 = f * (2 - f);
+  const double phi = origin.lat * std::numbers::pi / 180.0;
+  const double w = 1.0 - e2 * std::sin(phi) * std::sin(phi);
+  const double n = a / std::sqrt(w);
+  const double m = a * (1 - e2) / (w * std::sqrt(w));
+  const double h = origin.alt;
+  const double deg = std::numbers::pi / 180.0;
+  double s12 = 0.0, azi1 = 0.0, azi2 = 0.0;
+
+  const Eigen::Vector3d east = lon_lat_h(1);
+  GeographicLib::Geodesic::WGS84().Inverse(origin.lat, origin.lon, east.y(), east.x(), s12, azi1, azi2);
+  const double east_geodesic = s12 * (n + h) / n;
+  const double east_by_hand = (east.x() - origin.lon) * deg * (n + h) * std::cos(phi);
+  std::cout << "100 m east: geodesic " << s12 << " m on the ellipsoid, off 100 m at the origin's height by "
+            << (east_geodesic - 100.0) * 1e3 << " mm (by hand " << (east_by_hand - 100.0) * 1e3 << " mm), azimuth "
+            << azi1 << " deg, height " << (east.z() - origin.alt) * 1e3 << " mm\n";
+  EXPECT_NEAR(east_geodesic, 100.0, 1e-3);
+  EXPECT_NEAR(azi1, 90.0, 1e-3);
+  EXPECT_NEAR(east_by_hand, 100.0, 1e-3);
+  // A point on the tangent plane rises above the curved ellipsoid by d²/2R, < 1 mm here.
+  EXPECT_NEAR(east.z(), origin.alt, 0.01);
+
+  const Eigen::Vector3d north = lon_lat_h(2);
+  GeographicLib::Geodesic::WGS84().Inverse(origin.lat, origin.lon, north.y(), north.x(), s12, azi1, azi2);
+  const double north_geodesic = s12 * (m + h) / m;
+  const double north_by_hand = (north.y() - origin.lat) * deg * (m + h);
+  std::cout << "100 m north: off 100 m at the origin's height by " << (north_geodesic - 100.0) * 1e3 << " mm (by hand "
+            << (north_by_hand - 100.0) * 1e3 << " mm), azimuth " << azi1 << " deg\n";
+  EXPECT_NEAR(north_geodesic, 100.0, 1e-3);
+  EXPECT_NEAR(azi1, 0.0, 1e-3);
+  EXPECT_NEAR(north_by_hand, 100.0, 1e-3);
+  EXPECT_NEAR(north.x(), origin.lon, 1e-12);
+
+  const Eigen::Vector3d up = lon_lat_h(3);
+  EXPECT_NEAR(up.x(), origin.lon, 1e-12);
+  EXPECT_NEAR(up.y(), origin.lat, 1e-12);
+  EXPECT_NEAR(up.z(), origin.alt + 10.0, 1e-6);
+}
+
+TEST(GeoJson, FieldWithoutOriginIsAnErrorButCsvWorks) {
+  auto field = small_field();
+  field.wgs84_origin.reset();
+  const std::vector<Report> reports{report("r1", "m1", AnomalyClass::crack, {1, 1})};
+  EXPECT_THAT([&] { (void)to_geojson(reports, field); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("field '" + field.name + "' has no WGS84 origin for GeoJSON")));
+  EXPECT_EQ(parse_csv(to_csv(reports)).size(), 2u);
+}
+
+TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
+  const auto field = small_field();
+  ReportStore store(db());
+  store.record_mission(mission("m1", MissionState::completed));
+  // Report ids with markup in them must come out as text.
+  std::vector<Report> reports{
+      report("<b>&crack", "m1", AnomalyClass::crack, {1, 1}), report("c2", "m1", AnomalyClass::crack, {1, 3}),
+      report("s1", "m1", AnomalyClass::soiling, {2, 2}), report("h1", "m1", AnomalyClass::hot_spot, {2, 4}),
+      report("b1", "m1", AnomalyClass::bird, {1, 4})};
+  std::map<std::string, std::vector<std::uint8_t>> thumbnails;
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    auto& r = reports[i];
+    const auto panel = field::panel(field, r.panel);
+    r.position = panel.point(r.panel_uv);
+    if (i % 2 == 0) {
+      r.thumbnail = Thumbnail{fake_jpeg(static_cast<unsigned>(i), 200 + 37 * i), 64, 48, 0.8};
+      thumbnails[r.id] = r.thumbnail->jpeg;
+    }
+    store.upsert_report(r);
+  }
+  const std::vector<PanelSighting> seen{{{1, 1}, 1.0, 0.03}, {{1, 2}, 2.0, 0.03}, {{2, 2}, 3.0, 0.03}};
+  store.mark_panels_seen("m1", seen);
+
+  const std::string html = to_html(summarize(store, "m1"), field);
+  std::ofstream(std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "report_store_summary.html") << html;
+  std::cout << "summary page: " << html.size() << " bytes, " << reports.size() << " markers, " << thumbnails.size()
+            << " thumbnails\n";
+
+  EXPECT_EQ(html.find("http"), std::string::npos);
+  EXPECT_EQ(occurrences(html, "class=\"finding "), reports.size());
+  EXPECT_EQ(occurrences(html, "class=\"finding crack\""), 2u);
+  EXPECT_EQ(occurrences(html, "class=\"finding bird\""), 1u);
+  EXPECT_EQ(occurrences(html, "<polygon class=\"panel"), field::panel_count(field));
+  EXPECT_EQ(occurrences(html, "<polygon class=\"panel seen\""), seen.size());
+  EXPECT_THAT(html, HasSubstr("CRACK</td><td>2</td>"));
+  EXPECT_THAT(html, HasSubstr("OTHER</td><td>0</td>"));
+  EXPECT_THAT(html, HasSubstr("3 of 8 panels seen"));
+  EXPECT_EQ(html.find("<b>&crack"), std::string::npos);
+  EXPECT_THAT(html, HasSubstr("&lt;b&gt;&amp;crack"));
+
+  // Every image is inline, one per thumbnail, with the stored bytes.
+  EXPECT_EQ(occurrences(html, "<img "), thumbnails.size());
+  EXPECT_EQ(occurrences(html, "src="), thumbnails.size());
+  const std::regex image(R"re(<img src="data:image/jpeg;base64,([A-Za-z0-9+/=]+)"[^>]*alt="([^"]*)")re");
+  std::size_t decoded = 0;
+  for (std::sregex_iterator it(html.begin(), html.end(), image), end; it != end; ++it, ++decoded) {
+    const std::string alt = std::regex_replace((*it)[2].str(), std::regex("&lt;b&gt;&amp;"), "<b>&");
+    ASSERT_TRUE(thumbnails.contains(alt)) << alt;
+    EXPECT_EQ(decode_base64((*it)[1].str()), thumbnails[alt]) << alt;
+  }
+  EXPECT_EQ(decoded, thumbnails.size());
+
+  // Each marker lies on the drawing of its report's panel.
+  std::map<std::string, Eigen::AlignedBox2d> drawn_panels;
+  const std::regex polygon(R"re(<polygon class="panel[^"]*" points="([^"]*)"><title>([^<]*)</title>)re");
+  for (std::sregex_iterator it(html.begin(), html.end(), polygon), end; it != end; ++it) {
+    std::istringstream points(std::regex_replace((*it)[1].str(), std::regex(","), " "));
+    Eigen::AlignedBox2d box;
+    for (double x = 0, y = 0; points >> x >> y;) box.extend(Eigen::Vector2d(x, y));
+    drawn_panels[(*it)[2]] = box;
+  }
+  ASSERT_EQ(drawn_panels.size(), field::panel_count(field));
+  const std::regex marker(R"re(cx="([\d.]+)" cy="([\d.]+)" r="[^"]*"><title>[^<]* on (R\d+-P\d+),)re");
+  std::size_t markers = 0;
+  for (std::sregex_iterator it(html.begin(), html.end(), marker), end; it != end; ++it, ++markers) {
+    const Eigen::Vector2d centre(std::stod((*it)[1]), std::stod((*it)[2]));
+    EXPECT_TRUE(drawn_panels.at((*it)[3]).contains(centre)) << (*it)[3] << " marker at " << centre.transpose();
+  }
+  EXPECT_EQ(markers, reports.size());
+
+  EXPECT_THAT([&] { (void)summarize(store, "m9"); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no mission 'm9'")));
+}
+
+}  // namespace
+}  // namespace sunfleet::report_store
