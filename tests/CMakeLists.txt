@@ -4,6 +4,7 @@ function(sunfleet_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE sunfleet_warnings GTest::gtest_main ${ARG_DEPS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     SUNFLEET_SHARE_DIR="${SUNFLEET_SHARE_DIR}"
     SUNFLEET_ARTIFACT_DIR="${SUNFLEET_ARTIFACT_DIR}"

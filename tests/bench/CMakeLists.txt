@@ -8,6 +8,7 @@ target_link_libraries(bench_field PRIVATE sunfleet_warnings sunfleet::field benc
 # DDS latency, station ingest and camera frames; compares the DDS layer with raw Fast DDS, the
 # one program besides common/dds allowed to use Fast DDS directly (as the baseline).
 add_executable(bench_dds bench_dds.cpp)
+target_include_directories(bench_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
 target_link_libraries(bench_dds PRIVATE sunfleet_warnings sunfleet::dds sunfleet::station sunfleet::process
   benchmark::benchmark)
 

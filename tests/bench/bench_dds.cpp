@@ -44,8 +44,11 @@
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/process/child.hpp>
 #include <sunfleet/station/station_node.hpp>
+#include <sunfleet/test_support.hpp>
 
 namespace {
+
+using sunfleet::test::random_domain;
 
 namespace sd = sunfleet::dds_io;
 namespace msg = sunfleet::msg;
@@ -53,11 +56,6 @@ namespace st = sunfleet::station;
 namespace fdds = eprosima::fastdds::dds;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-int random_domain() {
-  std::random_device device;
-  return std::uniform_int_distribution<int>(10, 230)(device);
-}
 
 double percentile(std::vector<double> values, double fraction) {
   if (values.empty()) return 0.0;

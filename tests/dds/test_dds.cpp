@@ -26,29 +26,17 @@
 #include <vector>
 
 #include <sunfleet/dds/participant.hpp>
+#include <sunfleet/test_support.hpp>
 
 namespace {
+
+using sunfleet::test::random_domain;
+using sunfleet::test::eventually;
 
 namespace sd = sunfleet::dds_io;
 namespace msg = sunfleet::msg;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-int random_domain() {
-  std::random_device device;
-  return std::uniform_int_distribution<int>(100, 200)(device);
-}
-
-/// Polls `done` every 5 ms until it holds or `timeout` passes; returns its last value.
-template <class Predicate>
-bool eventually(Predicate done, std::chrono::milliseconds timeout) {
-  const auto end = Clock::now() + timeout;
-  while (!done()) {
-    if (Clock::now() > end) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
 
 /// Values handed over from listener threads to the test thread.
 template <class T>

@@ -5,6 +5,7 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <sunfleet/test_support.hpp>
 
 namespace sunfleet::harness {
 namespace {
@@ -36,8 +37,7 @@ std::string number(double x) {
 }  // namespace
 
 void FleetFixture::SetUp() {
-  std::random_device device;
-  domain_ = std::uniform_int_distribution<int>(10, 230)(device);
+  domain_ = test::random_domain();
   const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
   dir_ = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "harness" /
          (std::string(test->test_suite_name()) + "." + test->name());

@@ -11,28 +11,17 @@
 
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/station/station_node.hpp>
+#include <sunfleet/test_support.hpp>
 
 namespace {
+
+using sunfleet::test::random_domain;
+using sunfleet::test::eventually;
 
 namespace sd = sunfleet::dds_io;
 namespace msg = sunfleet::msg;
 using namespace sunfleet::station;
 using namespace std::chrono_literals;
-
-int random_domain() {
-  std::random_device device;
-  return std::uniform_int_distribution<int>(10, 230)(device);
-}
-
-template <class Predicate>
-bool eventually(Predicate done, std::chrono::milliseconds timeout) {
-  const auto end = Clock::now() + timeout;
-  while (!done()) {
-    if (Clock::now() > end) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
 
 double seconds_since(TimePoint start) {
   return std::chrono::duration<double>(Clock::now() - start).count();

@@ -17,10 +17,14 @@
 #include <sunfleet/dds/participant.hpp>
 #include <thread>
 #include <vector>
+#include <sunfleet/test_support.hpp>
 
 extern char** environ;
 
 namespace {
+
+using sunfleet::test::random_domain;
+using sunfleet::test::eventually;
 
 namespace sd = sunfleet::dds_io;
 namespace msg = sunfleet::msg;
@@ -29,11 +33,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kVehicle = "uav-process-test";
 constexpr double kSpeed = 5.0;
-
-int random_domain() {
-  std::random_device device;
-  return std::uniform_int_distribution<int>(100, 200)(device);
-}
 
 /// Samples handed over from listener threads to the test thread.
 template <class T>
@@ -52,17 +51,6 @@ class Inbox {
   mutable std::mutex mutex_;
   std::vector<T> values_;
 };
-
-/// Polls `done` every 5 ms until it holds or `timeout` passes.
-template <class Predicate>
-bool eventually(Predicate done, std::chrono::milliseconds timeout) {
-  const auto end = Clock::now() + timeout;
-  while (!done()) {
-    if (Clock::now() > end) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
 
 std::optional<msg::MissionAck> ack_of(const Inbox<msg::MissionAck>& acks, const std::string& plan) {
   for (const auto& a : acks.values()) {
