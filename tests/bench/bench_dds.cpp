@@ -44,6 +44,7 @@
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/process/child.hpp>
 #include <sunfleet/station/station_node.hpp>
+#include <sunfleet/test_messages.hpp>
 #include <sunfleet/test_support.hpp>
 
 namespace {
@@ -66,22 +67,6 @@ double percentile(std::vector<double> values, double fraction) {
 /// Steady-clock time in the sample's stamp: sender and receiver share this process's clock.
 double now_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
-msg::Telemetry telemetry(const std::string& id) {
-  msg::Telemetry t;
-  t.vehicle_id(id);
-  t.state(msg::FLIGHT_STATE_FLYING_PLAN);
-  t.position_m({10.0, -4.25, 12.0});
-  t.velocity_mps({1.5, 0.0, -0.25});
-  t.attitude_rad({0.01, -0.02, 1.57});
-  t.body_rates_radps({0.1, 0.2, -0.3});
-  t.battery_percent(87.5);
-  t.battery_voltage_v(15.8);
-  t.battery_energy_wh(61.25);
-  t.plan_id("row-3-sweep");
-  t.waypoint_index(4);
-  t.tracking_error_m(0.042);
-  return t;
-}
 
 // --- telemetry latency --------------------------------------------------------------------------
 
@@ -198,7 +183,7 @@ RoundLatency latency_round(int pings) {
   const auto end = Clock::now() + 10s;
   while ((!writer.wait_for_readers(1, 10ms) || !raw.matched()) && Clock::now() < end) {
   }
-  msg::Telemetry sample = telemetry("uav1");
+  msg::Telemetry sample = sunfleet::test::sample_telemetry("uav1");
   int lost = 0;
   for (int i = 0; i < pings; ++i) {
     lost += !raw_log.ping([&](double stamp) {
@@ -271,7 +256,7 @@ int publish_fleet(int domain, int vehicles, double rate_hz, double seconds, bool
     writers.push_back(
         reliable ? participant.writer<msg::Telemetry>(reliable_topic, reliable_writer_profile)
                  : participant.writer<msg::Telemetry>());
-    samples.push_back(telemetry(vehicle_name(i)));
+    samples.push_back(sunfleet::test::sample_telemetry(vehicle_name(i)));
   }
   for (auto& w : writers) {
     if (!w.wait_for_readers(1, 20s)) {

@@ -26,12 +26,14 @@
 #include <vector>
 
 #include <sunfleet/dds/participant.hpp>
+#include <sunfleet/test_messages.hpp>
 #include <sunfleet/test_support.hpp>
 
 namespace {
 
 using sunfleet::test::random_domain;
 using sunfleet::test::eventually;
+using sunfleet::test::sample_telemetry;
 
 namespace sd = sunfleet::dds_io;
 namespace msg = sunfleet::msg;
@@ -68,24 +70,6 @@ double percentile(std::vector<double> values, double fraction) {
 
 bool loopback(const sd::Locator& l) {
   return l.kind == sd::LocatorKind::udp_v4 && l.address.starts_with("127.");
-}
-
-msg::Telemetry sample_telemetry(const std::string& id) {
-  msg::Telemetry t;
-  t.vehicle_id(id);
-  t.stamp_s(12.5);
-  t.state(msg::FLIGHT_STATE_FLYING_PLAN);
-  t.position_m({10.0, -4.25, 12.0});
-  t.velocity_mps({1.5, 0.0, -0.25});
-  t.attitude_rad({0.01, -0.02, 1.5707963267948966});
-  t.body_rates_radps({0.1, 0.2, -0.3});
-  t.battery_percent(87.5);
-  t.battery_voltage_v(15.8);
-  t.battery_energy_wh(61.25);
-  t.plan_id("row-3-sweep");
-  t.waypoint_index(4);
-  t.tracking_error_m(0.042);
-  return t;
 }
 
 TEST(Dds, TelemetryRoundTripKeepsEveryField) {
