@@ -11,7 +11,7 @@ sunfleet_library(vehicle
     src/mission.cpp
     src/vehicle_sim.cpp
   DEPS sunfleet::flight Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS sunfleet::log)
+  PRIVATE_DEPS sunfleet::field sunfleet::log)
 
 # One drone as one process: VehicleSim behind the DDS topics.
 sunfleet_program(sunfleet-vehicle SOURCES vehicle_main.cpp

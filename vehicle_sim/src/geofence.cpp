@@ -8,21 +8,17 @@
 #include <stdexcept>
 #include <utility>
 
+#include "sunfleet/field/polygon.hpp"
+
 namespace sunfleet::vehicle {
 
 namespace {
 
 using nlohmann::json;
 
-/// Distance within which a point counts as on an edge, m.
+/// Distance within which a point counts as on an edge, m: a vehicle flown exactly along the
+/// fence must not be refused for rounding.
 constexpr double kEdgeTolerance = 1e-3;
-
-double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                           const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (a + s * ab - p).norm();
-}
 
 std::string str(const Eigen::Vector2d& v) {
   std::ostringstream out;
@@ -54,17 +50,13 @@ Geofence::Geofence(std::vector<Eigen::Vector2d> vertices, AltitudeLimits altitud
     throw std::invalid_argument("geofence needs at least 3 vertices, got " +
                                 std::to_string(vertices_.size()));
   }
-  double twice_area = 0.0;
   for (std::size_t i = 0; i < vertices_.size(); ++i) {
     if (!vertices_[i].allFinite()) {
       throw std::invalid_argument("geofence vertex " + std::to_string(i) +
                                   " is not finite: " + str(vertices_[i]));
     }
-    const Eigen::Vector2d& a = vertices_[i];
-    const Eigen::Vector2d& b = vertices_[(i + 1) % vertices_.size()];
-    twice_area += a.x() * b.y() - b.x() * a.y();
   }
-  if (std::abs(twice_area) < 1e-9) {
+  if (std::abs(field::signed_area(vertices_)) < 0.5e-9) {
     throw std::invalid_argument("geofence encloses no area (its vertices are collinear)");
   }
   if (!std::isfinite(altitude_.min_m) || !std::isfinite(altitude_.max_m) || altitude_.min_m < 0.0 ||
@@ -76,19 +68,7 @@ Geofence::Geofence(std::vector<Eigen::Vector2d> vertices, AltitudeLimits altitud
 }
 
 bool Geofence::contains(const Eigen::Vector2d& xy) const {
-  if (vertices_.empty()) return true;
-  bool inside = false;
-  for (std::size_t i = 0, j = vertices_.size() - 1; i < vertices_.size(); j = i++) {
-    const Eigen::Vector2d& a = vertices_[i];
-    const Eigen::Vector2d& b = vertices_[j];
-    if (distance_to_segment(xy, a, b) <= kEdgeTolerance) return true;
-    // Even–odd rule: count the edges a ray towards +x crosses.
-    if ((a.y() > xy.y()) != (b.y() > xy.y()) &&
-        xy.x() < a.x() + (xy.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) {
-      inside = !inside;
-    }
-  }
-  return inside;
+  return vertices_.empty() || field::contains(vertices_, xy, kEdgeTolerance);
 }
 
 FieldLimits field_limits_from_json(const json& j, const std::string& source) {

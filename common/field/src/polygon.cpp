@@ -46,9 +46,9 @@ bool touch(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, const Eigen::Ve
          distance_to_segment(q2, p1, p2) <= kBoundaryTolerance;
 }
 
-bool on_boundary(const Polygon& polygon, const Eigen::Vector2d& p) {
+bool on_boundary(const Polygon& polygon, const Eigen::Vector2d& p, double tolerance = kBoundaryTolerance) {
   for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    if (distance_to_segment(p, polygon[j], polygon[i]) <= kBoundaryTolerance) return true;
+    if (distance_to_segment(p, polygon[j], polygon[i]) <= tolerance) return true;
   }
   return false;
 }
@@ -105,9 +105,9 @@ Eigen::Vector2d centroid(const Polygon& polygon) {
   return o + sum / (3.0 * twice_area);
 }
 
-bool contains(const Polygon& polygon, const Eigen::Vector2d& p) {
+bool contains(const Polygon& polygon, const Eigen::Vector2d& p, double tolerance) {
   if (polygon.empty()) return false;
-  return on_boundary(polygon, p) || even_odd(polygon, p);
+  return on_boundary(polygon, p, tolerance) || even_odd(polygon, p);
 }
 
 bool contains_strictly(const Polygon& polygon, const Eigen::Vector2d& p) {

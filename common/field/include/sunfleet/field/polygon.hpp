@@ -21,8 +21,8 @@ double signed_area(const Polygon& polygon);
 /// Area centroid, m. The polygon must enclose a non-zero area.
 Eigen::Vector2d centroid(const Polygon& polygon);
 
-/// Whether `p` is inside `polygon` or on its boundary (even–odd rule).
-bool contains(const Polygon& polygon, const Eigen::Vector2d& p);
+/// Whether `p` is inside `polygon` or within `tolerance` (m) of its boundary (even–odd rule).
+bool contains(const Polygon& polygon, const Eigen::Vector2d& p, double tolerance = kBoundaryTolerance);
 
 /// Whether `p` is inside `polygon` and farther than kBoundaryTolerance from its boundary.
 bool contains_strictly(const Polygon& polygon, const Eigen::Vector2d& p);
