@@ -90,7 +90,7 @@ std::string text(const Eigen::Vector2d& v) {
 }
 
 vh::Plan from_msg(const msg::MissionPlan& m) {
-  vh::Plan plan{.id = m.plan_id(), .waypoints = {}};
+  vh::Plan plan{.id = m.plan_id(), .waypoints = {}, .capture_spacing_m = m.capture_spacing_m()};
   for (const msg::Waypoint& w : m.waypoints()) {
     const auto& p = w.position_m();
     plan.waypoints.push_back({.position_m = {p[0], p[1], p[2]},

@@ -72,7 +72,7 @@ Plan parse_plan(std::string_view text, const std::string& source) {
     file.fail(std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) file.fail("must be a JSON object with 'plan_id' and 'waypoints'");
-  file.only_keys(j, {"plan_id", "waypoints"});
+  file.only_keys(j, {"plan_id", "capture_spacing", "waypoints"});
   if (!j.contains("plan_id") || !j.at("plan_id").is_string() ||
       j.at("plan_id").get<std::string>().empty()) {
     file.fail("'plan_id' must be a non-empty string");
@@ -81,6 +81,12 @@ Plan parse_plan(std::string_view text, const std::string& source) {
     file.fail("'waypoints' must be a non-empty array");
   }
   Plan plan{.plan_id = j.at("plan_id").get<std::string>(), .waypoints = {}};
+  if (j.contains("capture_spacing")) {
+    plan.capture_spacing_m = file.number(j.at("capture_spacing"), "capture_spacing");
+    if (plan.capture_spacing_m < 0.0) {
+      file.fail("'capture_spacing' must not be negative, got " + std::to_string(plan.capture_spacing_m));
+    }
+  }
   const json& waypoints = j.at("waypoints");
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
     plan.waypoints.push_back(

@@ -62,6 +62,7 @@ msg::MissionPlan to_msg(const std::string& vehicle_id, const Plan& plan, double 
   m.vehicle_id(vehicle_id);
   m.plan_id(plan.plan_id);
   m.stamp_s(stamp_s);
+  m.capture_spacing_m(plan.capture_spacing_m);
   for (const Waypoint& w : plan.waypoints) {
     msg::Waypoint mw;
     mw.position_m({w.position_m.x(), w.position_m.y(), w.position_m.z()});

@@ -64,6 +64,10 @@ Verdict PlanValidator::check(const Plan& plan, const std::optional<Eigen::Vector
     return Verdict::reject("the plan has " + std::to_string(n) + " waypoints, at most " +
                            std::to_string(limits_.max_waypoints) + " are allowed");
   }
+  if (!(std::isfinite(plan.capture_spacing_m) && plan.capture_spacing_m >= 0.0)) {
+    return Verdict::reject("capture_spacing_m = " + str(plan.capture_spacing_m) +
+                           " must be a distance of 0 m or more");
+  }
   const AltitudeLimits& altitude = geofence_.altitude();
   for (std::size_t i = 0; i < n; ++i) {
     const PlanWaypoint& w = plan.waypoints[i];

@@ -13,7 +13,7 @@ struct Waypoint {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< world ENU, m
   double yaw_rad = 0.0;                                  ///< heading to hold at the waypoint, rad
   double speed_mps = 1.0;  ///< cruise speed on the leg towards it, m/s
-  bool capture = false;    ///< take a camera frame on arrival
+  bool capture = false;    ///< the camera fires on the leg towards it and on arrival
   double hold_s = 0.0;     ///< hover time on arrival, s
 };
 
@@ -21,12 +21,15 @@ struct Waypoint {
 struct Plan {
   std::string plan_id;
   std::vector<Waypoint> waypoints;
+  /// On legs to capture waypoints the camera fires every this many metres flown, m; 0: on
+  /// arrival only.
+  double capture_spacing_m = 0.0;
 };
 
 /// Parses a waypoint file's text:
-/// `{"plan_id": "p1", "waypoints": [{"position": [x, y, z], "yaw": 0, "speed": 2,
+/// `{"plan_id": "p1", "capture_spacing": 4, "waypoints": [{"position": [x, y, z], "yaw": 0, "speed": 2,
 ///   "capture": false, "hold": 0}, ...]}` (metres, radians, m/s, seconds; yaw, speed, capture and
-/// hold are optional with the defaults of Waypoint). Checks what an operator gets wrong: valid
+/// hold are optional with the defaults of Waypoint, capture_spacing (m) defaults to 0). Checks what an operator gets wrong: valid
 /// JSON (which has no NaN, and numbers too large for a double are refused), a non-empty plan_id,
 /// at least one waypoint, numbers where numbers belong, a positive speed, a hold that is not
 /// negative, no unknown keys. Whether the vehicle can fly it (limits, geofence) is for the

@@ -13,7 +13,7 @@ struct PlanWaypoint {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< world ENU, m
   double yaw_rad = 0.0;                                  ///< heading at the waypoint, rad
   double speed_mps = 1.0;  ///< cruise speed on the leg towards this waypoint, m/s
-  bool capture = false;    ///< take a camera frame on arrival
+  bool capture = false;    ///< the camera fires on the leg towards it and on arrival
   double hold_s = 0.0;     ///< time to hover on arrival, s
 
   bool operator==(const PlanWaypoint&) const = default;
@@ -22,6 +22,9 @@ struct PlanWaypoint {
 struct Plan {
   std::string id;
   std::vector<PlanWaypoint> waypoints;
+  /// On legs to capture waypoints the camera fires every this many metres flown, m; 0: on
+  /// arrival only.
+  double capture_spacing_m = 0.0;
 
   bool operator==(const Plan&) const = default;
 };

@@ -1,0 +1,1 @@
+sunfleet_test(test_camera SOURCES test_camera.cpp DEPS sunfleet::camera)
