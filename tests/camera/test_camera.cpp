@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "sunfleet/camera/camera.hpp"
+#include "sunfleet/camera/view.hpp"
+#include "sunfleet/field/generate.hpp"
+#include "sunfleet/field/index.hpp"
 
 namespace sc = sunfleet::camera;
 
@@ -78,6 +82,45 @@ TEST(Camera, BadIntrinsicsAreNamed) {
   ASSERT_TRUE(sc::problem(bad));
   EXPECT_NE(sc::problem(bad)->find("fx"), std::string::npos);
   EXPECT_FALSE(sc::problem(kCamera));
+}
+
+/// Brute force: a panel is in view when a pixel of a fine grid over the image sees it.
+TEST(PanelsInView, AgreeWithTheRaysOfTheImage) {
+  const auto generated = sunfleet::field::generate(4, 12, 0, 1);
+  const sunfleet::field::FieldIndex index(generated.field);
+  for (const sc::Pose& pose : {sc::Pose{.position = {6, 7, 9}, .attitude = {0, 0, 0}},
+                               sc::Pose{.position = {3, 12, 7}, .attitude = {0.1, -0.15, 0.8}}}) {
+    std::set<sunfleet::field::PanelId> seen;
+    for (double u = 0.5; u < kCamera.width; u += 4.0) {
+      for (double v = 0.5; v < kCamera.height; v += 4.0) {
+        if (const auto hit = index.cast(pose.position, sc::ray(kCamera, pose, {u, v}))) seen.insert(hit->panel.id);
+      }
+    }
+    std::set<sunfleet::field::PanelId> listed, whole;
+    for (const sc::PanelView& view : sc::panels_in_view(generated.field, kCamera, pose)) {
+      listed.insert(view.id);
+      if (view.whole) whole.insert(view.id);
+      EXPECT_GT(view.gsd, 0.0);
+      EXPECT_LT(view.gsd, 0.05);
+    }
+    EXPECT_EQ(listed, seen);
+    EXPECT_FALSE(whole.empty());
+    for (const auto id : whole) {
+      for (const auto& corner : sunfleet::field::panel(generated.field, id).corners()) {
+        const auto px = sc::project(kCamera, pose, corner);
+        ASSERT_TRUE(px);
+        EXPECT_TRUE(px->x() >= 0 && px->x() <= kCamera.width && px->y() >= 0 && px->y() <= kCamera.height);
+      }
+    }
+  }
+}
+
+TEST(PanelsInView, NothingFromBehindTheRows) {
+  const auto generated = sunfleet::field::generate(2, 4, 0, 1);
+  // Below the panels, looking down: the panels face up, away from the camera.
+  EXPECT_TRUE(sc::panels_in_view(generated.field, kCamera, {.position = {2, 1, 0.1}, .attitude = {0, 0, 0}}).empty());
+  // High above but far to the side: nothing in the image.
+  EXPECT_TRUE(sc::panels_in_view(generated.field, kCamera, {.position = {500, 500, 10}, .attitude = {0, 0, 0}}).empty());
 }
 
 }  // namespace
