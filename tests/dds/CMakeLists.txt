@@ -3,3 +3,12 @@ sunfleet_program(dds_liveliness_peer SOURCES liveliness_peer.cpp DEPS sunfleet::
 
 sunfleet_test(test_dds SOURCES test_dds.cpp DEPS sunfleet::dds TIMEOUT 60 LABELS dds)
 add_dependencies(test_dds dds_liveliness_peer)
+
+# The LAN profile between two network namespaces (root only): a real vehicle in one, the probe in
+# the other.
+sunfleet_program(dds_lan_probe SOURCES lan_probe.cpp DEPS sunfleet::dds)
+sunfleet_test(test_lan SOURCES test_lan.cpp DEPS sunfleet::process TIMEOUT 60 LABELS dds)
+target_compile_definitions(test_lan PRIVATE
+  SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>"
+  SUNFLEET_LAN_PROBE_BIN="$<TARGET_FILE:dds_lan_probe>")
+add_dependencies(test_lan sunfleet-vehicle dds_lan_probe)
