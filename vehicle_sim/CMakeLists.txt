@@ -1,8 +1,10 @@
+add_subdirectory(renderer)
+
 sunfleet_program(sunfleet-tune SOURCES tune_main.cpp
   DEPS sunfleet::tune sunfleet::flight sunfleet::plot sunfleet::log CLI11::CLI11)
 
-# The vehicle's algorithms, free of DDS: geofence, plan validation, battery, mission executor
-# and the simulated vehicle that steps them.
+# The vehicle's algorithms, free of DDS: geofence, plan validation, battery, mission executor,
+# the simulated vehicle that steps them, capture triggering, navigation error, camera parameters.
 sunfleet_library(vehicle
   SOURCES
     src/geofence.cpp
@@ -10,9 +12,16 @@ sunfleet_library(vehicle
     src/battery.cpp
     src/mission.cpp
     src/vehicle_sim.cpp
-  DEPS sunfleet::flight Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS sunfleet::field sunfleet::log)
+    src/capture_trigger.cpp
+    src/navigation_error.cpp
+    src/camera_config.cpp
+  DEPS sunfleet::flight sunfleet::field sunfleet::camera sunfleet::renderer Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE_DEPS sunfleet::log)
+
+# The shipped camera of every vehicle (camera_config.hpp describes the file).
+sunfleet_share(camera_data FILES data/default_camera.json)
+add_dependencies(sunfleet_vehicle camera_data)
 
 # One drone as one process: VehicleSim behind the DDS topics.
 sunfleet_program(sunfleet-vehicle SOURCES vehicle_main.cpp
-  DEPS sunfleet::vehicle sunfleet::dds sunfleet::log CLI11::CLI11)
+  DEPS sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log CLI11::CLI11)

@@ -1,6 +1,8 @@
 // sunfleet-vehicle: one simulated quadrotor on DDS. A thin shell around vehicle::VehicleSim:
 // it paces the 1 kHz sim to the wall clock, publishes Telemetry, answers MissionPlan samples
-// with MissionAck and applies Command samples addressed to its id.
+// with MissionAck and applies Command samples addressed to its id. When the CaptureTrigger fires,
+// the loop hands a snapshot of the true state to a camera thread, which renders the frame,
+// encodes it and publishes the CameraFrame: rendering never runs in the 1 kHz loop.
 //
 // A station counts as heard while any writer is matched on the plan or command topic (a
 // station process is there, whether or not it talks), and whenever a plan or command sample
@@ -11,10 +13,15 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
 #include <iostream>
 #include <mutex>
+#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -25,9 +32,16 @@
 #include <variant>
 #include <vector>
 
+#include "sunfleet/field/io.hpp"
+#include "sunfleet/field/truth.hpp"
 #include "sunfleet/flight/gains.hpp"
 #include "sunfleet/flight/params.hpp"
 #include "sunfleet/log/log.hpp"
+#include "sunfleet/log/share.hpp"
+#include "sunfleet/renderer/renderer.hpp"
+#include "sunfleet/vehicle/camera_config.hpp"
+#include "sunfleet/vehicle/capture_trigger.hpp"
+#include "sunfleet/vehicle/navigation_error.hpp"
 #include "sunfleet/vehicle/vehicle_sim.hpp"
 
 namespace {
@@ -35,6 +49,9 @@ namespace {
 namespace sd = sunfleet::dds_io;
 namespace msg = sunfleet::msg;
 namespace vh = sunfleet::vehicle;
+namespace camera = sunfleet::camera;
+namespace field = sunfleet::field;
+namespace renderer = sunfleet::renderer;
 using Clock = std::chrono::steady_clock;
 
 /// Set by SIGINT / SIGTERM. A signal handler can only reach a global, and only a lock-free
@@ -55,12 +72,15 @@ struct Options {
   std::string id;
   std::optional<int> domain;
   std::string field;
+  std::string truth;
+  std::string camera;
   std::string params;
   std::string gains;
   double speed = 1.0;
   std::vector<double> home;
   double telemetry_rate_hz = 50.0;
   double link_timeout_s = 5.0;
+  double battery_swap_s = 120.0;
   std::string profile{sd::default_profile};
 };
 
@@ -162,20 +182,140 @@ msg::Telemetry to_msg(const std::string& id, const vh::VehicleStatus& s) {
   return t;
 }
 
+/// The true state at a capture instant and the estimate the frame is stamped with.
+struct Capture {
+  double stamp_s = 0.0;  ///< sim time
+  camera::Pose true_pose;
+  camera::Pose estimated_pose;
+  renderer::Motion motion;
+};
+
+/// Renders, encodes and publishes frames on a thread of its own. The sim loop only queues
+/// captures; when the thread falls behind, captures beyond the queue's room are dropped and
+/// counted, so the loop never waits for it.
+class CameraThread {
+ public:
+  /// Captures that may wait for rendering; one more is dropped.
+  static constexpr std::size_t kQueue = 4;
+
+  CameraThread(std::string id, const vh::CameraConfig& config, renderer::Renderer renderer,
+               sd::Writer<msg::CameraFrame> writer, spdlog::logger& log)
+      : id_(std::move(id)), config_(config), renderer_(std::move(renderer)), writer_(std::move(writer)), log_(log),
+        thread_([this] { run(); }) {}
+  CameraThread(const CameraThread&) = delete;
+  CameraThread& operator=(const CameraThread&) = delete;
+  ~CameraThread() {
+    {
+      const std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+    log_.info("{}: camera: {} frames published, {} captures dropped", id_, published_, dropped_);
+  }
+
+  /// Queues a capture; false (and counted) when the queue is full.
+  bool push(Capture c) {
+    {
+      const std::lock_guard lock(mutex_);
+      if (queue_.size() >= kQueue) {
+        ++dropped_;
+        if (dropped_ == 1 || dropped_ % 100 == 0) {
+          log_.warn("{}: camera falls behind the captures: {} dropped so far", id_, dropped_);
+        }
+        return false;
+      }
+      queue_.push_back(std::move(c));
+    }
+    wake_.notify_one();
+    return true;
+  }
+
+ private:
+  void run() {
+    for (;;) {
+      Capture c;
+      {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+        if (queue_.empty()) return;
+        c = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      try {
+        writer_.write(frame(c));
+        ++published_;
+      } catch (const std::exception& e) {
+        log_.error("{}: camera: frame {} not published: {}", id_, seq_, e.what());
+      }
+    }
+  }
+
+  msg::CameraFrame frame(const Capture& c) {
+    const renderer::Frame image = renderer_.render(c.true_pose, c.motion, seq_);
+    msg::CameraFrame m;
+    m.vehicle_id(id_);
+    m.stamp_s(c.stamp_s);
+    m.frame_seq(seq_++);
+    m.position_m(array(c.estimated_pose.position));
+    m.attitude_rad(array(c.estimated_pose.attitude));
+    const camera::Intrinsics& in = renderer_.settings().intrinsics;
+    msg::CameraIntrinsics intrinsics;
+    intrinsics.fx_px(in.fx);
+    intrinsics.fy_px(in.fy);
+    intrinsics.cx_px(in.cx);
+    intrinsics.cy_px(in.cy);
+    intrinsics.width_px(static_cast<std::uint32_t>(in.width));
+    intrinsics.height_px(static_cast<std::uint32_t>(in.height));
+    m.intrinsics(intrinsics);
+    const std::vector<int> quality{cv::IMWRITE_JPEG_QUALITY, config_.jpeg_quality};
+    std::vector<std::uint8_t> bytes;
+    if (!cv::imencode(".jpg", image.visible, bytes, quality)) throw std::runtime_error("JPEG encoding failed");
+    m.encoding("jpeg");
+    m.data(std::move(bytes));
+    if (!image.thermal.empty()) {
+      if (config_.thermal_encoding == "jpeg") {
+        if (!cv::imencode(".jpg", image.thermal, bytes, quality)) throw std::runtime_error("thermal JPEG encoding failed");
+      } else {
+        bytes.assign(image.thermal.datastart, image.thermal.dataend);
+      }
+      m.thermal_encoding(config_.thermal_encoding);
+      m.thermal_data(std::move(bytes));
+      m.thermal_min_c(image.thermal_min_c);
+      m.thermal_max_c(image.thermal_max_c);
+    }
+    return m;
+  }
+
+  std::string id_;
+  vh::CameraConfig config_;
+  renderer::Renderer renderer_;
+  sd::Writer<msg::CameraFrame> writer_;
+  spdlog::logger& log_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Capture> queue_;
+  bool stop_ = false;
+  long dropped_ = 0;  ///< guarded by mutex_
+  long published_ = 0;
+  std::uint64_t seq_ = 0;
+  std::thread thread_;  ///< last: starts once everything it uses exists
+};
+
 /// The vehicle the options describe; throws naming the option or file that is wrong.
-vh::VehicleConfig configure(const Options& o, spdlog::logger& log) {
+vh::VehicleConfig configure(const Options& o, const std::optional<field::Field>& field, spdlog::logger& log) {
   vh::VehicleConfig c = vh::shipped_config();
   if (!o.params.empty()) c.params = sunfleet::flight::load_params(o.params);
   if (!o.gains.empty()) c.controller = sunfleet::flight::load_controller_config(o.gains);
-  if (o.field.empty()) {
+  if (!field) {
     log.warn(
         "{}: no --field given: no geofence, plans may go anywhere within the altitude "
         "limits",
         o.id);
   } else {
-    const vh::FieldLimits field = vh::load_field_limits(o.field);
-    c.geofence = field.geofence;
-    if (field.home) c.mission.home = *field.home;
+    const vh::FieldLimits limits = vh::field_limits(*field);
+    c.geofence = limits.geofence;
+    c.mission.home = limits.home;
   }
   if (!o.home.empty()) {
     c.mission.home = {o.home[0], o.home[1]};
@@ -185,11 +325,33 @@ vh::VehicleConfig configure(const Options& o, spdlog::logger& log) {
     }
   }
   c.mission.link_timeout_s = o.link_timeout_s;
+  c.battery_swap_s = o.battery_swap_s;
   return c;
 }
 
+/// The camera the options describe and the scene it sees.
+struct CameraSetup {
+  vh::CameraConfig config;
+  renderer::Renderer renderer;
+};
+
+CameraSetup configure_camera(const Options& o, const std::optional<field::Field>& field) {
+  vh::CameraConfig config =
+      vh::load_camera_config(o.camera.empty() ? sunfleet::log::share_file("default_camera.json")
+                                               : std::filesystem::path(o.camera));
+  // Each vehicle's noise and navigation error of its own, the same in every run.
+  config.render.seed ^= std::hash<std::string>{}(o.id);
+  field::Truth truth;
+  if (!o.truth.empty()) {
+    if (!field) throw std::invalid_argument("--truth " + o.truth + " needs the --field it belongs to");
+    truth = field::load_truth(o.truth, *field);
+  }
+  renderer::Renderer scene(field.value_or(field::Field{}), std::move(truth), config.render);
+  return {.config = std::move(config), .renderer = std::move(scene)};
+}
+
 /// Runs the vehicle until SIGINT / SIGTERM.
-void run(const Options& o, vh::VehicleSim sim, spdlog::logger& log) {
+void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog::logger& log) {
   Inbox inbox;
   std::atomic<int> plan_writers{0}, command_writers{0};
 
@@ -197,6 +359,11 @@ void run(const Options& o, vh::VehicleSim sim, spdlog::logger& log) {
       {.domain = *o.domain, .profile = o.profile, .qos_file = {}, .name = o.id, .on_peer = {}});
   auto telemetry = participant.writer<msg::Telemetry>();
   auto acks = participant.writer<msg::MissionAck>();
+  const vh::CameraConfig camera_config = camera_setup.config;
+  vh::CaptureTrigger trigger(camera_config.max_frame_rate_hz);
+  vh::NavigationError navigation(camera_config.navigation, camera_config.render.seed);
+  CameraThread camera_thread(o.id, camera_config, std::move(camera_setup.renderer),
+                             participant.writer<msg::CameraFrame>(), log);
   sd::ReaderCallbacks<msg::MissionPlan> on_plan;
   on_plan.on_sample = [&](const msg::MissionPlan& p, const sd::SampleInfo&) {
     if (p.vehicle_id() == o.id) inbox.push(p);
@@ -265,6 +432,7 @@ void run(const Options& o, vh::VehicleSim sim, spdlog::logger& log) {
   double next_telemetry = 0.0;
   bool warned_behind = false;
   vh::FlightState state = sim.status().state;
+  int swaps = sim.battery_swaps();
 
   while (!stop_requested.load()) {
     const auto wake = Clock::now();
@@ -287,10 +455,31 @@ void run(const Options& o, vh::VehicleSim sim, spdlog::logger& log) {
         next_telemetry += telemetry_period;
       }
       sim.step();
+      const vh::MissionExecutor& mission = sim.mission();
+      namespace ix = sunfleet::flight::idx;
+      const Eigen::Vector3d position(sim.state()[ix::x], sim.state()[ix::y], sim.state()[ix::z]);
+      if (trigger.update(sim.time(), position, mission.plan() ? &*mission.plan() : nullptr, mission.waypoint_index(),
+                         mission.state() == vh::FlightState::flying_plan)) {
+        const vh::VehicleStatus now = sim.status();
+        const vh::NavigationError::Estimate estimate =
+            navigation.estimate(now.stamp_s, now.position_m, now.attitude_rad);
+        const bool gimbal = camera_config.mount == camera::MountKind::gimbal;
+        camera_thread.push(
+            {.stamp_s = now.stamp_s,
+             .true_pose = camera::mount_pose(camera_config.mount, now.position_m, now.attitude_rad),
+             .estimated_pose = camera::mount_pose(camera_config.mount, estimate.position, estimate.attitude),
+             .motion = {.velocity_mps = now.velocity_mps,
+                        .angular_rate_radps = gimbal ? Eigen::Vector3d(0.0, 0.0, now.body_rates_radps.z())
+                                                     : now.body_rates_radps}});
+      }
       if (const auto now = sim.mission().state(); now != state) {
         log.info("{}: {} -> {} ({})", o.id, vh::to_string(state), vh::to_string(now),
                  sim.mission().reason());
         state = now;
+      }
+      if (sim.battery_swaps() != swaps) {
+        swaps = sim.battery_swaps();
+        log.info("{}: battery swapped on the home pad (swap {})", o.id, swaps);
       }
     }
     if (behind) continue;
@@ -321,7 +510,13 @@ int main(int argc, char** argv) {
       });
   app.add_option("--domain", o.domain, "DDS domain id (default: $SUNFLEET_DOMAIN, else 0)")
       ->check(CLI::Range(0, sd::max_domain));
-  app.add_option("--field", o.field, "field JSON file: its geofence, home and altitude limits")
+  app.add_option("--field", o.field,
+                 "field JSON file: its geofence, no-fly zones, home and altitude limits, and the panels the "
+                 "camera sees")
+      ->check(CLI::ExistingFile);
+  app.add_option("--truth", o.truth, "ground-truth anomalies of the field, which the camera renders (default: none)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--camera", o.camera, "camera parameters JSON (default: shipped default_camera.json)")
       ->check(CLI::ExistingFile);
   app.add_option("--params", o.params, "vehicle parameters JSON (default: shipped)")
       ->check(CLI::ExistingFile);
@@ -336,6 +531,9 @@ int main(int argc, char** argv) {
   app.add_option("--link-timeout", o.link_timeout_s,
                  "seconds without a station before the failsafe hold")
       ->check(CLI::PositiveNumber);
+  app.add_option("--battery-swap", o.battery_swap_s,
+                 "sim seconds landed on the home pad before the pack is swapped for a full one")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--profile", o.profile, "participant profile of the QoS file");
   try {
     app.parse(argc, argv);
@@ -345,9 +543,13 @@ int main(int argc, char** argv) {
   }
 
   std::optional<vh::VehicleSim> sim;
+  std::optional<CameraSetup> camera_setup;
   try {
     if (!o.domain) o.domain = sd::domain_from_env_or(0);
-    sim.emplace(configure(o, *log));
+    std::optional<field::Field> field;
+    if (!o.field.empty()) field = field::load_field(o.field);
+    sim.emplace(configure(o, field, *log));
+    camera_setup.emplace(configure_camera(o, field));
   } catch (const std::exception& e) {
     log->error("{}: {}", o.id, e.what());
     return 2;
@@ -360,7 +562,7 @@ int main(int argc, char** argv) {
     sigaction(signal, &action, nullptr);
   }
   try {
-    run(o, std::move(*sim), *log);
+    run(o, std::move(*sim), std::move(*camera_setup), *log);
   } catch (const std::invalid_argument& e) {
     log->error("{}: {}", o.id, e.what());
     return 2;

@@ -1,5 +1,6 @@
 sunfleet_test(test_vehicle
   SOURCES test_geofence.cpp test_plan_validator.cpp test_battery.cpp test_mission.cpp
+    test_capture_trigger.cpp test_camera_config.cpp
   DEPS sunfleet::vehicle sunfleet::log)
 
 # The real sunfleet-vehicle process on a random domain, seen through the DDS layer.
@@ -8,3 +9,10 @@ sunfleet_test(test_vehicle_process SOURCES test_vehicle_process.cpp
 target_compile_definitions(test_vehicle_process PRIVATE
   SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>")
 add_dependencies(test_vehicle_process sunfleet-vehicle)
+
+# The vehicle process's camera over the shipped field and truth, seen through the DDS layer.
+sunfleet_test(test_vehicle_camera SOURCES test_vehicle_camera.cpp
+  DEPS sunfleet::dds sunfleet::process opencv::opencv TIMEOUT 90 LABELS dds)
+target_compile_definitions(test_vehicle_camera PRIVATE
+  SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>")
+add_dependencies(test_vehicle_camera sunfleet-vehicle)

@@ -125,6 +125,16 @@ TEST(Battery, LowBatteryReturnsHomeAndLands) {
   EXPECT_FALSE(sim.command(CommandKind::takeoff));
   std::cout << "low battery: turned home at x = " << turned_at_x << " m, landed at "
             << s.battery_percent << " % after " << s.stamp_s << " s\n";
+
+  // On the home pad the crew swaps the pack after the turnaround, and the vehicle may fly again.
+  sim.advance(config.battery_swap_s - 1.0);
+  EXPECT_EQ(sim.battery_swaps(), 0);
+  sim.advance(1.5);
+  EXPECT_EQ(sim.battery_swaps(), 1);
+  EXPECT_DOUBLE_EQ(sim.battery().percent(), 100.0);
+  sim.advance(config.battery_swap_s);
+  EXPECT_EQ(sim.battery_swaps(), 1);  // a full pack is not swapped again
+  EXPECT_TRUE(sim.command(CommandKind::takeoff));
 }
 
 TEST(Battery, CriticalBatteryLandsWhereItIs) {
@@ -141,6 +151,10 @@ TEST(Battery, CriticalBatteryLandsWhereItIs) {
   const double from_home = sim.status().position_m.head<2>().norm();
   EXPECT_GT(from_home, 1.0);
   std::cout << "critical battery: landed " << from_home << " m from home\n";
+  // Out in the field nobody swaps the pack.
+  sim.advance(2.0 * config.battery_swap_s);
+  EXPECT_EQ(sim.battery_swaps(), 0);
+  EXPECT_LT(sim.battery().percent(), 25.0);
 }
 
 }  // namespace

@@ -1,12 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
+#include "sunfleet/field/io.hpp"
 #include "sunfleet/vehicle/geofence.hpp"
 
 namespace sunfleet::vehicle {
@@ -18,15 +17,6 @@ using Eigen::Vector2d;
 /// y = 8 m up: the same shape as data/field_u.json.
 Geofence u_shape() {
   return Geofence({{0, 0}, {30, 0}, {30, 20}, {20, 20}, {20, 8}, {10, 8}, {10, 20}, {0, 20}});
-}
-
-std::string error_of(const nlohmann::json& j) {
-  try {
-    field_limits_from_json(j, "field.json");
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(Geofence, ConvexPolygonContainsItsInteriorOnly) {
@@ -82,56 +72,28 @@ TEST(Geofence, RejectsDegeneratePolygonsAndLimits) {
                std::invalid_argument);
 }
 
-TEST(FieldLimits, ReadsGeofenceHomeAndAltitudeAndIgnoresOtherKeys) {
+TEST(FieldLimits, TakesGeofenceZonesHomeAndAltitudeFromTheField) {
   const FieldLimits f =
-      load_field_limits(std::filesystem::path(SUNFLEET_TEST_DATA_DIR) / "field_u.json");
+      field_limits(field::load_field(std::filesystem::path(SUNFLEET_TEST_DATA_DIR) / "field_u.json"));
   ASSERT_TRUE(f.geofence.bounded());
   EXPECT_EQ(f.geofence.vertices().size(), 8U);
   EXPECT_FALSE(f.geofence.contains(Vector2d(15, 15)));
-  ASSERT_TRUE(f.home.has_value());
-  EXPECT_EQ(*f.home, Vector2d(2, 2));
+  EXPECT_EQ(f.home, Vector2d(2, 2));
   EXPECT_EQ(f.geofence.altitude().min_m, 1.0);
   EXPECT_EQ(f.geofence.altitude().max_m, 40.0);
+  ASSERT_EQ(f.geofence.no_fly_zones().size(), 1U);
+  EXPECT_EQ(f.geofence.no_fly_zone_at(Vector2d(26, 14)), 0U);
+  EXPECT_FALSE(f.geofence.no_fly_zone_at(Vector2d(23, 14)));
+  EXPECT_FALSE(f.geofence.no_fly_zone_at(Vector2d(24, 14))) << "a zone's edge may be flown along";
 }
 
-TEST(FieldLimits, DefaultsWithoutOptionalKeys) {
-  const FieldLimits f = field_limits_from_json(
-      nlohmann::json::parse(R"({"geofence": [[0, 0], [4, 0], [0, 4]]})"), "field.json");
-  EXPECT_FALSE(f.home.has_value());
-  EXPECT_EQ(f.geofence.altitude().min_m, AltitudeLimits{}.min_m);
-  EXPECT_EQ(f.geofence.altitude().max_m, AltitudeLimits{}.max_m);
-}
-
-TEST(FieldLimits, ErrorsNameTheFileAndTheKey) {
-  using nlohmann::json;
-  EXPECT_EQ(error_of(json::parse(R"({"rows": []})")), "field.json: key \"geofence\" is missing");
-  const std::string vertex = error_of(json::parse(R"({"geofence": [[0, 0], [4, "x"], [0, 4]]})"));
-  EXPECT_NE(vertex.find("field.json: key \"geofence[1]\""), std::string::npos) << vertex;
-  const std::string few = error_of(json::parse(R"({"geofence": [[0, 0], [4, 0]]})"));
-  EXPECT_NE(few.find("field.json: geofence needs at least 3 vertices"), std::string::npos) << few;
-  const std::string home =
-      error_of(json::parse(R"({"geofence": [[0, 0], [4, 0], [0, 4]], "home": [5, 5]})"));
-  EXPECT_NE(home.find("key \"home\" [5, 5] is outside the geofence"), std::string::npos) << home;
-  const std::string alt =
-      error_of(json::parse(R"({"geofence": [[0, 0], [4, 0], [0, 4]], "altitude_limits": [3, 40]})"));
-  EXPECT_NE(alt.find("key \"altitude_limits\" must be an object"), std::string::npos)
-      << alt;
-}
-
-TEST(FieldLimits, UnreadableFilesAreNamed) {
-  const auto dir = std::filesystem::temp_directory_path() / "sunfleet_test_geofence";
-  std::filesystem::create_directories(dir);
-  const auto broken = dir / "broken.json";
-  std::ofstream(broken) << "{\"geofence\": [[0, 0], ";
+TEST(Geofence, RejectsDegenerateNoFlyZones) {
   try {
-    load_field_limits(broken);
-    ADD_FAILURE() << "a truncated file was accepted";
+    Geofence({{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {}, {{{1, 1}, {2, 2}}});
+    ADD_FAILURE() << "accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(broken.string() + ": not valid JSON"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("no-fly zone 0 needs at least 3 vertices"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(load_field_limits(dir / "missing.json"), std::invalid_argument);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -154,6 +154,23 @@ TEST(Mission, FliesAFourWaypointPlanAndLands) {
                                   std::to_string(flight.max_tracking_error));
 }
 
+TEST(Mission, TakeoffAwayFromTheOriginClimbsStraightUp) {
+  VehicleConfig c = shipped_config();
+  c.mission.home = {3.0, -7.5};
+  VehicleSim sim(c);
+  ASSERT_TRUE(sim.command(CommandKind::takeoff));
+  Flight flight(sim, 5.0, 1.5);
+  double worst = 0.0;
+  ASSERT_TRUE(flight.until(
+      [&] {
+        worst = std::max(worst, (position(sim).head<2>() - c.mission.home).norm());
+        return sim.mission().state() == FlightState::holding;
+      },
+      30.0));
+  EXPECT_LT(worst, 0.05) << "drifted from above home during the climb";
+  EXPECT_NEAR(position(sim).z(), c.mission.cruise_altitude_m, 0.05);
+}
+
 TEST(Mission, PauseHoldsWhereItIsAndResumeContinues) {
   VehicleSim sim = make_sim();
   const flight::MotionLimits limits = MissionConfig{}.limits;

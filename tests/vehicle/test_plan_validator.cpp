@@ -105,6 +105,28 @@ TEST(PlanValidator, ChecksTheLegFromTheVehicle) {
       << reason;
 }
 
+/// A 40 m square with a 4 m no-fly zone (an inverter station) in its middle.
+PlanValidator with_zone() {
+  return PlanValidator(Geofence({{0, 0}, {40, 0}, {40, 40}, {0, 40}}, {.min_m = 1.0, .max_m = 40.0},
+                                {{{18, 18}, {22, 18}, {22, 22}, {18, 22}}}));
+}
+
+TEST(PlanValidator, KeepsOutOfNoFlyZones) {
+  const Plan around{.id = "around", .waypoints = {at(10, 10, 5), at(30, 10, 5), at(30, 30, 5), at(22, 30, 5)}};
+  const Verdict ok = with_zone().check(around, Eigen::Vector3d(10, 5, 0));
+  EXPECT_TRUE(ok.accepted) << ok.reason;
+  const Plan inside{.id = "inside", .waypoints = {at(10, 10, 5), at(20, 21, 5)}};
+  EXPECT_EQ(with_zone().check(inside).reason, "waypoint 1 (20, 21) is inside no-fly zone 0");
+  const Plan across{.id = "across", .waypoints = {at(10, 20, 5), at(30, 20, 5)}};
+  const std::string reason = with_zone().check(across).reason;
+  EXPECT_EQ(reason.rfind("the leg from waypoint 0 to waypoint 1 enters no-fly zone 0 at (18.", 0), 0U) << reason;
+  const std::string from = with_zone().check({.id = "in", .waypoints = {at(30, 20, 5)}}, Eigen::Vector3d(10, 20, 5)).reason;
+  EXPECT_EQ(from.rfind("the leg from the vehicle's position to waypoint 0 enters no-fly zone 0", 0), 0U) << from;
+  // Along the zone's edge is allowed.
+  const Plan edge{.id = "edge", .waypoints = {at(18, 10, 5), at(18, 30, 5)}};
+  EXPECT_TRUE(with_zone().check(edge).accepted) << with_zone().check(edge).reason;
+}
+
 TEST(PlanValidator, RejectsBadLimits) {
   EXPECT_THROW(PlanValidator(Geofence{}, {.max_waypoints = 0}), std::invalid_argument);
   EXPECT_THROW(PlanValidator(Geofence{}, {.max_speed_mps = -1.0}), std::invalid_argument);

@@ -1,5 +1,7 @@
 #include "sunfleet/vehicle/battery.hpp"
 
+#include "sunfleet/flight/model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -48,7 +50,7 @@ Battery::Battery(const BatteryConfig& config, double drag_factor, double percent
 }
 
 double Battery::power_w(const flight::RotorSpeeds& omega) const {
-  return drag_factor_ * omega.array().abs().cube().sum() / config_.efficiency;
+  return flight::shaft_power(drag_factor_, omega) / config_.efficiency;
 }
 
 void Battery::draw(const flight::RotorSpeeds& omega, double dt) {

@@ -88,33 +88,38 @@ Verdict PlanValidator::check(const Plan& plan, const std::optional<Eigen::Vector
     if (!geofence_.contains(w.position_m.head<2>())) {
       return Verdict::reject(name + " is outside the geofence");
     }
-  }
-  if (from) {
-    if (const auto out = leaves_fence(from->head<2>(), plan.waypoints[0].position_m.head<2>())) {
-      return Verdict::reject(
-          "the leg from the vehicle's position to waypoint 0 leaves the "
-          "geofence at " +
-          str(*out));
+    if (const auto zone = geofence_.no_fly_zone_at(w.position_m.head<2>())) {
+      return Verdict::reject(name + " " + str(w.position_m.head<2>()) + " is inside no-fly zone " +
+                             std::to_string(*zone));
     }
+  }
+  const auto check_leg = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const std::string& leg) {
+    const auto bad = off_limits(a, b);
+    if (!bad) return Verdict::accept();
+    if (!bad->zone) return Verdict::reject(leg + " leaves the geofence at " + str(bad->point));
+    return Verdict::reject(leg + " enters no-fly zone " + std::to_string(*bad->zone) + " at " + str(bad->point));
+  };
+  if (from) {
+    const Verdict v = check_leg(from->head<2>(), plan.waypoints[0].position_m.head<2>(),
+                                "the leg from the vehicle's position to waypoint 0");
+    if (!v) return v;
   }
   for (std::size_t i = 1; i < n; ++i) {
-    const auto out = leaves_fence(plan.waypoints[i - 1].position_m.head<2>(),
-                                  plan.waypoints[i].position_m.head<2>());
-    if (out) {
-      return Verdict::reject("the leg from waypoint " + std::to_string(i - 1) + " to waypoint " +
-                             std::to_string(i) + " leaves the geofence at " + str(*out));
-    }
+    const Verdict v = check_leg(plan.waypoints[i - 1].position_m.head<2>(), plan.waypoints[i].position_m.head<2>(),
+                                "the leg from waypoint " + std::to_string(i - 1) + " to waypoint " + std::to_string(i));
+    if (!v) return v;
   }
   return Verdict::accept();
 }
 
-std::optional<Eigen::Vector2d> PlanValidator::leaves_fence(const Eigen::Vector2d& a,
-                                                           const Eigen::Vector2d& b) const {
+std::optional<PlanValidator::OffLimits> PlanValidator::off_limits(const Eigen::Vector2d& a,
+                                                                  const Eigen::Vector2d& b) const {
   if (!geofence_.bounded()) return std::nullopt;
   const auto samples = static_cast<long>(std::ceil((b - a).norm() / limits_.leg_sample_m));
   for (long k = 1; k < samples; ++k) {
     const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / static_cast<double>(samples));
-    if (!geofence_.contains(p)) return p;
+    if (!geofence_.contains(p)) return OffLimits{.point = p, .zone = std::nullopt};
+    if (const auto zone = geofence_.no_fly_zone_at(p)) return OffLimits{.point = p, .zone = zone};
   }
   return std::nullopt;
 }

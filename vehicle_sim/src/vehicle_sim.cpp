@@ -41,6 +41,12 @@ const VehicleConfig& checked(const VehicleConfig& c) {
         " m is outside the altitude limits [" + str(c.geofence.altitude().min_m) + ", " +
         str(c.geofence.altitude().max_m) + "] m");
   }
+  if (!(c.battery_swap_s >= 0.0) || !std::isfinite(c.battery_swap_s)) {
+    throw std::invalid_argument("vehicle config: battery_swap_s must be 0 s or more, got " + str(c.battery_swap_s));
+  }
+  if (!(c.swap_radius_m > 0.0) || !std::isfinite(c.swap_radius_m)) {
+    throw std::invalid_argument("vehicle config: swap_radius_m must be positive, got " + str(c.swap_radius_m));
+  }
   if (c.plan_limits.max_speed_mps > c.mission.limits.max_speed) {
     throw std::invalid_argument("vehicle config: plans may ask for " +
                                 str(c.plan_limits.max_speed_mps) + " m/s but legs are capped at " +
@@ -71,7 +77,10 @@ VehicleSim::VehicleSim(VehicleConfig config)
       loop_(config.params, *controller_),
       battery_(config.battery, config.params.drag_factor, config.battery_percent),
       mission_(config.mission, {config.mission.home.x(), config.mission.home.y(), 0.0}),
-      validator_(std::move(config.geofence), config.plan_limits) {
+      validator_(std::move(config.geofence), config.plan_limits),
+      home_(config.mission.home),
+      battery_swap_s_(config.battery_swap_s),
+      swap_radius_m_(config.swap_radius_m) {
   x_[flight::idx::x] = config.mission.home.x();
   x_[flight::idx::y] = config.mission.home.y();
 }
@@ -93,10 +102,12 @@ void VehicleSim::heard_station() { mission_.heard_station(time()); }
 void VehicleSim::step() {
   const double t = time();
   const Eigen::Vector3d p(x_[flight::idx::x], x_[flight::idx::y], x_[flight::idx::z]);
-  const bool was_airborne = mission_.airborne();
   const flight::Reference& r = mission_.update(t, p, battery_.level());
   if (mission_.airborne()) {
-    if (!was_airborne) loop_.reset(x_);
+    // The loop starts from where the vehicle rests. A takeoff command makes the executor
+    // airborne before this step, so its state cannot tell that the loop has not started.
+    if (!loop_running_) loop_.reset(x_);
+    loop_running_ = true;
     tracking_error_ = (p - r.position).norm();
     loop_.step(t, r, dt_);
     battery_.draw(loop_.rotor_speeds(), dt_);
@@ -104,7 +115,8 @@ void VehicleSim::step() {
     if (!x_.allFinite()) {
       throw std::runtime_error("vehicle state diverged at t = " + str(t) + " s");
     }
-  } else if (was_airborne) {
+  } else if (loop_running_) {
+    loop_running_ = false;
     // Touchdown: the ground takes the vehicle's weight and stops it; the heading stays.
     const double yaw = x_[psi];
     x_.setZero();
@@ -113,7 +125,21 @@ void VehicleSim::step() {
     x_[psi] = yaw;
     tracking_error_ = 0.0;
   }
+  swap_battery_on_the_pad(t, p);
   ++steps_;
+}
+
+void VehicleSim::swap_battery_on_the_pad(double t, const Eigen::Vector3d& p) {
+  const bool on_pad = mission_.state() == FlightState::landed && (p.head<2>() - home_).norm() <= swap_radius_m_;
+  if (!on_pad) {
+    landed_at_home_since_ = -1.0;
+    return;
+  }
+  if (landed_at_home_since_ < 0.0) landed_at_home_since_ = t;
+  if (t - landed_at_home_since_ >= battery_swap_s_ && battery_.percent() < 100.0) {
+    battery_.swap();
+    ++battery_swaps_;
+  }
 }
 
 void VehicleSim::advance(double seconds) {

@@ -6,6 +6,8 @@
 
 namespace sunfleet::flight {
 
+RotorSpeeds hover_rotor_speeds(const Params& p) { return Mixer(p).rotor_speeds(Inputs(p.mass * p.gravity, 0, 0, 0)); }
+
 Mixer::Mixer(const Params& p) : omega_max_sq_(p.rotor_speed_max * p.rotor_speed_max) {
   const double b = p.thrust_factor;
   const double lb = p.arm_length * p.thrust_factor;

@@ -34,8 +34,7 @@ ClosedLoop::ClosedLoop(const Params& nominal, Controller& controller, const Mism
 
 void ClosedLoop::reset(const State& x) {
   x_ = x;
-  const Params& p = plant_.params();
-  omega_ = plant_.mixer().rotor_speeds(Inputs(p.mass * p.gravity, 0, 0, 0));
+  omega_ = hover_rotor_speeds(plant_.params());
   controller_.reset();
   if (wind_) wind_->reset();
 }

@@ -34,6 +34,8 @@ class Battery {
   double power_w(const flight::RotorSpeeds& omega) const;
   /// Draws power_w(ω) for `dt` seconds; the energy never goes below 0.
   void draw(const flight::RotorSpeeds& omega, double dt);
+  /// A full pack in place of this one.
+  void swap() { energy_j_ = capacity_j_; }
 
   double energy_wh() const { return energy_j_ / 3600.0; }
   double percent() const { return 100.0 * energy_j_ / capacity_j_; }

@@ -27,6 +27,10 @@ struct VehicleConfig {
   Geofence geofence;  ///< plans must stay inside; unbounded by default
   PlanLimits plan_limits;
   double dt_s = 1e-3;  ///< control and integration step, s
+  /// Landed within swap_radius_m of home, the pack is swapped for a full one after this long on
+  /// the ground (the crew's turnaround between sorties), s. Landed elsewhere, it is not.
+  double battery_swap_s = 120.0;
+  double swap_radius_m = 1.0;  ///< m
 };
 
 /// The shipped defaults: default_params.json and gains_ntsmc.json from the share folder
@@ -86,6 +90,8 @@ class VehicleSim {
   const MissionExecutor& mission() const { return mission_; }
   const Battery& battery() const { return battery_; }
   const PlanValidator& validator() const { return validator_; }
+  /// Packs swapped on the home pad so far.
+  int battery_swaps() const { return battery_swaps_; }
 
  private:
   double dt_;
@@ -94,9 +100,18 @@ class VehicleSim {
   Battery battery_;
   MissionExecutor mission_;
   PlanValidator validator_;
+  /// Swaps the pack once the vehicle has stood landed on its home pad for battery_swap_s.
+  void swap_battery_on_the_pad(double t, const Eigen::Vector3d& p);
+
   flight::State x_ = flight::State::Zero();
   long steps_ = 0;
   double tracking_error_ = 0.0;
+  bool loop_running_ = false;  ///< the closed loop is being stepped: airborne since its reset
+  Eigen::Vector2d home_;
+  double battery_swap_s_;
+  double swap_radius_m_;
+  double landed_at_home_since_ = -1.0;  ///< s; negative while not landed at home
+  int battery_swaps_ = 0;
 };
 
 }  // namespace sunfleet::vehicle

@@ -65,4 +65,14 @@ class Quadrotor {
 /// Ω_r = ω1 − ω2 + ω3 − ω4.
 inline double gyro_speed(const RotorSpeeds& w) { return w[0] - w[1] + w[2] - w[3]; }
 
+/// Mechanical power the rotors turn at speeds ω (rad/s), W: each one's drag torque d ωi² times
+/// ωi, with the rotor drag constant `drag_factor` d (N m s²). What the battery pays for and
+/// what the paper's J2 spends.
+inline double shaft_power(double drag_factor, const RotorSpeeds& omega) {
+  return drag_factor * omega.array().abs().cube().sum();
+}
+
+/// Rotor speeds at which the four rotors together carry the weight, level, rad/s.
+RotorSpeeds hover_rotor_speeds(const Params& p);
+
 }  // namespace sunfleet::flight

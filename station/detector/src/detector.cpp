@@ -1,0 +1,244 @@
+#include "sunfleet/detector/detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace sunfleet::detector {
+
+namespace {
+
+using field::AnomalyClass;
+
+/// What the visible image says about the glass of the panels in view.
+struct Background {
+  double brightness = 0.0;  ///< mean of max(b, g, r) over the glass, grey levels
+  double warmth = 0.0;      ///< mean of r − b over the glass, grey levels
+};
+
+/// A connected region of candidate pixels with what classification needs.
+struct Region {
+  cv::Rect box;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< px, pixel centres at +0.5
+  double area = 0.0;                                  ///< px
+  double elongation = 1.0;                            ///< major / minor axis
+  double mean = 0.0;                                  ///< of the measured channel over the region
+  double peak = 0.0;                                  ///< its maximum
+};
+
+/// Glass is at most this share of bright_rise brighter than the mean of the bluish pixels.
+constexpr double kDarkRise = 0.5;
+
+double squash(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+/// Confidence from how far a region clears the thresholds: `margin` in units of the threshold's
+/// own scale, and its size against the smallest reported.
+double confidence(double margin, double area, double min_area) {
+  return std::clamp(squash(3.0 * margin) * (1.0 - std::exp(-area / (2.0 * min_area))) * 1.1, 0.0, 1.0);
+}
+
+/// Regions of `mask` (8-connected) of at least `min_area` px; `values` is the channel measured
+/// over each. Traced as contours, which costs in proportion to the candidates, not the image.
+std::vector<Region> regions(const cv::Mat& mask, const cv::Mat& values, double min_area) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<Region> out;
+  cv::Mat inside;
+  for (const auto& contour : contours) {
+    Region r;
+    r.box = cv::boundingRect(contour);
+    inside.create(r.box.size(), CV_8UC1);
+    inside.setTo(0);
+    cv::drawContours(inside, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255), cv::FILLED,
+                     cv::LINE_8, cv::noArray(), 0, -r.box.tl());
+    // Moments of the region's pixels, each a unit square (hence the 1/12 below).
+    double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0, sum = 0.0, peak = 0.0;
+    for (int y = 0; y < r.box.height; ++y) {
+      const std::uint8_t* in = inside.ptr<std::uint8_t>(y);
+      const std::uint8_t* m = mask.ptr<std::uint8_t>(r.box.y + y) + r.box.x;
+      const std::uint8_t* v = values.ptr<std::uint8_t>(r.box.y + y) + r.box.x;
+      for (int x = 0; x < r.box.width; ++x) {
+        if (!in[x] || !m[x]) continue;
+        const double px = x + 0.5, py = y + 0.5;
+        n += 1.0;
+        sx += px;
+        sy += py;
+        sxx += px * px;
+        syy += py * py;
+        sxy += px * py;
+        sum += v[x];
+        peak = std::max(peak, static_cast<double>(v[x]));
+      }
+    }
+    if (n < min_area) continue;
+    const double mx = sx / n, my = sy / n;
+    const double cxx = sxx / n - mx * mx + 1.0 / 12.0, cyy = syy / n - my * my + 1.0 / 12.0, cxy = sxy / n - mx * my;
+    const double mid = 0.5 * (cxx + cyy), spread = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+    r.area = n;
+    r.centre = {r.box.x + mx, r.box.y + my};
+    r.elongation = std::sqrt((mid + spread) / std::max(mid - spread, 1e-9));
+    r.mean = sum / n;
+    r.peak = peak;
+    out.push_back(r);
+  }
+  return out;
+}
+
+Detection detection(AnomalyClass c, const Region& r, double confidence) {
+  return {.anomaly_class = c, .box = r.box, .centre_px = r.centre, .area_px = r.area, .confidence = confidence};
+}
+
+/// Joins detections of one class whose boxes come within `gap` px: pieces of one anomaly
+/// (droppings with their splashes, a crack broken by blur).
+std::vector<Detection> merge(std::vector<Detection> in, int gap) {
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (std::size_t i = 0; i < in.size() && !merged; ++i) {
+      const cv::Rect grown(in[i].box.x - gap, in[i].box.y - gap, in[i].box.width + 2 * gap, in[i].box.height + 2 * gap);
+      for (std::size_t j = i + 1; j < in.size(); ++j) {
+        if (in[j].anomaly_class != in[i].anomaly_class || (grown & in[j].box).empty()) continue;
+        Detection& a = in[i];
+        const Detection& b = in[j];
+        const double area = a.area_px + b.area_px;
+        a.centre_px = (a.centre_px * a.area_px + b.centre_px * b.area_px) / area;
+        a.area_px = area;
+        a.box |= b.box;
+        a.confidence = std::max(a.confidence, b.confidence);
+        in.erase(in.begin() + static_cast<std::ptrdiff_t>(j));
+        merged = true;
+        break;
+      }
+    }
+  }
+  return in;
+}
+
+void check(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("detector: " + what);
+}
+
+}  // namespace
+
+Detector::Detector(DetectorConfig config) : config_(config) {
+  const DetectorConfig& c = config_;
+  check(c.glass_blueness > 0 && c.glass_blueness < 255, "glass_blueness must be in (0, 255)");
+  check(c.min_panel_area_px > 0, "min_panel_area_px must be positive");
+  check(c.frame_margin_px >= 0 && c.frame_margin_px < 50, "frame_margin_px must be in [0, 50)");
+  check(c.bright_rise > 0.0 && c.bright_rise < 255.0, "bright_rise must be in (0, 255)");
+  check(c.warm_rise > 0.0 && c.warm_rise < 510.0, "warm_rise must be in (0, 510)");
+  check(c.white_warmth > 0.0 && c.white_warmth < 510.0, "white_warmth must be in (0, 510)");
+  check(std::isfinite(c.sand_brightness), "sand_brightness must be finite");
+  check(c.crack_elongation > 1.0, "crack_elongation must be above 1");
+  check(c.min_area_px >= 1.0, "min_area_px must be at least 1");
+  check(c.hot_rise_c > 0.0 && std::isfinite(c.hot_rise_c), "hot_rise_c must be positive");
+  check(c.merge_gap_px >= 0, "merge_gap_px must not be negative");
+}
+
+std::vector<Detection> Detector::detect(const Image& image) const {
+  const DetectorConfig& c = config_;
+  check(image.visible.type() == CV_8UC3 && !image.visible.empty(), "the visible image must be CV_8UC3");
+  const bool thermal = !image.thermal.empty();
+  if (thermal) {
+    check(image.thermal.type() == CV_8UC1 && image.thermal.size() == image.visible.size(),
+          "the thermal image must be CV_8UC1 of the visible image's size");
+    check(image.thermal_min_c < image.thermal_max_c, "thermal_min_c must be below thermal_max_c");
+  }
+
+  cv::Mat bgr[3];
+  cv::split(image.visible, bgr);
+  const cv::Mat &b = bgr[0], &g = bgr[1], &r = bgr[2];
+  cv::Mat brightness;
+  cv::max(b, g, brightness);
+  cv::max(brightness, r, brightness);
+  // Glass is bluish and dark. Hue alone would join neighbouring panels across the thin bright
+  // frames between them, since JPEG keeps colour at half the resolution of brightness.
+  cv::Mat bluish, glass, dark;
+  cv::subtract(b, r, bluish);  // saturates at 0
+  cv::threshold(bluish, glass, c.glass_blueness, 255, cv::THRESH_BINARY);
+  if (cv::countNonZero(glass) == 0) return {};
+  cv::compare(brightness, cv::mean(brightness, glass)[0] + kDarkRise * c.bright_rise, dark, cv::CMP_LT);
+  cv::bitwise_and(glass, dark, glass);
+
+  // Each glass region's convex hull is a panel as it appears, with what lies on it.
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(glass, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::Mat panels(glass.size(), CV_8UC1, cv::Scalar(0));
+  std::vector<cv::Point> hull;
+  for (const auto& contour : contours) {
+    if (cv::contourArea(contour) < c.min_panel_area_px) continue;
+    cv::convexHull(contour, hull);
+    cv::fillConvexPoly(panels, hull, cv::Scalar(255));
+  }
+  if (c.frame_margin_px > 0) {
+    const int k = 2 * c.frame_margin_px + 1;
+    cv::erode(panels, panels, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+  }
+  cv::Mat on_glass;
+  cv::bitwise_and(glass, panels, on_glass);
+  if (cv::countNonZero(on_glass) == 0) return {};
+
+  cv::Mat warmth;  // r − b, signed
+  cv::subtract(r, b, warmth, cv::noArray(), CV_16S);
+  const Background bg{.brightness = cv::mean(brightness, on_glass)[0], .warmth = cv::mean(warmth, on_glass)[0]};
+
+  const cv::Mat close = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  cv::Mat warm, white, neutral;
+  cv::compare(brightness, bg.brightness + c.bright_rise, white, cv::CMP_GT);
+  cv::compare(warmth, bg.warmth + c.white_warmth, neutral, cv::CMP_LE);
+  cv::bitwise_and(white, neutral, white);
+  cv::bitwise_and(white, panels, white);
+  cv::compare(warmth, bg.warmth + c.warm_rise, warm, cv::CMP_GT);
+  cv::bitwise_and(warm, panels, warm);
+  warm.setTo(0, white);
+  cv::morphologyEx(white, white, cv::MORPH_CLOSE, close);
+  cv::morphologyEx(warm, warm, cv::MORPH_CLOSE, close);
+
+  std::vector<Detection> out;
+  for (const Region& region : regions(white, brightness, c.min_area_px)) {
+    const double contrast = (region.mean - bg.brightness - c.bright_rise) / c.bright_rise;
+    const double shape = std::log(region.elongation / c.crack_elongation) / std::log(c.crack_elongation);
+    const bool is_crack = region.elongation >= c.crack_elongation;
+    const double margin = std::min(contrast + 0.5, 2.0 * std::abs(shape));
+    out.push_back(detection(is_crack ? AnomalyClass::crack : AnomalyClass::bird, region,
+                            confidence(margin, region.area, c.min_area_px)));
+  }
+  for (const Region& region : regions(warm, brightness, c.min_area_px)) {
+    // The peak, not the mean: sand's soft edges are as dark as a nest.
+    const double lift = (region.peak - bg.brightness - c.sand_brightness) / c.bright_rise;
+    out.push_back(detection(lift > 0.0 ? AnomalyClass::soiling : AnomalyClass::bird, region,
+                            confidence(0.5 + std::abs(lift), region.area, c.min_area_px)));
+  }
+
+  if (thermal) {
+    const double per_c = 255.0 / (image.thermal_max_c - image.thermal_min_c);
+    // The panels' temperature: the median over their glass, which hot spots hardly move.
+    const int channels[] = {0};
+    const int bins[] = {256};
+    const float range[] = {0.0F, 256.0F};
+    const float* ranges[] = {range};
+    cv::Mat hist;
+    cv::calcHist(&image.thermal, 1, channels, on_glass, hist, 1, bins, ranges);
+    const double half = 0.5 * cv::sum(hist)[0];
+    double seen = 0.0;
+    int median = 0;
+    for (; median < 255 && (seen += hist.at<float>(median)) < half; ++median) {
+    }
+    cv::Mat hot;
+    cv::threshold(image.thermal, hot, median + c.hot_rise_c * per_c, 255, cv::THRESH_BINARY);
+    cv::bitwise_and(hot, panels, hot);
+    for (const Region& region : regions(hot, image.thermal, c.min_area_px)) {
+      const double rise_c = (region.peak - median) / per_c;
+      out.push_back(detection(AnomalyClass::hot_spot, region,
+                              confidence((rise_c - c.hot_rise_c) / c.hot_rise_c + 0.5, region.area, c.min_area_px)));
+    }
+  }
+
+  out = merge(std::move(out), c.merge_gap_px);
+  std::sort(out.begin(), out.end(), [](const Detection& x, const Detection& y) { return x.confidence > y.confidence; });
+  return out;
+}
+
+}  // namespace sunfleet::detector
