@@ -12,3 +12,10 @@ sunfleet_test(test_field_cli SOURCES test_field_cli.cpp
   DEPS sunfleet::process nlohmann_json::nlohmann_json
   TIMEOUT 60 LABELS station)
 add_dependencies(test_field_cli sunfleet-station)
+
+# sunfleet-station inspect (camera frames over DDS into a store) and score, as processes.
+sunfleet_test(test_inspect_cli SOURCES test_inspect_cli.cpp
+  DEPS sunfleet::process sunfleet::dds sunfleet::camera sunfleet::field sunfleet::report_store opencv::opencv
+    nlohmann_json::nlohmann_json
+  TIMEOUT 120 LABELS station)
+add_dependencies(test_inspect_cli sunfleet-station)

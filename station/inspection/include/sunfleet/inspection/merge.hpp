@@ -1,0 +1,147 @@
+#pragma once
+// Sightings of anomalies, from many frames and drones, merged into one report per anomaly. Pure:
+// sightings in, reports and what changed out; the caller stores and publishes the changes.
+//
+// A sighting joins the nearest report of its mission, panel and class whose position is within
+// tolerance_m + extent_fraction × (the larger extent of the two): the geolocation error plus a
+// share of the anomaly's size, since a large patch's centroid moves more with segmentation than a
+// bird dropping's. Otherwise it starts a new report.
+//
+// A report is confirmed, and only then handed out to be stored and published, once
+// min_observations frames have seen it and no report of another class at the same place on the
+// panel has been seen at least dominance times as often: one anomaly sometimes looks like
+// another in a frame or two (a dropping at a panel's edge like a crack), and a stray detection in
+// one or two frames is not a finding. Confirmation is decided when the changes are taken, so the
+// frames of one batch vote together. A confirmed report stays confirmed.
+//
+// Report ids are "<mission>/<panel>/<CLASS>/<n>", n counting from 1 per mission, panel and class.
+// Reports restored from a store keep their ids and their sightings' frames, so a station restarted
+// mid-mission merges into them, numbers new ones after them and never counts a frame twice.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "sunfleet/field/field.hpp"
+#include "sunfleet/field/truth.hpp"
+#include "sunfleet/report_store/report_store.hpp"
+
+namespace sunfleet::inspection {
+
+/// One geolocated detection in one frame.
+struct Sighting {
+  std::string vehicle_id;
+  std::uint64_t frame_seq = 0;
+  double stamp_s = 0.0;  ///< capture sim time, s
+  field::AnomalyClass anomaly_class = field::AnomalyClass::other;
+  field::PanelId panel;
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();        ///< on the panel, m
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< field frame, m
+  double extent_m = 0.0;                               ///< longest side of the detection on the panel, m
+  double confidence = 0.0;                             ///< 0..1
+};
+
+struct MergeConfig {
+  /// Geolocation error allowed between sightings, m: an RTK-class navigation error (1-2 cm) and a
+  /// fraction of a degree of attitude at 10 m (about 3 cm) in each of two passes, the errors of a
+  /// pass being correlated (drift) and possibly opposite to the other's.
+  double tolerance_m = 0.10;
+  double extent_fraction = 0.25;  ///< share of the sighting's extent added to the tolerance
+  int min_observations = 3;       ///< frames that must see an anomaly before it is reported
+  /// How many times more often another class must have been seen at the same place to keep a
+  /// report unconfirmed.
+  double dominance = 2.0;
+};
+
+/// What add() did with a sighting.
+struct Merged {
+  std::string report_id;
+  /// The sighting is its report's most confident so far: cut the report's thumbnail from it.
+  bool best = false;
+  /// The report's frame had already been counted (a second region of one anomaly, or a frame seen
+  /// before a restart): nothing changed.
+  bool repeated = false;
+};
+
+/// What changed since the last take_changes(), for confirmed reports only.
+struct Changes {
+  /// Per report, a summary of its new sightings in ReportStore::upsert_report's terms: their count,
+  /// mean position, time span and first vehicle, the report's confidence, and the thumbnail when a
+  /// better one was cut.
+  std::vector<report_store::Report> summaries;
+  std::vector<report_store::Observation> observations;
+  /// The same reports as they stand now, everything merged.
+  std::vector<report_store::Report> reports;
+  bool empty() const { return summaries.empty(); }
+};
+
+class ReportMerger {
+ public:
+  /// Throws std::invalid_argument for an empty mission id or a config that cannot merge
+  /// (negative tolerance or fraction, min_observations < 1).
+  explicit ReportMerger(std::string mission_id, MergeConfig config = {});
+
+  /// Takes stored reports of the mission (ReportStore::reports) with the frames that saw each
+  /// (ReportStore::observations), as confirmed. Throws std::invalid_argument for a report of
+  /// another mission or an id already known.
+  void restore(const report_store::Report& report, std::span<const report_store::Observation> observations);
+
+  Merged add(const Sighting& sighting);
+  /// The thumbnail of a report, cut from the sighting add() called best.
+  void set_thumbnail(std::string_view report_id, report_store::Thumbnail thumbnail);
+
+  Changes take_changes();
+
+  /// The confirmed reports as they stand, by id.
+  std::vector<report_store::Report> reports() const;
+  /// How many reports are confirmed.
+  std::size_t confirmed() const;
+  const std::string& mission_id() const { return mission_id_; }
+
+ private:
+  using FrameKey = std::pair<std::string, std::uint64_t>;
+
+  /// Sums of the sightings not yet handed out by take_changes().
+  struct Pending {
+    int count = 0;
+    Eigen::Vector3d position_sum = Eigen::Vector3d::Zero();
+    Eigen::Vector2d uv_sum = Eigen::Vector2d::Zero();
+    double first_s = 0.0, last_s = 0.0;
+    std::string first_vehicle;
+    std::vector<report_store::Observation> observations;
+    bool new_thumbnail = false;
+  };
+  struct Entry {
+    report_store::Report report;  ///< position, uv: the mean of every sighting
+    Eigen::Vector3d position_sum = Eigen::Vector3d::Zero();
+    Eigen::Vector2d uv_sum = Eigen::Vector2d::Zero();
+    double best_confidence = 0.0;
+    double extent_m = 0.0;  ///< largest sighting extent, m; 0 for restored reports
+    bool confirmed = false;
+    std::set<FrameKey> frames;
+    Pending pending;
+  };
+
+  Entry* nearest(const Sighting& s);
+  double gate(double extent_a, double extent_b) const;
+  /// Seen often enough, and not mostly as another class: see the file comment.
+  bool confirmable(const Entry& e) const;
+  std::string next_id(field::PanelId panel, field::AnomalyClass c);
+  std::string prefix(field::PanelId panel, field::AnomalyClass c) const;
+
+  std::string mission_id_;
+  MergeConfig config_;
+  std::map<std::string, Entry> entries_;
+  /// Report ids by panel and class, the candidates of a sighting.
+  std::map<std::pair<field::PanelId, field::AnomalyClass>, std::vector<std::string>> by_panel_;
+  std::map<std::string, int> last_number_;  ///< by id prefix
+};
+
+}  // namespace sunfleet::inspection

@@ -1,0 +1,222 @@
+#include "sunfleet/inspection/merge.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace sunfleet::inspection {
+
+namespace {
+
+std::string describe(const Sighting& s) {
+  return "sighting in frame " + std::to_string(s.frame_seq) + " of " + s.vehicle_id;
+}
+
+/// Independent sightings each miss the anomaly with probability 1 - confidence.
+double combined(double a, double b) { return 1.0 - (1.0 - a) * (1.0 - b); }
+
+}  // namespace
+
+ReportMerger::ReportMerger(std::string mission_id, MergeConfig config)
+    : mission_id_(std::move(mission_id)), config_(config) {
+  if (mission_id_.empty()) throw std::invalid_argument("report merger: empty mission id");
+  if (!(config_.tolerance_m >= 0.0) || !(config_.extent_fraction >= 0.0)) {
+    throw std::invalid_argument("report merger: tolerance_m and extent_fraction must not be negative");
+  }
+  if (!(config_.dominance >= 1.0)) {
+    throw std::invalid_argument("report merger: dominance must be at least 1, got " + std::to_string(config_.dominance));
+  }
+  if (config_.min_observations < 1) {
+    throw std::invalid_argument("report merger: min_observations must be at least 1, got " +
+                                std::to_string(config_.min_observations));
+  }
+}
+
+std::string ReportMerger::prefix(field::PanelId panel, field::AnomalyClass c) const {
+  std::string p = mission_id_;
+  p += '/';
+  p += field::to_string(panel);
+  p += '/';
+  p += field::to_string(c);
+  p += '/';
+  return p;
+}
+
+std::string ReportMerger::next_id(field::PanelId panel, field::AnomalyClass c) {
+  const std::string p = prefix(panel, c);
+  return p + std::to_string(++last_number_[p]);
+}
+
+void ReportMerger::restore(const report_store::Report& report,
+                           std::span<const report_store::Observation> observations) {
+  if (report.mission_id != mission_id_) {
+    throw std::invalid_argument("report merger of mission " + mission_id_ + ": report " + report.id +
+                                " belongs to mission " + report.mission_id);
+  }
+  if (entries_.contains(report.id)) {
+    throw std::invalid_argument("report merger: report " + report.id + " restored twice");
+  }
+  Entry e{.report = report,
+          .position_sum = report.position * report.observations,
+          .uv_sum = report.panel_uv * report.observations,
+          .best_confidence = report.thumbnail ? report.thumbnail->confidence : 0.0,
+          .extent_m = 0.0,
+          .confirmed = true,
+          .frames = {},
+          .pending = {}};
+  for (const auto& o : observations) e.frames.emplace(o.vehicle_id, o.frame_seq);
+  // An id of this scheme reserves its number; any other id (another station's) reserves none.
+  const std::string p = prefix(report.panel, report.anomaly_class);
+  if (report.id.starts_with(p)) {
+    const std::string tail = report.id.substr(p.size());
+    if (!tail.empty() && tail.find_first_not_of("0123456789") == std::string::npos && tail.size() < 9) {
+      int& last = last_number_[p];
+      last = std::max(last, std::stoi(tail));
+    }
+  }
+  by_panel_[{report.panel, report.anomaly_class}].push_back(report.id);
+  entries_.emplace(report.id, std::move(e));
+}
+
+double ReportMerger::gate(double extent_a, double extent_b) const {
+  return config_.tolerance_m + config_.extent_fraction * std::max(extent_a, extent_b);
+}
+
+ReportMerger::Entry* ReportMerger::nearest(const Sighting& s) {
+  const auto candidates = by_panel_.find({s.panel, s.anomaly_class});
+  if (candidates == by_panel_.end()) return nullptr;
+  Entry* best = nullptr;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (const std::string& id : candidates->second) {
+    Entry& e = entries_.at(id);
+    const double d = (e.report.panel_uv - s.uv).norm();
+    if (d <= gate(s.extent_m, e.extent_m) && d < best_distance) {
+      best = &e;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+Merged ReportMerger::add(const Sighting& s) {
+  if (!(s.confidence >= 0.0 && s.confidence <= 1.0)) {
+    throw std::invalid_argument(describe(s) + ": confidence must be in [0, 1], got " + std::to_string(s.confidence));
+  }
+  if (!s.uv.allFinite() || !s.position.allFinite() || !std::isfinite(s.stamp_s) || !(s.extent_m >= 0.0)) {
+    throw std::invalid_argument(describe(s) + ": position, stamp and extent must be finite numbers");
+  }
+  Entry* e = nearest(s);
+  if (e && e->frames.contains({s.vehicle_id, s.frame_seq})) return {.report_id = e->report.id, .repeated = true};
+  if (!e) {
+    const std::string id = next_id(s.panel, s.anomaly_class);
+    by_panel_[{s.panel, s.anomaly_class}].push_back(id);
+    e = &entries_[id];
+    e->report = {.id = id,
+                 .mission_id = mission_id_,
+                 .anomaly_class = s.anomaly_class,
+                 .panel = s.panel,
+                 .position = s.position,
+                 .panel_uv = s.uv,
+                 .confidence = 0.0,
+                 .observations = 0,
+                 .first_seen_s = s.stamp_s,
+                 .last_seen_s = s.stamp_s,
+                 .first_vehicle = s.vehicle_id,
+                 .thumbnail = std::nullopt};
+  }
+  report_store::Report& r = e->report;
+  e->frames.emplace(s.vehicle_id, s.frame_seq);
+  e->position_sum += s.position;
+  e->uv_sum += s.uv;
+  ++r.observations;
+  r.position = e->position_sum / r.observations;
+  r.panel_uv = e->uv_sum / r.observations;
+  r.confidence = combined(r.confidence, s.confidence);
+  if (s.stamp_s < r.first_seen_s) {
+    r.first_seen_s = s.stamp_s;
+    r.first_vehicle = s.vehicle_id;
+  }
+  r.last_seen_s = std::max(r.last_seen_s, s.stamp_s);
+  e->extent_m = std::max(e->extent_m, s.extent_m);
+
+  Pending& p = e->pending;
+  if (p.count == 0 || s.stamp_s < p.first_s) {
+    p.first_s = s.stamp_s;
+    p.first_vehicle = s.vehicle_id;
+  }
+  p.last_s = p.count == 0 ? s.stamp_s : std::max(p.last_s, s.stamp_s);
+  ++p.count;
+  p.position_sum += s.position;
+  p.uv_sum += s.uv;
+  p.observations.push_back({.report_id = r.id,
+                            .vehicle_id = s.vehicle_id,
+                            .frame_seq = s.frame_seq,
+                            .stamp_s = s.stamp_s,
+                            .position = s.position,
+                            .confidence = s.confidence});
+
+  const bool best = s.confidence > e->best_confidence;
+  if (best) e->best_confidence = s.confidence;
+  return {.report_id = r.id, .best = best, .repeated = false};
+}
+
+void ReportMerger::set_thumbnail(std::string_view report_id, report_store::Thumbnail thumbnail) {
+  const auto it = entries_.find(std::string(report_id));
+  if (it == entries_.end()) throw std::invalid_argument("report merger: no report " + std::string(report_id));
+  it->second.report.thumbnail = std::move(thumbnail);
+  it->second.pending.new_thumbnail = true;
+}
+
+bool ReportMerger::confirmable(const Entry& e) const {
+  if (e.confirmed) return true;
+  if (e.report.observations < config_.min_observations) return false;
+  for (const field::AnomalyClass c : report_store::kAnomalyClasses) {
+    if (c == e.report.anomaly_class) continue;
+    const auto others = by_panel_.find({e.report.panel, c});
+    if (others == by_panel_.end()) continue;
+    for (const std::string& id : others->second) {
+      const Entry& other = entries_.at(id);
+      if ((other.report.panel_uv - e.report.panel_uv).norm() > gate(e.extent_m, other.extent_m)) continue;
+      if (other.report.observations >= config_.dominance * e.report.observations) return false;
+    }
+  }
+  return true;
+}
+
+Changes ReportMerger::take_changes() {
+  for (auto& [id, e] : entries_) e.confirmed = confirmable(e);
+  Changes changes;
+  for (auto& [id, e] : entries_) {
+    Pending& p = e.pending;
+    if (!e.confirmed || p.count == 0) continue;
+    report_store::Report summary = e.report;
+    summary.position = p.position_sum / p.count;
+    summary.panel_uv = p.uv_sum / p.count;
+    summary.observations = p.count;
+    summary.first_seen_s = p.first_s;
+    summary.last_seen_s = p.last_s;
+    summary.first_vehicle = p.first_vehicle;
+    if (!p.new_thumbnail) summary.thumbnail.reset();
+    changes.summaries.push_back(std::move(summary));
+    changes.observations.insert(changes.observations.end(), p.observations.begin(), p.observations.end());
+    changes.reports.push_back(e.report);
+    p = Pending{};
+  }
+  return changes;
+}
+
+std::vector<report_store::Report> ReportMerger::reports() const {
+  std::vector<report_store::Report> out;
+  for (const auto& [id, e] : entries_) {
+    if (confirmable(e)) out.push_back(e.report);
+  }
+  return out;
+}
+
+std::size_t ReportMerger::confirmed() const {
+  std::size_t n = 0;
+  for (const auto& [id, e] : entries_) n += confirmable(e) ? 1 : 0;
+  return n;
+}
+
+}  // namespace sunfleet::inspection

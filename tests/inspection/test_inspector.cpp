@@ -1,0 +1,161 @@
+// The ingest pipeline without DDS: frames rendered by the vehicle's camera over a generated field,
+// JPEG-encoded as the vehicle sends them, through the real detector into a real store, scored
+// against the truth.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "sunfleet/field/generate.hpp"
+#include "sunfleet/inspection/inspector.hpp"
+#include "sunfleet/inspection/score.hpp"
+#include "sunfleet/renderer/renderer.hpp"
+
+namespace {
+
+namespace sf = sunfleet::field;
+namespace sc = sunfleet::camera;
+namespace rs = sunfleet::report_store;
+namespace si = sunfleet::inspection;
+
+std::filesystem::path fresh_store(const std::string& name) {
+  const auto dir = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "inspection";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / (name + ".db");
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(file.string() + suffix);
+  return file;
+}
+
+/// Frames of a sweep along every row at `gsd` (m/px), every `spacing` m, heading east, with a
+/// little roll and pitch and a navigation error of a few millimetres and a twentieth of a degree
+/// in the pose the frame announces.
+std::vector<si::Frame> sweep(const sf::GeneratedField& g, double gsd, double spacing) {
+  const sunfleet::renderer::Settings settings;
+  const sunfleet::renderer::Renderer renderer(g.field, g.truth, settings);
+  const sc::Intrinsics& in = settings.intrinsics;
+  const sf::Row& first = g.field.rows.front();
+  const double height = first.height + 0.5 * first.panel_length * std::sin(first.tilt) +
+                        sc::range_for_gsd(in, gsd, sf::row_plane(first).normal);
+  std::vector<si::Frame> frames;
+  std::uint64_t seq = 0;
+  for (const sf::Row& row : g.field.rows) {
+    const double y = row.origin.y() + 0.5 * row.panel_length * std::cos(row.tilt);
+    for (double x = row.origin.x() - 2.0; x <= row.origin.x() + sf::row_length(row) + 2.0; x += spacing, ++seq) {
+      const double wobble = (seq % 3 == 0 ? 1.0 : seq % 3 == 1 ? -1.0 : 0.5);
+      const sc::Pose truth{.position = {x, y, height}, .attitude = {0.03 * wobble, -0.025 * wobble, 0.01 * wobble}};
+      const auto image = renderer.render(truth, {.velocity_mps = {3.0, 0.0, 0.0}}, seq);
+      si::Frame f;
+      f.vehicle_id = "uav1";
+      f.frame_seq = seq;
+      f.stamp_s = static_cast<double>(seq);
+      f.pose = {.position = truth.position + Eigen::Vector3d(0.004, -0.003, 0.005) * wobble,
+                .attitude = truth.attitude + Eigen::Vector3d(0.0008, -0.0008, 0.0008) * wobble};
+      f.intrinsics = in;
+      f.encoding = "jpeg";
+      cv::imencode(".jpg", image.visible, f.data, {cv::IMWRITE_JPEG_QUALITY, 90});
+      f.thermal_encoding = "jpeg";
+      cv::imencode(".jpg", image.thermal, f.thermal_data, {cv::IMWRITE_JPEG_QUALITY, 95});
+      f.thermal_min_c = image.thermal_min_c;
+      f.thermal_max_c = image.thermal_max_c;
+      frames.push_back(std::move(f));
+    }
+  }
+  return frames;
+}
+
+TEST(Inspector, RenderedFramesOfASweepBecomeReportsThatFindTheTruth) {
+  const sf::GeneratedField g = sf::generate(2, 6, 10, 21);
+  const auto frames = sweep(g, 0.0175, 1.5);
+  rs::ReportStore store(fresh_store("inspector_sweep"));
+  si::Inspector inspector(g.field, "m1", store);
+  std::size_t detections = 0;
+  for (const si::Frame& f : frames) {
+    const auto out = inspector.ingest(f);
+    ASSERT_TRUE(out.used) << out.problem;
+    detections += out.detections;
+  }
+  inspector.flush();
+  const auto reports = store.reports("m1");
+  const si::Score s = si::score(g.field, g.truth, reports);
+  std::cout << frames.size() << " frames, " << detections << " detections, " << reports.size() << " reports; precision "
+            << s.overall.precision() << ", recall " << s.overall.recall() << ", median error " << s.median_error_m()
+            << " m, p95 " << s.p95_error_m() << " m\n";
+  for (const auto& r : reports) {
+    EXPECT_GE(r.observations, 2) << r.id;
+    ASSERT_TRUE(r.thumbnail) << r.id;
+    EXPECT_TRUE(si::complete_jpeg(r.thumbnail->jpeg));
+  }
+  EXPECT_GE(s.overall.recall(), 0.95);
+  EXPECT_GE(s.overall.precision(), 0.95);
+  EXPECT_LE(s.median_error_m(), 0.05);
+  EXPECT_EQ(si::mission_coverage(store, "m1", g.field).missing.size(), 0u) << "every panel seen whole at 1.75 cm/px";
+}
+
+TEST(Inspector, AStationRestartedMidSweepTakesUpItsReportsAndDuplicatesNone) {
+  const sf::GeneratedField g = sf::generate(2, 6, 10, 8);
+  const auto frames = sweep(g, 0.0175, 1.5);
+  const auto file = fresh_store("inspector_restart");
+  const std::size_t cut = frames.size() / 2 + 1;  // in the middle of a row
+  {
+    rs::ReportStore store(file);
+    si::Inspector first(g.field, "m1", store);
+    for (std::size_t i = 0; i < cut; ++i) first.ingest(frames[i]);
+    first.flush();
+  }
+  rs::ReportStore store(file);
+  const std::size_t before = store.reports("m1").size();
+  si::Inspector second(g.field, "m1", store);
+  EXPECT_EQ(second.report_count(), before);
+  for (std::size_t i = cut - 2; i < frames.size(); ++i) second.ingest(frames[i]);  // two frames again
+  second.flush();
+
+  rs::ReportStore once_file(fresh_store("inspector_restart_once"));
+  si::Inspector once(g.field, "m1", once_file);
+  for (const si::Frame& f : frames) once.ingest(f);
+  once.flush();
+
+  const auto restarted = store.reports("m1");
+  const auto uninterrupted = once_file.reports("m1");
+  ASSERT_EQ(restarted.size(), uninterrupted.size());
+  for (std::size_t i = 0; i < restarted.size(); ++i) {
+    EXPECT_EQ(restarted[i].id, uninterrupted[i].id);
+    EXPECT_EQ(restarted[i].observations, uninterrupted[i].observations) << restarted[i].id;
+    EXPECT_LT((restarted[i].position - uninterrupted[i].position).norm(), 1e-9) << restarted[i].id;
+  }
+}
+
+TEST(Inspector, ACorruptOrTruncatedFrameIsSkippedAndTheStoreKeepsEverythingItHad) {
+  const sf::GeneratedField g = sf::generate(1, 6, 5, 4);
+  auto frames = sweep(g, 0.0175, 1.5);
+  rs::ReportStore store(fresh_store("inspector_corrupt"));
+  si::Inspector inspector(g.field, "m1", store);
+  for (const si::Frame& f : frames) inspector.ingest(f);
+  inspector.flush();
+  const auto before = store.reports("m1");
+  const auto seen_before = store.panels_seen("m1");
+  ASSERT_FALSE(before.empty());
+
+  si::Frame truncated = frames[frames.size() / 2];
+  truncated.frame_seq = 1000;
+  truncated.data.resize(truncated.data.size() / 2);
+  si::Frame corrupt = frames[frames.size() / 2];
+  corrupt.frame_seq = 1001;
+  std::fill(corrupt.data.begin() + 2, corrupt.data.end() - 2, 0x5A);
+  for (const si::Frame& bad : {truncated, corrupt}) {
+    const auto out = inspector.ingest(bad);
+    EXPECT_FALSE(out.used);
+    EXPECT_NE(out.problem.find("frame " + std::to_string(bad.frame_seq) + " of uav1"), std::string::npos) << out.problem;
+  }
+  inspector.flush();
+  const auto after = store.reports("m1");
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    EXPECT_EQ(after[i].id, before[i].id);
+    EXPECT_EQ(after[i].observations, before[i].observations);
+  }
+  EXPECT_EQ(store.panels_seen("m1").size(), seen_before.size());
+}
+
+}  // namespace

@@ -1,0 +1,209 @@
+// Merging sightings into reports, and taking them up again from a real store after a restart.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+
+#include "sunfleet/field/generate.hpp"
+#include "sunfleet/inspection/merge.hpp"
+#include "sunfleet/report_store/report_store.hpp"
+
+namespace {
+
+namespace sf = sunfleet::field;
+namespace rs = sunfleet::report_store;
+using sunfleet::inspection::Changes;
+using sunfleet::inspection::ReportMerger;
+using sunfleet::inspection::Sighting;
+
+/// A sighting of `a` in frame `seq` of `vehicle`, off the truth by `offset` (m) on the panel.
+Sighting seen(const sf::Field& field, const sf::Anomaly& a, const std::string& vehicle, std::uint64_t seq,
+              Eigen::Vector2d offset, double confidence = 0.6) {
+  const sf::Panel panel = sf::panel(field, a.panel);
+  const Eigen::Vector2d uv = a.position + offset;
+  return {.vehicle_id = vehicle,
+          .frame_seq = seq,
+          .stamp_s = 10.0 + static_cast<double>(seq),
+          .anomaly_class = a.anomaly_class,
+          .panel = a.panel,
+          .uv = uv,
+          .position = panel.point(uv),
+          .extent_m = a.size.maxCoeff(),
+          .confidence = confidence};
+}
+
+std::filesystem::path fresh_store(const std::string& name) {
+  const auto dir = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "inspection";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / (name + ".db");
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(file.string() + suffix);
+  return file;
+}
+
+void write(rs::ReportStore& store, const Changes& c) {
+  auto tx = store.transaction();
+  for (const auto& s : c.summaries) store.upsert_report(s);
+  store.add_observations(c.observations);
+  tx.commit();
+}
+
+TEST(Merge, SightingsFromManyFramesAndDronesBecomeOneReportPerAnomaly) {
+  const sf::GeneratedField g = sf::generate(3, 8, 10, 7);
+  ReportMerger merger("m1");
+  // Three frames of each of two drones, each sighting a few millimetres to 2 cm off.
+  const std::vector<Eigen::Vector2d> offsets{{0.01, -0.004}, {-0.012, 0.008}, {0.004, 0.015},
+                                             {-0.006, -0.01}, {0.015, 0.002}, {-0.003, -0.018}};
+  for (std::size_t k = 0; k < offsets.size(); ++k) {
+    const std::string vehicle = k % 2 == 0 ? "uav1" : "uav2";
+    for (const sf::Anomaly& a : g.truth.anomalies) {
+      merger.add(seen(g.field, a, vehicle, 100 + k, offsets[k], 0.5 + 0.05 * static_cast<double>(k)));
+    }
+  }
+  const auto reports = merger.reports();
+  ASSERT_EQ(reports.size(), g.truth.anomalies.size());
+  std::set<std::string> ids;
+  for (const rs::Report& r : reports) {
+    ids.insert(r.id);
+    EXPECT_EQ(r.observations, 6);
+    EXPECT_GT(r.confidence, 0.95) << "six sightings at 0.5..0.75 each";
+    EXPECT_EQ(r.first_vehicle, "uav1");
+    EXPECT_DOUBLE_EQ(r.first_seen_s, 110.0);
+    EXPECT_DOUBLE_EQ(r.last_seen_s, 115.0);
+    const auto truth = std::find_if(g.truth.anomalies.begin(), g.truth.anomalies.end(), [&](const sf::Anomaly& a) {
+      return a.panel == r.panel && a.anomaly_class == r.anomaly_class;
+    });
+    ASSERT_NE(truth, g.truth.anomalies.end());
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& o : offsets) mean += o / static_cast<double>(offsets.size());
+    EXPECT_LT((r.panel_uv - truth->position - mean).norm(), 1e-9);
+  }
+  EXPECT_EQ(ids.size(), reports.size());
+  const Changes c = merger.take_changes();
+  EXPECT_EQ(c.summaries.size(), reports.size());
+  EXPECT_EQ(c.observations.size(), reports.size() * offsets.size());
+  EXPECT_TRUE(merger.take_changes().empty());
+}
+
+TEST(Merge, ConfidenceGrowsWithEveryObservation) {
+  const sf::GeneratedField g = sf::generate(1, 4, 1, 3);
+  ReportMerger merger("m1", {.min_observations = 1});
+  double last = 0.0;
+  for (std::uint64_t seq = 1; seq <= 5; ++seq) {
+    merger.add(seen(g.field, g.truth.anomalies[0], "uav1", seq, Eigen::Vector2d::Zero(), 0.4));
+    const double c = merger.reports().at(0).confidence;
+    EXPECT_GT(c, last);
+    last = c;
+  }
+  EXPECT_NEAR(last, 1.0 - std::pow(0.6, 5), 1e-12);
+}
+
+TEST(Merge, OneStraySightingIsNotAReportAndFarApartAnomaliesStaySeparate) {
+  const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
+  const sf::Anomaly left{.id = "a", .anomaly_class = sf::AnomalyClass::bird, .panel = {1, 1},
+                         .position = {0.2, 0.5}, .size = {0.1, 0.1}, .severity = 0.3};
+  sf::Anomaly right = left;
+  right.position = {0.8, 1.5};
+  ReportMerger merger("m1", {.min_observations = 2});
+  merger.add(seen(g.field, left, "uav1", 1, Eigen::Vector2d::Zero()));
+  EXPECT_TRUE(merger.reports().empty()) << "seen once: not confirmed";
+  EXPECT_TRUE(merger.take_changes().empty());
+  merger.add(seen(g.field, right, "uav1", 1, Eigen::Vector2d::Zero()));
+  merger.add(seen(g.field, left, "uav1", 2, {0.02, 0.0}));
+  merger.add(seen(g.field, right, "uav1", 2, {0.0, -0.02}));
+  const auto reports = merger.reports();
+  ASSERT_EQ(reports.size(), 2u);
+  EXPECT_EQ(reports[0].id, "m1/R01-P01/BIRD/1");
+  EXPECT_EQ(reports[1].id, "m1/R01-P01/BIRD/2");
+  // Confirmation hands out every sighting, the first one too.
+  EXPECT_EQ(merger.take_changes().observations.size(), 4u);
+}
+
+TEST(Merge, AClassSeenInAFewFramesWhereAnotherIsSeenInManyIsNotReported) {
+  // A bird dropping at a panel's edge that looks like a crack in two of eight frames.
+  const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
+  const sf::Anomaly bird{.id = "a", .anomaly_class = sf::AnomalyClass::bird, .panel = {1, 2},
+                         .position = {0.9, 0.1}, .size = {0.12, 0.12}, .severity = 0.3};
+  sf::Anomaly crack = bird;
+  crack.anomaly_class = sf::AnomalyClass::crack;
+  ReportMerger merger("m1");
+  for (std::uint64_t seq = 1; seq <= 8; ++seq) merger.add(seen(g.field, seq % 4 == 1 ? crack : bird, "uav1", seq, {0.004, 0.0}));
+  const auto changes = merger.take_changes();
+  ASSERT_EQ(changes.reports.size(), 1u) << "2 crack sightings against 6 of a bird: the crack is not confirmed";
+  EXPECT_EQ(changes.reports[0].anomaly_class, sf::AnomalyClass::bird);
+  // Seen as a crack nearly as often as a bird, both are reported: the merger does not guess.
+  for (std::uint64_t seq = 9; seq <= 12; ++seq) merger.add(seen(g.field, crack, "uav1", seq, Eigen::Vector2d::Zero()));
+  EXPECT_EQ(merger.take_changes().reports.size(), 1u);
+  EXPECT_EQ(merger.reports().size(), 2u);
+}
+
+TEST(Merge, ASecondRegionOfOneAnomalyInTheSameFrameIsNotASecondObservation) {
+  const sf::GeneratedField g = sf::generate(1, 4, 4, 2);
+  ReportMerger merger("m1");
+  const sf::Anomaly& a = g.truth.anomalies[0];
+  merger.add(seen(g.field, a, "uav1", 4, Eigen::Vector2d::Zero()));
+  merger.add(seen(g.field, a, "uav1", 5, Eigen::Vector2d::Zero()));
+  const auto second = merger.add(seen(g.field, a, "uav1", 5, {0.01, 0.0}));
+  EXPECT_TRUE(second.repeated);
+  merger.add(seen(g.field, a, "uav1", 6, Eigen::Vector2d::Zero()));
+  ASSERT_EQ(merger.reports().size(), 1u);
+  EXPECT_EQ(merger.reports()[0].observations, 3);
+}
+
+TEST(Merge, TheBestSightingGetsTheThumbnailAndOnlyABetterOneReplacesIt) {
+  const sf::GeneratedField g = sf::generate(1, 4, 4, 2);
+  ReportMerger merger("m1");
+  const sf::Anomaly& a = g.truth.anomalies[0];
+  EXPECT_TRUE(merger.add(seen(g.field, a, "uav1", 1, Eigen::Vector2d::Zero(), 0.5)).best);
+  EXPECT_TRUE(merger.add(seen(g.field, a, "uav1", 2, Eigen::Vector2d::Zero(), 0.7)).best);
+  EXPECT_FALSE(merger.add(seen(g.field, a, "uav1", 3, Eigen::Vector2d::Zero(), 0.6)).best);
+}
+
+TEST(Merge, ARestartedStationTakesUpTheStoredReportsWithoutDuplicatingAny) {
+  const sf::GeneratedField g = sf::generate(3, 8, 10, 11);
+  const auto file = fresh_store("merge_restart");
+  const std::vector<sf::Anomaly>& truth = g.truth.anomalies;
+  const std::size_t half = truth.size() / 2;
+  {
+    rs::ReportStore store(file);
+    store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
+    ReportMerger merger("m1");
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) {
+      for (std::size_t i = 0; i < half; ++i) merger.add(seen(g.field, truth[i], "uav1", seq, {0.005 * seq, 0.0}));
+    }
+    write(store, merger.take_changes());
+  }
+  rs::ReportStore store(file);
+  const auto before = store.reports("m1");
+  ASSERT_EQ(before.size(), half);
+  ReportMerger merger("m1");
+  for (const auto& r : before) merger.restore(r, store.observations(r.id));
+  // After the restart: the same frames again (a replay), new frames of every anomaly, and a new
+  // anomaly of the same class next to a known one.
+  for (std::uint64_t seq = 3; seq <= 5; ++seq) {
+    for (const sf::Anomaly& a : truth) merger.add(seen(g.field, a, "uav1", seq, {0.0, 0.005}));
+  }
+  sf::Anomaly neighbour = truth[0];
+  neighbour.position.y() += neighbour.position.y() > 1.0 ? -0.6 : 0.6;
+  for (std::uint64_t seq = 6; seq <= 8; ++seq) merger.add(seen(g.field, neighbour, "uav1", seq, Eigen::Vector2d::Zero()));
+  write(store, merger.take_changes());
+
+  const auto after = store.reports("m1");
+  EXPECT_EQ(after.size(), truth.size() + 1);
+  std::set<std::string> ids;
+  for (const auto& r : after) ids.insert(r.id);
+  EXPECT_EQ(ids.size(), after.size());
+  for (const auto& r : before) {
+    const auto now = store.report(r.id);
+    ASSERT_TRUE(now) << r.id;
+    EXPECT_EQ(now->observations, 5) << r.id << ": frames 1..5, frame 3 once";
+    EXPECT_EQ(store.observations(r.id).size(), 5u);
+  }
+  const auto found = std::find_if(after.begin(), after.end(), [&](const rs::Report& r) {
+    return r.panel == neighbour.panel && (r.panel_uv - neighbour.position).norm() < 0.01;
+  });
+  ASSERT_NE(found, after.end()) << "the new neighbour is a report of its own";
+  EXPECT_FALSE(std::any_of(before.begin(), before.end(), [&](const rs::Report& r) { return r.id == found->id; }));
+}
+
+}  // namespace
