@@ -1,0 +1,76 @@
+#include "spawn_command.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include <sunfleet/dds/participant.hpp>
+#include <sunfleet/field/io.hpp>
+#include <sunfleet/launcher/launcher.hpp>
+#include <sunfleet/log/log.hpp>
+#include <sunfleet/log/share.hpp>
+
+namespace sunfleet::station_app {
+
+namespace {
+
+/// Set by SIGINT / SIGTERM; a signal handler may only touch a lock-free atomic.
+std::atomic<bool> stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void request_stop(int) { stop_requested.store(true); }
+
+}  // namespace
+
+void add_spawn_command(CLI::App& cli, SpawnCommand& s) {
+  s.domain = dds_io::domain_from_env_or(0);
+  s.command = cli.add_subcommand(
+      "spawn", "start N simulated vehicles (sunfleet-vehicle) and supervise them until interrupted");
+  s.command->add_option("--drones", s.drones, "vehicles to start, ids uav1..uavN")->check(CLI::Range(1, 100));
+  s.command->add_option("--domain", s.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
+      ->check(CLI::Range(0, dds_io::max_domain));
+  s.command->add_option("--field", s.field, "field file (default: the shipped default field)")
+      ->check(CLI::ExistingFile);
+  s.command->add_option("--speed", s.speed, "sim time per wall time")->check(CLI::PositiveNumber);
+  s.command->add_option("--log-dir", s.log_dir, "write each vehicle's output to DIR/<id>.log");
+}
+
+int SpawnCommand::run() const {
+  const auto log = sunfleet::log::get("spawn");
+  const std::filesystem::path field_file =
+      field.empty() ? sunfleet::log::share_file("default_field.json") : std::filesystem::path(field);
+  const field::Field f = field::load_field(field_file);
+  for (const int signal : {SIGINT, SIGTERM}) {
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(signal, &action, nullptr);
+  }
+  launcher::FleetSpec spec;
+  spec.drones = static_cast<std::size_t>(drones);
+  spec.domain = domain;
+  spec.field_file = field_file;
+  spec.speed = speed;
+  spec.log_dir = log_dir;
+  launcher::Fleet fleet(spec, f);
+  for (const launcher::Vehicle& v : fleet.vehicles()) {
+    std::cout << v.id << " home " << v.home.x() << "," << v.home.y() << " domain " << domain << std::endl;
+  }
+  while (!stop_requested.load()) {
+    for (const launcher::Exit& e : fleet.poll()) {
+      log->warn("{} exited ({}); not restarted", e.id, e.status.describe());
+      std::cout << e.id << " exited: " << e.status.describe() << std::endl;
+    }
+    if (fleet.running() == 0) {
+      log->warn("every vehicle has exited");
+      return 1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  log->info("stopping {} vehicles", fleet.running());
+  for (const launcher::Exit& e : fleet.stop()) log->info("{} stopped ({})", e.id, e.status.describe());
+  return 0;
+}
+
+}  // namespace sunfleet::station_app

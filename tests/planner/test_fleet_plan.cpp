@@ -1,0 +1,171 @@
+// The fleet split: balanced within 15 % of a lower bound, sorties when a share outlasts a
+// battery, the energy priced by the vehicle's own battery model, and the estimate.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <numeric>
+
+#include <sunfleet/field/generate.hpp>
+#include <sunfleet/planner/energy.hpp>
+#include <sunfleet/planner/estimate.hpp>
+#include <sunfleet/planner/fleet.hpp>
+#include <sunfleet/vehicle/battery.hpp>
+
+namespace sp = sunfleet::planner;
+namespace sf = sunfleet::field;
+namespace sc = sunfleet::camera;
+
+namespace {
+
+sp::SweepRequest request() {
+  sp::SweepRequest r;
+  r.camera = sc::from_fov(640, 480, std::numbers::pi / 3.0);
+  return r;
+}
+
+std::vector<sp::DroneSpec> drones(const sf::Field& f, std::size_t n) {
+  std::vector<sp::DroneSpec> out;
+  const auto homes = sp::spread_homes(f, n);
+  for (std::size_t i = 0; i < n; ++i) out.push_back({.id = "uav" + std::to_string(i + 1), .home = homes[i]});
+  return out;
+}
+
+/// Every line of the sweep flown exactly once over all drones and sorties.
+void expect_each_line_once(const sp::FleetPlan& plan) {
+  std::map<std::size_t, int> flown;
+  for (const sp::DronePlan& d : plan.drones) {
+    for (const sp::Sortie& s : d.sorties) {
+      for (const std::size_t l : s.lines) ++flown[l];
+    }
+  }
+  ASSERT_EQ(flown.size(), plan.sweep.lines.size());
+  for (const auto& [line, times] : flown) EXPECT_EQ(times, 1) << "line " << line;
+}
+
+}  // namespace
+
+TEST(FleetPlan, HoverPowerIsTheVehicleBatterysDrawAtHover) {
+  const sp::VehicleModel model;
+  const double omega =
+      std::sqrt(model.params.mass * model.params.gravity / (4.0 * model.params.thrust_factor));
+  const sunfleet::vehicle::Battery battery({}, model.params.drag_factor);
+  EXPECT_NEAR(sp::hover_power_w(model.params, battery.config().efficiency),
+              battery.power_w(sunfleet::flight::RotorSpeeds::Constant(omega)), 1e-9);
+  EXPECT_THROW(sp::hover_power_w(model.params, 0.0), std::invalid_argument);
+}
+
+TEST(FleetPlan, ThreeDronesEndWithinFifteenPercentOfAnEvenSplit) {
+  const sf::Field f = sf::generate(60, 30, 0, 1).field;
+  const sp::VehicleModel model;
+  const sp::FleetPlan plan = sp::plan_fleet(f, request(), drones(f, 3), model);
+  expect_each_line_once(plan);
+  double flying = 0.0;
+  for (const sp::DronePlan& d : plan.drones) {
+    EXPECT_EQ(d.sorties.size(), 1u) << d.drone.id;
+    flying += d.end_s;
+  }
+  // The strict bound holds (no split of these lines ends sooner) ...
+  ASSERT_GT(plan.lower_bound_s, 0.0);
+  EXPECT_GE(plan.end_s, plan.lower_bound_s);
+  // ... the split is even: the last drone lands within 15 % of the fleet's total flying shared
+  // out evenly ...
+  EXPECT_LE(plan.end_s, 1.15 * flying / 3.0) << sp::estimate_table(plan);
+  // ... and within 25 % of the strict bound, which counts no transit beyond the nearest one
+  // (a boustrophedon ends its block far from where it started).
+  EXPECT_LE(plan.end_s, 1.25 * plan.lower_bound_s) << sp::estimate_table(plan);
+  std::cout << "3 drones: mission " << plan.end_s << " s, even split " << flying / 3.0 << " s, strict bound "
+            << plan.lower_bound_s << " s\n";
+  // Three drones end well before one.
+  const sp::FleetPlan alone = sp::plan_fleet(f, request(), drones(f, 1), model);
+  EXPECT_LT(plan.end_s, 0.5 * alone.end_s);
+}
+
+TEST(FleetPlan, AShareLongerThanOneBatteryBecomesSortiesWithATurnaround) {
+  const sf::Field f = sf::generate(100, 50, 0, 1).field;
+  sp::VehicleModel model;
+  model.turnaround_s = 90.0;
+  const sp::FleetPlan plan = sp::plan_fleet(f, request(), drones(f, 2), model);
+  expect_each_line_once(plan);
+  const double usable_wh = model.capacity_wh * (100.0 - model.reserve_percent) / 100.0;
+  for (const sp::DronePlan& d : plan.drones) {
+    ASSERT_GE(d.sorties.size(), 2u) << sp::estimate_table(plan);
+    for (std::size_t k = 0; k < d.sorties.size(); ++k) {
+      const sp::Sortie& s = d.sorties[k];
+      EXPECT_LE(s.energy_wh, usable_wh);
+      EXPECT_NEAR(s.energy_wh, plan.hover_power_w * s.duration_s / 3600.0, 1e-9);
+      EXPECT_LE(s.waypoints.size(), model.max_waypoints);
+      // Each sortie ends above its home at the cruise altitude, for the vehicle to land.
+      EXPECT_TRUE(s.waypoints.back().position.isApprox(
+          Eigen::Vector3d(d.drone.home.x(), d.drone.home.y(), model.cruise_altitude_m)));
+      if (k > 0) {
+        const sp::Sortie& before = d.sorties[k - 1];
+        EXPECT_NEAR(s.start_s, before.start_s + before.duration_s + model.turnaround_s, 1e-9);
+      }
+    }
+    EXPECT_NEAR(d.end_s, d.sorties.back().start_s + d.sorties.back().duration_s, 1e-9);
+  }
+}
+
+TEST(FleetPlan, ADroneLowOnChargeSwapsItsPackBeforeFlying) {
+  const sf::Field f = sf::generate(6, 10, 0, 1).field;
+  const sp::VehicleModel model;
+  std::vector<sp::DroneSpec> fleet = drones(f, 1);
+  fleet[0].charge_percent = model.reserve_percent + 0.5;
+  const sp::FleetPlan plan = sp::plan_fleet(f, request(), fleet, model);
+  ASSERT_EQ(plan.drones[0].sorties.size(), 1u);
+  EXPECT_NEAR(plan.drones[0].sorties[0].start_s, model.turnaround_s, 1e-9);
+}
+
+TEST(FleetPlan, AReplanStartsAirborneDronesWhereTheyAre) {
+  const sf::Field f = sf::generate(12, 10, 0, 1).field;
+  const sp::VehicleModel model;
+  const sp::Sweep sweep = sp::plan_sweep(f, request());
+  const sp::Router router(f);
+  std::vector<sp::DroneSpec> fleet = drones(f, 2);
+  fleet[1].airborne_at = sweep.lines.back().end;
+  fleet[1].charge_percent = 80.0;
+  std::vector<std::size_t> lines(sweep.lines.size());
+  std::iota(lines.begin(), lines.end(), 0);
+  const auto plans = sp::allocate(sweep, lines, fleet, model, router);
+  ASSERT_EQ(plans.size(), 2u);
+  ASSERT_FALSE(plans[1].sorties.empty());
+  // Nearest the end of the sweep, it takes the last lines; its first leg starts in the air.
+  EXPECT_EQ(plans[1].sorties.front().lines.back(), sweep.lines.size() - 1);
+  double flown = 0.0;
+  Eigen::Vector3d at = *fleet[1].airborne_at;
+  for (const sp::Waypoint& w : plans[1].sorties.front().waypoints) {
+    flown += sp::leg_time_s(at, w.position, w.speed_mps, model.limits);
+    at = w.position;
+  }
+  const double descent = 15.0 / 8.0 * model.cruise_altitude_m / model.descent_speed_mps;
+  EXPECT_NEAR(plans[1].sorties.front().duration_s, flown + descent, 1e-6);
+}
+
+TEST(FleetPlan, EstimateAddsUpAndPrints) {
+  const sf::Field f = sf::generate(4, 12, 0, 1).field;
+  const sp::FleetPlan plan = sp::plan_fleet(f, request(), drones(f, 3), {});
+  const nlohmann::json j = sp::estimate_json(plan);
+  EXPECT_EQ(j["panels"], 48);
+  std::size_t captures = 0;
+  double end = 0.0;
+  for (const auto& d : j["drones"]) {
+    captures += d["captures"].get<std::size_t>();
+    end = std::max(end, d["end_s"].get<double>());
+  }
+  EXPECT_EQ(j["captures"].get<std::size_t>(), captures);
+  EXPECT_GT(captures, 0u);
+  EXPECT_DOUBLE_EQ(j["end_s"].get<double>(), end);
+  EXPECT_LE(j["gsd_worst_m_per_px"].get<double>(), 0.03);
+  const std::string table = sp::estimate_table(plan);
+  EXPECT_NE(table.find("uav1"), std::string::npos);
+  EXPECT_NE(table.find("48 panels"), std::string::npos);
+}
+
+TEST(FleetPlan, RejectsADroneOutsideTheFence) {
+  const sf::Field f = sf::generate(2, 4, 0, 1).field;
+  std::vector<sp::DroneSpec> fleet{{.id = "far", .home = {1000.0, 1000.0}}};
+  EXPECT_THROW(sp::plan_fleet(f, request(), fleet, {}), std::invalid_argument);
+  EXPECT_THROW(sp::plan_fleet(f, request(), {}, {}), std::invalid_argument);
+}
