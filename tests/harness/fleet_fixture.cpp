@@ -72,15 +72,16 @@ std::filesystem::path FleetFixture::field_file() {
 
 void FleetFixture::start_vehicle(const VehicleSpec& spec) {
   ASSERT_FALSE(vehicles_.contains(spec.id)) << spec.id << " started twice";
+  std::vector<std::string> args{"--id", spec.id, "--domain", std::to_string(domain_), "--field",
+                                (spec.field.empty() ? field_file() : spec.field).string(), "--speed",
+                                number(spec.speed), "--home", number(spec.home.x()) + "," + number(spec.home.y())};
+  if (!spec.truth.empty()) args.insert(args.end(), {"--truth", spec.truth.string()});
+  args.insert(args.end(), spec.extra_args.begin(), spec.extra_args.end());
   try {
     vehicles_.emplace(
         spec.id,
         process::Child(process::sibling_program("sunfleet-vehicle"),
-                       {.args = {"--id", spec.id, "--domain", std::to_string(domain_), "--field",
-                                 field_file().string(), "--speed", number(spec.speed), "--home",
-                                 number(spec.home.x()) + "," + number(spec.home.y())},
-                        .env = {},
-                        .log_file = dir_ / (spec.id + ".log")}));
+                       {.args = args, .env = {}, .log_file = dir_ / (spec.id + ".log")}));
   } catch (const std::runtime_error& e) {
     FAIL() << e.what();
   }

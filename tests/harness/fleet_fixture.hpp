@@ -25,6 +25,12 @@ struct VehicleSpec {
   Eigen::Vector2d home = Eigen::Vector2d::Zero();  ///< m, inside field_file()'s geofence
   /// Sim time per wall time: missions of minutes take seconds.
   double speed = 8.0;
+  /// The field it flies over; empty: field_file().
+  std::filesystem::path field{};
+  /// Ground truth its camera sees on the field; empty: no camera scene (a clean field).
+  std::filesystem::path truth{};
+  /// Appended to its command line (--link-timeout 60, say).
+  std::vector<std::string> extra_args{};
 };
 
 /// What a sunfleet-station run printed and how it ended.
@@ -48,12 +54,15 @@ class FleetFixture : public ::testing::Test {
   /// given, the key the vehicle reads, so the vehicle's default altitude limits apply.
   static std::filesystem::path field_file();
 
-  /// Starts a vehicle process on the test's domain with field_file(). Fails the test (fatal)
+  /// Starts a vehicle process on the test's domain with its field (field_file() by default). Fails the test (fatal)
   /// when the program cannot start.
   void start_vehicle(const VehicleSpec& spec);
   /// SIGKILLs a vehicle now (no clean shutdown, no goodbye on DDS); its id may then be started
   /// again.
   void kill_vehicle(const std::string& id);
+  /// Says that the test SIGKILLed a DDS process of its own (a station), so that TearDown
+  /// removes the shared-memory segments it left.
+  void killed_a_process() { killed_any_ = true; }
 
   /// The station in this process, created on first use with `config` (its domain is the test's).
   station::StationNode& station(station::StationConfig config = {});

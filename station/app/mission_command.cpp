@@ -1,0 +1,476 @@
+#include "mission_command.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <sunfleet/dds/participant.hpp>
+#include <sunfleet/field/io.hpp>
+#include <sunfleet/inspection/coverage.hpp>
+#include <sunfleet/inspection/inspection_node.hpp>
+#include <sunfleet/launcher/launcher.hpp>
+#include <sunfleet/log/log.hpp>
+#include <sunfleet/log/progress.hpp>
+#include <sunfleet/log/share.hpp>
+#include <sunfleet/mission/runner.hpp>
+#include <sunfleet/planner/estimate.hpp>
+#include <sunfleet/planner/fleet.hpp>
+#include <sunfleet/report_store/export.hpp>
+#include <sunfleet/report_store/report_store.hpp>
+#include <sunfleet/station/station_node.hpp>
+
+namespace sunfleet::station_app {
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace rs = report_store;
+namespace st = station;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace exit_code {
+constexpr int complete = 0;
+constexpr int failure = 1;
+constexpr int usage = 2;
+constexpr int not_seen = 3;
+constexpr int timed_out = 7;
+constexpr int incomplete = 8;
+constexpr int interrupted = 9;
+}  // namespace exit_code
+
+constexpr const char* mission_exit_codes =
+    "Exit codes:\n"
+    "  0  every panel seen at the required resolution\n"
+    "  1  the station could not run (DDS failure)\n"
+    "  2  bad arguments or a bad file (field, truth, camera, station database, mission setup)\n"
+    "  3  the drones were not all seen within --wait-fleet\n"
+    "  7  --timeout passed before the mission ended\n"
+    "  8  the mission ended with panels not seen (drones lost, lines given up)\n"
+    "  9  interrupted (SIGINT/SIGTERM): every drone was sent home\n";
+
+/// Set by SIGINT / SIGTERM; a handler may only touch a lock-free atomic.
+std::atomic<bool> interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_interrupt(int) { interrupted = true; }
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file.string() + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The camera the vehicles fly (their camera file's resolution, field of view and mount).
+void read_camera(const fs::path& file, planner::SweepRequest& request) {
+  try {
+    const json j = json::parse(read_text(file));
+    const auto& res = j.at("resolution");
+    request.camera =
+        camera::from_fov(res.at(0).get<int>(), res.at(1).get<int>(),
+                         j.at("horizontal_fov_deg").get<double>() * std::numbers::pi / 180.0);
+    const std::string mount = j.value("mount", "fixed");
+    if (mount != "fixed" && mount != "gimbal") throw std::invalid_argument("mount must be fixed or gimbal, got " + mount);
+    request.mount = mount == "gimbal" ? camera::MountKind::gimbal : camera::MountKind::fixed;
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(file.string() + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file.string() + ": " + e.what());
+  }
+}
+
+/// What a resumed mission must plan again exactly as the first run did: kept beside the store.
+struct Setup {
+  fs::path field;
+  fs::path camera;
+  double gsd_m = 0.0, forward_overlap = 0.0, side_overlap = 0.0, line_speed_mps = 0.0;
+  std::vector<planner::DroneSpec> drones;  ///< ids and homes
+
+  json to_json() const {
+    json d = json::array();
+    for (const auto& s : drones) d.push_back({{"id", s.id}, {"home", {s.home.x(), s.home.y()}}});
+    return {{"field", fs::absolute(field).string()}, {"camera", fs::absolute(camera).string()},
+            {"gsd_m", gsd_m},  {"forward_overlap", forward_overlap},
+            {"side_overlap", side_overlap}, {"line_speed_mps", line_speed_mps},
+            {"drones", d}};
+  }
+  static Setup read(const fs::path& file) {
+    try {
+      const json j = json::parse(read_text(file));
+      Setup s{.field = j.at("field").get<std::string>(),
+              .camera = j.at("camera").get<std::string>(),
+              .gsd_m = j.at("gsd_m").get<double>(),
+              .forward_overlap = j.at("forward_overlap").get<double>(),
+              .side_overlap = j.at("side_overlap").get<double>(),
+              .line_speed_mps = j.at("line_speed_mps").get<double>(),
+              .drones = {}};
+      for (const json& d : j.at("drones")) {
+        s.drones.push_back({.id = d.at("id").get<std::string>(),
+                            .home = {d.at("home").at(0).get<double>(), d.at("home").at(1).get<double>()}});
+      }
+      return s;
+    } catch (const json::exception& e) {
+      throw std::invalid_argument(file.string() + ": not a mission setup (" + e.what() + ")");
+    }
+  }
+};
+
+void write_file(const fs::path& file, const std::string& text) {
+  const fs::path part = file.string() + ".part";
+  {
+    std::ofstream out(part, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw std::runtime_error(file.string() + ": cannot be written");
+  }
+  fs::rename(part, file);
+}
+
+/// Waits until the vehicles `ids` (or, without ids, any `count`) are online; their statuses by id.
+std::optional<std::vector<st::VehicleStatus>> wait_fleet(st::StationNode& node, const std::vector<std::string>& ids,
+                                                         std::size_t count, st::TimePoint deadline) {
+  for (;;) {
+    std::vector<st::VehicleStatus> online;
+    for (const st::VehicleStatus& v : node.fleet().snapshot()) {
+      const bool wanted = ids.empty() || std::find(ids.begin(), ids.end(), v.telemetry.vehicle_id) != ids.end();
+      if (wanted && v.link == st::Link::online) online.push_back(v);
+    }
+    if (online.size() >= (ids.empty() ? count : ids.size())) {
+      online.resize(ids.empty() ? count : ids.size());
+      return online;
+    }
+    if (interrupted || st::Clock::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(50ms);
+  }
+}
+
+/// The panels of the field with whether and how well the mission saw them.
+std::string coverage_csv(const field::Field& field, const inspection::Coverage& coverage) {
+  std::string out = "panel_id,seen,first_seen_s,best_gsd_m_per_px,times_seen\r\n";
+  std::map<field::PanelId, rs::PanelSeen> seen;
+  for (const auto& p : coverage.seen) seen.emplace(p.panel, p);
+  for (std::size_t r = 0; r < field.rows.size(); ++r) {
+    for (int i = 1; i <= field.rows[r].panels; ++i) {
+      const field::PanelId id{static_cast<int>(r) + 1, i};
+      const auto it = seen.find(id);
+      out += it == seen.end() ? fmt::format("{},0,,,0\r\n", field::to_string(id))
+                              : fmt::format("{},1,{},{},{}\r\n", field::to_string(id), it->second.first_seen_s,
+                                            it->second.best_gsd_m_per_px, it->second.times_seen);
+    }
+  }
+  return out;
+}
+
+double max_stamp(const std::vector<st::VehicleStatus>& fleet) {
+  double t = 0.0;
+  for (const auto& v : fleet) t = std::max(t, v.telemetry.stamp_s);
+  return t;
+}
+
+}  // namespace
+
+void add_mission_command(CLI::App& cli, MissionCommand& m) {
+  m.domain = dds_io::domain_from_env_or(0);
+  m.command = cli.add_subcommand(
+      "mission", "plan the sweep of a field for N drones, fly it with recovery, inspect the frames and write the "
+                 "reports, the coverage and the summary page into --out");
+  m.command->footer(mission_exit_codes);
+  m.command->add_option("--field", m.field, "field file (default: the shipped default field)")->check(CLI::ExistingFile);
+  m.command->add_option("--drones", m.drones, "drones flying the mission")->required()->check(CLI::Range(1, 100));
+  m.command->add_option("--out", m.out, "folder of the station database and the exports")->required();
+  m.command->add_flag("--spawn", m.spawn, "start the drones (sunfleet-vehicle uav1..uavN) at spread homes");
+  m.command->add_option("--speed", m.speed, "sim time per wall time of the spawned drones")->check(CLI::PositiveNumber);
+  m.command->add_option("--truth", m.truth,
+                        "ground truth the spawned drones' cameras render (default: the shipped one with the default "
+                        "field, none otherwise)")
+      ->check(CLI::ExistingFile);
+  m.command->add_option("--camera", m.camera, "the drones' camera file (default: the shipped default_camera.json)")
+      ->check(CLI::ExistingFile);
+  m.command->add_option("--domain", m.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
+      ->check(CLI::Range(0, dds_io::max_domain));
+  m.command->add_flag("--json", m.json_lines, "JSON lines instead of a progress bar and tables");
+  m.command->add_option("--gsd", m.gsd_m, "coarsest ground resolution a panel must be seen at, m/px")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  m.command->add_option("--overlap", m.forward_overlap, "forward overlap of consecutive frames, 0..1")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.95));
+  m.command->add_option("--side-overlap", m.side_overlap, "image width kept as side margin, 0..1")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.9));
+  m.command->add_option("--line-speed", m.line_speed_mps, "speed along the sweep lines, m/s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  m.command->add_option("--mission-id", m.mission_id, "the mission's id in the station database")->capture_default_str();
+  m.command->add_flag("--resume", m.resume,
+                      "carry on the mission of --out (after a station restart): its stored plans, coverage and "
+                      "reports; the drones keep flying their plans");
+  m.command->add_option("--timeout", m.timeout_s, "wall seconds for the whole mission")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  m.command->add_option("--wait-fleet", m.wait_fleet_s, "wall seconds to wait for the drones to be seen")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+}
+
+int MissionCommand::run() const {
+  const auto log = sunfleet::log::get("mission");
+  const fs::path dir = out;
+  const fs::path store_file = dir / "station.db";
+  const fs::path setup_file = dir / "mission.json";
+  const auto start_wall = st::Clock::now();
+  const auto deadline = start_wall + std::chrono::duration_cast<st::Clock::duration>(std::chrono::duration<double>(timeout_s));
+
+  // The setup: from the options, or as the first run stored it.
+  Setup setup;
+  if (resume) {
+    if (!fs::exists(setup_file)) {
+      throw std::invalid_argument("--resume: " + setup_file.string() + " does not exist (no mission was started in " +
+                                  dir.string() + ")");
+    }
+    setup = Setup::read(setup_file);
+  } else {
+    setup = {.field = field.empty() ? sunfleet::log::share_file("default_field.json") : fs::path(field),
+             .camera = camera.empty() ? sunfleet::log::share_file("default_camera.json") : fs::path(camera),
+             .gsd_m = gsd_m,
+             .forward_overlap = forward_overlap,
+             .side_overlap = side_overlap,
+             .line_speed_mps = line_speed_mps,
+             .drones = {}};
+  }
+  const field::Field f = field::load_field(setup.field);
+  planner::SweepRequest request;
+  read_camera(setup.camera, request);
+  request.gsd_m_per_px = setup.gsd_m;
+  request.forward_overlap = setup.forward_overlap;
+  request.side_overlap = setup.side_overlap;
+  request.speed_mps = setup.line_speed_mps;
+  const fs::path truth_file = !truth.empty()          ? fs::path(truth)
+                              : field.empty() && !resume ? sunfleet::log::share_file("default_truth.json")
+                                                         : fs::path();
+
+  fs::create_directories(dir);
+  {
+    std::optional<rs::Mission> stored;
+    try {
+      stored = rs::ReportStore(store_file).mission(mission_id);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(e.what());
+    }
+    if (resume && !stored) {
+      throw std::invalid_argument("--resume: " + store_file.string() + " has no mission '" + mission_id + "'");
+    }
+    if (!resume && stored) {
+      throw std::invalid_argument(store_file.string() + " already holds mission '" + mission_id +
+                                  "': --resume to carry it on, or another --mission-id or --out");
+    }
+  }
+  for (const int signal : {SIGINT, SIGTERM}) {
+    struct sigaction action {};
+    action.sa_handler = on_interrupt;
+    sigemptyset(&action.sa_mask);
+    sigaction(signal, &action, nullptr);
+  }
+
+  std::optional<launcher::Fleet> fleet;
+  std::vector<std::string> ids;
+  if (resume) {
+    for (const auto& d : setup.drones) ids.push_back(d.id);
+  }
+  if (spawn) {
+    launcher::FleetSpec spec;
+    spec.drones = static_cast<std::size_t>(drones);
+    spec.domain = domain;
+    spec.field_file = setup.field;
+    spec.speed = speed;
+    spec.log_dir = dir / "vehicles";
+    if (!truth_file.empty()) spec.extra_args = {"--truth", truth_file.string()};
+    if (!camera.empty()) spec.extra_args.insert(spec.extra_args.end(), {"--camera", setup.camera.string()});
+    fleet.emplace(spec, f);
+    ids.clear();
+    for (const launcher::Vehicle& v : fleet->vehicles()) {
+      ids.push_back(v.id);
+      if (!resume) setup.drones.push_back({.id = v.id, .home = v.home});
+    }
+  }
+
+  st::StationNode node({.domain = domain});
+  const auto seen = wait_fleet(node, ids, static_cast<std::size_t>(drones),
+                               std::min(deadline, st::Clock::now() + std::chrono::duration_cast<st::Clock::duration>(
+                                                                         std::chrono::duration<double>(wait_fleet_s))));
+  if (!seen) {
+    std::cerr << "sunfleet-station mission: not every drone was seen on domain " << domain << " within "
+              << wait_fleet_s << " s\n";
+    return interrupted ? exit_code::interrupted : exit_code::not_seen;
+  }
+  if (!resume && !spawn) {
+    for (const st::VehicleStatus& v : *seen) {
+      setup.drones.push_back({.id = v.telemetry.vehicle_id, .home = v.telemetry.position_m.head<2>()});
+    }
+  }
+  std::vector<planner::DroneSpec> specs = setup.drones;
+  for (planner::DroneSpec& s : specs) {
+    for (const st::VehicleStatus& v : *seen) {
+      if (v.telemetry.vehicle_id == s.id) s.charge_percent = std::clamp(v.telemetry.battery_percent, 0.0, 100.0);
+    }
+  }
+
+  mission::MissionConfig config{.mission_id = mission_id};
+  const planner::FleetPlan plan = planner::plan_fleet(f, request, specs, config.model);
+  if (json_lines) {
+    std::cout << json{{"type", "estimate"}, {"estimate", planner::estimate_json(plan)}}.dump() << std::endl;
+  } else {
+    std::cout << planner::estimate_table(plan) << std::flush;
+  }
+  if (!resume) write_file(setup_file, setup.to_json().dump(2) + "\n");
+
+  {
+    rs::ReportStore store(store_file);
+    rs::Mission record = store.mission(mission_id).value_or(rs::Mission{.id = mission_id, .name = mission_id, .field_name = f.name});
+    record.state = rs::MissionState::running;
+    if (!record.started) record.started = std::chrono::time_point_cast<std::chrono::milliseconds>(std::chrono::system_clock::now());
+    record.ended.reset();
+    store.record_mission(record);
+  }
+  inspection::InspectionNode inspection(
+      {.domain = domain,
+       .profile = {},
+       .store = store_file,
+       .mission_id = mission_id,
+       .field = f,
+       .inspector = {.detector = {}, .merge = {}, .coverage = {.required_gsd_m = setup.gsd_m}},
+       .on_reports = [this](const std::vector<rs::Report>& changed) {
+         if (!json_lines) return;
+         for (const rs::Report& r : changed) {
+           std::cout << json{{"type", "report"},     {"report_id", r.id},
+                             {"class", field::to_string(r.anomaly_class)}, {"panel_id", field::to_string(r.panel)},
+                             {"observations", r.observations}, {"confidence", r.confidence}}
+                            .dump()
+                     << std::endl;
+         }
+       }});
+
+  mission::Mission m(f, plan.sweep, setup.drones, config);
+  std::unique_ptr<sunfleet::log::ProgressBar> bar;
+  const bool terminal = !json_lines && isatty(STDOUT_FILENO);
+  mission::MissionRunner runner(node, m, store_file,
+                                {.coverage_period = 200ms, .on_event = [this](const mission::RunnerEvent& e) {
+                                   if (!json_lines) return;
+                                   static constexpr const char* kinds[] = {"note", "reassignment", "dispatch", "command"};
+                                   std::cout << nlohmann::json{{"type", kinds[static_cast<int>(e.kind)]},
+                                                               {"vehicle", e.vehicle_id},
+                                                               {"text", e.text}}
+                                                    .dump()
+                                             << std::endl;
+                                 }});
+  if (resume) {
+    rs::ReportStore store(store_file, rs::OpenMode::read_only);
+    m.restore(store.latest_plans(mission_id));
+    log->info("mission {} resumed: {} stored plans", mission_id, m.assignments().size());
+  } else {
+    runner.carry_out(m.start(plan.drones));
+  }
+  const double sim_start = max_stamp(node.fleet().snapshot());
+
+  int code = exit_code::complete;
+  auto next_report = st::Clock::now();
+  while (!m.finished()) {
+    if (interrupted) {
+      runner.abort();
+      code = exit_code::interrupted;
+      break;
+    }
+    if (st::Clock::now() >= deadline) {
+      code = exit_code::timed_out;
+      break;
+    }
+    runner.step();
+    if (fleet) {
+      for (const launcher::Exit& e : fleet->poll()) log->warn("{} exited ({}); not restarted", e.id, e.status.describe());
+    }
+    const mission::Progress p = runner.progress();
+    if (terminal) {
+      if (!bar) bar = std::make_unique<sunfleet::log::ProgressBar>("panels seen", p.panels, stdout);
+      bar->update(p.panels_seen, fmt::format("{} of {} lines, ~{:.0f} s sim left", p.lines_done, p.lines, p.time_left_s));
+    } else if (st::Clock::now() >= next_report) {
+      next_report = st::Clock::now() + 1s;
+      json drones_json = json::array();
+      for (const auto& d : p.drones) {
+        drones_json.push_back({{"id", d.vehicle_id}, {"stage", mission::to_string(d.stage)}, {"plan_id", d.plan_id},
+                               {"lines_left", d.lines_left}, {"time_left_s", d.time_left_s}});
+      }
+      const json line{{"type", "progress"},   {"panels_seen", p.panels_seen}, {"panels", p.panels},
+                      {"lines_done", p.lines_done}, {"lines", p.lines},     {"time_left_s", p.time_left_s},
+                      {"drones", drones_json}};
+      if (json_lines) {
+        std::cout << line.dump() << std::endl;
+      } else {
+        std::cout << fmt::format("{} of {} panels seen, {} of {} lines, ~{:.0f} s sim left", p.panels_seen, p.panels,
+                                 p.lines_done, p.lines, p.time_left_s)
+                  << std::endl;
+      }
+    }
+    std::this_thread::sleep_for(100ms);
+  }
+  const double sim_s = max_stamp(node.fleet().snapshot()) - sim_start;
+  const double wall_s = std::chrono::duration<double>(st::Clock::now() - start_wall).count();
+  if (bar) bar->finish();
+  if (code == exit_code::interrupted) std::this_thread::sleep_for(1s);  // the abort commands reach the drones
+  inspection.stop();
+
+  // The exports, from what the store holds.
+  const rs::ReportStore store(store_file, rs::OpenMode::read_only);
+  const rs::MissionSummary summary = rs::summarize(store, mission_id);
+  const inspection::Coverage coverage = inspection::mission_coverage(store, mission_id, f);
+  write_file(dir / "reports.csv", rs::to_csv(summary.reports));
+  if (f.wgs84_origin) write_file(dir / "reports.geojson", rs::to_geojson(summary.reports, f).dump(2) + "\n");
+  write_file(dir / "coverage.csv", coverage_csv(f, coverage));
+  write_file(dir / "summary.html", rs::to_html(summary, f));
+  if (code == exit_code::complete && !coverage.complete()) code = exit_code::incomplete;
+
+  std::string latencies;
+  for (const double l : runner.replan_latencies_s()) latencies += (latencies.empty() ? "" : ", ") + fmt::format("{:.0f} ms", 1000.0 * l);
+  const std::string outcome = code == exit_code::complete      ? "complete"
+                              : code == exit_code::timed_out   ? "timed out"
+                              : code == exit_code::interrupted ? "interrupted"
+                                                               : "incomplete";
+  if (json_lines) {
+    std::cout << json{{"type", "result"},
+                      {"outcome", outcome},
+                      {"mission", mission_id},
+                      {"panels_seen", coverage.seen.size()},
+                      {"panels", coverage.panels},
+                      {"reports", summary.reports.size()},
+                      {"sim_s", sim_s},
+                      {"wall_s", wall_s},
+                      {"replan_latencies_s", runner.replan_latencies_s()},
+                      {"out", dir.string()},
+                      {"exit_code", code}}
+                     .dump()
+              << std::endl;
+  } else {
+    std::cout << fmt::format("{}: mission {}: {} of {} panels seen, {} reports; {:.1f} s sim, {:.1f} s wall{}; "
+                             "reports, coverage and summary in {}",
+                             outcome, mission_id, coverage.seen.size(), coverage.panels, summary.reports.size(), sim_s,
+                             wall_s, latencies.empty() ? "" : "; re-plans dispatched in " + latencies, dir.string())
+              << std::endl;
+  }
+  if (fleet) fleet->stop();
+  return code;
+}
+
+}  // namespace sunfleet::station_app

@@ -1,0 +1,38 @@
+#pragma once
+// `sunfleet-station mission`: plans the sweep of a field for N drones, optionally starts them,
+// flies the mission with recovery, inspects the frames into DIR/station.db and writes the
+// reports, the coverage and the summary page into DIR.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace sunfleet::station_app {
+
+struct MissionCommand {
+  CLI::App* command = nullptr;
+  std::string field;  ///< empty: the shipped default field
+  std::string truth;  ///< empty: the shipped default truth with the default field, else none
+  std::string camera;  ///< empty: the shipped default_camera.json
+  std::string out;
+  std::string mission_id = "mission";
+  int drones = 3;
+  bool spawn = false;
+  bool resume = false;
+  bool json_lines = false;
+  int domain = 0;
+  double speed = 1.0;
+  double gsd_m = 0.03;
+  double forward_overlap = 0.5;
+  double side_overlap = 0.2;
+  double line_speed_mps = 3.0;
+  double timeout_s = 3600.0;
+  double wait_fleet_s = 30.0;
+  /// Flies the mission; the exit code (the subcommand's footer lists them).
+  int run() const;
+};
+
+/// Adds `mission` to `cli`, its options bound to `m`.
+void add_mission_command(CLI::App& cli, MissionCommand& m);
+
+}  // namespace sunfleet::station_app

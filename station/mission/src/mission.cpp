@@ -1,0 +1,573 @@
+#include "sunfleet/mission/mission.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace sunfleet::mission {
+
+namespace {
+
+using station::FlightState;
+using station::VehicleStatus;
+
+/// Peak rate of the vehicle's rest-to-rest climb and descent profiles (a quintic): a height h at
+/// peak speed v takes 15/8 h / v, as the planner prices it.
+constexpr double kQuinticPeakRate = 15.0 / 8.0;
+
+bool on_ground(FlightState s) { return s == FlightState::idle || s == FlightState::landed; }
+bool in_air_with_plan(FlightState s) { return s == FlightState::flying_plan || s == FlightState::holding; }
+
+std::string join_lines(const std::vector<std::size_t>& lines) {
+  std::string out;
+  for (const std::size_t l : lines) out += (out.empty() ? "" : ", ") + std::to_string(l);
+  return out;
+}
+
+/// "R05-P01..R06-P12": the first and last panel of the lines.
+std::string panel_range(const planner::Sweep& sweep, const std::vector<std::size_t>& lines) {
+  std::optional<field::PanelId> lo, hi;
+  for (const std::size_t l : lines) {
+    for (const planner::RowSpan& r : sweep.lines.at(l).rows) {
+      const field::PanelId a{static_cast<int>(r.row) + 1, r.first}, b{static_cast<int>(r.row) + 1, r.last};
+      if (!lo || a < *lo) lo = a;
+      if (!hi || b > *hi) hi = b;
+    }
+  }
+  if (!lo) return "no panel";
+  return field::to_string(*lo) + ".." + field::to_string(*hi);
+}
+
+const VehicleStatus* find(std::span<const VehicleStatus> fleet, const std::string& id) {
+  for (const VehicleStatus& v : fleet) {
+    if (v.telemetry.vehicle_id == id) return &v;
+  }
+  return nullptr;
+}
+
+std::vector<std::size_t> all_lines(const Assignment& a) {
+  std::vector<std::size_t> out;
+  for (const planner::Sortie& s : a.sorties) out.insert(out.end(), s.lines.begin(), s.lines.end());
+  return out;
+}
+
+}  // namespace
+
+std::string plan_id(std::string_view mission_id, std::string_view vehicle_id, int version) {
+  std::string id(mission_id);
+  id += '/';
+  id += vehicle_id;
+  id += "/v";
+  id += std::to_string(version);
+  return id;
+}
+
+station::Plan to_plan(const Assignment& a) {
+  station::Plan p{.plan_id = a.plan_id, .waypoints = {}, .capture_spacing_m = 0.0};
+  if (a.sorties.empty()) return p;
+  const planner::Sortie& s = a.sorties.front();
+  p.capture_spacing_m = s.capture_spacing_m;
+  for (const planner::Waypoint& w : s.waypoints) {
+    p.waypoints.push_back(
+        {.position_m = w.position, .yaw_rad = w.yaw, .speed_mps = w.speed_mps, .capture = w.capture, .hold_s = 0.0});
+  }
+  return p;
+}
+
+std::string_view to_string(DroneStage stage) {
+  switch (stage) {
+    case DroneStage::unassigned: return "unassigned";
+    case DroneStage::dispatching: return "dispatching";
+    case DroneStage::restored: return "restored";
+    case DroneStage::loaded: return "loaded";
+    case DroneStage::flying: return "flying";
+    case DroneStage::landing: return "landing";
+    case DroneStage::done: return "done";
+    case DroneStage::lost: return "lost";
+    case DroneStage::left: return "left";
+  }
+  return "unknown";
+}
+
+std::string Reassignment::describe(const planner::Sweep& sweep) const {
+  // Lines grouped by who gave and who took them, in line order of each group's first.
+  std::vector<std::pair<std::pair<std::string, std::string>, std::vector<std::size_t>>> groups;
+  for (const Move& m : moves) {
+    const auto key = std::pair(m.from, m.to);
+    const auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == key; });
+    (it == groups.end() ? groups.emplace_back(key, std::vector<std::size_t>{}).second : it->second).push_back(m.line);
+  }
+  std::string out;
+  for (const auto& [who, lines] : groups) {
+    out += out.empty() ? "" : "; ";
+    out += (lines.size() == 1 ? "line " : "lines ") + join_lines(lines) + " (" + panel_range(sweep, lines) + ") from " +
+           (who.first.empty() ? std::string("nobody") : who.first) + " to " + who.second;
+  }
+  if (!given_up.empty()) {
+    out += (out.empty() ? "" : "; ") + std::string("given up: lines ") + join_lines(given_up) + " (" +
+           panel_range(sweep, given_up) + ")";
+  }
+  return out.empty() ? "nothing moved" : out;
+}
+
+Mission::Mission(const field::Field& field, planner::Sweep sweep, std::span<const planner::DroneSpec> drones,
+                 MissionConfig config)
+    : field_(field), sweep_(std::move(sweep)), router_(field_), config_(std::move(config)) {
+  if (config_.mission_id.empty()) throw std::invalid_argument("mission: the mission id is empty");
+  if (drones.empty()) throw std::invalid_argument("mission " + config_.mission_id + ": no drone");
+  for (const planner::DroneSpec& d : drones) {
+    Drone drone;
+    drone.spec = d;
+    if (!drones_.emplace(d.id, std::move(drone)).second) {
+      throw std::invalid_argument("mission " + config_.mission_id + ": drone " + d.id + " given twice");
+    }
+  }
+  for (const planner::SweepLine& l : sweep_.lines) {
+    Line line;
+    for (const planner::RowSpan& r : l.rows) {
+      for (int i = r.first; i <= r.last; ++i) line.panels.push_back({static_cast<int>(r.row) + 1, i});
+    }
+    lines_.push_back(std::move(line));
+  }
+}
+
+void Mission::assign(Drone& d, Assignment a) {
+  for (const std::size_t l : all_lines(a)) {
+    Line& line = lines_.at(l);
+    line.owner = line.last_owner = d.spec.id;
+    line.flown_at.reset();
+  }
+  d.assignment = std::move(a);
+  d.saved = false;
+  d.commanded_home = false;
+  d.takeoff_sent.reset();
+  d.resume_sent.reset();
+  d.stage = DroneStage::dispatching;
+}
+
+Actions Mission::start(std::span<const planner::DronePlan> plans) {
+  Actions out;
+  for (const planner::DronePlan& p : plans) {
+    const auto it = drones_.find(p.drone.id);
+    if (it == drones_.end()) {
+      throw std::invalid_argument("mission " + config_.mission_id + ": plan for " + p.drone.id +
+                                  ", which is not in the mission");
+    }
+    Drone& d = it->second;
+    if (p.sorties.empty()) {
+      d.stage = DroneStage::done;
+      continue;
+    }
+    assign(d, {.vehicle_id = d.spec.id,
+               .version = 1,
+               .issue = 0,
+               .plan_id = plan_id(config_.mission_id, d.spec.id, 1),
+               .home = d.spec.home,
+               .sorties = p.sorties});
+    out.dispatches.push_back({.assignment = *d.assignment, .saved = false});
+  }
+  issues_ = 1;
+  return out;
+}
+
+void Mission::restore(std::span<const report_store::VehiclePlan> plans) {
+  std::vector<Assignment> restored;
+  for (const report_store::VehiclePlan& record : plans) {
+    if (!drones_.contains(record.vehicle_id)) {
+      throw std::invalid_argument("mission " + config_.mission_id + ": stored plan of " + record.vehicle_id +
+                                  ", which is not in the mission");
+    }
+    restored.push_back(read_assignment(record, sweep_));
+  }
+  std::stable_sort(restored.begin(), restored.end(),
+                   [](const Assignment& a, const Assignment& b) { return a.issue < b.issue; });
+  for (Assignment& a : restored) {
+    Drone& d = drones_.at(a.vehicle_id);
+    issues_ = std::max(issues_, a.issue + 1);
+    assign(d, std::move(a));
+    d.saved = true;
+    d.stage = DroneStage::restored;
+  }
+}
+
+void Mission::panels_seen(std::span<const report_store::PanelSeen> seen) {
+  for (const report_store::PanelSeen& p : seen) seen_.insert(p.panel);
+}
+
+bool Mission::covered(std::size_t line) const {
+  return std::all_of(lines_[line].panels.begin(), lines_[line].panels.end(),
+                     [&](const field::PanelId& p) { return seen_.contains(p); });
+}
+
+bool Mission::complete() const {
+  for (std::size_t l = 0; l < lines_.size(); ++l) {
+    if (!covered(l)) return false;
+  }
+  return true;
+}
+
+std::vector<field::PanelId> Mission::missing(std::size_t line) const {
+  std::vector<field::PanelId> out;
+  for (const field::PanelId& p : lines_.at(line).panels) {
+    if (!seen_.contains(p)) out.push_back(p);
+  }
+  return out;
+}
+
+std::size_t Mission::end_waypoint(const Assignment& a, std::size_t line) {
+  if (a.sorties.empty()) return std::string::npos;
+  const auto& wps = a.sorties.front().waypoints;
+  for (std::size_t k = wps.size(); k-- > 0;) {
+    if (wps[k].line == static_cast<long>(line)) return k;
+  }
+  return std::string::npos;
+}
+
+void Mission::dispatched(const station::DispatchResult& result, TimePoint now) {
+  const auto it = drones_.find(result.vehicle_id);
+  if (it == drones_.end()) return;
+  Drone& d = it->second;
+  if (d.stage != DroneStage::dispatching || !d.assignment || d.assignment->plan_id != result.plan_id) return;
+  d.saved = true;
+  if (result.outcome == station::DispatchOutcome::accepted) {
+    d.stage = DroneStage::loaded;
+    return;
+  }
+  Actions ignored;  // the reason goes out with the next update's re-plan trigger
+  release(d, DroneStage::left,
+          result.outcome == station::DispatchOutcome::rejected ? "rejected plan " + result.plan_id + ": " + result.reason
+                                                               : "did not answer plan " + result.plan_id,
+          now, ignored);
+  for (std::string& note : ignored.notes) pending_notes_.push_back(std::move(note));
+}
+
+void Mission::release(Drone& d, DroneStage stage, const std::string& why, TimePoint now, Actions& out) {
+  std::vector<std::size_t> given;
+  for (std::size_t l = 0; l < lines_.size(); ++l) {
+    if (lines_[l].owner == d.spec.id) {
+      lines_[l].owner.clear();
+      if (!covered(l)) given.push_back(l);
+    }
+  }
+  d.stage = stage;
+  const std::string reason = d.spec.id + " " + (stage == DroneStage::lost ? "lost" : "left") + " (" + why + ")";
+  out.notes.push_back(reason + (given.empty() ? std::string(", nothing left to it to fly")
+                                              : ", leaving lines " + join_lines(given) + " (" +
+                                                    panel_range(sweep_, given) + ") uncovered"));
+  if (!given.empty()) {
+    pending_triggers_.push_back(reason);
+    if (!pending_since_) pending_since_ = now;
+  }
+}
+
+void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& out) {
+  switch (d.stage) {
+    case DroneStage::unassigned:
+    case DroneStage::done:
+    case DroneStage::lost:
+    case DroneStage::left: return;
+    default: break;
+  }
+  if (!v || v->link == station::Link::lost) {
+    release(d, DroneStage::lost, v ? v->lost_reason : "not seen", now, out);
+    return;
+  }
+  if (d.stage == DroneStage::dispatching) return;
+  const Assignment& a = *d.assignment;
+  const station::Telemetry& t = v->telemetry;
+  const bool ours = t.plan_id == a.plan_id;
+  const std::size_t size = a.sorties.empty() ? 0 : a.sorties.front().waypoints.size();
+  const bool flown = ours && t.waypoint_index >= 0 && static_cast<std::size_t>(t.waypoint_index) >= size;
+
+  if (d.stage == DroneStage::restored) {
+    if (!ours) {
+      out.notes.push_back(d.spec.id + " flies " + (t.plan_id.empty() ? std::string("no plan") : "plan " + t.plan_id) +
+                          ", not its stored plan " + a.plan_id + ": sending it again");
+      d.stage = DroneStage::dispatching;
+      out.dispatches.push_back({.assignment = a, .saved = true});
+      return;
+    }
+    d.stage = on_ground(t.state) ? (flown ? DroneStage::landing : DroneStage::loaded) : DroneStage::flying;
+    d.commanded_home = flown;
+  }
+  if (d.stage == DroneStage::loaded) {
+    if (ours && !on_ground(t.state)) {
+      d.stage = DroneStage::flying;
+    } else if (on_ground(t.state) && (!d.takeoff_sent || now - *d.takeoff_sent > std::chrono::seconds(3))) {
+      d.takeoff_sent = now;
+      out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::takeoff, .why = "plan " + a.plan_id + " loaded"});
+      return;
+    }
+  }
+  if (d.stage == DroneStage::flying) {
+    if (ours) {
+      const std::size_t k = static_cast<std::size_t>(std::max(0, t.waypoint_index));
+      for (const std::size_t l : a.sorties.front().lines) {
+        Line& line = lines_[l];
+        if (line.owner == d.spec.id && end_waypoint(a, l) < k) {
+          line.owner.clear();
+          line.flown_at = now;
+          ++line.attempts;
+        }
+      }
+    }
+    if (flown) {
+      d.stage = DroneStage::landing;
+      d.commanded_home = true;
+      out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::land, .why = "sortie " + a.plan_id + " flown"});
+      return;
+    }
+    if (t.battery_percent < config_.low_battery_percent) {
+      std::ostringstream why;
+      why << "battery low, " << t.battery_percent << " %";
+      release(d, DroneStage::left, why.str(), now, out);
+      return;
+    }
+    if ((t.state == FlightState::returning_home || t.state == FlightState::landing) && !d.commanded_home) {
+      release(d, DroneStage::left, std::string(station::to_string(t.state)) + " on its own", now, out);
+      return;
+    }
+    if (!ours && !on_ground(t.state) && t.state != FlightState::taking_off) {
+      release(d, DroneStage::left, "flies " + (t.plan_id.empty() ? std::string("no plan") : "plan " + t.plan_id) +
+                                       " instead of " + a.plan_id, now, out);
+      return;
+    }
+    // A vehicle that did not hear the station for a while holds mid-plan (failsafe, or this
+    // station restarted); heard again it waits for a resume.
+    if (ours && t.state == FlightState::holding && phase_ == MissionPhase::running &&
+        (!d.resume_sent || now - *d.resume_sent > std::chrono::seconds(3))) {
+      d.resume_sent = now;
+      out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::resume, .why = "holding mid-plan " + a.plan_id});
+    }
+    return;
+  }
+  if (d.stage == DroneStage::landing && t.state == FlightState::landed) {
+    if (a.sorties.size() > 1) {
+      Assignment next = a;
+      next.sorties.erase(next.sorties.begin());
+      next.version = a.version + 1;
+      next.plan_id = plan_id(config_.mission_id, d.spec.id, next.version);
+      assign(d, std::move(next));
+      out.dispatches.push_back({.assignment = *d.assignment, .saved = false});
+    } else {
+      d.stage = DroneStage::done;
+    }
+  }
+}
+
+bool Mission::available(const Drone& d, const VehicleStatus* v) const {
+  if (!v || v->link != station::Link::online) return false;
+  if (v->telemetry.battery_percent < config_.low_battery_percent) return false;
+  const FlightState s = v->telemetry.state;
+  switch (d.stage) {
+    case DroneStage::unassigned:
+    case DroneStage::done:
+    case DroneStage::lost: return on_ground(s) || s == FlightState::holding;
+    case DroneStage::loaded: return on_ground(s) || s == FlightState::taking_off;
+    case DroneStage::flying: return in_air_with_plan(s) || s == FlightState::taking_off;
+    default: return false;
+  }
+}
+
+void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Actions& out) {
+  std::vector<std::size_t> orphans, given_up;
+  for (std::size_t l = 0; l < lines_.size(); ++l) {
+    Line& line = lines_[l];
+    if (line.given_up || !line.owner.empty() || covered(l)) continue;
+    if (line.flown_at && now - *line.flown_at < config_.settle) continue;
+    if (line.attempts >= config_.max_attempts) {
+      line.given_up = true;
+      given_up.push_back(l);
+      continue;
+    }
+    orphans.push_back(l);
+  }
+  if (!given_up.empty()) {
+    out.notes.push_back("lines " + join_lines(given_up) + " (" + panel_range(sweep_, given_up) + ") flown " +
+                        std::to_string(config_.max_attempts) + " times and still not covered: given up");
+  }
+  if (orphans.empty()) {
+    pending_triggers_.clear();
+    pending_since_.reset();
+    return;
+  }
+  if (phase_ != MissionPhase::running) return;
+  for (const auto& [id, d] : drones_) {
+    const VehicleStatus* v = find(fleet, id);
+    if (d.stage == DroneStage::dispatching && v && v->link == station::Link::online) return;
+  }
+  std::vector<planner::DroneSpec> specs;
+  for (const auto& [id, d] : drones_) {
+    const VehicleStatus* v = find(fleet, id);
+    if (!available(d, v)) continue;
+    planner::DroneSpec spec = d.spec;
+    spec.charge_percent = std::clamp(v->telemetry.battery_percent, 0.0, 100.0);
+    if (in_air_with_plan(v->telemetry.state)) spec.airborne_at = v->telemetry.position_m;
+    specs.push_back(std::move(spec));
+  }
+  if (specs.empty()) return;  // a drone landing or reappearing may take them later
+
+  std::vector<std::size_t> lines = orphans;
+  for (std::size_t l = 0; l < lines_.size(); ++l) {
+    const std::string& owner = lines_[l].owner;
+    if (!owner.empty() && std::any_of(specs.begin(), specs.end(), [&](const auto& s) { return s.id == owner; }))
+      lines.push_back(l);
+  }
+  std::sort(lines.begin(), lines.end());
+  std::vector<planner::DronePlan> plans;
+  try {
+    plans = planner::allocate(sweep_, lines, specs, config_.model, router_);
+  } catch (const std::exception& e) {
+    for (const std::size_t l : orphans) lines_[l].given_up = true;
+    out.notes.push_back("re-plan of lines " + join_lines(orphans) + " failed, given up: " + e.what());
+    return;
+  }
+
+  Reassignment r;
+  r.trigger = pending_triggers_.empty() ? std::string("lines flown with panels still missing") : "";
+  for (const std::string& t : pending_triggers_) r.trigger += (r.trigger.empty() ? "" : "; ") + t;
+  r.noticed = pending_since_.value_or(now);
+  r.given_up = given_up;
+  std::map<std::size_t, std::string> before;
+  for (const std::size_t l : lines) before[l] = lines_[l].owner.empty() ? lines_[l].last_owner : lines_[l].owner;
+  const int issue = issues_++;
+  for (planner::DronePlan& p : plans) {
+    Drone& d = drones_.at(p.drone.id);
+    const int version = d.assignment ? d.assignment->version + 1 : 1;
+    if (p.sorties.empty()) {
+      // Its lines went to others: a drone in the air flies home around the zones, one on the
+      // ground stays there (its loaded plan is never started).
+      const bool airborne = p.drone.airborne_at.has_value();
+      for (std::size_t l = 0; l < lines_.size(); ++l) {
+        if (lines_[l].owner == d.spec.id) lines_[l].owner.clear();
+      }
+      if (!airborne) {
+        d.stage = DroneStage::done;
+        continue;
+      }
+      planner::Sortie home;
+      const Eigen::Vector3d at = *p.drone.airborne_at;
+      const double z = std::max(at.z(), config_.model.cruise_altitude_m);
+      for (const Eigen::Vector2d& q : router_.route(at.head<2>(), d.spec.home)) {
+        home.waypoints.push_back(
+            {.position = {q.x(), q.y(), z}, .yaw = 0.0, .speed_mps = config_.model.transit_speed_mps, .capture = false, .line = -1});
+      }
+      p.sorties.push_back(std::move(home));
+    }
+    assign(d, {.vehicle_id = d.spec.id,
+               .version = version,
+               .issue = issue,
+               .plan_id = plan_id(config_.mission_id, d.spec.id, version),
+               .home = d.spec.home,
+               .sorties = std::move(p.sorties)});
+    out.dispatches.push_back({.assignment = *d.assignment, .saved = false});
+  }
+  const std::set<std::size_t> orphan_set(orphans.begin(), orphans.end());
+  for (const std::size_t l : lines) {
+    const std::string& to = lines_[l].owner;
+    if (to != before[l] || orphan_set.contains(l)) r.moves.push_back({.line = l, .from = before[l], .to = to});
+  }
+  pending_triggers_.clear();
+  pending_since_.reset();
+  out.reassignments.push_back(std::move(r));
+}
+
+Actions Mission::update(std::span<const VehicleStatus> fleet, TimePoint now) {
+  Actions out;
+  for (std::string& note : pending_notes_) out.notes.push_back(std::move(note));
+  pending_notes_.clear();
+  if (finished()) return out;
+  for (auto& [id, d] : drones_) follow(d, find(fleet, id), now, out);
+  replan(fleet, now, out);
+
+  bool active = false, can_take_work = false;
+  for (const auto& [id, d] : drones_) {
+    switch (d.stage) {
+      case DroneStage::dispatching:
+      case DroneStage::restored:
+      case DroneStage::loaded:
+      case DroneStage::flying:
+      case DroneStage::landing: active = true; break;
+      default: break;
+    }
+    can_take_work = can_take_work || available(d, find(fleet, id));
+  }
+  bool open = false;
+  for (std::size_t l = 0; l < lines_.size(); ++l) open = open || (!lines_[l].given_up && !covered(l));
+  if (!active && (!open || !can_take_work)) {
+    phase_ = MissionPhase::finished;
+    if (open) out.notes.push_back("no drone left to fly the lines still uncovered");
+  }
+  return out;
+}
+
+double Mission::time_left_s(const Drone& d, const VehicleStatus* v) const {
+  if (!d.assignment || d.assignment->sorties.empty()) return 0.0;
+  const planner::VehicleModel& m = config_.model;
+  const double descent = kQuinticPeakRate * m.cruise_altitude_m / m.descent_speed_mps;
+  const Assignment& a = *d.assignment;
+  const planner::Sortie& first = a.sorties.front();
+  double t = 0.0;
+  switch (d.stage) {
+    case DroneStage::dispatching:
+    case DroneStage::restored:
+    case DroneStage::loaded: t = first.duration_s; break;
+    case DroneStage::flying: {
+      if (!v || v->telemetry.plan_id != a.plan_id) {
+        t = first.duration_s;
+        break;
+      }
+      Eigen::Vector3d at = v->telemetry.position_m;
+      for (std::size_t k = static_cast<std::size_t>(std::max(0, v->telemetry.waypoint_index));
+           k < first.waypoints.size(); ++k) {
+        t += planner::leg_time_s(at, first.waypoints[k].position, first.waypoints[k].speed_mps, m.limits);
+        at = first.waypoints[k].position;
+      }
+      t += descent;
+      break;
+    }
+    case DroneStage::landing:
+      t = v ? kQuinticPeakRate * std::max(0.0, v->telemetry.position_m.z()) / m.descent_speed_mps : descent;
+      break;
+    default: return 0.0;
+  }
+  for (std::size_t s = 1; s < a.sorties.size(); ++s) t += m.turnaround_s + a.sorties[s].duration_s;
+  return t;
+}
+
+Progress Mission::progress(std::span<const VehicleStatus> fleet) const {
+  Progress p;
+  std::set<field::PanelId> panels;
+  for (std::size_t l = 0; l < lines_.size(); ++l) {
+    panels.insert(lines_[l].panels.begin(), lines_[l].panels.end());
+    p.lines_done += covered(l);
+  }
+  p.panels = panels.size();
+  p.panels_seen = static_cast<std::size_t>(
+      std::count_if(panels.begin(), panels.end(), [&](const field::PanelId& id) { return seen_.contains(id); }));
+  p.lines = lines_.size();
+  for (const auto& [id, d] : drones_) {
+    DroneProgress dp{.vehicle_id = id, .stage = d.stage, .plan_id = d.assignment ? d.assignment->plan_id : ""};
+    for (const Line& l : lines_) dp.lines_left += l.owner == id;
+    dp.time_left_s = time_left_s(d, find(fleet, id));
+    p.time_left_s = std::max(p.time_left_s, dp.time_left_s);
+    p.drones.push_back(std::move(dp));
+  }
+  return p;
+}
+
+std::vector<Assignment> Mission::assignments() const {
+  std::vector<Assignment> out;
+  for (const auto& [id, d] : drones_) {
+    if (d.assignment) out.push_back(*d.assignment);
+  }
+  return out;
+}
+
+std::vector<std::string> Mission::owners() const {
+  std::vector<std::string> out;
+  for (const Line& l : lines_) out.push_back(l.owner);
+  return out;
+}
+
+}  // namespace sunfleet::mission

@@ -1,0 +1,244 @@
+// `sunfleet-station mission` as a process with real vehicle processes over a generated field:
+// three drones cover every panel; one SIGKILLed mid-mission and the others take its lines; the
+// station SIGKILLed mid-mission and restarted with --resume, the drones flying on meanwhile, and
+// no report lost or counted twice.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include <sunfleet/field/generate.hpp>
+#include <sunfleet/field/io.hpp>
+#include <sunfleet/planner/fleet.hpp>
+#include <sunfleet/report_store/report_store.hpp>
+#include <sunfleet/test_support.hpp>
+
+#include "fleet_fixture.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace sf = sunfleet::field;
+namespace rs = sunfleet::report_store;
+namespace st = sunfleet::station;
+namespace fs = std::filesystem;
+using sunfleet::harness::CliRun;
+using sunfleet::harness::FleetFixture;
+using sunfleet::process::Child;
+
+constexpr double kSpeed = 8.0;
+
+std::string read_all(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The JSON lines of a log.
+std::vector<nlohmann::json> json_lines(const std::string& text) {
+  std::vector<nlohmann::json> out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.starts_with('{')) out.push_back(nlohmann::json::parse(line, nullptr, false));
+  }
+  return out;
+}
+
+std::optional<nlohmann::json> last_of(const std::vector<nlohmann::json>& lines, std::string_view type) {
+  for (auto it = lines.rbegin(); it != lines.rend(); ++it) {
+    if (it->is_object() && it->value("type", "") == type) return *it;
+  }
+  return std::nullopt;
+}
+
+class Mission : public FleetFixture {
+ protected:
+  /// 6 rows of 6 panels with 6 anomalies: four sweep lines for three drones.
+  void SetUp() override {
+    FleetFixture::SetUp();
+    generated_ = sf::generate(6, 6, 6, 5);
+    sf::write_generated(dir() / "field", generated_);
+  }
+  fs::path field() const { return dir() / "field" / "field.json"; }
+  fs::path truth() const { return dir() / "field" / "truth.json"; }
+  fs::path out() const { return dir() / "out"; }
+
+  /// Starts uav1..uav3 at the homes the launcher would give them.
+  void start_fleet(const std::vector<std::string>& extra = {}) {
+    const auto homes = sunfleet::planner::spread_homes(generated_.field, 3);
+    for (std::size_t i = 0; i < 3; ++i) {
+      start_vehicle({.id = "uav" + std::to_string(i + 1),
+                     .home = homes[i],
+                     .speed = kSpeed,
+                     .field = field(),
+                     .truth = truth(),
+                     .extra_args = extra});
+    }
+    ASSERT_TRUE(wait_online({"uav1", "uav2", "uav3"}, 30s));
+  }
+  /// sunfleet-station mission over the started fleet, as a process logging to `log`.
+  Child mission(const fs::path& log, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"mission", "--field",  field().string(), "--drones", "3", "--out", out().string(),
+                                  "--json",  "--domain", std::to_string(domain()), "--timeout", "120"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return Child(sunfleet::process::sibling_program("sunfleet-station"), {.args = args, .env = {}, .log_file = log});
+  }
+  /// The drone whose first plan holds the most sweep lines, from the mission's estimate.
+  static std::string busiest(const nlohmann::json& estimate) {
+    std::string id;
+    std::size_t most = 0;
+    for (const auto& d : estimate.at("drones")) {
+      std::size_t lines = 0;
+      for (const auto& s : d.at("sorties")) lines += s.at("lines").size();
+      if (lines > most) {
+        most = lines;
+        id = d.at("id");
+      }
+    }
+    return id;
+  }
+
+  sf::GeneratedField generated_;
+};
+
+TEST_F(Mission, ThreeSpawnedDronesCoverEveryPanelAndTheExportsAreWritten) {
+  const CliRun run = run_station_cli({"mission", "--field", field().string(), "--truth", truth().string(), "--drones",
+                                      "3", "--spawn", "--speed", std::to_string(kSpeed), "--out", out().string(),
+                                      "--json", "--timeout", "90"},
+                                     120s);
+  ASSERT_EQ(run.status.kind, sunfleet::process::ExitStatus::Kind::exited) << run.output;
+  const auto result = last_of(run.json, "result");
+  ASSERT_TRUE(result) << run.output;
+  std::cout << "mission: " << result->dump() << "\n";
+  EXPECT_EQ(run.status.value, 0) << run.output;
+  EXPECT_EQ(result->at("outcome"), "complete");
+  EXPECT_EQ(result->at("panels_seen"), 36);
+  EXPECT_EQ(result->at("panels"), 36);
+  const auto estimate = last_of(run.json, "estimate");
+  ASSERT_TRUE(estimate);
+  EXPECT_EQ(estimate->at("estimate").at("drones").size(), 3u);
+  RecordProperty("sim_s", std::to_string(result->at("sim_s").template get<double>()));
+  RecordProperty("estimate_s", std::to_string(estimate->at("estimate").at("end_s").template get<double>()));
+
+  for (const char* file : {"station.db", "reports.csv", "reports.geojson", "coverage.csv", "summary.html", "mission.json"}) {
+    EXPECT_TRUE(fs::exists(out() / file)) << file;
+  }
+  const rs::ReportStore store(out() / "station.db", rs::OpenMode::read_only);
+  EXPECT_EQ(store.mission("mission")->state, rs::MissionState::completed);
+  EXPECT_EQ(store.panels_seen("mission").size(), 36u);
+  const std::string csv = read_all(out() / "coverage.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 37) << "a header and one line per panel";
+  EXPECT_EQ(csv.find(",0,,,0"), std::string::npos) << "a panel not seen:\n" << csv;
+  EXPECT_EQ(store.latest_plans("mission").size(), 3u);
+}
+
+TEST_F(Mission, ADroneKilledMidMissionLeavesItsLinesToTheOthersAndEveryPanelIsStillSeen) {
+  start_fleet();
+  const fs::path log = dir() / "mission.log";
+  Child station = mission(log);
+  std::optional<nlohmann::json> estimate;
+  ASSERT_TRUE(sunfleet::test::eventually([&] { return (estimate = last_of(json_lines(read_all(log)), "estimate")).has_value(); }, 30s))
+      << read_all(log);
+  const std::string victim = busiest(estimate->at("estimate"));
+  // Killed on its first line, with its frames of that line only partly taken.
+  ASSERT_TRUE(sunfleet::test::eventually(
+      [&] {
+        const auto v = this->station().fleet().find(victim);
+        return v && v->telemetry.state == st::FlightState::flying_plan && v->telemetry.waypoint_index >= 2;
+      },
+      60s))
+      << read_all(log);
+  kill_vehicle(victim);
+  const auto status = station.wait_for(120s);
+  ASSERT_TRUE(status) << "the mission did not end\n" << read_all(log);
+  const std::string text = read_all(log);
+  const auto result = last_of(json_lines(text), "result");
+  ASSERT_TRUE(result) << text;
+  std::cout << "killed " << victim << "; mission: " << result->dump() << "\n";
+  EXPECT_EQ(status->value, 0) << text;
+  EXPECT_EQ(result->at("panels_seen"), result->at("panels"));
+  EXPECT_NE(text.find("re-assignment after " + victim + " lost"), std::string::npos) << text;
+  EXPECT_NE(text.find("from " + victim + " to uav"), std::string::npos) << text;
+  const auto& latencies = result->at("replan_latencies_s");
+  ASSERT_FALSE(latencies.empty()) << text;
+  for (const auto& l : latencies) EXPECT_LT(l.get<double>(), 2.0) << "re-plan dispatched more than 2 s after the loss";
+  RecordProperty("replan_latency_s", std::to_string(latencies.front().get<double>()));
+}
+
+TEST_F(Mission, AStationKilledAndResumedFinishesWithNoReportLostOrCountedTwice) {
+  // The drones fly on while no station is heard for up to a minute of sim time.
+  start_fleet({"--link-timeout", "60"});
+  const fs::path first_log = dir() / "mission-1.log";
+  Child first = mission(first_log);
+  const fs::path db = out() / "station.db";
+  // Killed once some reports are stored and panels are still to be seen.
+  std::size_t panels_before = 0;
+  ASSERT_TRUE(sunfleet::test::eventually(
+      [&] {
+        if (!fs::exists(db)) return false;
+        try {
+          const rs::ReportStore store(db, rs::OpenMode::read_only);
+          panels_before = store.panels_seen("mission").size();
+          return !store.reports("mission").empty() && panels_before >= 6;
+        } catch (const std::runtime_error&) {
+          return false;  // the station is still creating it
+        }
+      },
+      60s))
+      << read_all(first_log);
+  first.kill();
+  killed_a_process();
+  ASSERT_LT(panels_before, 36u) << "the mission ended before the station could be killed";
+
+  std::map<std::string, int> before;
+  {
+    const rs::ReportStore store(db, rs::OpenMode::read_only);
+    for (const rs::Report& r : store.reports("mission")) before[r.id] = r.observations;
+  }
+  std::this_thread::sleep_for(500ms);  // the drones fly on with no station
+
+  const fs::path second_log = dir() / "mission-2.log";
+  Child second = mission(second_log, {"--resume"});
+  const auto status = second.wait_for(120s);
+  ASSERT_TRUE(status) << "the resumed mission did not end\n" << read_all(second_log);
+  const std::string text = read_all(second_log);
+  const auto result = last_of(json_lines(text), "result");
+  ASSERT_TRUE(result) << text;
+  std::cout << before.size() << " reports and " << panels_before << " panels before the kill; resumed: "
+            << result->dump() << "\n";
+  EXPECT_EQ(status->value, 0) << text;
+  EXPECT_EQ(result->at("panels_seen"), 36);
+  EXPECT_NE(text.find("resumed: 3 stored plans"), std::string::npos) << text;
+  // The drones flew their plans all along: none was sent again.
+  for (const char* id : {"uav1", "uav2", "uav3"}) {
+    EXPECT_EQ(text.find(std::string("sending mission/") + id + "/v1 "), std::string::npos) << text;
+  }
+
+  const rs::ReportStore store(db, rs::OpenMode::read_only);
+  const std::vector<rs::Report> after = store.reports("mission");
+  std::map<std::string, const rs::Report*> by_id;
+  for (const rs::Report& r : after) by_id[r.id] = &r;
+  for (const auto& [id, observations] : before) {
+    ASSERT_TRUE(by_id.contains(id)) << "report " << id << " lost";
+    EXPECT_GE(by_id.at(id)->observations, observations) << id;
+  }
+  for (const rs::Report& r : after) {
+    EXPECT_EQ(store.observations(r.id).size(), static_cast<std::size_t>(r.observations))
+        << r.id << ": its count and its sightings differ";
+    for (const rs::Report& o : after) {
+      if (o.id < r.id && o.panel == r.panel && o.anomaly_class == r.anomaly_class) {
+        EXPECT_GT((o.position - r.position).norm(), 0.1) << o.id << " and " << r.id << " are one anomaly";
+      }
+    }
+  }
+  EXPECT_LE(after.size(), generated_.truth.anomalies.size());
+  EXPECT_EQ(store.mission("mission")->state, rs::MissionState::completed);
+}
+
+}  // namespace
