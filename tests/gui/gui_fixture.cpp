@@ -1,0 +1,70 @@
+#include "gui_fixture.hpp"
+
+#include <QApplication>
+#include <QTest>
+
+#include <sunfleet/field/generate.hpp>
+#include <sunfleet/test_support.hpp>
+
+namespace sunfleet::gui::test {
+namespace {
+
+/// The one QApplication of the test program, made before the first test and kept to the end.
+class QtEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    // The xcb test re-runs this program with QT_QPA_PLATFORM=xcb; everything else is offscreen.
+    if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+    qputenv("SUNFLEET_SHARE_DIR", SUNFLEET_SHARE_DIR);
+    app_ = new QApplication(argc_, argv_);
+    apply_theme(*app_);
+  }
+  void TearDown() override {
+    delete app_;
+    app_ = nullptr;
+  }
+
+ private:
+  int argc_ = 1;
+  char name_[16] = "test_gui";
+  char* argv_[2] = {name_, nullptr};
+  QApplication* app_ = nullptr;
+};
+
+[[maybe_unused]] const auto* const kEnvironment = ::testing::AddGlobalTestEnvironment(new QtEnvironment);
+
+}  // namespace
+
+void GuiTest::SetUp() {
+  domain_ = sunfleet::test::random_domain();
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  dir_ = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "gui" / (std::string(info->test_suite_name()) + "." + info->name());
+  std::filesystem::remove_all(dir_);
+  std::filesystem::create_directories(dir_);
+}
+
+MainWindowOptions GuiTest::options() const {
+  MainWindowOptions o;
+  o.domain = domain_;
+  o.log_dir = dir_ / "vehicles";
+  o.settings_file = QString::fromStdString((dir_ / "settings.ini").string());
+  return o;
+}
+
+QImage GuiTest::screenshot(QWidget& widget, const std::string& name) const {
+  const QImage image = widget.grab().toImage();
+  const auto file = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "gui" / (name + ".png");
+  EXPECT_TRUE(image.save(QString::fromStdString(file.string()))) << "cannot write " << file;
+  return image;
+}
+
+bool GuiTest::wait_for(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+  return QTest::qWaitFor(done, static_cast<int>(timeout.count()));
+}
+
+std::filesystem::path small_field(const std::filesystem::path& dir, int rows, int panels) {
+  field::write_generated(dir / "field", field::generate(rows, panels, 0, 1));
+  return dir / "field" / "field.json";
+}
+
+}  // namespace sunfleet::gui::test

@@ -1,0 +1,43 @@
+#pragma once
+// What every GUI test needs: one QApplication (offscreen unless the test asks for another
+// platform), a folder of its own under SUNFLEET_ARTIFACT_DIR/gui, screenshots as PNG there, and
+// waits that keep the event loop turning.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include <QImage>
+#include <QString>
+#include <QWidget>
+
+#include <sunfleet/gui/main_window.hpp>
+
+namespace sunfleet::gui::test {
+
+class GuiTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+
+  /// The test's folder: logs, settings, screenshots.
+  const std::filesystem::path& dir() const { return dir_; }
+  /// Options for a window of this test: its own domain, settings file and log folder.
+  MainWindowOptions options() const;
+  /// Saves `widget` as SUNFLEET_ARTIFACT_DIR/gui/<name>.png and returns the image.
+  QImage screenshot(QWidget& widget, const std::string& name) const;
+  /// Runs the event loop until `done` holds or `timeout` passes; returns its last value.
+  static bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds timeout);
+
+  int domain_ = 0;
+
+ private:
+  std::filesystem::path dir_;
+};
+
+/// A generated field of rows × panels (no anomalies) written under `dir`; returns its file.
+std::filesystem::path small_field(const std::filesystem::path& dir, int rows, int panels);
+
+}  // namespace sunfleet::gui::test

@@ -1,0 +1,40 @@
+#pragma once
+// The one bridge from the station's DDS threads to the widgets: a GUI-thread timer that copies
+// the fleet registry's snapshot (the registry is thread-safe) into a FleetHistory and tells the
+// widgets. No DDS callback ever reaches a widget.
+
+#include <QObject>
+#include <QTimer>
+
+#include <sunfleet/gui/fleet_history.hpp>
+#include <sunfleet/station/fleet.hpp>
+
+namespace sunfleet::gui {
+
+class FleetPoller : public QObject {
+  Q_OBJECT
+
+ public:
+  /// Polls `registry` every `period_ms` once started; the registry must outlive the poller or
+  /// be replaced with set_registry() first.
+  FleetPoller(station::FleetRegistry* registry, int period_ms, QObject* parent = nullptr);
+
+  void set_registry(station::FleetRegistry* registry);
+  const FleetHistory& history() const { return history_; }
+  void start() { timer_.start(); }
+  void stop() { timer_.stop(); }
+  /// One poll now (also what the timer does).
+  void poll();
+
+ signals:
+  void updated();
+  /// A change the registry saw, in words ("uav1: taking_off -> flying_plan").
+  void event(const QString& text);
+
+ private:
+  station::FleetRegistry* registry_;
+  FleetHistory history_;
+  QTimer timer_;
+};
+
+}  // namespace sunfleet::gui

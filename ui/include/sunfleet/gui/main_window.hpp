@@ -1,0 +1,104 @@
+#pragma once
+// sunfleet-gui's window: the map in the middle, docks around it (fleet, mission, anomalies,
+// plots, simulated drones and their logs, events), the station core underneath. Every DDS
+// input arrives through the FleetPoller's timer on the GUI thread.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include <QMainWindow>
+
+#include <sunfleet/field/field.hpp>
+#include <sunfleet/station/station_node.hpp>
+
+class QApplication;
+class QLabel;
+class QPlainTextEdit;
+class QSettings;
+class QSpinBox;
+
+namespace sunfleet::gui {
+
+class AnomalyPanel;
+class FleetPoller;
+class FleetTable;
+class MapWidget;
+class MissionPanel;
+class PlotsWidget;
+class ReportSource;
+class VehiclesPanel;
+
+struct MainWindowOptions {
+  std::optional<int> domain;                ///< none: the last one (settings), else 0
+  std::filesystem::path field;              ///< none: the last one, else the shipped default
+  std::filesystem::path store;              ///< the station database; none: the last one
+  int spawn = 0;                            ///< simulated drones to start at once
+  double spawn_speed = 1.0;                 ///< their sim time per wall time
+  std::filesystem::path log_dir;            ///< vehicle logs; none: a folder under /tmp
+  QString settings_file;                    ///< none: the user's settings
+  int poll_ms = 50;                         ///< fleet registry poll period
+};
+
+/// Fusion with a dark palette: what an operator reads in a tent in the sun.
+void apply_theme(QApplication& app);
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(MainWindowOptions options = {}, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// Loads a field file; returns why it could not, empty on success.
+  QString open_field(const std::filesystem::path& file);
+  void open_store(const std::filesystem::path& file);
+  /// Moves the station to another DDS domain; returns why it could not, empty on success.
+  QString set_domain(int domain);
+  /// Saves the settings now (also done on close).
+  void save_settings();
+
+  station::StationNode* node() const { return node_.get(); }
+  FleetPoller& poller() const { return *poller_; }
+  MapWidget& map() const { return *map_; }
+  FleetTable& fleet_table() const { return *fleet_table_; }
+  MissionPanel& mission() const { return *mission_; }
+  AnomalyPanel& anomalies() const { return *anomalies_; }
+  PlotsWidget& plots() const { return *plots_; }
+  VehiclesPanel& vehicles() const { return *vehicles_; }
+  ReportSource& reports() const { return *reports_; }
+  const std::optional<field::Field>& field() const { return field_; }
+  /// Shows the dock whose title is `title` in front of its tab group.
+  void raise_dock(const QString& title);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void command(const std::string& vehicle_id, station::CommandKind kind);
+  void status(const QString& text);
+  void on_poll();
+  QDockWidget* dock(const QString& title, QWidget* content, Qt::DockWidgetArea area);
+
+  MainWindowOptions options_;
+  std::unique_ptr<QSettings> settings_;
+  std::unique_ptr<station::StationNode> node_;
+  std::optional<field::Field> field_;
+  std::filesystem::path field_file_;
+  FleetPoller* poller_;
+  ReportSource* reports_;
+  MapWidget* map_;
+  FleetTable* fleet_table_;
+  MissionPanel* mission_;
+  AnomalyPanel* anomalies_;
+  PlotsWidget* plots_;
+  VehiclesPanel* vehicles_;
+  QPlainTextEdit* events_;
+  QSpinBox* domain_box_;
+  QLabel* fleet_status_;
+  QLabel* store_status_;
+  QLabel* cursor_status_;
+  long polls_ = 0;
+};
+
+}  // namespace sunfleet::gui

@@ -1,0 +1,215 @@
+#include "sunfleet/gui/anomaly_panel.hpp"
+
+#include <fstream>
+#include <map>
+
+#include <QComboBox>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QIcon>
+#include <QImage>
+#include <QItemSelectionModel>
+#include <QLabel>
+#include <QPixmap>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableView>
+#include <QVBoxLayout>
+
+#include <sunfleet/report_store/export.hpp>
+
+#include "sunfleet/gui/style.hpp"
+
+namespace sunfleet::gui {
+namespace {
+
+void write_file(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+}  // namespace
+
+AnomalyPanel::AnomalyPanel(ReportSource& source, QWidget* parent)
+    : QWidget(parent),
+      source_(source),
+      model_(new ReportTableModel(source, this)),
+      filter_(new ReportFilter(this)),
+      view_(new QTableView(this)),
+      class_box_(new QComboBox(this)),
+      row_box_(new QSpinBox(this)),
+      mission_box_(new QComboBox(this)),
+      thumbnail_(new QLabel(this)),
+      details_(new QLabel(this)),
+      counts_(new QLabel(this)) {
+  filter_->setSourceModel(model_);
+  view_->setModel(filter_);
+  view_->setSortingEnabled(true);
+  view_->sortByColumn(ReportTableModel::confidence, Qt::DescendingOrder);
+  view_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  view_->setSelectionMode(QAbstractItemView::SingleSelection);
+  view_->verticalHeader()->hide();
+  view_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  view_->setAlternatingRowColors(true);
+
+  class_box_->addItem("All classes");
+  for (const auto c : report_store::kAnomalyClasses) {
+    QPixmap swatch(12, 12);
+    swatch.fill(style::anomaly(c));
+    class_box_->addItem(QIcon(swatch), style::anomaly_name(c), static_cast<int>(c));
+  }
+  row_box_->setRange(0, 100000);
+  row_box_->setSpecialValueText("All rows");
+  row_box_->setPrefix("Row ");
+  mission_box_->setMinimumContentsLength(12);
+
+  connect(class_box_, &QComboBox::currentIndexChanged, this, [this](int i) {
+    filter_->set_class(i <= 0 ? std::nullopt
+                              : std::optional(static_cast<report_store::AnomalyClass>(class_box_->itemData(i).toInt())));
+  });
+  connect(row_box_, &QSpinBox::valueChanged, this,
+          [this](int row) { filter_->set_row(row == 0 ? std::nullopt : std::optional(row)); });
+  connect(mission_box_, &QComboBox::activated, this,
+          [this](int i) { source_.set_mission(mission_box_->itemData(i).toString().toStdString()); });
+  connect(view_->selectionModel(), &QItemSelectionModel::currentRowChanged, this, [this](const QModelIndex& current) {
+    const QString id = filter_->data(filter_->index(current.row(), 0), ReportTableModel::kIdRole).toString();
+    if (id.isEmpty() || id.toStdString() == shown_) return;
+    show_report(id.toStdString());
+    emit reportSelected(id);
+  });
+  connect(&source_, &ReportSource::changed, this, [this] {
+    mission_box_->clear();
+    for (const auto& m : source_.missions()) {
+      mission_box_->addItem(QString::fromStdString(m.name.empty() ? m.id : m.name + " (" + m.id + ")"),
+                            QString::fromStdString(m.id));
+      if (m.id == source_.mission_id()) mission_box_->setCurrentIndex(mission_box_->count() - 1);
+    }
+    const auto counts = [this] {
+      std::map<report_store::AnomalyClass, int> n;
+      for (const auto& r : source_.reports()) ++n[r.anomaly_class];
+      return n;
+    }();
+    QStringList parts;
+    for (const auto& [c, n] : counts) parts << QString("%1 %2").arg(n).arg(style::anomaly_name(c));
+    counts_->setText(QString("%1 findings").arg(source_.reports().size()) +
+                     (parts.isEmpty() ? QString() : ": " + parts.join(", ")));
+    if (!shown_.empty()) show_report(shown_);
+  });
+
+  auto* filters = new QHBoxLayout;
+  filters->addWidget(new QLabel("Mission"));
+  filters->addWidget(mission_box_, 1);
+  filters->addWidget(class_box_);
+  filters->addWidget(row_box_);
+
+  auto* exports = new QHBoxLayout;
+  const auto add_export = [&](const QString& text, ExportKind kind) {
+    auto* b = new QPushButton(text, this);
+    connect(b, &QPushButton::clicked, this, [this, kind] { choose_export(kind); });
+    exports->addWidget(b);
+  };
+  exports->addWidget(counts_, 1);
+  add_export("CSV…", ExportKind::csv);
+  add_export("GeoJSON…", ExportKind::geojson);
+  add_export("Summary page…", ExportKind::summary);
+
+  thumbnail_->setFixedSize(128, 128);
+  thumbnail_->setAlignment(Qt::AlignCenter);
+  thumbnail_->setStyleSheet("background: #111; border: 1px solid #444");
+  details_->setTextFormat(Qt::RichText);
+  details_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  details_->setText("<i>Click a marker on the map or a row to see a finding.</i>");
+  auto* detail_row = new QHBoxLayout;
+  detail_row->addWidget(thumbnail_);
+  detail_row->addWidget(details_, 1);
+
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->addLayout(filters);
+  layout->addWidget(view_, 1);
+  layout->addLayout(detail_row);
+  layout->addLayout(exports);
+}
+
+void AnomalyPanel::set_field(const field::Field& field) { field_ = field; }
+
+void AnomalyPanel::show_report(const std::string& report_id) {
+  const report_store::Report* r = source_.find(report_id);
+  shown_ = r != nullptr ? report_id : std::string();
+  if (r == nullptr) {
+    thumbnail_->clear();
+    details_->setText("<i>Click a marker on the map or a row to see a finding.</i>");
+    return;
+  }
+  QPixmap pixmap;
+  if (r->thumbnail) {
+    const QImage image = QImage::fromData(r->thumbnail->jpeg.data(), static_cast<int>(r->thumbnail->jpeg.size()), "JPEG");
+    if (!image.isNull()) pixmap = QPixmap::fromImage(image).scaled(thumbnail_->size(), Qt::KeepAspectRatio, Qt::SmoothTransformation);
+  }
+  if (pixmap.isNull()) {
+    thumbnail_->setPixmap({});
+    thumbnail_->setText(r->thumbnail ? "unreadable\nthumbnail" : "no thumbnail");
+  } else {
+    thumbnail_->setPixmap(pixmap);
+  }
+  details_->setText(QString("<b style='color:%1'>%2</b> on panel <b>%3</b><br>confidence %4, %5 sighting(s)<br>"
+                            "at (%6, %7, %8) m, on the panel (%9, %10) m<br>first seen %11 s by %12<br>"
+                            "<span style='color:#888'>%13</span>")
+                        .arg(style::anomaly(r->anomaly_class).name(), style::anomaly_name(r->anomaly_class),
+                             QString::fromStdString(field::to_string(r->panel)))
+                        .arg(r->confidence, 0, 'f', 2)
+                        .arg(r->observations)
+                        .arg(r->position.x(), 0, 'f', 2)
+                        .arg(r->position.y(), 0, 'f', 2)
+                        .arg(r->position.z(), 0, 'f', 2)
+                        .arg(r->panel_uv.x(), 0, 'f', 2)
+                        .arg(r->panel_uv.y(), 0, 'f', 2)
+                        .arg(r->first_seen_s, 0, 'f', 1)
+                        .arg(QString::fromStdString(r->first_vehicle), QString::fromStdString(r->id)));
+  for (int i = 0; i < filter_->rowCount(); ++i) {
+    if (filter_->data(filter_->index(i, 0), ReportTableModel::kIdRole).toString().toStdString() == report_id) {
+      view_->selectionModel()->setCurrentIndex(filter_->index(i, 0),
+                                               QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+      view_->scrollTo(filter_->index(i, 0));
+      break;
+    }
+  }
+}
+
+QString AnomalyPanel::details_text() const { return details_->text(); }
+bool AnomalyPanel::thumbnail_shown() const { return !thumbnail_->pixmap().isNull(); }
+
+QString AnomalyPanel::export_to(ExportKind kind, const std::filesystem::path& file) const {
+  try {
+    const std::vector<report_store::Report> reports = filter_->visible();
+    switch (kind) {
+      case ExportKind::csv: write_file(file, report_store::to_csv(reports)); break;
+      case ExportKind::geojson:
+        if (!field_) return "GeoJSON needs the field: open the field file first";
+        write_file(file, report_store::to_geojson(reports, *field_).dump(2));
+        break;
+      case ExportKind::summary:
+        if (!field_) return "the summary page needs the field: open the field file first";
+        if (source_.store() == nullptr || source_.mission_id().empty()) return "no mission in the station database";
+        write_file(file, report_store::to_html(report_store::summarize(*source_.store(), source_.mission_id()), *field_));
+        break;
+    }
+  } catch (const std::exception& e) {
+    return QString::fromUtf8(e.what());
+  }
+  return {};
+}
+
+void AnomalyPanel::choose_export(ExportKind kind) {
+  const char* filter = kind == ExportKind::csv ? "CSV (*.csv)" : kind == ExportKind::geojson ? "GeoJSON (*.geojson)" : "HTML (*.html)";
+  const QString suffix = kind == ExportKind::csv ? ".csv" : kind == ExportKind::geojson ? ".geojson" : ".html";
+  const QString file = QFileDialog::getSaveFileName(this, "Export findings", QString::fromStdString(source_.mission_id()) + suffix, filter);
+  if (file.isEmpty()) return;
+  const QString problem = export_to(kind, file.toStdString());
+  emit message(problem.isEmpty() ? "exported to " + file : "export failed: " + problem);
+}
+
+}  // namespace sunfleet::gui

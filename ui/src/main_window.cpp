@@ -1,0 +1,318 @@
+#include "sunfleet/gui/main_window.hpp"
+
+#include <unistd.h>
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDateTime>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QPalette>
+#include <QPlainTextEdit>
+#include <QSettings>
+#include <QSpinBox>
+#include <QStatusBar>
+#include <QStyleFactory>
+#include <QToolBar>
+
+#include <sunfleet/field/io.hpp>
+#include <sunfleet/gui/anomaly_panel.hpp>
+#include <sunfleet/gui/fleet_poller.hpp>
+#include <sunfleet/gui/fleet_table.hpp>
+#include <sunfleet/gui/map_widget.hpp>
+#include <sunfleet/gui/mission_panel.hpp>
+#include <sunfleet/gui/plots.hpp>
+#include <sunfleet/gui/report_source.hpp>
+#include <sunfleet/gui/vehicles_panel.hpp>
+#include <sunfleet/log/share.hpp>
+
+namespace sunfleet::gui {
+namespace {
+
+constexpr int kReportRefreshMs = 1000;
+/// Plots and progress redraw every this many fleet polls.
+constexpr long kSlowEvery = 5;
+
+std::filesystem::path default_log_dir() {
+  return std::filesystem::temp_directory_path() / ("sunfleet-gui-" + std::to_string(::getpid()));
+}
+
+}  // namespace
+
+void apply_theme(QApplication& app) {
+  app.setStyle(QStyleFactory::create("Fusion"));
+  QPalette p;
+  const QColor window(37, 40, 46), base(26, 28, 33), text(220, 224, 230), accent(0, 150, 220);
+  p.setColor(QPalette::Window, window);
+  p.setColor(QPalette::WindowText, text);
+  p.setColor(QPalette::Base, base);
+  p.setColor(QPalette::AlternateBase, QColor(33, 36, 42));
+  p.setColor(QPalette::ToolTipBase, base);
+  p.setColor(QPalette::ToolTipText, text);
+  p.setColor(QPalette::Text, text);
+  p.setColor(QPalette::Button, QColor(50, 54, 62));
+  p.setColor(QPalette::ButtonText, text);
+  p.setColor(QPalette::BrightText, Qt::red);
+  p.setColor(QPalette::Highlight, accent);
+  p.setColor(QPalette::HighlightedText, Qt::white);
+  p.setColor(QPalette::PlaceholderText, QColor(130, 135, 145));
+  p.setColor(QPalette::Disabled, QPalette::Text, QColor(110, 115, 125));
+  p.setColor(QPalette::Disabled, QPalette::ButtonText, QColor(110, 115, 125));
+  p.setColor(QPalette::Disabled, QPalette::WindowText, QColor(110, 115, 125));
+  app.setPalette(p);
+}
+
+MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
+    : QMainWindow(parent),
+      options_(std::move(options)),
+      settings_(options_.settings_file.isEmpty() ? std::make_unique<QSettings>("sunfleet", "sunfleet-gui")
+                                                 : std::make_unique<QSettings>(options_.settings_file, QSettings::IniFormat)),
+      poller_(new FleetPoller(nullptr, options_.poll_ms, this)),
+      reports_(new ReportSource(kReportRefreshMs, this)),
+      map_(new MapWidget(this)),
+      events_(new QPlainTextEdit(this)),
+      domain_box_(new QSpinBox(this)),
+      fleet_status_(new QLabel(this)),
+      store_status_(new QLabel(this)),
+      cursor_status_(new QLabel(this)) {
+  setWindowTitle("sunfleet ground station");
+  resize(1600, 1000);
+  setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowTabbedDocks);
+
+  fleet_table_ = new FleetTable(*poller_, [this](const std::string& id, station::CommandKind kind) { command(id, kind); }, this);
+  mission_ = new MissionPanel([this] { return node_.get(); }, poller_->history(), this);
+  anomalies_ = new AnomalyPanel(*reports_, this);
+  plots_ = new PlotsWidget(this);
+  vehicles_ = new VehiclesPanel([this] { return domain_box_->value(); },
+                                options_.log_dir.empty() ? default_log_dir() : options_.log_dir, this);
+  events_->setReadOnly(true);
+  events_->setMaximumBlockCount(2000);
+
+  setCentralWidget(map_);
+  map_->set_fleet(&poller_->history());
+  auto* fleet_dock = dock("Fleet", fleet_table_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(fleet_dock, dock("Simulated drones", vehicles_, Qt::BottomDockWidgetArea));
+  raise_dock("Fleet");
+  auto* mission_dock = dock("Mission", mission_, Qt::RightDockWidgetArea);
+  tabifyDockWidget(mission_dock, dock("Anomalies", anomalies_, Qt::RightDockWidgetArea));
+  tabifyDockWidget(mission_dock, dock("Plots", plots_, Qt::RightDockWidgetArea));
+  tabifyDockWidget(mission_dock, dock("Events", events_, Qt::RightDockWidgetArea));
+  raise_dock("Mission");
+  resizeDocks({mission_dock}, {520}, Qt::Horizontal);
+  resizeDocks({fleet_dock}, {250}, Qt::Vertical);
+
+  // Menus and the tool bar.
+  auto* file = menuBar()->addMenu("&File");
+  file->addAction("Open &field…", this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Open field", QString::fromStdString(field_file_.parent_path().string()), "Field (*.json)");
+    if (!f.isEmpty()) status(open_field(f.toStdString()));
+  });
+  file->addAction("Open station &database…", this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Open station database", {}, "Station database (*.db *.sqlite);;All files (*)");
+    if (!f.isEmpty()) open_store(f.toStdString());
+  });
+  file->addSeparator();
+  file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
+  auto* view = menuBar()->addMenu("&View");
+  view->addAction("&Fit map", this, [this] { map_->fit(); });
+  view->addSeparator();
+  for (auto* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+
+  auto* tools = addToolBar("Station");
+  tools->setObjectName("toolbar");
+  tools->addWidget(new QLabel(" DDS domain "));
+  domain_box_->setRange(0, 232);
+  tools->addWidget(domain_box_);
+  connect(domain_box_, &QSpinBox::editingFinished, this, [this] {
+    if (!node_ || node_->domain() != domain_box_->value()) status(set_domain(domain_box_->value()));
+  });
+  tools->addSeparator();
+  tools->addAction("Fit map", this, [this] { map_->fit(); });
+  tools->addAction("Spawn drones", this, [this] { raise_dock("Simulated drones"); });
+  tools->addSeparator();
+  tools->addAction("Return all home", this, [this] { command({}, station::CommandKind::return_home); });
+  auto* abort_all = tools->addAction("ABORT ALL", this, [this] { command({}, station::CommandKind::abort); });
+  abort_all->setToolTip("Abort every vehicle's mission");
+
+  statusBar()->addPermanentWidget(fleet_status_);
+  statusBar()->addPermanentWidget(store_status_);
+  statusBar()->addPermanentWidget(cursor_status_);
+
+  // Wiring: the poller drives every live view.
+  connect(poller_, &FleetPoller::updated, this, &MainWindow::on_poll);
+  connect(poller_, &FleetPoller::event, this, [this](const QString& text) {
+    events_->appendPlainText(QDateTime::currentDateTime().toString("HH:mm:ss.zzz ") + text);
+  });
+  connect(fleet_table_, &FleetTable::selectionChanged, this, [this](const QString& id) {
+    map_->set_selected_vehicle(id.toStdString());
+    plots_->set_vehicle(id.toStdString());
+    vehicles_->show_log(id.toStdString());
+  });
+  connect(map_, &MapWidget::vehicleClicked, this, [this](const QString& id) { fleet_table_->select(id.toStdString()); });
+  connect(map_, &MapWidget::reportClicked, this, [this](const QString& id) {
+    anomalies_->show_report(id.toStdString());
+    raise_dock("Anomalies");
+  });
+  connect(anomalies_, &AnomalyPanel::reportSelected, this, [this](const QString& id) { map_->set_selected_report(id.toStdString()); });
+  connect(map_, &MapWidget::cursorMoved, this,
+          [this](double x, double y) { cursor_status_->setText(QString(" x %1 m, y %2 m ").arg(x, 0, 'f', 1).arg(y, 0, 'f', 1)); });
+  connect(reports_, &ReportSource::changed, this, [this] {
+    map_->set_reports(reports_->reports());
+    map_->set_coverage(reports_->panels_seen());
+    store_status_->setText(QString(" database: %1, %2 findings ").arg(QString::fromStdString(reports_->file().filename().string())).arg(reports_->reports().size()));
+  });
+  connect(reports_, &ReportSource::problemChanged, this, [this](const QString& problem) {
+    if (!problem.isEmpty()) store_status_->setText(" database: " + problem + " ");
+  });
+  connect(mission_, &MissionPanel::previewChanged, this, [this](const std::vector<station::Plan>& plans) { map_->set_preview(plans); });
+  connect(mission_, &MissionPanel::plansChanged, this, [this](const std::map<std::string, station::Plan>& plans) {
+    map_->set_plans(plans);
+    map_->set_preview({});
+    plots_->set_plans(plans);
+  });
+  connect(mission_, &MissionPanel::openFieldRequested, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Open field", {}, "Field (*.json)");
+    if (!f.isEmpty()) status(open_field(f.toStdString()));
+  });
+  connect(mission_, &MissionPanel::message, this, &MainWindow::status);
+  connect(vehicles_, &VehiclesPanel::message, this, &MainWindow::status);
+  connect(anomalies_, &AnomalyPanel::message, this, &MainWindow::status);
+
+  // Settings, then what the command line says over them.
+  restoreGeometry(settings_->value("window/geometry").toByteArray());
+  restoreState(settings_->value("window/state").toByteArray());
+  const int domain = options_.domain.value_or(settings_->value("domain", 0).toInt());
+  domain_box_->setValue(domain);
+  status(set_domain(domain));
+
+  std::filesystem::path field_file = options_.field;
+  if (field_file.empty()) field_file = settings_->value("field").toString().toStdString();
+  if (field_file.empty() || !std::filesystem::exists(field_file)) {
+    const auto shipped = log::share_dir() / "default_field.json";
+    if (std::filesystem::exists(shipped)) field_file = shipped;
+  }
+  if (!field_file.empty()) status(open_field(field_file));
+  std::filesystem::path store = options_.store;
+  if (store.empty()) store = settings_->value("store").toString().toStdString();
+  if (!store.empty()) open_store(store);
+
+  poller_->start();
+  vehicles_->speed_box()->setValue(options_.spawn_speed);
+  if (options_.spawn > 0) status(vehicles_->spawn(options_.spawn));
+}
+
+MainWindow::~MainWindow() {
+  poller_->stop();
+  poller_->set_registry(nullptr);
+  // The mission panel's dispatches run on the station node: they end before it does.
+  delete mission_;
+  vehicles_->stop_all();
+  node_.reset();
+}
+
+QDockWidget* MainWindow::dock(const QString& title, QWidget* content, Qt::DockWidgetArea area) {
+  auto* d = new QDockWidget(title, this);
+  d->setObjectName(title);
+  d->setWidget(content);
+  addDockWidget(area, d);
+  return d;
+}
+
+void MainWindow::raise_dock(const QString& title) {
+  if (auto* d = findChild<QDockWidget*>(title)) {
+    d->show();
+    d->raise();
+  }
+}
+
+QString MainWindow::open_field(const std::filesystem::path& file) {
+  try {
+    field::Field f = field::load_field(file);
+    field_ = f;
+    field_file_ = std::filesystem::absolute(file);
+    map_->set_field(f);
+    mission_->set_field(f, QString::fromStdString(field_file_.string()));
+    anomalies_->set_field(f);
+    vehicles_->set_field(f, field_file_);
+    // Reports and coverage belong to the field: shown again on the new map.
+    map_->set_reports(reports_->reports());
+    map_->set_coverage(reports_->panels_seen());
+    settings_->setValue("field", QString::fromStdString(field_file_.string()));
+    return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(f));
+  } catch (const std::exception& e) {
+    return "cannot open the field: " + QString::fromUtf8(e.what());
+  }
+}
+
+void MainWindow::open_store(const std::filesystem::path& file) {
+  reports_->open(file);
+  settings_->setValue("store", QString::fromStdString(file.string()));
+}
+
+QString MainWindow::set_domain(int domain) {
+  if (mission_->busy()) return "a dispatch is waiting for answers: change the domain once it is done";
+  poller_->set_registry(nullptr);
+  node_.reset();
+  try {
+    node_ = std::make_unique<station::StationNode>(station::StationConfig{.domain = domain});
+  } catch (const std::exception& e) {
+    return "no station on domain " + QString::number(domain) + ": " + QString::fromUtf8(e.what());
+  }
+  poller_->set_registry(&node_->fleet());
+  settings_->setValue("domain", domain);
+  domain_box_->setValue(domain);
+  return "station on DDS domain " + QString::number(domain);
+}
+
+void MainWindow::command(const std::string& vehicle_id, station::CommandKind kind) {
+  if (!node_) return status("no station: cannot send " + QString::fromUtf8(station::to_string(kind)));
+  try {
+    if (vehicle_id.empty()) {
+      const auto sent = node_->command_all(kind);
+      status(QString("%1 sent to %2 vehicle(s)").arg(QString::fromUtf8(station::to_string(kind))).arg(sent.size()));
+    } else {
+      const auto c = node_->command(vehicle_id, kind);
+      status(QString("%1 #%2 sent to %3").arg(QString::fromUtf8(station::to_string(kind))).arg(c.seq).arg(QString::fromStdString(vehicle_id)));
+    }
+  } catch (const std::exception& e) {
+    status("command failed: " + QString::fromUtf8(e.what()));
+  }
+}
+
+void MainWindow::status(const QString& text) {
+  if (text.isEmpty()) return;
+  statusBar()->showMessage(text, 8000);
+  events_->appendPlainText(QDateTime::currentDateTime().toString("HH:mm:ss.zzz ") + text);
+}
+
+void MainWindow::on_poll() {
+  map_->update();
+  ++polls_;
+  if (polls_ % kSlowEvery != 0) return;
+  plots_->refresh(poller_->history());
+  mission_->update_progress(*reports_);
+  int online = 0;
+  for (const auto& v : poller_->history().vehicles()) online += v.link == station::Link::online;
+  fleet_status_->setText(QString(" domain %1 · %2 of %3 vehicles online ")
+                             .arg(node_ ? node_->domain() : -1)
+                             .arg(online)
+                             .arg(poller_->history().vehicles().size()));
+}
+
+void MainWindow::save_settings() {
+  settings_->setValue("window/geometry", saveGeometry());
+  settings_->setValue("window/state", saveState());
+  settings_->setValue("domain", domain_box_->value());
+  if (!field_file_.empty()) settings_->setValue("field", QString::fromStdString(field_file_.string()));
+  settings_->sync();
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  save_settings();
+  event->accept();
+}
+
+}  // namespace sunfleet::gui

@@ -1,0 +1,167 @@
+#include "sunfleet/gui/plots.hpp"
+
+#include <algorithm>
+
+#include <QChart>
+#include <QChartView>
+#include <QGridLayout>
+#include <QLabel>
+#include <QLineSeries>
+#include <QValueAxis>
+#include <QVBoxLayout>
+
+namespace sunfleet::gui {
+namespace {
+
+/// Sets an axis to span [lo, hi] with a little room, and at least `min_span`.
+void fit_axis(QValueAxis* axis, double lo, double hi, double min_span) {
+  if (!(hi >= lo)) {
+    lo = 0.0;
+    hi = min_span;
+  }
+  if (hi - lo < min_span) {
+    const double mid = (lo + hi) / 2.0;
+    lo = mid - min_span / 2.0;
+    hi = mid + min_span / 2.0;
+  }
+  const double pad = 0.05 * (hi - lo);
+  axis->setRange(lo - pad, hi + pad);
+}
+
+QLineSeries* series(QChart* chart, const QString& name, const QColor& colour, double width, Qt::PenStyle style = Qt::SolidLine) {
+  auto* s = new QLineSeries(chart);
+  s->setName(name);
+  QPen pen(colour, width, style);
+  s->setPen(pen);
+  s->setUseOpenGL(false);
+  chart->addSeries(s);
+  for (auto* axis : chart->axes()) s->attachAxis(axis);
+  return s;
+}
+
+}  // namespace
+
+PlotsWidget::Plot PlotsWidget::make_plot(const QString& title, const QString& x_title, const QString& y_title) {
+  Plot p;
+  p.chart = new QChart;
+  p.chart->setTheme(QChart::ChartThemeDark);
+  p.chart->setTitle(title);
+  p.chart->setMargins(QMargins(2, 2, 2, 2));
+  p.chart->setBackgroundRoundness(0);
+  p.chart->legend()->setAlignment(Qt::AlignBottom);
+  p.chart->setAnimationOptions(QChart::NoAnimation);
+  p.x = new QValueAxis;
+  p.y = new QValueAxis;
+  p.x->setTitleText(x_title);
+  p.y->setTitleText(y_title);
+  p.x->setLabelFormat("%.0f");
+  p.y->setLabelFormat("%.3g");
+  p.chart->addAxis(p.x, Qt::AlignBottom);
+  p.chart->addAxis(p.y, Qt::AlignLeft);
+  return p;
+}
+
+PlotsWidget::PlotsWidget(QWidget* parent) : QWidget(parent), title_(new QLabel(this)) {
+  track_ = make_plot("Ground track", "x (m)", "y (m)");
+  altitude_ = make_plot("Altitude", "sim time (s)", "z (m)");
+  error_ = make_plot("Tracking error", "sim time (s)", "error (cm)");
+  battery_ = make_plot("Battery", "sim time (s)", "charge (%)");
+  track_planned_ = series(track_.chart, "planned path", QColor(255, 255, 255, 160), 1.5, Qt::DashLine);
+  track_flown_ = series(track_.chart, "flown", QColor(0, 200, 255), 2.0);
+  altitude_target_ = series(altitude_.chart, "target waypoint", QColor(255, 255, 255, 160), 1.5, Qt::DashLine);
+  altitude_flown_ = series(altitude_.chart, "flown", QColor(0, 200, 255), 2.0);
+  error_series_ = series(error_.chart, "tracking error", QColor(255, 140, 80), 1.5);
+  battery_series_ = series(battery_.chart, "state of charge", QColor(120, 230, 120), 2.0);
+  error_.chart->legend()->hide();
+  battery_.chart->legend()->hide();
+  battery_.y->setRange(0, 100);
+
+  auto* grid = new QGridLayout;
+  int k = 0;
+  for (Plot* p : {&track_, &altitude_, &error_, &battery_}) {
+    auto* view = new QChartView(p->chart, this);
+    view->setRenderHint(QPainter::Antialiasing);
+    view->setMinimumSize(220, 160);
+    grid->addWidget(view, k / 2, k % 2);
+    ++k;
+  }
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  title_->setText("<i>Select a drone in the fleet table or on the map.</i>");
+  layout->addWidget(title_);
+  layout->addLayout(grid, 1);
+}
+
+void PlotsWidget::set_vehicle(const std::string& vehicle_id) {
+  vehicle_ = vehicle_id;
+  title_->setText("<b>" + QString::fromStdString(vehicle_id) + "</b>");
+  for (auto* s : {track_flown_, track_planned_, altitude_flown_, altitude_target_, error_series_, battery_series_}) {
+    s->clear();
+  }
+}
+
+void PlotsWidget::set_plans(const std::map<std::string, station::Plan>& plans) { plans_ = plans; }
+
+void PlotsWidget::refresh(const FleetHistory& history) {
+  if (vehicle_.empty() || !isVisible()) return;
+  const auto& samples = history.samples(vehicle_);
+  const station::VehicleStatus* status = history.find(vehicle_);
+  const station::Plan* plan = nullptr;
+  if (const auto it = plans_.find(vehicle_); it != plans_.end()) plan = &it->second;
+
+  QList<QPointF> track, planned, alt, target, error, battery;
+  track.reserve(static_cast<qsizetype>(samples.size()));
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300, z_hi = 0.0, e_hi = 0.0;
+  const auto extend = [&](double x, double y) {
+    x_lo = std::min(x_lo, x);
+    x_hi = std::max(x_hi, x);
+    y_lo = std::min(y_lo, y);
+    y_hi = std::max(y_hi, y);
+  };
+  for (const Sample& s : samples) {
+    track << QPointF(s.position_m.x(), s.position_m.y());
+    extend(s.position_m.x(), s.position_m.y());
+    alt << QPointF(s.stamp_s, s.position_m.z());
+    z_hi = std::max(z_hi, s.position_m.z());
+    error << QPointF(s.stamp_s, s.tracking_error_m * 100.0);
+    e_hi = std::max(e_hi, s.tracking_error_m * 100.0);
+    battery << QPointF(s.stamp_s, s.battery_percent);
+    if (plan != nullptr && status != nullptr && s.waypoint_index >= 0 &&
+        s.waypoint_index < static_cast<int>(plan->waypoints.size())) {
+      const double z = plan->waypoints[static_cast<std::size_t>(s.waypoint_index)].position_m.z();
+      target << QPointF(s.stamp_s, z);
+      z_hi = std::max(z_hi, z);
+    }
+  }
+  if (plan != nullptr) {
+    for (const auto& w : plan->waypoints) {
+      planned << QPointF(w.position_m.x(), w.position_m.y());
+      extend(w.position_m.x(), w.position_m.y());
+    }
+  }
+  track_flown_->replace(track);
+  track_planned_->replace(planned);
+  altitude_flown_->replace(alt);
+  altitude_target_->replace(target);
+  error_series_->replace(error);
+  battery_series_->replace(battery);
+
+  fit_axis(track_.x, x_lo, x_hi, 10.0);
+  fit_axis(track_.y, y_lo, y_hi, 10.0);
+  const double t_lo = samples.empty() ? 0.0 : samples.front().stamp_s;
+  const double t_hi = samples.empty() ? 1.0 : samples.back().stamp_s;
+  for (Plot* p : {&altitude_, &error_, &battery_}) fit_axis(p->x, t_lo, t_hi, 5.0);
+  altitude_.y->setRange(0.0, std::max(1.0, z_hi * 1.15));
+  error_.y->setRange(0.0, std::max(1.0, e_hi * 1.15));
+  if (status != nullptr) {
+    title_->setText(QString("<b>%1</b> — %2, battery %3 %, tracking error %4 cm")
+                        .arg(QString::fromStdString(vehicle_), QString::fromUtf8(station::to_string(status->telemetry.state)))
+                        .arg(status->telemetry.battery_percent, 0, 'f', 1)
+                        .arg(status->telemetry.tracking_error_m * 100.0, 0, 'f', 1));
+  }
+}
+
+int PlotsWidget::track_points() const { return static_cast<int>(track_flown_->count()); }
+int PlotsWidget::error_points() const { return static_cast<int>(error_series_->count()); }
+
+}  // namespace sunfleet::gui
