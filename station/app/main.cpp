@@ -1,5 +1,6 @@
 // sunfleet-station: the headless station. Sees the fleet on a DDS domain, hands plans from
-// waypoint files to vehicles, commands them and follows their missions.
+// waypoint files to vehicles, commands them and follows their missions, turns their camera
+// frames into anomaly reports and scores reports against a ground truth.
 #include <chrono>
 #include <iostream>
 #include <optional>
@@ -12,6 +13,9 @@
 #include <sunfleet/station/station_node.hpp>
 
 #include "field_command.hpp"
+#include "inspect_command.hpp"
+#include "mission_command.hpp"
+#include "spawn_command.hpp"
 #include "output.hpp"
 
 namespace {
@@ -34,7 +38,7 @@ constexpr const char* exit_codes_help =
     "Exit codes:\n"
     "  0  done\n"
     "  1  the station could not run (DDS failure)\n"
-    "  2  bad arguments or a bad file (waypoint file, QoS file)\n"
+    "  2  bad arguments or a bad file (waypoint, QoS, field, truth or report file, station database)\n"
     "  3  the vehicle (any vehicle, for status and --all) was not seen\n"
     "  4  the vehicle rejected the plan (the reason is printed)\n"
     "  5  the vehicle did not answer the plan\n"
@@ -246,6 +250,12 @@ int run(int argc, char** argv) {
 
   sunfleet::station_app::FieldCommands field_commands;
   sunfleet::station_app::add_field_commands(cli, field_commands);
+  sunfleet::station_app::InspectCommands inspect_commands;
+  sunfleet::station_app::add_inspect_commands(cli, inspect_commands, add_common);
+  sunfleet::station_app::SpawnCommand spawn_command;
+  sunfleet::station_app::add_spawn_command(cli, spawn_command);
+  sunfleet::station_app::MissionCommand mission_command;
+  sunfleet::station_app::add_mission_command(cli, mission_command);
 
   try {
     cli.parse(argc, argv);
@@ -257,6 +267,11 @@ int run(int argc, char** argv) {
     return exit_code::usage;
   }
   if (field_commands.group->parsed()) return field_commands.run();
+  if (spawn_command.command->parsed()) return spawn_command.run();
+  if (mission_command.command->parsed()) return mission_command.run();
+  if (inspect_commands.inspect->parsed() || inspect_commands.score->parsed()) {
+    return inspect_commands.run(common.domain, common.json);
+  }
   if (status_cmd->parsed()) return status(common, status_wait_s);
   if (fly_cmd->parsed()) return fly(common, fly_options);
   return command(common, command_options);

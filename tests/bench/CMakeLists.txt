@@ -18,3 +18,27 @@ find_package(SQLite3 REQUIRED)
 add_executable(bench_report_store bench_report_store.cpp)
 target_link_libraries(bench_report_store PRIVATE sunfleet_warnings sunfleet::report_store SQLite::SQLite3
   benchmark::benchmark)
+
+# Planning a 100 MW field for 10 drones against the sweep alone; default-field mission times.
+add_executable(bench_planner bench_planner.cpp)
+target_link_libraries(bench_planner PRIVATE sunfleet_warnings sunfleet::planner sunfleet::field benchmark::benchmark)
+target_compile_definitions(bench_planner PRIVATE SUNFLEET_SHARE_DIR="${SUNFLEET_SHARE_DIR}")
+
+# The GUI's map with 10 000 panels and 50 drones at 50 Hz: frames per second of a repaint against
+# the empty map, and the GUI thread's event-loop latency against an idle window.
+if(SUNFLEET_GUI)
+  add_executable(bench_gui bench_gui.cpp)
+  target_link_libraries(bench_gui PRIVATE sunfleet_warnings sunfleet::gui benchmark::benchmark)
+endif()
+
+# The synthetic camera and the detector, frames per second on one core, against a ray-per-pixel
+# renderer and JPEG decoding (the baselines) in the same run.
+add_executable(bench_vision bench_vision.cpp)
+target_link_libraries(bench_vision PRIVATE sunfleet_warnings sunfleet::renderer sunfleet::detector sunfleet::field
+  sunfleet::camera benchmark::benchmark)
+
+# The station's ingest of camera frames (decode, detect, geolocate, merge, store) against
+# decoding alone (the baseline), frames per second on one core.
+add_executable(bench_inspection bench_inspection.cpp)
+target_link_libraries(bench_inspection PRIVATE sunfleet_warnings sunfleet::inspection sunfleet::renderer
+  sunfleet::detector sunfleet::field benchmark::benchmark)
