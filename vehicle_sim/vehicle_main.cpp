@@ -179,6 +179,8 @@ msg::Telemetry to_msg(const std::string& id, const vh::VehicleStatus& s) {
   t.plan_id(s.plan_id);
   t.waypoint_index(static_cast<std::int32_t>(s.waypoint_index));
   t.tracking_error_m(s.tracking_error_m);
+  t.reference_m(array(s.reference_m));
+  t.inputs({s.inputs[0], s.inputs[1], s.inputs[2], s.inputs[3]});
   return t;
 }
 

@@ -54,7 +54,9 @@ Telemetry from_msg(const msg::Telemetry& t) {
           .battery_percent = t.battery_percent(),
           .plan_id = t.plan_id(),
           .waypoint_index = t.waypoint_index(),
-          .tracking_error_m = t.tracking_error_m()};
+          .tracking_error_m = t.tracking_error_m(),
+          .reference_m = vec(t.reference_m()),
+          .inputs = {t.inputs()[0], t.inputs()[1], t.inputs()[2], t.inputs()[3]}};
 }
 
 msg::MissionPlan to_msg(const std::string& vehicle_id, const Plan& plan, double stamp_s) {

@@ -310,22 +310,24 @@ TEST(Dds, LateReaderGetsNewestPlanPerVehicle) {
   EXPECT_TRUE(plans.at("uav2") == plan("uav2", "only", 2));
 }
 
-// Every anomaly report is its own instance; keep all + transient local hands a late reader all of
-// them, beyond Fast DDS's default limit of 10 instances.
+// Every anomaly report is its own instance; keep last 1 + transient local hands a late reader the
+// newest version of every one of them, beyond Fast DDS's default limit of 10 instances.
 TEST(Dds, LateReaderGetsEveryAnomalyReport) {
   const int domain = random_domain();
   const sd::Participant detector({.domain = domain});
   auto writer = detector.writer<msg::AnomalyReport>();
   constexpr int reports = 25;
-  for (int i = 0; i < reports; ++i) {
-    msg::AnomalyReport r;
-    // Appended rather than "r" + ...: GCC 12 -O3 warns falsely (-Wrestrict) on the latter.
-    std::string id = "r";
-    id += std::to_string(i);
-    r.report_id(id);
-    r.anomaly_class(msg::ANOMALY_CLASS_HOT_SPOT);
-    r.confidence(0.01 * i);
-    writer.write(r);
+  for (const double update : {0.0, 0.5}) {
+    for (int i = 0; i < reports; ++i) {
+      msg::AnomalyReport r;
+      // Appended rather than "r" + ...: GCC 12 -O3 warns falsely (-Wrestrict) on the latter.
+      std::string id = "r";
+      id += std::to_string(i);
+      r.report_id(id);
+      r.anomaly_class(msg::ANOMALY_CLASS_HOT_SPOT);
+      r.confidence(update + 0.01 * i);
+      writer.write(r);
+    }
   }
 
   const sd::Participant store({.domain = domain});
@@ -335,8 +337,9 @@ TEST(Dds, LateReaderGetsEveryAnomalyReport) {
       [&] {
         reader.wait(50ms);
         for (const auto& s : reader.take()) {
-          EXPECT_EQ(s.data.confidence(), 0.01 * std::stoi(s.data.report_id().substr(1)));
-          ids.insert(s.data.report_id());
+          EXPECT_EQ(s.data.confidence(), 0.5 + 0.01 * std::stoi(s.data.report_id().substr(1)))
+              << "not the newest version of " << s.data.report_id();
+          EXPECT_TRUE(ids.insert(s.data.report_id()).second) << "twice: " << s.data.report_id();
         }
         return ids.size() == reports;
       },

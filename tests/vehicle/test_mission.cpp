@@ -169,6 +169,13 @@ TEST(Mission, TakeoffAwayFromTheOriginClimbsStraightUp) {
       30.0));
   EXPECT_LT(worst, 0.05) << "drifted from above home during the climb";
   EXPECT_NEAR(position(sim).z(), c.mission.cruise_altitude_m, 0.05);
+  // Hovering: the reference is where it holds and the rotors carry the weight.
+  flight.run(2.0);
+  const VehicleStatus s = sim.status();
+  EXPECT_LT((s.reference_m - s.position_m).norm(), 0.01);
+  const double weight = c.params.mass * c.params.gravity;
+  EXPECT_NEAR(s.inputs[0], weight, 0.01 * weight);
+  EXPECT_LT(s.inputs.tail<3>().norm(), 0.01);
 }
 
 TEST(Mission, PauseHoldsWhereItIsAndResumeContinues) {

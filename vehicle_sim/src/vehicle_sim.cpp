@@ -161,6 +161,8 @@ VehicleStatus VehicleSim::status() const {
   if (const auto& plan = mission_.plan()) s.plan_id = plan->id;
   s.waypoint_index = mission_.waypoint_index();
   s.tracking_error_m = tracking_error_;
+  s.reference_m = loop_running_ ? mission_.reference().position : s.position_m;
+  if (loop_running_) s.inputs = loop_.inputs();
   return s;
 }
 

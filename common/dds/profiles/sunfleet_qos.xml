@@ -445,11 +445,17 @@
       </qos>
     </data_reader>
 
-    <!-- Anomaly reports: none may be lost, and a late reader (report store, GUI) gets them all. -->
+    <!--
+      Anomaly reports: none may be lost, and a late reader (report store, GUI) gets them all. A
+      report is its own instance and every update of it (more sightings) supersedes the last, so
+      the history keeps the newest version of each: a late reader gets every report as it stands,
+      and the writer's history grows with the number of reports, not with the updates.
+    -->
     <data_writer profile_name="anomaly_writer">
       <topic>
         <historyQos>
-          <kind>KEEP_ALL</kind>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
         </historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples>
@@ -469,7 +475,8 @@
     <data_reader profile_name="anomaly_reader">
       <topic>
         <historyQos>
-          <kind>KEEP_ALL</kind>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
         </historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples>

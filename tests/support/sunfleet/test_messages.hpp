@@ -23,6 +23,8 @@ inline msg::Telemetry sample_telemetry(const std::string& id) {
   t.plan_id("row-3-sweep");
   t.waypoint_index(4);
   t.tracking_error_m(0.042);
+  t.reference_m({10.02, -4.25, 12.03});
+  t.inputs({16.2, 0.01, -0.02, 0.003});
   return t;
 }
 

@@ -45,6 +45,9 @@ struct Telemetry {
   std::string plan_id;                                     ///< the loaded plan, empty without one
   int waypoint_index = -1;        ///< index of the waypoint being flown to, -1 without a plan
   double tracking_error_m = 0.0;  ///< distance from the reference trajectory, m
+  Eigen::Vector3d reference_m = Eigen::Vector3d::Zero();  ///< position the controller tracks, m
+  /// Achieved u1 thrust (N), u2..u4 roll, pitch, yaw torques (N m); zero on the ground.
+  Eigen::Vector4d inputs = Eigen::Vector4d::Zero();
 };
 
 /// Whether the station still hears a vehicle.

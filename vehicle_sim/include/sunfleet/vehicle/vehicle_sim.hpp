@@ -51,6 +51,9 @@ struct VehicleStatus {
   std::string plan_id;            ///< empty without a plan
   long waypoint_index = -1;       ///< see MissionExecutor::waypoint_index()
   double tracking_error_m = 0.0;  ///< |p − p_ref| at the last step; 0 on the ground
+  Eigen::Vector3d reference_m = Eigen::Vector3d::Zero();  ///< tracked position; the position on the ground
+  /// Achieved u1 (N), u2..u4 (N m) of the last step (flight::Inputs); zero on the ground.
+  Eigen::Vector4d inputs = Eigen::Vector4d::Zero();
 };
 
 /// Body angular rates p, q, r (rad/s) from the Z-Y-X Euler angles and their rates in `x`:

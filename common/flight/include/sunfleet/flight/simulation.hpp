@@ -48,6 +48,8 @@ class ClosedLoop {
   Sample step(double t, const Reference& r, double dt);
   const State& state() const { return x_; }
   const RotorSpeeds& rotor_speeds() const { return omega_; }
+  /// What the rotors' speeds of the last step achieve (u1 N, u2..u4 N m).
+  Inputs inputs() const { return plant_.mixer().inputs(omega_); }
   const Params& plant() const { return plant_.params(); }
 
  private:
