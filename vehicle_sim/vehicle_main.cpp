@@ -81,6 +81,7 @@ struct Options {
   double telemetry_rate_hz = 50.0;
   double link_timeout_s = 5.0;
   double battery_swap_s = 120.0;
+  std::optional<double> battery_capacity_wh;
   std::string profile{sd::default_profile};
 };
 
@@ -328,6 +329,10 @@ vh::VehicleConfig configure(const Options& o, const std::optional<field::Field>&
   }
   c.mission.link_timeout_s = o.link_timeout_s;
   c.battery_swap_s = o.battery_swap_s;
+  if (o.battery_capacity_wh) {
+    c.battery.capacity_wh = *o.battery_capacity_wh;
+    vh::validate(c.battery, "--battery-capacity");
+  }
   return c;
 }
 
@@ -536,6 +541,8 @@ int main(int argc, char** argv) {
   app.add_option("--battery-swap", o.battery_swap_s,
                  "sim seconds landed on the home pad before the pack is swapped for a full one")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--battery-capacity", o.battery_capacity_wh, "usable energy of a full pack, Wh (default: shipped)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--profile", o.profile, "participant profile of the QoS file");
   try {
     app.parse(argc, argv);

@@ -99,6 +99,9 @@ struct Setup {
   fs::path field;
   fs::path camera;
   double gsd_m = 0.0, forward_overlap = 0.0, side_overlap = 0.0, line_speed_mps = 0.0;
+  /// The drones' pack and their time on the home pad between sorties (the vehicle's battery swap).
+  double battery_capacity_wh = planner::VehicleModel{}.capacity_wh;
+  double turnaround_s = planner::VehicleModel{}.turnaround_s;
   std::vector<planner::DroneSpec> drones;  ///< ids and homes
 
   json to_json() const {
@@ -107,6 +110,7 @@ struct Setup {
     return {{"field", fs::absolute(field).string()}, {"camera", fs::absolute(camera).string()},
             {"gsd_m", gsd_m},  {"forward_overlap", forward_overlap},
             {"side_overlap", side_overlap}, {"line_speed_mps", line_speed_mps},
+            {"battery_capacity_wh", battery_capacity_wh}, {"turnaround_s", turnaround_s},
             {"drones", d}};
   }
   static Setup read(const fs::path& file) {
@@ -118,6 +122,9 @@ struct Setup {
               .forward_overlap = j.at("forward_overlap").get<double>(),
               .side_overlap = j.at("side_overlap").get<double>(),
               .line_speed_mps = j.at("line_speed_mps").get<double>(),
+              // Setups written before these existed flew the defaults.
+              .battery_capacity_wh = j.value("battery_capacity_wh", planner::VehicleModel{}.capacity_wh),
+              .turnaround_s = j.value("turnaround_s", planner::VehicleModel{}.turnaround_s),
               .drones = {}};
       for (const json& d : j.at("drones")) {
         s.drones.push_back({.id = d.at("id").get<std::string>(),
@@ -215,6 +222,15 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
   m.command->add_option("--line-speed", m.line_speed_mps, "speed along the sweep lines, m/s")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  m.command->add_option("--battery-capacity", m.battery_capacity_wh,
+                        "usable energy of the drones' full pack, Wh: the planner's sorties (and the spawned drones')")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  m.command->add_option("--battery-swap", m.battery_swap_s,
+                        "sim seconds a drone stays on its home pad between sorties for a fresh pack (the spawned "
+                        "drones' --battery-swap)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   m.command->add_option("--mission-id", m.mission_id, "the mission's id in the station database")->capture_default_str();
   m.command->add_flag("--resume", m.resume,
                       "carry on the mission of --out (after a station restart): its stored plans, coverage and "
@@ -250,6 +266,8 @@ int MissionCommand::run() const {
              .forward_overlap = forward_overlap,
              .side_overlap = side_overlap,
              .line_speed_mps = line_speed_mps,
+             .battery_capacity_wh = battery_capacity_wh,
+             .turnaround_s = battery_swap_s,
              .drones = {}};
   }
   const field::Field f = field::load_field(setup.field);
@@ -300,6 +318,8 @@ int MissionCommand::run() const {
     spec.log_dir = dir / "vehicles";
     if (!truth_file.empty()) spec.extra_args = {"--truth", truth_file.string()};
     if (!camera.empty()) spec.extra_args.insert(spec.extra_args.end(), {"--camera", setup.camera.string()});
+    spec.extra_args.insert(spec.extra_args.end(), {"--battery-capacity", fmt::format("{}", setup.battery_capacity_wh),
+                                                   "--battery-swap", fmt::format("{}", setup.turnaround_s)});
     fleet.emplace(spec, f);
     ids.clear();
     for (const launcher::Vehicle& v : fleet->vehicles()) {
@@ -330,6 +350,8 @@ int MissionCommand::run() const {
   }
 
   mission::MissionConfig config{.mission_id = mission_id};
+  config.model.capacity_wh = setup.battery_capacity_wh;
+  config.model.turnaround_s = setup.turnaround_s;
   const planner::FleetPlan plan = planner::plan_fleet(f, request, specs, config.model);
   if (json_lines) {
     std::cout << json{{"type", "estimate"}, {"estimate", planner::estimate_json(plan)}}.dump() << std::endl;

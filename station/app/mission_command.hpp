@@ -26,6 +26,8 @@ struct MissionCommand {
   double forward_overlap = 0.5;
   double side_overlap = 0.2;
   double line_speed_mps = 3.0;
+  double battery_capacity_wh = 24.0;  ///< planner::VehicleModel's and the vehicle's default
+  double battery_swap_s = 120.0;      ///< the vehicle's default, the planner's turnaround
   double timeout_s = 3600.0;
   double wait_fleet_s = 30.0;
   /// Flies the mission; the exit code (the subcommand's footer lists them).

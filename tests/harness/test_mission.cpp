@@ -1,7 +1,8 @@
 // `sunfleet-station mission` as a process with real vehicle processes over a generated field:
 // three drones cover every panel; one SIGKILLed mid-mission and the others take its lines; the
 // station SIGKILLed mid-mission and restarted with --resume, the drones flying on meanwhile, and
-// no report lost or counted twice.
+// no report lost or counted twice and every anomaly found; two drones whose pack holds half their
+// share flying two sorties each with a battery swap in between; SIGINT sending every drone home.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -10,10 +11,13 @@
 #include <sstream>
 #include <thread>
 
+#include <csignal>
+
 #include <nlohmann/json.hpp>
 
 #include <sunfleet/field/generate.hpp>
 #include <sunfleet/field/io.hpp>
+#include <sunfleet/inspection/score.hpp>
 #include <sunfleet/planner/fleet.hpp>
 #include <sunfleet/report_store/report_store.hpp>
 #include <sunfleet/test_support.hpp>
@@ -239,6 +243,83 @@ TEST_F(Mission, AStationKilledAndResumedFinishesWithNoReportLostOrCountedTwice) 
   }
   EXPECT_LE(after.size(), generated_.truth.anomalies.size());
   EXPECT_EQ(store.mission("mission")->state, rs::MissionState::completed);
+  // The sightings too few to report at the kill were kept with the panels they covered.
+  const sunfleet::inspection::Score score = sunfleet::inspection::score(generated_.field, generated_.truth, after);
+  std::cout << "recall " << score.overall.recall() << ", precision " << score.overall.precision() << "\n";
+  EXPECT_EQ(score.overall.recall(), 1.0) << "an anomaly of the truth was not reported";
+  EXPECT_EQ(score.overall.precision(), 1.0);
+}
+
+TEST_F(Mission, DronesWhosePackHoldsHalfTheirShareFlyTwoSortiesWithABatterySwapBetween) {
+  // 3.6 Wh less the 30 % reserve (2.5 Wh) holds a sortie of one of the two sweep lines of a share
+  // (2.3 Wh with the flight out and back), not the share in one (2.8 Wh).
+  const CliRun run = run_station_cli({"mission", "--field", field().string(), "--truth", truth().string(), "--drones",
+                                      "2", "--spawn", "--speed", std::to_string(kSpeed), "--battery-capacity", "3.6",
+                                      "--battery-swap", "10", "--out", out().string(), "--json", "--timeout", "90"},
+                                     120s);
+  ASSERT_EQ(run.status.kind, sunfleet::process::ExitStatus::Kind::exited) << run.output;
+  const auto estimate = last_of(run.json, "estimate");
+  ASSERT_TRUE(estimate) << run.output;
+  for (const auto& d : estimate->at("estimate").at("drones")) {
+    EXPECT_EQ(d.at("sorties").size(), 2u) << d.dump();
+  }
+  const auto result = last_of(run.json, "result");
+  ASSERT_TRUE(result) << run.output;
+  std::cout << "mission: " << result->dump() << "\n";
+  EXPECT_EQ(run.status.value, 0) << run.output;
+  EXPECT_EQ(result->at("panels_seen"), 36);
+  EXPECT_EQ(run.output.find(" left ("), std::string::npos) << "a drone gave up its lines\n" << run.output;
+  for (const char* id : {"uav1", "uav2"}) {
+    const std::string log = read_all(out() / "vehicles" / (std::string(id) + ".log"));
+    const auto landed = log.find("-> landed");
+    const auto swapped = log.find("battery swapped on the home pad");
+    const auto first_takeoff = log.find("-> taking off");
+    ASSERT_NE(first_takeoff, std::string::npos) << log;
+    const auto second_takeoff = log.find("-> taking off", first_takeoff + 1);
+    ASSERT_NE(landed, std::string::npos) << log;
+    ASSERT_NE(swapped, std::string::npos) << log;
+    ASSERT_NE(second_takeoff, std::string::npos) << log;
+    EXPECT_LT(first_takeoff, landed) << log;
+    EXPECT_LT(landed, swapped) << log;
+    EXPECT_LT(swapped, second_takeoff) << log;
+  }
+}
+
+TEST_F(Mission, SigintSendsEveryDroneHomeAndExitsWithNine) {
+  start_fleet();
+  const auto homes = sunfleet::planner::spread_homes(generated_.field, 3);
+  const fs::path log = dir() / "mission.log";
+  Child mission_run = mission(log);
+  ASSERT_TRUE(sunfleet::test::eventually(
+      [&] {
+        for (const char* id : {"uav1", "uav2", "uav3"}) {
+          const auto v = this->station().fleet().find(id);
+          if (!v || v->telemetry.state != st::FlightState::flying_plan || v->telemetry.waypoint_index < 2) return false;
+        }
+        return true;
+      },
+      60s))
+      << read_all(log);
+  ASSERT_EQ(::kill(mission_run.pid(), SIGINT), 0);
+  const auto status = mission_run.wait_for(30s);
+  ASSERT_TRUE(status) << "the mission did not end on SIGINT\n" << read_all(log);
+  EXPECT_EQ(*status, (sunfleet::process::ExitStatus{sunfleet::process::ExitStatus::Kind::exited, 9})) << read_all(log);
+  const auto result = last_of(json_lines(read_all(log)), "result");
+  ASSERT_TRUE(result) << read_all(log);
+  EXPECT_EQ(result->at("outcome"), "interrupted");
+  EXPECT_TRUE(sunfleet::test::eventually(
+      [&] {
+        for (std::size_t i = 0; i < 3; ++i) {
+          const auto v = this->station().fleet().find("uav" + std::to_string(i + 1));
+          if (!v || v->telemetry.state != st::FlightState::landed) return false;
+          if ((v->telemetry.position_m.head<2>() - homes[i]).norm() > 0.5) return false;
+        }
+        return true;
+      },
+      60s))
+      << "not every drone landed at its home\n" << read_all(log);
+  const rs::ReportStore store(out() / "station.db", rs::OpenMode::read_only);
+  EXPECT_EQ(store.mission("mission")->state, rs::MissionState::aborted);
 }
 
 }  // namespace

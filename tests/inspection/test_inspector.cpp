@@ -126,6 +126,47 @@ TEST(Inspector, AStationRestartedMidSweepTakesUpItsReportsAndDuplicatesNone) {
   }
 }
 
+TEST(Inspector, SightingsNotYetReportedSurviveARestartAndTheReportsAreThoseOfAnUninterruptedSweep) {
+  const sf::GeneratedField g = sf::generate(2, 6, 10, 8);
+  const auto frames = sweep(g, 0.0175, 1.5);
+  rs::ReportStore once_file(fresh_store("inspector_pending_once"));
+  si::Inspector once(g.field, "m1", once_file);
+  // Flushed as often as the restarted one: confirmation is decided per flush.
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    once.ingest(frames[i]);
+    if (i % 3 == 2) once.flush();
+  }
+  once.flush();
+  const auto uninterrupted = once_file.reports("m1");
+
+  // Stopped after every third frame, with no frame seen twice: the sightings of an anomaly seen
+  // once or twice before a stop would be lost with the station, its panels counting as seen.
+  const auto file = fresh_store("inspector_pending");
+  std::size_t restarts_with_pending = 0;
+  for (std::size_t start = 0; start < frames.size(); start += 3) {
+    rs::ReportStore store(file);
+    restarts_with_pending += store.pending_sightings("m1").empty() ? 0 : 1;
+    si::Inspector inspector(g.field, "m1", store);
+    for (std::size_t i = start; i < std::min(start + 3, frames.size()); ++i) inspector.ingest(frames[i]);
+    inspector.flush();
+  }
+  EXPECT_GT(restarts_with_pending, 0u) << "no stop fell between the sightings of an anomaly";
+  rs::ReportStore store(file);
+  const auto restarted = store.reports("m1");
+  ASSERT_EQ(restarted.size(), uninterrupted.size());
+  for (std::size_t i = 0; i < restarted.size(); ++i) {
+    EXPECT_EQ(restarted[i].id, uninterrupted[i].id);
+    EXPECT_EQ(restarted[i].observations, uninterrupted[i].observations) << restarted[i].id;
+    EXPECT_EQ(store.observations(restarted[i].id).size(), static_cast<std::size_t>(restarted[i].observations));
+    EXPECT_LT((restarted[i].position - uninterrupted[i].position).norm(), 1e-9) << restarted[i].id;
+  }
+  for (const auto& p : store.pending_sightings("m1")) {
+    EXPECT_FALSE(store.report(p.report_id)) << p.report_id << " is reported and still pending";
+  }
+  EXPECT_EQ(si::score(g.field, g.truth, restarted).overall.recall(),
+            si::score(g.field, g.truth, uninterrupted).overall.recall());
+}
+
 TEST(Inspector, ACorruptOrTruncatedFrameIsSkippedAndTheStoreKeepsEverythingItHad) {
   const sf::GeneratedField g = sf::generate(1, 6, 5, 4);
   auto frames = sweep(g, 0.0175, 1.5);

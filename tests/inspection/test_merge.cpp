@@ -107,7 +107,9 @@ TEST(Merge, OneStraySightingIsNotAReportAndFarApartAnomaliesStaySeparate) {
   ReportMerger merger("m1", {.min_observations = 2});
   merger.add(seen(g.field, left, "uav1", 1, Eigen::Vector2d::Zero()));
   EXPECT_TRUE(merger.reports().empty()) << "seen once: not confirmed";
-  EXPECT_TRUE(merger.take_changes().empty());
+  const Changes once = merger.take_changes();
+  EXPECT_TRUE(once.summaries.empty());
+  EXPECT_EQ(once.unconfirmed.size(), 1u) << "kept, not reported";
   merger.add(seen(g.field, right, "uav1", 1, Eigen::Vector2d::Zero()));
   merger.add(seen(g.field, left, "uav1", 2, {0.02, 0.0}));
   merger.add(seen(g.field, right, "uav1", 2, {0.0, -0.02}));
@@ -204,6 +206,52 @@ TEST(Merge, ARestartedStationTakesUpTheStoredReportsWithoutDuplicatingAny) {
   });
   ASSERT_NE(found, after.end()) << "the new neighbour is a report of its own";
   EXPECT_FALSE(std::any_of(before.begin(), before.end(), [&](const rs::Report& r) { return r.id == found->id; }));
+}
+
+TEST(Merge, SightingsTooFewToReportAreHandedOutAndARestartedStationGoesOnCountingThem) {
+  const sf::GeneratedField g = sf::generate(2, 6, 4, 3);
+  const auto file = fresh_store("merge_pending");
+  const sf::Anomaly& a = g.truth.anomalies[0];
+  const sf::Anomaly& b = g.truth.anomalies[1];
+  {
+    rs::ReportStore store(file);
+    store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
+    ReportMerger merger("m1");
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) merger.add(seen(g.field, a, "uav1", seq, Eigen::Vector2d::Zero()));
+    for (std::uint64_t seq = 2; seq <= 3; ++seq) merger.add(seen(g.field, b, "uav1", seq, Eigen::Vector2d::Zero()));
+    const Changes c = merger.take_changes();
+    ASSERT_EQ(c.summaries.size(), 1u) << "only a is seen often enough";
+    ASSERT_EQ(c.unconfirmed.size(), 2u) << "b's two sightings are kept";
+    EXPECT_TRUE(c.settled.empty());
+    EXPECT_TRUE(merger.take_changes().empty()) << "handed out once";
+    write(store, c);
+    store.add_pending_sightings(c.unconfirmed);
+  }
+  rs::ReportStore store(file);
+  ReportMerger merger("m1");
+  for (const auto& r : store.reports("m1")) merger.restore(r, store.observations(r.id));
+  const auto pending = store.pending_sightings("m1");
+  ASSERT_EQ(pending.size(), 2u);
+  merger.restore_pending(pending);
+  EXPECT_EQ(merger.confirmed(), 1u);
+  EXPECT_TRUE(merger.take_changes().empty()) << "restored sightings are not handed out again";
+
+  // Frame 3 again (a replay) counts nothing; frame 4 is b's third.
+  EXPECT_TRUE(merger.add(seen(g.field, b, "uav1", 3, Eigen::Vector2d::Zero())).repeated);
+  const auto m = merger.add(seen(g.field, b, "uav1", 4, Eigen::Vector2d::Zero(), 0.5));
+  EXPECT_EQ(m.report_id, pending[0].report_id) << "b keeps its id";
+  EXPECT_TRUE(m.best) << "its thumbnail was not kept, so the next sighting cuts one";
+  const Changes c = merger.take_changes();
+  ASSERT_EQ(c.summaries.size(), 1u);
+  EXPECT_EQ(c.summaries[0].id, pending[0].report_id);
+  EXPECT_EQ(c.summaries[0].observations, 3) << "frames 2, 3 and 4";
+  EXPECT_EQ(c.observations.size(), 3u);
+  EXPECT_TRUE(c.unconfirmed.empty());
+  ASSERT_EQ(c.settled.size(), 1u);
+  EXPECT_EQ(c.settled[0], pending[0].report_id);
+
+  ReportMerger other("m2");
+  EXPECT_THROW(other.restore_pending(pending), std::invalid_argument);
 }
 
 }  // namespace

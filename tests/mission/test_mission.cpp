@@ -314,6 +314,29 @@ TEST(Mission, AFlownLineWithPanelsMissingIsFlownAgainOnceItsFramesHadTimeToArriv
   EXPECT_FALSE(m.complete());
 }
 
+TEST(Mission, APanelHoldingAnUnreportedSightingCountsAsSeenOnlyOnceEnoughFramesCoveredIt) {
+  Fixture f;
+  sm::Mission m = f.mission();
+  std::vector<std::size_t> all(f.plan.sweep.lines.size());
+  std::iota(all.begin(), all.end(), 0);
+  std::vector<rs::PanelSeen> seen = f.seen(all);  // each covered by one frame
+  const sf::PanelId doubtful = seen.front().panel;
+  const rs::PendingSighting pending{.report_id = "m/" + sf::to_string(doubtful) + "/BIRD/1",
+                                    .mission_id = f.config.mission_id,
+                                    .anomaly_class = sf::AnomalyClass::bird,
+                                    .panel = doubtful,
+                                    .vehicle_id = "uav1",
+                                    .frame_seq = 1,
+                                    .stamp_s = 1.0,
+                                    .extent_m = 0.1,
+                                    .confidence = 0.5};
+  m.panels_seen(seen, std::span(&pending, 1));
+  EXPECT_FALSE(m.complete()) << "one frame, one sighting: the anomaly is undecided";
+  for (auto& p : seen) p.times_seen = f.config.min_observations;
+  m.panels_seen(seen, std::span(&pending, 1));
+  EXPECT_TRUE(m.complete()) << "enough frames and the sighting still alone: a stray detection";
+}
+
 TEST(Mission, PausedItSendsNoPlanUntilResumed) {
   Fixture f;
   sm::Mission m = f.mission();

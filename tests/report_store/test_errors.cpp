@@ -70,7 +70,7 @@ TEST_F(StoreTest, OlderSchemaIsMigratedKeepingItsData) {
           std::string(first.sql) + "INSERT INTO schema_version VALUES (1, 'v1', 0);" +
               "INSERT INTO missions (mission_id, name, field_name, state) VALUES ('m0', 'old', 'demo', 'completed');");
   EXPECT_THAT([&] { ReportStore store(db(), OpenMode::read_only); },
-              ThrowsMessage<std::runtime_error>(HasSubstr("schema version 1 needs migrating to 2")));
+              ThrowsMessage<std::runtime_error>(HasSubstr("schema version 1 needs migrating to 3")));
 
   ReportStore store(db());
   EXPECT_EQ(store.schema_version(), kSchemaVersion);
@@ -79,6 +79,80 @@ TEST_F(StoreTest, OlderSchemaIsMigratedKeepingItsData) {
   store.save_plan({"m0", "drone-1", 1, {{"rows", {1}}}});  // the table version 2 added
   EXPECT_EQ(store.latest_plans("m0").size(), 1u);
   EXPECT_EQ(ReportStore(db(), OpenMode::read_only).schema_version(), kSchemaVersion);
+}
+
+TEST_F(StoreTest, AVersion2FileGainsThePendingSightingsAndKeepsItsReportsAndPlans) {
+  // The file a version-2 sunfleet left mid-mission: a report with its sighting and a plan.
+  std::string sql;
+  for (const Migration& m : migrations()) {
+    if (m.version <= 2) sql += m.sql;
+  }
+  raw_sql(db(), sql + R"sql(
+INSERT INTO schema_version VALUES (1, 'v1', 0), (2, 'v2', 0);
+INSERT INTO missions (mission_id, name, field_name, state) VALUES ('m2', 'old', 'demo', 'running');
+INSERT INTO reports (report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, u_m, v_m, confidence,
+                     observations, first_seen_s, last_seen_s, first_vehicle)
+  VALUES ('m2/R01-P01/CRACK/1', 'm2', 'CRACK', 1, 1, 1, 2, 3, 0.5, 1, 0.9, 1, 10, 10, 'uav1');
+INSERT INTO observations VALUES ('m2/R01-P01/CRACK/1', 'uav1', 7, 10, 1, 2, 3, 0.9);
+INSERT INTO plans VALUES ('m2', 'uav1', 1, '{"lines": [0]}');
+)sql");
+  EXPECT_THAT([&] { ReportStore store(db(), OpenMode::read_only); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("schema version 2 needs migrating to 3")));
+
+  ReportStore store(db());
+  EXPECT_EQ(store.schema_version(), 3);
+  ASSERT_EQ(store.reports("m2").size(), 1u);
+  EXPECT_EQ(store.observations("m2/R01-P01/CRACK/1").size(), 1u);
+  EXPECT_EQ(store.latest_plans("m2").size(), 1u);
+  EXPECT_TRUE(store.pending_sightings("m2").empty());
+  const PendingSighting pending{.report_id = "m2/R01-P02/BIRD/1",
+                                .mission_id = "m2",
+                                .anomaly_class = AnomalyClass::bird,
+                                .panel = {1, 2},
+                                .vehicle_id = "uav1",
+                                .frame_seq = 8,
+                                .stamp_s = 11.0,
+                                .position = {2.0, 2.0, 3.0},
+                                .panel_uv = {0.4, 1.2},
+                                .extent_m = 0.1,
+                                .confidence = 0.7};
+  store.add_pending_sightings(std::span(&pending, 1));  // the table version 3 added
+  const auto back = store.pending_sightings("m2");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].report_id, pending.report_id);
+  EXPECT_EQ(back[0].anomaly_class, AnomalyClass::bird);
+  EXPECT_EQ(back[0].panel, pending.panel);
+  EXPECT_EQ(back[0].frame_seq, 8u);
+  EXPECT_EQ(back[0].panel_uv, pending.panel_uv);
+  EXPECT_EQ(back[0].position, pending.position);
+  EXPECT_DOUBLE_EQ(back[0].extent_m, 0.1);
+  EXPECT_THROW(store.add_pending_sightings(std::span(&pending, 1)), std::runtime_error) << "stored twice";
+  const std::vector<std::string> settled{pending.report_id};
+  store.remove_pending_sightings(settled);
+  EXPECT_TRUE(store.pending_sightings("m2").empty());
+  EXPECT_EQ(ReportStore(db(), OpenMode::read_only).schema_version(), kSchemaVersion);
+}
+
+TEST_F(StoreTest, APendingSightingWithAnUnknownMissionOrABadValueIsRefused) {
+  ReportStore store(db());
+  PendingSighting s{.report_id = "nowhere/R01-P01/CRACK/1",
+                    .mission_id = "nowhere",
+                    .anomaly_class = AnomalyClass::crack,
+                    .panel = {1, 1},
+                    .vehicle_id = "uav1",
+                    .frame_seq = 1,
+                    .stamp_s = 1.0,
+                    .position = {0.0, 0.0, 0.0},
+                    .panel_uv = {0.5, 1.0},
+                    .extent_m = 0.3,
+                    .confidence = 0.5};
+  EXPECT_THAT([&] { store.add_pending_sightings(std::span(&s, 1)); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("pending sighting of report 'nowhere/R01-P01/CRACK/1'")));
+  store.record_mission({.id = "nowhere", .name = "n", .field_name = "f"});
+  s.extent_m = -1.0;
+  EXPECT_THAT([&] { store.add_pending_sightings(std::span(&s, 1)); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("extent -1 m")));
+  EXPECT_TRUE(store.pending_sightings("nowhere").empty());
 }
 
 TEST_F(StoreTest, UnwritableFolderIsNamed) {

@@ -75,10 +75,12 @@ Inspector::Inspector(const field::Field& field, std::string mission_id, report_s
   }
   const auto stored = store_.reports(merger_.mission_id());
   for (const report_store::Report& r : stored) merger_.restore(r, store_.observations(r.id));
-  if (!stored.empty()) {
+  const auto pending = store_.pending_sightings(merger_.mission_id());
+  merger_.restore_pending(pending);
+  if (!stored.empty() || !pending.empty()) {
     log::get("inspection")
-        ->info("mission {}: took up {} stored reports from {}", merger_.mission_id(), stored.size(),
-               store_.path().string());
+        ->info("mission {}: took up {} stored reports and {} sightings not yet reported from {}",
+               merger_.mission_id(), stored.size(), pending.size(), store_.path().string());
   }
 }
 
@@ -116,12 +118,20 @@ std::vector<report_store::Report> Inspector::flush() {
   for (auto& s : changes.summaries) batch_.summaries.push_back(std::move(s));
   batch_.observations.insert(batch_.observations.end(), changes.observations.begin(), changes.observations.end());
   for (auto& r : changes.reports) batch_.changed.insert_or_assign(r.id, std::move(r));
-  if (batch_.vehicles.empty() && batch_.summaries.empty() && batch_.panels.empty()) return {};
+  batch_.unconfirmed.insert(batch_.unconfirmed.end(), changes.unconfirmed.begin(), changes.unconfirmed.end());
+  batch_.settled.insert(batch_.settled.end(), changes.settled.begin(), changes.settled.end());
+  if (batch_.vehicles.empty() && batch_.summaries.empty() && batch_.panels.empty() && batch_.unconfirmed.empty() &&
+      batch_.settled.empty()) {
+    return {};
+  }
 
   report_store::Transaction tx = store_.transaction();
   for (const auto& [id, seen] : batch_.vehicles) store_.record_vehicle(id, seen);
   for (const auto& s : batch_.summaries) store_.upsert_report(s);
   store_.add_observations(batch_.observations);
+  // Kept first and settled after: a batch kept from a failed flush may hold both for one report.
+  store_.add_pending_sightings(batch_.unconfirmed);
+  store_.remove_pending_sightings(batch_.settled);
   store_.mark_panels_seen(merger_.mission_id(), batch_.panels);
   tx.commit();
 

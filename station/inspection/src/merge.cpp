@@ -63,19 +63,63 @@ void ReportMerger::restore(const report_store::Report& report,
           .extent_m = 0.0,
           .confirmed = true,
           .frames = {},
-          .pending = {}};
+          .pending = {},
+          .unsaved = {},
+          .saved = false};
   for (const auto& o : observations) e.frames.emplace(o.vehicle_id, o.frame_seq);
+  reserve(report.id, report.panel, report.anomaly_class);
+  by_panel_[{report.panel, report.anomaly_class}].push_back(report.id);
+  entries_.emplace(report.id, std::move(e));
+}
+
+void ReportMerger::reserve(const std::string& id, field::PanelId panel, field::AnomalyClass c) {
   // An id of this scheme reserves its number; any other id (another station's) reserves none.
-  const std::string p = prefix(report.panel, report.anomaly_class);
-  if (report.id.starts_with(p)) {
-    const std::string tail = report.id.substr(p.size());
+  const std::string p = prefix(panel, c);
+  if (id.starts_with(p)) {
+    const std::string tail = id.substr(p.size());
     if (!tail.empty() && tail.find_first_not_of("0123456789") == std::string::npos && tail.size() < 9) {
       int& last = last_number_[p];
       last = std::max(last, std::stoi(tail));
     }
   }
-  by_panel_[{report.panel, report.anomaly_class}].push_back(report.id);
-  entries_.emplace(report.id, std::move(e));
+}
+
+void ReportMerger::restore_pending(std::span<const report_store::PendingSighting> sightings) {
+  for (const report_store::PendingSighting& p : sightings) {
+    if (p.mission_id != mission_id_) {
+      throw std::invalid_argument("report merger of mission " + mission_id_ + ": pending sighting of report " +
+                                  p.report_id + " belongs to mission " + p.mission_id);
+    }
+    const Sighting s{.vehicle_id = p.vehicle_id,
+                     .frame_seq = p.frame_seq,
+                     .stamp_s = p.stamp_s,
+                     .anomaly_class = p.anomaly_class,
+                     .panel = p.panel,
+                     .uv = p.panel_uv,
+                     .position = p.position,
+                     .extent_m = p.extent_m,
+                     .confidence = p.confidence};
+    const auto it = entries_.find(p.report_id);
+    Entry* e = it == entries_.end() ? nullptr : &it->second;
+    if (!e) {
+      reserve(p.report_id, p.panel, p.anomaly_class);
+      e = &create(p.report_id, s);
+    } else if (e->confirmed) {
+      throw std::invalid_argument("report merger: pending sighting of report " + p.report_id +
+                                  ", which is confirmed");
+    } else if (e->report.panel != p.panel || e->report.anomaly_class != p.anomaly_class) {
+      throw std::invalid_argument("report merger: pending sightings of report " + p.report_id +
+                                  " on different panels or of different classes");
+    }
+    if (e->frames.contains({s.vehicle_id, s.frame_seq})) continue;
+    accumulate(*e, s);
+    e->unsaved.clear();
+    e->saved = true;
+  }
+  // Their thumbnails were not kept: the next sighting of each cuts one.
+  for (auto& [id, e] : entries_) {
+    if (!e.confirmed) e.best_confidence = 0.0;
+  }
 }
 
 double ReportMerger::gate(double extent_a, double extent_b) const {
@@ -109,37 +153,47 @@ Merged ReportMerger::add(const Sighting& s) {
   if (e && e->frames.contains({s.vehicle_id, s.frame_seq})) return {.report_id = e->report.id, .repeated = true};
   if (!e) {
     const std::string id = next_id(s.panel, s.anomaly_class);
-    by_panel_[{s.panel, s.anomaly_class}].push_back(id);
-    e = &entries_[id];
-    e->report = {.id = id,
-                 .mission_id = mission_id_,
-                 .anomaly_class = s.anomaly_class,
-                 .panel = s.panel,
-                 .position = s.position,
-                 .panel_uv = s.uv,
-                 .confidence = 0.0,
-                 .observations = 0,
-                 .first_seen_s = s.stamp_s,
-                 .last_seen_s = s.stamp_s,
-                 .first_vehicle = s.vehicle_id,
-                 .thumbnail = std::nullopt};
+    e = &create(id, s);
   }
-  report_store::Report& r = e->report;
-  e->frames.emplace(s.vehicle_id, s.frame_seq);
-  e->position_sum += s.position;
-  e->uv_sum += s.uv;
+  const bool best = accumulate(*e, s);
+  return {.report_id = e->report.id, .best = best, .repeated = false};
+}
+
+ReportMerger::Entry& ReportMerger::create(const std::string& id, const Sighting& s) {
+  by_panel_[{s.panel, s.anomaly_class}].push_back(id);
+  Entry& e = entries_[id];
+  e.report = {.id = id,
+              .mission_id = mission_id_,
+              .anomaly_class = s.anomaly_class,
+              .panel = s.panel,
+              .position = s.position,
+              .panel_uv = s.uv,
+              .confidence = 0.0,
+              .observations = 0,
+              .first_seen_s = s.stamp_s,
+              .last_seen_s = s.stamp_s,
+              .first_vehicle = s.vehicle_id,
+              .thumbnail = std::nullopt};
+  return e;
+}
+
+bool ReportMerger::accumulate(Entry& e, const Sighting& s) {
+  report_store::Report& r = e.report;
+  e.frames.emplace(s.vehicle_id, s.frame_seq);
+  e.position_sum += s.position;
+  e.uv_sum += s.uv;
   ++r.observations;
-  r.position = e->position_sum / r.observations;
-  r.panel_uv = e->uv_sum / r.observations;
+  r.position = e.position_sum / r.observations;
+  r.panel_uv = e.uv_sum / r.observations;
   r.confidence = combined(r.confidence, s.confidence);
   if (s.stamp_s < r.first_seen_s) {
     r.first_seen_s = s.stamp_s;
     r.first_vehicle = s.vehicle_id;
   }
   r.last_seen_s = std::max(r.last_seen_s, s.stamp_s);
-  e->extent_m = std::max(e->extent_m, s.extent_m);
+  e.extent_m = std::max(e.extent_m, s.extent_m);
 
-  Pending& p = e->pending;
+  Pending& p = e.pending;
   if (p.count == 0 || s.stamp_s < p.first_s) {
     p.first_s = s.stamp_s;
     p.first_vehicle = s.vehicle_id;
@@ -154,10 +208,23 @@ Merged ReportMerger::add(const Sighting& s) {
                             .stamp_s = s.stamp_s,
                             .position = s.position,
                             .confidence = s.confidence});
+  if (!e.confirmed) {
+    e.unsaved.push_back({.report_id = r.id,
+                         .mission_id = mission_id_,
+                         .anomaly_class = s.anomaly_class,
+                         .panel = s.panel,
+                         .vehicle_id = s.vehicle_id,
+                         .frame_seq = s.frame_seq,
+                         .stamp_s = s.stamp_s,
+                         .position = s.position,
+                         .panel_uv = s.uv,
+                         .extent_m = s.extent_m,
+                         .confidence = s.confidence});
+  }
 
-  const bool best = s.confidence > e->best_confidence;
-  if (best) e->best_confidence = s.confidence;
-  return {.report_id = r.id, .best = best, .repeated = false};
+  const bool best = s.confidence > e.best_confidence;
+  if (best) e.best_confidence = s.confidence;
+  return best;
 }
 
 void ReportMerger::set_thumbnail(std::string_view report_id, report_store::Thumbnail thumbnail) {
@@ -188,7 +255,16 @@ Changes ReportMerger::take_changes() {
   Changes changes;
   for (auto& [id, e] : entries_) {
     Pending& p = e.pending;
-    if (!e.confirmed || p.count == 0) continue;
+    if (!e.confirmed) {
+      changes.unconfirmed.insert(changes.unconfirmed.end(), e.unsaved.begin(), e.unsaved.end());
+      e.saved = e.saved || !e.unsaved.empty();
+      e.unsaved.clear();
+      continue;
+    }
+    e.unsaved.clear();
+    if (e.saved) changes.settled.push_back(id);
+    e.saved = false;
+    if (p.count == 0) continue;
     report_store::Report summary = e.report;
     summary.position = p.position_sum / p.count;
     summary.panel_uv = p.uv_sum / p.count;

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 namespace sunfleet::mission {
 
 namespace {
@@ -140,6 +142,7 @@ void Mission::assign(Drone& d, Assignment a) {
   d.assignment = std::move(a);
   d.saved = false;
   d.commanded_home = false;
+  d.waiting_charge = false;
   d.takeoff_sent.reset();
   d.resume_sent.reset();
   d.stage = DroneStage::dispatching;
@@ -190,8 +193,14 @@ void Mission::restore(std::span<const report_store::VehiclePlan> plans) {
   }
 }
 
-void Mission::panels_seen(std::span<const report_store::PanelSeen> seen) {
-  for (const report_store::PanelSeen& p : seen) seen_.insert(p.panel);
+void Mission::panels_seen(std::span<const report_store::PanelSeen> seen,
+                          std::span<const report_store::PendingSighting> pending) {
+  std::set<field::PanelId> doubtful;
+  for (const report_store::PendingSighting& s : pending) doubtful.insert(s.panel);
+  for (const report_store::PanelSeen& p : seen) {
+    if (doubtful.contains(p.panel) && p.times_seen < config_.min_observations) continue;
+    seen_.insert(p.panel);
+  }
 }
 
 bool Mission::covered(std::size_t line) const {
@@ -293,7 +302,15 @@ void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& o
   if (d.stage == DroneStage::loaded) {
     if (ours && !on_ground(t.state)) {
       d.stage = DroneStage::flying;
+    } else if (on_ground(t.state) && !charged_for(a, t.battery_percent)) {
+      // A later sortie is sent on landing; the vehicle swaps its pack on the home pad.
+      if (!d.waiting_charge) {
+        out.notes.push_back(fmt::format("{} waits on its pad for a fresh pack: {:.0f} % charge, the sortie needs {:.0f} %",
+                                        d.spec.id, t.battery_percent, needed_percent(a)));
+      }
+      d.waiting_charge = true;
     } else if (on_ground(t.state) && (!d.takeoff_sent || now - *d.takeoff_sent > std::chrono::seconds(3))) {
+      d.waiting_charge = false;
       d.takeoff_sent = now;
       out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::takeoff, .why = "plan " + a.plan_id + " loaded"});
       return;
@@ -353,6 +370,15 @@ void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& o
       d.stage = DroneStage::done;
     }
   }
+}
+
+double Mission::needed_percent(const Assignment& a) const {
+  if (a.sorties.empty()) return 0.0;
+  return 100.0 * a.sorties.front().energy_wh / config_.model.capacity_wh + config_.model.reserve_percent;
+}
+
+bool Mission::charged_for(const Assignment& a, double charge_percent) const {
+  return charge_percent >= std::min(needed_percent(a), 100.0);
 }
 
 bool Mission::available(const Drone& d, const VehicleStatus* v) const {

@@ -130,7 +130,8 @@ void MissionRunner::step() {
   if (now >= next_coverage_) {
     next_coverage_ = now + config_.coverage_period;
     try {
-      mission_.panels_seen(store_.panels_seen(mission_.config().mission_id));
+      const std::string& id = mission_.config().mission_id;
+      mission_.panels_seen(store_.panels_seen(id), store_.pending_sightings(id));
     } catch (const std::exception& e) {
       log->warn("coverage could not be read: {}", e.what());
     }

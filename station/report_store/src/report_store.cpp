@@ -77,6 +77,19 @@ void check(const Observation& o) {
   require_unit(o.confidence, what, "confidence");
 }
 
+void check(const PendingSighting& s) {
+  const std::string what =
+      fmt::format("pending sighting of report '{}' by '{}' in frame {}", s.report_id, s.vehicle_id, s.frame_seq);
+  require(!s.report_id.empty() && !s.mission_id.empty() && !s.vehicle_id.empty(), what,
+          "empty report, mission or vehicle id");
+  require_panel(s.panel, what);
+  require(std::isfinite(s.stamp_s), what, "capture time is not finite");
+  require_finite(s.position, what);
+  require(s.panel_uv.allFinite(), what, "panel position is not finite");
+  require(s.extent_m >= 0.0 && std::isfinite(s.extent_m), what, fmt::format("extent {} m must be ≥ 0", s.extent_m));
+  require_unit(s.confidence, what, "confidence");
+}
+
 void check(const PanelSighting& s, std::string_view mission_id) {
   const std::string what = fmt::format("sighting of panel {} in mission '{}'", field::to_string(s.panel), mission_id);
   require(!mission_id.empty(), what, "empty mission id");
@@ -456,6 +469,74 @@ std::vector<Observation> ReportStore::observations(std::string_view report_id) c
                    .stamp_s = q.real(3),
                    .position = {q.real(4), q.real(5), q.real(6)},
                    .confidence = q.real(7)});
+  return out;
+}
+
+void ReportStore::add_pending_sightings(std::span<const PendingSighting> sightings) {
+  for (const auto& s : sightings) check(s);
+  auto write = atomic();
+  for (const auto& s : sightings) {
+    connection_
+        ->query(R"sql(
+INSERT INTO pending_sightings (report_id, mission_id, class, panel_row, panel_index, vehicle_id, frame_seq,
+                               stamp_s, x_m, y_m, z_m, u_m, v_m, extent_m, confidence)
+VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)
+)sql",
+                fmt::format("add the pending sighting of report '{}' by '{}' in frame {}", s.report_id, s.vehicle_id,
+                            s.frame_seq))
+        .bind(1, s.report_id)
+        .bind(2, s.mission_id)
+        .bind(3, field::to_string(s.anomaly_class))
+        .bind(4, s.panel.row)
+        .bind(5, s.panel.index)
+        .bind(6, s.vehicle_id)
+        .bind(7, static_cast<std::int64_t>(s.frame_seq))
+        .bind(8, s.stamp_s)
+        .bind(9, s.position.x())
+        .bind(10, s.position.y())
+        .bind(11, s.position.z())
+        .bind(12, s.panel_uv.x())
+        .bind(13, s.panel_uv.y())
+        .bind(14, s.extent_m)
+        .bind(15, s.confidence)
+        .run();
+  }
+  write.commit();
+}
+
+void ReportStore::remove_pending_sightings(std::span<const std::string> report_ids) {
+  auto write = atomic();
+  for (const auto& id : report_ids) {
+    connection_
+        ->query("DELETE FROM pending_sightings WHERE report_id = ?1",
+                fmt::format("remove the pending sightings of report '{}'", id))
+        .bind(1, id)
+        .run();
+  }
+  write.commit();
+}
+
+std::vector<PendingSighting> ReportStore::pending_sightings(std::string_view mission_id) const {
+  auto q = connection_->query(R"sql(
+SELECT report_id, class, panel_row, panel_index, vehicle_id, frame_seq, stamp_s, x_m, y_m, z_m, u_m, v_m,
+       extent_m, confidence
+FROM pending_sightings WHERE mission_id = ?1 ORDER BY report_id, stamp_s, vehicle_id, frame_seq
+)sql",
+                              fmt::format("read the pending sightings of mission '{}'", mission_id));
+  q.bind(1, mission_id);
+  std::vector<PendingSighting> out;
+  while (q.step())
+    out.push_back({.report_id = q.text(0),
+                   .mission_id = std::string(mission_id),
+                   .anomaly_class = parse_class(q.text(1), path()),
+                   .panel = {static_cast<int>(q.integer(2)), static_cast<int>(q.integer(3))},
+                   .vehicle_id = q.text(4),
+                   .frame_seq = static_cast<std::uint64_t>(q.integer(5)),
+                   .stamp_s = q.real(6),
+                   .position = {q.real(7), q.real(8), q.real(9)},
+                   .panel_uv = {q.real(10), q.real(11)},
+                   .extent_m = q.real(12),
+                   .confidence = q.real(13)});
   return out;
 }
 

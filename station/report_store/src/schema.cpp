@@ -81,9 +81,35 @@ CREATE TABLE plans (
 ) WITHOUT ROWID;
 )sql";
 
+// Sightings of anomalies seen too few times to be reported yet, with the unconfirmed report each
+// belongs to, so that a station restarted mid-mission still counts them: their panels count as
+// seen, and nothing flies over them again.
+constexpr std::string_view kPendingSightings = R"sql(
+CREATE TABLE pending_sightings (
+  report_id   TEXT NOT NULL,
+  mission_id  TEXT NOT NULL REFERENCES missions (mission_id),
+  class       TEXT NOT NULL CHECK (class IN ('SOILING', 'CRACK', 'BIRD', 'HOT_SPOT', 'OTHER')),
+  panel_row   INTEGER NOT NULL,
+  panel_index INTEGER NOT NULL,
+  vehicle_id  TEXT NOT NULL,
+  frame_seq   INTEGER NOT NULL,
+  stamp_s     REAL NOT NULL,
+  x_m         REAL NOT NULL,
+  y_m         REAL NOT NULL,
+  z_m         REAL NOT NULL,
+  u_m         REAL NOT NULL,
+  v_m         REAL NOT NULL,
+  extent_m    REAL NOT NULL CHECK (extent_m >= 0),
+  confidence  REAL NOT NULL CHECK (confidence BETWEEN 0 AND 1),
+  PRIMARY KEY (report_id, vehicle_id, frame_seq)
+) WITHOUT ROWID;
+CREATE INDEX pending_sightings_by_mission ON pending_sightings (mission_id);
+)sql";
+
 constexpr std::array kMigrations{
     Migration{1, "missions, vehicles, reports, observations, panels seen", kReports},
     Migration{2, "mission plans per vehicle, for a station restart", kPlans},
+    Migration{3, "sightings of anomalies not yet reported, for a station restart", kPendingSightings},
 };
 static_assert(kMigrations.back().version == kSchemaVersion);
 

@@ -52,8 +52,8 @@ struct FrameOutcome {
 class Inspector {
  public:
   /// Inspects for mission `mission_id` of `field` into `store` (kept by reference). Records the
-  /// mission (running, started now) when the store does not have it, and takes up the reports the
-  /// store already has for it. Throws std::invalid_argument for a field FieldIndex refuses or a bad
+  /// mission (running, started now) when the store does not have it, and takes up the reports and
+  /// the sightings not yet reported that the store already has for it. Throws std::invalid_argument for a field FieldIndex refuses or a bad
   /// config, what the store throws when it cannot be read.
   Inspector(const field::Field& field, std::string mission_id, report_store::ReportStore& store,
             InspectorConfig config = {});
@@ -63,7 +63,8 @@ class Inspector {
   FrameOutcome ingest(const Frame& frame);
 
   /// Writes what the frames since the last successful flush found, in one transaction: the
-  /// vehicles heard, report summaries, their sightings and the panels covered. Returns the reports
+  /// vehicles heard, report summaries, their sightings, the sightings of reports not confirmed
+  /// yet and the panels covered. Returns the reports
   /// it changed, as they now stand. When the store refuses, throws what it throws and keeps the
   /// batch for the next flush: nothing is lost.
   std::vector<report_store::Report> flush();
@@ -87,6 +88,8 @@ class Inspector {
     std::vector<report_store::Report> summaries;
     std::vector<report_store::Observation> observations;
     std::vector<report_store::PanelSighting> panels;
+    std::vector<report_store::PendingSighting> unconfirmed;
+    std::vector<std::string> settled;
     std::map<std::string, report_store::Report> changed;  ///< by id
   } batch_;
 };

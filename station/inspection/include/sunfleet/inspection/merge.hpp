@@ -17,6 +17,9 @@
 // Report ids are "<mission>/<panel>/<CLASS>/<n>", n counting from 1 per mission, panel and class.
 // Reports restored from a store keep their ids and their sightings' frames, so a station restarted
 // mid-mission merges into them, numbers new ones after them and never counts a frame twice.
+// Sightings of reports not confirmed yet are handed out too (Changes::unconfirmed), to be stored
+// with the panels their frames covered: a station restarted mid-mission takes them up again
+// (restore_pending), since nothing flies over those panels a second time.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -79,7 +82,12 @@ struct Changes {
   std::vector<report_store::Observation> observations;
   /// The same reports as they stand now, everything merged.
   std::vector<report_store::Report> reports;
-  bool empty() const { return summaries.empty(); }
+  /// New sightings of reports not confirmed yet, to keep until they are.
+  std::vector<report_store::PendingSighting> unconfirmed;
+  /// Reports confirmed now whose sightings were handed out in `unconfirmed` before: those are
+  /// in `observations` now and need not be kept apart any more.
+  std::vector<std::string> settled;
+  bool empty() const { return summaries.empty() && unconfirmed.empty() && settled.empty(); }
 };
 
 class ReportMerger {
@@ -92,6 +100,12 @@ class ReportMerger {
   /// (ReportStore::observations), as confirmed. Throws std::invalid_argument for a report of
   /// another mission or an id already known.
   void restore(const report_store::Report& report, std::span<const report_store::Observation> observations);
+
+  /// Takes the stored sightings of the mission's unconfirmed reports
+  /// (ReportStore::pending_sightings) after the confirmed reports were restored: each report
+  /// keeps its id and goes on counting from them. They are not handed out as unconfirmed again.
+  /// Throws std::invalid_argument for a sighting of another mission or of a confirmed report.
+  void restore_pending(std::span<const report_store::PendingSighting> sightings);
 
   Merged add(const Sighting& sighting);
   /// The thumbnail of a report, cut from the sighting add() called best.
@@ -127,9 +141,18 @@ class ReportMerger {
     bool confirmed = false;
     std::set<FrameKey> frames;
     Pending pending;
+    /// Sightings of the unconfirmed report not yet handed out in Changes::unconfirmed.
+    std::vector<report_store::PendingSighting> unsaved;
+    bool saved = false;  ///< some of its sightings were handed out as unconfirmed
   };
 
   Entry* nearest(const Sighting& s);
+  /// A new unconfirmed report `id` at the sighting.
+  Entry& create(const std::string& id, const Sighting& s);
+  /// Merges the sighting into the report; true when it is the most confident so far.
+  bool accumulate(Entry& e, const Sighting& s);
+  /// Numbers after `id` for new reports of its panel and class, when it is of this scheme.
+  void reserve(const std::string& id, field::PanelId panel, field::AnomalyClass c);
   double gate(double extent_a, double extent_b) const;
   /// Seen often enough, and not mostly as another class: see the file comment.
   bool confirmable(const Entry& e) const;

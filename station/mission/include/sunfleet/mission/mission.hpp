@@ -48,6 +48,8 @@ struct MissionConfig {
   std::chrono::milliseconds settle{2000};
   /// Times a line is handed out before its missing panels are given up.
   int max_attempts = 3;
+  /// Frames that must see an anomaly before it is reported (inspection::MergeConfig).
+  int min_observations = 3;
 };
 
 /// One drone's share: the sortie it flies now under `plan_id`, and those after it.
@@ -115,7 +117,7 @@ enum class DroneStage {
   unassigned,  ///< no work handed to it (yet)
   dispatching,  ///< its plan is being sent
   restored,     ///< a restarted station's plan: the vehicle's telemetry will say whether it flies it
-  loaded,       ///< plan accepted on the ground: takeoff commanded
+  loaded,       ///< plan accepted on the ground: takeoff commanded once its pack holds the sortie
   flying,
   landing,  ///< its sortie is flown, land commanded
   done,     ///< landed with nothing left to fly
@@ -163,8 +165,13 @@ class Mission {
   /// read_assignment() refuses or a vehicle not in the mission.
   void restore(std::span<const report_store::VehiclePlan> plans);
 
-  /// The coverage as the store has it (every panel seen so far).
-  void panels_seen(std::span<const report_store::PanelSeen> seen);
+  /// The coverage as the store has it (every panel seen so far), and the sightings of anomalies
+  /// not yet seen often enough to be reported (ReportStore::pending_sightings). A panel holding
+  /// such a sighting counts as seen only once min_observations frames covered it: with fewer,
+  /// frames were lost on the way (a station restarted) and the panel is flown again to decide
+  /// the anomaly. A panel once counted stays counted.
+  void panels_seen(std::span<const report_store::PanelSeen> seen,
+                   std::span<const report_store::PendingSighting> pending = {});
   /// The answer to a dispatch the shell made.
   void dispatched(const station::DispatchResult& result, TimePoint now);
   /// The fleet now: follows each drone through its sortie, notices drones lost or leaving and
@@ -201,6 +208,7 @@ class Mission {
     std::optional<Assignment> assignment;
     bool saved = false;             ///< its assignment's version is in the store
     bool commanded_home = false;    ///< land / return home was ours
+    bool waiting_charge = false;    ///< loaded, on the pad until its pack holds the sortie
     std::optional<TimePoint> resume_sent{};
     std::optional<TimePoint> takeoff_sent{};
   };
@@ -220,6 +228,9 @@ class Mission {
   bool covered(std::size_t line) const;
   /// Whether the drone can take work now: online, charged, on the ground or flying its plan.
   bool available(const Drone& d, const station::VehicleStatus* v) const;
+  /// The charge the first sortie of `a` needs at takeoff, %: its energy and the model's reserve.
+  double needed_percent(const Assignment& a) const;
+  bool charged_for(const Assignment& a, double charge_percent) const;
   double time_left_s(const Drone& d, const station::VehicleStatus* v) const;
   /// Index of the waypoint ending `line` in sorties[0] of `a`; npos when not there.
   static std::size_t end_waypoint(const Assignment& a, std::size_t line);

@@ -100,6 +100,22 @@ struct Observation {
   double confidence = 0.0;                             ///< 0..1
 };
 
+/// A sighting of an anomaly seen too few times to be reported yet: kept in the store so that a
+/// restarted station goes on counting it.
+struct PendingSighting {
+  std::string report_id;  ///< of the unconfirmed report it belongs to
+  std::string mission_id;
+  AnomalyClass anomaly_class = AnomalyClass::other;
+  PanelId panel;
+  std::string vehicle_id;
+  std::uint64_t frame_seq = 0;
+  double stamp_s = 0.0;                                ///< capture sim time, s
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< field frame, m
+  Eigen::Vector2d panel_uv = Eigen::Vector2d::Zero();  ///< on the panel, m
+  double extent_m = 0.0;                               ///< longest side on the panel, m
+  double confidence = 0.0;                             ///< 0..1
+};
+
 /// A camera frame covered a panel.
 struct PanelSighting {
   PanelId panel;
@@ -214,6 +230,14 @@ class ReportStore {
   void add_observations(std::span<const Observation> observations);
   /// By capture time.
   std::vector<Observation> observations(std::string_view report_id) const;
+
+  /// Stores sightings of reports not yet confirmed, all or none; one already stored (same
+  /// report, vehicle and frame) is refused. Their mission must be recorded.
+  void add_pending_sightings(std::span<const PendingSighting> sightings);
+  /// Drops the pending sightings of these reports (confirmed: their sightings are observations now).
+  void remove_pending_sightings(std::span<const std::string> report_ids);
+  /// A mission's pending sightings, by report id then capture time.
+  std::vector<PendingSighting> pending_sightings(std::string_view mission_id) const;
 
   /// Counts frames covering panels of the mission, all or none.
   void mark_panels_seen(std::string_view mission_id, std::span<const PanelSighting> sightings);

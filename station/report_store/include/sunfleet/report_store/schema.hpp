@@ -19,6 +19,6 @@ struct Migration {
 std::span<const Migration> migrations();
 
 /// The schema this build reads and writes.
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 }  // namespace sunfleet::report_store
