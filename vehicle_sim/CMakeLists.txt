@@ -24,4 +24,4 @@ add_dependencies(sunfleet_vehicle camera_data)
 
 # One drone as one process: VehicleSim behind the DDS topics.
 sunfleet_program(sunfleet-vehicle SOURCES vehicle_main.cpp
-  DEPS sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log CLI11::CLI11)
+  DEPS sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log sunfleet::process CLI11::CLI11)

@@ -37,6 +37,7 @@
 #include "sunfleet/flight/gains.hpp"
 #include "sunfleet/flight/params.hpp"
 #include "sunfleet/log/log.hpp"
+#include "sunfleet/process/stop_signal.hpp"
 #include "sunfleet/log/share.hpp"
 #include "sunfleet/renderer/renderer.hpp"
 #include "sunfleet/vehicle/camera_config.hpp"
@@ -53,13 +54,6 @@ namespace camera = sunfleet::camera;
 namespace field = sunfleet::field;
 namespace renderer = sunfleet::renderer;
 using Clock = std::chrono::steady_clock;
-
-/// Set by SIGINT / SIGTERM. A signal handler can only reach a global, and only a lock-free
-/// atomic is safe to touch from it.
-std::atomic<bool> stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void request_stop(int) { stop_requested.store(true); }
 
 /// Most steps one loop iteration runs before it looks at its inbox again; also how far (in
 /// steps) the sim may lag the wall clock before it stops trying to catch up.
@@ -441,7 +435,7 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
   vh::FlightState state = sim.status().state;
   int swaps = sim.battery_swaps();
 
-  while (!stop_requested.load()) {
+  while (!sunfleet::process::stop_requested()) {
     const auto wake = Clock::now();
     for (const auto& item : inbox.take()) handle(item);
     if (plan_writers.load() + command_writers.load() > 0) sim.heard_station();
@@ -564,12 +558,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  for (const int signal : {SIGINT, SIGTERM}) {
-    struct sigaction action {};
-    action.sa_handler = request_stop;
-    sigemptyset(&action.sa_mask);
-    sigaction(signal, &action, nullptr);
-  }
+  sunfleet::process::catch_stop_signals();
   try {
     run(o, std::move(*sim), std::move(*camera_setup), *log);
   } catch (const std::invalid_argument& e) {

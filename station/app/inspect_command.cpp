@@ -18,6 +18,8 @@
 #include "sunfleet/inspection/inspection_node.hpp"
 #include "sunfleet/inspection/score.hpp"
 #include "sunfleet/report_store/report_store.hpp"
+#include <sunfleet/process/stop_signal.hpp>
+#include "cli.hpp"
 
 namespace sunfleet::station_app {
 
@@ -26,21 +28,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace rs = report_store;
 using nlohmann::json;
-
-/// Set by SIGINT / SIGTERM; a handler may only touch a lock-free atomic.
-std::atomic<bool> interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void on_stop_signal(int) { interrupted = true; }
-
-void install_stop_handlers() {
-  for (const int signal : {SIGINT, SIGTERM}) {
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(signal, &action, nullptr);
-  }
-}
 
 json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
@@ -93,13 +80,13 @@ int inspect(const InspectCommands& c, int domain, bool as_json) {
               if (printed.insert(r.id).second) print_report(r, as_json);
             }
           }};
-  install_stop_handlers();
+  process::catch_stop_signals();
   inspection::InspectionNode node(std::move(config));
   const auto end = c.duration_s ? std::chrono::steady_clock::now() +
                                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                           std::chrono::duration<double>(*c.duration_s))
                                 : std::chrono::steady_clock::time_point::max();
-  while (!interrupted && std::chrono::steady_clock::now() < end) {
+  while (!process::stop_requested() && std::chrono::steady_clock::now() < end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   node.stop();
@@ -108,7 +95,7 @@ int inspect(const InspectCommands& c, int domain, bool as_json) {
       inspection::mission_coverage(rs::ReportStore(c.store_file, rs::OpenMode::read_only), c.mission, field);
   if (as_json) {
     std::cout << json{{"type", "result"},
-                      {"outcome", interrupted ? "interrupted" : "done"},
+                      {"outcome", process::stop_requested() ? "interrupted" : "done"},
                       {"mission", c.mission},
                       {"frames_received", s.received},
                       {"frames_inspected", s.used},
@@ -125,20 +112,13 @@ int inspect(const InspectCommands& c, int domain, bool as_json) {
     std::cout << fmt::format(
                      "{}: mission {}: {} frames received, {} inspected, {} skipped (undecodable), {} dropped "
                      "(inspection behind); {} detections, {} reports; {} of {} panels seen at {} m/px or finer",
-                     interrupted ? "interrupted" : "done", c.mission, s.received, s.used, s.skipped, s.dropped,
+                     process::stop_requested() ? "interrupted" : "done", c.mission, s.received, s.used, s.skipped, s.dropped,
                      s.detections, s.reports, coverage.seen.size(), coverage.panels, c.required_gsd_m)
               << std::endl;
   }
   return 0;
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::invalid_argument(file.string() + ": cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 /// The reports of one mission from a station database or a CSV export.
 std::vector<rs::Report> load_reports(const fs::path& file, const std::string& wanted_mission) {

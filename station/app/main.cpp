@@ -17,22 +17,14 @@
 #include "mission_command.hpp"
 #include "spawn_command.hpp"
 #include "output.hpp"
+#include "cli.hpp"
 
 namespace {
 
 using namespace sunfleet::station;
 using namespace std::chrono_literals;
 
-namespace exit_code {
-constexpr int ok = 0;
-constexpr int failure = 1;
-constexpr int usage = 2;
-constexpr int not_seen = 3;
-constexpr int rejected = 4;
-constexpr int no_answer = 5;
-constexpr int lost = 6;
-constexpr int timed_out = 7;
-}  // namespace exit_code
+namespace exit_code = sunfleet::station_app::exit_code;
 
 constexpr const char* exit_codes_help =
     "Exit codes:\n"

@@ -32,6 +32,8 @@
 #include <sunfleet/report_store/export.hpp>
 #include <sunfleet/report_store/report_store.hpp>
 #include <sunfleet/station/station_node.hpp>
+#include <sunfleet/process/stop_signal.hpp>
+#include "cli.hpp"
 
 namespace sunfleet::station_app {
 
@@ -43,16 +45,6 @@ namespace st = station;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-namespace exit_code {
-constexpr int complete = 0;
-constexpr int failure = 1;
-constexpr int usage = 2;
-constexpr int not_seen = 3;
-constexpr int timed_out = 7;
-constexpr int incomplete = 8;
-constexpr int interrupted = 9;
-}  // namespace exit_code
-
 constexpr const char* mission_exit_codes =
     "Exit codes:\n"
     "  0  every panel seen at the required resolution\n"
@@ -63,18 +55,6 @@ constexpr const char* mission_exit_codes =
     "  8  the mission ended with panels not seen (drones lost, lines given up)\n"
     "  9  interrupted (SIGINT/SIGTERM): every drone was sent home\n";
 
-/// Set by SIGINT / SIGTERM; a handler may only touch a lock-free atomic.
-std::atomic<bool> interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-extern "C" void on_interrupt(int) { interrupted = true; }
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::invalid_argument(file.string() + ": cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 /// The camera the vehicles fly (their camera file's resolution, field of view and mount).
 void read_camera(const fs::path& file, planner::SweepRequest& request) {
@@ -160,7 +140,7 @@ std::optional<std::vector<st::VehicleStatus>> wait_fleet(st::StationNode& node, 
       online.resize(ids.empty() ? count : ids.size());
       return online;
     }
-    if (interrupted || st::Clock::now() >= deadline) return std::nullopt;
+    if (process::stop_requested() || st::Clock::now() >= deadline) return std::nullopt;
     std::this_thread::sleep_for(50ms);
   }
 }
@@ -297,12 +277,7 @@ int MissionCommand::run() const {
                                   "': --resume to carry it on, or another --mission-id or --out");
     }
   }
-  for (const int signal : {SIGINT, SIGTERM}) {
-    struct sigaction action {};
-    action.sa_handler = on_interrupt;
-    sigemptyset(&action.sa_mask);
-    sigaction(signal, &action, nullptr);
-  }
+  process::catch_stop_signals();
 
   std::optional<launcher::Fleet> fleet;
   std::vector<std::string> ids;
@@ -335,7 +310,7 @@ int MissionCommand::run() const {
   if (!seen) {
     std::cerr << "sunfleet-station mission: not every drone was seen on domain " << domain << " within "
               << wait_fleet_s << " s\n";
-    return interrupted ? exit_code::interrupted : exit_code::not_seen;
+    return process::stop_requested() ? exit_code::interrupted : exit_code::not_seen;
   }
   if (!resume && !spawn) {
     for (const st::VehicleStatus& v : *seen) {
@@ -408,10 +383,10 @@ int MissionCommand::run() const {
   }
   const double sim_start = max_stamp(node.fleet().snapshot());
 
-  int code = exit_code::complete;
+  int code = exit_code::ok;
   auto next_report = st::Clock::now();
   while (!m.finished()) {
-    if (interrupted) {
+    if (process::stop_requested()) {
       runner.abort();
       code = exit_code::interrupted;
       break;
@@ -462,11 +437,11 @@ int MissionCommand::run() const {
   if (f.wgs84_origin) write_file(dir / "reports.geojson", rs::to_geojson(summary.reports, f).dump(2) + "\n");
   write_file(dir / "coverage.csv", coverage_csv(f, coverage));
   write_file(dir / "summary.html", rs::to_html(summary, f));
-  if (code == exit_code::complete && !coverage.complete()) code = exit_code::incomplete;
+  if (code == exit_code::ok && !coverage.complete()) code = exit_code::incomplete;
 
   std::string latencies;
   for (const double l : runner.replan_latencies_s()) latencies += (latencies.empty() ? "" : ", ") + fmt::format("{:.0f} ms", 1000.0 * l);
-  const std::string outcome = code == exit_code::complete      ? "complete"
+  const std::string outcome = code == exit_code::ok      ? "complete"
                               : code == exit_code::timed_out   ? "timed out"
                               : code == exit_code::interrupted ? "interrupted"
                                                                : "incomplete";

@@ -11,15 +11,12 @@
 #include <sunfleet/launcher/launcher.hpp>
 #include <sunfleet/log/log.hpp>
 #include <sunfleet/log/share.hpp>
+#include <sunfleet/process/stop_signal.hpp>
 
 namespace sunfleet::station_app {
 
 namespace {
 
-/// Set by SIGINT / SIGTERM; a signal handler may only touch a lock-free atomic.
-std::atomic<bool> stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-extern "C" void request_stop(int) { stop_requested.store(true); }
 
 }  // namespace
 
@@ -41,12 +38,7 @@ int SpawnCommand::run() const {
   const std::filesystem::path field_file =
       field.empty() ? sunfleet::log::share_file("default_field.json") : std::filesystem::path(field);
   const field::Field f = field::load_field(field_file);
-  for (const int signal : {SIGINT, SIGTERM}) {
-    struct sigaction action {};
-    action.sa_handler = request_stop;
-    sigemptyset(&action.sa_mask);
-    sigaction(signal, &action, nullptr);
-  }
+  process::catch_stop_signals();
   launcher::FleetSpec spec;
   spec.drones = static_cast<std::size_t>(drones);
   spec.domain = domain;
@@ -57,7 +49,7 @@ int SpawnCommand::run() const {
   for (const launcher::Vehicle& v : fleet.vehicles()) {
     std::cout << v.id << " home " << v.home.x() << "," << v.home.y() << " domain " << domain << std::endl;
   }
-  while (!stop_requested.load()) {
+  while (!process::stop_requested()) {
     for (const launcher::Exit& e : fleet.poll()) {
       log->warn("{} exited ({}); not restarted", e.id, e.status.describe());
       std::cout << e.id << " exited: " << e.status.describe() << std::endl;

@@ -28,7 +28,7 @@ target_compile_definitions(bench_planner PRIVATE SUNFLEET_SHARE_DIR="${SUNFLEET_
 # the empty map, and the GUI thread's event-loop latency against an idle window.
 if(SUNFLEET_GUI)
   add_executable(bench_gui bench_gui.cpp)
-  target_link_libraries(bench_gui PRIVATE sunfleet_warnings sunfleet::gui benchmark::benchmark)
+  target_link_libraries(bench_gui PRIVATE sunfleet_warnings sunfleet::gui sunfleet::log benchmark::benchmark)
 endif()
 
 # The synthetic camera and the detector, frames per second on one core, against a ray-per-pixel

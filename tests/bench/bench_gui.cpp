@@ -24,7 +24,9 @@
 #include <sunfleet/field/generate.hpp>
 #include <sunfleet/gui/fleet_poller.hpp>
 #include <sunfleet/gui/map_widget.hpp>
-#include <sunfleet/gui/sweep.hpp>
+#include <sunfleet/gui/mission_panel.hpp>
+#include <sunfleet/log/share.hpp>
+#include <sunfleet/planner/fleet.hpp>
 #include <sunfleet/station/fleet.hpp>
 
 namespace {
@@ -99,11 +101,14 @@ struct Scene {
     map.show();
     if (!loaded) return;
     map.set_field(big_field());
-    gui::MissionSettings settings;
-    settings.drones = kDrones;
+    // The station planner's plan for the fleet, every sortie drawn.
+    std::vector<planner::DroneSpec> drones;
+    const auto homes = planner::spread_homes(big_field(), kDrones);
+    for (int k = 0; k < kDrones; ++k) drones.push_back({.id = name("uav", 100 + k), .home = homes[static_cast<std::size_t>(k)]});
+    const auto request = gui::sweep_request(gui::MissionSettings{}, log::share_file("default_camera.json"));
     std::map<std::string, station::Plan> plans;
-    const auto planned = gui::plan_mission(big_field(), settings);
-    for (std::size_t k = 0; k < planned.size(); ++k) plans[name("uav", 100 + static_cast<long>(k))] = planned[k];
+    const auto planned = gui::sortie_plans(planner::plan_fleet(big_field(), request, drones, planner::VehicleModel{}));
+    for (std::size_t k = 0; k < planned.size(); ++k) plans[name("plan", static_cast<long>(k))] = planned[k];
     map.set_plans(plans);
     std::vector<report_store::Report> reports;
     const std::string mission("mission");

@@ -3,7 +3,8 @@
 find_package(Qt6 REQUIRED COMPONENTS Test)
 sunfleet_test(test_gui
   SOURCES gui_fixture.cpp test_models.cpp test_fleet_gui.cpp test_anomalies_gui.cpp test_window_gui.cpp
-  DEPS sunfleet::gui sunfleet::report_store sunfleet::field sunfleet::process Qt6::Test Qt6::Widgets
+  DEPS sunfleet::gui sunfleet::report_store sunfleet::field sunfleet::process sunfleet::log sunfleet::planner
+    sunfleet::mission sunfleet::launcher Qt6::Test Qt6::Widgets
     nlohmann_json::nlohmann_json
   TIMEOUT 90 LABELS gui)
 # The vehicles the GUI spawns are the sunfleet-vehicle next to the test in build/bin.

@@ -1,11 +1,20 @@
-// The GUI's pure parts: the bounded fleet history and the mission panel's row sweep.
+// The GUI's pure parts: the bounded fleet history and the mission panel's preview of the station
+// planner's fleet plan.
 #include <gtest/gtest.h>
 
 #include <sunfleet/field/generate.hpp>
 #include <sunfleet/field/polygon.hpp>
 #include <sunfleet/gui/fleet_history.hpp>
-#include <sunfleet/gui/launcher.hpp>
-#include <sunfleet/gui/sweep.hpp>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <sunfleet/gui/mission_panel.hpp>
+#include <sunfleet/launcher/launcher.hpp>
+#include <sunfleet/process/child.hpp>
+#include <sunfleet/test_support.hpp>
+#include <sunfleet/log/share.hpp>
+#include <sunfleet/planner/sweep.hpp>
 
 namespace sunfleet::gui {
 namespace {
@@ -33,66 +42,90 @@ TEST(FleetHistory, KeepsABoundedHistoryAndStartsAfreshWhenAVehicleRestarts) {
   EXPECT_THROW(FleetHistory({.max_samples = 2, .trail_samples = 3}), std::invalid_argument);
 }
 
-TEST(Sweep, EveryRowIsFlownInsideTheGeofenceSplitOverTheDrones) {
+TEST(FleetHistory, KeepsTheReferenceAndTheInputsForThePlots) {
+  FleetHistory h;
+  station::VehicleStatus v = status("a", 1.0, 2.0);
+  v.telemetry.reference_m = {2.5, 0.5, 1.5};
+  v.telemetry.inputs = {9.81, 0.01, -0.02, 0.003};
+  h.update({v});
+  ASSERT_EQ(h.samples("a").size(), 1u);
+  EXPECT_EQ(h.samples("a").front().reference_m, v.telemetry.reference_m);
+  EXPECT_EQ(h.samples("a").front().inputs, v.telemetry.inputs);
+}
+
+TEST(MissionPreview, EverySortieOfTheStationPlanIsDrawnInsideTheGeofence) {
   const field::Field f = field::generate(6, 10, 0, 1).field;
   MissionSettings s;
   s.drones = 3;
-  const auto plans = plan_mission(f, s);
-  ASSERT_EQ(plans.size(), 3u);
-  std::vector<int> rows_flown(f.rows.size(), 0);
-  std::vector<double> times;
+  const auto request = sweep_request(s, log::share_file("default_camera.json"));
+  EXPECT_EQ(request.camera.width, 640);
+  std::vector<planner::DroneSpec> drones;
+  const auto homes = planner::spread_homes(f, 3);
+  for (std::size_t i = 0; i < 3; ++i) drones.push_back({.id = "uav" + std::to_string(i + 1), .home = homes[i]});
+  const planner::FleetPlan plan = planner::plan_fleet(f, request, drones, mission::MissionConfig{}.model);
+  const auto plans = sortie_plans(plan);
+  std::size_t sorties = 0, waypoints = 0;
+  for (const auto& d : plan.drones) {
+    sorties += d.sorties.size();
+    for (const auto& so : d.sorties) waypoints += so.waypoints.size();
+  }
+  ASSERT_EQ(plans.size(), sorties);
+  std::size_t drawn = 0;
   for (const auto& p : plans) {
-    EXPECT_GT(p.capture_spacing_m, 0.0);
-    for (const auto& w : p.waypoints) {
-      EXPECT_TRUE(field::contains(f.geofence, w.position_m.head<2>())) << p.plan_id;
-      EXPECT_LE(w.position_m.z(), f.altitude_limits.max);
-      EXPECT_GT(w.position_m.z(), 2.0);
-    }
-    // A capture leg runs along a row: both its ends are over the row's line.
-    for (std::size_t i = 1; i < p.waypoints.size(); ++i) {
-      if (!p.waypoints[i].capture) continue;
-      for (std::size_t r = 0; r < f.rows.size(); ++r) {
-        const Eigen::Vector2d mid = (p.waypoints[i].position_m + p.waypoints[i - 1].position_m).head<2>() / 2.0;
-        if (field::contains(field::row_footprint(f.rows[r]), mid, 1.0)) ++rows_flown[r];
-      }
-    }
-    times.push_back(cost(p, f.home).flight_time_s);
+    drawn += p.waypoints.size();
+    EXPECT_GT(p.capture_spacing_m, 0.0) << p.plan_id;
+    for (const auto& w : p.waypoints) EXPECT_TRUE(field::contains(f.geofence, w.position_m.head<2>(), 0.01)) << p.plan_id;
   }
-  for (std::size_t r = 0; r < rows_flown.size(); ++r) EXPECT_GE(rows_flown[r], 1) << "row " << r + 1 << " not flown";
-  // Rows are split by sweep length; transit from home is not balanced (the station's planner does).
-  EXPECT_LT(*std::max_element(times.begin(), times.end()) / *std::min_element(times.begin(), times.end()), 1.8);
-  // Finer resolution: lower flight.
-  s.gsd_m_per_px = 0.01;
-  EXPECT_LT(plan_mission(f, s).front().waypoints.front().position_m.z(), plans.front().waypoints.front().position_m.z());
+  EXPECT_EQ(drawn, waypoints);
+  // Finer resolution: the planner flies lower.
+  MissionSettings fine = s;
+  fine.gsd_m_per_px = 0.015;
+  EXPECT_LT(planner::plan_sweep(f, sweep_request(fine, log::share_file("default_camera.json"))).height_m,
+            plan.sweep.height_m);
 }
 
-TEST(Sweep, SettingsOutOfRangeAreNamed) {
+TEST(Launcher, AFleetAddedLaterNumbersOnTakesTheNextHomesAndStopsOneVehicle) {
+  // What the GUI's Spawn button does twice, with the real sunfleet-vehicle.
   const field::Field f = field::generate(2, 4, 0, 1).field;
-  MissionSettings s;
-  s.forward_overlap = 1.2;
-  try {
-    plan_mission(f, s);
-    FAIL() << "accepted a forward overlap of 1.2";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("forward_overlap"), std::string::npos) << e.what();
-  }
-  s = {};
-  s.by_altitude = true;
-  s.altitude_m = 150.0;
-  EXPECT_THROW(plan_mission(f, s), std::invalid_argument);
-}
+  const auto logs = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "gui" / "Launcher";
+  std::filesystem::remove_all(logs);
+  launcher::FleetSpec spec{.drones = 1,
+                           .domain = sunfleet::test::random_domain(),
+                           .field_file = {},
+                           .speed = 2.0,
+                           .id_prefix = "uav",
+                           .first_index = 1,
+                           .home_spacing_m = 3.0,
+                           .log_dir = logs,
+                           .program = process::sibling_program("sunfleet-vehicle"),
+                           .extra_args = {}};
+  launcher::Fleet first(spec, f);
+  spec.drones = 2;
+  spec.first_index = 2;
+  launcher::Fleet second(spec, f);
+  const auto homes = planner::spread_homes(f, 3);
+  ASSERT_EQ(second.vehicles().size(), 2u);
+  EXPECT_EQ(first.vehicles()[0].id, "uav1");
+  EXPECT_EQ(second.vehicles()[0].id, "uav2");
+  EXPECT_EQ(second.vehicles()[1].id, "uav3");
+  EXPECT_EQ(first.vehicles()[0].home, homes[0]);
+  EXPECT_EQ(second.vehicles()[0].home, homes[1]);
+  EXPECT_EQ(second.vehicles()[1].home, homes[2]);
+  EXPECT_EQ(second.vehicles()[1].log_file, logs / "uav3.log");
 
-TEST(Launcher, HomesOutsideTheGeofenceAreRefusedNamingTheDrone) {
-  const field::Field f = field::generate(2, 4, 0, 1).field;
-  const auto homes = fleet_homes(f, 3, 3.0, f.home.head<2>());
-  ASSERT_EQ(homes.size(), 3u);
-  EXPECT_DOUBLE_EQ(homes[2].x() - homes[0].x(), 6.0);
-  try {
-    fleet_homes(f, 50, 10.0, f.home.head<2>());
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("geofence"), std::string::npos) << e.what();
+  second.request_stop("uav2");
+  std::vector<launcher::Exit> exits;
+  for (int i = 0; i < 100 && exits.empty(); ++i) {
+    exits = second.poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  ASSERT_EQ(exits.size(), 1u) << "uav2 did not end on SIGTERM";
+  EXPECT_EQ(exits[0].id, "uav2");
+  EXPECT_EQ(second.running(), 1u);
+  EXPECT_EQ(first.running(), 1u);
+  EXPECT_THROW(second.request_stop("uav2"), std::invalid_argument);
+  spec.first_index = 0;
+  EXPECT_THROW(launcher::Fleet(spec, f), std::invalid_argument);
 }
 
 }  // namespace

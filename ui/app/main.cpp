@@ -1,4 +1,5 @@
-// sunfleet-gui [--field F] [--domain D] [--spawn N] [--store DB]: the Qt6 ground station.
+// sunfleet-gui [--field F] [--domain D] [--spawn N] [--speed S] [--truth FILE] [--store DB] [--start]: the Qt6
+// ground station.
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -23,7 +24,12 @@ int main(int argc, char** argv) {
   const QCommandLineOption spawn("spawn", "start N simulated drones (sunfleet-vehicle) at once", "N");
   const QCommandLineOption store("store", "the station database (SQLite) to show findings from", "DB");
   const QCommandLineOption speed("speed", "sim time per wall time of the spawned drones", "S");
-  parser.addOptions({field, domain, spawn, store, speed});
+  const QCommandLineOption truth("truth",
+                                 "ground truth the spawned drones' cameras render (default: the shipped one with the "
+                                 "shipped field)",
+                                 "FILE");
+  const QCommandLineOption start("start", "preview and dispatch the mission once the drones are online");
+  parser.addOptions({field, domain, spawn, store, speed, truth, start});
   parser.process(app);
 
   sunfleet::gui::MainWindowOptions options;
@@ -50,6 +56,14 @@ int main(int argc, char** argv) {
   if (parser.isSet(field)) options.field = parser.value(field).toStdString();
   if (parser.isSet(store)) options.store = parser.value(store).toStdString();
   if (parser.isSet(spawn)) options.spawn = integer(spawn, 0, 50);
+  options.start = parser.isSet(start);
+  if (parser.isSet(truth)) {
+    options.truth = parser.value(truth).toStdString();
+    if (!std::filesystem::exists(options.truth)) {
+      std::cerr << "sunfleet-gui: --truth " << options.truth << ": no such file\n";
+      return 2;
+    }
+  }
   if (parser.isSet(field) && !std::filesystem::exists(options.field)) {
     std::cerr << "sunfleet-gui: --field " << options.field << ": no such file\n";
     return 2;

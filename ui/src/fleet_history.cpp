@@ -23,7 +23,9 @@ void FleetHistory::update(std::vector<station::VehicleStatus> snapshot) {
                        .position_m = t.position_m,
                        .tracking_error_m = t.tracking_error_m,
                        .battery_percent = t.battery_percent,
-                       .waypoint_index = t.waypoint_index});
+                       .waypoint_index = t.waypoint_index,
+                       .reference_m = t.reference_m,
+                       .inputs = t.inputs});
     if (samples.size() > config_.max_samples) samples.pop_front();
   }
   vehicles_ = std::move(snapshot);

@@ -12,14 +12,17 @@
 #include <QMenuBar>
 #include <QPalette>
 #include <QPlainTextEdit>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSpinBox>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QStyleFactory>
 #include <QToolBar>
 
 #include <sunfleet/field/io.hpp>
 #include <sunfleet/gui/anomaly_panel.hpp>
+#include <sunfleet/gui/camera_view.hpp>
 #include <sunfleet/gui/fleet_poller.hpp>
 #include <sunfleet/gui/fleet_table.hpp>
 #include <sunfleet/gui/map_widget.hpp>
@@ -35,6 +38,7 @@ namespace {
 constexpr int kReportRefreshMs = 1000;
 /// Plots and progress redraw every this many fleet polls.
 constexpr long kSlowEvery = 5;
+constexpr int kCameraRefreshMs = 100;
 
 std::filesystem::path default_log_dir() {
   return std::filesystem::temp_directory_path() / ("sunfleet-gui-" + std::to_string(::getpid()));
@@ -70,6 +74,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
       options_(std::move(options)),
       settings_(options_.settings_file.isEmpty() ? std::make_unique<QSettings>("sunfleet", "sunfleet-gui")
                                                  : std::make_unique<QSettings>(options_.settings_file, QSettings::IniFormat)),
+      feed_(std::make_unique<CameraFeed>()),
       poller_(new FleetPoller(nullptr, options_.poll_ms, this)),
       reports_(new ReportSource(kReportRefreshMs, this)),
       map_(new MapWidget(this)),
@@ -83,7 +88,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowTabbedDocks);
 
   fleet_table_ = new FleetTable(*poller_, [this](const std::string& id, station::CommandKind kind) { command(id, kind); }, this);
-  mission_ = new MissionPanel([this] { return node_.get(); }, poller_->history(), this);
+  mission_ = new MissionPanel(
+      [this] { return node_.get(); }, poller_->history(), [this] { return store_file(); },
+      [feed = feed_.get()](const inspection::InspectedFrame& frame) { feed->put(frame); }, this);
+  camera_ = new CameraView(*feed_, kCameraRefreshMs, this);
   anomalies_ = new AnomalyPanel(*reports_, this);
   plots_ = new PlotsWidget(this);
   vehicles_ = new VehiclesPanel([this] { return domain_box_->value(); },
@@ -96,10 +104,16 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   auto* fleet_dock = dock("Fleet", fleet_table_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(fleet_dock, dock("Simulated drones", vehicles_, Qt::BottomDockWidgetArea));
   raise_dock("Fleet");
-  auto* mission_dock = dock("Mission", mission_, Qt::RightDockWidgetArea);
+  // Scrolled: its estimate and progress grow with the fleet, the window must not.
+  auto* mission_scroll = new QScrollArea(this);
+  mission_scroll->setWidget(mission_);
+  mission_scroll->setWidgetResizable(true);
+  mission_scroll->setFrameShape(QFrame::NoFrame);
+  auto* mission_dock = dock("Mission", mission_scroll, Qt::RightDockWidgetArea);
   tabifyDockWidget(mission_dock, dock("Anomalies", anomalies_, Qt::RightDockWidgetArea));
   tabifyDockWidget(mission_dock, dock("Plots", plots_, Qt::RightDockWidgetArea));
   tabifyDockWidget(mission_dock, dock("Events", events_, Qt::RightDockWidgetArea));
+  splitDockWidget(mission_dock, dock("Camera", camera_, Qt::RightDockWidgetArea), Qt::Vertical);
   raise_dock("Mission");
   resizeDocks({mission_dock}, {520}, Qt::Horizontal);
   resizeDocks({fleet_dock}, {250}, Qt::Vertical);
@@ -149,6 +163,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(fleet_table_, &FleetTable::selectionChanged, this, [this](const QString& id) {
     map_->set_selected_vehicle(id.toStdString());
     plots_->set_vehicle(id.toStdString());
+    camera_->set_vehicle(id.toStdString());
     vehicles_->show_log(id.toStdString());
   });
   connect(map_, &MapWidget::vehicleClicked, this, [this](const QString& id) { fleet_table_->select(id.toStdString()); });
@@ -170,8 +185,12 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(mission_, &MissionPanel::previewChanged, this, [this](const std::vector<station::Plan>& plans) { map_->set_preview(plans); });
   connect(mission_, &MissionPanel::plansChanged, this, [this](const std::map<std::string, station::Plan>& plans) {
     map_->set_plans(plans);
-    map_->set_preview({});
     plots_->set_plans(plans);
+  });
+  connect(mission_, &MissionPanel::missionStarted, this, [this](const QString& id) {
+    if (reports_->file() != store_file()) open_store(store_file());
+    reports_->set_mission(id.toStdString());
+    status("mission " + id + " flying; findings and coverage from " + QString::fromStdString(store_file().string()));
   });
   connect(mission_, &MissionPanel::openFieldRequested, this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, "Open field", {}, "Field (*.json)");
@@ -195,13 +214,47 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     if (std::filesystem::exists(shipped)) field_file = shipped;
   }
   if (!field_file.empty()) status(open_field(field_file));
-  std::filesystem::path store = options_.store;
-  if (store.empty()) store = settings_->value("store").toString().toStdString();
-  if (!store.empty()) open_store(store);
+  open_store(store_file());
 
   poller_->start();
   vehicles_->speed_box()->setValue(options_.spawn_speed);
-  if (options_.spawn > 0) status(vehicles_->spawn(options_.spawn));
+  if (options_.spawn > 0) {
+    mission_->drones_box()->setValue(options_.spawn);
+    status(vehicles_->spawn(options_.spawn));
+  }
+  start_pending_ = options_.start;
+}
+
+std::filesystem::path MainWindow::store_file() const {
+  if (!options_.store.empty()) return options_.store;
+  if (!reports_->file().empty()) return reports_->file();
+  const std::filesystem::path last = settings_->value("store").toString().toStdString();
+  if (!last.empty()) return last;
+  const std::filesystem::path data = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString();
+  std::error_code error;
+  std::filesystem::create_directories(data, error);
+  return data / "station.db";
+}
+
+std::filesystem::path MainWindow::truth_for(const std::filesystem::path& field_file) const {
+  if (!options_.truth.empty()) return options_.truth;
+  std::error_code error;
+  const auto shipped = log::share_dir() / "default_field.json";
+  if (std::filesystem::exists(shipped) && std::filesystem::equivalent(field_file, shipped, error)) {
+    return log::share_dir() / "default_truth.json";
+  }
+  return {};
+}
+
+void MainWindow::start_when_online() {
+  int online = 0;
+  for (const auto& v : poller_->history().vehicles()) online += v.link == station::Link::online;
+  if (online < mission_->drones_box()->value()) return;
+  start_pending_ = false;
+  if (mission_->preview() && mission_->dispatch()) {
+    raise_dock("Mission");
+    if (!poller_->history().vehicles().empty()) fleet_table_->select(poller_->history().vehicles().front().telemetry.vehicle_id);
+  }
 }
 
 MainWindow::~MainWindow() {
@@ -236,7 +289,7 @@ QString MainWindow::open_field(const std::filesystem::path& file) {
     map_->set_field(f);
     mission_->set_field(f, QString::fromStdString(field_file_.string()));
     anomalies_->set_field(f);
-    vehicles_->set_field(f, field_file_);
+    vehicles_->set_field(f, field_file_, truth_for(field_file_));
     // Reports and coverage belong to the field: shown again on the new map.
     map_->set_reports(reports_->reports());
     map_->set_coverage(reports_->panels_seen());
@@ -253,7 +306,8 @@ void MainWindow::open_store(const std::filesystem::path& file) {
 }
 
 QString MainWindow::set_domain(int domain) {
-  if (mission_->busy()) return "a dispatch is waiting for answers: change the domain once it is done";
+  if (mission_->busy()) return "a mission is flying: change the domain once it has ended or been aborted";
+  mission_->release();
   poller_->set_registry(nullptr);
   node_.reset();
   try {
@@ -293,7 +347,8 @@ void MainWindow::on_poll() {
   ++polls_;
   if (polls_ % kSlowEvery != 0) return;
   plots_->refresh(poller_->history());
-  mission_->update_progress(*reports_);
+  mission_->update_progress();
+  if (start_pending_) start_when_online();
   int online = 0;
   for (const auto& v : poller_->history().vehicles()) online += v.link == station::Link::online;
   fleet_status_->setText(QString(" domain %1 · %2 of %3 vehicles online ")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <QComboBox>
 #include <QDateTime>
@@ -15,24 +16,64 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include <nlohmann/json.hpp>
+
+#include <sunfleet/log/share.hpp>
+#include <sunfleet/planner/estimate.hpp>
+#include <sunfleet/vehicle/camera_config.hpp>
+
 namespace sunfleet::gui {
 namespace {
 
 QString duration(double s) {
   const int total = static_cast<int>(std::lround(s));
+  if (total >= 3600) return QString("%1 h %2 min").arg(total / 3600).arg(total % 3600 / 60, 2, 10, QChar('0'));
   return total >= 60 ? QString("%1 min %2 s").arg(total / 60).arg(total % 60, 2, 10, QChar('0')) : QString("%1 s").arg(total);
 }
 
-bool on_ground(station::FlightState s) {
-  return s == station::FlightState::idle || s == station::FlightState::landed;
+QString error_html(const QString& text) {
+  return "<span style='color:#ff8080'>" + text.toHtmlEscaped() + "</span>";
 }
 
 }  // namespace
 
-MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const FleetHistory& fleet, QWidget* parent)
+planner::SweepRequest sweep_request(const MissionSettings& s, const std::filesystem::path& camera_file) {
+  const vehicle::CameraConfig camera = vehicle::load_camera_config(camera_file);
+  planner::SweepRequest r;
+  r.camera = camera.render.intrinsics;
+  r.mount = camera.mount;
+  r.gsd_m_per_px = s.gsd_m_per_px;
+  if (s.by_altitude) r.height_m = s.altitude_m;
+  r.forward_overlap = s.forward_overlap;
+  r.side_overlap = s.side_overlap;
+  r.speed_mps = s.speed_mps;
+  return r;
+}
+
+std::vector<station::Plan> sortie_plans(const planner::FleetPlan& plan) {
+  std::vector<station::Plan> out;
+  for (const planner::DronePlan& d : plan.drones) {
+    for (std::size_t k = 0; k < d.sorties.size(); ++k) {
+      const mission::Assignment a{.vehicle_id = d.drone.id,
+                                  .version = 1,
+                                  .issue = 0,
+                                  .plan_id = d.drone.id + " sortie " + std::to_string(k + 1),
+                                  .home = d.drone.home,
+                                  .sorties = {d.sorties[k]}};
+      out.push_back(mission::to_plan(a));
+    }
+  }
+  return out;
+}
+
+MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const FleetHistory& fleet,
+                           std::function<std::filesystem::path()> store,
+                           std::function<void(const inspection::InspectedFrame&)> on_frame, QWidget* parent)
     : QWidget(parent),
       node_(std::move(node)),
       fleet_(fleet),
+      store_(std::move(store)),
+      on_frame_(std::move(on_frame)),
       field_label_(new QLabel("<i>no field</i>", this)),
       height_mode_(new QComboBox(this)),
       gsd_(new QDoubleSpinBox(this)),
@@ -44,6 +85,10 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
       cost_(new QLabel(this)),
       preview_button_(new QPushButton("Preview", this)),
       dispatch_button_(new QPushButton("Dispatch", this)),
+      pause_button_(new QPushButton("Pause", this)),
+      resume_button_(new QPushButton("Resume", this)),
+      home_button_(new QPushButton("Return home", this)),
+      abort_button_(new QPushButton("Abort", this)),
       progress_(new QProgressBar(this)),
       eta_(new QLabel(this)),
       log_(new QPlainTextEdit(this)) {
@@ -56,17 +101,14 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
   altitude_->setSuffix(" m");
   forward_->setRange(0, 95);
   forward_->setSuffix(" %");
-  side_->setRange(0, 95);
+  side_->setRange(0, 90);
   side_->setSuffix(" %");
   speed_->setRange(0.1, 20.0);
   speed_->setDecimals(1);
   speed_->setSuffix(" m/s");
   drones_->setRange(1, 100);
   set_settings({});
-  connect(height_mode_, &QComboBox::currentIndexChanged, this, [this](int i) {
-    gsd_->setEnabled(i == 0);
-    altitude_->setEnabled(i == 1);
-  });
+  connect(height_mode_, &QComboBox::currentIndexChanged, this, [this](int i) { altitude_->setEnabled(i == 1); });
   altitude_->setEnabled(false);
 
   auto* open = new QPushButton("Open field…", this);
@@ -81,25 +123,32 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
   form->addRow("Resolution", gsd_);
   form->addRow("Altitude", altitude_);
   form->addRow("Forward overlap", forward_);
-  form->addRow("Side overlap", side_);
-  form->addRow("Speed", speed_);
+  form->addRow("Side margin", side_);
+  form->addRow("Line speed", speed_);
   form->addRow("Drones", drones_);
 
-  dispatch_button_->setEnabled(false);
   dispatch_button_->setStyleSheet("font-weight: bold");
+  abort_button_->setStyleSheet("QPushButton:enabled { color: #ff8080; } QPushButton { font-weight: bold; }");
   auto* buttons = new QHBoxLayout;
   buttons->addWidget(preview_button_);
   buttons->addWidget(dispatch_button_);
+  auto* controls = new QHBoxLayout;
+  for (QPushButton* b : {pause_button_, resume_button_, home_button_, abort_button_}) controls->addWidget(b);
   connect(preview_button_, &QPushButton::clicked, this, [this] { preview(); });
   connect(dispatch_button_, &QPushButton::clicked, this, [this] { dispatch(); });
+  connect(pause_button_, &QPushButton::clicked, this, [this] { control(MissionRun::Control::pause); });
+  connect(resume_button_, &QPushButton::clicked, this, [this] { control(MissionRun::Control::resume); });
+  connect(home_button_, &QPushButton::clicked, this, [this] { control(MissionRun::Control::return_home); });
+  connect(abort_button_, &QPushButton::clicked, this, [this] { control(MissionRun::Control::abort); });
 
   cost_->setWordWrap(true);
   cost_->setTextFormat(Qt::RichText);
   progress_->setRange(0, 1000);
   progress_->setValue(0);
-  progress_->setFormat("panels covered: %p%");
+  progress_->setFormat("panels seen: %p%");
+  eta_->setTextFormat(Qt::RichText);
   log_->setReadOnly(true);
-  log_->setMaximumBlockCount(500);
+  log_->setMaximumBlockCount(1000);
   log_->setMinimumHeight(60);
 
   auto* layout = new QVBoxLayout(this);
@@ -109,10 +158,12 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
   layout->addWidget(cost_);
   layout->addWidget(progress_);
   layout->addWidget(eta_);
+  layout->addLayout(controls);
   layout->addWidget(log_, 1);
+  enable_controls();
 }
 
-MissionPanel::~MissionPanel() { workers_.clear(); }
+MissionPanel::~MissionPanel() { run_.reset(); }
 
 void MissionPanel::set_field(const field::Field& field, const QString& file) {
   field_ = field;
@@ -121,21 +172,19 @@ void MissionPanel::set_field(const field::Field& field, const QString& file) {
                             .arg(field::panel_count(field))
                             .arg(field.rows.size()));
   field_label_->setToolTip(file);
-  preview_.clear();
-  dispatch_button_->setEnabled(false);
-  emit previewChanged(preview_);
+  preview_.reset();
+  enable_controls();
+  emit previewChanged({});
 }
 
 MissionSettings MissionPanel::settings() const {
-  MissionSettings s;
-  s.by_altitude = height_mode_->currentIndex() == 1;
-  s.gsd_m_per_px = gsd_->value() / 100.0;
-  s.altitude_m = altitude_->value();
-  s.forward_overlap = forward_->value() / 100.0;
-  s.side_overlap = side_->value() / 100.0;
-  s.speed_mps = speed_->value();
-  s.drones = drones_->value();
-  return s;
+  return {.by_altitude = height_mode_->currentIndex() == 1,
+          .gsd_m_per_px = gsd_->value() / 100.0,
+          .altitude_m = altitude_->value(),
+          .forward_overlap = forward_->value() / 100.0,
+          .side_overlap = side_->value() / 100.0,
+          .speed_mps = speed_->value(),
+          .drones = drones_->value()};
 }
 
 void MissionPanel::set_settings(const MissionSettings& s) {
@@ -152,150 +201,194 @@ void MissionPanel::log(const QString& line) {
   log_->appendPlainText(QDateTime::currentDateTime().toString("HH:mm:ss ") + line);
 }
 
+std::vector<planner::DroneSpec> MissionPanel::drones(bool& online) const {
+  const auto wanted = static_cast<std::size_t>(drones_->value());
+  std::vector<planner::DroneSpec> out;
+  for (const station::VehicleStatus& v : fleet_.vehicles()) {
+    if (v.link != station::Link::online || out.size() == wanted) continue;
+    out.push_back({.id = v.telemetry.vehicle_id,
+                   .home = v.telemetry.position_m.head<2>(),
+                   .charge_percent = std::clamp(v.telemetry.battery_percent, 0.0, 100.0)});
+  }
+  online = out.size() == wanted;
+  if (online) return out;
+  // Not enough drones yet: the plan as it would be for the fleet at the field's homes.
+  out.clear();
+  const auto homes = planner::spread_homes(*field_, wanted);
+  for (std::size_t i = 0; i < wanted; ++i) out.push_back({.id = "drone" + std::to_string(i + 1), .home = homes[i]});
+  return out;
+}
+
+std::optional<planner::FleetPlan> MissionPanel::plan(const std::vector<planner::DroneSpec>& drones,
+                                                      QString& problem) const {
+  try {
+    const planner::SweepRequest request = sweep_request(settings(), sunfleet::log::share_file("default_camera.json"));
+    return planner::plan_fleet(*field_, request, drones, mission::MissionConfig{}.model);
+  } catch (const std::exception& e) {
+    problem = QString::fromUtf8(e.what());
+    return std::nullopt;
+  }
+}
+
 bool MissionPanel::preview() {
   if (!field_) {
-    cost_->setText("<span style='color:#ff8080'>Open a field first.</span>");
+    cost_->setText(error_html("Open a field first."));
     return false;
   }
-  MissionSettings s = settings();
-  s.plan_prefix = "gui-" + QDateTime::currentDateTime().toString("HHmmss").toStdString();
+  QString problem;
+  bool online = false;
+  std::optional<planner::FleetPlan> p;
   try {
-    preview_ = plan_mission(*field_, s);
-  } catch (const std::invalid_argument& e) {
-    preview_.clear();
-    cost_->setText("<span style='color:#ff8080'>" + QString::fromUtf8(e.what()).toHtmlEscaped() + "</span>");
-    dispatch_button_->setEnabled(false);
-    emit previewChanged(preview_);
+    p = plan(drones(online), problem);
+  } catch (const std::exception& e) {
+    problem = QString::fromUtf8(e.what());
+  }
+  preview_ = std::move(p);
+  if (!preview_) {
+    cost_->setText(error_html(problem));
+    emit previewChanged({});
+    enable_controls();
     return false;
   }
-  QString text = "<table cellspacing=4><tr><th align=left>plan</th><th>waypoints</th><th>length</th><th>flight time</th><th>captures</th></tr>";
-  double longest = 0.0, height = 0.0;
-  int captures = 0;
-  for (const auto& p : preview_) {
-    const PlanCost c = cost(p, field_->home);
-    longest = std::max(longest, c.flight_time_s);
-    height = std::max(height, c.flight_height_m);
-    captures += c.captures;
-    text += QString("<tr><td>%1</td><td align=right>%2</td><td align=right>%3 m</td><td align=right>%4</td><td align=right>%5</td></tr>")
-                .arg(QString::fromStdString(p.plan_id))
-                .arg(p.waypoints.size())
-                .arg(c.length_m, 0, 'f', 0)
-                .arg(duration(c.flight_time_s))
-                .arg(c.captures);
-  }
-  text += QString("</table>Mission ≈ %1 (sim time), %2 captures, flight height up to %3 m, one capture every %4 m")
-              .arg(duration(longest))
-              .arg(captures)
-              .arg(height, 0, 'f', 1)
-              .arg(preview_.front().capture_spacing_m, 0, 'f', 2);
-  cost_->setText(text);
-  dispatch_button_->setEnabled(true);
-  emit previewChanged(preview_);
+  show_estimate(*preview_, online);
+  emit previewChanged(sortie_plans(*preview_));
+  enable_controls();
   return true;
 }
 
+void MissionPanel::show_estimate(const planner::FleetPlan& plan, bool online) {
+  const nlohmann::json e = planner::estimate_json(plan);
+  QString text = QString("%1 panels in %2 lines at %3 m above the panels, a frame every %4 m at %5 m/s; "
+                         "%6 cm/px at the image centre, %7 cm/px at worst.<br>"
+                         "<b>%8 captures, %9 of flight, %10 Wh; the mission ends after %11</b> (lower bound %12, sim time).")
+                     .arg(plan.panels)
+                     .arg(plan.sweep.lines.size())
+                     .arg(plan.sweep.height_m, 0, 'f', 2)
+                     .arg(plan.sweep.capture_spacing_m, 0, 'f', 2)
+                     .arg(plan.sweep.speed_mps, 0, 'f', 1)
+                     .arg(100.0 * plan.sweep.gsd_centre_m_per_px, 0, 'f', 2)
+                     .arg(100.0 * plan.sweep.gsd_worst_m_per_px, 0, 'f', 2)
+                     .arg(e.at("captures").get<std::size_t>())
+                     .arg(duration(e.at("flight_time_s").get<double>()))
+                     .arg(e.at("energy_wh").get<double>(), 0, 'f', 1)
+                     .arg(duration(plan.end_s))
+                     .arg(duration(plan.lower_bound_s));
+  text += "<table cellspacing=3><tr><th align=left>drone</th><th>sortie</th><th>start</th><th>duration</th>"
+          "<th>energy</th><th>panels</th><th>captures</th></tr>";
+  for (const planner::DronePlan& d : plan.drones) {
+    for (std::size_t k = 0; k < d.sorties.size(); ++k) {
+      const planner::Sortie& s = d.sorties[k];
+      text += QString("<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td><td align=right>%4</td>"
+                      "<td align=right>%5 Wh</td><td align=right>%6</td><td align=right>%7</td></tr>")
+                  .arg(QString::fromStdString(d.drone.id))
+                  .arg(k + 1)
+                  .arg(duration(s.start_s))
+                  .arg(duration(s.duration_s))
+                  .arg(s.energy_wh, 0, 'f', 1)
+                  .arg(s.panels)
+                  .arg(s.captures);
+    }
+  }
+  text += "</table>";
+  if (!online) text += "<i>Planned at the field's spread homes: dispatch plans again over the drones online.</i>";
+  cost_->setText(text);
+}
+
 bool MissionPanel::dispatch() {
-  station::StationNode* node = node_();
   const auto refuse = [this](const QString& why) {
     log("cannot dispatch: " + why);
     emit message("cannot dispatch: " + why);
     return false;
   };
+  station::StationNode* node = node_();
   if (node == nullptr) return refuse("no station (DDS) is running");
-  if (preview_.empty()) return refuse("preview a plan first");
-  if (busy()) return refuse("the previous dispatch is still waiting for answers");
-  std::vector<const station::VehicleStatus*> online;
-  for (const auto& v : fleet_.vehicles()) {
-    if (v.link == station::Link::online) online.push_back(&v);
+  if (!field_) return refuse("open a field first");
+  if (run_ && !run_->finished()) return refuse("a mission is flying: abort it or let it end first");
+  bool online = false;
+  const std::vector<planner::DroneSpec> specs = drones(online);
+  if (!online) return refuse(QString("%1 drone(s) asked for, fewer online").arg(drones_->value()));
+  QString problem;
+  std::optional<planner::FleetPlan> p = plan(specs, problem);
+  if (!p) return refuse(problem);
+  const std::string id = "gui-" + QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss").toStdString();
+  run_.reset();
+  try {
+    run_ = std::make_unique<MissionRun>(*node, MissionRunSetup{.mission_id = id,
+                                                               .field = *field_,
+                                                               .plan = *p,
+                                                               .drones = specs,
+                                                               .store = store_(),
+                                                               .required_gsd_m = settings().gsd_m_per_px,
+                                                               .on_frame = on_frame_});
+  } catch (const std::exception& e) {
+    return refuse(QString::fromUtf8(e.what()));
   }
-  if (online.size() < preview_.size()) {
-    return refuse(QString("%1 plan(s) but %2 drone(s) online").arg(preview_.size()).arg(online.size()));
-  }
-  assigned_.clear();
-  for (std::size_t i = 0; i < preview_.size(); ++i) {
-    const std::string id = online[i]->telemetry.vehicle_id;
-    const bool takeoff = on_ground(online[i]->telemetry.state);
-    const station::Plan plan = preview_[i];
-    assigned_[id] = plan;
-    ++pending_;
-    log(QString("sending %1 (%2 waypoints) to %3").arg(QString::fromStdString(plan.plan_id)).arg(plan.waypoints.size()).arg(QString::fromStdString(id)));
-    // StationNode::dispatch blocks until the vehicle answers: off the GUI thread, the result
-    // comes back as a queued call.
-    workers_.emplace_back([this, node, id, plan, takeoff] {
-      station::DispatchResult result;
-      bool took_off = false;
-      try {
-        result = node->dispatch(id, plan);
-        if (result.outcome == station::DispatchOutcome::accepted && takeoff) {
-          node->command(id, station::CommandKind::takeoff);
-          took_off = true;
-        }
-      } catch (const std::exception& e) {
-        result = {.vehicle_id = id, .plan_id = plan.plan_id, .outcome = station::DispatchOutcome::timed_out, .reason = e.what()};
-      }
-      QMetaObject::invokeMethod(this, [this, result, took_off] { finished(result, took_off); }, Qt::QueuedConnection);
-    });
-  }
-  dispatch_button_->setEnabled(false);
+  preview_ = std::move(p);
+  show_estimate(*preview_, true);
+  snapshot_ = {};
+  shown_plans_.clear();
+  log(QString("mission %1 dispatched to %2 drone(s), inspected into %3")
+          .arg(QString::fromStdString(id))
+          .arg(specs.size())
+          .arg(QString::fromStdString(store_().string())));
+  emit previewChanged({});
+  emit missionStarted(QString::fromStdString(id));
+  enable_controls();
   return true;
 }
 
-void MissionPanel::finished(const station::DispatchResult& result, bool took_off) {
-  --pending_;
-  results_.push_back(result);
-  const QString id = QString::fromStdString(result.vehicle_id);
-  log(QString("%1: plan %2 %3%4%5")
-          .arg(id, QString::fromStdString(result.plan_id), QString::fromUtf8(station::to_string(result.outcome)),
-               result.reason.empty() ? QString() : ": " + QString::fromStdString(result.reason),
-               took_off ? ", taking off" : ""));
-  if (result.outcome == station::DispatchOutcome::accepted) {
-    accepted_[result.vehicle_id] = assigned_.at(result.vehicle_id);
-    emit plansChanged(accepted_);
-  }
-  if (pending_ == 0) {
-    std::erase_if(workers_, [](std::jthread& t) {
-      t.join();
-      return true;
-    });
-    dispatch_button_->setEnabled(!preview_.empty());
-  }
+void MissionPanel::control(MissionRun::Control c) {
+  if (!run_) return;
+  static constexpr const char* names[] = {"pause", "resume", "abort", "return home"};
+  log(QString("%1 requested").arg(names[static_cast<int>(c)]));
+  run_->request(c);
 }
 
-bool MissionPanel::busy() const { return pending_ > 0; }
+void MissionPanel::enable_controls() {
+  const bool flying = run_ && !run_->finished();
+  preview_button_->setEnabled(field_.has_value());
+  dispatch_button_->setEnabled(field_.has_value() && !flying);
+  for (QPushButton* b : {pause_button_, resume_button_, home_button_, abort_button_}) b->setEnabled(flying);
+}
 
-int MissionPanel::progress_percent() const { return progress_->value() / 10; }
-
-void MissionPanel::update_progress(const ReportSource& reports) {
-  if (!field_ || accepted_.empty()) {
-    eta_->setText(accepted_.empty() ? "No mission dispatched." : "");
+void MissionPanel::update_progress() {
+  if (!run_) {
+    eta_->setText("No mission dispatched.");
     return;
   }
-  const double panels = static_cast<double>(field::panel_count(*field_));
-  double left_s = 0.0;
-  double flown_wp = 0.0, total_wp = 0.0;
-  for (const auto& [id, plan] : accepted_) {
-    total_wp += static_cast<double>(plan.waypoints.size());
-    const station::VehicleStatus* v = fleet_.find(id);
-    if (v == nullptr || v->telemetry.plan_id != plan.plan_id) continue;
-    const int index = v->progress.complete ? static_cast<int>(plan.waypoints.size()) : std::max(0, v->telemetry.waypoint_index);
-    flown_wp += index;
-    double t = 0.0;
-    Eigen::Vector3d at = v->telemetry.position_m;
-    for (std::size_t i = static_cast<std::size_t>(index); i < plan.waypoints.size(); ++i) {
-      t += (plan.waypoints[i].position_m - at).norm() / plan.waypoints[i].speed_mps + plan.waypoints[i].hold_s;
-      at = plan.waypoints[i].position_m;
-    }
-    left_s = std::max(left_s, t);
+  snapshot_ = run_->take();
+  for (const std::string& e : snapshot_.events) log(QString::fromStdString(e));
+  const mission::Progress& p = snapshot_.progress;
+  progress_->setValue(p.panels == 0 ? 0 : static_cast<int>(1000.0 * static_cast<double>(p.panels_seen) / p.panels));
+  progress_->setFormat(QString("panels seen: %1 of %2 (%p%)").arg(p.panels_seen).arg(p.panels));
+  static constexpr const char* phases[] = {"running", "paused", "finished", "aborted"};
+  QString drones;
+  for (const mission::DroneProgress& d : p.drones) {
+    drones += QString("<br>%1: %2, %3 line(s) left, %4 left")
+                  .arg(QString::fromStdString(d.vehicle_id),
+                       QString::fromUtf8(mission::to_string(d.stage).data(), static_cast<qsizetype>(mission::to_string(d.stage).size())))
+                  .arg(d.lines_left)
+                  .arg(duration(d.time_left_s));
   }
-  if (!reports.panels_seen().empty()) {
-    progress_->setFormat("panels covered: %p%");
-    progress_->setValue(static_cast<int>(1000.0 * static_cast<double>(reports.panels_seen().size()) / panels));
-  } else {
-    // No camera coverage in the station database (yet): the share of the plans flown.
-    progress_->setFormat("plans flown: %p% (no coverage recorded yet)");
-    progress_->setValue(total_wp > 0.0 ? static_cast<int>(1000.0 * flown_wp / total_wp) : 0);
+  eta_->setText(QString("Mission %1: %2 of %3 lines done, ~%4 left (sim time); %5 frames inspected, %6 findings%7")
+                    .arg(phases[static_cast<int>(snapshot_.phase)])
+                    .arg(p.lines_done)
+                    .arg(p.lines)
+                    .arg(duration(p.time_left_s))
+                    .arg(snapshot_.inspection.used)
+                    .arg(snapshot_.inspection.reports)
+                    .arg(drones));
+  std::map<std::string, std::string> ids;
+  for (const auto& [vehicle, plan] : snapshot_.plans) ids[vehicle] = plan.plan_id;
+  if (ids != shown_plans_) {
+    shown_plans_ = ids;
+    emit plansChanged(snapshot_.plans);
   }
-  eta_->setText(left_s > 0.0 ? "Estimated flight time left: " + duration(left_s) + " (sim time)" : "Every plan flown.");
+  enable_controls();
 }
+
+QString MissionPanel::estimate_text() const { return cost_->text(); }
+QString MissionPanel::log_text() const { return log_->toPlainText(); }
+int MissionPanel::progress_permille() const { return progress_->value(); }
 
 }  // namespace sunfleet::gui

@@ -63,25 +63,35 @@ PlotsWidget::Plot PlotsWidget::make_plot(const QString& title, const QString& x_
 
 PlotsWidget::PlotsWidget(QWidget* parent) : QWidget(parent), title_(new QLabel(this)) {
   track_ = make_plot("Ground track", "x (m)", "y (m)");
-  altitude_ = make_plot("Altitude", "sim time (s)", "z (m)");
+  position_ = make_plot("Position vs reference", "sim time (s)", "position (m)");
   error_ = make_plot("Tracking error", "sim time (s)", "error (cm)");
   battery_ = make_plot("Battery", "sim time (s)", "charge (%)");
+  thrust_ = make_plot("Thrust u1", "sim time (s)", "u1 (N)");
+  torques_ = make_plot("Torques u2..u4", "sim time (s)", "torque (N m)");
   track_planned_ = series(track_.chart, "planned path", QColor(255, 255, 255, 160), 1.5, Qt::DashLine);
   track_flown_ = series(track_.chart, "flown", QColor(0, 200, 255), 2.0);
-  altitude_target_ = series(altitude_.chart, "target waypoint", QColor(255, 255, 255, 160), 1.5, Qt::DashLine);
-  altitude_flown_ = series(altitude_.chart, "flown", QColor(0, 200, 255), 2.0);
+  const std::array<QColor, 3> axes{QColor(255, 110, 110), QColor(120, 230, 120), QColor(90, 170, 255)};
+  const std::array<QString, 3> names{"x", "y", "z"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    position_reference_[i] = series(position_.chart, names[i] + " ref", axes[i].lighter(150), 1.5, Qt::DashLine);
+    position_flown_[i] = series(position_.chart, names[i], axes[i], 1.5);
+  }
   error_series_ = series(error_.chart, "tracking error", QColor(255, 140, 80), 1.5);
   battery_series_ = series(battery_.chart, "state of charge", QColor(120, 230, 120), 2.0);
+  thrust_series_ = series(thrust_.chart, "u1", QColor(255, 200, 80), 1.5);
+  const std::array<QString, 3> torques{"u2 roll", "u3 pitch", "u4 yaw"};
+  for (std::size_t i = 0; i < 3; ++i) torque_series_[i] = series(torques_.chart, torques[i], axes[i], 1.5);
   error_.chart->legend()->hide();
   battery_.chart->legend()->hide();
+  thrust_.chart->legend()->hide();
   battery_.y->setRange(0, 100);
 
   auto* grid = new QGridLayout;
   int k = 0;
-  for (Plot* p : {&track_, &altitude_, &error_, &battery_}) {
+  for (Plot* p : {&track_, &position_, &error_, &thrust_, &torques_, &battery_}) {
     auto* view = new QChartView(p->chart, this);
     view->setRenderHint(QPainter::Antialiasing);
-    view->setMinimumSize(220, 160);
+    view->setMinimumSize(200, 110);
     grid->addWidget(view, k / 2, k % 2);
     ++k;
   }
@@ -95,8 +105,11 @@ PlotsWidget::PlotsWidget(QWidget* parent) : QWidget(parent), title_(new QLabel(t
 void PlotsWidget::set_vehicle(const std::string& vehicle_id) {
   vehicle_ = vehicle_id;
   title_->setText("<b>" + QString::fromStdString(vehicle_id) + "</b>");
-  for (auto* s : {track_flown_, track_planned_, altitude_flown_, altitude_target_, error_series_, battery_series_}) {
-    s->clear();
+  for (auto* s : {track_flown_, track_planned_, error_series_, battery_series_, thrust_series_}) s->clear();
+  for (std::size_t i = 0; i < 3; ++i) {
+    position_flown_[i]->clear();
+    position_reference_[i]->clear();
+    torque_series_[i]->clear();
   }
 }
 
@@ -109,9 +122,11 @@ void PlotsWidget::refresh(const FleetHistory& history) {
   const station::Plan* plan = nullptr;
   if (const auto it = plans_.find(vehicle_); it != plans_.end()) plan = &it->second;
 
-  QList<QPointF> track, planned, alt, target, error, battery;
+  QList<QPointF> track, planned, error, battery, thrust;
+  std::array<QList<QPointF>, 3> position, reference, torque;
   track.reserve(static_cast<qsizetype>(samples.size()));
-  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300, z_hi = 0.0, e_hi = 0.0;
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300, e_hi = 0.0;
+  double p_lo = 1e300, p_hi = -1e300, u1_lo = 1e300, u1_hi = -1e300, tq_lo = 1e300, tq_hi = -1e300;
   const auto extend = [&](double x, double y) {
     x_lo = std::min(x_lo, x);
     x_hi = std::max(x_hi, x);
@@ -121,17 +136,21 @@ void PlotsWidget::refresh(const FleetHistory& history) {
   for (const Sample& s : samples) {
     track << QPointF(s.position_m.x(), s.position_m.y());
     extend(s.position_m.x(), s.position_m.y());
-    alt << QPointF(s.stamp_s, s.position_m.z());
-    z_hi = std::max(z_hi, s.position_m.z());
+    for (int i = 0; i < 3; ++i) {
+      position[static_cast<std::size_t>(i)] << QPointF(s.stamp_s, s.position_m[i]);
+      reference[static_cast<std::size_t>(i)] << QPointF(s.stamp_s, s.reference_m[i]);
+      p_lo = std::min({p_lo, s.position_m[i], s.reference_m[i]});
+      p_hi = std::max({p_hi, s.position_m[i], s.reference_m[i]});
+      torque[static_cast<std::size_t>(i)] << QPointF(s.stamp_s, s.inputs[i + 1]);
+      tq_lo = std::min(tq_lo, s.inputs[i + 1]);
+      tq_hi = std::max(tq_hi, s.inputs[i + 1]);
+    }
+    thrust << QPointF(s.stamp_s, s.inputs[0]);
+    u1_lo = std::min(u1_lo, s.inputs[0]);
+    u1_hi = std::max(u1_hi, s.inputs[0]);
     error << QPointF(s.stamp_s, s.tracking_error_m * 100.0);
     e_hi = std::max(e_hi, s.tracking_error_m * 100.0);
     battery << QPointF(s.stamp_s, s.battery_percent);
-    if (plan != nullptr && status != nullptr && s.waypoint_index >= 0 &&
-        s.waypoint_index < static_cast<int>(plan->waypoints.size())) {
-      const double z = plan->waypoints[static_cast<std::size_t>(s.waypoint_index)].position_m.z();
-      target << QPointF(s.stamp_s, z);
-      z_hi = std::max(z_hi, z);
-    }
   }
   if (plan != nullptr) {
     for (const auto& w : plan->waypoints) {
@@ -141,8 +160,12 @@ void PlotsWidget::refresh(const FleetHistory& history) {
   }
   track_flown_->replace(track);
   track_planned_->replace(planned);
-  altitude_flown_->replace(alt);
-  altitude_target_->replace(target);
+  for (std::size_t i = 0; i < 3; ++i) {
+    position_flown_[i]->replace(position[i]);
+    position_reference_[i]->replace(reference[i]);
+    torque_series_[i]->replace(torque[i]);
+  }
+  thrust_series_->replace(thrust);
   error_series_->replace(error);
   battery_series_->replace(battery);
 
@@ -150,8 +173,10 @@ void PlotsWidget::refresh(const FleetHistory& history) {
   fit_axis(track_.y, y_lo, y_hi, 10.0);
   const double t_lo = samples.empty() ? 0.0 : samples.front().stamp_s;
   const double t_hi = samples.empty() ? 1.0 : samples.back().stamp_s;
-  for (Plot* p : {&altitude_, &error_, &battery_}) fit_axis(p->x, t_lo, t_hi, 5.0);
-  altitude_.y->setRange(0.0, std::max(1.0, z_hi * 1.15));
+  for (Plot* p : {&position_, &error_, &battery_, &thrust_, &torques_}) fit_axis(p->x, t_lo, t_hi, 5.0);
+  fit_axis(position_.y, p_lo, p_hi, 1.0);
+  fit_axis(thrust_.y, u1_lo, u1_hi, 1.0);
+  fit_axis(torques_.y, tq_lo, tq_hi, 0.01);
   error_.y->setRange(0.0, std::max(1.0, e_hi * 1.15));
   if (status != nullptr) {
     title_->setText(QString("<b>%1</b> — %2, battery %3 %, tracking error %4 cm")
@@ -163,5 +188,7 @@ void PlotsWidget::refresh(const FleetHistory& history) {
 
 int PlotsWidget::track_points() const { return static_cast<int>(track_flown_->count()); }
 int PlotsWidget::error_points() const { return static_cast<int>(error_series_->count()); }
+int PlotsWidget::reference_points() const { return static_cast<int>(position_reference_[0]->count()); }
+int PlotsWidget::control_points() const { return static_cast<int>(thrust_series_->count()); }
 
 }  // namespace sunfleet::gui

@@ -33,55 +33,52 @@ QDoubleSpinBox* metres(QWidget* parent, double lo, double hi, double value, cons
 VehiclesPanel::VehiclesPanel(std::function<int()> domain, const std::filesystem::path& log_dir, QWidget* parent)
     : QWidget(parent),
       domain_(std::move(domain)),
-      launcher_(std::make_unique<VehicleLauncher>(log_dir)),
+      log_dir_(log_dir),
       count_(new QSpinBox(this)),
-      home_x_(metres(this, -1e5, 1e5, 0.0, " m")),
-      home_y_(metres(this, -1e5, 1e5, 0.0, " m")),
       spacing_(metres(this, 0.5, 100.0, 3.0, " m")),
       speed_(metres(this, 0.1, 50.0, 1.0, " ×")),
       gains_(new QLineEdit(this)),
+      truth_(new QLineEdit(this)),
       list_(new QListWidget(this)),
       log_(new QPlainTextEdit(this)),
       timer_(new QTimer(this)) {
   count_->setRange(1, 50);
   count_->setValue(3);
   gains_->setPlaceholderText("shipped NTSMC gains");
-  auto* browse = new QPushButton("…", this);
-  connect(browse, &QPushButton::clicked, this, [this] {
-    const QString file = QFileDialog::getOpenFileName(this, "Controller gains", {}, "Gains (*.json)");
-    if (!file.isEmpty()) gains_->setText(file);
-  });
-  auto* gains_row = new QHBoxLayout;
-  gains_row->addWidget(gains_, 1);
-  gains_row->addWidget(browse);
-  auto* home_row = new QHBoxLayout;
-  home_row->addWidget(home_x_);
-  home_row->addWidget(home_y_);
+  truth_->setPlaceholderText("none: clean panels");
+  const auto file_row = [this](QLineEdit* edit, const QString& title) {
+    auto* browse = new QPushButton("…", this);
+    connect(browse, &QPushButton::clicked, this, [this, edit, title] {
+      const QString file = QFileDialog::getOpenFileName(this, title, {}, "JSON (*.json)");
+      if (!file.isEmpty()) edit->setText(file);
+    });
+    auto* row = new QHBoxLayout;
+    row->addWidget(edit, 1);
+    row->addWidget(browse);
+    return row;
+  };
 
   auto* form = new QFormLayout;
   form->addRow("Drones", count_);
-  form->addRow("First home (x, y)", home_row);
-  form->addRow("Spacing (east)", spacing_);
+  form->addRow("Home spacing", spacing_);
   form->addRow("Sim speed", speed_);
-  form->addRow("Gains", gains_row);
+  form->addRow("Gains", file_row(gains_, "Controller gains"));
+  form->addRow("Ground truth", file_row(truth_, "Ground truth the cameras render"));
 
   auto* spawn_button = new QPushButton("Spawn", this);
-  auto* stop = new QPushButton("Stop selected", this);
+  auto* stop_button = new QPushButton("Stop selected", this);
   auto* stop_all_button = new QPushButton("Stop all", this);
   connect(spawn_button, &QPushButton::clicked, this, [this] {
     const QString problem = spawn(count_->value());
     if (!problem.isEmpty()) emit message("cannot spawn: " + problem);
   });
-  connect(stop, &QPushButton::clicked, this, [this] {
-    if (auto* item = list_->currentItem()) {
-      launcher_->stop(item->data(Qt::UserRole).toString().toStdString());
-      refresh();
-    }
+  connect(stop_button, &QPushButton::clicked, this, [this] {
+    if (auto* item = list_->currentItem()) stop(item->data(Qt::UserRole).toString().toStdString());
   });
   connect(stop_all_button, &QPushButton::clicked, this, &VehiclesPanel::stop_all);
   auto* buttons = new QHBoxLayout;
   buttons->addWidget(spawn_button);
-  buttons->addWidget(stop);
+  buttons->addWidget(stop_button);
   buttons->addWidget(stop_all_button);
 
   log_->setReadOnly(true);
@@ -117,59 +114,96 @@ VehiclesPanel::VehiclesPanel(std::function<int()> domain, const std::filesystem:
   timer_->start();
 }
 
-void VehiclesPanel::set_field(const field::Field& field, const std::filesystem::path& file) {
+void VehiclesPanel::set_field(const field::Field& field, const std::filesystem::path& file,
+                              const std::filesystem::path& truth) {
   field_ = field;
   field_file_ = file;
-  home_x_->setValue(field.home.x());
-  home_y_->setValue(field.home.y());
+  truth_->setText(QString::fromStdString(truth.string()));
 }
 
 QString VehiclesPanel::spawn(int count) {
   if (!field_) return "open a field first: the drones check their plans against its geofence";
+  launcher::FleetSpec spec;
+  spec.drones = static_cast<std::size_t>(std::max(count, 0));
+  spec.domain = domain_();
+  spec.field_file = field_file_;
+  spec.speed = speed_->value();
+  spec.first_index = spawned_.size() + 1;
+  spec.home_spacing_m = spacing_->value();
+  spec.log_dir = log_dir_;
+  if (!gains_->text().isEmpty()) spec.extra_args = {"--gains", gains_->text().toStdString()};
+  if (!truth_->text().isEmpty()) spec.extra_args.insert(spec.extra_args.end(), {"--truth", truth_->text().toStdString()});
   try {
-    const auto homes = fleet_homes(*field_, count, spacing_->value(), {home_x_->value(), home_y_->value()});
-    for (const auto& home : homes) {
-      const std::string id = launcher_->next_id();
-      launcher_->start({.id = id,
-                        .home = home,
-                        .domain = domain_(),
-                        .speed = speed_->value(),
-                        .field = field_file_,
-                        .gains = gains_->text().toStdString()});
-      emit message(QString("started %1 at (%2, %3) on domain %4")
-                       .arg(QString::fromStdString(id))
-                       .arg(home.x())
-                       .arg(home.y())
-                       .arg(domain_()));
-    }
+    fleets_.push_back(std::make_unique<launcher::Fleet>(spec, *field_));
   } catch (const std::exception& e) {
     refresh();
     return QString::fromUtf8(e.what());
+  }
+  for (const launcher::Vehicle& v : fleets_.back()->vehicles()) {
+    spawned_.push_back({.id = v.id, .home = v.home, .log_file = v.log_file, .ended = {}});
+    emit message(QString("started %1 at (%2, %3) on domain %4")
+                     .arg(QString::fromStdString(v.id))
+                     .arg(v.home.x())
+                     .arg(v.home.y())
+                     .arg(spec.domain));
   }
   refresh();
   return {};
 }
 
-void VehiclesPanel::stop_all() {
-  launcher_->stop_all();
+void VehiclesPanel::stop(const std::string& vehicle_id) {
+  for (const auto& fleet : fleets_) {
+    for (const launcher::Vehicle& v : fleet->vehicles()) {
+      if (v.id != vehicle_id) continue;
+      try {
+        fleet->request_stop(vehicle_id);
+      } catch (const std::invalid_argument&) {
+        // Ended already: the next refresh lists it so.
+      }
+    }
+  }
   refresh();
 }
 
+void VehiclesPanel::stop_all() {
+  for (const auto& fleet : fleets_) {
+    for (const launcher::Exit& e : fleet->stop(std::chrono::seconds(2))) {
+      for (Spawned& s : spawned_) {
+        if (s.id == e.id) s.ended = e.status.describe();
+      }
+    }
+  }
+  refresh();
+}
+
+const std::vector<VehiclesPanel::Spawned>& VehiclesPanel::spawned() {
+  for (const auto& fleet : fleets_) {
+    for (const launcher::Exit& e : fleet->poll()) {
+      for (Spawned& s : spawned_) {
+        if (s.id == e.id) s.ended = e.status.describe();
+      }
+    }
+  }
+  return spawned_;
+}
+
 void VehiclesPanel::refresh() {
-  const auto vehicles = launcher_->vehicles();
+  const auto& vehicles = spawned();
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const auto& v = vehicles[i];
-    const QString text = QString("%1  pid %2  %3")
+    const bool running = v.ended.empty();
+    const QString text = QString("%1  home (%2, %3)  %4")
                              .arg(QString::fromStdString(v.id))
-                             .arg(v.pid)
-                             .arg(v.running ? "running" : "ended: " + QString::fromStdString(v.ended));
+                             .arg(v.home.x(), 0, 'f', 1)
+                             .arg(v.home.y(), 0, 'f', 1)
+                             .arg(running ? "running" : "ended: " + QString::fromStdString(v.ended));
     if (static_cast<int>(i) >= list_->count()) {
       auto* item = new QListWidgetItem(text, list_);
       item->setData(Qt::UserRole, QString::fromStdString(v.id));
     } else if (list_->item(static_cast<int>(i))->text() != text) {
       list_->item(static_cast<int>(i))->setText(text);
     }
-    list_->item(static_cast<int>(i))->setForeground(v.running ? QColor(140, 230, 140) : QColor(230, 120, 120));
+    list_->item(static_cast<int>(i))->setForeground(running ? QColor(140, 230, 140) : QColor(230, 120, 120));
   }
   if (list_->currentItem() == nullptr && list_->count() > 0) list_->setCurrentRow(0);
 }
@@ -177,7 +211,7 @@ void VehiclesPanel::refresh() {
 void VehiclesPanel::show_log(const std::string& vehicle_id) {
   if (vehicle_id == logged_) return;
   logged_ = vehicle_id;
-  log_file_ = launcher_->log_dir() / (vehicle_id + ".log");
+  log_file_ = log_dir_ / (vehicle_id + ".log");
   log_offset_ = 0;
   log_->clear();
   follow_log();

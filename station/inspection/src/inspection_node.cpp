@@ -75,6 +75,7 @@ struct InspectionNode::Impl {
         store(config.store),
         inspector(config.field, config.mission_id, store, config.inspector),
         queue(config.frames_per_vehicle),
+        viewer_detector(config.inspector.detector),
         participant(sd::ParticipantConfig{
             .domain = config.domain,
             .profile = config.profile.empty() ? std::string(sd::default_profile) : config.profile,
@@ -131,10 +132,28 @@ struct InspectionNode::Impl {
       out = {.used = false, .problem = e.what()};
       log->error("frame {} of {} failed: {}", frame.frame_seq, frame.vehicle_id, e.what());
     }
-    const std::lock_guard lock(stats_mutex);
-    ++(out.used ? stats.used : stats.skipped);
-    stats.detections += out.detections;
-    stats.sightings += out.sightings;
+    {
+      const std::lock_guard lock(stats_mutex);
+      ++(out.used ? stats.used : stats.skipped);
+      stats.detections += out.detections;
+      stats.sightings += out.sightings;
+    }
+    if (out.used && config.on_frame) show(frame);
+  }
+
+  /// The frame with its detections to the live view; its failures are the viewer's, not the
+  /// inspection's.
+  void show(const Frame& frame) {
+    try {
+      const detector::Image image = decode(frame);
+      const std::vector<detector::Detection> detections = viewer_detector.detect(image);
+      config.on_frame({.vehicle_id = frame.vehicle_id,
+                       .frame_seq = frame.frame_seq,
+                       .visible = image.visible,
+                       .detections = detections});
+    } catch (const std::exception& e) {
+      log->warn("frame {} of {} could not be shown: {}", frame.frame_seq, frame.vehicle_id, e.what());
+    }
   }
 
   void write_batch() {
@@ -189,6 +208,7 @@ struct InspectionNode::Impl {
   report_store::ReportStore store;
   Inspector inspector;
   FrameQueue queue;
+  detector::Detector viewer_detector;  ///< for on_frame: the Inspector's is its own
   sd::Participant participant;
   sd::Writer<msg::AnomalyReport> reports;
   mutable std::mutex stats_mutex;

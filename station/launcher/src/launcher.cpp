@@ -25,13 +25,15 @@ Fleet::Fleet(const FleetSpec& spec, const field::Field& field) {
   if (!(spec.speed > 0.0) || !std::isfinite(spec.speed)) {
     throw std::invalid_argument("fleet: speed must be positive, got " + num(spec.speed));
   }
-  const std::vector<Eigen::Vector2d> homes = planner::spread_homes(field, spec.drones, spec.home_spacing_m);
+  if (spec.first_index == 0) throw std::invalid_argument("fleet: first_index counts from 1");
+  const std::size_t before = spec.first_index - 1;
+  const std::vector<Eigen::Vector2d> homes = planner::spread_homes(field, before + spec.drones, spec.home_spacing_m);
   const std::filesystem::path program =
       spec.program.empty() ? process::sibling_program("sunfleet-vehicle") : spec.program;
   if (!spec.log_dir.empty()) std::filesystem::create_directories(spec.log_dir);
   const auto log = sunfleet::log::get("launcher");
   for (std::size_t i = 0; i < spec.drones; ++i) {
-    Vehicle v{.id = spec.id_prefix + std::to_string(i + 1), .home = homes[i], .log_file = {}};
+    Vehicle v{.id = spec.id_prefix + std::to_string(spec.first_index + i), .home = homes[before + i], .log_file = {}};
     if (!spec.log_dir.empty()) v.log_file = spec.log_dir / (v.id + ".log");
     std::vector<std::string> args{"--id",     v.id,
                                   "--domain", std::to_string(spec.domain),
@@ -81,6 +83,16 @@ std::vector<Exit> Fleet::stop(std::chrono::milliseconds grace) {
     children_[i].reset();
   }
   return out;
+}
+
+void Fleet::request_stop(const std::string& id) {
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    if (vehicles_[i].id == id && children_[i]) {
+      ::kill(children_[i]->pid(), SIGTERM);
+      return;
+    }
+  }
+  throw std::invalid_argument("fleet: no running vehicle " + id);
 }
 
 void Fleet::kill(const std::string& id) {

@@ -21,6 +21,8 @@ struct Sample {
   double tracking_error_m = 0.0;                         ///< m
   double battery_percent = 0.0;                          ///< 0..100 %
   int waypoint_index = -1;
+  Eigen::Vector3d reference_m = Eigen::Vector3d::Zero();  ///< the position the controller tracks, m
+  Eigen::Vector4d inputs = Eigen::Vector4d::Zero();       ///< u1 thrust N, u2..u4 torques N m
 };
 
 struct HistoryConfig {

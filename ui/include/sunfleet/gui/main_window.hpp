@@ -21,6 +21,8 @@ class QSpinBox;
 namespace sunfleet::gui {
 
 class AnomalyPanel;
+class CameraFeed;
+class CameraView;
 class FleetPoller;
 class FleetTable;
 class MapWidget;
@@ -32,9 +34,16 @@ class VehiclesPanel;
 struct MainWindowOptions {
   std::optional<int> domain;                ///< none: the last one (settings), else 0
   std::filesystem::path field;              ///< none: the last one, else the shipped default
-  std::filesystem::path store;              ///< the station database; none: the last one
+  /// The station database missions are inspected into; none: the last one, else station.db in
+  /// the GUI's data folder.
+  std::filesystem::path store;
   int spawn = 0;                            ///< simulated drones to start at once
   double spawn_speed = 1.0;                 ///< their sim time per wall time
+  /// What the spawned drones' cameras render; none: the shipped truth with the shipped field.
+  std::filesystem::path truth;
+  /// Preview and dispatch the mission for `spawn` drones (or the panel's count) once they are
+  /// online.
+  bool start = false;
   std::filesystem::path log_dir;            ///< vehicle logs; none: a folder under /tmp
   QString settings_file;                    ///< none: the user's settings
   int poll_ms = 50;                         ///< fleet registry poll period
@@ -66,6 +75,9 @@ class MainWindow : public QMainWindow {
   AnomalyPanel& anomalies() const { return *anomalies_; }
   PlotsWidget& plots() const { return *plots_; }
   VehiclesPanel& vehicles() const { return *vehicles_; }
+  CameraView& camera() const { return *camera_; }
+  /// The station database missions write: --store, the last one, or the data folder's.
+  std::filesystem::path store_file() const;
   ReportSource& reports() const { return *reports_; }
   const std::optional<field::Field>& field() const { return field_; }
   /// Shows the dock whose title is `title` in front of its tab group.
@@ -78,11 +90,15 @@ class MainWindow : public QMainWindow {
   void command(const std::string& vehicle_id, station::CommandKind kind);
   void status(const QString& text);
   void on_poll();
+  /// The --start mission: dispatched once the drones are online.
+  void start_when_online();
+  std::filesystem::path truth_for(const std::filesystem::path& field_file) const;
   QDockWidget* dock(const QString& title, QWidget* content, Qt::DockWidgetArea area);
 
   MainWindowOptions options_;
   std::unique_ptr<QSettings> settings_;
   std::unique_ptr<station::StationNode> node_;
+  std::unique_ptr<CameraFeed> feed_;
   std::optional<field::Field> field_;
   std::filesystem::path field_file_;
   FleetPoller* poller_;
@@ -93,12 +109,14 @@ class MainWindow : public QMainWindow {
   AnomalyPanel* anomalies_;
   PlotsWidget* plots_;
   VehiclesPanel* vehicles_;
+  CameraView* camera_;
   QPlainTextEdit* events_;
   QSpinBox* domain_box_;
   QLabel* fleet_status_;
   QLabel* store_status_;
   QLabel* cursor_status_;
   long polls_ = 0;
+  bool start_pending_ = false;
 };
 
 }  // namespace sunfleet::gui

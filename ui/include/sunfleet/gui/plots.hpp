@@ -1,8 +1,10 @@
 #pragma once
-// Live plots of the selected drone (Qt Charts): its ground track against the planned path,
-// altitude against the target waypoint's, tracking error and battery, over the bounded history
-// FleetHistory keeps.
+// Live plots of the selected drone (Qt Charts), the paper's figures live: its ground track
+// against the planned path, position against the reference the controller tracks (x, y, z), the
+// tracking error, the controls (thrust u1; torques u2..u4) and the battery, over the bounded
+// history FleetHistory keeps.
 
+#include <array>
 #include <map>
 #include <string>
 
@@ -30,9 +32,11 @@ class PlotsWidget : public QWidget {
   /// Redraws from `history` (the caller throttles: a few times a second is plenty).
   void refresh(const FleetHistory& history);
 
-  /// Points in the series of the track, error and battery plots (for tests).
+  /// Points in the series of the track, error, reference and controls plots (for tests).
   int track_points() const;
   int error_points() const;
+  int reference_points() const;
+  int control_points() const;
 
  private:
   struct Plot {
@@ -45,13 +49,15 @@ class PlotsWidget : public QWidget {
   std::string vehicle_;
   std::map<std::string, station::Plan> plans_;
   QLabel* title_;
-  Plot track_, altitude_, error_, battery_;
+  Plot track_, position_, error_, battery_, thrust_, torques_;
   QLineSeries* track_flown_;
   QLineSeries* track_planned_;
-  QLineSeries* altitude_flown_;
-  QLineSeries* altitude_target_;
+  std::array<QLineSeries*, 3> position_flown_;     ///< x, y, z
+  std::array<QLineSeries*, 3> position_reference_;
   QLineSeries* error_series_;
   QLineSeries* battery_series_;
+  QLineSeries* thrust_series_;
+  std::array<QLineSeries*, 3> torque_series_;  ///< u2, u3, u4
 };
 
 }  // namespace sunfleet::gui

@@ -13,8 +13,10 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
 #include <sunfleet/msg/sunfleet.h>
 
+#include "sunfleet/detector/detector.hpp"
 #include "sunfleet/field/field.hpp"
 #include "sunfleet/inspection/frame.hpp"
 #include "sunfleet/inspection/inspector.hpp"
@@ -26,6 +28,14 @@ namespace sunfleet::inspection {
 Frame from_msg(const msg::CameraFrame& sample);
 /// A report as the AnomalyReport topic carries it.
 msg::AnomalyReport to_msg(const report_store::Report& report);
+
+/// One frame as the inspection saw it, for a live view; valid during the callback only.
+struct InspectedFrame {
+  const std::string& vehicle_id;
+  std::uint64_t frame_seq = 0;
+  const cv::Mat& visible;  ///< decoded, BGR
+  const std::vector<detector::Detection>& detections;
+};
 
 struct InspectionNodeConfig {
   int domain = 0;
@@ -39,6 +49,9 @@ struct InspectionNodeConfig {
   std::chrono::milliseconds flush_period{250};
   /// Called on the worker after each batch with the reports it changed, as published.
   std::function<void(const std::vector<report_store::Report>&)> on_reports{};
+  /// Called on the worker after each frame is inspected (not for frames it skipped). Setting it
+  /// costs a second decode and detection of every frame, since the Inspector keeps its own.
+  std::function<void(const InspectedFrame&)> on_frame{};
 };
 
 struct InspectionStats {

@@ -21,7 +21,10 @@ struct FleetSpec {
   /// The field file the vehicles read (geofence, home); its home is where the homes spread from.
   std::filesystem::path field_file;
   double speed = 1.0;             ///< sim time per wall time
-  std::string id_prefix = "uav";  ///< ids are <prefix>1 .. <prefix>N
+  std::string id_prefix = "uav";  ///< ids are <prefix><first_index> .. <prefix><first_index + N - 1>
+  /// A fleet added to one started before (the GUI spawns more): its ids and homes carry on the
+  /// earlier fleets' numbering and row of homes, so that no two drones share either.
+  std::size_t first_index = 1;
   double home_spacing_m = 3.0;    ///< between neighbouring homes
   /// Each vehicle's output goes to <log_dir>/<id>.log; empty: this process's stdout and stderr.
   std::filesystem::path log_dir;
@@ -61,6 +64,9 @@ class Fleet {
   std::size_t running();
   /// SIGTERM to every vehicle, SIGKILL after `grace`; the exits not yet reported.
   std::vector<Exit> stop(std::chrono::milliseconds grace = std::chrono::seconds(3));
+  /// SIGTERM to one vehicle (the operator stops it); poll() reports it once it has ended, stop()
+  /// SIGKILLs it if it has not. Throws std::invalid_argument for an id not running.
+  void request_stop(const std::string& id);
   /// SIGKILLs one vehicle now (a test of recovery); it is then reported by poll().
   void kill(const std::string& id);
 
