@@ -25,7 +25,7 @@ MissionRunner::~MissionRunner() {
   }
 }
 
-void MissionRunner::emit(RunnerEvent::Kind kind, const std::string& vehicle, const std::string& text) const {
+void MissionRunner::report(RunnerEvent::Kind kind, const std::string& vehicle, const std::string& text) const {
   if (config_.on_event) config_.on_event({.kind = kind, .vehicle_id = vehicle, .text = text});
 }
 
@@ -48,7 +48,7 @@ void MissionRunner::carry_out(Actions actions) {
   const auto log = log::get("mission");
   for (const std::string& note : actions.notes) {
     log->warn("{}", note);
-    emit(RunnerEvent::Kind::note, "", note);
+    report(RunnerEvent::Kind::note, "", note);
   }
   std::optional<std::size_t> replan;
   for (const Reassignment& r : actions.reassignments) {
@@ -58,7 +58,7 @@ void MissionRunner::carry_out(Actions actions) {
     }
     const std::string text = "re-assignment after " + r.trigger + ": " + r.describe(mission_.sweep());
     log->info("{}", text);
-    emit(RunnerEvent::Kind::reassignment, "", text);
+    report(RunnerEvent::Kind::reassignment, "", text);
     replans_.push_back({.noticed = noticed, .waiting = 0});
     replan = replans_.size() - 1;
   }
@@ -82,7 +82,7 @@ void MissionRunner::carry_out(Actions actions) {
                              std::to_string(a.sorties.front().lines.size()) + " lines now, " +
                              std::to_string(lines) + " in " + std::to_string(a.sorties.size()) + " sortie(s)";
     log->info("{}", text);
-    emit(RunnerEvent::Kind::dispatch, a.vehicle_id, text);
+    report(RunnerEvent::Kind::dispatch, a.vehicle_id, text);
     if (replan) ++replans_[*replan].waiting;
     pending_.push_back({.answer = std::async(std::launch::async,
                                              [this, vehicle = a.vehicle_id, plan = to_plan(a)] {
@@ -94,7 +94,7 @@ void MissionRunner::carry_out(Actions actions) {
     node_.command(c.vehicle_id, c.kind);
     const std::string text = std::string(station::to_string(c.kind)) + " to " + c.vehicle_id + " (" + c.why + ")";
     log->info("{}", text);
-    emit(RunnerEvent::Kind::command, c.vehicle_id, text);
+    report(RunnerEvent::Kind::command, c.vehicle_id, text);
   }
 }
 
@@ -147,7 +147,7 @@ void MissionRunner::command_all(station::CommandKind kind) {
   const auto log = log::get("mission");
   for (const station::Command& c : node_.command_all(kind)) {
     log->info("{} to {}", station::to_string(kind), c.vehicle_id);
-    emit(RunnerEvent::Kind::command, c.vehicle_id, std::string(station::to_string(kind)) + " to " + c.vehicle_id);
+    report(RunnerEvent::Kind::command, c.vehicle_id, std::string(station::to_string(kind)) + " to " + c.vehicle_id);
   }
 }
 

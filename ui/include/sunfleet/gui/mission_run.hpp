@@ -22,8 +22,7 @@
 #include <sunfleet/station/station_node.hpp>
 
 namespace sunfleet::mission {
-// Only declared here: runner.hpp has a member named emit, which Qt's keyword macro breaks, so it
-// is included only where no Qt header is.
+// Only declared here: the GUI's headers need not see the runner's.
 class MissionRunner;
 }  // namespace sunfleet::mission
 

@@ -72,7 +72,7 @@ class MissionRunner {
     std::size_t waiting = 0;  ///< its dispatches not answered yet
   };
 
-  void emit(RunnerEvent::Kind kind, const std::string& vehicle, const std::string& text) const;
+  void report(RunnerEvent::Kind kind, const std::string& vehicle, const std::string& text) const;
   void record_state(report_store::MissionState state);
   void command_all(station::CommandKind kind);
 
