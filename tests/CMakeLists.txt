@@ -1,7 +1,8 @@
-# sunfleet_test(NAME SOURCES ... DEPS ... [LABELS ...]): a GoogleTest program whose
-# cases ctest discovers one by one.
+# sunfleet_test(NAME SOURCES ... DEPS ... [LABELS ...] [SERIAL]): a GoogleTest program whose
+# cases ctest discovers one by one. SERIAL cases run with no other test beside them: whole
+# missions flown at many times real time, whose recovery deadlines a loaded machine would blur.
 function(sunfleet_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE sunfleet_warnings GTest::gtest_main ${ARG_DEPS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
@@ -13,7 +14,7 @@ function(sunfleet_test name)
     set(ARG_TIMEOUT 120)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" RUN_SERIAL ${ARG_SERIAL})
 endfunction()
 
 add_subdirectory(flight)

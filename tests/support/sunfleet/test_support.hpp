@@ -2,16 +2,34 @@
 // What every test that talks DDS or waits on another process needs: its own domain, and
 // waits that always end.
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <random>
+#include <string>
 #include <thread>
 
 namespace sunfleet::test {
 
-/// A DDS domain id of its own for a test, so parallel ctest runs never see each other.
+/// A DDS domain id of its own for a test, so parallel ctest runs never see each other. Random,
+/// and reserved for the life of this process by an exclusive lock on a file named after it:
+/// two test processes running at once never get the same domain (with ~220 domains and ctest -j,
+/// a purely random pick would now and then put two fleets with the same vehicle ids together).
 inline int random_domain() {
   std::random_device device;
-  return std::uniform_int_distribution<int>(10, 230)(device);
+  std::uniform_int_distribution<int> pick(10, 230);
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const int domain = pick(device);
+    const std::string lock = "/tmp/sunfleet-test-domain-" + std::to_string(domain) + ".lock";
+    const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    // The descriptor stays open on success: the kernel drops the lock when the process ends.
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return domain;
+    ::close(fd);
+  }
+  return pick(device);
 }
 
 /// Polls `done` every 5 ms until it holds or `timeout` passes; returns its last value.
