@@ -12,7 +12,7 @@ sunfleet_library(station
     src/commands.cpp
     src/station_node.cpp
   DEPS Eigen3::Eigen
-  PRIVATE_DEPS sunfleet::dds sunfleet::log nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS sunfleet::dds sunfleet::log sunfleet::bounded_json nlohmann_json::nlohmann_json)
 add_subdirectory(inspection)
 add_subdirectory(mission)
 
@@ -27,5 +27,5 @@ sunfleet_program(sunfleet-station
     app/spawn_command.cpp
     app/mission_command.cpp
   DEPS sunfleet::station sunfleet::field sunfleet::dds sunfleet::log sunfleet::inspection sunfleet::launcher
-    sunfleet::mission sunfleet::planner sunfleet::report_store sunfleet::process CLI11::CLI11
+    sunfleet::mission sunfleet::planner sunfleet::report_store sunfleet::process sunfleet::vehicle sunfleet::bounded_json CLI11::CLI11
     nlohmann_json::nlohmann_json)

@@ -24,6 +24,6 @@ sunfleet_library(gui
   PRIVATE_DEPS sunfleet::log sunfleet::dds sunfleet::vehicle nlohmann_json::nlohmann_json)
 
 sunfleet_program(sunfleet-gui SOURCES app/main.cpp
-  DEPS sunfleet::gui sunfleet::field sunfleet::log sunfleet::dds Qt6::Widgets)
+  DEPS sunfleet::gui sunfleet::field sunfleet::log sunfleet::dds sunfleet::process Qt6::Widgets)
 # Spawned drones are the sunfleet-vehicle next to the GUI's own binary.
 add_dependencies(sunfleet-gui sunfleet-vehicle)

@@ -15,8 +15,8 @@ sunfleet_library(vehicle
     src/capture_trigger.cpp
     src/navigation_error.cpp
     src/camera_config.cpp
-  DEPS sunfleet::flight sunfleet::field sunfleet::camera sunfleet::renderer Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS sunfleet::log)
+  DEPS sunfleet::flight sunfleet::field sunfleet::route sunfleet::camera sunfleet::renderer Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE_DEPS sunfleet::log sunfleet::bounded_json)
 
 # The shipped camera of every vehicle (camera_config.hpp describes the file).
 sunfleet_share(camera_data FILES data/default_camera.json)

@@ -243,17 +243,17 @@ class CameraThread {
         writer_.write(frame(c));
         ++published_;
       } catch (const std::exception& e) {
-        log_.error("{}: camera: frame {} not published: {}", id_, seq_, e.what());
+        log_.error("{}: camera: a frame was not published: {}", id_, e.what());
       }
     }
   }
 
   msg::CameraFrame frame(const Capture& c) {
-    const renderer::Frame image = renderer_.render(c.true_pose, c.motion, seq_);
+    const renderer::Frame image = renderer_.render(c.true_pose, c.motion, frames_);
     msg::CameraFrame m;
     m.vehicle_id(id_);
     m.stamp_s(c.stamp_s);
-    m.frame_seq(seq_++);
+    m.frame_seq(first_seq_ + frames_++);
     m.position_m(array(c.estimated_pose.position));
     m.attitude_rad(array(c.estimated_pose.attitude));
     const camera::Intrinsics& in = renderer_.settings().intrinsics;
@@ -295,7 +295,13 @@ class CameraThread {
   bool stop_ = false;
   long dropped_ = 0;  ///< guarded by mutex_
   long published_ = 0;
-  std::uint64_t seq_ = 0;
+  /// Frame numbers start at the process's start in microseconds since the epoch, so that the
+  /// frames of a restarted vehicle never repeat the numbers of its earlier run, which the
+  /// station's merger would drop as frames it already holds.
+  std::uint64_t first_seq_ = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
+  std::uint64_t frames_ = 0;  ///< rendered so far, the renderer's noise seed
   std::thread thread_;  ///< last: starts once everything it uses exists
 };
 
@@ -313,6 +319,7 @@ vh::VehicleConfig configure(const Options& o, const std::optional<field::Field>&
     const vh::FieldLimits limits = vh::field_limits(*field);
     c.geofence = limits.geofence;
     c.mission.home = limits.home;
+    c.mission.router = std::make_shared<const sunfleet::route::Router>(*field);
   }
   if (!o.home.empty()) {
     c.mission.home = {o.home[0], o.home[1]};

@@ -9,7 +9,8 @@ sunfleet_library(field
     src/io.cpp
     src/truth.cpp
     src/generate.cpp
-  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE_DEPS sunfleet::bounded_json)
 
 # The field `./scripts/run demo` flies and its ground truth: generate(4, 12, 10, 1) written by
 # write_generated(); tests/field checks the files still equal that output.

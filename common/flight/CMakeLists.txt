@@ -11,7 +11,7 @@ sunfleet_library(flight
     src/gains.cpp
     src/simulation.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS sunfleet::log)
+  PRIVATE_DEPS sunfleet::log sunfleet::bounded_json)
 
 sunfleet_share(flight_data FILES
   data/default_params.json

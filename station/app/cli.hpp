@@ -21,6 +21,7 @@ constexpr int lost = 6;         ///< a vehicle was lost
 constexpr int timed_out = 7;
 constexpr int incomplete = 8;   ///< a mission ended with panels not seen
 constexpr int interrupted = 9;  ///< SIGINT / SIGTERM
+constexpr int duplicate = 10;   ///< two live vehicles share the id: neither was commanded
 }  // namespace exit_code
 
 /// The file's bytes; throws std::invalid_argument naming a file that cannot be read.

@@ -36,6 +36,8 @@ constexpr const char* exit_codes_help =
     "  5  the vehicle did not answer the plan\n"
     "  6  the vehicle was lost while it was followed\n"
     "  7  the mission did not finish within --timeout\n"
+    "  10 two live vehicles publish under one id (status: some id; fly, command: the vehicle's):\n"
+    "     neither is commanded until one of them stops\n"
     "Output: readable lines on stdout, or one JSON object a line with --json; logs on stderr.\n";
 
 /// Commands are volatile and the DDS layer cannot wait for their acknowledgement: a process that
@@ -51,8 +53,12 @@ Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-/// Waits until `vehicle_id` is online or `deadline` passes, showing its events when `out` is
-/// given.
+/// How long a vehicle is listened to before it is commanded: two vehicles sharing its id show
+/// up as samples alternating between two writers within a few telemetry periods.
+constexpr auto duplicate_check = 500ms;
+
+/// Waits until `vehicle_id` is online and has been heard for duplicate_check, or `deadline`
+/// passes, showing its events when `out` is given.
 bool wait_for_vehicle(StationNode& node, const std::string& vehicle_id, TimePoint deadline,
                       const app::Output* out) {
   for (;;) {
@@ -60,9 +66,15 @@ bool wait_for_vehicle(StationNode& node, const std::string& vehicle_id, TimePoin
       if (out && e.vehicle_id == vehicle_id) out->event(e);
     }
     const auto v = node.fleet().find(vehicle_id);
-    if (v && v->link == Link::online) return true;
+    if (v && v->link == Link::online && Clock::now() - v->first_seen >= duplicate_check) return true;
     if (Clock::now() >= deadline) return false;
   }
+}
+
+/// The result line of a vehicle id two live vehicles share.
+int duplicate(const app::Output& out, const std::string& vehicle_id) {
+  out.result("duplicate id", DuplicateVehicle(vehicle_id).what(), exit_code::duplicate);
+  return exit_code::duplicate;
 }
 
 int status(const Common& common, double wait_s) {
@@ -76,6 +88,9 @@ int status(const Common& common, double wait_s) {
     out.result("no vehicle", "none seen on domain " + std::to_string(common.domain),
                exit_code::not_seen);
     return exit_code::not_seen;
+  }
+  for (const VehicleStatus& v : fleet) {
+    if (v.duplicate) return duplicate(out, v.telemetry.vehicle_id);
   }
   return exit_code::ok;
 }
@@ -107,6 +122,7 @@ int fly(const Common& common, const FlyOptions& o) {
                exit_code::not_seen);
     return exit_code::not_seen;
   }
+  if (node.fleet().find(o.vehicle)->duplicate) return duplicate(out, o.vehicle);
   const DispatchResult answer = node.dispatch(o.vehicle, plan);
   out.dispatch(answer);
   if (answer.outcome == DispatchOutcome::rejected) {
@@ -126,8 +142,9 @@ int fly(const Common& common, const FlyOptions& o) {
       if (e.vehicle_id == o.vehicle) out.event(e);
     }
     const auto v = node.fleet().find(o.vehicle);
+    if (v && v->duplicate) return duplicate(out, o.vehicle);
     if (!v || v->link == Link::lost) {
-      out.result("lost", v ? v->lost_reason : o.vehicle + " vanished", exit_code::lost);
+      out.result("lost", v ? v->link_reason : o.vehicle + " vanished", exit_code::lost);
       return exit_code::lost;
     }
     if (!plan_done && v->progress.plan_id == plan.plan_id && v->progress.complete) {
@@ -167,6 +184,7 @@ int command(const Common& common, const CommandOptions& o) {
     sent = node.command_all(kind);
   } else if (wait_for_vehicle(node, o.vehicle, Clock::now() + seconds(o.wait_s.value_or(5.0)),
                               nullptr)) {
+    if (node.fleet().find(o.vehicle)->duplicate) return duplicate(out, o.vehicle);
     node.wait_for_endpoints(2s);
     sent.push_back(node.command(o.vehicle, kind));
   }
@@ -274,6 +292,9 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
+  } catch (const sunfleet::station::DuplicateVehicle& e) {
+    std::cerr << "sunfleet-station: " << e.what() << '\n';
+    return exit_code::duplicate;
   } catch (const std::invalid_argument& e) {
     std::cerr << "sunfleet-station: " << e.what() << '\n';
     return exit_code::usage;

@@ -10,7 +10,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <numbers>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -18,6 +17,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <sunfleet/bounded_json/parse.hpp>
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/field/io.hpp>
 #include <sunfleet/inspection/coverage.hpp>
@@ -32,6 +32,7 @@
 #include <sunfleet/report_store/export.hpp>
 #include <sunfleet/report_store/report_store.hpp>
 #include <sunfleet/station/station_node.hpp>
+#include <sunfleet/vehicle/camera_config.hpp>
 #include <sunfleet/process/stop_signal.hpp>
 #include "cli.hpp"
 
@@ -56,22 +57,12 @@ constexpr const char* mission_exit_codes =
     "  9  interrupted (SIGINT/SIGTERM): every drone was sent home\n";
 
 
-/// The camera the vehicles fly (their camera file's resolution, field of view and mount).
+/// The camera the vehicles fly, read and checked as the vehicles read it (resolution, field of
+/// view, mount).
 void read_camera(const fs::path& file, planner::SweepRequest& request) {
-  try {
-    const json j = json::parse(read_text(file));
-    const auto& res = j.at("resolution");
-    request.camera =
-        camera::from_fov(res.at(0).get<int>(), res.at(1).get<int>(),
-                         j.at("horizontal_fov_deg").get<double>() * std::numbers::pi / 180.0);
-    const std::string mount = j.value("mount", "fixed");
-    if (mount != "fixed" && mount != "gimbal") throw std::invalid_argument("mount must be fixed or gimbal, got " + mount);
-    request.mount = mount == "gimbal" ? camera::MountKind::gimbal : camera::MountKind::fixed;
-  } catch (const json::exception& e) {
-    throw std::invalid_argument(file.string() + ": " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(file.string() + ": " + e.what());
-  }
+  const vehicle::CameraConfig camera = vehicle::load_camera_config(file);
+  request.camera = camera.render.intrinsics;
+  request.mount = camera.mount;
 }
 
 /// What a resumed mission must plan again exactly as the first run did: kept beside the store.
@@ -95,7 +86,7 @@ struct Setup {
   }
   static Setup read(const fs::path& file) {
     try {
-      const json j = json::parse(read_text(file));
+      const json j = bounded_json::read_file(file);
       Setup s{.field = j.at("field").get<std::string>(),
               .camera = j.at("camera").get<std::string>(),
               .gsd_m = j.at("gsd_m").get<double>(),
@@ -221,6 +212,11 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
   m.command->add_option("--wait-fleet", m.wait_fleet_s, "wall seconds to wait for the drones to be seen")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  m.command->add_option("--link-loss", m.link_loss_s,
+                        "wall seconds a drone is not heard before it is lost and its lines go to others; late "
+                        "telemetry before that only shows it degraded")
+      ->capture_default_str()
+      ->check(CLI::Range(1.5, 3600.0));
 }
 
 int MissionCommand::run() const {
@@ -303,7 +299,9 @@ int MissionCommand::run() const {
     }
   }
 
-  st::StationNode node({.domain = domain});
+  st::StationNode node({.domain = domain,
+                        .registry = {.lost_after = std::chrono::duration_cast<std::chrono::milliseconds>(
+                                         std::chrono::duration<double>(link_loss_s))}});
   const auto seen = wait_fleet(node, ids, static_cast<std::size_t>(drones),
                                std::min(deadline, st::Clock::now() + std::chrono::duration_cast<st::Clock::duration>(
                                                                          std::chrono::duration<double>(wait_fleet_s))));
@@ -437,7 +435,15 @@ int MissionCommand::run() const {
   if (f.wgs84_origin) write_file(dir / "reports.geojson", rs::to_geojson(summary.reports, f).dump(2) + "\n");
   write_file(dir / "coverage.csv", coverage_csv(f, coverage));
   write_file(dir / "summary.html", rs::to_html(summary, f));
-  if (code == exit_code::ok && !coverage.complete()) code = exit_code::incomplete;
+  // The store's coverage counts every panel a frame showed; the mission also holds back panels
+  // whose sightings lost frames left undecided, so a mission is complete only when both agree.
+  if (code == exit_code::ok && (!coverage.complete() || !m.complete())) code = exit_code::incomplete;
+  if (const std::vector<field::PanelId> doubtful = m.unconfirmed(); !doubtful.empty()) {
+    std::string panels;
+    for (const field::PanelId& p : doubtful) panels += (panels.empty() ? "" : ", ") + field::to_string(p);
+    log->warn("{} panel(s) hold a sighting seen too few times to report or dismiss, and count as not seen: {}",
+              doubtful.size(), panels);
+  }
 
   std::string latencies;
   for (const double l : runner.replan_latencies_s()) latencies += (latencies.empty() ? "" : ", ") + fmt::format("{:.0f} ms", 1000.0 * l);

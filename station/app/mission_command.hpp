@@ -30,6 +30,8 @@ struct MissionCommand {
   double battery_swap_s = 120.0;      ///< the vehicle's default, the planner's turnaround
   double timeout_s = 3600.0;
   double wait_fleet_s = 30.0;
+  /// A drone not heard this long is lost and its lines re-planned (PX4's COM_DL_LOSS_T), s.
+  double link_loss_s = 10.0;
   /// Flies the mission; the exit code (the subcommand's footer lists them).
   int run() const;
 };

@@ -43,7 +43,8 @@ void Output::vehicle(const VehicleStatus& v, TimePoint now) const {
               {"vehicle", t.vehicle_id},
               {"state", to_string(t.state)},
               {"link", to_string(v.link)},
-              {"lost_reason", v.lost_reason},
+              {"link_reason", v.link_reason},
+              {"duplicate", v.duplicate},
               {"battery_percent", t.battery_percent},
               {"position_m", vector_json(t.position_m)},
               {"velocity_mps", vector_json(t.velocity_mps)},
@@ -54,11 +55,12 @@ void Output::vehicle(const VehicleStatus& v, TimePoint now) const {
     return;
   }
   line(fmt::format(
-      "{:<12} {:<14} {:<6} battery {:5.1f} %  position ({:.2f}, {:.2f}, {:.2f}) m  "
-      "last seen {:.2f} s ago (sim {:.2f} s)  {}{}",
+      "{:<12} {:<14} {:<8} battery {:5.1f} %  position ({:.2f}, {:.2f}, {:.2f}) m  "
+      "last seen {:.2f} s ago (sim {:.2f} s)  {}{}{}",
       t.vehicle_id, to_string(t.state), to_string(v.link), t.battery_percent, t.position_m.x(),
       t.position_m.y(), t.position_m.z(), age_s, t.stamp_s, progress_text(v.progress),
-      v.lost_reason.empty() ? "" : "  (" + v.lost_reason + ")"));
+      v.link_reason.empty() ? "" : "  (" + v.link_reason + ")",
+      v.duplicate ? "  DUPLICATE ID: two vehicles publish as " + t.vehicle_id + ", not commanded" : ""));
 }
 
 void Output::event(const FleetEvent& e) const {

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sunfleet/bounded_json/parse.hpp>
+
 namespace sunfleet::station {
 namespace {
 
@@ -65,12 +67,7 @@ Waypoint parse_waypoint(const json& j, const Where& where) {
 
 Plan parse_plan(std::string_view text, const std::string& source) {
   const Where file(source);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    file.fail(std::string("not valid JSON: ") + e.what());
-  }
+  const json j = bounded_json::parse(text, source);
   if (!j.is_object()) file.fail("must be a JSON object with 'plan_id' and 'waypoints'");
   file.only_keys(j, {"plan_id", "capture_spacing", "waypoints"});
   if (!j.contains("plan_id") || !j.at("plan_id").is_string() ||

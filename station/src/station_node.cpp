@@ -105,11 +105,12 @@ struct StationNode::Impl {
         telemetry(participant.reader<msg::Telemetry>(
             {.on_sample =
                  [this](const msg::Telemetry& t, const sd::SampleInfo& info) {
-                   registry.ingest(from_msg(t), Clock::now(), info.instance);
+                   registry.ingest(from_msg(t), Clock::now(), info.instance, info.writer);
                  },
              .on_instance_state =
                  [this](const sd::SampleInfo& info) {
                    registry.stream_ended(info.instance, ended_reason(info.instance_state),
+                                         info.instance_state == sd::InstanceState::disposed,
                                          Clock::now());
                  },
              .on_matched = {},
@@ -187,6 +188,18 @@ int StationNode::domain() const { return impl_->participant.domain(); }
 
 DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& plan) {
   Impl& s = *impl_;
+  if (const auto v = s.registry.find(vehicle_id); v && v->duplicate) {
+    const DuplicateVehicle why(vehicle_id);
+    s.log->error("plan '{}' not sent: {}", plan.plan_id, why.what());
+    const TimePoint now = Clock::now();
+    return {.vehicle_id = vehicle_id,
+            .plan_id = plan.plan_id,
+            .outcome = DispatchOutcome::rejected,
+            .reason = std::string("not sent: ") + why.what(),
+            .attempts = 0,
+            .started = now,
+            .finished = now};
+  }
   wait_for_endpoints(s.config.dispatch.ack_timeout);
   const msg::MissionPlan sample = to_msg(vehicle_id, plan, s.stamp_for(vehicle_id));
 
@@ -233,6 +246,7 @@ DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& 
 
 Command StationNode::command(const std::string& vehicle_id, CommandKind kind) {
   Impl& s = *impl_;
+  if (const auto v = s.registry.find(vehicle_id); v && v->duplicate) throw DuplicateVehicle(vehicle_id);
   const std::lock_guard lock(s.mutex);
   const Command c = s.sequencer.next(vehicle_id, kind);
   msg::Command m;
@@ -248,7 +262,12 @@ Command StationNode::command(const std::string& vehicle_id, CommandKind kind) {
 std::vector<Command> StationNode::command_all(CommandKind kind) {
   std::vector<Command> sent;
   for (const VehicleStatus& v : impl_->registry.snapshot()) {
-    if (v.link == Link::online) sent.push_back(command(v.telemetry.vehicle_id, kind));
+    if (v.duplicate) {
+      impl_->log->error("command {} not sent to {}: {}", to_string(kind), v.telemetry.vehicle_id,
+                        DuplicateVehicle(v.telemetry.vehicle_id).what());
+    } else if (v.link == Link::online) {
+      sent.push_back(command(v.telemetry.vehicle_id, kind));
+    }
   }
   return sent;
 }

@@ -106,7 +106,7 @@ TEST_F(Fleet, ThreeDronesFlyTheirPlansAndLand) {
     journal.take(station().fleet().wait_events(50ms));
     for (const auto& v : station().fleet().snapshot()) {
       const std::string& id = v.telemetry.vehicle_id;
-      ASSERT_EQ(v.link, Link::online) << id << ": " << v.lost_reason;
+      ASSERT_EQ(v.link, Link::online) << id << ": " << v.link_reason;
       if (v.progress.complete && !landing.contains(id)) {
         station().command(id, CommandKind::land);
         landing.insert(id);
@@ -238,7 +238,7 @@ TEST_F(Fleet, KilledVehicleIsLostWithinTwoLeasesWhileTheOthersFlyOn) {
   while (!lost() && Clock::now() - killed < 5s) std::this_thread::sleep_for(5ms);
   const double lost_s = seconds(Clock::now() - killed);
   ASSERT_TRUE(lost());
-  const std::string reason = station().fleet().find("uav2")->lost_reason;
+  const std::string reason = station().fleet().find("uav2")->link_reason;
   std::cout << "uav2 SIGKILLed: lost after " << lost_s * 1e3 << " ms (" << reason << ")\n";
   RecordProperty("lost_after_ms", std::to_string(lost_s * 1e3));
   // Whichever comes first: the writer's liveliness lease (1 s) or the registry's staleness

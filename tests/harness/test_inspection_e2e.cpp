@@ -100,7 +100,7 @@ TEST_F(Inspection, ADroneSweepsAFieldAndTheStationFindsItsAnomalies) {
   while (!flown && Clock::now() - start < 60s) {
     station().fleet().wait_events(50ms);
     const auto v = station().fleet().find("uav1");
-    ASSERT_TRUE(v && v->link == Link::online) << (v ? v->lost_reason : "uav1 vanished");
+    ASSERT_TRUE(v && v->link == Link::online) << (v ? v->link_reason : "uav1 vanished");
     flown = v->progress.plan_id == plan.plan_id && v->progress.complete;
   }
   ASSERT_TRUE(flown) << "the sweep was not flown within 60 s";

@@ -148,7 +148,7 @@ TEST(Mission, StartHandsEachDroneItsShareAndFollowsItToTheLanding) {
   std::iota(all.begin(), all.end(), 0);
   m.panels_seen(f.seen(all));
   for (std::size_t i = 1; i < 3; ++i) {
-    const sm::Assignment& as = of(m.assignments(), fleet[i].telemetry.vehicle_id);
+    const sm::Assignment as = of(m.assignments(), fleet[i].telemetry.vehicle_id);  // a copy: assignments() is a temporary
     fleet[i].telemetry.waypoint_index = static_cast<int>(as.sorties.front().waypoints.size());
   }
   a = m.update(fleet, f.t0 + 3s);
@@ -181,7 +181,7 @@ TEST(Mission, ALostDronesUncoveredLinesGoToTheOthersFromWhereTheyAre) {
   const std::vector<std::size_t> flown{lost_lines.front()};
   m.panels_seen(f.seen(flown));
   fleet[1].link = st::Link::lost;
-  fleet[1].lost_reason = "telemetry stale";
+  fleet[1].link_reason = "telemetry stale";
   const st::TimePoint noticed = f.t0 + 5s;
   const sm::Actions a = m.update(fleet, noticed);
 
@@ -441,4 +441,127 @@ TEST(Mission, ARestartedStationTakesItsPlansBackFromTheStoreAndSendsOnlyWhatTheV
     EXPECT_NE(std::string(e.what()).find("stored plan of " + broken.vehicle_id + " in mission m1"), std::string::npos)
         << e.what();
   }
+}
+
+namespace {
+
+/// A started mission with every drone flying waypoint 1 of its plan.
+struct Flying {
+  Fixture f;
+  sm::Mission m = f.mission();
+  std::vector<st::VehicleStatus> fleet;
+
+  Flying() {
+    const sm::Actions start = m.start(f.plan.drones);
+    for (const auto& d : start.dispatches) {
+      m.dispatched(accepted(d), f.t0);
+      fleet.push_back(f.status(d.assignment.vehicle_id, st::FlightState::flying_plan, d.assignment.plan_id, 1,
+                               d.assignment.sorties.front().waypoints.front().position));
+    }
+    m.update(fleet, f.t0);
+  }
+};
+
+}  // namespace
+
+TEST(Mission, ADegradedDroneKeepsItsLinesAndNothingIsReplanned) {
+  Flying s;
+  const std::vector<std::string> owners = s.m.owners();
+  s.fleet[1].link = st::Link::degraded;
+  s.fleet[1].link_reason = "telemetry late: none for 4000 ms";
+  for (int i = 1; i <= 20; ++i) {
+    const sm::Actions a = s.m.update(s.fleet, s.f.t0 + i * 500ms);
+    EXPECT_TRUE(a.reassignments.empty()) << "late is not lost";
+    EXPECT_TRUE(a.dispatches.empty());
+    EXPECT_TRUE(a.commands.empty()) << "nothing is decided on stale telemetry";
+  }
+  EXPECT_EQ(s.m.owners(), owners);
+  EXPECT_EQ(s.m.progress(s.fleet).drones[1].stage, sm::DroneStage::flying);
+  s.fleet[1].link = st::Link::online;
+  EXPECT_TRUE(s.m.update(s.fleet, s.f.t0 + 11s).reassignments.empty());
+  EXPECT_EQ(s.m.owners(), owners);
+}
+
+TEST(Mission, ALostDroneThatComesBackIsPausedAndSentHomeWhenItsLinesWentToOthers) {
+  Flying s;
+  const sm::Assignment old = of(s.m.assignments(), "uav2");
+  s.fleet[1].link = st::Link::lost;
+  s.fleet[1].link_reason = "not heard for 10001 ms";
+  const sm::Actions a = s.m.update(s.fleet, s.f.t0 + 10s);
+  ASSERT_EQ(a.reassignments.size(), 1u);
+  for (const auto& d : a.dispatches) {
+    s.m.dispatched(accepted(d), s.f.t0 + 10s);
+    for (auto& v : s.fleet) {
+      if (v.telemetry.vehicle_id == d.assignment.vehicle_id) v.telemetry.plan_id = d.assignment.plan_id;
+    }
+  }
+  s.m.update(s.fleet, s.f.t0 + 10s + 200ms);
+
+  // uav2 was only frozen: it is heard again, still on its old plan, which flies lines now others'.
+  s.fleet[1].link = st::Link::online;
+  s.fleet[1].link_reason.clear();
+  s.fleet[1].telemetry.position_m = {old.sorties[0].waypoints[1].position};
+  const sm::Actions back = s.m.update(s.fleet, s.f.t0 + 12s);
+  ASSERT_EQ(back.commands.size(), 1u);
+  EXPECT_EQ(back.commands[0].vehicle_id, "uav2");
+  EXPECT_EQ(back.commands[0].kind, st::CommandKind::pause) << "its old plan must not fly on";
+  bool noted = false;
+  for (const auto& n : back.notes) noted = noted || n.find("uav2 is back") != std::string::npos;
+  EXPECT_TRUE(noted);
+  ASSERT_EQ(back.dispatches.size(), 1u) << "told what to do: home, there is nothing left for it";
+  const sm::Assignment& home = back.dispatches[0].assignment;
+  EXPECT_EQ(home.vehicle_id, "uav2");
+  EXPECT_EQ(home.version, old.version + 1);
+  ASSERT_EQ(home.sorties.size(), 1u);
+  EXPECT_TRUE(home.sorties[0].lines.empty());
+  EXPECT_TRUE(home.sorties[0].waypoints.back().position.head<2>().isApprox(s.f.drones[1].home));
+  for (const std::string& owner : s.m.owners()) EXPECT_NE(owner, "uav2");
+
+  // It flies home and lands: the mission does not end with it in the air.
+  s.m.dispatched(accepted(back.dispatches[0]), s.f.t0 + 12s);
+  s.fleet[1].telemetry.plan_id = home.plan_id;
+  s.fleet[1].telemetry.state = st::FlightState::flying_plan;
+  s.fleet[1].telemetry.waypoint_index = static_cast<int>(home.sorties[0].waypoints.size());
+  const sm::Actions flown = s.m.update(s.fleet, s.f.t0 + 20s);
+  ASSERT_EQ(flown.commands.size(), 1u);
+  EXPECT_EQ(flown.commands[0].kind, st::CommandKind::land);
+}
+
+TEST(Mission, ALostDroneThatComesBackWhileItsLinesWaitGetsThemAgain) {
+  Fixture f;
+  f.drones.resize(1);
+  f.plan = sp::plan_fleet(f.field, request(), f.drones, f.config.model);
+  sm::Mission m = f.mission();
+  const sm::Actions start = m.start(f.plan.drones);
+  ASSERT_EQ(start.dispatches.size(), 1u);
+  const sm::Assignment& first = start.dispatches[0].assignment;
+  m.dispatched(accepted(start.dispatches[0]), f.t0);
+  std::vector<st::VehicleStatus> fleet{
+      f.status("uav1", st::FlightState::flying_plan, first.plan_id, 1, first.sorties[0].waypoints[0].position)};
+  m.update(fleet, f.t0);
+  fleet[0].link = st::Link::lost;
+  const sm::Actions lost = m.update(fleet, f.t0 + 10s);
+  EXPECT_TRUE(lost.dispatches.empty()) << "nobody left to fly its lines";
+  EXPECT_FALSE(m.finished()) << "it may come back";
+
+  fleet[0].link = st::Link::online;
+  fleet[0].telemetry.state = st::FlightState::failsafe;  // it did not hear the station either
+  const sm::Actions back = m.update(fleet, f.t0 + 15s);
+  ASSERT_EQ(back.commands.size(), 1u);
+  EXPECT_EQ(back.commands[0].kind, st::CommandKind::pause);
+  ASSERT_EQ(back.dispatches.size(), 1u);
+  EXPECT_EQ(back.dispatches[0].assignment.version, 2);
+  EXPECT_EQ(back.dispatches[0].assignment.sorties[0].lines, first.sorties[0].lines) << "re-planned from where it is";
+  for (const std::string& owner : m.owners()) EXPECT_EQ(owner, "uav1");
+}
+
+TEST(Mission, TwoVehiclesUnderOneIdAreNotCommandedAndTheirLinesGoToOthers) {
+  Flying s;
+  s.fleet[2].duplicate = true;
+  const sm::Actions a = s.m.update(s.fleet, s.f.t0 + 1s);
+  ASSERT_EQ(a.reassignments.size(), 1u);
+  EXPECT_NE(a.reassignments[0].trigger.find("two live vehicles publish as uav3"), std::string::npos)
+      << a.reassignments[0].trigger;
+  for (const auto& d : a.dispatches) EXPECT_NE(d.assignment.vehicle_id, "uav3");
+  for (const auto& c : a.commands) EXPECT_NE(c.vehicle_id, "uav3");
 }

@@ -122,7 +122,7 @@ TEST(FleetPlan, AReplanStartsAirborneDronesWhereTheyAre) {
   const sf::Field f = sf::generate(12, 10, 0, 1).field;
   const sp::VehicleModel model;
   const sp::Sweep sweep = sp::plan_sweep(f, request());
-  const sp::Router router(f);
+  const sunfleet::route::Router router(f);
   std::vector<sp::DroneSpec> fleet = drones(f, 2);
   fleet[1].airborne_at = sweep.lines.back().end;
   fleet[1].charge_percent = 80.0;

@@ -10,7 +10,6 @@
 #include <sunfleet/field/generate.hpp>
 #include <sunfleet/field/polygon.hpp>
 #include <sunfleet/planner/fleet.hpp>
-#include <sunfleet/planner/route.hpp>
 #include <sunfleet/planner/sweep.hpp>
 
 #include "flown.hpp"
@@ -138,27 +137,6 @@ TEST(Sweep, NoLegLeavesTheFenceOrEntersANoFlyZoneAndTransitGoesAroundAZone) {
   const sp::FleetPlan plan = sp::plan_fleet(f, request(), drones(f, 3), model);
   expect_legal(f, plan, model);
   EXPECT_EQ(missing(f, seen(f, plan, model, sc::MountKind::fixed, 0.03)), 0u);
-}
-
-TEST(Router, GoesStraightWhenClearAndAroundAZoneOtherwise) {
-  sf::Field f = sf::generate(2, 4, 0, 1).field;
-  f.no_fly_zones = {{{0.0, -10.0}, {4.0, -10.0}, {4.0, -6.0}, {0.0, -6.0}}};
-  const sp::Router router(f, 1.0);
-  EXPECT_EQ(router.route({-5.0, -8.0}, {-5.0, 0.0}).size(), 1u);
-  const auto path = router.route({-4.0, -8.0}, {8.0, -8.0});
-  ASSERT_GE(path.size(), 2u);
-  Eigen::Vector2d at(-4.0, -8.0);
-  double length = 0.0;
-  for (const Eigen::Vector2d& p : path) {
-    EXPECT_FALSE(sp::segment_enters(f.no_fly_zones[0], at, p));
-    length += (p - at).norm();
-    at = p;
-  }
-  EXPECT_GT(length, 12.0);
-  EXPECT_LT(length, 12.0 + 2 * (2.0 + 1.0) + 1.0);  // over the zone's half-height plus clearance, twice
-  EXPECT_FALSE(router.clear({-4.0, -8.0}, {8.0, -8.0}));
-  EXPECT_FALSE(router.clear({0.0, 0.0}, {100.0, 0.0}));                      // leaves the fence
-  EXPECT_THROW(router.route({2.0, -8.0}, {8.0, -8.0}), std::runtime_error);  // starts inside the zone
 }
 
 TEST(Sweep, NamesWhatCannotBePlanned) {

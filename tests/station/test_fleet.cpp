@@ -138,54 +138,105 @@ TEST(FleetRegistry, PlanOfUnknownLengthNeverCompletes) {
   EXPECT_FALSE(p.complete);
 }
 
-TEST(FleetRegistry, SilentVehicleIsLostAfterStaleTimeAndReappearsWithItsNextSample) {
-  FleetRegistry fleet({.stale_after = 500ms});
+TEST(FleetRegistry, ALateVehicleIsDegradedThenLostAfterTheLinkLossTimeAndReappearsWithItsNextSample) {
+  FleetRegistry fleet({.degraded_after = 500ms, .lost_after = 3s});
   fleet.ingest(sample("uav1", FlightState::flying_plan), t0);
   fleet.ingest(sample("uav2", FlightState::idle), t0 + 300ms);
   fleet.drain_events();
 
   fleet.expire(t0 + 500ms);
-  EXPECT_TRUE(fleet.drain_events().empty()) << "exactly stale_after old is not stale yet";
+  EXPECT_TRUE(fleet.drain_events().empty()) << "exactly degraded_after old is not late yet";
   fleet.expire(t0 + 501ms);
   auto events = fleet.drain_events();
   ASSERT_EQ(events.size(), 1U);
-  EXPECT_EQ(events[0].kind, FleetEventKind::lost);
+  EXPECT_EQ(events[0].kind, FleetEventKind::degraded);
   EXPECT_EQ(events[0].vehicle_id, "uav1");
-  EXPECT_NE(events[0].reason.find("stale for 501 ms"), std::string::npos) << events[0].reason;
-  EXPECT_EQ(fleet.find("uav1")->link, Link::lost);
+  EXPECT_NE(events[0].reason.find("late: none for 501 ms"), std::string::npos) << events[0].reason;
+  EXPECT_EQ(fleet.find("uav1")->link, Link::degraded);
   EXPECT_EQ(fleet.find("uav2")->link, Link::online);
 
-  fleet.expire(t0 + 801ms);
+  fleet.expire(t0 + 2s);
   events = fleet.drain_events();
-  EXPECT_EQ(kinds(events), std::vector<FleetEventKind>{FleetEventKind::lost}) << "uav2 only, once";
+  EXPECT_EQ(kinds(events), std::vector<FleetEventKind>{FleetEventKind::degraded}) << "uav2 only, once";
   EXPECT_EQ(events[0].vehicle_id, "uav2");
 
-  fleet.ingest(sample("uav1", FlightState::holding), t0 + 2s);
-  EXPECT_EQ(
-      kinds(fleet.drain_events()),
-      (std::vector<FleetEventKind>{FleetEventKind::reappeared, FleetEventKind::state_changed}));
+  fleet.expire(t0 + 3s);
+  EXPECT_TRUE(fleet.drain_events().empty()) << "exactly lost_after old is not lost yet";
+  fleet.expire(t0 + 3001ms);
+  events = fleet.drain_events();
+  ASSERT_EQ(kinds(events), std::vector<FleetEventKind>{FleetEventKind::lost});
+  EXPECT_EQ(events[0].vehicle_id, "uav1");
+  EXPECT_NE(events[0].reason.find("not heard for 3001 ms"), std::string::npos) << events[0].reason;
+  EXPECT_EQ(fleet.find("uav1")->link, Link::lost);
+  EXPECT_EQ(fleet.find("uav2")->link, Link::degraded);
+
+  fleet.ingest(sample("uav1", FlightState::holding), t0 + 4s);
+  fleet.ingest(sample("uav2", FlightState::idle), t0 + 4s);
+  EXPECT_EQ(kinds(fleet.drain_events()),
+            (std::vector<FleetEventKind>{FleetEventKind::reappeared, FleetEventKind::state_changed,
+                                         FleetEventKind::reappeared}));
   const auto back = fleet.find("uav1");
   EXPECT_EQ(back->link, Link::online);
-  EXPECT_TRUE(back->lost_reason.empty());
+  EXPECT_TRUE(back->link_reason.empty());
   EXPECT_EQ(back->first_seen, t0);
 }
 
-TEST(FleetRegistry, EndedStreamLosesOnlyItsVehicle) {
+TEST(FleetRegistry, AnEndedStreamDegradesItsVehicleUnlessItLeftWhichLosesItAtOnce) {
   FleetRegistry fleet;
   fleet.ingest(sample("uav1", FlightState::idle), t0, key(1));
   fleet.ingest(sample("uav2", FlightState::idle), t0, key(2));
   fleet.drain_events();
 
-  fleet.stream_ended(key(9), "never seen", t0 + 1s);
+  fleet.stream_ended(key(9), "never seen", false, t0 + 1s);
   EXPECT_TRUE(fleet.drain_events().empty());
-  fleet.stream_ended(key(2), "liveliness lost", t0 + 1s);
-  fleet.stream_ended(key(2), "liveliness lost", t0 + 2s);
-  const auto events = fleet.drain_events();
+  fleet.stream_ended(key(2), "liveliness lost", false, t0 + 1s);
+  fleet.stream_ended(key(2), "liveliness lost", false, t0 + 2s);
+  auto events = fleet.drain_events();
   ASSERT_EQ(events.size(), 1U);
+  EXPECT_EQ(events[0].kind, FleetEventKind::degraded) << "a frozen process and a killed one look alike";
   EXPECT_EQ(events[0].vehicle_id, "uav2");
-  EXPECT_EQ(events[0].reason, "liveliness lost");
-  EXPECT_EQ(fleet.find("uav2")->lost_reason, "liveliness lost");
+  EXPECT_EQ(fleet.find("uav2")->link_reason, "liveliness lost");
   EXPECT_EQ(fleet.find("uav1")->link, Link::online);
+
+  fleet.stream_ended(key(1), "left: it disposed its telemetry", true, t0 + 2s);
+  events = fleet.drain_events();
+  ASSERT_EQ(kinds(events), std::vector<FleetEventKind>{FleetEventKind::lost});
+  EXPECT_EQ(fleet.find("uav1")->link, Link::lost);
+}
+
+TEST(FleetRegistry, TwoLiveWritersUnderOneIdAreADuplicateAndARestartIsNot) {
+  FleetRegistry fleet({.degraded_after = 500ms, .lost_after = 2s});
+  StreamKey a = key(1), b = key(2), c = key(3);
+  // uav1 restarted: its samples come from a new writer, once.
+  fleet.ingest(sample("uav1", FlightState::idle), t0, key(10), a);
+  fleet.ingest(sample("uav1", FlightState::idle), t0 + 20ms, key(10), a);
+  fleet.ingest(sample("uav1", FlightState::idle), t0 + 40ms, key(10), b);
+  fleet.ingest(sample("uav1", FlightState::idle), t0 + 60ms, key(10), b);
+  EXPECT_FALSE(fleet.find("uav1")->duplicate);
+  fleet.drain_events();
+
+  // A second vehicle starts as uav1: the samples alternate.
+  const TimePoint t1 = t0 + 1s;
+  fleet.ingest(sample("uav1", FlightState::idle), t1, key(10), c);
+  EXPECT_FALSE(fleet.find("uav1")->duplicate) << "one change of writer is a restart";
+  fleet.ingest(sample("uav1", FlightState::idle), t1 + 10ms, key(10), b);
+  EXPECT_TRUE(fleet.find("uav1")->duplicate);
+  auto events = fleet.drain_events();
+  ASSERT_EQ(kinds(events), std::vector<FleetEventKind>{FleetEventKind::duplicate_id});
+  EXPECT_NE(events[0].reason.find("two live vehicles publish telemetry as uav1"), std::string::npos);
+  for (int i = 0; i < 10; ++i) {
+    fleet.ingest(sample("uav1", FlightState::idle), t1 + 20ms + i * 10ms, key(10), i % 2 ? b : c);
+  }
+  EXPECT_TRUE(fleet.drain_events().empty()) << "reported once";
+
+  // The impostor stops (its last sample at t1 + 110 ms): resolved once no change is that recent.
+  fleet.ingest(sample("uav1", FlightState::idle), t1 + 300ms, key(10), b);
+  fleet.expire(t1 + 500ms);
+  EXPECT_TRUE(fleet.find("uav1")->duplicate);
+  fleet.ingest(sample("uav1", FlightState::idle), t1 + 700ms, key(10), b);
+  fleet.expire(t1 + 700ms);
+  EXPECT_FALSE(fleet.find("uav1")->duplicate);
+  EXPECT_EQ(kinds(fleet.drain_events()), std::vector<FleetEventKind>{FleetEventKind::duplicate_resolved});
 }
 
 TEST(FleetRegistry, SnapshotIsSortedById) {
@@ -253,7 +304,8 @@ TEST(FleetRegistry, WaitEventsWakesOnAnEventAndTimesOutWithoutOne) {
 }
 
 TEST(FleetRegistry, BadInputIsRejected) {
-  EXPECT_THROW(FleetRegistry({.stale_after = 0ms}), std::invalid_argument);
+  EXPECT_THROW(FleetRegistry({.degraded_after = 0ms}), std::invalid_argument);
+  EXPECT_THROW(FleetRegistry({.degraded_after = 2s, .lost_after = 1s}), std::invalid_argument);
   FleetRegistry fleet;
   EXPECT_THROW(fleet.ingest(sample("", FlightState::idle), t0), std::invalid_argument);
   EXPECT_TRUE(fleet.snapshot().empty());

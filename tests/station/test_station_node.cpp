@@ -208,9 +208,9 @@ TEST(StationNode, VehicleThatLeavesIsLostWithinTwoLeases) {
   ASSERT_TRUE(eventually([&] { return !online(station, "uav1"); }, 2s));  // lease 1 s
   const double lost_ms = seconds_since(gone) * 1e3;
   std::cout << "vehicle lost " << lost_ms << " ms after its participant was deleted: "
-            << station.fleet().find("uav1")->lost_reason << "\n";
+            << station.fleet().find("uav1")->link_reason << "\n";
   RecordProperty("lost_ms", std::to_string(lost_ms));
-  EXPECT_NE(station.fleet().find("uav1")->lost_reason.find("liveliness"), std::string::npos);
+  EXPECT_NE(station.fleet().find("uav1")->link_reason.find("liveliness"), std::string::npos);
   EXPECT_TRUE(online(station, "uav2"));
 }
 
@@ -226,7 +226,7 @@ TEST(StationNode, VehicleThatFallsSilentIsLostWhenStale) {
   const double lost_ms = seconds_since(silent) * 1e3;
   std::cout << "silent vehicle lost after " << lost_ms << " ms (stale_after 400 ms)\n";
   EXPECT_GE(lost_ms, 400.0 - 25.0);  // the last sample may be up to one period older than `silent`
-  EXPECT_NE(station.fleet().find("uav1")->lost_reason.find("stale"), std::string::npos);
+  EXPECT_NE(station.fleet().find("uav1")->link_reason.find("stale"), std::string::npos);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sunfleet/field/polygon.hpp"
 #include "sunfleet/flight/trajectory.hpp"
 #include "sunfleet/vehicle/vehicle_sim.hpp"
 
@@ -241,6 +242,41 @@ TEST(Mission, FailsafeHoldsThenReturnsHomeAndLands) {
   EXPECT_EQ(std::count(flight.visited.begin(), flight.visited.end(), FlightState::failsafe), 1);
   std::cout << "failsafe: held at x = " << hold_x << " m, landed home at t = " << sim.time()
             << " s\n";
+}
+
+TEST(Mission, TheWayHomeGoesAroundANoFlyZone) {
+  // A zone between the plan's end (20, 0) and home (0, 0): the straight way home crosses it.
+  field::Field f;
+  f.geofence = {{-30.0, -30.0}, {50.0, -30.0}, {50.0, 30.0}, {-30.0, 30.0}};
+  f.no_fly_zones = {{{8.0, -3.0}, {12.0, -3.0}, {12.0, 3.0}, {8.0, 3.0}}};
+  const auto fly = [&](bool routed, CommandKind how) {
+    VehicleConfig c = shipped_config();
+    c.mission.link_timeout_s = 2.0;
+    c.mission.failsafe_hold_s = 1.0;
+    if (routed) c.mission.router = std::make_shared<const route::Router>(f);
+    VehicleSim sim(c);
+    Flight flight(sim, 3.0, c.mission.limits.max_acceleration);
+    EXPECT_TRUE(sim.submit_plan({.id = "around", .waypoints = {wp(10, 8, 5, 2.0), wp(20, 0, 5, 2.0)}}));
+    EXPECT_TRUE(sim.command(CommandKind::takeoff));
+    EXPECT_TRUE(flight.until(FlightState::holding, 90.0));
+    if (how == CommandKind::abort) {
+      EXPECT_TRUE(sim.command(CommandKind::abort));
+    } else {
+      flight.silent = true;  // the station goes: failsafe hold, then home
+    }
+    int inside = 0;
+    EXPECT_TRUE(flight.until(
+        [&] {
+          inside += field::contains(f.no_fly_zones[0], position(sim).head<2>(), 0.0);
+          return sim.mission().state() == FlightState::landed;
+        },
+        120.0));
+    EXPECT_LT(position(sim).head<2>().norm(), 0.2);
+    return inside;
+  };
+  EXPECT_GT(fly(false, CommandKind::return_home), 0) << "without a router the way home crosses the zone";
+  EXPECT_EQ(fly(true, CommandKind::return_home), 0) << "failsafe return entered the no-fly zone";
+  EXPECT_EQ(fly(true, CommandKind::abort), 0) << "abort entered the no-fly zone";
 }
 
 TEST(Mission, StationHeardAgainEndsTheFailsafeAndResumeContinues) {

@@ -81,13 +81,15 @@ TEST(VehicleCamera, PublishesOneFramePerCapture) {
   std::this_thread::sleep_for(500ms);  // the last frame is rendered after the arrival
 
   const std::lock_guard lock(mutex);
+  EXPECT_GT(frames.at(0).frame_seq(), std::uint64_t{1'700'000'000'000'000}) << "not numbered from the run's start time";
   // Six spaced shots and the arrival shot (the sixth may coincide with it).
   ASSERT_GE(frames.size(), 6U);
   ASSERT_LE(frames.size(), 7U);
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const msg::CameraFrame& f = frames[i];
     EXPECT_EQ(f.vehicle_id(), kVehicle);
-    EXPECT_EQ(f.frame_seq(), i);
+    // Numbered on from the run's start in microseconds since the epoch: unique across restarts.
+    EXPECT_EQ(f.frame_seq(), frames[0].frame_seq() + i);
     if (i > 0) {
       EXPECT_GE(f.stamp_s() - frames[i - 1].stamp_s(), 0.1 - 1e-9) << "at most 10 frames a second";
     }

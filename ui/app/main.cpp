@@ -6,9 +6,11 @@
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QTimer>
 
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/gui/main_window.hpp>
+#include <sunfleet/process/stop_signal.hpp>
 
 int main(int argc, char** argv) {
   QApplication app(argc, argv);
@@ -81,5 +83,17 @@ int main(int argc, char** argv) {
 
   sunfleet::gui::MainWindow window(options);
   window.show();
+  // SIGINT / SIGTERM close the window like the operator would: its settings are saved, the
+  // mission's dispatches end, the spawned drones get SIGTERM and leave cleanly and every DDS
+  // participant is deleted (leaving no shared-memory segment behind), and it exits 0.
+  sunfleet::process::catch_stop_signals();
+  QTimer stop_poll;
+  QObject::connect(&stop_poll, &QTimer::timeout, &window, [&] {
+    if (!sunfleet::process::stop_requested()) return;
+    stop_poll.stop();
+    window.close();
+    QApplication::quit();
+  });
+  stop_poll.start(100);
   return app.exec();
 }

@@ -95,13 +95,16 @@ QVariant FleetTableModel::data(const QModelIndex& index, int role) const {
                                      : QString("%1/%2").arg(std::max(0, v->progress.waypoint_index))
                                            .arg(v->progress.total > 0 ? QString::number(v->progress.total) : "?"));
       case link:
-        return lost ? "lost: " + QString::fromStdString(v->lost_reason) : "online, " + age(v->last_seen);
+        if (v->duplicate) return "duplicate id: two vehicles publish as " + QString::fromStdString(t.vehicle_id);
+        if (v->link == station::Link::online) return "online, " + age(v->last_seen);
+        return QString::fromUtf8(station::to_string(v->link)) + ": " + QString::fromStdString(v->link_reason);
       default: return {};
     }
   }
   if (role == Qt::ForegroundRole) {
     if (index.column() == state) return lost ? style::lost() : style::state(t.state);
-    if (index.column() == link && lost) return style::lost();
+    if (index.column() == link && (lost || v->duplicate)) return style::lost();
+    if (index.column() == link && v->link == station::Link::degraded) return QColor(255, 140, 60);
     if (index.column() == battery && t.battery_percent < 30.0) return QColor(255, 140, 60);
     if (index.column() == id) return style::vehicle(static_cast<std::size_t>(index.row()));
   }

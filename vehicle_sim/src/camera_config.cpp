@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <sstream>
 #include <nlohmann/json.hpp>
+#include <sunfleet/bounded_json/parse.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -145,15 +146,7 @@ CameraConfig camera_config_from_json(const json& j, const std::string& source) {
 }
 
 CameraConfig load_camera_config(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument(file.string() + ": cannot open the camera file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(file.string() + ": not valid JSON (" + e.what() + ")");
-  }
-  return camera_config_from_json(j, file.string());
+  return camera_config_from_json(bounded_json::read_file(file), file.string());
 }
 
 }  // namespace sunfleet::vehicle

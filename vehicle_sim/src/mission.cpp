@@ -333,13 +333,22 @@ void MissionExecutor::begin(double t, const flight::Reference& from) {
       // Up to the cruise altitude first, so the way home clears whatever is below.
       const double altitude = std::max(p.z(), config_.cruise_altitude_m);
       const Eigen::Vector3d above(p.x(), p.y(), altitude);
-      const Eigen::Vector3d home(config_.home.x(), config_.home.y(), altitude);
-      segment_ = std::make_shared<const flight::WaypointPath>(
-          std::vector<flight::Waypoint>{
-              {.position = p, .yaw = from.yaw},
-              {.position = above, .yaw = from.yaw, .max_speed = config_.climb_speed_mps},
-              {.position = home, .yaw = from.yaw, .max_speed = config_.return_speed_mps}},
-          config_.limits);
+      std::vector<flight::Waypoint> path{
+          {.position = p, .yaw = from.yaw},
+          {.position = above, .yaw = from.yaw, .max_speed = config_.climb_speed_mps}};
+      std::vector<Eigen::Vector2d> via{config_.home};
+      if (config_.router) {
+        try {
+          via = config_.router->route(p.head<2>(), config_.home);
+        } catch (const std::runtime_error& e) {
+          // Inside a zone or outside the fence already: the shortest way out is the way home.
+          reason_ += " (straight: " + std::string(e.what()) + ")";
+        }
+      }
+      for (const Eigen::Vector2d& q : via) {
+        path.push_back({.position = {q.x(), q.y(), altitude}, .yaw = from.yaw, .max_speed = config_.return_speed_mps});
+      }
+      segment_ = std::make_shared<const flight::WaypointPath>(std::move(path), config_.limits);
       return;
     }
     case FlightState::holding:

@@ -1,5 +1,7 @@
 #include "reader.hpp"
 
+#include <sunfleet/bounded_json/parse.hpp>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -150,17 +152,7 @@ json read_json_file(const std::filesystem::path& file) {
   }
   const std::string content{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   if (in.bad()) throw std::runtime_error(file.string() + ": cannot read");
-  try {
-    return json::parse(content);
-  } catch (const json::parse_error& e) {
-    const bool at_end = e.byte >= content.size();
-    throw std::invalid_argument(file.string() + ": not valid JSON" +
-                                (at_end ? " (the file ends early: truncated?)" : "") + ": " +
-                                e.what());
-  } catch (const json::exception& e) {
-    // A number too large for a double is reported by nlohmann as out_of_range.
-    throw std::invalid_argument(file.string() + ": not valid JSON: " + e.what());
-  }
+  return bounded_json::parse(content, file.string());
 }
 
 void write_json_file(const std::filesystem::path& file, const json& j) {

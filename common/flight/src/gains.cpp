@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sunfleet/bounded_json/parse.hpp>
+
 #include "cascade.hpp"
 
 namespace sunfleet::flight {
@@ -187,15 +189,7 @@ ControllerConfig controller_config_from_json(const json& j, const std::string& s
 }
 
 ControllerConfig load_controller_config(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument(file.string() + ": cannot open gains file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(file.string() + ": not valid JSON (" + e.what() + ")");
-  }
-  return controller_config_from_json(j, file.string());
+  return controller_config_from_json(bounded_json::read_file(file), file.string());
 }
 
 json to_json(const ControllerConfig& c) {

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sunfleet/bounded_json/parse.hpp>
+
 namespace sunfleet::flight {
 
 namespace {
@@ -140,17 +142,7 @@ Params load_params(const std::filesystem::path& file) {
     throw std::runtime_error("cannot open parameter file " + file.string() + ": " +
                              std::error_code(errno, std::generic_category()).message());
   }
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(file.string() + ": invalid JSON at byte " + std::to_string(e.byte) +
-                                ": " + e.what());
-  } catch (const json::exception& e) {
-    // A number too large for a double is reported by nlohmann as out_of_range.
-    throw std::invalid_argument(file.string() + ": invalid JSON: " + e.what());
-  }
-  return params_from_json(j, file.string());
+  return params_from_json(bounded_json::read_file(file), file.string());
 }
 
 json to_json(const Params& p) {

@@ -19,6 +19,10 @@ constexpr double kQuinticPeakRate = 15.0 / 8.0;
 
 bool on_ground(FlightState s) { return s == FlightState::idle || s == FlightState::landed; }
 bool in_air_with_plan(FlightState s) { return s == FlightState::flying_plan || s == FlightState::holding; }
+/// In the air and able to take a plan (a drone back from a lost link may be on its failsafe).
+bool in_air_for_work(FlightState s) {
+  return in_air_with_plan(s) || s == FlightState::failsafe || s == FlightState::returning_home;
+}
 
 std::string join_lines(const std::vector<std::size_t>& lines) {
   std::string out;
@@ -143,6 +147,7 @@ void Mission::assign(Drone& d, Assignment a) {
   d.saved = false;
   d.commanded_home = false;
   d.waiting_charge = false;
+  d.rejoined = false;
   d.takeoff_sent.reset();
   d.resume_sent.reset();
   d.stage = DroneStage::dispatching;
@@ -197,11 +202,18 @@ void Mission::panels_seen(std::span<const report_store::PanelSeen> seen,
                           std::span<const report_store::PendingSighting> pending) {
   std::set<field::PanelId> doubtful;
   for (const report_store::PendingSighting& s : pending) doubtful.insert(s.panel);
+  unconfirmed_.clear();
   for (const report_store::PanelSeen& p : seen) {
-    if (doubtful.contains(p.panel) && p.times_seen < config_.min_observations) continue;
+    if (seen_.contains(p.panel)) continue;
+    if (doubtful.contains(p.panel) && p.times_seen < config_.min_observations) {
+      unconfirmed_.insert(p.panel);
+      continue;
+    }
     seen_.insert(p.panel);
   }
 }
+
+std::vector<field::PanelId> Mission::unconfirmed() const { return {unconfirmed_.begin(), unconfirmed_.end()}; }
 
 bool Mission::covered(std::size_t line) const {
   return std::all_of(lines_[line].panels.begin(), lines_[line].panels.end(),
@@ -269,7 +281,27 @@ void Mission::release(Drone& d, DroneStage stage, const std::string& why, TimePo
   }
 }
 
+void Mission::rejoin(Drone& d, const VehicleStatus& v, Actions& out) {
+  const FlightState s = v.telemetry.state;
+  std::string what;
+  if (!on_ground(s) && s != FlightState::landing && s != FlightState::taking_off) {
+    // Whatever it flies was planned before its lines went to others: stop it until it is told.
+    out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::pause, .why = "back after it was lost"});
+    what = ", paused until it is re-planned";
+  }
+  out.notes.push_back(d.spec.id + " is back (" + std::string(station::to_string(s)) +
+                      (v.telemetry.plan_id.empty() ? std::string() : ", plan " + v.telemetry.plan_id) + ")" + what);
+  d.stage = DroneStage::unassigned;
+  d.rejoined = true;
+  d.commanded_home = false;
+}
+
 void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& out) {
+  const bool heard = v && v->link == station::Link::online && !v->duplicate;
+  if (d.stage == DroneStage::lost && heard) {
+    rejoin(d, *v, out);
+    return;
+  }
   switch (d.stage) {
     case DroneStage::unassigned:
     case DroneStage::done:
@@ -278,9 +310,15 @@ void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& o
     default: break;
   }
   if (!v || v->link == station::Link::lost) {
-    release(d, DroneStage::lost, v ? v->lost_reason : "not seen", now, out);
+    release(d, DroneStage::lost, v ? v->link_reason : "not seen", now, out);
     return;
   }
+  if (v->duplicate) {
+    release(d, DroneStage::lost, "two live vehicles publish as " + d.spec.id, now, out);
+    return;
+  }
+  // Late is not lost: its lines stay its own, and nothing is decided on stale telemetry.
+  if (v->link == station::Link::degraded) return;
   if (d.stage == DroneStage::dispatching) return;
   const Assignment& a = *d.assignment;
   const station::Telemetry& t = v->telemetry;
@@ -382,13 +420,13 @@ bool Mission::charged_for(const Assignment& a, double charge_percent) const {
 }
 
 bool Mission::available(const Drone& d, const VehicleStatus* v) const {
-  if (!v || v->link != station::Link::online) return false;
+  if (!v || v->link != station::Link::online || v->duplicate) return false;
   if (v->telemetry.battery_percent < config_.low_battery_percent) return false;
   const FlightState s = v->telemetry.state;
   switch (d.stage) {
     case DroneStage::unassigned:
     case DroneStage::done:
-    case DroneStage::lost: return on_ground(s) || s == FlightState::holding;
+    case DroneStage::lost: return on_ground(s) || s == FlightState::holding || (d.rejoined && in_air_for_work(s));
     case DroneStage::loaded: return on_ground(s) || s == FlightState::taking_off;
     case DroneStage::flying: return in_air_with_plan(s) || s == FlightState::taking_off;
     default: return false;
@@ -415,6 +453,18 @@ void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Action
   if (orphans.empty()) {
     pending_triggers_.clear();
     pending_since_.reset();
+    if (phase_ != MissionPhase::running) return;
+    // A drone back from a lost link with nothing left to fly is sent home, not left hovering.
+    for (auto& [id, d] : drones_) {
+      const VehicleStatus* v = find(fleet, id);
+      if (!d.rejoined || !available(d, v)) continue;
+      if (on_ground(v->telemetry.state)) {
+        d.rejoined = false;
+        d.stage = DroneStage::done;
+      } else {
+        send_home(d, v->telemetry.position_m, issues_++, out);
+      }
+    }
     return;
   }
   if (phase_ != MissionPhase::running) return;
@@ -428,7 +478,7 @@ void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Action
     if (!available(d, v)) continue;
     planner::DroneSpec spec = d.spec;
     spec.charge_percent = std::clamp(v->telemetry.battery_percent, 0.0, 100.0);
-    if (in_air_with_plan(v->telemetry.state)) spec.airborne_at = v->telemetry.position_m;
+    if (in_air_for_work(v->telemetry.state)) spec.airborne_at = v->telemetry.position_m;
     specs.push_back(std::move(spec));
   }
   if (specs.empty()) return;  // a drone landing or reappearing may take them later
@@ -468,17 +518,12 @@ void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Action
         if (lines_[l].owner == d.spec.id) lines_[l].owner.clear();
       }
       if (!airborne) {
+        d.rejoined = false;
         d.stage = DroneStage::done;
         continue;
       }
-      planner::Sortie home;
-      const Eigen::Vector3d at = *p.drone.airborne_at;
-      const double z = std::max(at.z(), config_.model.cruise_altitude_m);
-      for (const Eigen::Vector2d& q : router_.route(at.head<2>(), d.spec.home)) {
-        home.waypoints.push_back(
-            {.position = {q.x(), q.y(), z}, .yaw = 0.0, .speed_mps = config_.model.transit_speed_mps, .capture = false, .line = -1});
-      }
-      p.sorties.push_back(std::move(home));
+      send_home(d, *p.drone.airborne_at, issue, out);
+      continue;
     }
     assign(d, {.vehicle_id = d.spec.id,
                .version = version,
@@ -496,6 +541,23 @@ void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Action
   pending_triggers_.clear();
   pending_since_.reset();
   out.reassignments.push_back(std::move(r));
+}
+
+void Mission::send_home(Drone& d, const Eigen::Vector3d& at, int issue, Actions& out) {
+  planner::Sortie home;
+  const double z = std::max(at.z(), config_.model.cruise_altitude_m);
+  for (const Eigen::Vector2d& q : router_.route(at.head<2>(), d.spec.home)) {
+    home.waypoints.push_back(
+        {.position = {q.x(), q.y(), z}, .yaw = 0.0, .speed_mps = config_.model.transit_speed_mps, .capture = false, .line = -1});
+  }
+  const int version = d.assignment ? d.assignment->version + 1 : 1;
+  assign(d, {.vehicle_id = d.spec.id,
+             .version = version,
+             .issue = issue,
+             .plan_id = plan_id(config_.mission_id, d.spec.id, version),
+             .home = d.spec.home,
+             .sorties = {std::move(home)}});
+  out.dispatches.push_back({.assignment = *d.assignment, .saved = false});
 }
 
 Actions Mission::update(std::span<const VehicleStatus> fleet, TimePoint now) {

@@ -91,7 +91,12 @@ void MissionRunner::carry_out(Actions actions) {
                         .replan = replan});
   }
   for (const CommandOrder& c : actions.commands) {
-    node_.command(c.vehicle_id, c.kind);
+    try {
+      node_.command(c.vehicle_id, c.kind);
+    } catch (const station::DuplicateVehicle& e) {
+      log->error("{} not sent to {}: {}", station::to_string(c.kind), c.vehicle_id, e.what());
+      continue;
+    }
     const std::string text = std::string(station::to_string(c.kind)) + " to " + c.vehicle_id + " (" + c.why + ")";
     log->info("{}", text);
     report(RunnerEvent::Kind::command, c.vehicle_id, text);

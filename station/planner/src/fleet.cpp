@@ -60,7 +60,7 @@ Eigen::Vector3d at_height(const Eigen::Vector2d& xy, double z) { return {xy.x(),
 /// Builds waypoints and prices them, leg by leg, exactly as the vehicle's WaypointPath flies.
 class Legs {
  public:
-  Legs(const Sweep& sweep, const VehicleModel& model, const Router& router, double line_speed)
+  Legs(const Sweep& sweep, const VehicleModel& model, const route::Router& router, double line_speed)
       : sweep_(sweep), model_(model), router_(router), line_speed_(line_speed) {}
 
   /// Whether `line` can follow `prev` straight, the camera on: a line of the same block, the leg
@@ -122,7 +122,7 @@ class Legs {
  private:
   const Sweep& sweep_;
   const VehicleModel& model_;
-  const Router& router_;
+  const route::Router& router_;
   double line_speed_;
 };
 
@@ -287,7 +287,7 @@ double leg_time_s(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double spe
 
 std::vector<DronePlan> allocate(const Sweep& sweep, std::span<const std::size_t> order,
                                 std::span<const DroneSpec> drones, const VehicleModel& model,
-                                const Router& router) {
+                                const route::Router& router) {
   check(model);
   if (drones.empty()) throw std::invalid_argument("allocation: no drone to fly the sweep");
   for (const DroneSpec& d : drones) {
@@ -408,7 +408,7 @@ std::vector<DronePlan> allocate(const Sweep& sweep, std::span<const std::size_t>
 }
 
 double lower_bound_s(const Sweep& sweep, std::span<const std::size_t> order,
-                     std::span<const DroneSpec> drones, const VehicleModel& model, const Router& router) {
+                     std::span<const DroneSpec> drones, const VehicleModel& model, const route::Router& router) {
   (void)router;
   check(model);
   if (order.empty() || drones.empty()) return 0.0;
@@ -485,7 +485,7 @@ FleetPlan plan_fleet(const field::Field& f, const SweepRequest& request, std::sp
                      const VehicleModel& model) {
   FleetPlan plan;
   plan.sweep = plan_sweep(f, request);
-  const Router router(f);
+  const route::Router router(f);
   std::vector<std::size_t> order(plan.sweep.lines.size());
   std::iota(order.begin(), order.end(), 0);
   plan.drones = allocate(plan.sweep, order, drones, model, router);
@@ -510,7 +510,7 @@ std::vector<Eigen::Vector2d> spread_homes(const field::Field& f, std::size_t cou
       corners > 0 ? Eigen::Vector2d(centre / static_cast<double>(corners) - home) : Eigen::Vector2d::UnitY();
   if (towards.norm() < 1e-9) towards = Eigen::Vector2d::UnitY();
   const Eigen::Vector2d across = Eigen::Vector2d(-towards.y(), towards.x()).normalized();
-  const Router router(f);
+  const route::Router router(f);
   std::vector<Eigen::Vector2d> out;
   for (int k = 0; out.size() < count && k < static_cast<int>(20 * count + 20); ++k) {
     const int step = (k + 1) / 2 * (k % 2 == 0 ? -1 : 1);  // 0, 1, -1, 2, -2, ...

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,14 @@ struct StationConfig {
   std::uint64_t first_command_seq = 0;
 };
 
+/// A command for a vehicle id that two live vehicles publish under: it would reach both.
+class DuplicateVehicle : public std::runtime_error {
+ public:
+  explicit DuplicateVehicle(const std::string& vehicle_id)
+      : std::runtime_error("two live vehicles publish telemetry as " + vehicle_id +
+                           ": not commanded until only one is left") {}
+};
+
 /// The station on DDS: the thin shell that feeds the fleet registry from the Telemetry topic
 /// (samples and the end of each vehicle's stream), writes MissionPlan and Command samples and
 /// hands MissionAck samples to the dispatcher. The only part of the station that knows DDS.
@@ -45,11 +54,13 @@ class StationNode {
   /// attempts have all timed out (at most attempts × ack_timeout, plus up to one ack_timeout
   /// waiting for the DDS endpoints of the vehicles already seen to match). Throws
   /// std::invalid_argument for empty ids or while a plan for that vehicle is being dispatched.
+  /// A plan for a duplicate id (FleetRegistry) is not written: rejected, with the reason.
   DispatchResult dispatch(const std::string& vehicle_id, const Plan& plan);
 
-  /// Writes one command to one vehicle; returns it with its sequence number.
+  /// Writes one command to one vehicle; returns it with its sequence number. Throws
+  /// DuplicateVehicle for a duplicate id.
   Command command(const std::string& vehicle_id, CommandKind kind);
-  /// The command to every vehicle online now, in id order.
+  /// The command to every vehicle online now and not a duplicate id, in id order.
   std::vector<Command> command_all(CommandKind kind);
 
   /// Waits until the plan and command writers reach a reader, and the ack reader a writer, of

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "sunfleet/flight/trajectory.hpp"
+#include "sunfleet/route/route.hpp"
 #include "sunfleet/vehicle/battery.hpp"
 #include "sunfleet/vehicle/plan.hpp"
 
@@ -43,6 +44,9 @@ struct MissionConfig {
   double link_timeout_s = 5.0;       ///< airborne without a station heard this long: failsafe hold
   double failsafe_hold_s = 10.0;     ///< failsafe hold this long: return home and land
   double touchdown_height_m = 0.05;  ///< landing ends this close above the ground
+  /// The flight home (commanded, aborted, low battery, failsafe) goes around the field's no-fly
+  /// zones inside its geofence; null: straight home.
+  std::shared_ptr<const route::Router> router{};
 };
 
 /// Throws std::invalid_argument naming the field unless every value is finite and positive.
@@ -60,7 +64,8 @@ void validate(const MissionConfig& c);
 ///   else the vehicle holds. A plan accepted in flight replaces the current one at once.
 ///   At the end of a plan the vehicle holds at its last waypoint.
 /// - takeoff: on the ground only, straight up from where the vehicle is. land: descend where
-///   it is. return_home: fly home at max(altitude, cruise altitude), then land. pause: hold
+///   it is. return_home: fly home at max(altitude, cruise altitude), around the no-fly zones
+///   when the config has a router (straight when it finds no way), then land. pause: hold
 ///   where it is; resume continues the interrupted climb, plan leg (an interrupted waypoint
 ///   hold is flown again in full), flight home or descent. abort: drop the plan, return home
 ///   and land (a landing goes on).

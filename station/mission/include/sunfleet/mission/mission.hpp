@@ -5,12 +5,16 @@
 // carries out what it asks for: plans to dispatch, commands to send.
 //
 // Lines are the unit of work: a line is assigned to one drone at a time; it is done when the
-// frames covered every panel on it. A drone that is lost (no link, stale telemetry), that leaves
+// frames covered every panel on it. Late is not lost: a drone whose link is degraded (its
+// telemetry late) keeps its lines and gets no new ones. A drone that is lost (not heard for the
+// registry's link-loss time, or two live vehicles under its id), that leaves
 // on its own (returning home or landing uncommanded, its battery low) or that refuses or does not
 // answer its plan gives its lines up; so does a line flown whose panels the frames still miss
 // once the frames in transit had time to arrive. Lines given up are re-planned with
 // planner::allocate over the drones still available, together with the lines those drones have
 // not flown yet (a drone in the air from where it is), so that the fleet ends as early as it can.
+// A lost drone heard again rejoins: it is paused at once, since the plan it holds may fly lines
+// given away, and then re-planned with the others, or sent home when there is nothing left.
 //
 // Time: TimePoint is the station clock (settling, noticing); durations in the estimates are sim
 // time, s.
@@ -27,7 +31,7 @@
 
 #include "sunfleet/field/field.hpp"
 #include "sunfleet/planner/fleet.hpp"
-#include "sunfleet/planner/route.hpp"
+#include "sunfleet/route/route.hpp"
 #include "sunfleet/planner/sweep.hpp"
 #include "sunfleet/report_store/report_store.hpp"
 #include "sunfleet/station/clock.hpp"
@@ -121,7 +125,7 @@ enum class DroneStage {
   flying,
   landing,  ///< its sortie is flown, land commanded
   done,     ///< landed with nothing left to fly
-  lost,     ///< link lost, telemetry stale
+  lost,     ///< not heard for the link-loss time, or its id is shared
   left,     ///< left the mission: battery low, went home uncommanded, plan refused or unanswered
 };
 
@@ -186,8 +190,11 @@ class Mission {
   void abort() { phase_ = MissionPhase::aborted; }
 
   MissionPhase phase() const { return phase_; }
-  /// Every panel seen.
+  /// Every panel seen (a panel holding an unconfirmed sighting does not count, see panels_seen).
   bool complete() const;
+  /// Panels the frames covered that hold a sighting seen too few times to be reported or
+  /// dismissed: evidence was lost on the way, and the panel does not count as seen. By id.
+  std::vector<field::PanelId> unconfirmed() const;
   /// Nothing left that any drone can fly: complete, or the rest given up, or no drone left.
   bool finished() const { return phase_ == MissionPhase::finished || phase_ == MissionPhase::aborted; }
 
@@ -209,6 +216,7 @@ class Mission {
     bool saved = false;             ///< its assignment's version is in the store
     bool commanded_home = false;    ///< land / return home was ours
     bool waiting_charge = false;    ///< loaded, on the pad until its pack holds the sortie
+    bool rejoined = false;          ///< heard again after it was lost; paused, waiting for work
     std::optional<TimePoint> resume_sent{};
     std::optional<TimePoint> takeoff_sent{};
   };
@@ -223,6 +231,9 @@ class Mission {
 
   void follow(Drone& d, const station::VehicleStatus* v, TimePoint now, Actions& out);
   void release(Drone& d, DroneStage stage, const std::string& why, TimePoint now, Actions& out);
+  void rejoin(Drone& d, const station::VehicleStatus& v, Actions& out);
+  /// A flight home around the zones from `at` (m), as d's next assignment.
+  void send_home(Drone& d, const Eigen::Vector3d& at, int issue, Actions& out);
   void replan(std::span<const station::VehicleStatus> fleet, TimePoint now, Actions& out);
   void assign(Drone& d, Assignment a);
   bool covered(std::size_t line) const;
@@ -237,11 +248,12 @@ class Mission {
 
   field::Field field_;
   planner::Sweep sweep_;
-  planner::Router router_;
+  route::Router router_;
   MissionConfig config_;
   std::map<std::string, Drone> drones_;
   std::vector<Line> lines_;
   std::set<field::PanelId> seen_;
+  std::set<field::PanelId> unconfirmed_;  ///< covered, with a sighting still undecided
   MissionPhase phase_ = MissionPhase::running;
   /// Reasons noticed and not yet re-planned (no drone available), with the first's time.
   std::vector<std::string> pending_triggers_;

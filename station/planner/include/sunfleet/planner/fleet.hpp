@@ -14,7 +14,7 @@
 #include "sunfleet/field/field.hpp"
 #include "sunfleet/flight/params.hpp"
 #include "sunfleet/flight/trajectory.hpp"
-#include "sunfleet/planner/route.hpp"
+#include "sunfleet/route/route.hpp"
 #include "sunfleet/planner/sweep.hpp"
 
 namespace sunfleet::planner {
@@ -97,7 +97,7 @@ struct FleetPlan {
 /// home outside the fence, bad model values, or a line no full battery can fly.
 std::vector<DronePlan> allocate(const Sweep& sweep, std::span<const std::size_t> lines,
                                 std::span<const DroneSpec> drones, const VehicleModel& model,
-                                const Router& router);
+                                const route::Router& router);
 
 /// The sweep of `field` and its allocation over `drones`, with the lower bound.
 FleetPlan plan_fleet(const field::Field& field, const SweepRequest& request,
@@ -105,7 +105,7 @@ FleetPlan plan_fleet(const field::Field& field, const SweepRequest& request,
 
 /// The lower bound of FleetPlan for these lines and drones, s.
 double lower_bound_s(const Sweep& sweep, std::span<const std::size_t> lines,
-                     std::span<const DroneSpec> drones, const VehicleModel& model, const Router& router);
+                     std::span<const DroneSpec> drones, const VehicleModel& model, const route::Router& router);
 
 /// Time of a rest-to-rest leg from a to b (m) at `speed` (m/s) as the vehicle flies it
 /// (flight::WaypointPath with the model's limits), s.

@@ -1,4 +1,4 @@
-#include "sunfleet/planner/route.hpp"
+#include "sunfleet/route/route.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "sunfleet/field/polygon.hpp"
 
-namespace sunfleet::planner {
+namespace sunfleet::route {
 
 namespace {
 
@@ -171,4 +171,4 @@ std::vector<Eigen::Vector2d> Router::route(const Eigen::Vector2d& a, const Eigen
   return path;
 }
 
-}  // namespace sunfleet::planner
+}  // namespace sunfleet::route

@@ -7,7 +7,7 @@
 
 #include "sunfleet/field/field.hpp"
 
-namespace sunfleet::planner {
+namespace sunfleet::route {
 
 /// Whether the straight segment a–b (m) lies within `polygon`, its boundary included.
 bool segment_within(const field::Polygon& polygon, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
@@ -37,4 +37,4 @@ class Router {
   std::vector<std::vector<int>> visible_;  ///< node → nodes reachable by a clear leg
 };
 
-}  // namespace sunfleet::planner
+}  // namespace sunfleet::route

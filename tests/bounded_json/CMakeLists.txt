@@ -1,0 +1,3 @@
+sunfleet_test(test_bounded_json SOURCES test_bounded_json.cpp
+  DEPS sunfleet::bounded_json
+  LABELS bounded_json)

@@ -1,0 +1,3 @@
+sunfleet_test(test_route SOURCES test_route.cpp
+  DEPS sunfleet::route sunfleet::field
+  LABELS route)
