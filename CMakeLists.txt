@@ -5,6 +5,14 @@ project(sunfleet VERSION 0.1.0 LANGUAGES CXX)
 # files (default parameters, gains, fields) in build/share/sunfleet.
 option(SUNFLEET_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(SUNFLEET_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+# A clang build of its own (build-fuzz, `./scripts/run fuzz`): everything instrumented for
+# libFuzzer with ASan and UBSan, and the fuzz targets of tests/fuzz.
+option(SUNFLEET_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(SUNFLEET_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

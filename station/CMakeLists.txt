@@ -11,6 +11,7 @@ sunfleet_library(station
     src/dispatcher.cpp
     src/commands.cpp
     src/station_node.cpp
+    src/sample_checks.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS sunfleet::dds sunfleet::log sunfleet::bounded_json nlohmann_json::nlohmann_json)
 add_subdirectory(inspection)

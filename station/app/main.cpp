@@ -84,6 +84,10 @@ int status(const Common& common, double wait_s) {
   const auto fleet = node.fleet().snapshot();
   const TimePoint now = Clock::now();
   for (const VehicleStatus& v : fleet) out.vehicle(v, now);
+  if (const RefusedSamples refused = node.refused(); refused.count > 0) {
+    std::cerr << "sunfleet-station status: " << refused.count << " telemetry sample(s) refused, the last of '"
+              << refused.last_vehicle << "': " << refused.last_reason << "\n";
+  }
   if (fleet.empty()) {
     out.result("no vehicle", "none seen on domain " + std::to_string(common.domain),
                exit_code::not_seen);

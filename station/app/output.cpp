@@ -82,8 +82,11 @@ void Output::event(const FleetEvent& e) const {
       what = fmt::format("{} -> {}", e.previous ? to_string(*e.previous) : "?", to_string(e.state));
       break;
     case FleetEventKind::progress: what = progress_text(e.progress); break;
+    case FleetEventKind::degraded: what = "degraded: " + e.reason; break;
     case FleetEventKind::lost: what = "LOST: " + e.reason; break;
     case FleetEventKind::reappeared: what = fmt::format("back, {}", to_string(e.state)); break;
+    case FleetEventKind::duplicate_id: what = "DUPLICATE ID: " + e.reason; break;
+    case FleetEventKind::duplicate_resolved: what = "one vehicle left under this id"; break;
   }
   line(fmt::format("[sim {:8.2f} s] {}: {}", e.stamp_s, e.vehicle_id, what));
 }

@@ -2,12 +2,14 @@
 
 #include <condition_variable>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <stdexcept>
 #include <stop_token>
 #include <thread>
 
 #include <sunfleet/dds/participant.hpp>
+#include <sunfleet/station/sample_checks.hpp>
 #include <sunfleet/log/log.hpp>
 
 namespace sunfleet::station {
@@ -104,9 +106,7 @@ struct StationNode::Impl {
             {.on_sample = [this](const msg::MissionAck& a, const sd::SampleInfo&) { on_ack(a); }})),
         telemetry(participant.reader<msg::Telemetry>(
             {.on_sample =
-                 [this](const msg::Telemetry& t, const sd::SampleInfo& info) {
-                   registry.ingest(from_msg(t), Clock::now(), info.instance, info.writer);
-                 },
+                 [this](const msg::Telemetry& t, const sd::SampleInfo& info) { on_telemetry(t, info); },
              .on_instance_state =
                  [this](const sd::SampleInfo& info) {
                    registry.stream_ended(info.instance, ended_reason(info.instance_state),
@@ -140,6 +140,32 @@ struct StationNode::Impl {
     }
   }
 
+  void on_telemetry(const msg::Telemetry& m, const sd::SampleInfo& info) {
+    std::optional<std::string> problem;
+    Telemetry t;
+    try {
+      t = from_msg(m);
+      problem = telemetry_problem(t);
+    } catch (const std::exception& e) {
+      problem = e.what();
+    }
+    if (!problem) {
+      registry.ingest(t, Clock::now(), info.instance, info.writer);
+      return;
+    }
+    std::uint64_t count = 0;
+    {
+      const std::lock_guard lock(refused_mutex);
+      count = ++refused.count;
+      refused.last_vehicle = m.vehicle_id().substr(0, 64);
+      refused.last_reason = *problem;
+    }
+    // Logged the first time and then every 100th, so a flood cannot flood the log too.
+    if (count == 1 || count % 100 == 0) {
+      log->warn("telemetry sample of '{}' refused ({} so far): {}", m.vehicle_id().substr(0, 64), count, *problem);
+    }
+  }
+
   void expire_until(const std::stop_token& stop) {
     std::mutex sleep_mutex;
     std::condition_variable_any wake;
@@ -165,6 +191,8 @@ struct StationNode::Impl {
   std::condition_variable answer;
   Dispatcher dispatcher;
   CommandSequencer sequencer;
+  mutable std::mutex refused_mutex;
+  RefusedSamples refused;
   /// The last plan each vehicle accepted, as it was written.
   std::map<std::string, msg::MissionPlan> accepted;
   // DDS last, so that no callback outlives what it touches; the thread stops first.
@@ -185,6 +213,11 @@ StationNode::~StationNode() = default;
 FleetRegistry& StationNode::fleet() { return impl_->registry; }
 const FleetRegistry& StationNode::fleet() const { return impl_->registry; }
 int StationNode::domain() const { return impl_->participant.domain(); }
+
+RefusedSamples StationNode::refused() const {
+  const std::lock_guard lock(impl_->refused_mutex);
+  return impl_->refused;
+}
 
 DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& plan) {
   Impl& s = *impl_;

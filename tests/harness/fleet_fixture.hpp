@@ -60,6 +60,8 @@ class FleetFixture : public ::testing::Test {
   /// SIGKILLs a vehicle now (no clean shutdown, no goodbye on DDS); its id may then be started
   /// again.
   void kill_vehicle(const std::string& id);
+  /// The pid of a running vehicle, to signal it (SIGSTOP, SIGCONT).
+  pid_t vehicle_pid(const std::string& id) const { return vehicles_.at(id).pid(); }
   /// Says that the test SIGKILLed a DDS process of its own (a station), so that TearDown
   /// removes the shared-memory segments it left.
   void killed_a_process() { killed_any_ = true; }

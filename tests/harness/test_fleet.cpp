@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 #include <numeric>
 #include <set>
@@ -206,7 +208,8 @@ TEST_F(Fleet, BadPlansAreRejectedWithTheirReasonAndNothingElseChanges) {
                          << "'";
 }
 
-TEST_F(Fleet, KilledVehicleIsLostWithinTwoLeasesWhileTheOthersFlyOn) {
+TEST_F(Fleet, KilledVehicleIsDegradedWithinTwoLeasesAndLostAfterTheLinkLossTimeWhileTheOthersFlyOn) {
+  station({.registry = {.degraded_after = 1500ms, .lost_after = 3000ms}});
   const std::vector<VehicleSpec> fleet{
       {"uav1", {0.0, 0.0}, 5.0}, {"uav2", {15.0, 0.0}, 5.0}, {"uav3", {30.0, 0.0}, 5.0}};
   for (const auto& v : fleet) start_vehicle(v);
@@ -234,16 +237,22 @@ TEST_F(Fleet, KilledVehicleIsLostWithinTwoLeasesWhileTheOthersFlyOn) {
 
   const auto killed = Clock::now();
   kill_vehicle("uav2");
-  const auto lost = [&] { return station().fleet().find("uav2")->link == Link::lost; };
-  while (!lost() && Clock::now() - killed < 5s) std::this_thread::sleep_for(5ms);
-  const double lost_s = seconds(Clock::now() - killed);
-  ASSERT_TRUE(lost());
+  const auto link = [&] { return station().fleet().find("uav2")->link; };
+  while (link() == Link::online && Clock::now() - killed < 5s) std::this_thread::sleep_for(5ms);
+  const double degraded_s = seconds(Clock::now() - killed);
+  ASSERT_EQ(link(), Link::degraded);
   const std::string reason = station().fleet().find("uav2")->link_reason;
-  std::cout << "uav2 SIGKILLed: lost after " << lost_s * 1e3 << " ms (" << reason << ")\n";
-  RecordProperty("lost_after_ms", std::to_string(lost_s * 1e3));
-  // Whichever comes first: the writer's liveliness lease (1 s) or the registry's staleness
+  std::cout << "uav2 SIGKILLed: degraded after " << degraded_s * 1e3 << " ms (" << reason << ")\n";
+  RecordProperty("degraded_after_ms", std::to_string(degraded_s * 1e3));
+  // Whichever comes first: the writer's liveliness lease (1 s) or the registry's lateness
   // (1.5 s; Fast DDS 2.9 misses the lease of one writer among several, see RegistryConfig).
-  EXPECT_LT(lost_s, 2.0) << "2 x the 1 s telemetry lease";
+  EXPECT_LT(degraded_s, 2.0) << "2 x the 1 s telemetry lease";
+  while (link() != Link::lost && Clock::now() - killed < 8s) std::this_thread::sleep_for(5ms);
+  const double lost_s = seconds(Clock::now() - killed);
+  ASSERT_EQ(link(), Link::lost);
+  std::cout << "uav2 lost after " << lost_s * 1e3 << " ms (" << station().fleet().find("uav2")->link_reason << ")\n";
+  EXPECT_GT(lost_s, 2.9) << "lost before the link-loss time";
+  EXPECT_LT(lost_s, 4.5);
 
   // The others fly on, unaware: still online, still flying the plan, moving, and they finish.
   for (const std::string id : {"uav1", "uav3"}) {
@@ -265,6 +274,7 @@ TEST_F(Fleet, KilledVehicleIsLostWithinTwoLeasesWhileTheOthersFlyOn) {
   for (const auto& e : station().fleet().drain_events()) {
     if (e.vehicle_id != "uav2") {
       EXPECT_NE(e.kind, FleetEventKind::lost) << e.vehicle_id << ": " << e.reason;
+      EXPECT_NE(e.kind, FleetEventKind::degraded) << e.vehicle_id << ": " << e.reason;
     }
   }
 }
@@ -364,6 +374,40 @@ TEST_F(Fleet, FlyCliFliesAWaypointFileToTheGround) {
   EXPECT_NEAR(end.telemetry.position_m.y(), 12.0, 0.3);
   std::cout << "sunfleet-station fly: " << text(states) << " in " << seconds(Clock::now() - start)
             << " s\n";
+}
+
+TEST_F(Fleet, TwoVehiclesUnderOneIdAreReportedAndNeitherIsCommanded) {
+  start_vehicle({"uav1", {2.0, 0.0}});
+  ASSERT_TRUE(wait_online({"uav1"}, 30s));
+  // A second drone started by mistake under the same id, somewhere else.
+  const auto twin_log = dir() / "uav1-twin.log";
+  sunfleet::process::Child twin(sunfleet::process::sibling_program("sunfleet-vehicle"),
+                                {.args = {"--id", "uav1", "--domain", std::to_string(domain()), "--field",
+                                          field_file().string(), "--home", "20,10", "--speed", "8"},
+                                 .env = {},
+                                 .log_file = twin_log});
+  const auto status = run_station_cli({"status", "--json", "--wait", "3"}, 30s);
+  EXPECT_EQ(status.status, (sunfleet::process::ExitStatus{sunfleet::process::ExitStatus::Kind::exited, 10}))
+      << status.output;
+  std::size_t listed = 0;
+  for (const auto& j : status.json) {
+    if (j.at("type") != "vehicle") continue;
+    ++listed;
+    EXPECT_EQ(j.at("duplicate"), true) << j.dump();
+  }
+  EXPECT_EQ(listed, 1u) << status.output;
+  EXPECT_NE(status.output.find("two live vehicles publish telemetry as uav1"), std::string::npos) << status.output;
+
+  const auto data = std::filesystem::path(SUNFLEET_TEST_DATA_DIR);
+  const auto fly = run_station_cli(
+      {"fly", "--plan", (data / "plan_cli_sweep.json").string(), "--vehicle", "uav1", "--takeoff", "--json"}, 30s);
+  EXPECT_EQ(fly.status, (sunfleet::process::ExitStatus{sunfleet::process::ExitStatus::Kind::exited, 10}))
+      << fly.output;
+  EXPECT_TRUE(twin.terminate(10s).success());
+  std::ifstream in(twin_log);
+  const std::string twin_text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(twin_text.find("accepted"), std::string::npos) << "the twin was commanded:\n" << twin_text;
+  EXPECT_EQ(twin_text.find("command"), std::string::npos) << "the twin was commanded:\n" << twin_text;
 }
 
 }  // namespace

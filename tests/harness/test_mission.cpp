@@ -8,9 +8,11 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
+#include <atomic>
 #include <csignal>
 
 #include <nlohmann/json.hpp>
@@ -145,7 +147,7 @@ TEST_F(Mission, ThreeSpawnedDronesCoverEveryPanelAndTheExportsAreWritten) {
 TEST_F(Mission, ADroneKilledMidMissionLeavesItsLinesToTheOthersAndEveryPanelIsStillSeen) {
   start_fleet();
   const fs::path log = dir() / "mission.log";
-  Child station = mission(log);
+  Child station = mission(log, {"--link-loss", "3"});
   std::optional<nlohmann::json> estimate;
   ASSERT_TRUE(sunfleet::test::eventually([&] { return (estimate = last_of(json_lines(read_all(log)), "estimate")).has_value(); }, 30s))
       << read_all(log);
@@ -321,5 +323,190 @@ TEST_F(Mission, SigintSendsEveryDroneHomeAndExitsWithNine) {
   const rs::ReportStore store(out() / "station.db", rs::OpenMode::read_only);
   EXPECT_EQ(store.mission("mission")->state, rs::MissionState::aborted);
 }
+
+/// The mission's log lines that say a drone was lost.
+std::vector<std::string> losses(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(" lost (") != std::string::npos) out.push_back(line);
+  }
+  return out;
+}
+
+/// Both cores kept busy by spinning threads until stopped (or `limit` passes): a loaded machine.
+class CpuHog {
+ public:
+  explicit CpuHog(std::chrono::seconds limit) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    for (unsigned i = 0; i < std::max(2u, std::thread::hardware_concurrency()); ++i) {
+      threads_.emplace_back([this, end] {
+        volatile std::uint64_t x = 0;
+        while (!stop_ && std::chrono::steady_clock::now() < end) x = x + 1;
+      });
+    }
+  }
+  ~CpuHog() {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
+};
+
+TEST_F(Mission, UnderACpuHogOnEveryCoreThreeDronesFinishWithNoFalseLoss) {
+  const CpuHog hog(180s);
+  const CliRun run = run_station_cli({"mission", "--field", field().string(), "--truth", truth().string(), "--drones",
+                                      "3", "--spawn", "--speed", std::to_string(kSpeed), "--out", out().string(),
+                                      "--json", "--timeout", "170"},
+                                     180s);
+  const auto result = last_of(run.json, "result");
+  ASSERT_TRUE(result) << run.output;
+  std::cout << "under load: " << result->dump() << "\n";
+  EXPECT_EQ(run.status.value, 0) << run.output;
+  EXPECT_EQ(result->at("panels_seen"), 36);
+  EXPECT_TRUE(losses(run.output).empty()) << "a drone was declared lost on a busy machine:\n" << run.output;
+  EXPECT_EQ(run.output.find("re-assignment"), std::string::npos) << run.output;
+}
+
+/// The drone `victim` frozen (SIGSTOP) for `pause` while it flies its first line, then thawed.
+void freeze(pid_t pid, std::chrono::milliseconds pause) {
+  ASSERT_EQ(::kill(pid, SIGSTOP), 0);
+  std::this_thread::sleep_for(pause);
+  ASSERT_EQ(::kill(pid, SIGCONT), 0);
+}
+
+TEST_F(Mission, ADronePausedForLessThanTheLinkLossTimeKeepsItsLines) {
+  start_fleet();
+  const fs::path log = dir() / "mission.log";
+  Child station = mission(log);  // the default link-loss time, 10 s
+  std::optional<nlohmann::json> estimate;
+  ASSERT_TRUE(sunfleet::test::eventually([&] { return (estimate = last_of(json_lines(read_all(log)), "estimate")).has_value(); }, 30s));
+  const std::string victim = busiest(estimate->at("estimate"));
+  ASSERT_TRUE(sunfleet::test::eventually(
+      [&] {
+        const auto v = this->station().fleet().find(victim);
+        return v && v->telemetry.state == st::FlightState::flying_plan && v->telemetry.waypoint_index >= 2;
+      },
+      60s));
+  freeze(vehicle_pid(victim), 5s);
+  const auto status = station.wait_for(120s);
+  ASSERT_TRUE(status) << read_all(log);
+  const std::string text = read_all(log);
+  const auto result = last_of(json_lines(text), "result");
+  ASSERT_TRUE(result) << text;
+  std::cout << victim << " frozen 5 s; mission: " << result->dump() << "\n";
+  EXPECT_EQ(status->value, 0) << text;
+  EXPECT_EQ(result->at("panels_seen"), 36);
+  EXPECT_TRUE(losses(text).empty()) << "late is not lost:\n" << text;
+  EXPECT_EQ(text.find("re-assignment"), std::string::npos) << text;
+}
+
+TEST_F(Mission, ADroneLostThenBackIsToldWhatToDoAndLandsAtHome) {
+  start_fleet();
+  const auto homes = sunfleet::planner::spread_homes(generated_.field, 3);
+  const fs::path log = dir() / "mission.log";
+  Child station = mission(log, {"--link-loss", "2"});
+  std::optional<nlohmann::json> estimate;
+  ASSERT_TRUE(sunfleet::test::eventually([&] { return (estimate = last_of(json_lines(read_all(log)), "estimate")).has_value(); }, 30s));
+  const std::string victim = busiest(estimate->at("estimate"));
+  ASSERT_TRUE(sunfleet::test::eventually(
+      [&] {
+        const auto v = this->station().fleet().find(victim);
+        return v && v->telemetry.state == st::FlightState::flying_plan && v->telemetry.waypoint_index >= 2;
+      },
+      60s));
+  freeze(vehicle_pid(victim), 5s);
+  const auto status = station.wait_for(120s);
+  ASSERT_TRUE(status) << read_all(log);
+  const std::string text = read_all(log);
+  const auto result = last_of(json_lines(text), "result");
+  ASSERT_TRUE(result) << text;
+  std::cout << victim << " frozen 5 s with a 2 s link-loss time; mission: " << result->dump() << "\n";
+  EXPECT_EQ(status->value, 0) << text;
+  EXPECT_EQ(result->at("panels_seen"), 36);
+  EXPECT_NE(text.find("re-assignment after " + victim + " lost"), std::string::npos) << text;
+  EXPECT_NE(text.find(victim + " is back"), std::string::npos) << text;
+  EXPECT_NE(text.find("pause to " + victim + " (back after it was lost)"), std::string::npos) << text;
+  EXPECT_NE(text.find("sending mission/" + victim + "/v2"), std::string::npos) << "not told what to do\n" << text;
+  // It was not left hovering: it landed at its home.
+  const std::size_t k = static_cast<std::size_t>(victim.back() - '1');
+  EXPECT_TRUE(sunfleet::test::eventually(
+      [&] {
+        const auto v = this->station().fleet().find(victim);
+        return v && v->telemetry.state == st::FlightState::landed &&
+               (v->telemetry.position_m.head<2>() - homes[k]).norm() < 0.5;
+      },
+      60s))
+      << victim << " did not land at its home\n" << text;
+}
+
+/// A station SIGKILLed mid-mission and resumed, with the drones started by the test (they hear no
+/// station for longer than their link timeout meanwhile) or spawned by the station (killed with
+/// it and spawned anew): every report kept, none counted twice, every anomaly found.
+class StationKill : public Mission, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(StationKill, ResumedTheMissionLosesNoReport) {
+  const bool spawn = GetParam();
+  std::vector<std::string> fleet_args;
+  if (spawn) {
+    fleet_args = {"--truth", truth().string(), "--spawn", "--speed", std::to_string(kSpeed)};
+  } else {
+    start_fleet();  // the default 5 s link timeout: they hold, then fly home while no station is heard
+  }
+  const fs::path db = out() / "station.db";
+  Child first = mission(dir() / "mission-1.log", fleet_args);
+  std::size_t panels_before = 0;
+  ASSERT_TRUE(sunfleet::test::eventually(
+      [&] {
+        if (!fs::exists(db)) return false;
+        try {
+          const rs::ReportStore store(db, rs::OpenMode::read_only);
+          panels_before = store.panels_seen("mission").size();
+          return !store.reports("mission").empty() && panels_before >= 6;
+        } catch (const std::runtime_error&) {
+          return false;
+        }
+      },
+      90s))
+      << read_all(dir() / "mission-1.log");
+  first.kill();
+  killed_a_process();
+  ASSERT_LT(panels_before, 36u);
+  std::map<std::string, int> before;
+  {
+    const rs::ReportStore store(db, rs::OpenMode::read_only);
+    for (const rs::Report& r : store.reports("mission")) before[r.id] = r.observations;
+  }
+  // Long enough for the hand-started drones to give the station up (5 s link timeout).
+  std::this_thread::sleep_for(spawn ? 1s : 12s);
+  std::vector<std::string> resume{"--resume"};
+  resume.insert(resume.end(), fleet_args.begin(), fleet_args.end());
+  const fs::path second_log = dir() / "mission-2.log";
+  Child second = mission(second_log, resume);
+  const auto status = second.wait_for(150s);
+  ASSERT_TRUE(status) << read_all(second_log);
+  const std::string text = read_all(second_log);
+  const auto result = last_of(json_lines(text), "result");
+  ASSERT_TRUE(result) << text;
+  std::cout << (spawn ? "spawned" : "hand-started") << " drones, " << before.size() << " reports before the kill; "
+            << result->dump() << "\n";
+  EXPECT_EQ(status->value, 0) << text;
+  EXPECT_EQ(text.find("timed_out"), std::string::npos) << "a plan went unanswered\n" << text;
+  const rs::ReportStore store(db, rs::OpenMode::read_only);
+  const std::vector<rs::Report> after = store.reports("mission");
+  std::set<std::string> ids;
+  for (const rs::Report& r : after) ids.insert(r.id);
+  for (const auto& [id, observations] : before) EXPECT_TRUE(ids.contains(id)) << "report " << id << " lost";
+  const sunfleet::inspection::Score score = sunfleet::inspection::score(generated_.field, generated_.truth, after);
+  std::cout << "recall " << score.overall.recall() << ", precision " << score.overall.precision() << "\n";
+  EXPECT_EQ(score.overall.recall(), 1.0) << text;
+  EXPECT_EQ(score.overall.precision(), 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Drones, StationKill, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "Spawned" : "HandStarted"; });
 
 }  // namespace

@@ -66,7 +66,7 @@ TEST_F(Spawn, StartsDistinctVehiclesReportsAnExitAndStopsTheRestOnSigterm) {
   ASSERT_TRUE(sunfleet::test::eventually(
       [&] {
         const auto v = node.fleet().find("uav2");
-        return v && v->link == ss::Link::lost;
+        return v && v->link != ss::Link::online;  // degraded now, lost after the link-loss time
       },
       5s));
 

@@ -45,6 +45,27 @@ TEST_F(StoreTest, GarbageFileIsNotADatabase) {
               ThrowsMessage<std::runtime_error>(AllOf(HasSubstr(db().string()), HasSubstr("not a database"))));
 }
 
+TEST_F(StoreTest, AFileWithFourKilobytesOverwrittenMidFileIsRefusedAsDamaged) {
+  {
+    ReportStore store(db());
+    store.record_mission(mission("m1"));
+    // Enough rows for pages well past the header, so that the overwritten block is data.
+    for (int i = 0; i < 400; ++i) {
+      store.record_mission(mission("m" + std::to_string(i) + std::string(200, 'x')));
+    }
+  }
+  const auto size = std::filesystem::file_size(db());
+  ASSERT_GT(size, 5u * 4096u);
+  {
+    std::fstream f(db(), std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(static_cast<std::streamoff>(size / 2 / 4096 * 4096));
+    std::mt19937 rng(11);
+    for (int i = 0; i < 4096; ++i) f.put(static_cast<char>(rng()));
+  }
+  EXPECT_THROW(ReportStore(db(), OpenMode::read_only), std::runtime_error) << "read as if it were whole";
+  EXPECT_THROW(ReportStore{db()}, std::runtime_error);
+}
+
 TEST_F(StoreTest, SqliteFileOfAnotherProgramIsRefused) {
   raw_sql(db(), "CREATE TABLE songs (title TEXT)");
   EXPECT_THAT(

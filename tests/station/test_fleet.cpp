@@ -2,10 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <thread>
 #include <vector>
 
 #include <sunfleet/station/fleet.hpp>
+#include <sunfleet/station/sample_checks.hpp>
 
 namespace {
 
@@ -312,3 +315,25 @@ TEST(FleetRegistry, BadInputIsRejected) {
 }
 
 }  // namespace
+
+TEST(TelemetryChecks, OutOfRangeSamplesAreNamedAndSaneOnesPass) {
+  using namespace sunfleet::station;
+  const Telemetry good = sample("uav1", FlightState::flying_plan, 12.5, "p", 3);
+  EXPECT_FALSE(telemetry_problem(good));
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const auto problem = [&](auto change) {
+    Telemetry t = good;
+    change(t);
+    return telemetry_problem(t).value_or("");
+  };
+  EXPECT_EQ(problem([&](Telemetry& t) { t.position_m.x() = nan; }), "position_m is not finite");
+  EXPECT_EQ(problem([&](Telemetry& t) { t.velocity_mps.z() = inf; }), "velocity_mps is not finite");
+  EXPECT_EQ(problem([&](Telemetry& t) { t.position_m.y() = 1e300; }), "position_m is beyond 1e+06");
+  EXPECT_EQ(problem([&](Telemetry& t) { t.battery_percent = 140.0; }), "battery_percent 140 is outside 0..100");
+  EXPECT_EQ(problem([&](Telemetry& t) { t.battery_percent = nan; }), "battery_percent nan is outside 0..100");
+  EXPECT_EQ(problem([&](Telemetry& t) { t.stamp_s = -1.0; }), "stamp_s -1 is not a sim time");
+  EXPECT_EQ(problem([&](Telemetry& t) { t.waypoint_index = -7; }), "waypoint_index -7 is below -1");
+  EXPECT_EQ(problem([&](Telemetry& t) { t.vehicle_id = std::string(300, 'u'); }),
+            "vehicle_id of 300 characters (1 to 255 allowed)");
+  EXPECT_EQ(problem([&](Telemetry& t) { t.inputs[2] = nan; }), "inputs are not finite");
+}

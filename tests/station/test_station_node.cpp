@@ -196,7 +196,7 @@ TEST(StationNode, CommandsCarryIncreasingSequencePerVehicle) {
   EXPECT_EQ(uav2.commands()[0].command_seq(), 100U);
 }
 
-TEST(StationNode, VehicleThatLeavesIsLostWithinTwoLeases) {
+TEST(StationNode, VehicleWhoseParticipantGoesIsDegradedWithinTwoLeases) {
   const int domain = random_domain();
   StationNode station({.domain = domain});
   auto uav1 = std::make_unique<StandInVehicle>(domain, "uav1");
@@ -207,7 +207,7 @@ TEST(StationNode, VehicleThatLeavesIsLostWithinTwoLeases) {
   uav1.reset();
   ASSERT_TRUE(eventually([&] { return !online(station, "uav1"); }, 2s));  // lease 1 s
   const double lost_ms = seconds_since(gone) * 1e3;
-  std::cout << "vehicle lost " << lost_ms << " ms after its participant was deleted: "
+  std::cout << "vehicle degraded " << lost_ms << " ms after its participant was deleted: "
             << station.fleet().find("uav1")->link_reason << "\n";
   RecordProperty("lost_ms", std::to_string(lost_ms));
   EXPECT_NE(station.fleet().find("uav1")->link_reason.find("liveliness"), std::string::npos);
@@ -216,7 +216,7 @@ TEST(StationNode, VehicleThatLeavesIsLostWithinTwoLeases) {
 
 TEST(StationNode, VehicleThatFallsSilentIsLostWhenStale) {
   const int domain = random_domain();
-  StationNode station({.domain = domain, .registry = {.stale_after = 400ms}});
+  StationNode station({.domain = domain, .registry = {.degraded_after = 400ms, .lost_after = 400ms}});
   StandInVehicle uav(domain, "uav1");
   ASSERT_TRUE(eventually([&] { return online(station, "uav1"); }, 10s));
   // Its writer stays alive (automatic liveliness): only the registry's staleness can tell.
@@ -224,9 +224,9 @@ TEST(StationNode, VehicleThatFallsSilentIsLostWhenStale) {
   const auto silent = Clock::now();
   ASSERT_TRUE(eventually([&] { return !online(station, "uav1"); }, 2s));
   const double lost_ms = seconds_since(silent) * 1e3;
-  std::cout << "silent vehicle lost after " << lost_ms << " ms (stale_after 400 ms)\n";
+  std::cout << "silent vehicle lost after " << lost_ms << " ms (link-loss time 400 ms)\n";
   EXPECT_GE(lost_ms, 400.0 - 25.0);  // the last sample may be up to one period older than `silent`
-  EXPECT_NE(station.fleet().find("uav1")->link_reason.find("stale"), std::string::npos);
+  EXPECT_NE(station.fleet().find("uav1")->link_reason.find("not heard for"), std::string::npos);
 }
 
 }  // namespace

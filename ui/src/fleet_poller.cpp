@@ -15,8 +15,11 @@ QString describe(const station::FleetEvent& e) {
       return id + ": plan '" + QString::fromStdString(e.progress.plan_id) + "' waypoint " +
              QString::number(e.progress.waypoint_index) +
              (e.progress.total > 0 ? " of " + QString::number(e.progress.total) : QString());
+    case station::FleetEventKind::degraded: return id + " degraded: " + QString::fromStdString(e.reason);
     case station::FleetEventKind::lost: return id + " lost: " + QString::fromStdString(e.reason);
     case station::FleetEventKind::reappeared: return id + " reappeared (" + state + ")";
+    case station::FleetEventKind::duplicate_id: return id + ": DUPLICATE ID: " + QString::fromStdString(e.reason);
+    case station::FleetEventKind::duplicate_resolved: return id + ": one vehicle left under this id";
   }
   return id;
 }

@@ -116,6 +116,20 @@ int stored_version(Connection& c) {
   return static_cast<int>(version.integer(0));
 }
 
+/// A file damaged on disk (a torn write, bytes overwritten) must not be read as if it were whole:
+/// SQLite's quick check reads every page and checks its structure, in time linear in the file.
+void check_integrity(Connection& c) {
+  auto q = c.query("PRAGMA quick_check(10)", "check the database's integrity");
+  std::string problems;
+  while (q.step()) {
+    const std::string row = q.text(0);
+    if (row == "ok") return;
+    problems += (problems.empty() ? "" : "; ") + row;
+  }
+  throw std::runtime_error(fmt::format("{}: the database is damaged (SQLite quick_check: {})", c.path().string(),
+                                       problems.empty() ? "no answer" : problems));
+}
+
 void refuse_newer(int version, const std::filesystem::path& file) {
   if (version > kSchemaVersion)
     throw std::runtime_error(fmt::format(
@@ -261,6 +275,7 @@ void Transaction::commit() {
 ReportStore::ReportStore(const std::filesystem::path& file, OpenMode mode)
     : connection_(std::make_unique<Connection>(file, mode == OpenMode::read_only)) {
   Connection& c = *connection_;
+  check_integrity(c);
   schema_version_ = stored_version(c);
   refuse_newer(schema_version_, file);
   if (mode == OpenMode::read_only) {

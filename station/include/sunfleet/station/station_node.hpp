@@ -27,6 +27,13 @@ struct StationConfig {
   std::uint64_t first_command_seq = 0;
 };
 
+/// Telemetry samples refused before they reached the fleet registry (sample_checks.hpp).
+struct RefusedSamples {
+  std::uint64_t count = 0;
+  std::string last_vehicle;
+  std::string last_reason;
+};
+
 /// A command for a vehicle id that two live vehicles publish under: it would reach both.
 class DuplicateVehicle : public std::runtime_error {
  public:
@@ -69,6 +76,8 @@ class StationNode {
   bool wait_for_endpoints(std::chrono::milliseconds timeout) const;
 
   int domain() const;
+  /// The telemetry samples refused so far, with the reason of the latest.
+  RefusedSamples refused() const;
 
  private:
   struct Impl;
