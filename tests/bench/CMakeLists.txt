@@ -42,3 +42,9 @@ target_link_libraries(bench_vision PRIVATE sunfleet_warnings sunfleet::renderer 
 add_executable(bench_inspection bench_inspection.cpp)
 target_link_libraries(bench_inspection PRIVATE sunfleet_warnings sunfleet::inspection sunfleet::renderer
   sunfleet::detector sunfleet::field benchmark::benchmark)
+
+# Fault handling: bounded JSON parsing against nlohmann's parse, registry ingest with duplicate-id
+# tracking against without.
+add_executable(bench_faults bench_faults.cpp)
+target_link_libraries(bench_faults PRIVATE sunfleet_warnings sunfleet::bounded_json sunfleet::field sunfleet::station
+  benchmark::benchmark)
