@@ -298,7 +298,8 @@ std::vector<Command> StationNode::command_all(CommandKind kind) {
     if (v.duplicate) {
       impl_->log->error("command {} not sent to {}: {}", to_string(kind), v.telemetry.vehicle_id,
                         DuplicateVehicle(v.telemetry.vehicle_id).what());
-    } else if (v.link == Link::online) {
+    } else if (v.link != Link::lost) {
+      // A degraded vehicle is likely still there: an abort or a pause must reach it too.
       sent.push_back(command(v.telemetry.vehicle_id, kind));
     }
   }

@@ -3,6 +3,7 @@
 // and a restart from what the store kept.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <numbers>
 #include <numeric>
@@ -528,31 +529,48 @@ TEST(Mission, ALostDroneThatComesBackIsPausedAndSentHomeWhenItsLinesWentToOthers
 }
 
 TEST(Mission, ALostDroneThatComesBackWhileItsLinesWaitGetsThemAgain) {
-  Fixture f;
-  f.drones.resize(1);
-  f.plan = sp::plan_fleet(f.field, request(), f.drones, f.config.model);
-  sm::Mission m = f.mission();
-  const sm::Actions start = m.start(f.plan.drones);
-  ASSERT_EQ(start.dispatches.size(), 1u);
-  const sm::Assignment& first = start.dispatches[0].assignment;
-  m.dispatched(accepted(start.dispatches[0]), f.t0);
-  std::vector<st::VehicleStatus> fleet{
-      f.status("uav1", st::FlightState::flying_plan, first.plan_id, 1, first.sorties[0].waypoints[0].position)};
-  m.update(fleet, f.t0);
-  fleet[0].link = st::Link::lost;
-  const sm::Actions lost = m.update(fleet, f.t0 + 10s);
-  EXPECT_TRUE(lost.dispatches.empty()) << "nobody left to fly its lines";
-  EXPECT_FALSE(m.finished()) << "it may come back";
+  Flying s;
+  const sm::Assignment first = of(s.m.assignments(), "uav2");
+  // The others are late (degraded): they keep their lines and take none, so uav2's wait.
+  s.fleet[0].link = s.fleet[2].link = st::Link::degraded;
+  s.fleet[1].link = st::Link::lost;
+  const sm::Actions lost = s.m.update(s.fleet, s.f.t0 + 10s);
+  EXPECT_TRUE(lost.dispatches.empty()) << "nobody can fly its lines now";
+  EXPECT_FALSE(s.m.finished());
 
-  fleet[0].link = st::Link::online;
-  fleet[0].telemetry.state = st::FlightState::failsafe;  // it did not hear the station either
-  const sm::Actions back = m.update(fleet, f.t0 + 15s);
+  s.fleet[1].link = st::Link::online;
+  s.fleet[1].telemetry.state = st::FlightState::failsafe;  // it did not hear the station either
+  const sm::Actions back = s.m.update(s.fleet, s.f.t0 + 15s);
   ASSERT_EQ(back.commands.size(), 1u);
   EXPECT_EQ(back.commands[0].kind, st::CommandKind::pause);
   ASSERT_EQ(back.dispatches.size(), 1u);
-  EXPECT_EQ(back.dispatches[0].assignment.version, 2);
-  EXPECT_EQ(back.dispatches[0].assignment.sorties[0].lines, first.sorties[0].lines) << "re-planned from where it is";
-  for (const std::string& owner : m.owners()) EXPECT_EQ(owner, "uav1");
+  const sm::Assignment& again = back.dispatches[0].assignment;
+  EXPECT_EQ(again.vehicle_id, "uav2");
+  EXPECT_EQ(again.version, first.version + 1);
+  std::vector<std::size_t> lines;
+  for (const auto& sortie : again.sorties) lines.insert(lines.end(), sortie.lines.begin(), sortie.lines.end());
+  std::vector<std::size_t> before;
+  for (const auto& sortie : first.sorties) before.insert(before.end(), sortie.lines.begin(), sortie.lines.end());
+  std::sort(lines.begin(), lines.end());
+  std::sort(before.begin(), before.end());
+  EXPECT_EQ(lines, before) << "its own lines, re-planned from where it is";
+}
+
+TEST(Mission, ADroneFlyingHomeOnItsFailsafeIsStoppedAndReplannedNotDropped) {
+  Flying s;
+  // uav2 heard no station for its link timeout (this station restarted): it flies home by itself.
+  s.fleet[1].telemetry.state = st::FlightState::returning_home;
+  const sm::Actions a = s.m.update(s.fleet, s.f.t0 + 20s);
+  bool paused = false;
+  for (const auto& c : a.commands) paused = paused || (c.vehicle_id == "uav2" && c.kind == st::CommandKind::pause);
+  EXPECT_TRUE(paused) << "its way home is stopped";
+  ASSERT_EQ(a.reassignments.size(), 1u);
+  EXPECT_NE(a.reassignments[0].trigger.find("uav2 lost (returning_home on its failsafe)"), std::string::npos)
+      << a.reassignments[0].trigger;
+  bool uav2_replanned = false;
+  for (const auto& d : a.dispatches) uav2_replanned = uav2_replanned || d.assignment.vehicle_id == "uav2";
+  EXPECT_TRUE(uav2_replanned) << "it is still in the mission: its battery is good";
+  EXPECT_NE(s.m.progress(s.fleet).drones[1].stage, sm::DroneStage::left);
 }
 
 TEST(Mission, TwoVehiclesUnderOneIdAreNotCommandedAndTheirLinesGoToOthers) {

@@ -379,7 +379,11 @@ void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& o
       return;
     }
     if ((t.state == FlightState::returning_home || t.state == FlightState::landing) && !d.commanded_home) {
-      release(d, DroneStage::left, std::string(station::to_string(t.state)) + " on its own", now, out);
+      // With a good battery that is its failsafe: it heard no station for its link timeout (the
+      // link went, or this station restarted). It is not leaving: it is re-planned like a drone
+      // back from a lost link.
+      release(d, DroneStage::lost, std::string(station::to_string(t.state)) + " on its failsafe", now, out);
+      rejoin(d, *v, out);
       return;
     }
     if (!ours && !on_ground(t.state) && t.state != FlightState::taking_off) {

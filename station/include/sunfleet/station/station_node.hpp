@@ -67,7 +67,7 @@ class StationNode {
   /// Writes one command to one vehicle; returns it with its sequence number. Throws
   /// DuplicateVehicle for a duplicate id.
   Command command(const std::string& vehicle_id, CommandKind kind);
-  /// The command to every vehicle online now and not a duplicate id, in id order.
+  /// The command to every vehicle online or degraded now and not a duplicate id, in id order.
   std::vector<Command> command_all(CommandKind kind);
 
   /// Waits until the plan and command writers reach a reader, and the ack reader a writer, of
