@@ -61,7 +61,7 @@ TEST(BoundedJson, ADocumentOverTheSizeLimitIsRefusedAndAFileBeforeItIsRead) {
 }
 
 TEST(BoundedJson, BadJsonNamesTheSourceAndSaysWhenItEndsEarly) {
-  EXPECT_NE(message_of(R"({"a": [1, 2)").find("f.json: not valid JSON (it ends early: truncated?)"), std::string::npos);
+  EXPECT_NE(message_of(R"({"a": [1, 2)").find("f.json: not valid JSON (the file ends early: truncated?)"), std::string::npos);
   EXPECT_NE(message_of(R"({"a": 1e999})").find("f.json: not valid JSON"), std::string::npos);
   EXPECT_NE(message_of(R"({"a": x})").find("f.json: not valid JSON: "), std::string::npos);
   EXPECT_THROW(bj::read_file("/nonexistent/sunfleet.json"), std::invalid_argument);
