@@ -8,6 +8,7 @@ sunfleet_library(station
   SOURCES
     src/fleet.cpp
     src/plan.cpp
+    src/from_msg.cpp
     src/dispatcher.cpp
     src/commands.cpp
     src/station_node.cpp
@@ -15,6 +16,7 @@ sunfleet_library(station
   PRIVATE_DEPS sunfleet::dds sunfleet::log nlohmann_json::nlohmann_json)
 add_subdirectory(inspection)
 add_subdirectory(mission)
+add_subdirectory(session)
 
 # sunfleet-station, the headless command line: status, fly, command, field, inspect, score, spawn,
 # mission.
@@ -27,5 +29,5 @@ sunfleet_program(sunfleet-station
     app/spawn_command.cpp
     app/mission_command.cpp
   DEPS sunfleet::station sunfleet::field sunfleet::dds sunfleet::log sunfleet::inspection sunfleet::launcher
-    sunfleet::mission sunfleet::planner sunfleet::report_store sunfleet::process CLI11::CLI11
+    sunfleet::mission sunfleet::session sunfleet::planner sunfleet::report_store sunfleet::process CLI11::CLI11
     nlohmann_json::nlohmann_json)

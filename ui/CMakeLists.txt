@@ -1,7 +1,8 @@
 # sunfleet-gui, the operator's window on the fleet: widgets over the station core (StationNode,
 # FleetRegistry, ReportStore, the planner, the mission runner, the inspection, the launcher), which
-# it polls from the GUI thread at fixed rates so that no DDS callback ever touches a widget. The
-# library holds every widget, for the tests and the benchmark.
+# it polls from the GUI thread at fixed rates so that no DDS callback ever touches a widget; and the
+# replay of a mission recording read straight from its file into the same views. The library holds
+# every widget, for the tests and the benchmark.
 set(CMAKE_AUTOMOC ON)
 sunfleet_library(gui
   SOURCES
@@ -13,13 +14,16 @@ sunfleet_library(gui
     include/sunfleet/gui/anomaly_panel.hpp src/anomaly_panel.cpp
     include/sunfleet/gui/plots.hpp src/plots.cpp
     include/sunfleet/gui/mission_run.hpp src/mission_run.cpp
+    include/sunfleet/gui/recording_timeline.hpp src/recording_timeline.cpp
+    include/sunfleet/gui/replay_bar.hpp src/replay_bar.cpp
     include/sunfleet/gui/mission_panel.hpp src/mission_panel.cpp
     include/sunfleet/gui/camera_view.hpp src/camera_view.cpp
     include/sunfleet/gui/vehicles_panel.hpp src/vehicles_panel.cpp
     include/sunfleet/gui/main_window.hpp src/main_window.cpp
     include/sunfleet/gui/style.hpp src/style.cpp
   DEPS sunfleet::station sunfleet::report_store sunfleet::field sunfleet::camera sunfleet::process
-    sunfleet::launcher sunfleet::planner sunfleet::mission sunfleet::inspection sunfleet::detector
+    sunfleet::launcher sunfleet::planner sunfleet::mission sunfleet::session sunfleet::inspection sunfleet::detector
+    sunfleet::recording sunfleet::replay
     opencv::opencv Qt6::Core Qt6::Gui Qt6::Widgets Qt6::Charts Eigen3::Eigen
   PRIVATE_DEPS sunfleet::log sunfleet::dds sunfleet::vehicle nlohmann_json::nlohmann_json)
 

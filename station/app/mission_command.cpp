@@ -7,12 +7,9 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <map>
-#include <numbers>
 #include <optional>
-#include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
@@ -20,17 +17,12 @@
 
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/field/io.hpp>
-#include <sunfleet/inspection/coverage.hpp>
-#include <sunfleet/inspection/inspection_node.hpp>
 #include <sunfleet/launcher/launcher.hpp>
 #include <sunfleet/log/log.hpp>
 #include <sunfleet/log/progress.hpp>
 #include <sunfleet/log/share.hpp>
-#include <sunfleet/mission/runner.hpp>
 #include <sunfleet/planner/estimate.hpp>
-#include <sunfleet/planner/fleet.hpp>
-#include <sunfleet/report_store/export.hpp>
-#include <sunfleet/report_store/report_store.hpp>
+#include <sunfleet/session/session.hpp>
 #include <sunfleet/station/station_node.hpp>
 #include <sunfleet/process/stop_signal.hpp>
 #include "cli.hpp"
@@ -56,77 +48,6 @@ constexpr const char* mission_exit_codes =
     "  9  interrupted (SIGINT/SIGTERM): every drone was sent home\n";
 
 
-/// The camera the vehicles fly (their camera file's resolution, field of view and mount).
-void read_camera(const fs::path& file, planner::SweepRequest& request) {
-  try {
-    const json j = json::parse(read_text(file));
-    const auto& res = j.at("resolution");
-    request.camera =
-        camera::from_fov(res.at(0).get<int>(), res.at(1).get<int>(),
-                         j.at("horizontal_fov_deg").get<double>() * std::numbers::pi / 180.0);
-    const std::string mount = j.value("mount", "fixed");
-    if (mount != "fixed" && mount != "gimbal") throw std::invalid_argument("mount must be fixed or gimbal, got " + mount);
-    request.mount = mount == "gimbal" ? camera::MountKind::gimbal : camera::MountKind::fixed;
-  } catch (const json::exception& e) {
-    throw std::invalid_argument(file.string() + ": " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(file.string() + ": " + e.what());
-  }
-}
-
-/// What a resumed mission must plan again exactly as the first run did: kept beside the store.
-struct Setup {
-  fs::path field;
-  fs::path camera;
-  double gsd_m = 0.0, forward_overlap = 0.0, side_overlap = 0.0, line_speed_mps = 0.0;
-  /// The drones' pack and their time on the home pad between sorties (the vehicle's battery swap).
-  double battery_capacity_wh = planner::VehicleModel{}.capacity_wh;
-  double turnaround_s = planner::VehicleModel{}.turnaround_s;
-  std::vector<planner::DroneSpec> drones;  ///< ids and homes
-
-  json to_json() const {
-    json d = json::array();
-    for (const auto& s : drones) d.push_back({{"id", s.id}, {"home", {s.home.x(), s.home.y()}}});
-    return {{"field", fs::absolute(field).string()}, {"camera", fs::absolute(camera).string()},
-            {"gsd_m", gsd_m},  {"forward_overlap", forward_overlap},
-            {"side_overlap", side_overlap}, {"line_speed_mps", line_speed_mps},
-            {"battery_capacity_wh", battery_capacity_wh}, {"turnaround_s", turnaround_s},
-            {"drones", d}};
-  }
-  static Setup read(const fs::path& file) {
-    try {
-      const json j = json::parse(read_text(file));
-      Setup s{.field = j.at("field").get<std::string>(),
-              .camera = j.at("camera").get<std::string>(),
-              .gsd_m = j.at("gsd_m").get<double>(),
-              .forward_overlap = j.at("forward_overlap").get<double>(),
-              .side_overlap = j.at("side_overlap").get<double>(),
-              .line_speed_mps = j.at("line_speed_mps").get<double>(),
-              // Setups written before these existed flew the defaults.
-              .battery_capacity_wh = j.value("battery_capacity_wh", planner::VehicleModel{}.capacity_wh),
-              .turnaround_s = j.value("turnaround_s", planner::VehicleModel{}.turnaround_s),
-              .drones = {}};
-      for (const json& d : j.at("drones")) {
-        s.drones.push_back({.id = d.at("id").get<std::string>(),
-                            .home = {d.at("home").at(0).get<double>(), d.at("home").at(1).get<double>()}});
-      }
-      return s;
-    } catch (const json::exception& e) {
-      throw std::invalid_argument(file.string() + ": not a mission setup (" + e.what() + ")");
-    }
-  }
-};
-
-void write_file(const fs::path& file, const std::string& text) {
-  const fs::path part = file.string() + ".part";
-  {
-    std::ofstream out(part, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(file.string() + ": cannot be written");
-  }
-  fs::rename(part, file);
-}
-
 /// Waits until the vehicles `ids` (or, without ids, any `count`) are online; their statuses by id.
 std::optional<std::vector<st::VehicleStatus>> wait_fleet(st::StationNode& node, const std::vector<std::string>& ids,
                                                          std::size_t count, st::TimePoint deadline) {
@@ -143,23 +64,6 @@ std::optional<std::vector<st::VehicleStatus>> wait_fleet(st::StationNode& node, 
     if (process::stop_requested() || st::Clock::now() >= deadline) return std::nullopt;
     std::this_thread::sleep_for(50ms);
   }
-}
-
-/// The panels of the field with whether and how well the mission saw them.
-std::string coverage_csv(const field::Field& field, const inspection::Coverage& coverage) {
-  std::string out = "panel_id,seen,first_seen_s,best_gsd_m_per_px,times_seen\r\n";
-  std::map<field::PanelId, rs::PanelSeen> seen;
-  for (const auto& p : coverage.seen) seen.emplace(p.panel, p);
-  for (std::size_t r = 0; r < field.rows.size(); ++r) {
-    for (int i = 1; i <= field.rows[r].panels; ++i) {
-      const field::PanelId id{static_cast<int>(r) + 1, i};
-      const auto it = seen.find(id);
-      out += it == seen.end() ? fmt::format("{},0,,,0\r\n", field::to_string(id))
-                              : fmt::format("{},1,{},{},{}\r\n", field::to_string(id), it->second.first_seen_s,
-                                            it->second.best_gsd_m_per_px, it->second.times_seen);
-    }
-  }
-  return out;
 }
 
 double max_stamp(const std::vector<st::VehicleStatus>& fleet) {
@@ -211,6 +115,8 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
                         "drones' --battery-swap)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  m.command->add_flag_function("--no-record", [&m](std::int64_t) { m.record = false; },
+                      "do not record the domain's topics into DIR/mission.sfrec (recorded by default)");
   m.command->add_option("--mission-id", m.mission_id, "the mission's id in the station database")->capture_default_str();
   m.command->add_flag("--resume", m.resume,
                       "carry on the mission of --out (after a station restart): its stored plans, coverage and "
@@ -226,23 +132,53 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
 int MissionCommand::run() const {
   const auto log = sunfleet::log::get("mission");
   const fs::path dir = out;
-  const fs::path store_file = dir / "station.db";
   const fs::path setup_file = dir / "mission.json";
+  const session::SessionConfig session_config{.mission_id = mission_id,
+                                              .out = dir,
+                                              .store = {},
+                                              .resume = resume,
+                                              .record = record,
+                                              .on_reports = [this](const std::vector<rs::Report>& changed) {
+                                                if (!json_lines) return;
+                                                for (const rs::Report& r : changed) {
+                                                  std::cout << json{{"type", "report"},
+                                                                    {"report_id", r.id},
+                                                                    {"class", field::to_string(r.anomaly_class)},
+                                                                    {"panel_id", field::to_string(r.panel)},
+                                                                    {"observations", r.observations},
+                                                                    {"confidence", r.confidence}}
+                                                                   .dump()
+                                                            << std::endl;
+                                                }
+                                              },
+                                              .on_frame = {},
+                                              .on_event = [this](const mission::RunnerEvent& e) {
+                                                if (!json_lines) return;
+                                                static constexpr const char* kinds[] = {"note", "reassignment",
+                                                                                        "dispatch", "command"};
+                                                std::cout << json{{"type", kinds[static_cast<int>(e.kind)]},
+                                                                  {"vehicle", e.vehicle_id},
+                                                                  {"text", e.text}}
+                                                                 .dump()
+                                                          << std::endl;
+                                              }};
+  const fs::path store_file = session::store_file(session_config);
   const auto start_wall = st::Clock::now();
   const auto deadline = start_wall + std::chrono::duration_cast<st::Clock::duration>(std::chrono::duration<double>(timeout_s));
 
   // The setup: from the options, or as the first run stored it.
-  Setup setup;
+  session::Setup setup;
   if (resume) {
     if (!fs::exists(setup_file)) {
       throw std::invalid_argument("--resume: " + setup_file.string() + " does not exist (no mission was started in " +
                                   dir.string() + ")");
     }
-    setup = Setup::read(setup_file);
+    setup = session::Setup::read(setup_file);
   } else {
     setup = {.field = field.empty() ? sunfleet::log::share_file("default_field.json") : fs::path(field),
              .camera = camera.empty() ? sunfleet::log::share_file("default_camera.json") : fs::path(camera),
              .gsd_m = gsd_m,
+             .height_m = {},
              .forward_overlap = forward_overlap,
              .side_overlap = side_overlap,
              .line_speed_mps = line_speed_mps,
@@ -251,32 +187,14 @@ int MissionCommand::run() const {
              .drones = {}};
   }
   const field::Field f = field::load_field(setup.field);
-  planner::SweepRequest request;
-  read_camera(setup.camera, request);
-  request.gsd_m_per_px = setup.gsd_m;
-  request.forward_overlap = setup.forward_overlap;
-  request.side_overlap = setup.side_overlap;
-  request.speed_mps = setup.line_speed_mps;
+  // A camera file the planner cannot use is bad input, found before any drone is started.
+  session::sweep_request(setup);
   const fs::path truth_file = !truth.empty()          ? fs::path(truth)
                               : field.empty() && !resume ? sunfleet::log::share_file("default_truth.json")
                                                          : fs::path();
 
   fs::create_directories(dir);
-  {
-    std::optional<rs::Mission> stored;
-    try {
-      stored = rs::ReportStore(store_file).mission(mission_id);
-    } catch (const std::runtime_error& e) {
-      throw std::invalid_argument(e.what());
-    }
-    if (resume && !stored) {
-      throw std::invalid_argument("--resume: " + store_file.string() + " has no mission '" + mission_id + "'");
-    }
-    if (!resume && stored) {
-      throw std::invalid_argument(store_file.string() + " already holds mission '" + mission_id +
-                                  "': --resume to carry it on, or another --mission-id or --out");
-    }
-  }
+  session::check_store(store_file, mission_id, resume);
   process::catch_stop_signals();
 
   std::optional<launcher::Fleet> fleet;
@@ -324,70 +242,22 @@ int MissionCommand::run() const {
     }
   }
 
-  mission::MissionConfig config{.mission_id = mission_id};
-  config.model.capacity_wh = setup.battery_capacity_wh;
-  config.model.turnaround_s = setup.turnaround_s;
-  const planner::FleetPlan plan = planner::plan_fleet(f, request, specs, config.model);
+  session::MissionSession mission(node, f, setup, specs, session_config);
   if (json_lines) {
-    std::cout << json{{"type", "estimate"}, {"estimate", planner::estimate_json(plan)}}.dump() << std::endl;
+    std::cout << json{{"type", "estimate"}, {"estimate", planner::estimate_json(mission.plan())}}.dump() << std::endl;
   } else {
-    std::cout << planner::estimate_table(plan) << std::flush;
+    std::cout << planner::estimate_table(mission.plan()) << std::flush;
   }
-  if (!resume) write_file(setup_file, setup.to_json().dump(2) + "\n");
-
-  {
-    rs::ReportStore store(store_file);
-    rs::Mission record = store.mission(mission_id).value_or(rs::Mission{.id = mission_id, .name = mission_id, .field_name = f.name});
-    record.state = rs::MissionState::running;
-    if (!record.started) record.started = std::chrono::time_point_cast<std::chrono::milliseconds>(std::chrono::system_clock::now());
-    record.ended.reset();
-    store.record_mission(record);
-  }
-  inspection::InspectionNode inspection(
-      {.domain = domain,
-       .profile = {},
-       .store = store_file,
-       .mission_id = mission_id,
-       .field = f,
-       .inspector = {.detector = {}, .merge = {}, .coverage = {.required_gsd_m = setup.gsd_m}},
-       .on_reports = [this](const std::vector<rs::Report>& changed) {
-         if (!json_lines) return;
-         for (const rs::Report& r : changed) {
-           std::cout << json{{"type", "report"},     {"report_id", r.id},
-                             {"class", field::to_string(r.anomaly_class)}, {"panel_id", field::to_string(r.panel)},
-                             {"observations", r.observations}, {"confidence", r.confidence}}
-                            .dump()
-                     << std::endl;
-         }
-       }});
-
-  mission::Mission m(f, plan.sweep, setup.drones, config);
   std::unique_ptr<sunfleet::log::ProgressBar> bar;
   const bool terminal = !json_lines && isatty(STDOUT_FILENO);
-  mission::MissionRunner runner(node, m, store_file,
-                                {.coverage_period = 200ms, .on_event = [this](const mission::RunnerEvent& e) {
-                                   if (!json_lines) return;
-                                   static constexpr const char* kinds[] = {"note", "reassignment", "dispatch", "command"};
-                                   std::cout << nlohmann::json{{"type", kinds[static_cast<int>(e.kind)]},
-                                                               {"vehicle", e.vehicle_id},
-                                                               {"text", e.text}}
-                                                    .dump()
-                                             << std::endl;
-                                 }});
-  if (resume) {
-    rs::ReportStore store(store_file, rs::OpenMode::read_only);
-    m.restore(store.latest_plans(mission_id));
-    log->info("mission {} resumed: {} stored plans", mission_id, m.assignments().size());
-  } else {
-    runner.carry_out(m.start(plan.drones));
-  }
+  mission.start();
   const double sim_start = max_stamp(node.fleet().snapshot());
 
   int code = exit_code::ok;
   auto next_report = st::Clock::now();
-  while (!m.finished()) {
+  while (!mission.finished()) {
     if (process::stop_requested()) {
-      runner.abort();
+      mission.abort();
       code = exit_code::interrupted;
       break;
     }
@@ -395,11 +265,11 @@ int MissionCommand::run() const {
       code = exit_code::timed_out;
       break;
     }
-    runner.step();
+    mission.step();
     if (fleet) {
       for (const launcher::Exit& e : fleet->poll()) log->warn("{} exited ({}); not restarted", e.id, e.status.describe());
     }
-    const mission::Progress p = runner.progress();
+    const mission::Progress p = mission.progress();
     if (terminal) {
       if (!bar) bar = std::make_unique<sunfleet::log::ProgressBar>("panels seen", p.panels, stdout);
       bar->update(p.panels_seen, fmt::format("{} of {} lines, ~{:.0f} s sim left", p.lines_done, p.lines, p.time_left_s));
@@ -427,20 +297,12 @@ int MissionCommand::run() const {
   const double wall_s = std::chrono::duration<double>(st::Clock::now() - start_wall).count();
   if (bar) bar->finish();
   if (code == exit_code::interrupted) std::this_thread::sleep_for(1s);  // the abort commands reach the drones
-  inspection.stop();
-
-  // The exports, from what the store holds.
-  const rs::ReportStore store(store_file, rs::OpenMode::read_only);
-  const rs::MissionSummary summary = rs::summarize(store, mission_id);
-  const inspection::Coverage coverage = inspection::mission_coverage(store, mission_id, f);
-  write_file(dir / "reports.csv", rs::to_csv(summary.reports));
-  if (f.wgs84_origin) write_file(dir / "reports.geojson", rs::to_geojson(summary.reports, f).dump(2) + "\n");
-  write_file(dir / "coverage.csv", coverage_csv(f, coverage));
-  write_file(dir / "summary.html", rs::to_html(summary, f));
+  const session::SessionResult& result = mission.finish();
+  const inspection::Coverage& coverage = result.coverage;
   if (code == exit_code::ok && !coverage.complete()) code = exit_code::incomplete;
 
   std::string latencies;
-  for (const double l : runner.replan_latencies_s()) latencies += (latencies.empty() ? "" : ", ") + fmt::format("{:.0f} ms", 1000.0 * l);
+  for (const double l : mission.replan_latencies_s()) latencies += (latencies.empty() ? "" : ", ") + fmt::format("{:.0f} ms", 1000.0 * l);
   const std::string outcome = code == exit_code::ok      ? "complete"
                               : code == exit_code::timed_out   ? "timed out"
                               : code == exit_code::interrupted ? "interrupted"
@@ -451,19 +313,23 @@ int MissionCommand::run() const {
                       {"mission", mission_id},
                       {"panels_seen", coverage.seen.size()},
                       {"panels", coverage.panels},
-                      {"reports", summary.reports.size()},
+                      {"reports", result.reports},
+                      {"recording", result.recording.string()},
                       {"sim_s", sim_s},
                       {"wall_s", wall_s},
-                      {"replan_latencies_s", runner.replan_latencies_s()},
+                      {"replan_latencies_s", mission.replan_latencies_s()},
                       {"out", dir.string()},
                       {"exit_code", code}}
                      .dump()
               << std::endl;
   } else {
     std::cout << fmt::format("{}: mission {}: {} of {} panels seen, {} reports; {:.1f} s sim, {:.1f} s wall{}; "
-                             "reports, coverage and summary in {}",
-                             outcome, mission_id, coverage.seen.size(), coverage.panels, summary.reports.size(), sim_s,
-                             wall_s, latencies.empty() ? "" : "; re-plans dispatched in " + latencies, dir.string())
+                             "reports, coverage and summary in {}{}",
+                             outcome, mission_id, coverage.seen.size(), coverage.panels, result.reports, sim_s,
+                             wall_s, latencies.empty() ? "" : "; re-plans dispatched in " + latencies, dir.string(),
+                             result.recording.empty() ? std::string()
+                                                      : "; recording " + result.recording.string() + " (" +
+                                                            result.recording_stats + ")")
               << std::endl;
   }
   if (fleet) fleet->stop();

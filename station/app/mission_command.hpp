@@ -20,6 +20,7 @@ struct MissionCommand {
   bool spawn = false;
   bool resume = false;
   bool json_lines = false;
+  bool record = true;  ///< --no-record turns it off
   int domain = 0;
   double speed = 1.0;
   double gsd_m = 0.03;

@@ -1,5 +1,5 @@
-// sunfleet-gui [--field F] [--domain D] [--spawn N] [--speed S] [--truth FILE] [--store DB] [--start]: the Qt6
-// ground station.
+// sunfleet-gui [--field F] [--domain D] [--spawn N] [--speed S] [--truth FILE] [--store DB] [--start]
+// [--replay FILE]: the Qt6 ground station.
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -29,7 +29,11 @@ int main(int argc, char** argv) {
                                  "shipped field)",
                                  "FILE");
   const QCommandLineOption start("start", "preview and dispatch the mission once the drones are online");
-  parser.addOptions({field, domain, spawn, store, speed, truth, start});
+  const QCommandLineOption replay("replay",
+                                  "open a mission recording (FILE.sfrec) and replay it from the file, with a timeline "
+                                  "(play, speed, seek)",
+                                  "FILE");
+  parser.addOptions({field, domain, spawn, store, speed, truth, start, replay});
   parser.process(app);
 
   sunfleet::gui::MainWindowOptions options;
@@ -61,6 +65,13 @@ int main(int argc, char** argv) {
     options.truth = parser.value(truth).toStdString();
     if (!std::filesystem::exists(options.truth)) {
       std::cerr << "sunfleet-gui: --truth " << options.truth << ": no such file\n";
+      return 2;
+    }
+  }
+  if (parser.isSet(replay)) {
+    options.replay = parser.value(replay).toStdString();
+    if (!std::filesystem::exists(options.replay)) {
+      std::cerr << "sunfleet-gui: --replay " << options.replay << ": no such file\n";
       return 2;
     }
   }

@@ -31,6 +31,16 @@ void FleetHistory::update(std::vector<station::VehicleStatus> snapshot) {
   vehicles_ = std::move(snapshot);
 }
 
+void FleetHistory::assign(std::vector<station::VehicleStatus> vehicles,
+                          const std::map<std::string, std::vector<Sample>>& samples) {
+  samples_.clear();
+  for (const auto& [id, list] : samples) {
+    const std::size_t skip = list.size() > config_.max_samples ? list.size() - config_.max_samples : 0;
+    samples_[id].assign(list.begin() + static_cast<std::ptrdiff_t>(skip), list.end());
+  }
+  vehicles_ = std::move(vehicles);
+}
+
 const station::VehicleStatus* FleetHistory::find(const std::string& vehicle_id) const {
   const auto it = std::lower_bound(
       vehicles_.begin(), vehicles_.end(), vehicle_id,

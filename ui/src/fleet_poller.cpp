@@ -38,4 +38,10 @@ void FleetPoller::poll() {
   emit updated();
 }
 
+void FleetPoller::show(std::vector<station::VehicleStatus> vehicles,
+                       const std::map<std::string, std::vector<Sample>>& samples) {
+  history_.assign(std::move(vehicles), samples);
+  emit updated();
+}
+
 }  // namespace sunfleet::gui

@@ -20,7 +20,9 @@
 #include <QStyleFactory>
 #include <QToolBar>
 
+#include <sunfleet/detector/detector.hpp>
 #include <sunfleet/field/io.hpp>
+#include <sunfleet/inspection/frame.hpp>
 #include <sunfleet/gui/anomaly_panel.hpp>
 #include <sunfleet/gui/camera_view.hpp>
 #include <sunfleet/gui/fleet_poller.hpp>
@@ -28,6 +30,8 @@
 #include <sunfleet/gui/map_widget.hpp>
 #include <sunfleet/gui/mission_panel.hpp>
 #include <sunfleet/gui/plots.hpp>
+#include <sunfleet/gui/recording_timeline.hpp>
+#include <sunfleet/gui/replay_bar.hpp>
 #include <sunfleet/gui/report_source.hpp>
 #include <sunfleet/gui/vehicles_panel.hpp>
 #include <sunfleet/log/share.hpp>
@@ -82,7 +86,9 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
       domain_box_(new QSpinBox(this)),
       fleet_status_(new QLabel(this)),
       store_status_(new QLabel(this)),
-      cursor_status_(new QLabel(this)) {
+      cursor_status_(new QLabel(this)),
+      replay_(new ReplayBar(options_.poll_ms, this)),
+      replay_bar_(new QToolBar("Replay", this)) {
   setWindowTitle("sunfleet ground station");
   resize(1600, 1000);
   setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowTabbedDocks);
@@ -128,6 +134,12 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     const QString f = QFileDialog::getOpenFileName(this, "Open station database", {}, "Station database (*.db *.sqlite);;All files (*)");
     if (!f.isEmpty()) open_store(f.toStdString());
   });
+  file->addAction("Open &recording…", this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Open recording", QString::fromStdString(store_file().parent_path().string()),
+                                                   "Recording (*.sfrec);;All files (*)");
+    if (!f.isEmpty()) status(open_recording(f.toStdString()));
+  });
+  file->addAction("&Close recording (back to live)", this, [this] { close_recording(); });
   file->addSeparator();
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
   auto* view = menuBar()->addMenu("&View");
@@ -151,6 +163,13 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   auto* abort_all = tools->addAction("ABORT ALL", this, [this] { command({}, station::CommandKind::abort); });
   abort_all->setToolTip("Abort every vehicle's mission");
 
+  replay_bar_->setObjectName("replay");
+  replay_bar_->setMovable(false);
+  replay_bar_->addWidget(replay_);
+  addToolBar(Qt::BottomToolBarArea, replay_bar_);
+  replay_bar_->hide();
+  connect(replay_, &ReplayBar::momentChanged, this, &MainWindow::show_moment);
+
   statusBar()->addPermanentWidget(fleet_status_);
   statusBar()->addPermanentWidget(store_status_);
   statusBar()->addPermanentWidget(cursor_status_);
@@ -165,13 +184,21 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     plots_->set_vehicle(id.toStdString());
     camera_->set_vehicle(id.toStdString());
     vehicles_->show_log(id.toStdString());
+    if (replaying()) {
+      replay_frame_ = 0;
+      show_replay_frame();
+    }
   });
   connect(map_, &MapWidget::vehicleClicked, this, [this](const QString& id) { fleet_table_->select(id.toStdString()); });
   connect(map_, &MapWidget::reportClicked, this, [this](const QString& id) {
     anomalies_->show_report(id.toStdString());
     raise_dock("Anomalies");
+    if (replaying()) jump_to_report(id.toStdString());
   });
-  connect(anomalies_, &AnomalyPanel::reportSelected, this, [this](const QString& id) { map_->set_selected_report(id.toStdString()); });
+  connect(anomalies_, &AnomalyPanel::reportSelected, this, [this](const QString& id) {
+    map_->set_selected_report(id.toStdString());
+    if (replaying()) jump_to_report(id.toStdString());
+  });
   connect(map_, &MapWidget::cursorMoved, this,
           [this](double x, double y) { cursor_status_->setText(QString(" x %1 m, y %2 m ").arg(x, 0, 'f', 1).arg(y, 0, 'f', 1)); });
   connect(reports_, &ReportSource::changed, this, [this] {
@@ -223,6 +250,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     status(vehicles_->spawn(options_.spawn));
   }
   start_pending_ = options_.start;
+  mission_->record_box()->setChecked(settings_->value("mission/record", true).toBool());
+  if (!options_.replay.empty()) status(open_recording(options_.replay));
 }
 
 std::filesystem::path MainWindow::store_file() const {
@@ -283,21 +312,114 @@ void MainWindow::raise_dock(const QString& title) {
 
 QString MainWindow::open_field(const std::filesystem::path& file) {
   try {
-    field::Field f = field::load_field(file);
-    field_ = f;
-    field_file_ = std::filesystem::absolute(file);
-    map_->set_field(f);
-    mission_->set_field(f, QString::fromStdString(field_file_.string()));
-    anomalies_->set_field(f);
-    vehicles_->set_field(f, field_file_, truth_for(field_file_));
-    // Reports and coverage belong to the field: shown again on the new map.
-    map_->set_reports(reports_->reports());
-    map_->set_coverage(reports_->panels_seen());
+    show_field(field::load_field(file), std::filesystem::absolute(file));
     settings_->setValue("field", QString::fromStdString(field_file_.string()));
     return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(f));
   } catch (const std::exception& e) {
     return "cannot open the field: " + QString::fromUtf8(e.what());
   }
+}
+
+void MainWindow::show_field(const field::Field& f, const std::filesystem::path& file) {
+  field_ = f;
+  field_file_ = file;
+  map_->set_field(f);
+  mission_->set_field(f, QString::fromStdString(field_file_.string()));
+  anomalies_->set_field(f);
+  vehicles_->set_field(f, field_file_, truth_for(field_file_));
+  // Reports and coverage belong to the field: shown again on the new map.
+  map_->set_reports(reports_->reports());
+  map_->set_coverage(reports_->panels_seen());
+}
+
+bool MainWindow::replaying() const { return replay_->timeline() != nullptr; }
+
+QString MainWindow::open_recording(const std::filesystem::path& file) {
+  std::unique_ptr<RecordingTimeline> timeline;
+  try {
+    timeline = std::make_unique<RecordingTimeline>(file);
+  } catch (const std::exception& e) {
+    return "cannot open the recording: " + QString::fromUtf8(e.what());
+  }
+  if (mission_->busy()) return "a mission is flying: replay once it has ended or been aborted";
+  poller_->stop();
+  mission_->set_live(false);
+  // The recorded field on the map and in the findings; the mission and the simulated drones keep
+  // the live one.
+  if (timeline->field()) {
+    field_ = *timeline->field();
+    map_->set_field(*field_);
+    anomalies_->set_field(*field_);
+  }
+  const QString problems = timeline->problems().empty()
+                               ? QString()
+                               : QString("; %1 problem(s), the first: %2")
+                                     .arg(timeline->problems().size())
+                                     .arg(QString::fromStdString(timeline->problems().front()));
+  const QString text = QString("replaying %1: mission %2, %3 s, %4 camera frames%5")
+                           .arg(QString::fromStdString(file.string()), QString::fromStdString(timeline->mission_id()))
+                           .arg(static_cast<double>(timeline->end_ns() - timeline->begin_ns()) * 1e-9, 0, 'f', 1)
+                           .arg(timeline->frames())
+                           .arg(problems);
+  replay_frame_ = 0;
+  replay_bar_->show();
+  replay_->open(std::move(timeline));
+  setWindowTitle("sunfleet ground station — replay of " + QString::fromStdString(file.filename().string()));
+  return text;
+}
+
+void MainWindow::close_recording() {
+  if (!replaying()) return;
+  replay_->close();
+  replay_bar_->hide();
+  setWindowTitle("sunfleet ground station");
+  mission_->set_live(true);
+  map_->set_plans(mission_->snapshot().plans);
+  plots_->set_plans(mission_->snapshot().plans);
+  if (!field_file_.empty()) status(open_field(field_file_));
+  open_store(store_file());
+  poller_->start();
+  status("back to the live station");
+}
+
+void MainWindow::show_moment(std::int64_t t_ns) {
+  const RecordingTimeline* timeline = replay_->timeline();
+  if (timeline == nullptr) return;
+  Moment m = timeline->at(t_ns);
+  map_->set_plans(m.plans);
+  plots_->set_plans(m.plans);
+  reports_->show(timeline->mission_id(), std::move(m.reports), std::move(m.seen));
+  poller_->show(std::move(m.vehicles), m.samples);
+  plots_->refresh(poller_->history());
+  show_replay_frame();
+}
+
+void MainWindow::show_replay_frame() {
+  const RecordingTimeline* timeline = replay_->timeline();
+  const std::string vehicle = fleet_table_->selected();
+  if (timeline == nullptr || vehicle.empty()) return;
+  const std::optional<inspection::Frame> frame = timeline->frame(vehicle, replay_->time());
+  if (!frame || frame->frame_seq + 1 == replay_frame_) return;
+  try {
+    static const detector::Detector detector;
+    const detector::Image image = inspection::decode(*frame);
+    const std::vector<detector::Detection> boxes = detector.detect(image);
+    feed_->put({.vehicle_id = frame->vehicle_id, .frame_seq = frame->frame_seq, .visible = image.visible, .detections = boxes});
+    replay_frame_ = frame->frame_seq + 1;
+    camera_->refresh();
+  } catch (const inspection::BadFrame& e) {
+    status(QString("replay: %1").arg(QString::fromUtf8(e.what())));
+  }
+}
+
+bool MainWindow::jump_to_report(const std::string& report_id) {
+  const RecordingTimeline* timeline = replay_->timeline();
+  if (timeline == nullptr) return false;
+  const std::optional<Nanoseconds> t = timeline->first_sighting(report_id);
+  if (!t) return false;
+  replay_->pause();
+  replay_->seek(*t);
+  return true;
 }
 
 void MainWindow::open_store(const std::filesystem::path& file) {
@@ -345,7 +467,7 @@ void MainWindow::status(const QString& text) {
 void MainWindow::on_poll() {
   map_->update();
   ++polls_;
-  if (polls_ % kSlowEvery != 0) return;
+  if (polls_ % kSlowEvery != 0 || replaying()) return;
   plots_->refresh(poller_->history());
   mission_->update_progress();
   if (start_pending_) start_when_online();
@@ -361,6 +483,7 @@ void MainWindow::save_settings() {
   settings_->setValue("window/geometry", saveGeometry());
   settings_->setValue("window/state", saveState());
   settings_->setValue("domain", domain_box_->value());
+  settings_->setValue("mission/record", mission_->record_box()->isChecked());
   if (!field_file_.empty()) settings_->setValue("field", QString::fromStdString(field_file_.string()));
   settings_->sync();
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
 #include <QDoubleSpinBox>
@@ -20,7 +21,6 @@
 
 #include <sunfleet/log/share.hpp>
 #include <sunfleet/planner/estimate.hpp>
-#include <sunfleet/vehicle/camera_config.hpp>
 
 namespace sunfleet::gui {
 namespace {
@@ -37,17 +37,22 @@ QString error_html(const QString& text) {
 
 }  // namespace
 
+session::Setup session_setup(const MissionSettings& s, const std::filesystem::path& field_file,
+                             const std::filesystem::path& camera_file) {
+  return {.field = field_file,
+          .camera = camera_file,
+          .gsd_m = s.gsd_m_per_px,
+          .height_m = s.by_altitude ? std::optional(s.altitude_m) : std::nullopt,
+          .forward_overlap = s.forward_overlap,
+          .side_overlap = s.side_overlap,
+          .line_speed_mps = s.speed_mps,
+          .battery_capacity_wh = s.battery_capacity_wh,
+          .turnaround_s = s.turnaround_s,
+          .drones = {}};
+}
+
 planner::SweepRequest sweep_request(const MissionSettings& s, const std::filesystem::path& camera_file) {
-  const vehicle::CameraConfig camera = vehicle::load_camera_config(camera_file);
-  planner::SweepRequest r;
-  r.camera = camera.render.intrinsics;
-  r.mount = camera.mount;
-  r.gsd_m_per_px = s.gsd_m_per_px;
-  if (s.by_altitude) r.height_m = s.altitude_m;
-  r.forward_overlap = s.forward_overlap;
-  r.side_overlap = s.side_overlap;
-  r.speed_mps = s.speed_mps;
-  return r;
+  return session::sweep_request(session_setup(s, {}, camera_file));
 }
 
 std::vector<station::Plan> sortie_plans(const planner::FleetPlan& plan) {
@@ -82,6 +87,9 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
       side_(new QSpinBox(this)),
       speed_(new QDoubleSpinBox(this)),
       drones_(new QSpinBox(this)),
+      capacity_(new QDoubleSpinBox(this)),
+      turnaround_(new QDoubleSpinBox(this)),
+      record_(new QCheckBox("Record the mission beside the station database", this)),
       cost_(new QLabel(this)),
       preview_button_(new QPushButton("Preview", this)),
       dispatch_button_(new QPushButton("Dispatch", this)),
@@ -107,6 +115,12 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
   speed_->setDecimals(1);
   speed_->setSuffix(" m/s");
   drones_->setRange(1, 100);
+  capacity_->setRange(0.5, 1000.0);
+  capacity_->setDecimals(1);
+  capacity_->setSuffix(" Wh");
+  turnaround_->setRange(0.0, 3600.0);
+  turnaround_->setDecimals(0);
+  turnaround_->setSuffix(" s");
   set_settings({});
   connect(height_mode_, &QComboBox::currentIndexChanged, this, [this](int i) { altitude_->setEnabled(i == 1); });
   altitude_->setEnabled(false);
@@ -126,6 +140,9 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
   form->addRow("Side margin", side_);
   form->addRow("Line speed", speed_);
   form->addRow("Drones", drones_);
+  form->addRow("Battery pack", capacity_);
+  form->addRow("Turnaround", turnaround_);
+  form->addRow(record_);
 
   dispatch_button_->setStyleSheet("font-weight: bold");
   abort_button_->setStyleSheet("QPushButton:enabled { color: #ff8080; } QPushButton { font-weight: bold; }");
@@ -167,6 +184,7 @@ MissionPanel::~MissionPanel() { run_.reset(); }
 
 void MissionPanel::set_field(const field::Field& field, const QString& file) {
   field_ = field;
+  field_file_ = file.toStdString();
   field_label_->setText(QString("<b>%1</b> — %2 panels in %3 rows")
                             .arg(QString::fromStdString(field.name.empty() ? file.toStdString() : field.name))
                             .arg(field::panel_count(field))
@@ -184,7 +202,10 @@ MissionSettings MissionPanel::settings() const {
           .forward_overlap = forward_->value() / 100.0,
           .side_overlap = side_->value() / 100.0,
           .speed_mps = speed_->value(),
-          .drones = drones_->value()};
+          .drones = drones_->value(),
+          .battery_capacity_wh = capacity_->value(),
+          .turnaround_s = turnaround_->value(),
+          .record = record_->isChecked()};
 }
 
 void MissionPanel::set_settings(const MissionSettings& s) {
@@ -195,6 +216,9 @@ void MissionPanel::set_settings(const MissionSettings& s) {
   side_->setValue(static_cast<int>(std::lround(s.side_overlap * 100.0)));
   speed_->setValue(s.speed_mps);
   drones_->setValue(s.drones);
+  capacity_->setValue(s.battery_capacity_wh);
+  turnaround_->setValue(s.turnaround_s);
+  record_->setChecked(s.record);
 }
 
 void MissionPanel::log(const QString& line) {
@@ -222,8 +246,8 @@ std::vector<planner::DroneSpec> MissionPanel::drones(bool& online) const {
 std::optional<planner::FleetPlan> MissionPanel::plan(const std::vector<planner::DroneSpec>& drones,
                                                       QString& problem) const {
   try {
-    const planner::SweepRequest request = sweep_request(settings(), sunfleet::log::share_file("default_camera.json"));
-    return planner::plan_fleet(*field_, request, drones, mission::MissionConfig{}.model);
+    return session::plan(*field_, session_setup(settings(), field_file_, sunfleet::log::share_file("default_camera.json")),
+                         drones);
   } catch (const std::exception& e) {
     problem = QString::fromUtf8(e.what());
     return std::nullopt;
@@ -306,31 +330,36 @@ bool MissionPanel::dispatch() {
   if (run_ && !run_->finished()) return refuse("a mission is flying: abort it or let it end first");
   bool online = false;
   const std::vector<planner::DroneSpec> specs = drones(online);
+  if (!live_) return refuse("a recording is shown: close it to fly");
   if (!online) return refuse(QString("%1 drone(s) asked for, fewer online").arg(drones_->value()));
-  QString problem;
-  std::optional<planner::FleetPlan> p = plan(specs, problem);
-  if (!p) return refuse(problem);
   const std::string id = "gui-" + QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss").toStdString();
+  const MissionSettings s = settings();
+  session::Setup setup = session_setup(s, field_file_, sunfleet::log::share_file("default_camera.json"));
+  for (const planner::DroneSpec& d : specs) setup.drones.push_back({.id = d.id, .home = d.home});
+  const std::filesystem::path store = store_();
   run_.reset();
   try {
     run_ = std::make_unique<MissionRun>(*node, MissionRunSetup{.mission_id = id,
                                                                .field = *field_,
-                                                               .plan = *p,
+                                                               .setup = std::move(setup),
                                                                .drones = specs,
-                                                               .store = store_(),
-                                                               .required_gsd_m = settings().gsd_m_per_px,
+                                                               .store = store,
+                                                               .out = store.parent_path() / id,
+                                                               .record = s.record,
                                                                .on_frame = on_frame_});
   } catch (const std::exception& e) {
     return refuse(QString::fromUtf8(e.what()));
   }
-  preview_ = std::move(p);
+  preview_ = run_->plan();
   show_estimate(*preview_, true);
   snapshot_ = {};
   shown_plans_.clear();
-  log(QString("mission %1 dispatched to %2 drone(s), inspected into %3")
+  log(QString("mission %1 dispatched to %2 drone(s), inspected into %3%4")
           .arg(QString::fromStdString(id))
           .arg(specs.size())
-          .arg(QString::fromStdString(store_().string())));
+          .arg(QString::fromStdString(store.string()))
+          .arg(run_->recording().empty() ? QString()
+                                         : ", recorded into " + QString::fromStdString(run_->recording().string())));
   emit previewChanged({});
   emit missionStarted(QString::fromStdString(id));
   enable_controls();
@@ -344,10 +373,15 @@ void MissionPanel::control(MissionRun::Control c) {
   run_->request(c);
 }
 
+void MissionPanel::set_live(bool live) {
+  live_ = live;
+  enable_controls();
+}
+
 void MissionPanel::enable_controls() {
   const bool flying = run_ && !run_->finished();
-  preview_button_->setEnabled(field_.has_value());
-  dispatch_button_->setEnabled(field_.has_value() && !flying);
+  preview_button_->setEnabled(field_.has_value() && live_);
+  dispatch_button_->setEnabled(field_.has_value() && !flying && live_);
   for (QPushButton* b : {pause_button_, resume_button_, home_button_, abort_button_}) b->setEnabled(flying);
 }
 

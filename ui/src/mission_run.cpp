@@ -3,8 +3,6 @@
 #include <chrono>
 
 #include <sunfleet/log/log.hpp>
-#include <sunfleet/mission/runner.hpp>
-#include <sunfleet/report_store/report_store.hpp>
 
 namespace sunfleet::gui {
 namespace {
@@ -16,47 +14,31 @@ constexpr auto kStep = 100ms;
 
 }  // namespace
 
-MissionRun::MissionRun(station::StationNode& node, MissionRunSetup setup) : setup_(std::move(setup)), node_(node) {
-  {
-    namespace rs = report_store;
-    rs::ReportStore store(setup_.store);
-    rs::Mission record =
-        store.mission(setup_.mission_id)
-            .value_or(rs::Mission{.id = setup_.mission_id, .name = setup_.mission_id, .field_name = setup_.field.name});
-    record.state = rs::MissionState::running;
-    record.started = std::chrono::time_point_cast<std::chrono::milliseconds>(std::chrono::system_clock::now());
-    record.ended.reset();
-    store.record_mission(record);
-  }
-  inspection_ = std::make_unique<inspection::InspectionNode>(inspection::InspectionNodeConfig{
-      .domain = node.domain(),
-      .profile = {},
-      .store = setup_.store,
-      .mission_id = setup_.mission_id,
-      .field = setup_.field,
-      .inspector = {.detector = {}, .merge = {}, .coverage = {.required_gsd_m = setup_.required_gsd_m}},
-      .on_reports = {},
-      .on_frame = setup_.on_frame});
-  mission_ = std::make_unique<mission::Mission>(setup_.field, setup_.plan.sweep, setup_.drones,
-                                                mission::MissionConfig{.mission_id = setup_.mission_id});
-  runner_ = std::make_unique<mission::MissionRunner>(
-      node_, *mission_, setup_.store,
-      mission::RunnerConfig{.coverage_period = 200ms, .on_event = [this](const mission::RunnerEvent& e) {
-                              static constexpr const char* kinds[] = {"", "re-plan: ", "dispatch: ", "command: "};
-                              std::string line = kinds[static_cast<int>(e.kind)];
-                              if (!e.vehicle_id.empty()) line.append(e.vehicle_id).append(": ");
-                              line.append(e.text);
-                              const std::lock_guard lock(mutex_);
-                              snapshot_.events.push_back(std::move(line));
-                            }});
+MissionRun::MissionRun(station::StationNode& node, MissionRunSetup setup) : setup_(std::move(setup)) {
+  session_ = std::make_unique<session::MissionSession>(
+      node, setup_.field, setup_.setup, setup_.drones,
+      session::SessionConfig{.mission_id = setup_.mission_id,
+                             .out = setup_.out,
+                             .store = setup_.store,
+                             .resume = false,
+                             .record = setup_.record,
+                             .on_reports = {},
+                             .on_frame = setup_.on_frame,
+                             .on_event = [this](const mission::RunnerEvent& e) {
+                               static constexpr const char* kinds[] = {"", "re-plan: ", "dispatch: ", "command: "};
+                               std::string line = kinds[static_cast<int>(e.kind)];
+                               if (!e.vehicle_id.empty()) line.append(e.vehicle_id).append(": ");
+                               line.append(e.text);
+                               const std::lock_guard lock(mutex_);
+                               snapshot_.events.push_back(std::move(line));
+                             }});
   thread_ = std::jthread([this](const std::stop_token& stop) { run(stop); });
 }
 
 MissionRun::~MissionRun() {
   thread_.request_stop();
   if (thread_.joinable()) thread_.join();
-  runner_.reset();
-  inspection_->stop();
+  session_.reset();
 }
 
 void MissionRun::request(Control control) {
@@ -74,7 +56,8 @@ MissionSnapshot MissionRun::take() {
 void MissionRun::run(const std::stop_token& stop) {
   const auto log = sunfleet::log::get("gui");
   try {
-    runner_->carry_out(mission_->start(setup_.plan.drones));
+    session_->start();
+    bool ended = false;
     while (!stop.stop_requested()) {
       std::vector<Control> controls;
       {
@@ -83,24 +66,35 @@ void MissionRun::run(const std::stop_token& stop) {
       }
       for (const Control c : controls) {
         switch (c) {
-          case Control::pause: runner_->pause(); break;
-          case Control::resume: runner_->resume(); break;
-          case Control::abort: runner_->abort(); break;
-          case Control::return_home: runner_->return_home(); break;
+          case Control::pause: session_->pause(); break;
+          case Control::resume: session_->resume(); break;
+          case Control::abort: session_->abort(); break;
+          case Control::return_home: session_->return_home(); break;
         }
       }
-      if (!mission_->finished()) runner_->step();
+      if (!session_->finished()) session_->step();
       MissionSnapshot now;
-      now.progress = runner_->progress();
-      now.phase = mission_->phase();
-      for (const mission::Assignment& a : mission_->assignments()) now.plans[a.vehicle_id] = mission::to_plan(a);
-      now.inspection = inspection_->stats();
+      now.progress = session_->progress();
+      now.phase = session_->phase();
+      for (const mission::Assignment& a : session_->assignments()) now.plans[a.vehicle_id] = mission::to_plan(a);
+      now.inspection = session_->inspection();
+      if (session_->finished() && !ended) {
+        ended = true;
+        const session::SessionResult& result = session_->finish();
+        now.events.push_back("mission ended: " + std::to_string(result.coverage.seen.size()) + " of " +
+                             std::to_string(result.coverage.panels) + " panels seen, " +
+                             std::to_string(result.reports) + " reports; exports in " + setup_.out.string() +
+                             (result.recording.empty() ? std::string()
+                                                       : "; recording " + result.recording.string() + " (" +
+                                                             result.recording_stats + ")"));
+      }
       {
         const std::lock_guard lock(mutex_);
+        for (std::string& e : now.events) snapshot_.events.push_back(std::move(e));
         now.events = std::move(snapshot_.events);
         snapshot_ = std::move(now);
       }
-      finished_ = mission_->finished();
+      finished_ = session_->finished();
       std::this_thread::sleep_for(kStep);
     }
   } catch (const std::exception& e) {

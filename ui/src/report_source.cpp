@@ -35,6 +35,7 @@ ReportSource::ReportSource(int period_ms, QObject* parent) : QObject(parent) {
 }
 
 void ReportSource::open(const std::filesystem::path& file) {
+  fed_ = false;
   file_ = file;
   store_.reset();
   mission_.clear();
@@ -57,8 +58,25 @@ void ReportSource::set_problem(const QString& problem) {
   emit problemChanged(problem_);
 }
 
+void ReportSource::show(const std::string& mission_id, std::vector<report_store::Report> reports,
+                        std::vector<report_store::PanelSeen> seen) {
+  if (!fed_) {
+    timer_.stop();
+    store_.reset();
+    fed_ = true;
+    missions_ = {report_store::Mission{.id = mission_id, .name = mission_id}};
+    mission_.clear();
+  }
+  if (mission_id == mission_ && same(reports, reports_) && same(seen, seen_)) return;
+  mission_ = mission_id;
+  reports_ = std::move(reports);
+  seen_ = std::move(seen);
+  set_problem({});
+  emit changed();
+}
+
 void ReportSource::refresh() {
-  if (file_.empty()) return;
+  if (file_.empty() || fed_) return;
   try {
     if (!store_) {
       if (!std::filesystem::exists(file_)) {

@@ -55,6 +55,31 @@ Frame from_msg(const msg::CameraFrame& m) {
           .thermal_max_c = m.thermal_max_c()};
 }
 
+report_store::Report from_msg(const msg::AnomalyReport& m, const std::string& mission_id) {
+  const std::optional<field::PanelId> panel = field::parse_panel_id(m.panel_id());
+  if (!panel) throw std::invalid_argument("report " + m.report_id() + ": panel id '" + m.panel_id() + "' is not one");
+  field::AnomalyClass c = field::AnomalyClass::other;
+  switch (m.anomaly_class()) {
+    case msg::ANOMALY_CLASS_SOILING: c = field::AnomalyClass::soiling; break;
+    case msg::ANOMALY_CLASS_CRACK: c = field::AnomalyClass::crack; break;
+    case msg::ANOMALY_CLASS_BIRD: c = field::AnomalyClass::bird; break;
+    case msg::ANOMALY_CLASS_HOT_SPOT: c = field::AnomalyClass::hot_spot; break;
+    case msg::ANOMALY_CLASS_OTHER: c = field::AnomalyClass::other; break;
+  }
+  return {.id = m.report_id(),
+          .mission_id = mission_id,
+          .anomaly_class = c,
+          .panel = *panel,
+          .position = vec(m.position_m()),
+          .panel_uv = Eigen::Vector2d::Zero(),
+          .confidence = m.confidence(),
+          .observations = static_cast<int>(std::min<std::uint32_t>(m.observations(), INT_MAX)),
+          .first_seen_s = m.stamp_s(),
+          .last_seen_s = m.stamp_s(),
+          .first_vehicle = m.vehicle_id(),
+          .thumbnail = std::nullopt};
+}
+
 msg::AnomalyReport to_msg(const report_store::Report& r) {
   msg::AnomalyReport m;
   m.report_id(r.id);

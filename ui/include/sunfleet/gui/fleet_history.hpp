@@ -40,6 +40,9 @@ class FleetHistory {
   /// Takes the registry's latest snapshot: appends each vehicle's sample when its sim time moved
   /// on, and starts a vehicle's history afresh when its sim time went back (a restarted process).
   void update(std::vector<station::VehicleStatus> snapshot);
+  /// Replaces everything with a fleet known whole (a recording's moment): `vehicles` by id and
+  /// each one's samples, oldest first (the newest max_samples kept).
+  void assign(std::vector<station::VehicleStatus> vehicles, const std::map<std::string, std::vector<Sample>>& samples);
 
   /// The latest snapshot, by vehicle id.
   const std::vector<station::VehicleStatus>& vehicles() const { return vehicles_; }

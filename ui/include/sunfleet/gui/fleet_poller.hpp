@@ -1,7 +1,8 @@
 #pragma once
-// The one bridge from the station's DDS threads to the widgets: a GUI-thread timer that copies
-// the fleet registry's snapshot (the registry is thread-safe) into a FleetHistory and tells the
-// widgets. No DDS callback ever reaches a widget.
+// The window's one source of fleet state, which every fleet view reads: live, a GUI-thread timer
+// copies the fleet registry's snapshot (the registry is thread-safe) into a FleetHistory and
+// tells the widgets, so no DDS callback ever reaches a widget; replaying, a recording's moment is
+// shown through it instead (show()), and the same views draw it.
 
 #include <QObject>
 #include <QTimer>
@@ -25,6 +26,9 @@ class FleetPoller : public QObject {
   void stop() { timer_.stop(); }
   /// One poll now (also what the timer does).
   void poll();
+  /// Shows a fleet that was not polled (a recording's moment), as FleetHistory::assign. Stop the
+  /// timer first, or the next poll replaces it.
+  void show(std::vector<station::VehicleStatus> vehicles, const std::map<std::string, std::vector<Sample>>& samples);
 
  signals:
   void updated();

@@ -1,8 +1,12 @@
 #pragma once
 // sunfleet-gui's window: the map in the middle, docks around it (fleet, mission, anomalies,
-// plots, simulated drones and their logs, events), the station core underneath. Every DDS
-// input arrives through the FleetPoller's timer on the GUI thread.
+// plots, simulated drones and their logs, events), the station core underneath. Every view reads
+// one fleet state: the FleetPoller (fleet), the ReportSource (findings), the plans and the
+// CameraFeed. Live, the station drives them (every DDS input through the poller's timer on the
+// GUI thread); replaying, a recording read straight from its file drives them through the
+// ReplayBar's timeline, and the same views show it.
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -17,6 +21,7 @@ class QLabel;
 class QPlainTextEdit;
 class QSettings;
 class QSpinBox;
+class QToolBar;
 
 namespace sunfleet::gui {
 
@@ -28,6 +33,7 @@ class FleetTable;
 class MapWidget;
 class MissionPanel;
 class PlotsWidget;
+class ReplayBar;
 class ReportSource;
 class VehiclesPanel;
 
@@ -46,6 +52,7 @@ struct MainWindowOptions {
   bool start = false;
   std::filesystem::path log_dir;            ///< vehicle logs; none: a folder under /tmp
   QString settings_file;                    ///< none: the user's settings
+  std::filesystem::path replay;             ///< a recording to open at once (--replay)
   int poll_ms = 50;                         ///< fleet registry poll period
 };
 
@@ -66,6 +73,14 @@ class MainWindow : public QMainWindow {
   QString set_domain(int domain);
   /// Saves the settings now (also done on close).
   void save_settings();
+  /// Shows the recording `file` instead of the live station, paused at its start; returns why it
+  /// could not, empty on success.
+  QString open_recording(const std::filesystem::path& file);
+  /// Back to the live station.
+  void close_recording();
+  bool replaying() const;
+  /// Moves the replay to the first sighting of a report; false when it has none.
+  bool jump_to_report(const std::string& report_id);
 
   station::StationNode* node() const { return node_.get(); }
   FleetPoller& poller() const { return *poller_; }
@@ -76,6 +91,7 @@ class MainWindow : public QMainWindow {
   PlotsWidget& plots() const { return *plots_; }
   VehiclesPanel& vehicles() const { return *vehicles_; }
   CameraView& camera() const { return *camera_; }
+  ReplayBar& replay() const { return *replay_; }
   /// The station database missions write: --store, the last one, or the data folder's.
   std::filesystem::path store_file() const;
   ReportSource& reports() const { return *reports_; }
@@ -93,6 +109,11 @@ class MainWindow : public QMainWindow {
   /// The --start mission: dispatched once the drones are online.
   void start_when_online();
   std::filesystem::path truth_for(const std::filesystem::path& field_file) const;
+  void show_field(const field::Field& field, const std::filesystem::path& file);
+  /// The replay's moment `t` in every view.
+  void show_moment(std::int64_t t_ns);
+  /// The replay's frame of the selected vehicle at the moment shown, with the detector's boxes.
+  void show_replay_frame();
   QDockWidget* dock(const QString& title, QWidget* content, Qt::DockWidgetArea area);
 
   MainWindowOptions options_;
@@ -115,6 +136,9 @@ class MainWindow : public QMainWindow {
   QLabel* fleet_status_;
   QLabel* store_status_;
   QLabel* cursor_status_;
+  ReplayBar* replay_;
+  QToolBar* replay_bar_;
+  std::uint64_t replay_frame_ = 0;  ///< frame_seq + 1 of the replayed frame shown, 0 none
   long polls_ = 0;
   bool start_pending_ = false;
 };

@@ -20,6 +20,7 @@
 #include <sunfleet/planner/fleet.hpp>
 #include <sunfleet/station/station_node.hpp>
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -39,8 +40,18 @@ struct MissionSettings {
   double side_overlap = 0.2;      ///< image width kept as side margin, 0..0.9
   double speed_mps = 3.0;         ///< along the sweep lines, m/s
   int drones = 1;
+  /// The drones' full pack, Wh, and their time on the pad between sorties, s (the vehicles'
+  /// --battery-capacity and --battery-swap): where the planner cuts sorties.
+  double battery_capacity_wh = planner::VehicleModel{}.capacity_wh;
+  double turnaround_s = planner::VehicleModel{}.turnaround_s;
+  /// Record every mission beside the station database (session::SessionConfig::record).
+  bool record = true;
 };
 
+/// The session's setup for `settings` over `field_file` with the drones' camera (the vehicles'
+/// camera file); no drones yet.
+session::Setup session_setup(const MissionSettings& settings, const std::filesystem::path& field_file,
+                             const std::filesystem::path& camera_file);
 /// The planner's request for `settings` with the drones' camera (the vehicles' camera file).
 planner::SweepRequest sweep_request(const MissionSettings& settings, const std::filesystem::path& camera_file);
 
@@ -61,6 +72,8 @@ class MissionPanel : public QWidget {
   ~MissionPanel() override;
 
   void set_field(const field::Field& field, const QString& file);
+  /// Off while a recording is replayed: the fleet shown then is not one to fly.
+  void set_live(bool live);
   MissionSettings settings() const;
   void set_settings(const MissionSettings& settings);
 
@@ -86,6 +99,7 @@ class MissionPanel : public QWidget {
   QPushButton* preview_button() const { return preview_button_; }
   QPushButton* dispatch_button() const { return dispatch_button_; }
   QSpinBox* drones_box() const { return drones_; }
+  QCheckBox* record_box() const { return record_; }
   QString estimate_text() const;
   QString log_text() const;
   int progress_permille() const;
@@ -112,6 +126,8 @@ class MissionPanel : public QWidget {
   std::function<std::filesystem::path()> store_;
   std::function<void(const inspection::InspectedFrame&)> on_frame_;
   std::optional<field::Field> field_;
+  std::filesystem::path field_file_;
+  bool live_ = true;
   std::optional<planner::FleetPlan> preview_;
   std::unique_ptr<MissionRun> run_;
   MissionSnapshot snapshot_;
@@ -125,6 +141,9 @@ class MissionPanel : public QWidget {
   QSpinBox* side_;
   QDoubleSpinBox* speed_;
   QSpinBox* drones_;
+  QDoubleSpinBox* capacity_;
+  QDoubleSpinBox* turnaround_;
+  QCheckBox* record_;
   QLabel* cost_;
   QPushButton* preview_button_;
   QPushButton* dispatch_button_;

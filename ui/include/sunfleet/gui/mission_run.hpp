@@ -1,8 +1,8 @@
 #pragma once
-// One mission flown from the GUI: the station core's mission::MissionRunner (the one
-// `sunfleet-station mission` uses) on a thread of its own, with an inspection::InspectionNode
-// writing the GUI's station database. The GUI thread only queues controls and takes snapshots:
-// neither ever waits for DDS, the store or a vehicle.
+// One mission flown from the GUI: the station's session::MissionSession (the one
+// `sunfleet-station mission` flies: plan, inspection into the GUI's station database, runner,
+// recording, exports) stepped on a thread of its own. The GUI thread only queues controls and
+// takes snapshots: neither ever waits for DDS, the store or a vehicle.
 
 #include <atomic>
 #include <filesystem>
@@ -18,23 +18,22 @@
 #include <sunfleet/inspection/inspection_node.hpp>
 #include <sunfleet/mission/mission.hpp>
 #include <sunfleet/planner/fleet.hpp>
+#include <sunfleet/session/session.hpp>
 #include <sunfleet/station/plan.hpp>
 #include <sunfleet/station/station_node.hpp>
-
-namespace sunfleet::mission {
-// Only declared here: the GUI's headers need not see the runner's.
-class MissionRunner;
-}  // namespace sunfleet::mission
 
 namespace sunfleet::gui {
 
 struct MissionRunSetup {
   std::string mission_id;
   field::Field field;
-  planner::FleetPlan plan;                 ///< planner::plan_fleet over `drones`
-  std::vector<planner::DroneSpec> drones;  ///< those taking part (ids and homes)
+  /// What the mission is planned from; its drones are those taking part (ids and homes).
+  session::Setup setup;
+  std::vector<planner::DroneSpec> drones;  ///< the same drones with their charge now
   std::filesystem::path store;             ///< the station database, created when missing
-  double required_gsd_m = 0.03;            ///< a panel counts as seen at this resolution or finer
+  /// The mission's folder (mission.json, exports, the recording).
+  std::filesystem::path out;
+  bool record = true;  ///< record the domain into out/mission.sfrec
   /// Each inspected frame, on the inspection's worker thread (see InspectionNodeConfig::on_frame).
   std::function<void(const inspection::InspectedFrame&)> on_frame{};
 };
@@ -53,11 +52,11 @@ class MissionRun {
  public:
   enum class Control { pause, resume, abort, return_home };
 
-  /// Records the mission in the store, starts the inspection and the runner's thread, which
-  /// dispatches the plan at once. `node` must outlive the run. Throws what ReportStore,
-  /// InspectionNode and Mission throw for a store, field or setup they refuse.
+  /// Plans the mission and starts its session (store, inspection, recording) and the thread
+  /// that dispatches the plan at once. `node` must outlive the run. Throws what
+  /// session::MissionSession throws for a store, field or setup it refuses.
   MissionRun(station::StationNode& node, MissionRunSetup setup);
-  /// Ends the runner's thread (waiting for dispatches on their way) and the inspection.
+  /// Ends the thread (waiting for dispatches on their way) and the session (exports written).
   ~MissionRun();
   MissionRun(const MissionRun&) = delete;
   MissionRun& operator=(const MissionRun&) = delete;
@@ -68,15 +67,16 @@ class MissionRun {
   MissionSnapshot take();
   bool finished() const { return finished_; }
   const MissionRunSetup& setup() const { return setup_; }
+  /// The plan dispatched.
+  const planner::FleetPlan& plan() const { return session_->plan(); }
+  /// Where the mission is recorded; empty when it is not.
+  std::filesystem::path recording() const { return session_->recording(); }
 
  private:
   void run(const std::stop_token& stop);
 
   MissionRunSetup setup_;
-  station::StationNode& node_;
-  std::unique_ptr<inspection::InspectionNode> inspection_;
-  std::unique_ptr<mission::Mission> mission_;
-  std::unique_ptr<mission::MissionRunner> runner_;
+  std::unique_ptr<session::MissionSession> session_;
   mutable std::mutex mutex_;
   std::vector<Control> controls_;
   MissionSnapshot snapshot_;

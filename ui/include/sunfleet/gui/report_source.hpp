@@ -1,6 +1,7 @@
 #pragma once
-// The station database as the GUI reads it: a read-only ReportStore on the file the station
-// writes (WAL: reading never blocks the writer), re-read at a fixed rate on the GUI thread.
+// The findings every view shows: live, the station database as the GUI reads it (a read-only
+// ReportStore on the file the station writes, WAL: reading never blocks the writer), re-read at
+// a fixed rate on the GUI thread; replaying, a recording's moment shown through it (show()).
 
 #include <filesystem>
 #include <optional>
@@ -29,6 +30,12 @@ class ReportSource : public QObject {
   void set_mission(const std::string& mission_id);
   /// Re-reads the store now (also what the timer does).
   void refresh();
+  /// Shows findings that do not come from the store (a recording's moment) until open() is
+  /// called again: the mission, its reports and the panels seen.
+  void show(const std::string& mission_id, std::vector<report_store::Report> reports,
+            std::vector<report_store::PanelSeen> seen);
+  /// Whether the findings shown come from show() rather than the store.
+  bool fed() const { return fed_; }
 
   const std::vector<report_store::Mission>& missions() const { return missions_; }
   /// The mission whose reports are shown; empty when the store has none.
@@ -58,6 +65,7 @@ class ReportSource : public QObject {
   std::vector<report_store::PanelSeen> seen_;
   QString problem_;
   QTimer timer_;
+  bool fed_ = false;
 };
 
 /// The reports of the source's mission, one row each.

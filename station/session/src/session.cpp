@@ -1,0 +1,156 @@
+#include "sunfleet/session/session.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <sunfleet/log/log.hpp>
+#include <sunfleet/report_store/export.hpp>
+
+namespace sunfleet::session {
+namespace {
+
+namespace fs = std::filesystem;
+namespace rs = report_store;
+using namespace std::chrono_literals;
+
+/// Written beside and renamed over, so that a reader never sees half a file.
+void write_file(const fs::path& file, const std::string& text) {
+  const fs::path part = file.string() + ".part";
+  {
+    std::ofstream out(part, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw std::runtime_error(file.string() + ": cannot be written");
+  }
+  fs::rename(part, file);
+}
+
+/// The panels of the field with whether and how well the mission saw them.
+std::string coverage_csv(const field::Field& field, const inspection::Coverage& coverage) {
+  std::string out = "panel_id,seen,first_seen_s,best_gsd_m_per_px,times_seen\r\n";
+  std::map<field::PanelId, rs::PanelSeen> seen;
+  for (const auto& p : coverage.seen) seen.emplace(p.panel, p);
+  for (std::size_t r = 0; r < field.rows.size(); ++r) {
+    for (int i = 1; i <= field.rows[r].panels; ++i) {
+      const field::PanelId id{static_cast<int>(r) + 1, i};
+      const auto it = seen.find(id);
+      out += it == seen.end() ? fmt::format("{},0,,,0\r\n", field::to_string(id))
+                              : fmt::format("{},1,{},{},{}\r\n", field::to_string(id), it->second.first_seen_s,
+                                            it->second.best_gsd_m_per_px, it->second.times_seen);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+fs::path store_file(const SessionConfig& config) {
+  return config.store.empty() ? config.out / "station.db" : config.store;
+}
+
+fs::path recording_file(const SessionConfig& config) { return config.out / "mission.sfrec"; }
+
+void check_store(const fs::path& store, const std::string& mission_id, bool resume) {
+  std::optional<rs::Mission> stored;
+  try {
+    stored = rs::ReportStore(store).mission(mission_id);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
+  if (resume && !stored) {
+    throw std::invalid_argument("--resume: " + store.string() + " has no mission '" + mission_id + "'");
+  }
+  if (!resume && stored) {
+    throw std::invalid_argument(store.string() + " already holds mission '" + mission_id +
+                                "': --resume to carry it on, or another --mission-id or --out");
+  }
+}
+
+MissionSession::MissionSession(station::StationNode& node, field::Field field, Setup setup,
+                               std::span<const planner::DroneSpec> drones, SessionConfig config)
+    : field_(std::move(field)),
+      setup_(std::move(setup)),
+      config_(std::move(config)),
+      plan_(session::plan(field_, setup_, drones)),
+      node_(node) {
+  const fs::path store = store_file(config_);
+  fs::create_directories(config_.out);
+  if (!store.parent_path().empty()) fs::create_directories(store.parent_path());
+  check_store(store, config_.mission_id, config_.resume);
+  if (!config_.resume) write_file(config_.out / "mission.json", setup_.to_json().dump(2) + "\n");
+  {
+    rs::ReportStore s(store);
+    rs::Mission record =
+        s.mission(config_.mission_id)
+            .value_or(rs::Mission{.id = config_.mission_id, .name = config_.mission_id, .field_name = field_.name});
+    record.state = rs::MissionState::running;
+    if (!record.started) {
+      record.started = std::chrono::time_point_cast<std::chrono::milliseconds>(std::chrono::system_clock::now());
+    }
+    record.ended.reset();
+    s.record_mission(record);
+  }
+  inspection_ = std::make_unique<inspection::InspectionNode>(inspection::InspectionNodeConfig{
+      .domain = node_.domain(),
+      .profile = {},
+      .store = store,
+      .mission_id = config_.mission_id,
+      .field = field_,
+      .inspector = {.detector = {}, .merge = {}, .coverage = {.required_gsd_m = setup_.gsd_m}},
+      .on_reports = config_.on_reports,
+      .on_frame = config_.on_frame});
+  mission::MissionConfig mission_config{.mission_id = config_.mission_id};
+  mission_config.model = vehicle_model(setup_);
+  mission_ = std::make_unique<mission::Mission>(field_, plan_.sweep, setup_.drones, mission_config);
+  runner_ = std::make_unique<mission::MissionRunner>(
+      node_, *mission_, store, mission::RunnerConfig{.coverage_period = 200ms, .on_event = config_.on_event});
+}
+
+MissionSession::~MissionSession() {
+  try {
+    finish();
+  } catch (const std::exception& e) {
+    log::get("mission")->error("mission {}: the end of the session failed: {}", config_.mission_id, e.what());
+  }
+}
+
+void MissionSession::start() {
+  if (config_.resume) {
+    const rs::ReportStore store(store_file(config_), rs::OpenMode::read_only);
+    mission_->restore(store.latest_plans(config_.mission_id));
+    log::get("mission")->info("mission {} resumed: {} stored plans", config_.mission_id, mission_->assignments().size());
+  } else {
+    runner_->carry_out(mission_->start(plan_.drones));
+  }
+}
+
+void MissionSession::step() { runner_->step(); }
+void MissionSession::pause() { runner_->pause(); }
+void MissionSession::resume() { runner_->resume(); }
+void MissionSession::abort() { runner_->abort(); }
+void MissionSession::return_home() { runner_->return_home(); }
+
+mission::Progress MissionSession::progress() const { return runner_->progress(); }
+const std::vector<double>& MissionSession::replan_latencies_s() const { return runner_->replan_latencies_s(); }
+
+const SessionResult& MissionSession::finish() {
+  if (result_) return *result_;
+  inspection_->stop();
+  SessionResult result;
+  const rs::ReportStore store(store_file(config_), rs::OpenMode::read_only);
+  const rs::MissionSummary summary = rs::summarize(store, config_.mission_id);
+  result.coverage = inspection::mission_coverage(store, config_.mission_id, field_);
+  result.reports = summary.reports.size();
+  write_file(config_.out / "reports.csv", rs::to_csv(summary.reports));
+  if (field_.wgs84_origin) write_file(config_.out / "reports.geojson", rs::to_geojson(summary.reports, field_).dump(2) + "\n");
+  write_file(config_.out / "coverage.csv", coverage_csv(field_, result.coverage));
+  write_file(config_.out / "summary.html", rs::to_html(summary, field_));
+  result_ = std::move(result);
+  return *result_;
+}
+
+}  // namespace sunfleet::session
