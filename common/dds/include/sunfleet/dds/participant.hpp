@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include <sunfleet/dds/raw.hpp>
 #include <sunfleet/dds/reader.hpp>
 #include <sunfleet/dds/topics.hpp>
 #include <sunfleet/dds/types.hpp>
@@ -86,6 +87,16 @@ class Participant {
   Reader<T> reader(ReaderCallbacks<T> callbacks = {}) const {
     constexpr TopicSpec spec = topic_of(std::type_identity<T>{});
     return reader<T>(spec.name, spec.reader_profile, std::move(callbacks));
+  }
+
+  /// A reader of serialized samples on a sunfleet topic, with its reader profile (raw.hpp).
+  RawReader raw_reader(const TopicDescription& topic, RawReaderCallbacks callbacks = {}) const {
+    return RawReader(core_, topic, std::move(callbacks));
+  }
+
+  /// A writer of serialized samples on a sunfleet topic, with its writer profile (raw.hpp).
+  RawWriter raw_writer(const TopicDescription& topic, WriterCallbacks callbacks = {}) const {
+    return RawWriter(core_, topic, std::move(callbacks));
   }
 
   int domain() const;

@@ -1,0 +1,54 @@
+#pragma once
+// Samples of a recording as the generated message types, for programs that read a recording
+// directly (the GUI's replay, reprocess):
+//
+//   recording::Reader file("mission.sfrec");
+//   auto cursor = file.cursor({.topics = {"sunfleet/telemetry"}});
+//   while (auto s = cursor.next()) {
+//     if (auto t = replay::decode<msg::Telemetry>(file, *s)) use(*t);
+//   }
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <sunfleet/dds/cdr.hpp>
+#include <sunfleet/recording/reader.hpp>
+
+namespace sunfleet::replay {
+
+/// The sample's payload as a T. Throws std::invalid_argument naming the file, the sample id and
+/// the topic when the sample's topic does not carry T or its payload does not deserialize.
+template <dds_io::Message T>
+T decode_or_throw(const recording::Reader& file, const recording::Sample& sample) {
+  const recording::Topic* topic = file.topic(sample.topic);
+  const std::string where = file.path().string() + ": sample " + std::to_string(sample.id) +
+                            " of topic " + (topic ? topic->name : "#" + std::to_string(sample.topic));
+  if (topic == nullptr || topic->type != dds_io::type_name<T>()) {
+    throw std::invalid_argument(where + " is " + (topic ? topic->type : "of an unknown topic") +
+                                ", not " + dds_io::type_name<T>());
+  }
+  try {
+    return dds_io::from_cdr<T>(sample.payload);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + ": " + e.what());
+  }
+}
+
+namespace detail {
+/// Logs a sample that does not decode on the "replay" logger.
+void log_undecodable(const std::string& message);
+}  // namespace detail
+
+/// As decode_or_throw, but logs the problem on the "replay" logger and returns nothing.
+template <dds_io::Message T>
+std::optional<T> decode(const recording::Reader& file, const recording::Sample& sample) {
+  try {
+    return decode_or_throw<T>(file, sample);
+  } catch (const std::invalid_argument& e) {
+    detail::log_undecodable(e.what());
+    return std::nullopt;
+  }
+}
+
+}  // namespace sunfleet::replay
