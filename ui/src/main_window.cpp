@@ -382,7 +382,7 @@ void MainWindow::close_recording() {
   status("back to the live station");
 }
 
-void MainWindow::show_moment(std::int64_t t_ns) {
+void MainWindow::show_moment(qint64 t_ns) {
   const RecordingTimeline* timeline = replay_->timeline();
   if (timeline == nullptr) return;
   Moment m = timeline->at(t_ns);

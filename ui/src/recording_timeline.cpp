@@ -99,16 +99,14 @@ Moment RecordingTimeline::at(Nanoseconds t) const {
     return now - std::chrono::duration_cast<station::Clock::duration>(std::chrono::nanoseconds(t - when));
   };
   const Nanoseconds history = seconds_ns(config_.history_s);
+  const Nanoseconds period = seconds_ns(config_.sample_period_s);
   for (const recording::Sample& last : reader_.latest(topic_name<msg::Telemetry>(), t, false)) {
     std::vector<Sample>& samples = out.samples[last.key];
     std::optional<station::Telemetry> latest;
     Nanoseconds latest_ns = 0;
-    auto cursor = reader_.cursor(
-        {.topics = {topic_name<msg::Telemetry>()}, .keys = {last.key}, .from = t - history, .to = t, .payload = true});
-    while (auto s = cursor.next()) {
-      if (s->kind != recording::SampleKind::data) continue;
+    const auto keep = [&](const recording::Sample& s) {
       try {
-        station::Telemetry tm = station::from_msg(replay::decode_or_throw<msg::Telemetry>(reader_, *s));
+        station::Telemetry tm = station::from_msg(replay::decode_or_throw<msg::Telemetry>(reader_, s));
         if (!samples.empty() && tm.stamp_s < samples.back().stamp_s) samples.clear();  // a restarted vehicle
         samples.push_back({.stamp_s = tm.stamp_s,
                            .position_m = tm.position_m,
@@ -118,11 +116,28 @@ Moment RecordingTimeline::at(Nanoseconds t) const {
                            .reference_m = tm.reference_m,
                            .inputs = tm.inputs});
         latest = std::move(tm);
-        latest_ns = s->receive_ns;
+        latest_ns = s.receive_ns;
       } catch (const std::exception& e) {
         note(e);
       }
+    };
+    // One sample per sample_period_s is decoded (the live poll's rate, so trails are as long as
+    // live ones), and the newest one always: it is where the vehicle is.
+    std::optional<recording::Sample> newest;
+    Nanoseconds kept_ns = 0;
+    auto cursor = reader_.cursor(
+        {.topics = {topic_name<msg::Telemetry>()}, .keys = {last.key}, .from = t - history, .to = t, .payload = true});
+    while (auto s = cursor.next()) {
+      if (s->kind != recording::SampleKind::data) continue;
+      if (latest && s->receive_ns < kept_ns + period) {
+        newest = std::move(*s);
+        continue;
+      }
+      newest.reset();
+      keep(*s);
+      kept_ns = s->receive_ns;
     }
+    if (newest) keep(*newest);
     if (!latest) {
       // Nothing within the history: the vehicle was last heard long before, and is shown there.
       for (const recording::Sample& s : reader_.latest(topic_name<msg::Telemetry>(), last.receive_ns)) {

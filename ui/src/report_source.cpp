@@ -64,7 +64,7 @@ void ReportSource::show(const std::string& mission_id, std::vector<report_store:
     timer_.stop();
     store_.reset();
     fed_ = true;
-    missions_ = {report_store::Mission{.id = mission_id, .name = mission_id}};
+    missions_ = {report_store::Mission{.id = mission_id, .name = mission_id, .field_name = {}}};
     mission_.clear();
   }
   if (mission_id == mission_ && same(reports, reports_) && same(seen, seen_)) return;

@@ -111,7 +111,7 @@ class MainWindow : public QMainWindow {
   std::filesystem::path truth_for(const std::filesystem::path& field_file) const;
   void show_field(const field::Field& field, const std::filesystem::path& file);
   /// The replay's moment `t` in every view.
-  void show_moment(std::int64_t t_ns);
+  void show_moment(qint64 t_ns);
   /// The replay's frame of the selected vehicle at the moment shown, with the detector's boxes.
   void show_replay_frame();
   QDockWidget* dock(const QString& title, QWidget* content, Qt::DockWidgetArea area);

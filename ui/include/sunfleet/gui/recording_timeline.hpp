@@ -30,6 +30,9 @@ using recording::Nanoseconds;
 struct TimelineConfig {
   /// Telemetry of each vehicle kept behind the moment (trails and plots), s of receive time.
   double history_s = 20.0;
+  /// One telemetry sample of each vehicle kept per this much receive time, s: the live poll's
+  /// period, so that trails and plots look as they do live.
+  double sample_period_s = 0.05;
   /// A vehicle whose latest telemetry is older than this at the moment is shown lost, s (the
   /// station's stale timeout).
   double stale_s = 1.5;
