@@ -1,4 +1,6 @@
 add_subdirectory(log)
+add_subdirectory(sqlite)
+add_subdirectory(recording)
 add_subdirectory(flight)
 add_subdirectory(tune)
 add_subdirectory(plot)

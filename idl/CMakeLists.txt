@@ -28,3 +28,14 @@ add_library(sunfleet::msgs ALIAS sunfleet_msgs)
 target_compile_options(sunfleet_msgs PRIVATE -w)
 target_include_directories(sunfleet_msgs SYSTEM PUBLIC ${gen_root})
 target_link_libraries(sunfleet_msgs PUBLIC fastrtps fastcdr)
+
+# The IDL text itself, for recordings and their exports (MCAP schemas): sunfleet::msg::idl_text.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/sunfleet.idl SUNFLEET_IDL_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sunfleet.idl)
+file(CONFIGURE OUTPUT ${gen_dir}/idl_text.hpp CONTENT "#pragma once
+// Generated from idl/sunfleet.idl by idl/CMakeLists.txt.
+#include <string_view>
+namespace sunfleet::msg {
+inline constexpr std::string_view idl_text = R\"sunfleet_idl(@SUNFLEET_IDL_TEXT@)sunfleet_idl\";
+}
+" @ONLY)

@@ -15,6 +15,7 @@ sunfleet_library(station
   PRIVATE_DEPS sunfleet::dds sunfleet::log nlohmann_json::nlohmann_json)
 add_subdirectory(inspection)
 add_subdirectory(mission)
+add_subdirectory(replay)
 
 # sunfleet-station, the headless command line: status, fly, command, field, inspect, score, spawn,
 # mission.

@@ -4,6 +4,8 @@ sunfleet_library(dds
     src/participant.cpp
     src/endpoints.cpp
     src/type_support.cpp
+    src/raw.cpp
+    src/cdr.cpp
   DEPS sunfleet::msgs
   PRIVATE_DEPS sunfleet::log)
 

@@ -1,7 +1,6 @@
 # The station's report store: missions, vehicles, anomaly reports with their sightings and
 # thumbnails, panel coverage and mission plans in one SQLite file (WAL), and its exports
 # (CSV, GeoJSON in WGS84, a self-contained HTML summary page).
-find_package(SQLite3 3.38 REQUIRED)
 # Debian's GeographicLib ships a pkg-config file but no CMake package config; GLOBAL so the
 # tests can check the exports against GeographicLib's geodesics too.
 find_package(PkgConfig REQUIRED)
@@ -9,10 +8,9 @@ pkg_check_modules(GeographicLib REQUIRED IMPORTED_TARGET GLOBAL geographiclib)
 
 sunfleet_library(report_store
   SOURCES
-    src/sqlite.cpp
     src/schema.cpp
     src/report_store.cpp
     src/export.cpp
     src/html.cpp
-  DEPS sunfleet::field Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS SQLite::SQLite3 PkgConfig::GeographicLib sunfleet::log fmt::fmt)
+  DEPS sunfleet::field sunfleet::sqlite Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE_DEPS PkgConfig::GeographicLib sunfleet::log fmt::fmt)

@@ -34,8 +34,12 @@ using ReturnCode = ::eprosima::fastrtps::types::ReturnCode_t;
 /// Fast DDS type support of one generated type, plus what Fast DDS does not check itself.
 class TypeSupport {
  public:
-  TypeSupport(fdds::TypeSupport type, std::function<bool(const void*)> key_fits)
-      : type_(std::move(type)), key_fits_(std::move(key_fits)) {}
+  TypeSupport(fdds::TypeSupport type, std::function<bool(const void*)> key_fits,
+              std::function<std::string(const void*)> key_of, bool raw = false)
+      : type_(std::move(type)),
+        key_fits_(std::move(key_fits)),
+        key_of_(std::move(key_of)),
+        raw_(raw) {}
 
   /// A handle sharing the one type object (Fast DDS's TypeSupport is a shared pointer).
   fdds::TypeSupport fastdds() const { return type_; }
@@ -45,9 +49,17 @@ class TypeSupport {
   /// its write path otherwise.
   bool key_fits(const void* sample) const { return key_fits_(sample); }
 
+  /// The key field's value of `sample` (vehicle id, report id).
+  std::string key_of(const void* sample) const { return key_of_(sample); }
+
+  /// Whether samples are serialized bytes (raw.hpp) rather than generated message objects.
+  bool raw() const { return raw_; }
+
  private:
   fdds::TypeSupport type_;
   std::function<bool(const void*)> key_fits_;
+  std::function<std::string(const void*)> key_of_;
+  bool raw_;
 };
 
 /// Fast DDS logs from its own thread: flush it so that its explanation comes out before the
@@ -108,6 +120,9 @@ class ParticipantCore {
   fdds::Subscriber* subscriber_ = nullptr;
   std::mutex topics_mutex_;
   std::map<std::string, fdds::Topic*, std::less<>> topics_;
+  /// Per registered type name, whether it was registered raw: one participant cannot carry a
+  /// type both ways (Fast DDS registers a type per name).
+  std::map<std::string, bool, std::less<>> raw_types_;
 };
 
 }  // namespace sunfleet::dds_io::detail

@@ -198,6 +198,12 @@ ParticipantCore::~ParticipantCore() {
 
 fdds::Topic* ParticipantCore::topic(std::string_view name, const TypeSupport& type) {
   const std::lock_guard lock(topics_mutex_);
+  if (const auto kind = raw_types_.find(type.name());
+      kind != raw_types_.end() && kind->second != type.raw()) {
+    fail<std::invalid_argument>("type " + type.name() + " is already used " +
+                                (kind->second ? "raw" : "typed") + " by this participant; " +
+                                "raw and typed endpoints of one type need participants of their own");
+  }
   if (const auto it = topics_.find(name); it != topics_.end()) {
     if (it->second->get_type_name() != type.name()) {
       fail<std::invalid_argument>("topic '" + std::string(name) + "' already carries " +
@@ -205,9 +211,11 @@ fdds::Topic* ParticipantCore::topic(std::string_view name, const TypeSupport& ty
     }
     return it->second;
   }
-  if (participant_->find_type(type.name()).empty() &&
-      type.fastdds().register_type(participant_) != ReturnCode::RETCODE_OK) {
-    fail<std::runtime_error>("Fast DDS cannot register type " + type.name());
+  if (participant_->find_type(type.name()).empty()) {
+    if (type.fastdds().register_type(participant_) != ReturnCode::RETCODE_OK) {
+      fail<std::runtime_error>("Fast DDS cannot register type " + type.name());
+    }
+    raw_types_.emplace(type.name(), type.raw());
   }
   fdds::Topic* topic =
       participant_->create_topic(std::string(name), type.name(), fdds::TOPIC_QOS_DEFAULT);

@@ -27,9 +27,20 @@ bool key_fits(const void* sample) {
   return true;
 }
 
+/// Every topic type is keyed by its vehicle, except the reports, keyed by their own id.
+template <class T>
+std::string key_of(const void* sample) {
+  return static_cast<const T*>(sample)->vehicle_id();
+}
+template <>
+std::string key_of<msg::AnomalyReport>(const void* sample) {
+  return static_cast<const msg::AnomalyReport*>(sample)->report_id();
+}
+
 template <class T, class PubSubType>
 std::shared_ptr<const TypeSupport> make() {
-  return std::make_shared<const TypeSupport>(fdds::TypeSupport(new PubSubType()), &key_fits<T>);
+  return std::make_shared<const TypeSupport>(fdds::TypeSupport(new PubSubType()), &key_fits<T>,
+                                             &key_of<T>);
 }
 
 }  // namespace

@@ -6,16 +6,18 @@
 #include <stdexcept>
 #include <utility>
 
-#include "sqlite.hpp"
+#include "sunfleet/sqlite/schema.hpp"
+#include "sunfleet/sqlite/sqlite.hpp"
 #include "sunfleet/log/log.hpp"
 #include "sunfleet/report_store/schema.hpp"
 
 namespace sunfleet::report_store {
 namespace {
 
-using detail::Connection;
-using detail::Query;
+using sqlite::Connection;
+using sqlite::Query;
 
+constexpr std::string_view kWhat = "a sunfleet report store";
 constexpr std::array<std::string_view, 5> kStateNames{"planned", "running", "paused", "completed", "aborted"};
 
 std::int64_t to_ms(WallTime t) { return t.time_since_epoch().count(); }
@@ -97,38 +99,6 @@ void check(const PanelSighting& s, std::string_view mission_id) {
   require(std::isfinite(s.stamp_s), what, "capture time is not finite");
   require(std::isfinite(s.gsd_m_per_px) && s.gsd_m_per_px > 0.0, what,
           fmt::format("ground resolution {} m/px must be positive", s.gsd_m_per_px));
-}
-
-int stored_version(Connection& c) {
-  auto tables =
-      c.query("SELECT count(*), coalesce(sum(name = 'schema_version'), 0) FROM sqlite_master WHERE type = 'table'",
-              "read the schema");
-  tables.step();
-  const auto count = tables.integer(0);
-  if (tables.integer(1) == 0) {
-    if (count > 0)
-      throw std::runtime_error(fmt::format("{}: not a sunfleet report store ({} tables, no schema_version table)",
-                                           c.path().string(), count));
-    return 0;
-  }
-  auto version = c.query("SELECT coalesce(max(version), 0) FROM schema_version", "read the schema version");
-  version.step();
-  return static_cast<int>(version.integer(0));
-}
-
-void refuse_newer(int version, const std::filesystem::path& file) {
-  if (version > kSchemaVersion)
-    throw std::runtime_error(fmt::format(
-        "{}: schema version {} is newer than version {}, the newest this sunfleet knows; open it with a newer sunfleet",
-        file.string(), version, kSchemaVersion));
-}
-
-void use_wal(Connection& c) {
-  auto mode = c.query("PRAGMA journal_mode = WAL", "switch to the WAL journal");
-  mode.step();
-  if (const auto got = mode.text(0); got != "wal")
-    throw std::runtime_error(
-        fmt::format("{}: the file system does not allow WAL journal mode (still '{}')", c.path().string(), got));
 }
 
 std::string select_missions(std::string_view rest) {
@@ -231,7 +201,7 @@ std::optional<MissionState> parse_mission_state(std::string_view name) {
 
 // --- Transaction ------------------------------------------------------------------------
 
-Transaction::Transaction(detail::Connection& connection, bool nested) : connection_(&connection), nested_(nested) {
+Transaction::Transaction(sqlite::Connection& connection, bool nested) : connection_(&connection), nested_(nested) {
   connection.exec(nested ? "SAVEPOINT sunfleet_write" : "BEGIN IMMEDIATE", "start a write transaction");
 }
 
@@ -259,37 +229,19 @@ void Transaction::commit() {
 // --- ReportStore ------------------------------------------------------------------------
 
 ReportStore::ReportStore(const std::filesystem::path& file, OpenMode mode)
-    : connection_(std::make_unique<Connection>(file, mode == OpenMode::read_only)) {
+    : connection_(std::make_unique<Connection>(file, mode == OpenMode::read_only, "the report store")) {
   Connection& c = *connection_;
-  schema_version_ = stored_version(c);
-  refuse_newer(schema_version_, file);
+  schema_version_ = sqlite::stored_version(c, kWhat);
+  sqlite::refuse_newer(schema_version_, kSchemaVersion, file);
   if (mode == OpenMode::read_only) {
     if (schema_version_ < kSchemaVersion)
       throw std::runtime_error(fmt::format("{}: schema version {} needs migrating to {}; open it read-write once",
                                            file.string(), schema_version_, kSchemaVersion));
     return;
   }
-  use_wal(c);
-  // In WAL mode NORMAL loses no committed transaction when the process dies, only on power
-  // loss, and spares an fsync per commit.
-  c.exec("PRAGMA synchronous = NORMAL", "set synchronous mode");
+  sqlite::use_wal(c);
   if (schema_version_ == kSchemaVersion) return;
-
-  Transaction migration(c, false);
-  // Another process may have migrated between the check above and the write lock.
-  const int from = stored_version(c);
-  refuse_newer(from, file);
-  for (const Migration& m : migrations()) {
-    if (m.version <= from) continue;
-    c.exec(m.sql, fmt::format("apply schema migration {} ({})", m.version, m.description));
-    c.query("INSERT INTO schema_version (version, description, applied_ms) VALUES (?1, ?2, ?3)",
-            "record the schema version")
-        .bind(1, m.version)
-        .bind(2, m.description)
-        .bind(3, to_ms(std::chrono::time_point_cast<std::chrono::milliseconds>(std::chrono::system_clock::now())))
-        .run();
-  }
-  migration.commit();
+  const int from = sqlite::migrate(c, migrations(), kWhat);
   if (from > 0)
     log::get("report_store")
         ->info("{}: migrated the schema from version {} to {}", file.string(), from, kSchemaVersion);

@@ -20,10 +20,10 @@ namespace sunfleet::dds_io {
 
 /// A sunfleet topic with its DDS type and profiles, without the C++ type.
 struct TopicDescription {
-  std::string_view name;  ///< "sunfleet/telemetry"
-  std::string type;       ///< "sunfleet::msg::Telemetry"
-  std::string_view writer_profile;
-  std::string_view reader_profile;
+  std::string_view name{};  ///< "sunfleet/telemetry"
+  std::string type{};       ///< "sunfleet::msg::Telemetry"
+  std::string_view writer_profile{};
+  std::string_view reader_profile{};
   bool vehicle_keyed = true;  ///< keyed by vehicle_id (false: AnomalyReport, keyed by report_id)
 };
 
@@ -38,8 +38,8 @@ std::string key_of(const TopicDescription& topic, std::span<const std::uint8_t> 
 
 struct RawSample {
   /// Serialized payload with its encapsulation header; empty for info.valid_data false.
-  std::vector<std::uint8_t> payload;
-  SampleInfo info;
+  std::vector<std::uint8_t> payload{};
+  SampleInfo info{};
   /// The writer's sequence number of the sample (consecutive per writer: a gap is a loss).
   std::int64_t sequence = 0;
   /// When this participant received it.

@@ -13,20 +13,20 @@ namespace sunfleet::recording {
 
 /// Which samples a Cursor yields; empty lists mean all.
 struct Filter {
-  std::vector<std::string> topics;  ///< topic names
-  std::vector<std::string> keys;    ///< instance keys (vehicle ids, report ids)
-  std::optional<Nanoseconds> from;  ///< receive time, inclusive
-  std::optional<Nanoseconds> to;    ///< receive time, inclusive
+  std::vector<std::string> topics{};  ///< topic names
+  std::vector<std::string> keys{};  ///< instance keys (vehicle ids, report ids)
+  std::optional<Nanoseconds> from{};  ///< receive time, inclusive
+  std::optional<Nanoseconds> to{};    ///< receive time, inclusive
   bool payload = true;              ///< false: samples come without their payload (faster)
 };
 
 struct TopicSummary {
-  Topic topic;
+  Topic topic{};
   std::int64_t samples = 0;
   std::int64_t bytes = 0;  ///< payload bytes
   Nanoseconds first_ns = 0;
   Nanoseconds last_ns = 0;
-  std::vector<std::string> keys;  ///< instance keys seen, sorted
+  std::vector<std::string> keys{};  ///< instance keys seen, sorted
 };
 
 /// What `sunfleet-replay info` prints.
@@ -34,9 +34,8 @@ struct Summary {
   std::int64_t samples = 0;
   Nanoseconds first_ns = 0;  ///< first sample's receive time (0: no sample)
   Nanoseconds last_ns = 0;
-  std::vector<TopicSummary> topics;
-  std::vector<std::string> vehicles;  ///< keys of the vehicle-keyed topics, sorted
-  std::vector<std::string> missions;  ///< the metadata's mission id and the plan ids flown
+  std::vector<TopicSummary> topics{};
+  std::vector<std::string> vehicles{};  ///< keys of the topics keyed by vehicle_id, sorted
   std::uintmax_t file_bytes = 0;      ///< the file with its WAL
   bool closed_cleanly = false;
   int schema_version = 0;
@@ -99,9 +98,9 @@ class Reader {
 
   /// Every (topic name, writer GUID) that sent samples, in order of their first sample.
   struct WriterInfo {
-    std::string topic;
+    std::string topic{};
     Handle guid{};
-    std::vector<std::string> keys;  ///< instances it wrote
+    std::vector<std::string> keys{};  ///< instances it wrote
   };
   std::vector<WriterInfo> writers() const;
 

@@ -43,9 +43,10 @@ enum class SampleKind : std::uint8_t {
 /// A topic of the recording.
 struct Topic {
   int id = 0;            ///< as in the topics table, from 1
-  std::string name;      ///< "sunfleet/telemetry"
-  std::string type;      ///< DDS type name, "sunfleet::msg::Telemetry"
+  std::string name{};      ///< "sunfleet/telemetry"
+  std::string type{};      ///< DDS type name, "sunfleet::msg::Telemetry"
   std::string encoding;  ///< payload encoding: "cdr" (with its 4-byte encapsulation header)
+  std::string key_name{};  ///< the key field: "vehicle_id", "report_id"
 };
 
 /// One recorded sample.
@@ -54,7 +55,7 @@ struct Sample {
   int topic = 0;        ///< Topic::id
   /// The instance's key value (vehicle id, report id); empty when the payload could not be
   /// decoded at recording time.
-  std::string key;
+  std::string key{};
   Handle instance{};           ///< DDS instance handle (key hash) as the recorder saw it
   Handle writer{};             ///< GUID of the DDS writer that sent it
   std::int64_t sequence = 0;   ///< the writer's sequence number of the sample
@@ -63,22 +64,22 @@ struct Sample {
   SampleKind kind = SampleKind::data;
   /// Serialized CDR payload exactly as received, encapsulation header included; empty for
   /// kinds other than data, and when a Filter asked for no payloads.
-  std::vector<std::uint8_t> payload;
+  std::vector<std::uint8_t> payload{};
 };
 
 /// What a recording says about itself (the metadata table, one key a row).
 struct Metadata {
-  std::string mission_id;
+  std::string mission_id{};
   std::string field_name;           ///< the field file's name (path as given at recording)
-  std::string field_json;           ///< the field file's text, embedded
-  std::vector<std::string> fleet;   ///< vehicle ids known when recording started
-  std::string software_version;     ///< sunfleet version that recorded it
+  std::string field_json{};           ///< the field file's text, embedded
+  std::vector<std::string> fleet{};   ///< vehicle ids known when recording started
+  std::string software_version{};     ///< sunfleet version that recorded it
   std::string idl;                  ///< the IDL text of every topic type (idl/sunfleet.idl)
   int domain = -1;                  ///< DDS domain recorded
   Nanoseconds start_ns = 0;         ///< recording started
-  std::optional<Nanoseconds> end_ns;  ///< recording ended cleanly; absent after a crash
+  std::optional<Nanoseconds> end_ns{};  ///< recording ended cleanly; absent after a crash
   /// Any other key / value the recorder's caller set.
-  std::map<std::string, std::string> extra;
+  std::map<std::string, std::string> extra{};
 };
 
 }  // namespace sunfleet::recording

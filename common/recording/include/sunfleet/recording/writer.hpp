@@ -41,8 +41,10 @@ class Writer {
   Writer(Writer&&) noexcept;
   Writer& operator=(Writer&&) noexcept;
 
-  /// The id of the topic `name` of `type`, added to the file on first use.
-  int topic(std::string_view name, std::string_view type, std::string_view encoding = "cdr");
+  /// The id of the topic `name` of `type`, whose instances are told apart by the field
+  /// `key_name`; added to the file on first use.
+  int topic(std::string_view name, std::string_view type, std::string_view key_name,
+            std::string_view encoding = "cdr");
 
   /// Queues a sample of topic `sample.topic` (an id from topic()). A receive_ns of 0 is set to
   /// now; receive times are made non-decreasing in queue order. False when the queue is full

@@ -36,17 +36,20 @@ struct RecorderConfig {
 };
 
 struct TopicStats {
-  std::string topic;
+  std::string topic{};
   std::int64_t samples = 0;  ///< received, with data or instance-state news
   std::int64_t bytes = 0;    ///< payload bytes received
-  /// Samples lost on the way: DDS's sample-lost count plus gaps in the writers' sequence
-  /// numbers that DDS did not report.
+  /// Samples lost on the way: gaps in the sequence numbers of each writer after its first sample
+  /// seen, which counts every sample that never reached the recorder, whatever dropped it.
   std::int64_t lost = 0;
+  /// DDS's own sample-lost count for the reader (the losses the transport noticed; a subset of
+  /// `lost` where both see them).
+  std::int64_t dds_lost = 0;
   std::int64_t undecodable = 0;  ///< recorded, but their payload did not deserialize (logged)
 };
 
 struct RecorderStats {
-  std::vector<TopicStats> topics;  ///< in the order of RecorderConfig::topics
+  std::vector<TopicStats> topics{};  ///< in the order of RecorderConfig::topics
   std::int64_t samples = 0;        ///< sum over topics
   std::int64_t lost = 0;           ///< sum over topics
   std::int64_t written = 0;        ///< committed to the file

@@ -29,11 +29,11 @@
 #include "sunfleet/field/field.hpp"
 #include "sunfleet/field/truth.hpp"
 
-namespace sunfleet::report_store {
-
-namespace detail {
+namespace sunfleet::sqlite {
 class Connection;
 }
+
+namespace sunfleet::report_store {
 
 using field::AnomalyClass;
 using field::PanelId;
@@ -172,9 +172,9 @@ class Transaction {
   friend class ReportStore;
   /// `nested`: a savepoint inside whatever transaction is open, for the store's own
   /// multi-row writes; else BEGIN IMMEDIATE, taking the write lock up front.
-  Transaction(detail::Connection& connection, bool nested);
+  Transaction(sqlite::Connection& connection, bool nested);
 
-  detail::Connection* connection_;
+  sqlite::Connection* connection_;
   bool nested_;
 };
 
@@ -253,7 +253,7 @@ class ReportStore {
   /// A write of several statements as one (a savepoint, so it nests in a Transaction).
   Transaction atomic();
 
-  std::unique_ptr<detail::Connection> connection_;
+  std::unique_ptr<sqlite::Connection> connection_;
   int schema_version_ = 0;
 };
 

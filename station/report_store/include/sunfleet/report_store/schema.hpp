@@ -7,13 +7,11 @@
 #include <span>
 #include <string_view>
 
+#include "sunfleet/sqlite/schema.hpp"
+
 namespace sunfleet::report_store {
 
-struct Migration {
-  int version;  ///< 1, 2, ... in order
-  std::string_view description;
-  std::string_view sql;  ///< statements, separated by ';'
-};
+using Migration = sqlite::Migration;
 
 /// Every migration, in order; the last one's version is kSchemaVersion.
 std::span<const Migration> migrations();

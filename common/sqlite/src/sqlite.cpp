@@ -1,4 +1,4 @@
-#include "sqlite.hpp"
+#include "sunfleet/sqlite/sqlite.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-namespace sunfleet::report_store::detail {
+namespace sunfleet::sqlite {
 namespace {
 
 constexpr int kBusyTimeoutMs = 5000;
@@ -40,6 +40,12 @@ Query& Query::bind(int index, std::string_view text) {
 
 Query& Query::bind(int index, std::span<const std::uint8_t> blob) {
   if (sqlite3_bind_blob64(statement_, index, blob.data(), blob.size(), SQLITE_TRANSIENT) != SQLITE_OK)
+    connection_.fail(operation_);
+  return *this;
+}
+
+Query& Query::bind_unowned(int index, std::span<const std::uint8_t> blob) {
+  if (sqlite3_bind_blob64(statement_, index, blob.data(), blob.size(), SQLITE_STATIC) != SQLITE_OK)
     connection_.fail(operation_);
   return *this;
 }
@@ -82,7 +88,8 @@ std::vector<std::uint8_t> Query::blob(int column) const {
               : std::vector<std::uint8_t>();
 }
 
-Connection::Connection(std::filesystem::path file, bool read_only) : file_(std::move(file)) {
+Connection::Connection(std::filesystem::path file, bool read_only, std::string_view what)
+    : file_(std::move(file)) {
   const int flags = read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   const int rc = sqlite3_open_v2(file_.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
@@ -92,7 +99,7 @@ Connection::Connection(std::filesystem::path file, bool read_only) : file_(std::
       message += fmt::format(" ({})", std::strerror(sqlite3_system_errno(db_)));
     sqlite3_close(db_);
     db_ = nullptr;
-    throw std::runtime_error(fmt::format("{}: open the report store: {}", file_.string(), message));
+    throw std::runtime_error(fmt::format("{}: open {}: {}", file_.string(), what, message));
   }
   sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, kBusyTimeoutMs);
@@ -125,6 +132,8 @@ void Connection::exec(std::string_view sql, std::string_view operation) {
   if (sqlite3_exec(db_, std::string(sql).c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) fail(operation);
 }
 
+int Connection::last_error() const { return sqlite3_extended_errcode(db_); }
+
 int Connection::changes() const { return sqlite3_changes(db_); }
 
 bool Connection::in_transaction() const { return sqlite3_get_autocommit(db_) == 0; }
@@ -133,4 +142,4 @@ void Connection::fail(std::string_view operation) const {
   throw std::runtime_error(fmt::format("{}: {}: {}", file_.string(), operation, sqlite3_errmsg(db_)));
 }
 
-}  // namespace sunfleet::report_store::detail
+}  // namespace sunfleet::sqlite

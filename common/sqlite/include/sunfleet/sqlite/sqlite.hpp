@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-namespace sunfleet::report_store::detail {
+namespace sunfleet::sqlite {
 
 class Connection;
 
@@ -34,6 +34,8 @@ class Query {
   Query& bind(int index, int value) { return bind(index, static_cast<std::int64_t>(value)); }
   Query& bind(int index, std::string_view text);
   Query& bind(int index, std::span<const std::uint8_t> blob);
+  /// Binds the bytes without copying them: they must stay valid until the statement has stepped.
+  Query& bind_unowned(int index, std::span<const std::uint8_t> blob);
   Query& bind_null(int index);
   template <class T>
   Query& bind(int index, const std::optional<T>& value) {
@@ -60,8 +62,9 @@ class Query {
 
 class Connection {
  public:
-  /// Opens (read-write: creating) the file with foreign keys on and a 5 s busy timeout.
-  Connection(std::filesystem::path file, bool read_only);
+  /// Opens (read-write: creating) the file with foreign keys on and a 5 s busy timeout;
+  /// `what` names the database in the error when it cannot be opened ("the report store").
+  Connection(std::filesystem::path file, bool read_only, std::string_view what);
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
   ~Connection();
@@ -80,10 +83,15 @@ class Connection {
   /// Throws std::runtime_error "<file>: <operation>: <sqlite message>".
   [[noreturn]] void fail(std::string_view operation) const;
 
+  /// The extended result code of the last failed call (e.g. SQLITE_CORRUPT), for callers that
+  /// recover from some errors.
+  int last_error() const;
+
+  sqlite3* handle() const { return db_; }
  private:
   std::filesystem::path file_;
   sqlite3* db_ = nullptr;
   std::map<std::string, sqlite3_stmt*, std::less<>> statements_;
 };
 
-}  // namespace sunfleet::report_store::detail
+}  // namespace sunfleet::sqlite
