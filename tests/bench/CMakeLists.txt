@@ -29,6 +29,12 @@ target_compile_definitions(bench_planner PRIVATE SUNFLEET_SHARE_DIR="${SUNFLEET_
 if(SUNFLEET_GUI)
   add_executable(bench_gui bench_gui.cpp)
   target_link_libraries(bench_gui PRIVATE sunfleet_warnings sunfleet::gui sunfleet::log benchmark::benchmark)
+  # Seeking in the replay of a one-hour, 10-drone recording (written once into the build folder)
+  # against reading the file alone and the empty map's redraw.
+  add_executable(bench_replay_gui bench_replay_gui.cpp)
+  target_link_libraries(bench_replay_gui PRIVATE sunfleet_warnings sunfleet::gui sunfleet::recording sunfleet::replay
+    sunfleet::field opencv::opencv benchmark::benchmark)
+  target_compile_definitions(bench_replay_gui PRIVATE SUNFLEET_BENCH_DATA_DIR="${CMAKE_BINARY_DIR}/bench-data")
 endif()
 
 # The synthetic camera and the detector, frames per second on one core, against a ray-per-pixel

@@ -19,6 +19,7 @@
 #include <sunfleet/field/io.hpp>
 #include <sunfleet/inspection/score.hpp>
 #include <sunfleet/planner/fleet.hpp>
+#include <sunfleet/recording/reader.hpp>
 #include <sunfleet/report_store/report_store.hpp>
 #include <sunfleet/test_support.hpp>
 
@@ -140,6 +141,20 @@ TEST_F(Mission, ThreeSpawnedDronesCoverEveryPanelAndTheExportsAreWritten) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 37) << "a header and one line per panel";
   EXPECT_EQ(csv.find(",0,,,0"), std::string::npos) << "a panel not seen:\n" << csv;
   EXPECT_EQ(store.latest_plans("mission").size(), 3u);
+
+  // Recorded by default, beside the station database, and the summary names the file.
+  EXPECT_EQ(result->at("recording").get<std::string>(), (out() / "mission.sfrec").string());
+  const sunfleet::recording::Reader recording(out() / "mission.sfrec");
+  const sunfleet::recording::Summary summary = recording.summary();
+  EXPECT_TRUE(summary.closed_cleanly);
+  EXPECT_EQ(recording.metadata().mission_id, "mission");
+  EXPECT_FALSE(recording.metadata().field_json.empty()) << "the field is embedded";
+  std::map<std::string, std::int64_t> samples;
+  for (const auto& t : summary.topics) samples[t.topic.name] = t.samples;
+  EXPECT_GT(samples["sunfleet/telemetry"], 3 * 50) << "every drone's telemetry";
+  EXPECT_GE(samples["sunfleet/plan"], 3) << "every plan dispatched";
+  EXPECT_GT(samples["sunfleet/camera"], 0);
+  EXPECT_EQ(summary.vehicles, (std::vector<std::string>{"uav1", "uav2", "uav3"}));
 }
 
 TEST_F(Mission, ADroneKilledMidMissionLeavesItsLinesToTheOthersAndEveryPanelIsStillSeen) {
@@ -255,7 +270,8 @@ TEST_F(Mission, DronesWhosePackHoldsHalfTheirShareFlyTwoSortiesWithABatterySwapB
   // (2.3 Wh with the flight out and back), not the share in one (2.8 Wh).
   const CliRun run = run_station_cli({"mission", "--field", field().string(), "--truth", truth().string(), "--drones",
                                       "2", "--spawn", "--speed", std::to_string(kSpeed), "--battery-capacity", "3.6",
-                                      "--battery-swap", "10", "--out", out().string(), "--json", "--timeout", "90"},
+                                      "--battery-swap", "10", "--out", out().string(), "--json", "--timeout", "90",
+                                      "--no-record"},
                                      120s);
   ASSERT_EQ(run.status.kind, sunfleet::process::ExitStatus::Kind::exited) << run.output;
   const auto estimate = last_of(run.json, "estimate");
@@ -268,6 +284,8 @@ TEST_F(Mission, DronesWhosePackHoldsHalfTheirShareFlyTwoSortiesWithABatterySwapB
   std::cout << "mission: " << result->dump() << "\n";
   EXPECT_EQ(run.status.value, 0) << run.output;
   EXPECT_EQ(result->at("panels_seen"), 36);
+  EXPECT_EQ(result->at("recording"), "") << "--no-record";
+  EXPECT_FALSE(fs::exists(out() / "mission.sfrec"));
   EXPECT_EQ(run.output.find(" left ("), std::string::npos) << "a drone gave up its lines\n" << run.output;
   for (const char* id : {"uav1", "uav2"}) {
     const std::string log = read_all(out() / "vehicles" / (std::string(id) + ".log"));

@@ -15,7 +15,10 @@
 namespace sunfleet::gui {
 namespace {
 
-constexpr std::array kSpeeds{0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0};
+constexpr std::array kSpeeds{replay::PlaybackClock::min_speed, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0,
+                             replay::PlaybackClock::max_speed};
+
+replay::PlaybackClock::Steady::time_point now() { return replay::PlaybackClock::Steady::now(); }
 
 QString clock(double s) {
   const int total = static_cast<int>(std::floor(std::max(s, 0.0)));
@@ -30,6 +33,7 @@ QString clock(double s) {
 
 ReplayBar::ReplayBar(int period_ms, QWidget* parent)
     : QWidget(parent),
+      clock_(0, now(), 1.0, true),
       play_(new QPushButton("Play", this)),
       speed_box_(new QComboBox(this)),
       slider_(new QSlider(Qt::Horizontal, this)),
@@ -39,7 +43,7 @@ ReplayBar::ReplayBar(int period_ms, QWidget* parent)
   for (const double s : kSpeeds) speed_box_->addItem(QString("%1×").arg(s), s);
   speed_box_->setCurrentIndex(3);
   connect(speed_box_, &QComboBox::currentIndexChanged, this,
-          [this](int i) { speed_ = speed_box_->itemData(i).toDouble(); });
+          [this](int i) { clock_.set_speed(speed_box_->itemData(i).toDouble(), now()); });
   connect(play_, &QPushButton::clicked, this, [this] { playing() ? pause() : play(); });
   // The scrubber counts milliseconds from the recording's start.
   connect(slider_, &QSlider::valueChanged, this, [this](int ms) {
@@ -83,6 +87,7 @@ double ReplayBar::elapsed_s() const {
 void ReplayBar::seek(Nanoseconds t) {
   if (!timeline_) return;
   t_ = std::clamp(t, timeline_->begin_ns(), timeline_->end_ns());
+  clock_.seek(t_, now());
   {
     const QSignalBlocker block(slider_);
     slider_->setValue(static_cast<int>((t_ - timeline_->begin_ns()) / 1'000'000));
@@ -94,28 +99,29 @@ void ReplayBar::seek(Nanoseconds t) {
 void ReplayBar::play() {
   if (!timeline_) return;
   if (t_ >= timeline_->end_ns()) seek(timeline_->begin_ns());
-  wall_.start();
+  clock_.resume(now());
   timer_.start();
   play_->setText("Pause");
 }
 
 void ReplayBar::pause() {
+  clock_.pause(now());
   timer_.stop();
   play_->setText("Play");
 }
 
 void ReplayBar::set_speed(double speed) {
-  speed_ = std::clamp(speed, kSpeeds.front(), kSpeeds.back());
+  const double clamped = std::clamp(speed, kSpeeds.front(), kSpeeds.back());
+  clock_.set_speed(clamped, now());
   const auto it = std::min_element(kSpeeds.begin(), kSpeeds.end(),
-                                   [&](double a, double b) { return std::abs(a - speed_) < std::abs(b - speed_); });
+                                   [&](double a, double b) { return std::abs(a - clamped) < std::abs(b - clamped); });
   const QSignalBlocker block(speed_box_);
   speed_box_->setCurrentIndex(static_cast<int>(it - kSpeeds.begin()));
 }
 
 void ReplayBar::tick() {
-  // Wall time actually passed, not the timer's period: a slow redraw must not slow the replay.
-  const double wall_s = static_cast<double>(wall_.restart()) * 1e-3;
-  const Nanoseconds next = t_ + static_cast<Nanoseconds>(wall_s * speed_ * 1e9);
+  // The clock's time, not the timer's periods counted: a slow redraw must not slow the replay.
+  const Nanoseconds next = clock_.position(now());
   if (next >= timeline_->end_ns()) pause();
   seek(next);
 }

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <sunfleet/log/log.hpp>
+#include <sunfleet/replay/recorder.hpp>
 #include <sunfleet/report_store/export.hpp>
 
 namespace sunfleet::session {
@@ -52,7 +53,12 @@ fs::path store_file(const SessionConfig& config) {
   return config.store.empty() ? config.out / "station.db" : config.store;
 }
 
-fs::path recording_file(const SessionConfig& config) { return config.out / "mission.sfrec"; }
+fs::path recording_file(const SessionConfig& config) {
+  // A resumed mission's station records afresh beside the first run's file.
+  fs::path file = config.out / "mission.sfrec";
+  for (int n = 2; fs::exists(file); ++n) file = config.out / ("mission-" + std::to_string(n) + ".sfrec");
+  return file;
+}
 
 void check_store(const fs::path& store, const std::string& mission_id, bool resume) {
   std::optional<rs::Mission> stored;
@@ -93,6 +99,20 @@ MissionSession::MissionSession(station::StationNode& node, field::Field field, S
     }
     record.ended.reset();
     s.record_mission(record);
+  }
+  // Recording first: it then hears the plans dispatched and every frame inspected.
+  if (config_.record) {
+    recording::Metadata meta;
+    meta.mission_id = config_.mission_id;
+    for (const planner::DroneSpec& d : setup_.drones) meta.fleet.push_back(d.id);
+    meta.extra = {{"required_gsd_m", fmt::format("{}", setup_.gsd_m)}, {"store", fs::absolute(store).string()}};
+    recorder_ = std::make_unique<replay::Recorder>(replay::RecorderConfig{.domain = node_.domain(),
+                                                                          .profile = {},
+                                                                          .qos_file = {},
+                                                                          .file = recording_file(config_),
+                                                                          .topics = {},
+                                                                          .metadata = std::move(meta),
+                                                                          .field_file = setup_.field});
   }
   inspection_ = std::make_unique<inspection::InspectionNode>(inspection::InspectionNodeConfig{
       .domain = node_.domain(),
@@ -137,10 +157,24 @@ void MissionSession::return_home() { runner_->return_home(); }
 mission::Progress MissionSession::progress() const { return runner_->progress(); }
 const std::vector<double>& MissionSession::replan_latencies_s() const { return runner_->replan_latencies_s(); }
 
+fs::path MissionSession::recording() const { return recorder_ ? recorder_->file() : fs::path(); }
+
 const SessionResult& MissionSession::finish() {
   if (result_) return *result_;
   inspection_->stop();
   SessionResult result;
+  if (recorder_) {
+    const replay::RecorderStats stats = recorder_->stop();
+    result.recording = stats.file;
+    std::string topics;
+    for (const replay::TopicStats& t : stats.topics) {
+      if (t.samples > 0) topics += fmt::format("{}{} {}", topics.empty() ? "" : ", ", t.topic, t.samples);
+    }
+    result.recording_stats = fmt::format("{} samples ({}), {} lost, {} dropped, {:.1f} s", stats.samples, topics,
+                                         stats.lost, stats.dropped, stats.seconds);
+    log::get("mission")->info("mission {} recorded into {}: {}", config_.mission_id, result.recording.string(),
+                              result.recording_stats);
+  }
   const rs::ReportStore store(store_file(config_), rs::OpenMode::read_only);
   const rs::MissionSummary summary = rs::summarize(store, config_.mission_id);
   result.coverage = inspection::mission_coverage(store, config_.mission_id, field_);

@@ -1,15 +1,16 @@
 #pragma once
 // The timeline of a recording replayed in the window: play / pause, the speed, a scrubber that
-// seeks backwards and forwards, the time. It owns the RecordingTimeline and the replay clock;
-// each move of the clock is announced (momentChanged) for the window to show that moment.
+// seeks backwards and forwards, the time. It owns the RecordingTimeline and the replay clock
+// (replay::PlaybackClock, the one sunfleet-replay play runs on); each move of the clock is
+// announced (momentChanged) for the window to show that moment.
 
 #include <memory>
 
-#include <QElapsedTimer>
 #include <QTimer>
 #include <QWidget>
 
 #include <sunfleet/gui/recording_timeline.hpp>
+#include <sunfleet/replay/playback_clock.hpp>
 
 class QComboBox;
 class QLabel;
@@ -39,9 +40,9 @@ class ReplayBar : public QWidget {
   void play();
   void pause();
   bool playing() const { return timer_.isActive(); }
-  /// Recording time per wall time, 0.1..100.
+  /// Recording time per wall time, clamped to replay::PlaybackClock's 0.1..100.
   void set_speed(double speed);
-  double speed() const { return speed_; }
+  double speed() const { return clock_.speed(); }
 
   QPushButton* play_button() const { return play_; }
   QSlider* scrubber() const { return slider_; }
@@ -56,9 +57,8 @@ class ReplayBar : public QWidget {
 
   std::unique_ptr<RecordingTimeline> timeline_;
   Nanoseconds t_ = 0;
-  double speed_ = 1.0;
+  replay::PlaybackClock clock_;
   QTimer timer_;
-  QElapsedTimer wall_;
   QPushButton* play_;
   QComboBox* speed_box_;
   QSlider* slider_;

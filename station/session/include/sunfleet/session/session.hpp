@@ -28,6 +28,10 @@
 #include <sunfleet/session/setup.hpp>
 #include <sunfleet/station/station_node.hpp>
 
+namespace sunfleet::replay {
+class Recorder;
+}  // namespace sunfleet::replay
+
 namespace sunfleet::session {
 
 struct SessionConfig {
@@ -51,7 +55,8 @@ struct SessionConfig {
 
 /// The store file of `config`: config.store, else out/station.db.
 std::filesystem::path store_file(const SessionConfig& config);
-/// The recording file of the mission: out/mission.sfrec.
+/// The recording file of the mission: out/mission.sfrec, or mission-N.sfrec with the first N
+/// not taken (a resumed mission).
 std::filesystem::path recording_file(const SessionConfig& config);
 
 /// Throws std::invalid_argument when `store` already holds `mission_id` (a new mission) or does
@@ -117,6 +122,7 @@ class MissionSession {
   SessionConfig config_;
   planner::FleetPlan plan_;
   station::StationNode& node_;
+  std::unique_ptr<replay::Recorder> recorder_;
   std::unique_ptr<inspection::InspectionNode> inspection_;
   std::unique_ptr<mission::Mission> mission_;
   std::unique_ptr<mission::MissionRunner> runner_;
