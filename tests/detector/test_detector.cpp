@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "evaluation.hpp"
 #include "scenes.hpp"
 #include "sunfleet/detector/detector.hpp"
 #include "sunfleet/field/generate.hpp"
@@ -21,64 +22,14 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 using field::AnomalyClass;
 
+using test::as_received;
+using test::kClasses;
+using test::names;
+using test::project_truth;
+using test::Projected;
+using test::Tally;
+
 constexpr double kDeg = M_PI / 180.0;
-/// The vehicle's shipped JPEG quality: the station detects on decoded frames.
-constexpr int kJpegQuality = 90;
-/// A detection names a truth anomaly when its centre lies within this of the anomaly's image
-/// rectangle, px.
-constexpr int kMatchMargin = 4;
-constexpr std::array<AnomalyClass, 4> kClasses{AnomalyClass::soiling, AnomalyClass::crack, AnomalyClass::bird,
-                                               AnomalyClass::hot_spot};
-
-/// The frame as the station gets it: the visible image through JPEG, the thermal one as mono8.
-Image as_received(const renderer::Frame& f) {
-  std::vector<std::uint8_t> jpeg;
-  cv::imencode(".jpg", f.visible, jpeg, {cv::IMWRITE_JPEG_QUALITY, kJpegQuality});
-  return {.visible = cv::imdecode(jpeg, cv::IMREAD_COLOR),
-          .thermal = f.thermal,
-          .thermal_min_c = f.thermal_min_c,
-          .thermal_max_c = f.thermal_max_c};
-}
-
-struct Projected {
-  const field::Anomaly* anomaly;
-  cv::Rect box;     ///< of the projected corners, px
-  bool whole;       ///< every corner inside the image
-};
-
-std::vector<Projected> project_truth(const field::GeneratedField& g, const camera::Intrinsics& in,
-                                     const camera::Pose& pose) {
-  std::vector<Projected> out;
-  const cv::Rect image(0, 0, in.width, in.height);
-  for (const auto& a : g.truth.anomalies) {
-    const field::Panel panel = field::panel(g.field, a.panel);
-    std::vector<cv::Point2f> corners;
-    for (const Vector2d& k : {Vector2d(-0.5, -0.5), Vector2d(0.5, -0.5), Vector2d(0.5, 0.5), Vector2d(-0.5, 0.5)}) {
-      if (const auto px = camera::project(in, pose, panel.point(a.position + k.cwiseProduct(a.size)))) {
-        corners.emplace_back(static_cast<float>(px->x()), static_cast<float>(px->y()));
-      }
-    }
-    if (corners.size() != 4) continue;
-    const cv::Rect box = cv::boundingRect(corners);
-    if ((box & image).empty()) continue;
-    const cv::Rect inner(2, 2, in.width - 4, in.height - 4);
-    out.push_back({&a, box, (box & inner) == box});
-  }
-  return out;
-}
-
-bool names(const Detection& d, const Projected& t) {
-  if (d.anomaly_class != t.anomaly->anomaly_class) return false;
-  const cv::Rect grown(t.box.x - kMatchMargin, t.box.y - kMatchMargin, t.box.width + 2 * kMatchMargin,
-                       t.box.height + 2 * kMatchMargin);
-  return grown.contains(cv::Point(static_cast<int>(d.centre_px.x()), static_cast<int>(d.centre_px.y())));
-}
-
-struct Tally {
-  int truths = 0, found = 0, detections = 0, correct = 0;
-  double recall() const { return truths ? static_cast<double>(found) / truths : 1.0; }
-  double precision() const { return detections ? static_cast<double>(correct) / detections : 1.0; }
-};
 
 cv::Scalar colour_of(AnomalyClass c) {
   switch (c) {
@@ -92,13 +43,27 @@ cv::Scalar colour_of(AnomalyClass c) {
 }
 
 cv::Mat overlay(const Image& image, const std::vector<Detection>& found, const std::vector<Projected>& truth) {
-  cv::Mat out = image.visible.clone();
-  for (const auto& t : truth) cv::drawMarker(out, (t.box.tl() + t.box.br()) / 2, cv::Scalar(255, 255, 255), cv::MARKER_CROSS, 8, 1);
-  for (const auto& d : found) {
-    cv::rectangle(out, cv::Rect(d.box.x - 2, d.box.y - 2, d.box.width + 4, d.box.height + 4), colour_of(d.anomaly_class), 1);
-    cv::putText(out, std::string(field::to_string(d.anomaly_class)).substr(0, 4), d.box.tl() + cv::Point(0, -4),
-                cv::FONT_HERSHEY_PLAIN, 0.8, colour_of(d.anomaly_class));
+  // Visible beside thermal; truth parts as crosses and thin boxes, detections as labelled boxes.
+  cv::Mat heat;
+  if (image.thermal.empty()) {
+    heat = cv::Mat(image.visible.size(), CV_8UC3, cv::Scalar::all(0));
+  } else {
+    cv::applyColorMap(image.thermal, heat, cv::COLORMAP_INFERNO);
   }
+  cv::Mat visible = image.visible.clone();
+  for (cv::Mat* out : {&visible, &heat}) {
+    for (const auto& t : truth) {
+      cv::drawMarker(*out, (t.box.tl() + t.box.br()) / 2, colour_of(t.anomaly->anomaly_class), cv::MARKER_CROSS, 8, 1);
+      cv::rectangle(*out, t.box, colour_of(t.anomaly->anomaly_class) * 0.5, 1);
+    }
+    for (const auto& d : found) {
+      cv::rectangle(*out, cv::Rect(d.box.x - 2, d.box.y - 2, d.box.width + 4, d.box.height + 4), colour_of(d.anomaly_class), 1);
+      cv::putText(*out, std::string(field::to_string(d.anomaly_class)).substr(0, 4), d.box.tl() + cv::Point(0, -4),
+                  cv::FONT_HERSHEY_PLAIN, 0.8, colour_of(d.anomaly_class));
+    }
+  }
+  cv::Mat out;
+  cv::hconcat(visible, heat, out);
   return out;
 }
 
@@ -129,7 +94,7 @@ TEST(Detector, FindsAndClassifiesRenderedAnomaliesAtEveryResolution) {
                                       .angular_rate_radps = {0.1, -0.08, 0.05}};
         const Image image = as_received(renderer.render(pose, motion, k));
         const std::vector<Detection> found = detector.detect(image);
-        const std::vector<Projected> truth = project_truth(g, in, pose);
+        const std::vector<Projected> truth = project_truth(g.field, g.truth, in, pose);
         auto& tally = by_gsd[gsd];
         for (const auto& t : truth) {
           if (!t.whole) continue;
@@ -177,6 +142,69 @@ TEST(Detector, FindsAndClassifiesRenderedAnomaliesAtEveryResolution) {
     EXPECT_GT(t.recall(), 0.9) << field::to_string(c);
   }
   EXPECT_EQ(saved, 3);
+}
+
+/// Prints the per class table of an evaluation, by GSD and overall.
+void print(const char* title, const test::Evaluation& e) {
+  std::printf("%s: %d frames; precision / recall / median localisation (detections, truths)\n", title, e.frames);
+  for (const auto& [gsd, tallies] : e.by_gsd) {
+    std::printf("  %d cm/px", static_cast<int>(std::lround(gsd * 100)));
+    for (const AnomalyClass c : kClasses) {
+      const Tally t = tallies.count(c) ? tallies.at(c) : Tally{};
+      std::printf("  %s %.3f/%.3f/%.1fcm (%d,%d)", std::string(field::to_string(c)).c_str(), t.precision(), t.recall(),
+                  100.0 * t.median_error_m(), t.detections, t.truths);
+    }
+    std::printf("\n");
+  }
+  for (const auto& [shape, n] : e.by_shape) std::printf("  %-22s found %d of %d\n", shape.c_str(), n.second, n.first);
+  for (const auto& [pair, n] : e.confusion) {
+    std::printf("  missed %s seen as %s: %d\n", std::string(field::to_string(pair.first)).c_str(),
+                std::string(field::to_string(pair.second)).c_str(), n);
+  }
+  for (const test::Bin& b : test::reliability(e.confidences)) {
+    std::printf("  confidence [%.2f, %.2f): %d detections, %.3f right\n", b.lo, std::min(b.hi, 1.0), b.count, b.accuracy());
+  }
+}
+
+/// Every shape the renderer draws, anywhere on a panel (edges, corners, across two panels, on
+/// top of another class), at 2 and 3 cm/px with roll, pitch and motion blur: the development
+/// family (what the detector was tuned on) beside the held-out evaluation family.
+TEST(Detector, GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
+  const Detector detector;
+  int saved = 0;
+  const test::Evaluation dev = test::evaluate(
+      detector, field::development_variety(), 101, 2, {0.02, 0.03}, 40,
+      [&](const Image& image, const std::vector<Detection>& found, const std::vector<Projected>& truth) {
+        if (std::getenv("DBG_DET")) {
+          for (const auto& t : truth) {
+            std::fprintf(stderr, "T %d %d %d %d %s %s\n", t.box.x, t.box.y, t.box.width, t.box.height,
+                         std::string(field::to_string(t.anomaly->anomaly_class)).c_str(), std::string(field::to_string(t.anomaly->shape)).c_str());
+          }
+          std::fprintf(stderr, "END\n");
+        }
+        if (saved >= 16) return;
+        const cv::Rect middle(160, 120, 320, 240);
+        cv::Mat raw, marked;
+        cv::resize(image.visible(middle), raw, {}, 2.0, 2.0, cv::INTER_NEAREST);
+        cv::resize(overlay(image, found, truth)(middle), marked, {}, 2.0, 2.0, cv::INTER_NEAREST);
+        cv::Mat both;
+        cv::hconcat(raw, marked, both);
+        test::save_artifact("family_dev_" + std::to_string(saved++), both);
+      });
+  const test::Evaluation eval = test::evaluate(detector, field::evaluation_variety(), 9001, 2, {0.02, 0.03});
+  print("development family", dev);
+  print("evaluation family (held out)", eval);
+  for (const AnomalyClass c : kClasses) {
+    const Tally& d = dev.all.at(c);
+    const Tally& v = eval.all.at(c);
+    std::printf("%-9s dev P %.3f R %.3f loc %.1f cm | eval P %.3f R %.3f loc %.1f cm\n", std::string(field::to_string(c)).c_str(),
+                d.precision(), d.recall(), 100 * d.median_error_m(), v.precision(), v.recall(), 100 * v.median_error_m());
+    EXPECT_GE(v.truths, 20) << field::to_string(c);
+    EXPECT_GE(v.precision(), 0.9) << field::to_string(c);
+    EXPECT_GE(v.recall(), 0.9) << field::to_string(c);
+    EXPECT_LE(std::abs(d.recall() - v.recall()), 0.05) << field::to_string(c);
+    EXPECT_LE(std::abs(d.precision() - v.precision()), 0.05) << field::to_string(c);
+  }
 }
 
 TEST(Detector, CleanFieldGivesNoDetection) {

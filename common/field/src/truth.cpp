@@ -1,5 +1,6 @@
 #include "sunfleet/field/truth.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -27,6 +28,23 @@ constexpr std::array<std::pair<AnomalyClass, std::string_view>, 5> kClassNames{{
     {AnomalyClass::other, "OTHER"},
 }};
 
+constexpr std::array<std::pair<Shape, std::string_view>, 11> kShapeNames{{
+    {Shape::line, "line"},
+    {Shape::branching, "branching"},
+    {Shape::star, "star"},
+    {Shape::shattered, "shattered"},
+    {Shape::dropping, "dropping"},
+    {Shape::nest, "nest"},
+    {Shape::blob, "blob"},
+    {Shape::streak, "streak"},
+    {Shape::drift, "drift"},
+    {Shape::cell, "cell"},
+    {Shape::substring, "substring"},
+}};
+
+/// Hot spots the renderer can draw, °C above the panel.
+constexpr double kMaxRise = 80.0;
+
 std::string class_list() {
   std::string list;
   for (const auto& [c, name] : kClassNames) list += (list.empty() ? "" : ", ") + std::string(name);
@@ -36,8 +54,30 @@ std::string class_list() {
 Anomaly read_anomaly(const json& j, const std::string& path, Reader& r) {
   Anomaly a;
   if (!r.object(j, path)) return a;
-  r.unknown_keys(j, path, {"id", "class", "panel", "position", "size", "severity"});
+  r.unknown_keys(j, path, {"id", "class", "panel", "position", "size", "severity", "shape", "angle", "rise_c", "look"});
   a.id = r.member(j, path, "id", &Reader::string).value_or("");
+  if (j.contains("angle")) a.angle = r.number(j.at("angle"), Reader::join(path, "angle")).value_or(0.0);
+  if (j.contains("rise_c")) a.rise_c = r.number(j.at("rise_c"), Reader::join(path, "rise_c")).value_or(0.0);
+  if (const auto look = j.find("look"); look != j.end()) {
+    const std::string at = Reader::join(path, "look");
+    if (r.object(*look, at)) {
+      r.unknown_keys(*look, at, {"colour", "opacity", "line_width_m"});
+      if (const auto c = look->find("colour"); c != look->end()) {
+        const std::string cp = Reader::join(at, "colour");
+        if (c->is_array() && c->size() == 3) {
+          Eigen::Vector3d rgb;
+          for (int k = 0; k < 3; ++k) rgb[k] = r.number((*c)[static_cast<std::size_t>(k)], Reader::element(cp, static_cast<std::size_t>(k))).value_or(-1.0);
+          a.look.colour = rgb;
+        } else {
+          r.invalid(cp + " must be an array of 3 numbers [r, g, b]");
+        }
+      }
+      if (look->contains("opacity")) a.look.opacity = r.number(look->at("opacity"), Reader::join(at, "opacity")).value_or(0.0);
+      if (look->contains("line_width_m")) {
+        a.look.line_width_m = r.number(look->at("line_width_m"), Reader::join(at, "line_width_m")).value_or(0.0);
+      }
+    }
+  }
   a.position = r.member(j, path, "position", &Reader::pair).value_or(a.position);
   a.size = r.member(j, path, "size", &Reader::pair).value_or(a.size);
   a.severity = r.member(j, path, "severity", &Reader::number).value_or(0.0);
@@ -52,6 +92,10 @@ Anomaly read_anomaly(const json& j, const std::string& path, Reader& r) {
     const auto parsed = named(*c, Reader::join(path, "class"), parse_anomaly_class,
                               "an anomaly class (" + class_list() + ")");
     a.anomaly_class = parsed.value_or(AnomalyClass::other);
+  }
+  if (const auto sh = j.find("shape"); sh != j.end()) {
+    const auto parsed = named(*sh, Reader::join(path, "shape"), parse_shape, "a shape (line, branching, star, shattered, dropping, nest, blob, streak, drift, cell, substring)");
+    a.shape = parsed.value_or(Shape::unspecified);
   }
   if (const json* p = r.required(j, path, "panel")) {
     const auto parsed =
@@ -106,14 +150,38 @@ void check_anomaly(std::vector<std::string>& out, const Anomaly& a, const std::s
                   text::why_missing(field, a.panel) + ")");
     return;
   }
+  if (a.shape != Shape::unspecified) {
+    const auto allowed = shapes_of(a.anomaly_class);
+    if (std::find(allowed.begin(), allowed.end(), a.shape) == allowed.end()) {
+      out.push_back(name + " shape \"" + std::string(to_string(a.shape)) + "\" is not a shape of class " +
+                    std::string(to_string(a.anomaly_class)));
+    }
+  }
+  if (!std::isfinite(a.angle)) out.push_back(name + " angle must be finite");
+  if (!(a.rise_c == 0.0 || (a.rise_c > 0.0 && a.rise_c <= kMaxRise))) {
+    out.push_back(name + " rise_c must be in (0, " + text::num(kMaxRise) + "] °C, got " + text::num(a.rise_c));
+  }
+  if (a.look.colour && !(a.look.colour->array() >= 0.0 && a.look.colour->array() <= 255.0).all()) {
+    out.push_back(name + " look.colour must be 3 numbers in [0, 255]");
+  }
+  if (!(a.look.opacity >= 0.0 && a.look.opacity <= 1.0)) {
+    out.push_back(name + " look.opacity must be in [0, 1], got " + text::num(a.look.opacity));
+  }
+  if (!(a.look.line_width_m >= 0.0 && a.look.line_width_m <= 0.1)) {
+    out.push_back(name + " look.line_width_m must be in [0, 0.1] m, got " + text::num(a.look.line_width_m));
+  }
   const Panel p = panel(field, a.panel);
-  const Eigen::AlignedBox2d on_panel(Eigen::Vector2d::Constant(-kEdgeSlack),
-                                     Eigen::Vector2d(p.width, p.length).array() + kEdgeSlack);
-  if (a.position.allFinite() && a.size.allFinite() && !on_panel.contains(extent(a))) {
+  const Row& row = field.rows[static_cast<std::size_t>(a.panel.row - 1)];
+  const double pitch = panel_pitch(row);
+  // Along the row the rectangle may reach over the neighbours, up to the row's ends.
+  const Eigen::AlignedBox2d on_row(Eigen::Vector2d(-(a.panel.index - 1) * pitch - kEdgeSlack, -kEdgeSlack),
+                                   Eigen::Vector2d((row.panels - a.panel.index) * pitch + p.width + kEdgeSlack,
+                                                   p.length + kEdgeSlack));
+  if (a.position.allFinite() && a.size.allFinite() && !on_row.contains(extent(a))) {
     out.push_back(name + " (" + text::num(a.size.x()) + " x " + text::num(a.size.y()) + " m at u " +
                   text::num(a.position.x()) + ", v " + text::num(a.position.y()) +
                   ") reaches beyond panel " + to_string(a.panel) + " (" + text::num(p.width) +
-                  " x " + text::num(p.length) + " m)");
+                  " x " + text::num(p.length) + " m) past the ends of its row or its low or high edge");
   }
 }
 
@@ -125,6 +193,50 @@ std::string_view to_string(AnomalyClass c) {
   }
   throw std::invalid_argument("anomaly class " + std::to_string(static_cast<int>(c)) +
                               " has no name");
+}
+
+std::string_view to_string(Shape s) {
+  for (const auto& [value, name] : kShapeNames) {
+    if (value == s) return name;
+  }
+  return "";
+}
+
+std::optional<Shape> parse_shape(std::string_view name) {
+  for (const auto& [value, n] : kShapeNames) {
+    if (n == name) return value;
+  }
+  return std::nullopt;
+}
+
+std::vector<Shape> shapes_of(AnomalyClass c) {
+  switch (c) {
+    case AnomalyClass::soiling: return {Shape::blob, Shape::streak, Shape::drift};
+    case AnomalyClass::crack: return {Shape::line, Shape::branching, Shape::star, Shape::shattered};
+    case AnomalyClass::bird: return {Shape::dropping, Shape::nest};
+    case AnomalyClass::hot_spot: return {Shape::cell, Shape::substring};
+    case AnomalyClass::other: break;
+  }
+  return {};
+}
+
+std::vector<AnomalyOnPanel> panels_touched(const Field& field, const Anomaly& a) {
+  std::vector<AnomalyOnPanel> out{{a.panel, a.position}};
+  if (!has_panel(field, a.panel)) return out;
+  const Row& row = field.rows[static_cast<std::size_t>(a.panel.row - 1)];
+  const double pitch = panel_pitch(row);
+  const double lo = a.position.x() - 0.5 * a.size.x(), hi = a.position.x() + 0.5 * a.size.x();
+  // Panel index + k spans u in [k pitch, k pitch + width] of the anomaly's own panel.
+  const int first = std::max(1 - a.panel.index, static_cast<int>(std::floor(lo / pitch)));
+  const int last = std::min(row.panels - a.panel.index, static_cast<int>(std::floor(hi / pitch)));
+  for (int k = first; k <= last; ++k) {
+    if (k == 0) continue;
+    const double start = k * pitch;
+    if (std::min(hi, start + row.panel_width) - std::max(lo, start) <= kEdgeSlack) continue;
+    out.push_back({{a.panel.row, a.panel.index + k}, {a.position.x() - start, a.position.y()}});
+  }
+  std::sort(out.begin() + 1, out.end(), [](const AnomalyOnPanel& x, const AnomalyOnPanel& y) { return x.panel < y.panel; });
+  return out;
 }
 
 std::optional<AnomalyClass> parse_anomaly_class(std::string_view name) {
@@ -141,7 +253,7 @@ std::vector<std::string> validate(const Truth& truth, const Field& field) {
                   "\"");
   }
   std::map<std::string, std::size_t> first_of_id;
-  std::map<PanelId, std::vector<std::size_t>> on_panel;
+  std::map<PanelId, std::vector<std::pair<std::size_t, Eigen::Vector2d>>> on_panel;
   for (std::size_t i = 0; i < truth.anomalies.size(); ++i) {
     const Anomaly& a = truth.anomalies[i];
     const std::string index = "anomalies[" + std::to_string(i) + "]";
@@ -152,14 +264,20 @@ std::vector<std::string> validate(const Truth& truth, const Field& field) {
                     std::to_string(it->second) + "] and " + index + ")");
     }
     check_anomaly(out, a, a.id.empty() ? index : "anomaly " + a.id, field);
-    if (has_panel(field, a.panel)) on_panel[a.panel].push_back(i);
+    if (has_panel(field, a.panel)) {
+      for (const AnomalyOnPanel& part : panels_touched(field, a)) on_panel[part.panel].emplace_back(i, part.position);
+    }
   }
   for (const auto& [id, members] : on_panel) {
     for (std::size_t k = 0; k < members.size(); ++k) {
       for (std::size_t l = k + 1; l < members.size(); ++l) {
-        const Anomaly& a = truth.anomalies[members[k]];
-        const Anomaly& b = truth.anomalies[members[l]];
-        const Eigen::AlignedBox2d common = extent(a).intersection(extent(b));
+        const Anomaly& a = truth.anomalies[members[k].first];
+        const Anomaly& b = truth.anomalies[members[l].first];
+        // Different kinds may lie on each other: a hot spot under its crack.
+        if (a.anomaly_class != b.anomaly_class) continue;
+        const Eigen::AlignedBox2d common = Eigen::AlignedBox2d(members[k].second - 0.5 * a.size, members[k].second + 0.5 * a.size)
+                                               .intersection(Eigen::AlignedBox2d(members[l].second - 0.5 * b.size,
+                                                                                 members[l].second + 0.5 * b.size));
         // Rectangles that only touch share no area and stay two findings.
         if (!common.isEmpty() && common.volume() > 0.0) {
           out.push_back("anomalies " + a.id + " and " + b.id + " overlap on panel " +
@@ -188,6 +306,15 @@ json to_json(const Truth& truth) {
                          {"position", {a.position.x(), a.position.y()}},
                          {"size", {a.size.x(), a.size.y()}},
                          {"severity", a.severity}});
+    json& j = anomalies.back();
+    if (a.shape != Shape::unspecified) j["shape"] = std::string(to_string(a.shape));
+    if (a.angle != 0.0) j["angle"] = a.angle;
+    if (a.rise_c != 0.0) j["rise_c"] = a.rise_c;
+    json look = json::object();
+    if (a.look.colour) look["colour"] = {a.look.colour->x(), a.look.colour->y(), a.look.colour->z()};
+    if (a.look.opacity != 0.0) look["opacity"] = a.look.opacity;
+    if (a.look.line_width_m != 0.0) look["line_width_m"] = a.look.line_width_m;
+    if (!look.empty()) j["look"] = look;
   }
   return {{"field", truth.field}, {"anomalies", anomalies}};
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
@@ -26,17 +27,108 @@ struct Region {
   double elongation = 1.0;                            ///< major / minor axis
   double mean = 0.0;                                  ///< of the measured channel over the region
   double peak = 0.0;                                  ///< its maximum
+  double spread = 0.0;                                ///< its standard deviation
+  double solidity = 1.0;   ///< pixels / pixels the convex hull covers
 };
+
 
 /// Glass is at most this share of bright_rise brighter than the mean of the bluish pixels.
 constexpr double kDarkRise = 0.5;
 
+/// A quadrilateral completed from a hull may be at most this much larger than the hull: a corner
+/// hidden, not half the panel.
+constexpr double kMostCompleted = 1.3;
+
+/// The panel whose glass has hull `hull`: a panel is a quadrilateral in the image, so the hull's
+/// four longest sides, extended to meet, give it whole when something on a corner hides the
+/// glass there. The hull itself when it does not look like a cut quadrilateral.
+std::vector<cv::Point> completed(const std::vector<cv::Point>& hull) {
+  std::vector<cv::Point> approx;
+  cv::approxPolyDP(hull, approx, 1.5, true);
+  const std::size_t n = approx.size();
+  if (n <= 4) return hull;
+  std::vector<std::pair<double, std::size_t>> sides;
+  for (std::size_t i = 0; i < n; ++i) sides.emplace_back(cv::norm(approx[(i + 1) % n] - approx[i]), i);
+  std::partial_sort(sides.begin(), sides.begin() + 4, sides.end(), std::greater<>());
+  std::vector<std::size_t> longest;
+  for (int k = 0; k < 4; ++k) longest.push_back(sides[static_cast<std::size_t>(k)].second);
+  std::sort(longest.begin(), longest.end());
+  std::vector<cv::Point> quad;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::size_t i = longest[k], j = longest[(k + 1) % 4];
+    const cv::Point2d a0 = approx[i], a1 = approx[(i + 1) % n], b0 = approx[j], b1 = approx[(j + 1) % n];
+    const cv::Point2d da = a1 - a0, db = b1 - b0;
+    const double cross = da.x * db.y - da.y * db.x;
+    if (std::abs(cross) < 1e-6 * cv::norm(da) * cv::norm(db)) return hull;
+    const double t = ((b0 - a0).x * db.y - (b0 - a0).y * db.x) / cross;
+    const cv::Point2d p = a0 + t * da;
+    quad.emplace_back(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+  }
+  const double area = cv::contourArea(quad);
+  if (!cv::isContourConvex(quad) || area < cv::contourArea(hull) || area > kMostCompleted * cv::contourArea(hull)) return hull;
+  return quad;
+}
+
 double squash(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
-/// Confidence from how far a region clears the thresholds: `margin` in units of the threshold's
-/// own scale, and its size against the smallest reported.
-double confidence(double margin, double area, double min_area) {
-  return std::clamp(squash(3.0 * margin) * (1.0 - std::exp(-area / (2.0 * min_area))) * 1.1, 0.0, 1.0);
+/// A region's class within its colour group and how clearly: `margin` > 0 is clear, in units
+/// of the thresholds' own scales.
+struct Verdict {
+  bool primary = false;  ///< white: a crack rather than a dropping; warm: sand rather than a nest
+  double margin = 0.0;
+};
+
+/// A white region is a crack when it is lines: long and narrow, or a net, star or crazed patch
+/// whose pixels fill little of its hull and are dimmer on average than at their brightest (thin
+/// lines lose brightness to their neighbours). Otherwise a solid, evenly white splash: a dropping.
+Verdict white_verdict(const Region& r, const Background& bg, const DetectorConfig& c) {
+  const double elongated = std::log(r.elongation / c.crack_elongation) / std::log(1.5);
+  const double hollow = (c.crack_solidity - r.solidity) / 0.08;
+  const double peak = std::max(r.peak - bg.brightness, 1.0);
+  const double dim = (c.crack_fill - (r.mean - bg.brightness) / peak) / 0.08;
+  const double lines = std::max(elongated, 0.5 * (hollow + dim));
+  return {.primary = lines > 0.0, .margin = std::abs(lines)};
+}
+
+/// A warm region is sand when it is bright (sand lies on the glass as a light layer), a nest when
+/// darker than the glass around it.
+Verdict warm_verdict(const Region& r, const Background& bg, const DetectorConfig& c) {
+  const double mean = (r.mean - bg.brightness - c.sand_brightness) / 10.0;
+  const double peak = (r.peak - bg.brightness - c.sand_peak) / 15.0;
+  const double sand = 0.5 * (mean + peak);
+  return {.primary = sand > 0.0, .margin = std::abs(sand)};
+}
+
+/// The probability that a detection of class `c` with `margin` (see Verdict) and `area` px is
+/// right: a logistic in the margin, fitted per class on the development fields, times how sure
+/// a region of that size can be at all.
+double calibrated(AnomalyClass c, double margin, double area, double min_area) {
+  double slope = 2.0, offset = 1.0;
+  switch (c) {
+    case AnomalyClass::soiling: slope = 2.0; offset = 1.5; break;
+    case AnomalyClass::crack: slope = 2.0; offset = 1.0; break;
+    case AnomalyClass::bird: slope = 2.0; offset = 1.0; break;
+    case AnomalyClass::hot_spot: slope = 2.0; offset = 2.0; break;
+    case AnomalyClass::other: break;
+  }
+  return std::clamp(squash(slope * margin + offset) * (1.0 - std::exp(-area / min_area)), 0.0, 1.0);
+}
+
+/// The median grey level of `values` over `mask`; −1 when the mask is empty.
+int median_of(const cv::Mat& values, const cv::Mat& mask) {
+  const int channels[] = {0};
+  const int bins[] = {256};
+  const float range[] = {0.0F, 256.0F};
+  const float* ranges[] = {range};
+  cv::Mat hist;
+  cv::calcHist(&values, 1, channels, mask, hist, 1, bins, ranges);
+  const double half = 0.5 * cv::sum(hist)[0];
+  if (half <= 0.0) return -1;
+  double seen = 0.0;
+  int median = 0;
+  for (; median < 255 && (seen += hist.at<float>(median)) < half; ++median) {
+  }
+  return median;
 }
 
 /// Regions of `mask` (8-connected) of at least `min_area` px; `values` is the channel measured
@@ -54,7 +146,7 @@ std::vector<Region> regions(const cv::Mat& mask, const cv::Mat& values, double m
     cv::drawContours(inside, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255), cv::FILLED,
                      cv::LINE_8, cv::noArray(), 0, -r.box.tl());
     // Moments of the region's pixels, each a unit square (hence the 1/12 below).
-    double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0, sum = 0.0, peak = 0.0;
+    double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0, sum = 0.0, sum2 = 0.0, peak = 0.0;
     for (int y = 0; y < r.box.height; ++y) {
       const std::uint8_t* in = inside.ptr<std::uint8_t>(y);
       const std::uint8_t* m = mask.ptr<std::uint8_t>(r.box.y + y) + r.box.x;
@@ -69,6 +161,7 @@ std::vector<Region> regions(const cv::Mat& mask, const cv::Mat& values, double m
         syy += py * py;
         sxy += px * py;
         sum += v[x];
+        sum2 += static_cast<double>(v[x]) * v[x];
         peak = std::max(peak, static_cast<double>(v[x]));
       }
     }
@@ -81,6 +174,11 @@ std::vector<Region> regions(const cv::Mat& mask, const cv::Mat& values, double m
     r.elongation = std::sqrt((mid + spread) / std::max(mid - spread, 1e-9));
     r.mean = sum / n;
     r.peak = peak;
+    r.spread = std::sqrt(std::max(0.0, sum2 / n - r.mean * r.mean));
+    std::vector<cv::Point> hull;
+    cv::convexHull(contour, hull);
+    // Pixels a polygon through pixel centres covers: its area plus half its perimeter plus one.
+    r.solidity = std::min(1.0, n / (cv::contourArea(hull) + 0.5 * cv::arcLength(hull, true) + 1.0));
     out.push_back(r);
   }
   return out;
@@ -132,6 +230,11 @@ Detector::Detector(DetectorConfig config) : config_(config) {
   check(c.white_warmth > 0.0 && c.white_warmth < 510.0, "white_warmth must be in (0, 510)");
   check(std::isfinite(c.sand_brightness), "sand_brightness must be finite");
   check(c.crack_elongation > 1.0, "crack_elongation must be above 1");
+  check(c.crack_solidity > 0.0 && c.crack_solidity < 1.0, "crack_solidity must be in (0, 1)");
+  check(c.crack_fill > 0.0 && c.crack_fill < 1.0, "crack_fill must be in (0, 1)");
+  check(c.white_peak >= c.bright_rise, "white_peak must be at least bright_rise");
+  check(std::isfinite(c.sand_peak), "sand_peak must be finite");
+  check(c.min_hot_area_px >= 1.0, "min_hot_area_px must be at least 1");
   check(c.min_area_px >= 1.0, "min_area_px must be at least 1");
   check(c.hot_rise_c > 0.0 && std::isfinite(c.hot_rise_c), "hot_rise_c must be positive");
   check(c.merge_gap_px >= 0, "merge_gap_px must not be negative");
@@ -162,15 +265,19 @@ std::vector<Detection> Detector::detect(const Image& image) const {
   cv::compare(brightness, cv::mean(brightness, glass)[0] + kDarkRise * c.bright_rise, dark, cv::CMP_LT);
   cv::bitwise_and(glass, dark, glass);
 
-  // Each glass region's convex hull is a panel as it appears, with what lies on it.
+  // Each glass region is a panel as it appears, with what lies on it: its hull, or the rectangle
+  // around it when the hull nearly is one (a corner under sand shows no glass but is the panel's).
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(glass, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   cv::Mat panels(glass.size(), CV_8UC1, cv::Scalar(0));
+  std::vector<std::vector<cv::Point>> outlines;
   std::vector<cv::Point> hull;
   for (const auto& contour : contours) {
     if (cv::contourArea(contour) < c.min_panel_area_px) continue;
     cv::convexHull(contour, hull);
+    hull = completed(hull);
     cv::fillConvexPoly(panels, hull, cv::Scalar(255));
+    outlines.push_back(hull);
   }
   if (c.frame_margin_px > 0) {
     const int k = 2 * c.frame_margin_px + 1;
@@ -198,41 +305,49 @@ std::vector<Detection> Detector::detect(const Image& image) const {
 
   std::vector<Detection> out;
   for (const Region& region : regions(white, brightness, c.min_area_px)) {
-    const double contrast = (region.mean - bg.brightness - c.bright_rise) / c.bright_rise;
-    const double shape = std::log(region.elongation / c.crack_elongation) / std::log(c.crack_elongation);
-    const bool is_crack = region.elongation >= c.crack_elongation;
-    const double margin = std::min(contrast + 0.5, 2.0 * std::abs(shape));
-    out.push_back(detection(is_crack ? AnomalyClass::crack : AnomalyClass::bird, region,
-                            confidence(margin, region.area, c.min_area_px)));
+    // Panel frames and glints are light grey; cracks and droppings are white.
+    if (region.peak - bg.brightness < c.white_peak) continue;
+    const Verdict v = white_verdict(region, bg, c);
+    out.push_back(detection(v.primary ? AnomalyClass::crack : AnomalyClass::bird, region,
+                            calibrated(v.primary ? AnomalyClass::crack : AnomalyClass::bird, v.margin, region.area, c.min_area_px)));
   }
   for (const Region& region : regions(warm, brightness, c.min_area_px)) {
-    // The peak, not the mean: sand's soft edges are as dark as a nest.
-    const double lift = (region.peak - bg.brightness - c.sand_brightness) / c.bright_rise;
-    out.push_back(detection(lift > 0.0 ? AnomalyClass::soiling : AnomalyClass::bird, region,
-                            confidence(0.5 + std::abs(lift), region.area, c.min_area_px)));
+    const Verdict v = warm_verdict(region, bg, c);
+    out.push_back(detection(v.primary ? AnomalyClass::soiling : AnomalyClass::bird, region,
+                            calibrated(v.primary ? AnomalyClass::soiling : AnomalyClass::bird, v.margin, region.area, c.min_area_px)));
   }
 
   if (thermal) {
     const double per_c = 255.0 / (image.thermal_max_c - image.thermal_min_c);
-    // The panels' temperature: the median over their glass, which hot spots hardly move.
-    const int channels[] = {0};
-    const int bins[] = {256};
-    const float range[] = {0.0F, 256.0F};
-    const float* ranges[] = {range};
-    cv::Mat hist;
-    cv::calcHist(&image.thermal, 1, channels, on_glass, hist, 1, bins, ranges);
-    const double half = 0.5 * cv::sum(hist)[0];
-    double seen = 0.0;
-    int median = 0;
-    for (; median < 255 && (seen += hist.at<float>(median)) < half; ++median) {
+    cv::Mat hot(image.thermal.size(), CV_8UC1, cv::Scalar(0));
+    cv::Mat rise_levels(image.thermal.size(), CV_8UC1, cv::Scalar(0));
+    const cv::Rect whole(0, 0, image.thermal.cols, image.thermal.rows);
+    for (const auto& outline : outlines) {
+      // Each panel against its own temperature: the median over its glass, which a hot spot
+      // (even a whole substring, a third of it) hardly moves.
+      const cv::Rect roi = cv::boundingRect(outline) & whole;
+      if (roi.empty()) continue;
+      cv::Mat mine(roi.size(), CV_8UC1, cv::Scalar(0));
+      std::vector<cv::Point> local;
+      for (const auto& p : outline) local.push_back(p - roi.tl());
+      cv::fillConvexPoly(mine, local, cv::Scalar(255));
+      cv::bitwise_and(mine, panels(roi), mine);
+      cv::Mat its_glass;
+      cv::bitwise_and(mine, on_glass(roi), its_glass);
+      const int median = median_of(image.thermal(roi), its_glass);
+      if (median < 0) continue;
+      cv::Mat above;
+      cv::subtract(image.thermal(roi), cv::Scalar(median), above);  // saturates at 0
+      cv::Mat hot_here;
+      cv::threshold(above, hot_here, c.hot_rise_c * per_c, 255, cv::THRESH_BINARY);
+      cv::bitwise_and(hot_here, mine, hot_here);
+      hot_here.copyTo(hot(roi), hot_here);
+      above.copyTo(rise_levels(roi), mine);
     }
-    cv::Mat hot;
-    cv::threshold(image.thermal, hot, median + c.hot_rise_c * per_c, 255, cv::THRESH_BINARY);
-    cv::bitwise_and(hot, panels, hot);
-    for (const Region& region : regions(hot, image.thermal, c.min_area_px)) {
-      const double rise_c = (region.peak - median) / per_c;
+    for (const Region& region : regions(hot, rise_levels, c.min_hot_area_px)) {
+      const double rise_c = region.peak / per_c;
       out.push_back(detection(AnomalyClass::hot_spot, region,
-                              confidence((rise_c - c.hot_rise_c) / c.hot_rise_c + 0.5, region.area, c.min_area_px)));
+                              calibrated(AnomalyClass::hot_spot, (rise_c - c.hot_rise_c) / c.hot_rise_c, region.area, c.min_hot_area_px)));
     }
   }
 

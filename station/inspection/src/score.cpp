@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 
@@ -94,27 +95,39 @@ double Score::p95_error_m() const { return percentile(errors_m, 0.95); }
 Score score(const field::Field& field, const field::Truth& truth, std::span<const report_store::Report> reports,
             const ScoreConfig& config) {
   if (!(config.tolerance_m >= 0.0)) throw std::invalid_argument("score: tolerance must not be negative");
-  // Every admissible (distance, anomaly, report) pair.
+  // Every admissible (distance, anomaly, report) pair, on any panel the anomaly touches.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
   for (std::size_t a = 0; a < truth.anomalies.size(); ++a) {
     const field::Anomaly& anomaly = truth.anomalies[a];
-    const field::Panel panel = field::panel(field, anomaly.panel);
-    const Eigen::Vector3d centre = panel.point(anomaly.position);
     const Eigen::Vector2d reach = 0.5 * anomaly.size + Eigen::Vector2d::Constant(config.tolerance_m);
-    for (std::size_t r = 0; r < reports.size(); ++r) {
-      const report_store::Report& report = reports[r];
-      if (report.panel != anomaly.panel || report.anomaly_class != anomaly.anomaly_class) continue;
-      const Eigen::Vector2d off = (report.panel_uv - anomaly.position).cwiseAbs();
-      if (off.x() > reach.x() || off.y() > reach.y()) continue;
-      pairs.emplace_back((report.position - centre).norm(), a, r);
+    for (const field::AnomalyOnPanel& part : field::panels_touched(field, anomaly)) {
+      const field::Panel panel = field::panel(field, part.panel);
+      // The middle of the piece on this panel: where a report of that piece belongs.
+      const Eigen::AlignedBox2d piece =
+          Eigen::AlignedBox2d(part.position - 0.5 * anomaly.size, part.position + 0.5 * anomaly.size)
+              .intersection(Eigen::AlignedBox2d(Eigen::Vector2d::Zero(), Eigen::Vector2d(panel.width, panel.length)));
+      const Eigen::Vector3d centre = panel.point(piece.center());
+      for (std::size_t r = 0; r < reports.size(); ++r) {
+        const report_store::Report& report = reports[r];
+        if (report.panel != part.panel || report.anomaly_class != anomaly.anomaly_class) continue;
+        const Eigen::Vector2d off = (report.panel_uv - part.position).cwiseAbs();
+        if (off.x() > reach.x() || off.y() > reach.y()) continue;
+        pairs.emplace_back((report.position - centre).norm(), a, r);
+      }
     }
   }
   std::sort(pairs.begin(), pairs.end());
   std::vector<bool> anomaly_matched(truth.anomalies.size()), report_matched(reports.size());
+  // An anomaly over several panels may have one report on each: the first finds it, the others
+  // are the same finding on their panels, neither found twice nor false.
+  std::vector<std::set<field::PanelId>> panels_reported(truth.anomalies.size());
   Score s;
   for (const auto& [distance, a, r] : pairs) {
-    if (anomaly_matched[a] || report_matched[r]) continue;
-    anomaly_matched[a] = report_matched[r] = true;
+    if (report_matched[r] || panels_reported[a].count(reports[r].panel) != 0) continue;
+    report_matched[r] = true;
+    panels_reported[a].insert(reports[r].panel);
+    if (anomaly_matched[a]) continue;
+    anomaly_matched[a] = true;
     ++s.by_class[truth.anomalies[a].anomaly_class].true_positives;
     s.errors_m.push_back(distance);
   }

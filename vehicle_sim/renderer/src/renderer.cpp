@@ -151,7 +151,21 @@ Renderer::Renderer(field::Field field, field::Truth truth, Settings settings)
     for (const auto& p : problems) all += "\n  " + p;
     throw std::invalid_argument(all);
   }
-  for (std::size_t i = 0; i < truth_.anomalies.size(); ++i) anomalies_on_[truth_.anomalies[i].panel].push_back(i);
+  for (const field::Anomaly& a : truth_.anomalies) {
+    // An anomaly crossing panels is drawn on each, from the same seed, in that panel's terms.
+    for (const field::AnomalyOnPanel& part : field::panels_touched(field_, a)) {
+      field::Anomaly here = a;
+      here.position = part.position;
+      anomalies_on_[part.panel].push_back(std::move(here));
+    }
+  }
+  // What lies on the glass first, what lies on it after: a dropping on sand shows.
+  const auto layer = [](field::AnomalyClass c) { return c == field::AnomalyClass::soiling ? 0 : 1; };
+  for (auto& [id, list] : anomalies_on_) {
+    std::stable_sort(list.begin(), list.end(), [&](const field::Anomaly& x, const field::Anomaly& y) {
+      return layer(x.anomaly_class) < layer(y.anomaly_class);
+    });
+  }
   const cv::Size pattern_size(settings_.intrinsics.width + kNoiseMargin, settings_.intrinsics.height + kNoiseMargin);
   noise_visible_ = detail::noise_pattern(pattern_size, 3, settings_.noise_sigma, detail::mix(settings_.seed, 1));
   if (settings_.thermal) {
@@ -218,9 +232,8 @@ Frame Renderer::render(const camera::Pose& pose, const Motion& motion, std::uint
     draw_panel(view, panel, settings_, temperatures_, frame.visible, frame.thermal);
     const auto on = anomalies_on_.find(panel.id);
     if (on == anomalies_on_.end()) continue;
-    for (const std::size_t i : on->second) {
-      detail::draw_anomaly(view, panel, truth_.anomalies[i], settings_.seed, settings_, temperatures_,
-                           frame.visible, frame.thermal);
+    for (const field::Anomaly& a : on->second) {
+      detail::draw_anomaly(view, panel, a, settings_.seed, settings_, temperatures_, frame.visible, frame.thermal);
     }
   }
 

@@ -4,15 +4,24 @@
 // hot spots in the co-registered thermal channel. Pure: images in, detections out; no DDS, no
 // files, no state between frames.
 //
-// How: the panels' glass is the bluish, dark part of the image; the convex hull of each glass
-// region is a panel (or a row of them) as it appears, including whatever lies on it. Inside the
-// hulls, pixels that differ from the glass around them are candidates: much brighter and not
-// warm in hue (white: cracks, droppings) or much warmer in hue (sand, nests). Connected regions
-// are classified by shape (a crack is long and thin, droppings compact) and brightness (sand is
-// bright, a nest dark). Hue is the weak cue at small sizes (JPEG keeps it at half resolution), so
-// white regions are found by brightness first and what is warm but not white is sand or nest. In the thermal channel a hot spot is a region warmer than the panels'
-// median temperature by a margin in °C. Thresholds are relative to the frame's own glass, so
-// exposure changes do not move them.
+// How: the panels' glass is the bluish, dark part of the image. Each glass region is a panel (or a
+// row of them) as it appears: its convex hull, or the rectangle around it when the hull is nearly
+// one, so that a corner the glass does not show (sand in it) still belongs to the panel. Inside,
+// pixels that differ from the glass are candidates: much brighter and not warm in hue (white:
+// cracks, droppings) or much warmer in hue (sand, nests). Hue is the weak cue at small sizes
+// (JPEG keeps it at half resolution), so white regions are found by brightness first and what
+// is warm but not white is sand or nest.
+//
+// A region is classified by what it is, from its shape, texture and colour together, not by one
+// threshold: a crack is thin lines (long and narrow, or a net or star whose pixels fill little of
+// its hull, or a lighter crazed area around white lines); a dropping is a solid, compact white
+// splash; sand is bright and smooth, a nest dark and twiggy. In the thermal channel a hot spot is
+// a region warmer than its own panel's median temperature by a margin in °C, so a whole warm
+// substring and a small hot cell are both found and a warmer neighbour panel is not one.
+// Thresholds are relative to the frame's own glass, so exposure changes do not move them.
+//
+// Confidence is the probability that the detection is right, from how clearly the region clears
+// the thresholds of its class, calibrated on the development fields (see tests/bench).
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -49,10 +58,15 @@ struct DetectorConfig {
   double bright_rise = 55.0;      ///< brightness above the glass's of white regions, grey levels
   double warm_rise = 45.0;        ///< (red − blue) above the glass's of sand and nests, grey levels
   double white_warmth = 110.0;    ///< (red − blue) above the glass's up to which a bright region is white
-  double sand_brightness = 40.0;  ///< peak brightness above the glass's that tells sand from a nest
+  double white_peak = 105.0;      ///< peak brightness above the glass's of a white region, grey levels
+  double sand_brightness = -2.0;  ///< mean brightness above the glass's that tells sand from a nest
+  double sand_peak = 35.0;        ///< peak brightness above the glass's that tells sand from a nest
   double crack_elongation = 2.5;  ///< major / minor axis ratio from which a white region is a crack
+  double crack_solidity = 0.88;   ///< region / hull pixels below which a white region is a crack net
+  double crack_fill = 0.8;        ///< mean / peak brightness rise below which a white region is lines
   double min_area_px = 3.0;       ///< smallest region reported, px
-  double hot_rise_c = 5.0;        ///< °C above the panels' median of a hot spot
+  double hot_rise_c = 2.0;        ///< °C above its panel's median of a hot spot
+  double min_hot_area_px = 5.0;   ///< smallest hot region reported, px
   int merge_gap_px = 2;           ///< regions of one class closer than this are one anomaly, px
 };
 

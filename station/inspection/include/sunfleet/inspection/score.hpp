@@ -5,7 +5,10 @@
 // A report matches a truth anomaly of its class on its panel when its position on the panel lies
 // within the anomaly's rectangle grown by tolerance_m on every side. Matching is one to one,
 // closest pairs first (distance from the report to the anomaly's centre): a second report of one
-// anomaly is a false positive, as an operator sent to it twice would count it.
+// anomaly is a false positive, as an operator sent to it twice would count it. An anomaly that
+// crosses panels (field::panels_touched) is matched by a report on any of them, within its piece
+// there; one report on each of its panels is the same finding on each, not a false positive,
+// and the error is measured to the middle of the piece the report is on.
 
 #include <map>
 #include <span>

@@ -90,7 +90,8 @@ class Renderer {
   field::Truth truth_;
   Settings settings_;
   Temperatures temperatures_;
-  std::map<field::PanelId, std::vector<std::size_t>> anomalies_on_;  ///< indices into truth_
+  /// The anomalies on each panel, positioned in its coordinates (crossing ones on every panel).
+  std::map<field::PanelId, std::vector<field::Anomaly>> anomalies_on_;
   /// Zero-mean noise patterns (biased by 128) somewhat larger than the image; each frame takes a
   /// window at a seeded offset, which costs one addition instead of drawing every pixel's noise.
   cv::Mat noise_visible_, noise_thermal_;
