@@ -1,6 +1,7 @@
 add_subdirectory(log)
 add_subdirectory(sqlite)
 add_subdirectory(recording)
+add_subdirectory(mcap)
 add_subdirectory(flight)
 add_subdirectory(tune)
 add_subdirectory(plot)

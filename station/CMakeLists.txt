@@ -16,6 +16,7 @@ sunfleet_library(station
 add_subdirectory(inspection)
 add_subdirectory(mission)
 add_subdirectory(replay)
+add_subdirectory(reprocess)
 
 # sunfleet-station, the headless command line: status, fly, command, field, inspect, score, spawn,
 # mission.

@@ -42,3 +42,12 @@ target_link_libraries(bench_vision PRIVATE sunfleet_warnings sunfleet::renderer 
 add_executable(bench_inspection bench_inspection.cpp)
 target_link_libraries(bench_inspection PRIVATE sunfleet_warnings sunfleet::inspection sunfleet::renderer
   sunfleet::detector sunfleet::field benchmark::benchmark)
+
+# Recording and replay: the recording Writer against a plain SQLite insert loop, a live 100-drone
+# fleet into a sunfleet-replay record process, play --speed max against reading the file, seeks
+# in a one-hour recording.
+add_executable(bench_replay bench_replay.cpp)
+target_include_directories(bench_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
+target_link_libraries(bench_replay PRIVATE sunfleet_warnings sunfleet::replay sunfleet::recording sunfleet::dds
+  sunfleet::process SQLite::SQLite3 nlohmann_json::nlohmann_json benchmark::benchmark)
+add_dependencies(bench_replay sunfleet-replay)

@@ -12,3 +12,6 @@ target_compile_definitions(test_lan PRIVATE
   SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>"
   SUNFLEET_LAN_PROBE_BIN="$<TARGET_FILE:dds_lan_probe>")
 add_dependencies(test_lan sunfleet-vehicle dds_lan_probe)
+
+# Raw-CDR endpoints (recording and replay) against the typed ones.
+sunfleet_test(test_dds_raw SOURCES test_raw.cpp DEPS sunfleet::dds TIMEOUT 60 LABELS dds)

@@ -27,3 +27,30 @@ sunfleet_test(test_mission_e2e SOURCES fleet_fixture.cpp test_mission.cpp
     nlohmann_json::nlohmann_json
   TIMEOUT 300 LABELS harness SERIAL)
 add_dependencies(test_mission_e2e sunfleet-station sunfleet-vehicle)
+
+# sunfleet-replay: a live mission recorded, replayed, reprocessed; timing, a killed recorder, damaged files,
+# the MCAP export read back.
+# @mcap/core reads the MCAP exports back: installed into build/npm once, when node and npm exist.
+# A failed install leaves build/npm/npm.log and the MCAP test says so.
+set(SUNFLEET_NPM_DIR ${CMAKE_BINARY_DIR}/npm)
+find_program(SUNFLEET_NPM npm)
+if(SUNFLEET_NPM)
+  add_custom_command(OUTPUT ${SUNFLEET_NPM_DIR}/npm.stamp
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${SUNFLEET_NPM_DIR}
+    COMMAND sh -c "'${SUNFLEET_NPM}' install --no-audit --no-fund --prefix '${SUNFLEET_NPM_DIR}' @mcap/core@2 > '${SUNFLEET_NPM_DIR}/npm.log' 2>&1 || echo 'npm install @mcap/core failed: see ${SUNFLEET_NPM_DIR}/npm.log'"
+    COMMAND ${CMAKE_COMMAND} -E touch ${SUNFLEET_NPM_DIR}/npm.stamp
+    COMMENT "npm install @mcap/core into build/npm"
+    VERBATIM)
+  add_custom_target(mcap_core_npm DEPENDS ${SUNFLEET_NPM_DIR}/npm.stamp)
+endif()
+
+sunfleet_test(test_replay_e2e SOURCES fleet_fixture.cpp test_replay_e2e.cpp
+  DEPS sunfleet::replay sunfleet::recording sunfleet::dds sunfleet::station sunfleet::process
+    nlohmann_json::nlohmann_json
+  TIMEOUT 400 LABELS harness SERIAL)
+target_compile_definitions(test_replay_e2e PRIVATE SUNFLEET_NPM_DIR="${SUNFLEET_NPM_DIR}"
+  SUNFLEET_MCAP_SCRIPT="${CMAKE_SOURCE_DIR}/tests/replay/mcap_read.mjs")
+add_dependencies(test_replay_e2e sunfleet-replay sunfleet-station sunfleet-vehicle)
+if(SUNFLEET_NPM)
+  add_dependencies(test_replay_e2e mcap_core_npm)
+endif()

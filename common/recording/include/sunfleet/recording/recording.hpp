@@ -45,7 +45,7 @@ struct Topic {
   int id = 0;            ///< as in the topics table, from 1
   std::string name{};      ///< "sunfleet/telemetry"
   std::string type{};      ///< DDS type name, "sunfleet::msg::Telemetry"
-  std::string encoding;  ///< payload encoding: "cdr" (with its 4-byte encapsulation header)
+  std::string encoding{};  ///< payload encoding: "cdr" (with its 4-byte encapsulation header)
   std::string key_name{};  ///< the key field: "vehicle_id", "report_id"
 };
 
@@ -70,11 +70,11 @@ struct Sample {
 /// What a recording says about itself (the metadata table, one key a row).
 struct Metadata {
   std::string mission_id{};
-  std::string field_name;           ///< the field file's name (path as given at recording)
+  std::string field_name{};           ///< the field file's name (path as given at recording)
   std::string field_json{};           ///< the field file's text, embedded
   std::vector<std::string> fleet{};   ///< vehicle ids known when recording started
   std::string software_version{};     ///< sunfleet version that recorded it
-  std::string idl;                  ///< the IDL text of every topic type (idl/sunfleet.idl)
+  std::string idl{};                  ///< the IDL text of every topic type (idl/sunfleet.idl)
   int domain = -1;                  ///< DDS domain recorded
   Nanoseconds start_ns = 0;         ///< recording started
   std::optional<Nanoseconds> end_ns{};  ///< recording ended cleanly; absent after a crash

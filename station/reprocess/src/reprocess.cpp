@@ -1,0 +1,103 @@
+#include <sunfleet/reprocess/reprocess.hpp>
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <sunfleet/field/io.hpp>
+#include <sunfleet/field/truth.hpp>
+#include <sunfleet/inspection/inspection_node.hpp>
+#include <sunfleet/log/log.hpp>
+#include <sunfleet/msg/sunfleet.h>
+#include <sunfleet/replay/decode.hpp>
+
+namespace sunfleet::reprocess {
+
+namespace {
+
+std::string class_name(msg::AnomalyClass c) {
+  switch (c) {
+    case msg::ANOMALY_CLASS_SOILING: return std::string(field::to_string(field::AnomalyClass::soiling));
+    case msg::ANOMALY_CLASS_CRACK: return std::string(field::to_string(field::AnomalyClass::crack));
+    case msg::ANOMALY_CLASS_BIRD: return std::string(field::to_string(field::AnomalyClass::bird));
+    case msg::ANOMALY_CLASS_HOT_SPOT: return std::string(field::to_string(field::AnomalyClass::hot_spot));
+    case msg::ANOMALY_CLASS_OTHER: break;
+  }
+  return std::string(field::to_string(field::AnomalyClass::other));
+}
+
+constexpr std::string_view kCamera = "sunfleet/camera";
+constexpr std::string_view kAnomaly = "sunfleet/anomaly";
+
+}  // namespace
+
+Finding finding(const report_store::Report& r) {
+  return {r.id, std::string(field::to_string(r.anomaly_class)), field::to_string(r.panel), r.position};
+}
+
+field::Field recorded_field(const recording::Reader& recording) {
+  const std::string& text = recording.metadata().field_json;
+  const std::string source = recording.path().string() + " (embedded field " + recording.metadata().field_name + ")";
+  if (text.empty()) {
+    throw std::invalid_argument(recording.path().string() + ": no field is embedded; give --field");
+  }
+  const auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw std::invalid_argument(source + ": not JSON");
+  return field::field_from_json(j, source);
+}
+
+ReprocessResult reprocess(const recording::Reader& recording, const field::Field& field,
+                          const ReprocessConfig& config) {
+  if (std::error_code ec; std::filesystem::exists(config.store, ec)) {
+    throw std::invalid_argument(config.store.string() + ": already exists; reprocess writes a fresh database");
+  }
+  ReprocessResult result;
+  result.mission_id = !config.mission_id.empty()               ? config.mission_id
+                      : !recording.metadata().mission_id.empty() ? recording.metadata().mission_id
+                                                                 : "replay";
+  report_store::ReportStore store(config.store);
+  inspection::Inspector inspector(field, result.mission_id, store, config.inspector);
+  recording::Cursor frames = recording.cursor({.topics = {std::string(kCamera)}});
+  std::size_t since_flush = 0;
+  while (auto s = frames.next()) {
+    if (s->kind != recording::SampleKind::data) continue;
+    ++result.frames;
+    const auto frame = replay::decode<msg::CameraFrame>(recording, *s);
+    if (!frame) {
+      ++result.skipped;
+      result.problems.push_back(
+          fmt::format("{}: camera sample {} does not deserialize; skipped", recording.path().string(), s->id));
+      continue;
+    }
+    const inspection::FrameOutcome outcome = inspector.ingest(inspection::from_msg(*frame));
+    if (outcome.used) {
+      ++result.used;
+    } else {
+      ++result.skipped;
+      result.problems.push_back(fmt::format("{}: frame {} of {} (sample {}): {}", recording.path().string(),
+                                            frame->frame_seq(), frame->vehicle_id(), s->id, outcome.problem));
+    }
+    if (++since_flush >= config.flush_every) {
+      inspector.flush();
+      since_flush = 0;
+    }
+  }
+  inspector.flush();
+  result.reports = inspector.reports();
+  for (const recording::Sample& s : recording.latest(kAnomaly, recording.last_ns())) {
+    if (s.kind != recording::SampleKind::data) continue;
+    if (const auto r = replay::decode<msg::AnomalyReport>(recording, s)) {
+      const auto& p = r->position_m();
+      result.live.push_back({r->report_id(), class_name(r->anomaly_class()), r->panel_id(), {p[0], p[1], p[2]}});
+    } else {
+      result.problems.push_back(
+          fmt::format("{}: report sample {} does not deserialize; left out of the comparison",
+                      recording.path().string(), s.id));
+    }
+  }
+  for (std::string& p : recording.problems()) result.problems.push_back(std::move(p));
+  return result;
+}
+
+}  // namespace sunfleet::reprocess
