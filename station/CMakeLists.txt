@@ -18,6 +18,7 @@ add_subdirectory(inspection)
 add_subdirectory(mission)
 add_subdirectory(replay)
 add_subdirectory(session)
+add_subdirectory(reprocess)
 
 # sunfleet-station, the headless command line: status, fly, command, field, inspect, score, spawn,
 # mission.
