@@ -19,6 +19,10 @@ void add_field_commands(CLI::App& cli, FieldCommands& f) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   f.generate->add_option("--seed", f.seed, "seed of the anomalies")->capture_default_str();
+  f.generate->add_option("--family", f.family,
+                         "anomalies of every shape, at edges, across panels and on top of each other, from the "
+                         "development family (dev, for tuning) or the held-out one (eval); default: the classic set")
+      ->check(CLI::IsMember({"dev", "eval"}));
   f.generate->add_option("--out", f.out_dir, "folder to write into")->required();
   f.validate = f.group->add_subcommand("validate", "check a field file (and its ground truth) and name every problem");
   f.validate->add_option("file", f.file, "field JSON")->required();
@@ -27,7 +31,10 @@ void add_field_commands(CLI::App& cli, FieldCommands& f) {
 
 int FieldCommands::run() const {
   if (generate->parsed()) {
-    field::write_generated(out_dir, field::generate(rows, panels, anomalies, seed));
+    field::write_generated(out_dir, family.empty() ? field::generate(rows, panels, anomalies, seed)
+                                                   : field::generate_varied(rows, panels, anomalies, seed,
+                                                                            family == "dev" ? field::development_variety()
+                                                                                            : field::evaluation_variety()));
     std::cout << "wrote " << out_dir << "/field.json and " << out_dir << "/truth.json (" << rows << " rows x "
               << panels << " panels, " << anomalies << " anomalies, seed " << seed << ")\n";
     return 0;

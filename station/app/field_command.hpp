@@ -18,6 +18,7 @@ struct FieldCommands {
   CLI::App* validate = nullptr;
   int rows = 4, panels = 12, anomalies = 10;
   std::uint64_t seed = 1;
+  std::string family;  ///< "dev", "eval" or empty: field::generate_varied's family, or field::generate
   std::string out_dir, file, truth;
 };
 /// Adds the group to `cli`, its options bound to `f`.

@@ -169,10 +169,20 @@ std::string class_line(std::string_view name, const inspection::ClassScore& s) {
 
 int score(const InspectCommands& c) {
   const fs::path truth_file = c.truth_file;
-  const fs::path field_file =
-      c.score_field_file.empty() ? truth_file.parent_path() / "field.json" : fs::path(c.score_field_file);
-  if (!fs::exists(field_file)) {
-    throw std::invalid_argument("no --field given and no " + field_file.string() + " beside the truth file");
+  // Without --field: field.json beside the truth (a generated field's folder), or the field named
+  // as the truth is with "truth" for "field" (the shipped default_truth.json and default_field.json).
+  fs::path field_file = c.score_field_file;
+  if (field_file.empty()) {
+    std::string sibling = truth_file.filename().string();
+    if (const auto at = sibling.rfind("truth"); at != std::string::npos) sibling.replace(at, 5, "field");
+    const fs::path candidates[] = {truth_file.parent_path() / "field.json", truth_file.parent_path() / sibling};
+    for (const fs::path& candidate : candidates) {
+      if (fs::exists(candidate) && field_file.empty()) field_file = candidate;
+    }
+    if (field_file.empty()) {
+      throw std::invalid_argument("no --field given and neither " + candidates[0].string() + " nor " +
+                                  candidates[1].string() + " beside the truth file");
+    }
   }
   const field::Field field = field::load_field(field_file);
   const field::Truth truth = field::load_truth(truth_file, field);

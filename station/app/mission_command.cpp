@@ -1,4 +1,5 @@
 #include "mission_command.hpp"
+#include "spawn_command.hpp"
 
 #include <unistd.h>
 
@@ -291,10 +292,8 @@ int MissionCommand::run() const {
     spec.field_file = setup.field;
     spec.speed = speed;
     spec.log_dir = dir / "vehicles";
-    if (!truth_file.empty()) spec.extra_args = {"--truth", truth_file.string()};
-    if (!camera.empty()) spec.extra_args.insert(spec.extra_args.end(), {"--camera", setup.camera.string()});
-    spec.extra_args.insert(spec.extra_args.end(), {"--battery-capacity", fmt::format("{}", setup.battery_capacity_wh),
-                                                   "--battery-swap", fmt::format("{}", setup.turnaround_s)});
+    spec.extra_args = vehicle_arguments(truth_file, camera.empty() ? fs::path() : setup.camera,
+                                        setup.battery_capacity_wh, setup.turnaround_s);
     fleet.emplace(spec, f);
     ids.clear();
     for (const launcher::Vehicle& v : fleet->vehicles()) {
@@ -465,6 +464,15 @@ int MissionCommand::run() const {
                              outcome, mission_id, coverage.seen.size(), coverage.panels, summary.reports.size(), sim_s,
                              wall_s, latencies.empty() ? "" : "; re-plans dispatched in " + latencies, dir.string())
               << std::endl;
+  }
+  if (const inspection::InspectionStats stats = inspection.stats(); stats.used > 0 && summary.reports.empty()) {
+    // Said plainly: a mission that saw its panels and found nothing is either a clean field or
+    // cameras that render none (drones started without --truth).
+    std::cout << fmt::format("note: {} frames were inspected and nothing was found ({} detections); if anomalies "
+                             "were expected, check that the drones render them (sunfleet-vehicle --truth)",
+                             stats.used, stats.detections)
+              << std::endl;
+    log->warn("{} frames inspected, no report", stats.used);
   }
   if (fleet) fleet->stop();
   return code;

@@ -8,17 +8,14 @@
 
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/field/io.hpp>
+#include <sunfleet/field/truth.hpp>
+#include <fmt/format.h>
 #include <sunfleet/launcher/launcher.hpp>
 #include <sunfleet/log/log.hpp>
 #include <sunfleet/log/share.hpp>
 #include <sunfleet/process/stop_signal.hpp>
 
 namespace sunfleet::station_app {
-
-namespace {
-
-
-}  // namespace
 
 void add_spawn_command(CLI::App& cli, SpawnCommand& s) {
   s.domain = dds_io::domain_from_env_or(0);
@@ -31,6 +28,26 @@ void add_spawn_command(CLI::App& cli, SpawnCommand& s) {
       ->check(CLI::ExistingFile);
   s.command->add_option("--speed", s.speed, "sim time per wall time")->check(CLI::PositiveNumber);
   s.command->add_option("--log-dir", s.log_dir, "write each vehicle's output to DIR/<id>.log");
+  s.command->add_option("--truth", s.truth,
+                        "ground truth the drones' cameras render (default: the shipped one with the default field, "
+                        "else none)")
+      ->check(CLI::ExistingFile);
+  s.command->add_option("--camera", s.camera, "the drones' camera file (default: the shipped default_camera.json)")
+      ->check(CLI::ExistingFile);
+  s.command->add_option("--battery-capacity", s.battery_capacity_wh, "usable energy of the drones' full pack, Wh")
+      ->check(CLI::PositiveNumber);
+  s.command->add_option("--battery-swap", s.battery_swap_s, "sim seconds a drone stays on its home pad for a fresh pack")
+      ->check(CLI::NonNegativeNumber);
+}
+
+std::vector<std::string> vehicle_arguments(const std::filesystem::path& truth, const std::filesystem::path& camera,
+                                           double battery_capacity_wh, double battery_swap_s) {
+  std::vector<std::string> args;
+  if (!truth.empty()) args.insert(args.end(), {"--truth", truth.string()});
+  if (!camera.empty()) args.insert(args.end(), {"--camera", camera.string()});
+  args.insert(args.end(), {"--battery-capacity", fmt::format("{}", battery_capacity_wh), "--battery-swap",
+                           fmt::format("{}", battery_swap_s)});
+  return args;
 }
 
 int SpawnCommand::run() const {
@@ -45,6 +62,15 @@ int SpawnCommand::run() const {
   spec.field_file = field_file;
   spec.speed = speed;
   spec.log_dir = log_dir;
+  const std::filesystem::path truth_file =
+      !truth.empty() ? std::filesystem::path(truth)
+                     : field.empty() ? sunfleet::log::share_file("default_truth.json") : std::filesystem::path();
+  if (truth_file.empty()) {
+    log->warn("no --truth: the drones' cameras render a field without anomalies");
+  } else {
+    field::load_truth(truth_file, f);  // a bad truth is named here, not in every vehicle's log
+  }
+  spec.extra_args = vehicle_arguments(truth_file, camera, battery_capacity_wh, battery_swap_s);
   launcher::Fleet fleet(spec, f);
   for (const launcher::Vehicle& v : fleet.vehicles()) {
     std::cout << v.id << " home " << v.home.x() << "," << v.home.y() << " domain " << domain << std::endl;

@@ -36,6 +36,10 @@ endif()
 add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE sunfleet_warnings sunfleet::renderer sunfleet::detector sunfleet::field
   sunfleet::camera benchmark::benchmark)
+# Before the timings: the detector's per class table on the development and held-out families and
+# its reliability curve, from the test's evaluation (tests/detector/evaluation.hpp).
+target_include_directories(bench_vision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../detector ${CMAKE_CURRENT_SOURCE_DIR}/../renderer)
+target_compile_definitions(bench_vision PRIVATE SUNFLEET_ARTIFACT_DIR="${SUNFLEET_ARTIFACT_DIR}")
 
 # The station's ingest of camera frames (decode, detect, geolocate, merge, store) against
 # decoding alone (the baseline), frames per second on one core.

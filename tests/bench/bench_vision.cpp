@@ -2,6 +2,9 @@
 // in the same run: for rendering, a naive renderer that casts one ray per pixel onto the field
 // (field::FieldIndex::cast) and shades the hit; for detection, decoding the frame's JPEG, which
 // the station pays for every frame anyway. The ratios are in the counters (frames per second).
+// Detection is timed on a frame of the classic default field and on one of the held-out family
+// with every hard case. Before the timings the program prints the detector's accuracy per class
+// on the development and held-out families and the reliability curve of its confidence.
 
 #include <benchmark/benchmark.h>
 
@@ -9,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
+#include "evaluation.hpp"
 #include "sunfleet/camera/camera.hpp"
 #include "sunfleet/detector/detector.hpp"
 #include "sunfleet/field/generate.hpp"
@@ -107,6 +111,63 @@ void BM_DecodeFrameJpeg(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeFrameJpeg)->Unit(benchmark::kMillisecond);
 
+/// A frame of the held-out family, over a panel with an anomaly, many around it.
+const detector::Image& held_out() {
+  static const detector::Image image = [] {
+    const field::GeneratedField g = field::generate_varied(3, 8, 40, 9001, field::evaluation_variety());
+    renderer::Settings settings;
+    settings.seed = 9001;
+    const renderer::Renderer r(g.field, g.truth, settings);
+    const test::Shot shot = test::shot_of(g.field, g.truth.anomalies.front(), settings.intrinsics, 0.025, 1);
+    return test::as_received(r.render(shot.pose, shot.motion, 1));
+  }();
+  return image;
+}
+
+void BM_DetectHeldOutFrame(benchmark::State& state) {
+  single_core();
+  const detector::Detector detector;
+  std::size_t found = 0;
+  for (auto _ : state) {
+    const auto d = detector.detect(held_out());
+    found = d.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["detections"] = static_cast<double>(found);
+}
+BENCHMARK(BM_DetectHeldOutFrame)->Unit(benchmark::kMillisecond);
+
+void print_family(const char* name, const test::Evaluation& e) {
+  std::printf("%s: %d frames at 2 and 3 cm/px\n", name, e.frames);
+  std::printf("| class | precision | recall | median localisation | detections | truths |\n|---|---|---|---|---|---|\n");
+  for (const auto c : test::kClasses) {
+    const test::Tally& t = e.all.at(c);
+    std::printf("| %s | %.3f | %.3f | %.1f cm | %d | %d |\n", std::string(field::to_string(c)).c_str(), t.precision(),
+                t.recall(), 100.0 * t.median_error_m(), t.detections, t.truths);
+  }
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const detector::Detector detector;
+  const test::Evaluation dev = test::evaluate(detector, field::development_variety(), 101, 2, {0.02, 0.03});
+  const test::Evaluation eval = test::evaluate(detector, field::evaluation_variety(), 9001, 2, {0.02, 0.03});
+  print_family("development family (tuned on)", dev);
+  print_family("held-out evaluation family", eval);
+  std::printf("reliability of the confidence (held-out family)\n| confidence | detections | right |\n|---|---|---|\n");
+  for (const test::Bin& b : test::reliability(eval.confidences)) {
+    std::printf("| [%.2f, %.2f) | %d | %.3f |\n", b.lo, std::min(b.hi, 1.0), b.count, b.accuracy());
+  }
+  int confident = 0, right = 0;
+  for (const auto& [c, ok] : eval.confidences) {
+    confident += c >= 0.9;
+    right += c >= 0.9 && ok;
+  }
+  std::printf("confidence >= 0.9: %d detections, %.3f right\n\n", confident, confident ? static_cast<double>(right) / confident : 1.0);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -175,13 +175,6 @@ TEST(Detector, GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
   const test::Evaluation dev = test::evaluate(
       detector, field::development_variety(), 101, 2, {0.02, 0.03}, 40,
       [&](const Image& image, const std::vector<Detection>& found, const std::vector<Projected>& truth) {
-        if (std::getenv("DBG_DET")) {
-          for (const auto& t : truth) {
-            std::fprintf(stderr, "T %d %d %d %d %s %s\n", t.box.x, t.box.y, t.box.width, t.box.height,
-                         std::string(field::to_string(t.anomaly->anomaly_class)).c_str(), std::string(field::to_string(t.anomaly->shape)).c_str());
-          }
-          std::fprintf(stderr, "END\n");
-        }
         if (saved >= 16) return;
         const cv::Rect middle(160, 120, 320, 240);
         cv::Mat raw, marked;
@@ -204,6 +197,83 @@ TEST(Detector, GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
     EXPECT_GE(v.recall(), 0.9) << field::to_string(c);
     EXPECT_LE(std::abs(d.recall() - v.recall()), 0.05) << field::to_string(c);
     EXPECT_LE(std::abs(d.precision() - v.precision()), 0.05) << field::to_string(c);
+  }
+}
+
+/// One anomaly (or two on top of each other) of a given shape and place, on panel R01-P02 of a
+/// row of three.
+struct Case {
+  const char* name;
+  std::vector<field::Anomaly> anomalies;
+};
+
+field::Anomaly make(const char* id, AnomalyClass c, field::Shape shape, Vector2d position, Vector2d size,
+                    double angle = 0.0, double rise_c = 0.0) {
+  return {.id = id, .anomaly_class = c, .panel = {1, 2}, .position = position, .size = size, .severity = 0.5,
+          .shape = shape, .angle = angle, .rise_c = rise_c, .look = {}};
+}
+
+std::vector<Case> cases() {
+  using field::Shape;
+  constexpr double f = 0.035;  // the frame: the glass starts here
+  return {
+      {"line crack, diagonal", {make("a", AnomalyClass::crack, Shape::line, {0.5, 1.0}, {0.35, 0.25}, 0.6)}},
+      {"branching crack in a corner", {make("a", AnomalyClass::crack, Shape::branching, {f + 0.15, f + 0.2}, {0.3, 0.4}, 2.0)}},
+      {"star crack at an edge", {make("a", AnomalyClass::crack, Shape::star, {0.5, 2.0 - f - 0.13}, {0.26, 0.26})}},
+      {"broken glass, whole panel", {make("a", AnomalyClass::crack, Shape::shattered, {0.5, 1.0}, {0.93, 1.93})}},
+      // Smaller white things are a few pixels at 3 cm/px, where a crazed patch and a splash look alike.
+      {"broken glass, small", {make("a", AnomalyClass::crack, Shape::shattered, {0.4, 0.7}, {0.2, 0.22})}},
+      {"dropping", {make("a", AnomalyClass::bird, Shape::dropping, {0.5, 1.2}, {0.12, 0.12})}},
+      {"dropping in a corner", {make("a", AnomalyClass::bird, Shape::dropping, {1.0 - f - 0.08, 2.0 - f - 0.08}, {0.16, 0.16})}},
+      {"nest at an edge", {make("a", AnomalyClass::bird, Shape::nest, {f + 0.17, 1.0}, {0.34, 0.34})}},
+      {"sand blob", {make("a", AnomalyClass::soiling, Shape::blob, {0.5, 0.8}, {0.35, 0.3})}},
+      {"run-off streak", {make("a", AnomalyClass::soiling, Shape::streak, {0.5, 1.1}, {0.2, 0.7}, 1.45)}},
+      {"drift against the low edge", {make("a", AnomalyClass::soiling, Shape::drift, {0.3, 0.08}, {0.5, 0.16})}},
+      {"sand across two panels", {make("a", AnomalyClass::soiling, Shape::blob, {1.01, 0.9}, {0.4, 0.3})}},
+      {"hot cell, 3 °C", {make("a", AnomalyClass::hot_spot, Shape::cell, {0.5, 1.0}, {0.155, 0.16}, 0.0, 3.0)}},
+      {"hot cell, 40 °C, in a corner", {make("a", AnomalyClass::hot_spot, Shape::cell, {f + 0.0775, f + 0.08}, {0.155, 0.16}, 0.0, 40.0)}},
+      {"hot substring", {make("a", AnomalyClass::hot_spot, Shape::substring, {f + 0.155, 1.0}, {0.31, 1.93}, 0.0, 4.0)}},
+      {"hot spot under a star crack",
+       {make("a", AnomalyClass::crack, Shape::star, {0.5, 1.0}, {0.3, 0.3}),
+        make("b", AnomalyClass::hot_spot, Shape::cell, {0.5, 1.0}, {0.155, 0.16}, 0.0, 15.0)}},
+      {"dropping on sand",
+       {make("a", AnomalyClass::soiling, Shape::blob, {0.5, 1.0}, {0.45, 0.45}),
+        make("b", AnomalyClass::bird, Shape::dropping, {0.55, 1.05}, {0.1, 0.1})}},
+  };
+}
+
+/// Each shape and place on its own, at 2 and 3 cm/px, rolled, pitched and blurred: every anomaly
+/// is found with its class where it is, on at least one panel it touches, and nothing else is.
+TEST(Detector, EveryShapeAndPlaceIsFoundAtTwoAndThreeCentimetres) {
+  const Detector detector;
+  int k = 0;
+  for (const Case& c : cases()) {
+    field::GeneratedField g = field::generate(1, 3, 0, 1);
+    g.truth.anomalies = c.anomalies;
+    renderer::Settings settings;
+    settings.seed = 77;
+    const renderer::Renderer renderer(g.field, g.truth, settings);
+    const camera::Intrinsics& in = settings.intrinsics;
+    for (const double gsd : {0.02, 0.03}) {
+      const Vector3d attitude(4 * kDeg, -5 * kDeg, 0.6);
+      const camera::Pose pose = test::over_panel(g.field, {1, 2}, in, gsd, attitude, {0.1, -0.1});
+      const renderer::Motion motion{.velocity_mps = {3.0, 1.0, 0.0}, .angular_rate_radps = {0.1, -0.08, 0.05}};
+      const Image image = as_received(renderer.render(pose, motion, static_cast<std::uint64_t>(++k)));
+      const std::vector<Detection> found = detector.detect(image);
+      const std::vector<Projected> truth = project_truth(g.field, g.truth, in, pose);
+      const std::string what = std::string(c.name) + " at " + std::to_string(static_cast<int>(gsd * 100)) + " cm/px";
+      for (const field::Anomaly& a : g.truth.anomalies) {
+        const bool seen = std::any_of(truth.begin(), truth.end(), [&](const Projected& t) {
+          return t.anomaly->id == a.id && std::any_of(found.begin(), found.end(), [&](const Detection& d) { return names(d, t); });
+        });
+        EXPECT_TRUE(seen) << what << ": " << field::to_string(a.anomaly_class) << " not found";
+        if (!seen) test::save_artifact("case_missed_" + std::to_string(k), overlay(image, found, truth));
+      }
+      for (const Detection& d : found) {
+        EXPECT_TRUE(std::any_of(truth.begin(), truth.end(), [&](const Projected& t) { return names(d, t); }))
+            << what << ": a " << field::to_string(d.anomaly_class) << " where there is none, at " << d.centre_px.transpose();
+      }
+    }
   }
 }
 

@@ -323,3 +323,39 @@ TEST_F(Mission, SigintSendsEveryDroneHomeAndExitsWithNine) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The whole mission on a field of the held-out family (field::evaluation_variety) the detector
+/// was never tuned on, with every hard case: cracks of every shape and size, droppings and nests,
+/// sand blobs, streaks and drifts at edges and across panels, hot cells and substrings under
+/// cracks and alone. Scored by the station's own scorer.
+TEST_F(Mission, AHeldOutFieldWithEveryHardCaseIsFoundPerClass) {
+  const sf::GeneratedField held_out = sf::generate_varied(3, 8, 40, 9101, sf::evaluation_variety());
+  sf::write_generated(dir() / "held_out", held_out);
+  const fs::path held_out_field = dir() / "held_out" / "field.json";
+  const CliRun run = run_station_cli({"mission", "--field", held_out_field.string(), "--truth",
+                                      (dir() / "held_out" / "truth.json").string(), "--drones", "3", "--spawn",
+                                      "--speed", std::to_string(kSpeed), "--out", out().string(), "--json",
+                                      "--timeout", "90"},
+                                     120s);
+  ASSERT_EQ(run.status.kind, sunfleet::process::ExitStatus::Kind::exited) << run.output;
+  ASSERT_TRUE(last_of(run.json, "result")) << run.output;
+  const rs::ReportStore store(out() / "station.db", rs::OpenMode::read_only);
+  const sunfleet::inspection::Score score =
+      sunfleet::inspection::score(held_out.field, held_out.truth, store.reports("mission"));
+  for (const auto& [c, s] : score.by_class) {
+    std::printf("%-9s precision %.3f recall %.3f (tp %d, fp %d, fn %d)\n", std::string(sf::to_string(c)).c_str(),
+                s.precision(), s.recall(), s.true_positives, s.false_positives, s.false_negatives);
+  }
+  std::printf("localisation median %.1f cm, p95 %.1f cm\n", 100.0 * score.median_error_m(), 100.0 * score.p95_error_m());
+  for (const auto& [c, s] : score.by_class) {
+    RecordProperty(std::string(sf::to_string(c)) + "_precision", std::to_string(s.precision()));
+    RecordProperty(std::string(sf::to_string(c)) + "_recall", std::to_string(s.recall()));
+    EXPECT_GE(s.precision(), 0.98) << sf::to_string(c);
+    EXPECT_GE(s.recall(), 0.98) << sf::to_string(c);
+  }
+  EXPECT_LE(score.median_error_m(), 0.03);
+}
+
+}  // namespace

@@ -66,7 +66,7 @@ TEST(Merge, SightingsFromManyFramesAndDronesBecomeOneReportPerAnomaly) {
   for (const rs::Report& r : reports) {
     ids.insert(r.id);
     EXPECT_EQ(r.observations, 6);
-    EXPECT_GT(r.confidence, 0.95) << "six sightings at 0.5..0.75 each";
+    EXPECT_NEAR(r.confidence, 0.625, 1e-12) << "the mean of six sightings at 0.5..0.75";
     EXPECT_EQ(r.first_vehicle, "uav1");
     EXPECT_DOUBLE_EQ(r.first_seen_s, 110.0);
     EXPECT_DOUBLE_EQ(r.last_seen_s, 115.0);
@@ -85,17 +85,18 @@ TEST(Merge, SightingsFromManyFramesAndDronesBecomeOneReportPerAnomaly) {
   EXPECT_TRUE(merger.take_changes().empty());
 }
 
-TEST(Merge, ConfidenceGrowsWithEveryObservation) {
+TEST(Merge, ConfidenceIsTheMeanOfTheSightings) {
+  // The detector's confidences are calibrated per sighting; frames of one anomaly are not
+  // independent, so the report keeps their mean rather than compounding them towards 1.
   const sf::GeneratedField g = sf::generate(1, 4, 1, 3);
   ReportMerger merger("m1", {.min_observations = 1});
-  double last = 0.0;
+  double sum = 0.0;
   for (std::uint64_t seq = 1; seq <= 5; ++seq) {
-    merger.add(seen(g.field, g.truth.anomalies[0], "uav1", seq, Eigen::Vector2d::Zero(), 0.4));
-    const double c = merger.reports().at(0).confidence;
-    EXPECT_GT(c, last);
-    last = c;
+    const double c = 0.5 + 0.1 * static_cast<double>(seq % 3);
+    sum += c;
+    merger.add(seen(g.field, g.truth.anomalies[0], "uav1", seq, Eigen::Vector2d::Zero(), c));
+    EXPECT_NEAR(merger.reports().at(0).confidence, sum / static_cast<double>(seq), 1e-12);
   }
-  EXPECT_NEAR(last, 1.0 - std::pow(0.6, 5), 1e-12);
 }
 
 TEST(Merge, OneStraySightingIsNotAReportAndFarApartAnomaliesStaySeparate) {

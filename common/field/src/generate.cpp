@@ -269,7 +269,8 @@ Footprint drift(const Eigen::Vector2i& panel, Random& rng) {
   const int edge = pick < 0.6 ? 0 : pick < 0.7 ? 1 : pick < 0.85 ? 2 : 3;  // low v, high v, start u, end u
   const int along = edge < 2 ? 0 : 1;
   const int length = rng.even(rounded(0.2 * panel[along]), rounded(0.8 * panel[along]));
-  const int depth = rng.even(60, 250);
+  // As deep on the glass as the frame is wide, at least: sand against the frame's lip.
+  const int depth = rng.even(kFrameMm + 60, kFrameMm + 250);
   f.size[along] = length;
   f.size[1 - along] = depth;
   f.centre[1 - along] = edge % 2 == 0 ? depth / 2 : panel[1 - along] - depth / 2;

@@ -99,19 +99,23 @@ Verdict warm_verdict(const Region& r, const Background& bg, const DetectorConfig
   return {.primary = sand > 0.0, .margin = std::abs(sand)};
 }
 
-/// The probability that a detection of class `c` with `margin` (see Verdict) and `area` px is
-/// right: a logistic in the margin, fitted per class on the development fields, times how sure
-/// a region of that size can be at all.
-double calibrated(AnomalyClass c, double margin, double area, double min_area) {
-  double slope = 2.0, offset = 1.0;
+/// The probability that a detection of class `c` with `margin` (see Verdict; for hot spots the
+/// rise above the threshold in its units) and `area` px is right: a logistic in the margin and
+/// the log of the area, fitted per class on frames of the development family of fields
+/// (field::development_variety, tests/detector), never on the held-out one.
+double calibrated(AnomalyClass c, double margin, double area) {
+  struct Fit {
+    double margin, log_area, offset;
+  };
+  Fit f{0.0, 0.0, 0.0};
   switch (c) {
-    case AnomalyClass::soiling: slope = 2.0; offset = 1.5; break;
-    case AnomalyClass::crack: slope = 2.0; offset = 1.0; break;
-    case AnomalyClass::bird: slope = 2.0; offset = 1.0; break;
-    case AnomalyClass::hot_spot: slope = 2.0; offset = 2.0; break;
+    case AnomalyClass::soiling: f = {-0.110, 1.013, -2.059}; break;
+    case AnomalyClass::crack: f = {0.219, 1.445, -2.432}; break;
+    case AnomalyClass::bird: f = {3.327, 1.375, -4.017}; break;
+    case AnomalyClass::hot_spot: f = {1.280, 1.501, 0.324}; break;
     case AnomalyClass::other: break;
   }
-  return std::clamp(squash(slope * margin + offset) * (1.0 - std::exp(-area / min_area)), 0.0, 1.0);
+  return squash(f.margin * margin + f.log_area * std::log(std::max(area, 1.0)) + f.offset);
 }
 
 /// The median grey level of `values` over `mask`; −1 when the mask is empty.
@@ -234,6 +238,7 @@ Detector::Detector(DetectorConfig config) : config_(config) {
   check(c.crack_fill > 0.0 && c.crack_fill < 1.0, "crack_fill must be in (0, 1)");
   check(c.white_peak >= c.bright_rise, "white_peak must be at least bright_rise");
   check(std::isfinite(c.sand_peak), "sand_peak must be finite");
+  check(c.min_confidence >= 0.0 && c.min_confidence < 1.0, "min_confidence must be in [0, 1)");
   check(c.min_hot_area_px >= 1.0, "min_hot_area_px must be at least 1");
   check(c.min_area_px >= 1.0, "min_area_px must be at least 1");
   check(c.hot_rise_c > 0.0 && std::isfinite(c.hot_rise_c), "hot_rise_c must be positive");
@@ -275,7 +280,9 @@ std::vector<Detection> Detector::detect(const Image& image) const {
   for (const auto& contour : contours) {
     if (cv::contourArea(contour) < c.min_panel_area_px) continue;
     cv::convexHull(contour, hull);
-    hull = completed(hull);
+    // A panel cut by the image's edge is not completed: its missing corner is out of view.
+    const cv::Rect reach = cv::boundingRect(hull);
+    if (reach.x > 1 && reach.y > 1 && reach.br().x < glass.cols - 1 && reach.br().y < glass.rows - 1) hull = completed(hull);
     cv::fillConvexPoly(panels, hull, cv::Scalar(255));
     outlines.push_back(hull);
   }
@@ -299,7 +306,10 @@ std::vector<Detection> Detector::detect(const Image& image) const {
   cv::bitwise_and(white, panels, white);
   cv::compare(warmth, bg.warmth + c.warm_rise, warm, cv::CMP_GT);
   cv::bitwise_and(warm, panels, warm);
-  warm.setTo(0, white);
+  // Not the fringe of a white region either: there JPEG's coarse colour mixes white into the glass.
+  cv::Mat fringe;
+  cv::dilate(white, fringe, cv::Mat());
+  warm.setTo(0, fringe);
   cv::morphologyEx(white, white, cv::MORPH_CLOSE, close);
   cv::morphologyEx(warm, warm, cv::MORPH_CLOSE, close);
 
@@ -309,12 +319,12 @@ std::vector<Detection> Detector::detect(const Image& image) const {
     if (region.peak - bg.brightness < c.white_peak) continue;
     const Verdict v = white_verdict(region, bg, c);
     out.push_back(detection(v.primary ? AnomalyClass::crack : AnomalyClass::bird, region,
-                            calibrated(v.primary ? AnomalyClass::crack : AnomalyClass::bird, v.margin, region.area, c.min_area_px)));
+                            calibrated(v.primary ? AnomalyClass::crack : AnomalyClass::bird, v.margin, region.area)));
   }
   for (const Region& region : regions(warm, brightness, c.min_area_px)) {
     const Verdict v = warm_verdict(region, bg, c);
     out.push_back(detection(v.primary ? AnomalyClass::soiling : AnomalyClass::bird, region,
-                            calibrated(v.primary ? AnomalyClass::soiling : AnomalyClass::bird, v.margin, region.area, c.min_area_px)));
+                            calibrated(v.primary ? AnomalyClass::soiling : AnomalyClass::bird, v.margin, region.area)));
   }
 
   if (thermal) {
@@ -346,12 +356,13 @@ std::vector<Detection> Detector::detect(const Image& image) const {
     }
     for (const Region& region : regions(hot, rise_levels, c.min_hot_area_px)) {
       const double rise_c = region.peak / per_c;
-      out.push_back(detection(AnomalyClass::hot_spot, region,
-                              calibrated(AnomalyClass::hot_spot, (rise_c - c.hot_rise_c) / c.hot_rise_c, region.area, c.min_hot_area_px)));
+        out.push_back(detection(AnomalyClass::hot_spot, region,
+                              calibrated(AnomalyClass::hot_spot, (rise_c - c.hot_rise_c) / c.hot_rise_c, region.area)));
     }
   }
 
   out = merge(std::move(out), c.merge_gap_px);
+  std::erase_if(out, [&](const Detection& d) { return d.confidence < c.min_confidence; });
   std::sort(out.begin(), out.end(), [](const Detection& x, const Detection& y) { return x.confidence > y.confidence; });
   return out;
 }

@@ -12,9 +12,6 @@ std::string describe(const Sighting& s) {
   return "sighting in frame " + std::to_string(s.frame_seq) + " of " + s.vehicle_id;
 }
 
-/// Independent sightings each miss the anomaly with probability 1 - confidence.
-double combined(double a, double b) { return 1.0 - (1.0 - a) * (1.0 - b); }
-
 }  // namespace
 
 ReportMerger::ReportMerger(std::string mission_id, MergeConfig config)
@@ -185,7 +182,10 @@ bool ReportMerger::accumulate(Entry& e, const Sighting& s) {
   ++r.observations;
   r.position = e.position_sum / r.observations;
   r.panel_uv = e.uv_sum / r.observations;
-  r.confidence = combined(r.confidence, s.confidence);
+  // The mean of the sightings' calibrated confidences: frames of one anomaly are not independent
+  // draws (the same shape seen from nearly the same place), so multiplying their doubts away
+  // would say 1.00 of everything.
+  r.confidence += (s.confidence - r.confidence) / r.observations;
   if (s.stamp_s < r.first_seen_s) {
     r.first_seen_s = s.stamp_s;
     r.first_vehicle = s.vehicle_id;

@@ -387,13 +387,21 @@ void draw_anomaly(const View& view, const field::Panel& panel, const field::Anom
   if (!(px_per_m > 0.0)) return;
   const Canvas canvas{.view = view, .panel = panel, .px_per_m = px_per_m, .visible = visible};
   const Shape shape = anomaly.shape != Shape::unspecified ? anomaly.shape : default_shape(anomaly, random);
+  // A truth that names no shape names no direction either: its crack runs along its long side.
+  const field::Anomaly& a = anomaly;
+  field::Anomaly along_long_side;
+  if (anomaly.shape == Shape::unspecified && anomaly.size.y() > anomaly.size.x()) {
+    along_long_side = anomaly;
+    along_long_side.angle = 0.5 * M_PI;
+  }
+  const field::Anomaly& drawn = along_long_side.id.empty() ? a : along_long_side;
   const auto draw = [&] {
     switch (anomaly.anomaly_class) {
-      case field::AnomalyClass::soiling: soiling(canvas, anomaly, shape, random); return;
-      case field::AnomalyClass::crack: crack(canvas, anomaly, shape, random); return;
-      case field::AnomalyClass::bird: bird(canvas, anomaly, shape, random); return;
+      case field::AnomalyClass::soiling: soiling(canvas, drawn, shape, random); return;
+      case field::AnomalyClass::crack: crack(canvas, drawn, shape, random); return;
+      case field::AnomalyClass::bird: bird(canvas, drawn, shape, random); return;
       case field::AnomalyClass::hot_spot:
-        hot_spot(canvas, anomaly, shape, settings, temperatures, random, thermal);
+        hot_spot(canvas, drawn, shape, settings, temperatures, random, thermal);
         return;
       case field::AnomalyClass::other:
         // No look of its own (the field generator never makes one): not drawn.

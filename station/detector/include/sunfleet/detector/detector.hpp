@@ -68,6 +68,7 @@ struct DetectorConfig {
   double hot_rise_c = 2.0;        ///< °C above its panel's median of a hot spot
   double min_hot_area_px = 5.0;   ///< smallest hot region reported, px
   int merge_gap_px = 2;           ///< regions of one class closer than this are one anomaly, px
+  double min_confidence = 0.4;    ///< detections less likely than this to be right are dropped
 };
 
 class Detector {
