@@ -22,6 +22,7 @@ using nlohmann::json;
 using ::testing::Contains;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using ::testing::IsEmpty;
 
 /// Two rows of six 1 m × 2 m panels tilted 0.5 rad, 0.1 m gaps, inside an L-shaped fence
 /// (x ≤ 12 above y = 8), a no-fly zone east of them.
@@ -269,9 +270,16 @@ TEST_F(Files, TruthProblemsAreNamedByAnomaly) {
                           "BIRD, HOT_SPOT, OTHER)"));
   EXPECT_THAT(truth_problems(with("/anomalies/0/panel", "R1-P2")),
               ElementsAre("anomalies[0].panel \"R1-P2\" is not a panel id like R03-P17"));
-  EXPECT_THAT(truth_problems(with("/anomalies/0/position", {0.95, 1.0})),
-              ElementsAre("anomaly a01 (0.3 x 0.04 m at u 0.95, v 1) reaches beyond panel R01-P02 "
-                          "(1 x 2 m)"));
+  // Onto the next panel of the row is fine (sand over two panels); past the row's end or a
+  // panel's low or high edge is not.
+  EXPECT_THAT(truth_problems(with("/anomalies/0/position", {0.95, 1.0})), IsEmpty());
+  json last = with("/anomalies/0/panel", "R01-P06");
+  last["anomalies"][0]["position"] = {0.95, 1.0};
+  EXPECT_THAT(truth_problems(last),
+              ElementsAre("anomaly a01 (0.3 x 0.04 m at u 0.95, v 1) reaches beyond panel R01-P06 "
+                          "(1 x 2 m) past the ends of its row or its low or high edge"));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/position", {0.5, 1.99})),
+              ElementsAre(HasSubstr("reaches beyond panel R01-P02")));
   EXPECT_THAT(truth_problems(with("/anomalies/0/severity", 2)),
               ElementsAre("anomaly a01 severity must be in [0, 1], got 2"));
   EXPECT_THAT(truth_problems(with("/anomalies/1/id", "a01")),
@@ -279,12 +287,28 @@ TEST_F(Files, TruthProblemsAreNamedByAnomaly) {
   EXPECT_THAT(truth_problems(with("/field", "elsewhere")),
               ElementsAre("the truth is for field \"elsewhere\", not for field \"test\""));
   EXPECT_THAT(truth_problems(with("/anomalies/0/shape", "round")),
-              ElementsAre(HasSubstr("unknown key \"shape\" in anomalies[0]")));
+              ElementsAre(HasSubstr("anomalies[0].shape \"round\" is not a shape")));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/shape", "nest")),
+              ElementsAre("anomaly a01 shape \"nest\" is not a shape of class CRACK"));
+  EXPECT_THAT(truth_problems(with("/anomalies/1/rise_c", 90)),
+              ElementsAre("anomaly a02 rise_c must be in (0, 80] °C, got 90"));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/look", {{"colour", {300, 0, 0}}})),
+              ElementsAre("anomaly a01 look.colour must be 3 numbers in [0, 255]"));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/look", {{"shine", 1}})),
+              ElementsAre(HasSubstr("unknown key \"shine\" in anomalies[0].look")));
 
-  // Two at once: an overlap on one panel and a missing panel.
+  // A hot spot under a crack is two findings, not a mistake.
   j = base_truth();
   j["anomalies"][1]["panel"] = "R01-P02";
   j["anomalies"][1]["position"] = {0.6, 1.0};
+  EXPECT_THAT(truth_problems(j), IsEmpty());
+
+  // Two at once: an overlap of one class on one panel (across the gap from the next panel) and a
+  // missing panel.
+  j = base_truth();
+  j["anomalies"][1]["class"] = "CRACK";
+  j["anomalies"][1]["panel"] = "R01-P03";
+  j["anomalies"][1]["position"] = {-0.35, 1.0};
   j["anomalies"].push_back({{"id", "a03"},
                             {"class", "BIRD"},
                             {"panel", "R03-P01"},
