@@ -1,6 +1,6 @@
 add_subdirectory(renderer)
 
-sunfleet_program(sunfleet-tune SOURCES tune_main.cpp
+sunfleet_program(sunfleet-tune SOURCES tune_main.cpp tune_study.cpp
   DEPS sunfleet::tune sunfleet::flight sunfleet::plot sunfleet::log CLI11::CLI11)
 
 # The vehicle's algorithms, free of DDS: geofence, plan validation, battery, mission executor,

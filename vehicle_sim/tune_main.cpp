@@ -20,12 +20,15 @@
 #include "sunfleet/plot/plot.hpp"
 #include "sunfleet/tune/cost.hpp"
 #include "sunfleet/tune/pso.hpp"
+#include "tune_study.hpp"
 
 namespace fs = std::filesystem;
 using namespace sunfleet;
 using flight::ControllerConfig;
 using flight::ControllerType;
 using flight::Metrics;
+using tune_cli::StudyOptions;
+using tune_cli::run_study;
 
 namespace {
 
@@ -46,10 +49,7 @@ struct Common {
   }
 };
 
-ControllerConfig gains_for(ControllerType type, const std::string& file) {
-  return flight::load_controller_config(file.empty() ? log::share_file("gains_" + std::string(flight::to_string(type)) + ".json")
-                                                     : fs::path(file));
-}
+ControllerConfig gains_for(ControllerType type, const std::string& file) { return tune_cli::gains_for(type, file); }
 
 /// A recorded run, decimated for files and plots.
 struct Trace {
@@ -126,14 +126,20 @@ int run_simulate(const Common& common, const std::string& controller, const std:
 
 std::string table1(const ControllerConfig& c) {
   std::ostringstream s;
-  const bool smc = c.type == ControllerType::smc;
-  s << "| Parameter | k1 (x) | k2 (y) | k3 (z) | k4 (φ) | k5 (θ) | k6 (ψ) |\n|---|---|---|---|---|---|---|\n| value |";
-  for (int i = 0; i < flight::kChannels; ++i) s << ' ' << std::setprecision(5) << c.sliding.k[i] << " |";
-  s << "\n| Parameter |";
-  for (const char* n : {"x", "y", "z", "φ", "θ", "ψ"}) s << ' ' << (smc ? "c" : "λ") << " (" << n << ") |";
-  s << "\n| value |";
-  for (int i = 0; i < flight::kChannels; ++i) s << ' ' << std::setprecision(5) << c.sliding.lambda[i] << " |";
-  s << '\n';
+  const auto row = [&](const char* name, const flight::ChannelVector& v) {
+    s << "| " << name << " |";
+    for (int i = 0; i < flight::kChannels; ++i) s << ' ' << std::setprecision(5) << v[i] << " |";
+    s << '\n';
+  };
+  s << "| Parameter | x | y | z | φ | θ | ψ |\n|---|---|---|---|---|---|---|\n";
+  if (c.type == ControllerType::pid) {
+    row("kp (1/s²)", c.pid.kp);
+    row("ki (1/s³)", c.pid.ki);
+    row("kd (1/s)", c.pid.kd);
+  } else {
+    row("k (k1..k6)", c.sliding.k);
+    row(c.type == ControllerType::smc ? "c" : "λ", c.sliding.lambda);
+  }
   return s.str();
 }
 
@@ -157,13 +163,12 @@ int run_tune(const Common& common, const TuneOptions& o) {
   cost.alpha = o.alpha;
   cost.scenarios.clear();
   for (const auto& name : o.scenarios) cost.scenarios.push_back(flight::make_scenario(name));
-  const tune::GainBounds gb = tune::default_bounds(type);
-  const tune::Bounds bounds{gb.lower, gb.upper};
+  const tune::Bounds bounds = tune::search_bounds(type);
   tune::PsoConfig pso = o.pso;
   for (const auto& file : o.seed_gains) {
     const ControllerConfig seed = flight::load_controller_config(file);
     if (seed.type != type) throw std::invalid_argument(file + ": holds " + std::string(flight::to_string(seed.type)) + " gains, not " + o.controller);
-    pso.seeds.push_back(flight::pack(seed.sliding));
+    pso.seeds.push_back(tune::tuned_parameters(seed));
   }
 
   const std::size_t steps = static_cast<std::size_t>(o.runs) * (pso.iterations + 1);
@@ -186,8 +191,7 @@ int run_tune(const Common& common, const TuneOptions& o) {
     return 3;
   }
 
-  ControllerConfig tuned = cost.base;
-  tuned.sliding = flight::unpack(best.best, cost.base.sliding);
+  const ControllerConfig tuned = tune::with_parameters(cost.base, best.best);
   nlohmann::json j = flight::to_json(tuned);
   std::ostringstream desc;
   desc << "PSO: " << o.runs << " runs x " << pso.particles << " particles x " << pso.iterations
@@ -332,9 +336,9 @@ int main(int argc, char** argv) {
   sim->add_option("--reference-derivatives", filter_mode, "filter, finite_difference or zero (overrides the gains file)");
   sim->add_option("--every", every, "write one row per N steps")->capture_default_str()->check(CLI::PositiveNumber);
 
-  auto* tn = app.add_subcommand("tune", "PSO of the 12 gains (k and λ of six channels) against J = αJ1 + (1−α)J2");
+  auto* tn = app.add_subcommand("tune", "PSO of the gains (k and λ, or kp, ki, kd, of six channels) against J = αJ1 + (1−α)J2");
   TuneOptions t;
-  tn->add_option("--controller", t.controller, "ntsmc or smc")->capture_default_str();
+  tn->add_option("--controller", t.controller, "ntsmc, smc or pid")->capture_default_str();
   tn->add_option("--runs", t.runs, "independent runs, the best kept")->capture_default_str()->check(CLI::PositiveNumber);
   tn->add_option("--particles", t.pso.particles, "swarm size")->capture_default_str()->check(CLI::PositiveNumber);
   tn->add_option("--iterations", t.pso.iterations, "iterations per run")->capture_default_str()->check(CLI::NonNegativeNumber);
@@ -358,10 +362,21 @@ int main(int argc, char** argv) {
   cmp->add_option("--smc", smc_file, "SMC gains (default: shipped)");
   cmp->add_option("--pid", pid_file, "PID gains (default: shipped)");
 
+  auto* st = app.add_subcommand("study", "the controller study: boundary layer, reaching, Φ sweep, Monte-Carlo, Pareto");
+  StudyOptions so;
+  st->add_option("--draws", so.monte_carlo.draws, "Monte-Carlo draws per controller")->capture_default_str()->check(CLI::PositiveNumber);
+  st->add_option("--seed", so.monte_carlo.seed, "seed of the draws")->capture_default_str();
+  st->add_option("--threads", so.monte_carlo.threads, "simulation threads (0 = all cores)")->capture_default_str();
+  st->add_flag("!--ideal", so.monte_carlo.realism, "Monte-Carlo without motor lag, sensor errors and still-air drag");
+  st->add_option("--ntsmc", so.ntsmc, "NTSMC gains (default: shipped)");
+  st->add_option("--smc", so.smc, "SMC gains (default: shipped)");
+  st->add_option("--pid", so.pid, "PID gains (default: shipped)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*sim) return run_simulate(common, controller, gains_file, scenario, filter_mode, every);
     if (*tn) return run_tune(common, t);
+    if (*st) return run_study(common.params(), common.out_dir, so);
     return run_compare(common, scenario, ntsmc_file, smc_file, pid_file);
   } catch (const std::exception& e) {
     logger()->error("{}", e.what());

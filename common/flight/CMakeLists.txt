@@ -18,5 +18,6 @@ sunfleet_share(flight_data FILES
   data/gains_ntsmc.json
   data/gains_smc.json
   data/gains_pid.json
+  data/gains_pid_hand.json
   data/paper_table1.json)
 add_dependencies(sunfleet_flight flight_data)

@@ -8,6 +8,7 @@
 #include "sunfleet/flight/simulation.hpp"
 #include "sunfleet/tune/cost.hpp"
 #include "sunfleet/tune/pso.hpp"
+#include "sunfleet/tune/study.hpp"
 
 using namespace sunfleet;
 
@@ -74,7 +75,8 @@ static void BM_NtsmcUpdate(benchmark::State& state) {
 BENCHMARK(BM_NtsmcUpdate);
 
 // One step of the closed loop as the PSO flies it (reference, controller, mixer,
-// metrics, RK4): a whole 20 s sweep, reported per step.
+// metrics, RK4): a whole 20 s sweep, reported per step. Compare with BM_PlainModelStep,
+// the textbook RK4 alone, in the same run.
 static void BM_ClosedLoopStep(benchmark::State& state) {
   const auto c = flight::make_controller(ntsmc(), kParams);
   const flight::Scenario s = flight::make_scenario("offset");
@@ -90,18 +92,41 @@ static void BM_ClosedLoopStep(benchmark::State& state) {
 BENCHMARK(BM_ClosedLoopStep)->Unit(benchmark::kMillisecond);
 
 // The paper's protocol: 6 runs x 20 particles x 100 iterations of a 20 s sweep at
-// 1 kHz, on every core. Arg: iterations (100 = the full protocol).
+// 1 kHz. Args: iterations (100 = the full protocol), evaluation threads; the result is
+// the same for any thread count, so 1 against 2 threads is the scaling alone.
 static void BM_PaperProtocol(benchmark::State& state) {
   tune::CostConfig cost = tune::default_cost(ntsmc());
-  const tune::GainBounds gb = tune::default_bounds(flight::ControllerType::ntsmc);
   tune::PsoConfig pso;
   pso.iterations = static_cast<int>(state.range(0));
+  pso.threads = static_cast<int>(state.range(1));
   for (auto _ : state) {
     const auto result = tune::minimize_runs([&](const Eigen::VectorXd& g) { return tune::evaluate(cost, g).cost; },
-                                            tune::Bounds{gb.lower, gb.upper}, pso, 6);
+                                            tune::search_bounds(flight::ControllerType::ntsmc), pso, 6);
     state.counters["best_J"] = result.best().best_cost;
   }
 }
-BENCHMARK(BM_PaperProtocol)->Arg(10)->Arg(100)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_PaperProtocol)
+    ->ArgNames({"iterations", "threads"})
+    ->Args({10, 1})
+    ->Args({10, 2})
+    ->Args({100, 1})
+    ->Args({100, 2})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+// The Monte-Carlo study at its default size: 200 draws x 3 controllers of the sweep
+// with wind, mismatch, motor lag and sensor errors. Arg: threads.
+static void BM_MonteCarlo(benchmark::State& state) {
+  const std::string share = SUNFLEET_SHARE_DIR;
+  std::vector<tune::Candidate> candidates;
+  for (const char* name : {"ntsmc", "smc", "pid"})
+    candidates.push_back({name, flight::load_controller_config(share + "/gains_" + name + ".json")});
+  const auto draws = tune::monte_carlo_draws({});
+  for (auto _ : state)
+    benchmark::DoNotOptimize(tune::monte_carlo(candidates, kParams, flight::make_scenario("sweep"), draws,
+                                               static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_MonteCarlo)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -64,7 +64,8 @@ TEST(Ntsmc, OneChannelReachesTheSurfaceAndConvergesInFiniteTime) {
   const double gamma = 5.0 / 3.0, dt = 1e-5;
   double e = 1.0, de = 0.0, t = 0, t_surface = -1, t_zero = -1, e_at_surface = 0;
   while (t < 10.0) {
-    const double a = law.accel(0, e, de, dt);
+    double s = 0;
+    const double a = law.accel(0, e, de, dt, s);
     de += a * dt;
     e += de * dt;
     t += dt;
@@ -91,10 +92,10 @@ TEST(Smc, OneChannelConvergesExponentiallyOnTheSurface) {
   g.k.setConstant(2.0);
   g.lambda.setConstant(1.5);
   const SmcLaw law(g);
-  double e = 1.0, de = 0.0;
+  double e = 1.0, de = 0.0, s = 0.0;
   const double dt = 1e-5;
   for (double t = 0; t < 8.0; t += dt) {
-    de += law.accel(0, e, de, dt) * dt;
+    de += law.accel(0, e, de, dt, s) * dt;
     e += de * dt;
   }
   EXPECT_LT(std::abs(e), 1e-3);
@@ -173,6 +174,33 @@ TEST(Cascade, BoundaryLayerRemovesTheChattering) {
   EXPECT_GT(sign.chattering, 10 * sat.chattering);
 }
 
+// Hovering on an exact reference from 1 mm off, NTSMC used to settle into a ±0.25° roll
+// limit cycle at about 4 Hz: the slope of its equivalent term |ė|^(2−γ), capped only at
+// half the sampling rate, is a damping gain far above what the x, y loops can follow
+// through the 25 rad/s command filter and the attitude loop, so the equilibrium is
+// unstable and the oscillation grows until the gain falls with amplitude. Capped at half
+// the filter's bandwidth, the hover is still, like SMC's and PID's.
+TEST(Ntsmc, HoversOnAnExactReferenceWithoutALimitCycle) {
+  Scenario s;
+  s.name = "hover";
+  s.trajectory = std::make_shared<TakeoffHover>(Eigen::Vector3d(0, 0, 2), 2.0, 1.0);
+  s.duration = 10.0;
+  s.initial_offset[idx::y] = 1e-3;
+  for (const char* file : {"gains_ntsmc.json", "gains_smc.json", "gains_pid.json"}) {
+    const auto controller = make_controller(shipped(file), Params{});
+    double early = 0, late = 0;  // max |φ| over 5–7.5 s and 7.5–10 s, rad
+    simulate(Params{}, *controller, s, [&](const Sample& k) {
+      double& roll = k.t < 7.5 ? early : late;
+      if (k.t > 5.0) roll = std::max(roll, std::abs(k.x[idx::phi]));
+    });
+    std::printf("  %-18s max |roll| 5-7.5 s %.3g deg, 7.5-10 s %.3g deg\n", file, early * 180 / M_PI, late * 180 / M_PI);
+    EXPECT_LT(late, 0.8 * early) << file << ": the roll does not die out";
+    if (std::string(file) == "gains_ntsmc.json") {
+      EXPECT_LT(late * 180 / M_PI, 1e-3);
+    }
+  }
+}
+
 // The paper's Table 1 on this plant, reported as it is: its plant and trajectory are
 // unpublished, so the gains need not fly here. The shipped PSO gains must do clearly
 // better.
@@ -198,7 +226,7 @@ TEST(Paper, Table2NtsmcAgainstSmc) {
   const Metrics tn = fly(ntsmc, tuning).metrics, ts = fly(smc, tuning).metrics;
   std::printf("  tuning cost J = αJ1 + (1−α)J2 on \"offset\": NTSMC %.6f, SMC %.6f\n", tn.cost(alpha), ts.cost(alpha));
   EXPECT_LT(tn.cost(alpha), ts.cost(alpha));
-  for (const char* name : {"sweep", "offset", "helix", "robust"}) {
+  for (const char* name : {"sweep", "offset", "helix", "robust_ideal"}) {
     const Metrics a = fly(ntsmc, make_scenario(name)).metrics;
     const Metrics b = fly(smc, make_scenario(name)).metrics;
     std::printf("  %s:\n", name);

@@ -1,10 +1,15 @@
 #include "sunfleet/flight/model.hpp"
 
+#include <vector>
+
 #include <cmath>
 #include <iostream>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+
+#include "sunfleet/flight/gains.hpp"
+#include "sunfleet/flight/simulation.hpp"
 
 namespace sunfleet::flight {
 namespace {
@@ -239,4 +244,107 @@ TEST(Model, TiltedThrustPointsAlongTheBodyZAxis) {
 }
 
 }  // namespace
+}  // namespace sunfleet::flight
+
+namespace sunfleet::flight {
+
+namespace {
+
+ClosedLoop hovering_loop(Controller& c, const Realism& realism) {
+  ClosedLoop loop(Params{}, c, {}, std::nullopt, realism);
+  State x = State::Zero();
+  x[idx::z] = 2.0;
+  loop.reset(x);
+  return loop;
+}
+
+Reference hover_at(double z) {
+  Reference r;
+  r.position.z() = z;
+  return r;
+}
+
+}  // namespace
+
+TEST(Realism, LatencyShowsTheControllerTheStateOfNStepsAgo) {
+  const auto controller = make_controller(load_controller_config(std::string(SUNFLEET_SHARE_DIR) + "/gains_pid.json"), Params{});
+  Realism r;
+  r.sensors.latency = 0.005;  // five steps of 1 ms
+  ClosedLoop loop = hovering_loop(*controller, r);
+  std::vector<State> truth;
+  for (int k = 0; k < 50; ++k) {
+    truth.push_back(loop.state());
+    loop.step(k * 1e-3, hover_at(2.5), 1e-3);
+    if (k >= 5) {
+      EXPECT_EQ(loop.measured(), truth[static_cast<std::size_t>(k - 5)]) << "step " << k;
+    }
+  }
+}
+
+TEST(Realism, SensorNoiseHasItsSigmaAndPositionIsHeldBetweenFixes) {
+  const auto controller = make_controller(load_controller_config(std::string(SUNFLEET_SHARE_DIR) + "/gains_pid.json"), Params{});
+  Realism r;
+  r.sensors.position_sigma = 0.01;
+  r.sensors.attitude_sigma = 0.002;
+  r.sensors.position_rate = 10.0;
+  ClosedLoop loop = hovering_loop(*controller, r);
+  double sq_att = 0, sq_pos = 0;
+  int changes = 0;
+  double last = 0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const State truth = loop.state();
+    loop.step(k * 1e-3, hover_at(2.0), 1e-3);
+    const State e = loop.measured() - truth;
+    sq_att += e[idx::phi] * e[idx::phi];
+    sq_pos += e[idx::x] * e[idx::x];
+    // The true x drifts by far less than a 1 cm fix's jump between steps.
+    changes += k > 0 && std::abs(e[idx::x] - last) > 1e-4;
+    last = e[idx::x];
+  }
+  EXPECT_NEAR(std::sqrt(sq_att / n), 0.002, 0.0001);
+  EXPECT_NEAR(std::sqrt(sq_pos / n), 0.01, 0.002);
+  EXPECT_NEAR(changes, 199, 3);  // a new fix every 100 steps (a jump below 1e-4 m is rare, not impossible)
+}
+
+TEST(Realism, MotorsLagTheirCommandAndStillAirDragSlowsTheVehicle) {
+  const auto controller = make_controller(load_controller_config(std::string(SUNFLEET_SHARE_DIR) + "/gains_pid.json"), Params{});
+  Realism r;
+  r.motor_time_constant = 0.04;
+  ClosedLoop loop = hovering_loop(*controller, r);
+  // Asked to climb: the rotors can move only 1 − e^(−dt/τ) of the way per step.
+  const double fraction = -std::expm1(-1e-3 / 0.04);
+  RotorSpeeds before = loop.rotor_speeds();
+  loop.step(0.0, hover_at(3.0), 1e-3);
+  const double moved = (loop.rotor_speeds() - before).cwiseAbs().maxCoeff();
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LE(moved, fraction * Params{}.rotor_speed_max);
+
+  const Quadrotor q(Params{});
+  State x = State::Zero();
+  x[idx::vx] = 5.0;
+  const RotorSpeeds hover = hover_rotor_speeds(Params{});
+  const double still = q.step(x, hover, 1e-3, Air{})[idx::vx];
+  const double dragged = q.step(x, hover, 1e-3, Air{Eigen::Vector3d::Zero(), default_realism().still_air_drag})[idx::vx];
+  EXPECT_LT(dragged, still);
+  Realism negative;
+  negative.motor_time_constant = -1.0;
+  EXPECT_THROW(ClosedLoop(Params{}, *controller, {}, std::nullopt, negative), std::invalid_argument);
+}
+
+TEST(Model, SharedTrigonometryFollowsTheStateToRounding) {
+  State a = State::Zero(), b = State::Zero();
+  a[idx::phi] = 0.2;
+  a[idx::theta] = -0.4;
+  a[idx::psi] = 3.0;
+  b = a;
+  b[idx::phi] += 0.01;
+  b[idx::theta] -= 0.003;
+  b[idx::psi] += 0.08;
+  const AttitudeTrig turned = attitude_trig_after(attitude_trig(a), a, b);
+  const AttitudeTrig exact = attitude_trig(b);
+  EXPECT_LT((turned.sin - exact.sin).abs().maxCoeff(), 4e-16);
+  EXPECT_LT((turned.cos - exact.cos).abs().maxCoeff(), 4e-16);
+}
+
 }  // namespace sunfleet::flight

@@ -12,7 +12,7 @@ using namespace sunfleet::flight;
 TEST(Robustness, WindGustsAndMismatchSideBySide) {
   const std::string share = SUNFLEET_SHARE_DIR;
   const Params nominal;
-  const Scenario robust = make_scenario("robust");
+  const Scenario robust = make_scenario("robust_ideal");
   const Scenario calm = make_scenario("sweep");
   std::printf("  %-8s %14s %14s %12s\n", "", "calm rms (m)", "robust rms (m)", "robust max");
   double ntsmc_rms = 1e9;

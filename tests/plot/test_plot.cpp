@@ -266,3 +266,38 @@ TEST(SavePng, RefusesAThreadThatDoesNotOwnTheApplication) {
 }
 
 }  // namespace
+
+TEST(Ticks, AreExactMultiplesSoZeroIsZero) {
+  // -0.3 + 0.1 + 0.1 + 0.1 is 5.55e-17 by repeated addition; k·step is exactly 0.
+  const std::vector<double> t = sunfleet::plot::ticks(-0.3, 0.3);
+  ASSERT_FALSE(t.empty());
+  EXPECT_NE(std::find(t.begin(), t.end(), 0.0), t.end());
+  for (std::size_t i = 1; i < t.size(); ++i) EXPECT_GT(t[i], t[i - 1]);
+  EXPECT_GE(t.front(), -0.3);
+  EXPECT_LE(t.back(), 0.3);
+  EXPECT_THROW(sunfleet::plot::ticks(1.0, 1.0), std::invalid_argument);
+}
+
+TEST(Ticks, LabelsCarryNoFloatNoise) {
+  using sunfleet::plot::tick_label;
+  EXPECT_EQ(tick_label(6.93889e-18, 0.1), "0");
+  EXPECT_EQ(tick_label(-3.47e-18, 0.05), "0");
+  EXPECT_EQ(tick_label(0.1 + 0.2, 0.1), "0.3");
+  EXPECT_EQ(tick_label(3 * 1e-5, 1e-5), "3e-05");
+  EXPECT_EQ(tick_label(-2.5, 0.5), "-2.5");
+  EXPECT_EQ(tick_label(1500.0, 500.0), "1500");
+}
+
+// A channel whose error is rounding noise around zero (e_ψ of a yaw-hold) still gets a
+// labelled axis, and a scatter on a log x axis draws its markers.
+TEST(SavePng, TinyRangesAndScatterOnLogXAreDrawn) {
+  Series noise = sampled("e_psi", 2000, 20.0, [](double t) { return 1e-17 * std::sin(7.0 * t); });
+  Series cloud{"draws", {1e-4, 3e-3, 0.02, 0.5}, {460, 470, 455, 520}, false, true};
+  const auto file = artifact("tiny_and_scatter.png");
+  save_png({Chart{"e_ψ", "t (s)", "e_ψ (rad)", {noise}}, Chart{"Pareto", "J(e)", "J(u)", {cloud}, false, true}}, file, 2,
+           1200, 500);
+  const QImage image = load(file);
+  EXPECT_GT(count_pixels(image, QRect(0, 0, 600, 500), coloured), 300);
+  EXPECT_GT(count_pixels(image, QRect(600, 0, 600, 500), coloured), 4 * 20);
+  expect_message([&] { save_png({Chart{"bad", "x", "y", {Series{"s", {0.0}, {1.0}}}, false, true}}, file); }, "log_x");
+}

@@ -13,9 +13,10 @@
 
 namespace sunfleet::flight::detail {
 
-/// A Law provides `double accel(int channel, double e, double de, double dt)` — the
-/// error acceleration ë (m/s², rad/s²) channel `channel` asks for given its error e and
-/// error rate ė — and `void reset()`.
+/// A Law provides `double accel(int channel, double e, double de, double dt, double& s)` —
+/// the error acceleration ë (m/s², rad/s²) channel `channel` asks for given its error e and
+/// error rate ė, with its sliding variable written to s (0 for a law without one) — and
+/// `void reset()`.
 template <class Law>
 class Cascade final : public Controller {
  public:
@@ -38,18 +39,21 @@ class Cascade final : public Controller {
 
   // Flattened so the six law evaluations and both filters inline into one body: this
   // runs once per step of the 240-million-step PSO protocol.
-  [[gnu::flatten]] Command update(const State& s, const Reference& r, double omega_r, double dt) override {
+  using Controller::update;
+  [[gnu::flatten]] Command update(const State& s, const AttitudeTrig& trig, const Reference& r, double omega_r,
+                                  double dt) override {
     using namespace idx;
     Command out;
-    const double cphi = std::cos(s[phi]), ctheta = std::cos(s[theta]);
-    const double spsi = std::sin(s[psi]), cpsi = std::cos(s[psi]);
+    auto& S = out.surface;
+    const double cphi = trig.cos[0], ctheta = trig.cos[1];
+    const double spsi = trig.sin[2], cpsi = trig.cos[2];
 
     // Outer loop: z → u1, then x, y → ux, uy (which carry m / u1).
-    const double az = r.acceleration.z() + law_.accel(2, s[z] - r.position.z(), s[vz] - r.velocity.z(), dt);
+    const double az = r.acceleration.z() + law_.accel(2, s[z] - r.position.z(), s[vz] - r.velocity.z(), dt, S[2]);
     const double u1 = std::clamp(m_ * (az + g_ + kft_.z() / m_ * s[vz]) / std::max(cphi * ctheta, min_cos_tilt_),
                                  0.0, max_thrust_);
-    const double ax = r.acceleration.x() + law_.accel(0, s[x] - r.position.x(), s[vx] - r.velocity.x(), dt);
-    const double ay = r.acceleration.y() + law_.accel(1, s[y] - r.position.y(), s[vy] - r.velocity.y(), dt);
+    const double ax = r.acceleration.x() + law_.accel(0, s[x] - r.position.x(), s[vx] - r.velocity.x(), dt, S[0]);
+    const double ay = r.acceleration.y() + law_.accel(1, s[y] - r.position.y(), s[vy] - r.velocity.y(), dt, S[1]);
     const double inv_u1 = u1 > 1e-6 ? 1.0 / u1 : 0.0;
     const double ux = m_ * (ax + kft_.x() / m_ * s[vx]) * inv_u1;
     const double uy = m_ * (ay + kft_.y() / m_ * s[vy]) * inv_u1;
@@ -65,9 +69,9 @@ class Cascade final : public Controller {
 
     // Inner loop: the attitude rows of equation (1) inverted for u2, u3, u4 (torques).
     const double p = s[dphi], q = s[dtheta], rr = s[dpsi];
-    const double aphi = fphi.acceleration + law_.accel(3, s[phi] - fphi.value, p - fphi.rate, dt);
-    const double atheta = ftheta.acceleration + law_.accel(4, s[theta] - ftheta.value, q - ftheta.rate, dt);
-    const double apsi = r.yaw_acceleration + law_.accel(5, wrap(s[psi] - r.yaw), rr - r.yaw_rate, dt);
+    const double aphi = fphi.acceleration + law_.accel(3, s[phi] - fphi.value, p - fphi.rate, dt, S[3]);
+    const double atheta = ftheta.acceleration + law_.accel(4, s[theta] - ftheta.value, q - ftheta.rate, dt, S[4]);
+    const double apsi = r.yaw_acceleration + law_.accel(5, wrap(s[psi] - r.yaw), rr - r.yaw_rate, dt, S[5]);
     const double u2 = inertia_.x() * aphi - (inertia_.y() - inertia_.z()) * q * rr + jr_ * omega_r * q +
                       kfa_.x() * p * std::abs(p);
     const double u3 = inertia_.y() * atheta - (inertia_.z() - inertia_.x()) * p * rr - jr_ * omega_r * p +

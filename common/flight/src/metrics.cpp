@@ -20,6 +20,11 @@ MetricsAccumulator::MetricsAccumulator(const Params& p, double settle_threshold)
 
 void MetricsAccumulator::add(double t, double dt, const State& x, const Reference& r,
                              const Command& c, const RotorSpeeds& achieved) {
+  add(t, dt, x, r, c, achieved, mixer_.inputs(achieved));
+}
+
+void MetricsAccumulator::add(double t, double dt, const State& x, const Reference& r,
+                             const Command& c, const RotorSpeeds& achieved, const Inputs& achieved_inputs) {
   Eigen::Matrix<double, kChannels, 1> e;
   e << x[idx::x] - r.position.x(), x[idx::y] - r.position.y(), x[idx::z] - r.position.z(),
       x[idx::phi] - c.attitude_ref.x(), x[idx::theta] - c.attitude_ref.y(),
@@ -27,7 +32,7 @@ void MetricsAccumulator::add(double t, double dt, const State& x, const Referenc
   const double e2 = e.squaredNorm();
   // The inputs the rotors delivered, not those asked for: a command the motors cannot
   // follow saturates them, and the energy it costs is what J(u) is meant to count.
-  const double u2 = mixer_.inputs(achieved).squaredNorm() + c.virtual_xy.squaredNorm();
+  const double u2 = achieved_inputs.squaredNorm() + c.virtual_xy.squaredNorm();
   const double position_error = e.head<3>().norm();
   const bool over = position_error >= threshold_;
 

@@ -31,16 +31,13 @@ Inputs Mixer::inputs(const RotorSpeeds& omega) const { return mix_ * omega.cwise
 
 namespace {
 
-/// Sines and cosines of φ, θ, ψ.
-struct Attitude {
-  Eigen::Array3d sin, cos;
-};
-
 Eigen::Array3d angles(const State& x) { return {x[idx::phi], x[idx::theta], x[idx::psi]}; }
 
-Attitude attitude_of(const State& x) {
+}  // namespace
+
+AttitudeTrig attitude_trig(const State& x) {
   const Eigen::Array3d angle = angles(x);
-  Attitude a;
+  AttitudeTrig a;
   // Sine and cosine of the same angle side by side: GCC fuses them into one sincos call.
   for (int i = 0; i < 3; ++i) {
     a.sin[i] = std::sin(angle[i]);
@@ -49,14 +46,16 @@ Attitude attitude_of(const State& x) {
   return a;
 }
 
+namespace {
+
 /// Attitude at the angles `start` + `turn` (rad) of an RK4 stage, `stage` being that
 /// stage's state. The sines and cosines of a whole step otherwise cost twelve libm calls,
 /// as much as the rest of the step; by angle addition with sin δ and cos δ from their
 /// Taylor series, only the start of the step needs libm. Truncated after δ⁹ and δ¹⁰, the
 /// series err by less than δ¹¹/11! ≈ 3e-19 for |δ| ≤ 0.1 rad, below rounding; larger
 /// turns (over 100 rad/s at 1 kHz) go back to libm.
-Attitude turned(const Attitude& start, const Eigen::Array3d& turn, const State& stage) {
-  if ((turn.abs() > 0.1).any()) return attitude_of(stage);
+AttitudeTrig turned(const AttitudeTrig& start, const Eigen::Array3d& turn, const State& stage) {
+  if ((turn.abs() > 0.1).any()) return attitude_trig(stage);
   const Eigen::Array3d d2 = turn.square();
   const Eigen::Array3d s =
       turn * (1.0 - d2 * (1.0 / 6.0) *
@@ -72,6 +71,10 @@ Attitude turned(const Attitude& start, const Eigen::Array3d& turn, const State& 
 
 }  // namespace
 
+AttitudeTrig attitude_trig_after(const AttitudeTrig& start, const State& from, const State& to) {
+  return turned(start, angles(to) - angles(from), to);
+}
+
 Quadrotor::Quadrotor(const Params& p)
     : p_(p),
       mixer_(p),
@@ -85,7 +88,7 @@ Quadrotor::Quadrotor(const Params& p)
       translational_drag_(p.translational_friction / p.mass) {}
 
 State Quadrotor::derivative(const State& x, const Inputs& u, double omega_r, const Air& air) const {
-  const Attitude a = attitude_of(x);
+  const AttitudeTrig a = attitude_trig(x);
   return derivative(x, a.sin, a.cos, u, omega_r, air);
 }
 
@@ -122,16 +125,17 @@ State Quadrotor::derivative(const State& x, const Eigen::Array3d& sin, const Eig
   return dx;
 }
 
+State Quadrotor::step(const State& x, const RotorSpeeds& omega, double h, const Air& air) const {
+  return step(x, attitude_trig(x), mixer_.inputs(omega), gyro_speed(omega), h, air);
+}
+
 // Flattening inlines the four derivative() calls, which lets the stages' state stay in
 // registers; measured ≈ 40 % faster than calling out.
-[[gnu::flatten]] State Quadrotor::step(const State& x, const RotorSpeeds& omega, double h,
-                                       const Air& air) const {
-  const Inputs u = mixer_.inputs(omega);
-  const double omega_r = gyro_speed(omega);
-  const auto stage = [&](const State& xs, const Attitude& a) {
+[[gnu::flatten]] State Quadrotor::step(const State& x, const AttitudeTrig& a1, const Inputs& u, double omega_r,
+                                       double h, const Air& air) const {
+  const auto stage = [&](const State& xs, const AttitudeTrig& a) {
     return derivative(xs, a.sin, a.cos, u, omega_r, air);
   };
-  const Attitude a1 = attitude_of(x);
   const State k1 = stage(x, a1);
   const State x2 = x + (0.5 * h) * k1;
   const State k2 = stage(x2, turned(a1, (0.5 * h) * angles(k1), x2));

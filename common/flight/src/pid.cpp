@@ -8,7 +8,8 @@
 
 namespace sunfleet::flight {
 
-double PidLaw::accel(int i, double e, double de, double dt) {
+double PidLaw::accel(int i, double e, double de, double dt, double& s) {
+  s = 0.0;
   integral_[i] = std::clamp(integral_[i] + e * dt, -g_.integral_limit, g_.integral_limit);
   return -g_.kp[i] * e - g_.ki[i] * integral_[i] - g_.kd[i] * de;
 }

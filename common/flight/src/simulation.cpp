@@ -26,40 +26,122 @@ State start_state(const Reference& r0, const State& offset) {
 
 }  // namespace
 
+Realism default_realism() {
+  Realism r;
+  r.motor_time_constant = 0.03;
+  r.still_air_drag = 0.5 * WindConfig{}.air_density * WindConfig{}.drag_area;
+  r.sensors.position_sigma = 0.01;
+  r.sensors.velocity_sigma = 0.02;
+  r.sensors.position_rate = 10.0;
+  r.sensors.attitude_sigma = 0.1 * M_PI / 180.0;
+  r.sensors.rate_sigma = 0.5 * M_PI / 180.0;
+  r.sensors.latency = 0.005;
+  return r;
+}
+
 ClosedLoop::ClosedLoop(const Params& nominal, Controller& controller, const Mismatch& mismatch,
-                       const std::optional<WindConfig>& wind)
-    : plant_(apply(nominal, mismatch)), controller_(controller) {
+                       const std::optional<WindConfig>& wind, const Realism& realism)
+    : plant_(apply(nominal, mismatch)), controller_(controller), realism_(realism) {
+  const auto& n = realism.sensors;
+  for (const double v : {realism.motor_time_constant, realism.still_air_drag, n.position_sigma, n.velocity_sigma,
+                         n.attitude_sigma, n.rate_sigma, n.latency})
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw std::invalid_argument("realism: motor time constant, drag, noise levels and latency must be finite and >= 0");
+  if (!(n.position_rate > 0.0) || !std::isfinite(n.position_rate))
+    throw std::invalid_argument("realism: sensors.position_rate must be a positive number of fixes per second");
   if (wind) wind_.emplace(*wind);
 }
 
 void ClosedLoop::reset(const State& x) {
   x_ = x;
+  measured_ = x;
   omega_ = hover_rotor_speeds(plant_.params());
   controller_.reset();
   if (wind_) wind_->reset();
+  rng_.seed(realism_.sensors.seed);
+  normal_.reset();
+  history_.clear();
+  history_next_ = 0;
+  steps_ = 0;
+  next_fix_ = 0.0;
+  fix_noise_.setZero();
+  steps_since_anchor_ = 0;
+}
+
+const State& ClosedLoop::measure(const State& x, double dt) {
+  const SensorNoise& n = realism_.sensors;
+  // Latency: the controller sees the true state of `delay` steps ago (the oldest one
+  // there is while the ring fills).
+  const auto delay = static_cast<std::size_t>(std::llround(n.latency / dt));
+  if (history_.size() != delay + 1) {
+    history_.assign(delay + 1, x);
+    history_next_ = 0;
+  }
+  history_[history_next_] = x;
+  history_next_ = (history_next_ + 1) % history_.size();
+  measured_ = history_[history_next_];
+  const double t = static_cast<double>(steps_++) * dt;
+  if (t >= next_fix_) {
+    for (int i = 0; i < 3; ++i) {
+      fix_noise_[2 * i] = n.position_sigma * normal_(rng_);
+      fix_noise_[2 * i + 1] = n.velocity_sigma * normal_(rng_);
+    }
+    next_fix_ += 1.0 / n.position_rate;
+  }
+  measured_.head<6>() += fix_noise_;
+  for (int i = 0; i < 3; ++i) {
+    measured_[idx::phi + 2 * i] += n.attitude_sigma * normal_(rng_);
+    measured_[idx::dphi + 2 * i] += n.rate_sigma * normal_(rng_);
+  }
+  return measured_;
 }
 
 Sample ClosedLoop::step(double t, const Reference& r, double dt) {
   r_ = r;
-  c_ = controller_.update(x_, r_, gyro_speed(omega_), dt);
-  omega_ = plant_.mixer().rotor_speeds(c_.u);
+  // The attitude's sines and cosines follow the state by angle addition from one step to
+  // the next, re-anchored on libm every kTrigAnchor steps so rounding cannot drift.
+  constexpr long kTrigAnchor = 256;
+  if (steps_since_anchor_ == 0) trig_ = attitude_trig(x_);
+  steps_since_anchor_ = (steps_since_anchor_ + 1) % kTrigAnchor;
+  const AttitudeTrig& trig = trig_;
+  const double omega_r = gyro_speed(omega_);
+  if (realism_.sensors.any()) {
+    const State& seen = measure(x_, dt);
+    c_ = controller_.update(seen, r_, omega_r, dt);
+  } else {
+    measured_ = x_;
+    // The controller and the model both need the attitude's sines and cosines of x_.
+    c_ = controller_.update(x_, trig, r_, omega_r, dt);
+  }
+  const RotorSpeeds command = plant_.mixer().rotor_speeds(c_.u);
+  if (realism_.motor_time_constant > 0.0) {
+    // The exact step of ω̇ = (ω_cmd − ω)/τ with the command held; the model holds the
+    // reached speed over the step.
+    omega_ += -std::expm1(-dt / realism_.motor_time_constant) * (command - omega_);
+  } else {
+    omega_ = command;
+  }
+  achieved_ = plant_.mixer().inputs(omega_);
+  Air air = wind_ ? wind_->advance(dt) : Air{};
+  if (!wind_) air.drag_coefficient = realism_.still_air_drag;
   x_prev_ = x_;
-  x_ = plant_.step(x_, omega_, dt, wind_ ? wind_->advance(dt) : Air{});
-  return Sample{t, x_prev_, r_, c_, omega_};
+  x_ = plant_.step(x_, trig, achieved_, gyro_speed(omega_), dt, air);
+  trig_ = attitude_trig_after(trig_, x_prev_, x_);
+  return Sample{t, x_prev_, r_, c_, omega_, achieved_};
 }
 
 Metrics simulate(const Params& nominal, Controller& controller, const Scenario& s, const Observer& observer) {
   if (!s.trajectory) throw std::invalid_argument("scenario \"" + s.name + "\" has no trajectory");
   if (!(s.dt > 0) || !(s.duration > 0))
     throw std::invalid_argument("scenario \"" + s.name + "\": dt and duration must be positive");
-  ClosedLoop loop(nominal, controller, s.mismatch, s.wind);
+  ClosedLoop loop(nominal, controller, s.mismatch, s.wind, s.realism);
   MetricsAccumulator metrics(loop.plant());
   loop.reset(start_state(s.trajectory->at(0.0), s.initial_offset));
   const auto steps = static_cast<long>(std::llround(s.duration / s.dt));
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * s.dt;
     const Sample smp = loop.step(t, s.trajectory->at(t), s.dt);
-    metrics.add(t, s.dt, smp.x, smp.r, smp.command, smp.omega);
+    metrics.add(t, s.dt, smp.x, smp.r, smp.command, smp.omega, smp.achieved);
     if (observer) observer(smp);
     const State& x = loop.state();
     const Eigen::Vector3d p(x[idx::x], x[idx::y], x[idx::z]);
@@ -73,7 +155,7 @@ Metrics simulate(const Params& nominal, Controller& controller, const Scenario& 
 }
 
 const std::vector<std::string>& scenario_names() {
-  static const std::vector<std::string> names{"sweep", "offset", "helix", "robust"};
+  static const std::vector<std::string> names{"sweep", "offset", "helix", "robust", "robust_ideal", "offset_realistic"};
   return names;
 }
 
@@ -89,16 +171,17 @@ Scenario make_scenario(const std::string& name) {
   s.trajectory = sweep;
   s.duration = sweep->duration();
   if (name == "sweep") return s;
-  if (name == "offset") {
+  if (name == "offset" || name == "offset_realistic") {
     // Starting on the reference only rewards switching gains of zero: an offset in
     // every channel makes each gain decide how the error is brought back.
     s.initial_offset[idx::x] = 0.5;
     s.initial_offset[idx::y] = -0.5;
     s.initial_offset[idx::z] = -0.5;
     s.initial_offset[idx::psi] = 0.3;
+    if (name == "offset_realistic") s.realism = default_realism();
     return s;
   }
-  if (name == "robust") {
+  if (name == "robust" || name == "robust_ideal") {
     WindConfig w;
     w.mean = Eigen::Vector3d(4.0, 3.0, 0.0);  // 5 m/s, across the sweep lines
     w.gust_sigma = 1.0;
@@ -106,6 +189,7 @@ Scenario make_scenario(const std::string& name) {
     w.seed = 7;
     s.wind = w;
     s.mismatch = Mismatch{1.2, 1.2};
+    if (name == "robust") s.realism = default_realism();
     return s;
   }
   std::string list;

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 #include <QApplication>
+#include <QCategoryAxis>
+#include <QScatterSeries>
 #include <QFile>
 #include <QGraphicsLayout>
 #include <QGraphicsScene>
@@ -16,7 +18,6 @@
 #include <QLogValueAxis>
 #include <QPainter>
 #include <QThread>
-#include <QValueAxis>
 #include <QtCharts/QChart>
 #include <QtCharts/QLegend>
 
@@ -63,6 +64,8 @@ void validate(const std::vector<Chart>& charts, int columns, int width, int heig
       if (!view(series.y).allFinite()) fail("non-finite y value");
       if (chart.log_y && !series.y.empty() && view(series.y).minCoeff() <= 0.0)
         fail("y value " + std::to_string(view(series.y).minCoeff()) + " <= 0 on a log_y chart");
+      if (chart.log_x && !series.x.empty() && view(series.x).minCoeff() <= 0.0)
+        fail("x value " + std::to_string(view(series.x).minCoeff()) + " <= 0 on a log_x chart");
     }
   }
 }
@@ -132,20 +135,19 @@ double nice_step(double span) {
   return magnitude * (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0);
 }
 
-/// A linear axis over exactly `r` with ticks on round multiples, so padding needs no rounding.
-QValueAxis* linear_axis(Range r) {
-  auto* axis = new QValueAxis;
+/// A linear axis over exactly `r`, labelled at ticks() with tick_label(): Qt's own dynamic
+/// ticks are accumulated by addition and print the float noise at zero (6.93889e-18).
+QAbstractAxis* linear_axis(Range r) {
+  auto* axis = new QCategoryAxis;
   axis->setRange(r.lo, r.hi);
-  axis->setTickType(QValueAxis::TicksDynamic);
-  axis->setTickAnchor(0.0);
-  axis->setTickInterval(nice_step(r.hi - r.lo));
-  axis->setLabelFormat("%g");
+  axis->setStartValue(r.lo);
+  axis->setLabelsPosition(QCategoryAxis::AxisLabelsPositionOnValue);
+  const double step = nice_step(r.hi - r.lo);
+  for (const double t : ticks(r.lo, r.hi)) axis->append(QString::fromStdString(tick_label(t, step)), t);
   return axis;
 }
 
-QAbstractAxis* make_y_axis(const Chart& chart) {
-  const auto data = extent(chart.series, &Series::y);
-  if (!chart.log_y) return linear_axis(data ? padded(*data) : Range{0.0, 1.0});
+QAbstractAxis* log_axis(std::optional<Range> data) {
   auto* axis = new QLogValueAxis;
   const Range r = padded_log(data.value_or(Range{1.0, 10.0}));
   axis->setRange(r.lo, r.hi);
@@ -154,9 +156,16 @@ QAbstractAxis* make_y_axis(const Chart& chart) {
   return axis;
 }
 
+QAbstractAxis* make_y_axis(const Chart& chart) {
+  const auto data = extent(chart.series, &Series::y);
+  if (chart.log_y) return log_axis(data);
+  return linear_axis(data ? padded(*data) : Range{0.0, 1.0});
+}
+
 QAbstractAxis* make_x_axis(const Chart& chart) {
-  // Tight on the data: time axes read best from their first to their last sample.
   const auto data = extent(chart.series, &Series::x);
+  if (chart.log_x) return log_axis(data);
+  // Tight on the data: time axes read best from their first to their last sample.
   return linear_axis(!data ? Range{0.0, 1.0} : data->hi > data->lo ? *data : padded(*data));
 }
 
@@ -184,6 +193,17 @@ QChart* make_chart(const Chart& spec) {
     QList<QPointF> points;
     points.reserve(static_cast<qsizetype>(drawn.x.size()));
     for (std::size_t i = 0; i < drawn.x.size(); ++i) points.append(QPointF(drawn.x[i], drawn.y[i]));
+    if (drawn.points) {
+      auto* scatter = new QScatterSeries;
+      scatter->setName(QString::fromStdString(drawn.name));
+      scatter->replace(points);
+      scatter->setMarkerSize(7.0);
+      scatter->setPen(Qt::NoPen);
+      chart->addSeries(scatter);
+      scatter->attachAxis(x_axis);
+      scatter->attachAxis(y_axis);
+      continue;
+    }
     auto* series = new QLineSeries;
     series->setName(QString::fromStdString(drawn.name));
     series->replace(points);
@@ -203,6 +223,22 @@ QChart* make_chart(const Chart& spec) {
 
 }  // namespace
 
+std::vector<double> ticks(double lo, double hi) {
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi))
+    throw std::invalid_argument("sunfleet::plot::ticks: needs finite lo < hi, got [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+  const double step = nice_step(hi - lo);
+  std::vector<double> out;
+  for (auto k = static_cast<long long>(std::ceil(lo / step)); k * step <= hi; ++k)
+    out.push_back(static_cast<double>(k) * step);
+  return out;
+}
+
+std::string tick_label(double value, double step) {
+  if (std::abs(value) < 1e-9 * std::abs(step)) return "0";
+  return QString::number(value, 'g', 6).toStdString();
+}
+
 Series decimate(const Series& series, std::size_t max_points) {
   if (max_points < 2)
     throw std::invalid_argument(
@@ -216,7 +252,7 @@ Series decimate(const Series& series, std::size_t max_points) {
 
   const std::size_t buckets = max_points / 2;
   const auto y = view(series.y);
-  Series out{series.name, {}, {}, series.dashed};
+  Series out{series.name, {}, {}, series.dashed, series.points};
   out.x.reserve(2 * buckets);
   out.y.reserve(2 * buckets);
   const auto keep = [&](std::size_t i) {

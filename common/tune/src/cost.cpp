@@ -1,6 +1,7 @@
 #include "sunfleet/tune/cost.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace sunfleet::tune {
 
@@ -8,17 +9,53 @@ using flight::ControllerType;
 using flight::GainVector;
 
 CostConfig default_cost(const flight::ControllerConfig& base) {
-  if (base.type == ControllerType::pid)
-    throw std::invalid_argument("PSO tunes the sliding-mode gains (ntsmc or smc), not pid");
   CostConfig c;
   c.base = base;
   c.scenarios.push_back(flight::make_scenario("offset"));
   return c;
 }
 
-Evaluation evaluate(const CostConfig& c, const GainVector& g) {
-  flight::ControllerConfig cfg = c.base;
-  cfg.sliding = flight::unpack(g, c.base.sliding);
+Eigen::VectorXd tuned_parameters(const flight::ControllerConfig& c) {
+  if (c.type != ControllerType::pid) return flight::pack(c.sliding);
+  Eigen::VectorXd v(3 * flight::kChannels);
+  v << c.pid.kp, c.pid.ki, c.pid.kd;
+  return v;
+}
+
+flight::ControllerConfig with_parameters(const flight::ControllerConfig& base, const Eigen::VectorXd& v) {
+  const Eigen::Index n = tuned_parameters(base).size();
+  if (v.size() != n)
+    throw std::invalid_argument("tuned parameters of " + std::string(flight::to_string(base.type)) + ": got " +
+                                std::to_string(v.size()) + " values, expected " + std::to_string(n));
+  flight::ControllerConfig cfg = base;
+  if (base.type == ControllerType::pid) {
+    cfg.pid.kp = v.segment<flight::kChannels>(0);
+    cfg.pid.ki = v.segment<flight::kChannels>(flight::kChannels);
+    cfg.pid.kd = v.segment<flight::kChannels>(2 * flight::kChannels);
+  } else {
+    cfg.sliding = flight::unpack(GainVector(v), base.sliding);
+  }
+  return cfg;
+}
+
+Bounds search_bounds(ControllerType type) {
+  if (type != ControllerType::pid) {
+    const GainBounds b = default_bounds(type);
+    return {b.lower, b.upper};
+  }
+  // kp (1/s²), ki (1/s³), kd (1/s) of x, y, z, φ, θ, ψ: the position rows span what the
+  // sliding modes' position loops reach (ωn up to ≈ 7 rad/s), the attitude rows their
+  // inner loops; ki reaches far past the 20 %-mass deficit (2 m/s² at a 1 m s clamp).
+  Bounds b{Eigen::VectorXd(18), Eigen::VectorXd(18)};
+  b.lower << 0.1, 0.1, 0.1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0.1, 0.1, 0.1, 1, 1, 1;
+  b.upper << 50, 50, 50, 3000, 3000, 1000, 20, 20, 20, 200, 200, 100, 20, 20, 20, 120, 120, 60;
+  return b;
+}
+
+Evaluation evaluate(const CostConfig& c, const GainVector& g) { return evaluate(c, Eigen::VectorXd(g)); }
+
+Evaluation evaluate(const CostConfig& c, const Eigen::VectorXd& parameters) {
+  const flight::ControllerConfig cfg = with_parameters(c.base, parameters);
   Evaluation out;
   for (const auto& s : c.scenarios) {
     const auto controller = flight::make_controller(cfg, c.nominal);

@@ -3,6 +3,10 @@
 // and error rate ė into the error acceleration ë it asks for (m/s² or rad/s²). The
 // cascade (model inversion) around them is shared; see DERIVATION.md.
 
+#include <array>
+#include <limits>
+#include <vector>
+
 #include "sunfleet/flight/gains.hpp"
 
 namespace sunfleet::flight {
@@ -18,6 +22,24 @@ struct Switching {
   }
 };
 
+/// a ↦ a^(1/q) for a ≥ 0 and a fixed odd q, to ~1e-15 relative, several times cheaper
+/// than libm's pow: a = m·2^E is split into its mantissa m ∈ [1, 2) and exponent, m^(1/q) is
+/// guessed by a cubic fitted at construction (≈1e-4 relative), 2^(E/q) comes from a table
+/// of 2^(r/q) and a power of two, and two Halley steps on y^q = a, each of which cubes the
+/// relative error, finish it.
+class OddRoot {
+ public:
+  explicit OddRoot(int q);
+  double operator()(double a) const;
+  int q() const { return q_; }
+
+ private:
+  int q_;
+  double inv_q_;
+  std::array<double, 4> cubic_{};  ///< m^(1/q) ≈ Σ c_i (m − 1.5)^i on [1, 2)
+  std::vector<double> scale_;      ///< 2^(r/q), r = 0 … q − 1
+};
+
 /// Nonsingular terminal sliding mode: S = e + λ sign(ė)|ė|^γ,
 /// ë = −sign(ė)|ė|^(2−γ)/(λγ) − k sw(S).
 ///
@@ -28,16 +50,18 @@ struct Switching {
 /// the term and it only chatters; above it the law is the paper's.
 class NtsmcLaw {
  public:
-  explicit NtsmcLaw(const SlidingModeGains& g);
-  double accel(int channel, double e, double de, double dt);
+  /// `rate_gain_limit` (1/s per channel) caps the slope of the equivalent term further
+  /// where something slower than the sampling limits the loop (see make_controller).
+  explicit NtsmcLaw(const SlidingModeGains& g,
+                    const ChannelVector& rate_gain_limit = ChannelVector::Constant(std::numeric_limits<double>::infinity()));
+  /// The error acceleration channel `channel` asks for; its sliding variable goes to `s`.
+  double accel(int channel, double e, double de, double dt, double& s);
   /// The sliding variable S of a channel, in units of its error.
   double surface(int channel, double e, double de) const;
   void reset() {}
 
  private:
-  /// |ė|^(1/q), the one root the law needs.
-  double root(double a) const;
-
+  OddRoot root_;  ///< |ė|^(1/q), the one root the law needs
   ChannelVector k_, lambda_, inv_lambda_gamma_;
   int p_, q_, two_q_minus_p_;
   double gamma_;
@@ -46,13 +70,14 @@ class NtsmcLaw {
   double cached_dt_ = -1;
   ChannelVector band_ = ChannelVector::Zero();       ///< ε per channel
   ChannelVector band_slope_ = ChannelVector::Zero(); ///< ε^(1−γ)/(λγ), the slope inside it
+  ChannelVector rate_gain_limit_;
 };
 
 /// Classical sliding mode: S = ė + c e, ë = −c ė − k sw(S).
 class SmcLaw {
  public:
   explicit SmcLaw(const SlidingModeGains& g);
-  double accel(int channel, double e, double de, double dt) const;
+  double accel(int channel, double e, double de, double dt, double& s) const;
   double surface(int channel, double e, double de) const { return de + c_[channel] * e; }
   void reset() {}
 
@@ -65,7 +90,8 @@ class SmcLaw {
 class PidLaw {
  public:
   explicit PidLaw(const PidGains& g) : g_(g) {}
-  double accel(int channel, double e, double de, double dt);
+  /// `s` is set to 0: PID has no sliding variable.
+  double accel(int channel, double e, double de, double dt, double& s);
   void reset() { integral_.setZero(); }
 
  private:
@@ -73,8 +99,7 @@ class PidLaw {
   ChannelVector integral_ = ChannelVector::Zero();
 };
 
-/// a^(1/q) for a ≥ 0 and a small odd q, to ~1e-14 relative, several times cheaper than
-/// libm's pow.
+/// OddRoot(q)(a), for one-off use.
 double root_nonnegative(double a, int q);
 double cbrt_nonnegative(double a);  ///< root_nonnegative(a, 3)
 

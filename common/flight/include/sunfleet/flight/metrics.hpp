@@ -38,6 +38,10 @@ class MetricsAccumulator {
   /// the rotor speeds achieved (rad/s) after saturation.
   void add(double t, double dt, const State& x, const Reference& r, const Command& c,
            const RotorSpeeds& achieved);
+  /// The same with the inputs those rotor speeds produce already known (what the closed
+  /// loop hands the model), which saves the mixing on the hot path.
+  void add(double t, double dt, const State& x, const Reference& r, const Command& c,
+           const RotorSpeeds& achieved, const Inputs& achieved_inputs);
   void mark_diverged() { diverged_ = true; }
   Metrics finish() const;
 

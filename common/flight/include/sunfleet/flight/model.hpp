@@ -44,6 +44,10 @@ class Quadrotor {
 
   /// One RK4 step of `h` seconds with the rotor speeds held over the step.
   State step(const State& x, const RotorSpeeds& omega, double h, const Air& air) const;
+  /// The same step with what the closed loop already has: `trig` = attitude_trig(x), the
+  /// achieved inputs `u` = mixer().inputs(ω) and Ω_r = gyro_speed(ω).
+  State step(const State& x, const AttitudeTrig& trig, const Inputs& u, double omega_r, double h,
+             const Air& air) const;
 
  private:
   /// derivative() with the sines and cosines of x's φ, θ, ψ already evaluated, which
@@ -61,6 +65,11 @@ class Quadrotor {
   Eigen::Vector3d rotational_drag_;     ///< Kfax/Ix, Kfay/Iy, Kfaz/Iz, 1/rad
   Eigen::Vector3d translational_drag_;  ///< Kftx/m, Kfty/m, Kftz/m, 1/s
 };
+
+/// attitude_trig(to) from `start` = attitude_trig(from) by angle addition, with the sine
+/// and cosine of the (small) turn from their Taylor series: no libm call for turns up to
+/// 0.1 rad, to within a few ulps per call.
+AttitudeTrig attitude_trig_after(const AttitudeTrig& start, const State& from, const State& to);
 
 /// Ω_r = ω1 − ω2 + ω3 − ω4.
 inline double gyro_speed(const RotorSpeeds& w) { return w[0] - w[1] + w[2] - w[3]; }

@@ -1,10 +1,13 @@
 #pragma once
 // The closed loop: a controller flying the model over a scenario, with metrics.
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "sunfleet/flight/controller.hpp"
 #include "sunfleet/flight/disturbance.hpp"
@@ -14,6 +17,38 @@
 
 namespace sunfleet::flight {
 
+/// Errors on the state the controller sees, as a navigation filter would deliver it. All
+/// zero (the default) is a perfect, instantaneous state.
+struct SensorNoise {
+  double position_sigma = 0.0;  ///< m per axis, white, held between position fixes
+  double velocity_sigma = 0.0;  ///< m/s per axis, white, held like position
+  double position_rate = 10.0;  ///< position/velocity fixes per second (GNSS/RTK: 5–20 Hz)
+  double attitude_sigma = 0.0;  ///< rad on φ, θ, ψ, white, new at every step (IMU rate)
+  double rate_sigma = 0.0;      ///< rad/s on φ̇, θ̇, ψ̇, white, every step
+  double latency = 0.0;         ///< s by which the whole measured state lags, rounded to steps
+  std::uint64_t seed = 1;
+  bool any() const {
+    return position_sigma > 0 || velocity_sigma > 0 || attitude_sigma > 0 || rate_sigma > 0 || latency > 0;
+  }
+};
+
+/// What makes the simulated vehicle less kind than equation (1). Everything is off by
+/// default, which is the paper's plant; the robust and Monte-Carlo studies turn it on.
+struct Realism {
+  /// First-order lag of each rotor speed towards the mixer's command, s; 0 = instant.
+  double motor_time_constant = 0.0;
+  /// ½ρCdA airframe drag in still air too (with wind the Wind's own drag applies), kg/m;
+  /// 0 = none. ½ · 1.225 · 0.02 is the WindConfig default.
+  double still_air_drag = 0.0;
+  SensorNoise sensors;
+  bool any() const { return motor_time_constant > 0 || still_air_drag > 0 || sensors.any(); }
+};
+
+/// The realism the robust and Monte-Carlo studies fly by default: 30 ms motors, RTK-class
+/// position (1 cm, 2 cm/s at 10 Hz), IMU-class attitude (0.1°, 0.5°/s), 5 ms latency and
+/// the airframe's drag.
+Realism default_realism();
+
 struct Scenario {
   std::string name;
   std::shared_ptr<const Trajectory> trajectory;
@@ -22,6 +57,7 @@ struct Scenario {
   std::optional<WindConfig> wind;         ///< still air when empty
   Mismatch mismatch;                      ///< the plant that flies = apply(nominal, mismatch)
   double dt = 1e-3;                       ///< control and integration step, s
+  Realism realism;                        ///< motors, sensors, drag; off by default
 };
 
 /// One closed-loop step, as the observer of a run sees it.
@@ -31,6 +67,7 @@ struct Sample {
   const Reference& r;
   const Command& command;
   const RotorSpeeds& omega;  ///< achieved rotor speeds after saturation
+  const Inputs& achieved;    ///< u1..u4 those rotor speeds produce
 };
 using Observer = std::function<void(const Sample&)>;
 
@@ -40,26 +77,43 @@ using Observer = std::function<void(const Sample&)>;
 class ClosedLoop {
  public:
   ClosedLoop(const Params& nominal, Controller& controller, const Mismatch& mismatch = {},
-             const std::optional<WindConfig>& wind = std::nullopt);
+             const std::optional<WindConfig>& wind = std::nullopt, const Realism& realism = {});
   /// Places the vehicle at `x` with its rotors at hover speed and resets the controller.
   void reset(const State& x);
   /// One control and integration step of dt seconds towards reference r at time t; the
   /// returned sample describes the state at the start of the step and what was applied.
   Sample step(double t, const Reference& r, double dt);
   const State& state() const { return x_; }
+  /// The state the controller saw at the last step (the true one without sensor errors).
+  const State& measured() const { return measured_; }
   const RotorSpeeds& rotor_speeds() const { return omega_; }
   /// What the rotors' speeds of the last step achieve (u1 N, u2..u4 N m).
   Inputs inputs() const { return plant_.mixer().inputs(omega_); }
   const Params& plant() const { return plant_.params(); }
 
  private:
+  /// The true state as the sensors deliver it: delayed, then with noise.
+  const State& measure(const State& x, double dt);
+
   Quadrotor plant_;
   Controller& controller_;
   std::optional<Wind> wind_;
-  State x_ = State::Zero(), x_prev_ = State::Zero();
+  Realism realism_;
+  State x_ = State::Zero(), x_prev_ = State::Zero(), measured_ = State::Zero();
   RotorSpeeds omega_ = RotorSpeeds::Zero();
+  Inputs achieved_ = Inputs::Zero();
+  AttitudeTrig trig_;  ///< attitude_trig(x_)
+  long steps_since_anchor_ = 0;
   Reference r_;
   Command c_;
+  // Sensor model state.
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::vector<State> history_;  ///< ring of past true states for the latency
+  std::size_t history_next_ = 0;
+  long steps_ = 0;
+  double next_fix_ = 0.0;
+  Eigen::Matrix<double, 6, 1> fix_noise_ = Eigen::Matrix<double, 6, 1>::Zero();  ///< held position/velocity error
 };
 
 /// Flies `controller` (which believes the plant is `nominal`) over the scenario. The
@@ -71,7 +125,9 @@ Metrics simulate(const Params& nominal, Controller& controller, const Scenario& 
 /// The named scenarios the tools and tests share.
 /// `sweep`: the inspection sweep from rest on its start; `offset`: the same sweep from
 /// 0.5 m / 0.3 rad off its start (the tuning cost's set); `helix`; `robust`: the sweep
-/// in 5 m/s wind with 1 m/s gusts on a plant 20 % heavier in mass and inertia.
+/// in 5 m/s wind with 1 m/s gusts on a plant 20 % heavier in mass and inertia, with
+/// default_realism(); `robust_ideal`: the same without it (the issue-2 scenario);
+/// `offset_realistic`: `offset` with default_realism(), a tuning cost for the real vehicle.
 Scenario make_scenario(const std::string& name);
 /// Names make_scenario accepts.
 const std::vector<std::string>& scenario_names();

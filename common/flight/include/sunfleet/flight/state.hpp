@@ -40,4 +40,12 @@ using Inputs = Eigen::Vector4d;
 /// Rotor speeds ω1..ω4 in rad/s.
 using RotorSpeeds = Eigen::Vector4d;
 
+/// Sines and cosines of a state's φ, θ, ψ. The model and the controller both need them for
+/// the same state at every step; ClosedLoop evaluates them once and hands them to both.
+struct AttitudeTrig {
+  Eigen::Array3d sin, cos;
+};
+/// libm's sines and cosines of x's φ, θ, ψ.
+AttitudeTrig attitude_trig(const State& x);
+
 }  // namespace sunfleet::flight

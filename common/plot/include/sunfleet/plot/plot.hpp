@@ -12,6 +12,7 @@ struct Series {
   std::string name;  ///< legend entry
   std::vector<double> x, y;
   bool dashed = false;  ///< for references and set-points
+  bool points = false;  ///< markers only, no line (scatter plots)
 };
 
 /// One panel of a figure.
@@ -19,7 +20,16 @@ struct Chart {
   std::string title, x_label, y_label;
   std::vector<Series> series;
   bool log_y = false;  ///< logarithmic y axis (base 10); every y must then be > 0
+  bool log_x = false;  ///< logarithmic x axis (base 10); every x must then be > 0
 };
+
+/// Tick values of a linear axis over [lo, hi] (lo < hi): the multiples k·step inside it, of
+/// a 1, 2 or 5 × 10^n step giving about five intervals. Computed as k·step rather than by
+/// repeated addition, so the tick at zero is exactly 0.
+std::vector<double> ticks(double lo, double hi);
+/// A tick's label: at most 6 significant digits, with the float noise of k·step (0.30000000000000004)
+/// and of values within step·1e-9 of zero removed.
+std::string tick_label(double value, double step);
 
 /// Points a series is thinned to before drawing; a 20 s run at 1 kHz has 20 000.
 inline constexpr std::size_t kMaxDrawnPoints = 4000;

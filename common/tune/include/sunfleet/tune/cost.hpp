@@ -6,6 +6,7 @@
 
 #include "sunfleet/flight/gains.hpp"
 #include "sunfleet/flight/simulation.hpp"
+#include "sunfleet/tune/pso.hpp"
 
 namespace sunfleet::tune {
 
@@ -18,9 +19,16 @@ struct CostConfig {
 
 /// The default set: the inspection sweep from an offset start (`offset`), so every gain
 /// decides how an error is brought back and how the sweep is tracked. `base` supplies
-/// everything the swarm does not tune (type, γ, Φ, filter, tilt limit); it must be a
-/// sliding-mode controller.
+/// everything the swarm does not tune (type, γ, Φ, filter, tilt limit, PID integral clamp).
 CostConfig default_cost(const flight::ControllerConfig& base);
+
+/// The parameters the swarm tunes, as one vector: for NTSMC and SMC the 12 gains in
+/// flight::pack order; for PID the 18 gains [kp_x..kp_ψ, ki_x..ki_ψ, kd_x..kd_ψ].
+Eigen::VectorXd tuned_parameters(const flight::ControllerConfig& c);
+/// `base` with the tuned parameters replaced by `v` (sized as tuned_parameters(base)).
+flight::ControllerConfig with_parameters(const flight::ControllerConfig& base, const Eigen::VectorXd& v);
+/// The search box of tuned_parameters() for a controller type.
+Bounds search_bounds(flight::ControllerType type);
 
 /// What one evaluation found, for reports and tests.
 struct Evaluation {
@@ -31,6 +39,8 @@ struct Evaluation {
 /// Flies every scenario with the gains `g` and sums α J1 + (1 − α) J2. A run that
 /// diverges costs kDivergedCost scaled up by the share of the run it did not fly, so
 /// the swarm still tells a late failure from an early one. Thread-safe.
+Evaluation evaluate(const CostConfig& c, const Eigen::VectorXd& parameters);
+/// The sliding-mode gains of a NTSMC or SMC cost.
 Evaluation evaluate(const CostConfig& c, const flight::GainVector& g);
 inline constexpr double kDivergedCost = 1e6;
 
