@@ -69,6 +69,7 @@ function(sunfleet_program name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE sunfleet_warnings ${ARG_DEPS})
+  set_property(GLOBAL APPEND PROPERTY SUNFLEET_PROGRAMS ${name})
 endfunction()
 
 # sunfleet_share(FILES ...): data files copied into build/share/sunfleet at build time,
@@ -83,6 +84,7 @@ function(sunfleet_share target)
     list(APPEND outs ${SUNFLEET_SHARE_DIR}/${base})
   endforeach()
   add_custom_target(${target} ALL DEPENDS ${outs})
+  set_property(GLOBAL APPEND PROPERTY SUNFLEET_PROGRAMS ${target})
 endfunction()
 
 enable_testing()
@@ -97,3 +99,9 @@ if(SUNFLEET_GUI)
   add_subdirectory(ui)
 endif()
 add_subdirectory(tests)
+
+# `programs`: every program with its shared data and nothing else, so that the demo need not
+# wait for the tests and benchmarks to compile.
+get_property(sunfleet_programs GLOBAL PROPERTY SUNFLEET_PROGRAMS)
+add_custom_target(programs)
+add_dependencies(programs ${sunfleet_programs})

@@ -27,5 +27,5 @@ sunfleet_program(sunfleet-station
     app/spawn_command.cpp
     app/mission_command.cpp
   DEPS sunfleet::station sunfleet::field sunfleet::dds sunfleet::log sunfleet::inspection sunfleet::launcher
-    sunfleet::mission sunfleet::planner sunfleet::report_store sunfleet::process CLI11::CLI11
+    sunfleet::mission sunfleet::planner sunfleet::report_store sunfleet::process sunfleet::cli CLI11::CLI11
     nlohmann_json::nlohmann_json)

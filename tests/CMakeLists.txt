@@ -17,6 +17,7 @@ function(sunfleet_test name)
     PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" RUN_SERIAL ${ARG_SERIAL})
 endfunction()
 
+add_subdirectory(cli)
 add_subdirectory(flight)
 add_subdirectory(tune)
 add_subdirectory(plot)

@@ -1,6 +1,6 @@
 #pragma once
-// What the subcommands of sunfleet-station share: one table of exit codes, so that a code means
-// the same for every subcommand, and reading a whole file with an error that names it.
+// What the subcommands of sunfleet-station share: the programs' one table of exit codes
+// (sunfleet::cli), and reading a whole file with an error that names it.
 
 #include <filesystem>
 #include <fstream>
@@ -8,20 +8,11 @@
 #include <stdexcept>
 #include <string>
 
+#include <sunfleet/cli/cli.hpp>
+
 namespace sunfleet::station_app {
 
-namespace exit_code {
-constexpr int ok = 0;
-constexpr int failure = 1;      ///< the station could not run (DDS)
-constexpr int usage = 2;        ///< bad arguments or a bad file
-constexpr int not_seen = 3;     ///< a vehicle was not seen
-constexpr int rejected = 4;     ///< a vehicle rejected the plan
-constexpr int no_answer = 5;    ///< a vehicle did not answer the plan
-constexpr int lost = 6;         ///< a vehicle was lost
-constexpr int timed_out = 7;
-constexpr int incomplete = 8;   ///< a mission ended with panels not seen
-constexpr int interrupted = 9;  ///< SIGINT / SIGTERM
-}  // namespace exit_code
+namespace exit_code = sunfleet::cli::exit_code;
 
 /// The file's bytes; throws std::invalid_argument naming a file that cannot be read.
 inline std::string read_text(const std::filesystem::path& file) {

@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sunfleet/cli/cli.hpp>
+
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/station/station_node.hpp>
 
@@ -26,16 +28,7 @@ using namespace std::chrono_literals;
 
 namespace exit_code = sunfleet::station_app::exit_code;
 
-constexpr const char* exit_codes_help =
-    "Exit codes:\n"
-    "  0  done\n"
-    "  1  the station could not run (DDS failure)\n"
-    "  2  bad arguments or a bad file (waypoint, QoS, field, truth or report file, station database)\n"
-    "  3  the vehicle (any vehicle, for status and --all) was not seen\n"
-    "  4  the vehicle rejected the plan (the reason is printed)\n"
-    "  5  the vehicle did not answer the plan\n"
-    "  6  the vehicle was lost while it was followed\n"
-    "  7  the mission did not finish within --timeout\n"
+constexpr const char* output_help =
     "Output: readable lines on stdout, or one JSON object a line with --json; logs on stderr.\n";
 
 /// Commands are volatile and the DDS layer cannot wait for their acknowledgement: a process that
@@ -184,13 +177,13 @@ int command(const Common& common, const CommandOptions& o) {
 
 int run(int argc, char** argv) {
   CLI::App cli{"sunfleet-station: the headless ground station of a sunfleet fleet"};
-  cli.footer(exit_codes_help);
+  cli.footer(sunfleet::cli::exit_codes_help() + output_help);
   cli.require_subcommand(1);
   Common common;
   common.domain = sunfleet::dds_io::domain_from_env_or(0);
   const auto add_common = [&](CLI::App* sub) {
     sub->add_option("--domain", common.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
-        ->check(CLI::Range(0, sunfleet::dds_io::max_domain));
+        ->check(sunfleet::cli::between(0, sunfleet::dds_io::max_domain));
     sub->add_flag("--json", common.json, "one JSON object a line instead of readable lines");
   };
 
@@ -199,7 +192,7 @@ int run(int argc, char** argv) {
       "status", "list the vehicles seen (id, state, battery, position, last seen)");
   add_common(status_cmd);
   status_cmd->add_option("--wait", status_wait_s, "seconds to listen before listing")
-      ->check(CLI::NonNegativeNumber);
+      ->check(sunfleet::cli::non_negative());
 
   FlyOptions fly_options;
   auto* fly_cmd =
@@ -217,11 +210,11 @@ int run(int argc, char** argv) {
   fly_cmd->add_flag("--wait-landed", fly_options.wait_landed,
                     "after the plan, wait until the vehicle has landed");
   fly_cmd->add_option("--timeout", fly_options.timeout_s, "seconds for the whole mission")
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   fly_cmd
       ->add_option("--ack-timeout", fly_options.ack_timeout_s,
                    "seconds to wait for the plan's answer")
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   fly_cmd->add_option("--attempts", fly_options.attempts, "writes of the plan before giving up")
       ->check(CLI::Range(1, 100));
 
@@ -238,7 +231,7 @@ int run(int argc, char** argv) {
   command_cmd
       ->add_option("--wait", command_options.wait_s,
                    "seconds to look for the vehicle (default 5), or to listen for all (default 2)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(sunfleet::cli::non_negative());
 
   sunfleet::station_app::FieldCommands field_commands;
   sunfleet::station_app::add_field_commands(cli, field_commands);
@@ -249,11 +242,7 @@ int run(int argc, char** argv) {
   sunfleet::station_app::MissionCommand mission_command;
   sunfleet::station_app::add_mission_command(cli, mission_command);
 
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? exit_code::ok : exit_code::usage;
-  }
+  if (const auto done = sunfleet::cli::parse(cli, argc, argv)) return *done;
   if (command_cmd->parsed() && command_options.vehicle.empty() && !command_options.all) {
     std::cerr << "sunfleet-station command: give --vehicle ID or --all\n";
     return exit_code::usage;

@@ -1,44 +1,50 @@
-# Benchmarks are programs, not ctest cases: `./scripts/run bench` runs them.
-add_executable(bench_flight bench_flight.cpp)
-target_link_libraries(bench_flight PRIVATE sunfleet_warnings sunfleet::flight sunfleet::tune benchmark::benchmark)
-target_compile_definitions(bench_flight PRIVATE SUNFLEET_SHARE_DIR="${SUNFLEET_SHARE_DIR}")
-add_executable(bench_field bench_field.cpp)
-target_link_libraries(bench_field PRIVATE sunfleet_warnings sunfleet::field benchmark::benchmark)
+# Benchmarks are programs, not timed tests: `./scripts/run bench` runs them in full. Each one
+# also gets a ctest case `bench_smoke.<name>` (label bench-smoke) that runs every benchmark of
+# it once, so that a benchmark that no longer runs fails CI instead of rotting unseen.
+#
+# sunfleet_benchmark(NAME SOURCES ... DEPS ... [SMOKE_ARGS ...]): SMOKE_ARGS narrow the smoke run
+# where a benchmark's own size is minutes even at one iteration.
+function(sunfleet_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;SMOKE_ARGS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE sunfleet_warnings benchmark::benchmark ${ARG_DEPS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
+  target_compile_definitions(${name} PRIVATE SUNFLEET_SHARE_DIR="${SUNFLEET_SHARE_DIR}"
+    SUNFLEET_ARTIFACT_DIR="${SUNFLEET_ARTIFACT_DIR}")
+  add_test(NAME bench_smoke.${name} COMMAND ${name} --benchmark_min_time=0 ${ARG_SMOKE_ARGS})
+  set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench-smoke TIMEOUT 240
+    ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+endfunction()
+
+# The closed-loop step against the plain RK4 model step; the paper's PSO protocol's wall time.
+sunfleet_benchmark(bench_flight SOURCES bench_flight.cpp DEPS sunfleet::flight sunfleet::tune
+  SMOKE_ARGS --benchmark_filter=-BM_PaperProtocol/100)
+sunfleet_benchmark(bench_field SOURCES bench_field.cpp DEPS sunfleet::field)
 
 # DDS latency, station ingest and camera frames; compares the DDS layer with raw Fast DDS, the
 # one program besides common/dds allowed to use Fast DDS directly (as the baseline).
-add_executable(bench_dds bench_dds.cpp)
-target_include_directories(bench_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
-target_link_libraries(bench_dds PRIVATE sunfleet_warnings sunfleet::dds sunfleet::station sunfleet::process
-  benchmark::benchmark)
+sunfleet_benchmark(bench_dds SOURCES bench_dds.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process)
 
 # Report store inserts: batched transactions against a plain SQLite autocommit loop (the
 # baseline, on raw sqlite3).
 find_package(SQLite3 REQUIRED)
-add_executable(bench_report_store bench_report_store.cpp)
-target_link_libraries(bench_report_store PRIVATE sunfleet_warnings sunfleet::report_store SQLite::SQLite3
-  benchmark::benchmark)
+sunfleet_benchmark(bench_report_store SOURCES bench_report_store.cpp DEPS sunfleet::report_store SQLite::SQLite3)
 
 # Planning a 100 MW field for 10 drones against the sweep alone; default-field mission times.
-add_executable(bench_planner bench_planner.cpp)
-target_link_libraries(bench_planner PRIVATE sunfleet_warnings sunfleet::planner sunfleet::field benchmark::benchmark)
-target_compile_definitions(bench_planner PRIVATE SUNFLEET_SHARE_DIR="${SUNFLEET_SHARE_DIR}")
+sunfleet_benchmark(bench_planner SOURCES bench_planner.cpp DEPS sunfleet::planner sunfleet::field)
 
 # The GUI's map with 10 000 panels and 50 drones at 50 Hz: frames per second of a repaint against
 # the empty map, and the GUI thread's event-loop latency against an idle window.
 if(SUNFLEET_GUI)
-  add_executable(bench_gui bench_gui.cpp)
-  target_link_libraries(bench_gui PRIVATE sunfleet_warnings sunfleet::gui sunfleet::log benchmark::benchmark)
+  sunfleet_benchmark(bench_gui SOURCES bench_gui.cpp DEPS sunfleet::gui sunfleet::log)
 endif()
 
 # The synthetic camera and the detector, frames per second on one core, against a ray-per-pixel
 # renderer and JPEG decoding (the baselines) in the same run.
-add_executable(bench_vision bench_vision.cpp)
-target_link_libraries(bench_vision PRIVATE sunfleet_warnings sunfleet::renderer sunfleet::detector sunfleet::field
-  sunfleet::camera benchmark::benchmark)
+sunfleet_benchmark(bench_vision SOURCES bench_vision.cpp
+  DEPS sunfleet::renderer sunfleet::detector sunfleet::field sunfleet::camera)
 
 # The station's ingest of camera frames (decode, detect, geolocate, merge, store) against
 # decoding alone (the baseline), frames per second on one core.
-add_executable(bench_inspection bench_inspection.cpp)
-target_link_libraries(bench_inspection PRIVATE sunfleet_warnings sunfleet::inspection sunfleet::renderer
-  sunfleet::detector sunfleet::field benchmark::benchmark)
+sunfleet_benchmark(bench_inspection SOURCES bench_inspection.cpp
+  DEPS sunfleet::inspection sunfleet::renderer sunfleet::detector sunfleet::field)

@@ -169,3 +169,32 @@ TEST(FleetPlan, RejectsADroneOutsideTheFence) {
   EXPECT_THROW(sp::plan_fleet(f, request(), fleet, {}), std::invalid_argument);
   EXPECT_THROW(sp::plan_fleet(f, request(), {}, {}), std::invalid_argument);
 }
+
+TEST(FleetPlan, HomePadsForALargeFleetFillTheGroundAroundTheHome) {
+  for (const auto& [f, n] : {std::pair{sf::generate(4, 12, 0, 1).field, std::size_t{30}},
+                             std::pair{sf::generate(100, 100, 0, 1).field, std::size_t{50}}}) {
+    const auto homes = sp::spread_homes(f, n, 3.0);
+    ASSERT_EQ(homes.size(), n) << f.name;
+    for (std::size_t a = 0; a < n; ++a) {
+      EXPECT_TRUE(sf::contains_strictly(f.geofence, homes[a])) << f.name << " pad " << a;
+      for (std::size_t b = a + 1; b < n; ++b) EXPECT_GE((homes[a] - homes[b]).norm(), 3.0 - 1e-9);
+    }
+    // Nearest first: the first three pads are the home and its two neighbours on the line across.
+    EXPECT_LT((homes[0] - f.home.head<2>()).norm(), 1e-9);
+    EXPECT_NEAR((homes[1] - f.home.head<2>()).norm(), 3.0, 1e-9);
+    EXPECT_NEAR((homes[2] - f.home.head<2>()).norm(), 3.0, 1e-9);
+  }
+}
+
+TEST(FleetPlan, HomePadsSayWhenTheFenceHasNoRoom) {
+  sf::Field f = sf::generate(2, 4, 0, 1).field;
+  const Eigen::Vector2d h = f.home.head<2>();
+  f.geofence = {h + Eigen::Vector2d(-4, -4), h + Eigen::Vector2d(4, -4), h + Eigen::Vector2d(4, 4),
+                h + Eigen::Vector2d(-4, 4)};
+  try {
+    sp::spread_homes(f, 30, 3.0);
+    FAIL() << "30 pads fitted in an 8 m fence";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("of 30 home pads"), std::string::npos) << e.what();
+  }
+}

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "sunfleet/field/polygon.hpp"
 #include "sunfleet/planner/energy.hpp"
@@ -509,22 +510,40 @@ std::vector<Eigen::Vector2d> spread_homes(const field::Field& f, std::size_t cou
   Eigen::Vector2d towards =
       corners > 0 ? Eigen::Vector2d(centre / static_cast<double>(corners) - home) : Eigen::Vector2d::UnitY();
   if (towards.norm() < 1e-9) towards = Eigen::Vector2d::UnitY();
-  const Eigen::Vector2d across = Eigen::Vector2d(-towards.y(), towards.x()).normalized();
+  towards.normalize();
+  const Eigen::Vector2d across(-towards.y(), towards.x());
+
+  // Pads on a grid around the home, nearest first: the first ones lie on the line across the
+  // direction to the field (0, +1, -1, +2, ...), further rings step back from the field, then
+  // towards it, so a large fleet fills the free ground rather than one ever longer line.
+  struct Pad {
+    int i, j;
+    Eigen::Vector2d p;
+  };
+  const int reach = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count)))) + 8;
+  std::vector<Pad> pads;
+  pads.reserve(static_cast<std::size_t>((2 * reach + 1) * (2 * reach + 1)));
+  for (int j = -reach; j <= reach; ++j) {
+    for (int i = -reach; i <= reach; ++i) pads.push_back({i, j, home + spacing * (i * across - j * towards)});
+  }
+  const auto rank = [](const Pad& a) { return std::make_tuple(a.i * a.i + a.j * a.j, std::abs(a.j), a.j < 0, a.i < 0); };
+  std::sort(pads.begin(), pads.end(), [&](const Pad& a, const Pad& b) { return rank(a) < rank(b); });
+
   const Router router(f);
   std::vector<Eigen::Vector2d> out;
-  for (int k = 0; out.size() < count && k < static_cast<int>(20 * count + 20); ++k) {
-    const int step = (k + 1) / 2 * (k % 2 == 0 ? -1 : 1);  // 0, 1, -1, 2, -2, ...
-    const Eigen::Vector2d p = home + step * spacing * across;
+  for (const Pad& pad : pads) {
+    if (out.size() == count) break;
     const bool under_row = std::any_of(f.rows.begin(), f.rows.end(), [&](const field::Row& r) {
-      return field::contains(field::row_footprint(r), p, 0.5);
+      return field::contains(field::row_footprint(r), pad.p, 0.5);
     });
-    if (!under_row && router.clear(p, p) && (f.geofence.empty() || field::contains_strictly(f.geofence, p)))
-      out.push_back(p);
+    if (!under_row && router.clear(pad.p, pad.p) && (f.geofence.empty() || field::contains_strictly(f.geofence, pad.p)))
+      out.push_back(pad.p);
   }
   if (out.size() < count) {
     throw std::invalid_argument("only " + num(static_cast<double>(out.size())) + " of " +
-                                num(static_cast<double>(count)) + " home points " + num(spacing) +
-                                " m apart fit around the home of field " + f.name);
+                                num(static_cast<double>(count)) + " home pads " + num(spacing) +
+                                " m apart fit inside the geofence of field " + f.name +
+                                " clear of its rows and no-fly zones");
   }
   return out;
 }

@@ -112,9 +112,10 @@ double lower_bound_s(const Sweep& sweep, std::span<const std::size_t> lines,
 double leg_time_s(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double speed,
                   const flight::MotionLimits& limits);
 
-/// Home points for `count` drones around `home` (m): a row across the direction to the
-/// field's centre, `spacing` m apart, each inside the geofence and out of the zones. Throws
-/// std::invalid_argument when they do not fit.
+/// Home pads for `count` drones around `home` (m), nearest first, on a grid `spacing` m apart
+/// whose first line runs across the direction to the field's centre; each pad is inside the
+/// geofence, off the rows and out of the zones. Throws std::invalid_argument when the fence
+/// has no room for them all.
 std::vector<Eigen::Vector2d> spread_homes(const field::Field& field, std::size_t count,
                                           double spacing_m = 3.0);
 
