@@ -387,7 +387,7 @@ TEST_F(Fleet, TwoVehiclesUnderOneIdAreReportedAndNeitherIsCommanded) {
                                  .env = {},
                                  .log_file = twin_log});
   const auto status = run_station_cli({"status", "--json", "--wait", "3"}, 30s);
-  EXPECT_EQ(status.status, (sunfleet::process::ExitStatus{sunfleet::process::ExitStatus::Kind::exited, 10}))
+  EXPECT_EQ(status.status, (sunfleet::process::ExitStatus{sunfleet::process::ExitStatus::Kind::exited, 11}))
       << status.output;
   std::size_t listed = 0;
   for (const auto& j : status.json) {
@@ -401,7 +401,7 @@ TEST_F(Fleet, TwoVehiclesUnderOneIdAreReportedAndNeitherIsCommanded) {
   const auto data = std::filesystem::path(SUNFLEET_TEST_DATA_DIR);
   const auto fly = run_station_cli(
       {"fly", "--plan", (data / "plan_cli_sweep.json").string(), "--vehicle", "uav1", "--takeoff", "--json"}, 30s);
-  EXPECT_EQ(fly.status, (sunfleet::process::ExitStatus{sunfleet::process::ExitStatus::Kind::exited, 10}))
+  EXPECT_EQ(fly.status, (sunfleet::process::ExitStatus{sunfleet::process::ExitStatus::Kind::exited, 11}))
       << fly.output;
   EXPECT_TRUE(twin.terminate(10s).success());
   std::ifstream in(twin_log);
