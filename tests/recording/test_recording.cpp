@@ -59,7 +59,9 @@ fs::path write_fleet(const std::string& name, int seconds) {
     const rec::Nanoseconds t = kT0 + i * 20 * kMs;
     EXPECT_TRUE(w.write(sample(telemetry, "uav1", 1, ++seq, t, 200)));
     EXPECT_TRUE(w.write(sample(telemetry, "uav2", 2, seq, t + kMs, 200)));
-    if (i % 50 == 0) EXPECT_TRUE(w.write(sample(camera, "uav1", 3, i / 50 + 1, t + 2 * kMs, 50'000)));
+    if (i % 50 == 0) {
+      EXPECT_TRUE(w.write(sample(camera, "uav1", 3, i / 50 + 1, t + 2 * kMs, 50'000)));
+    }
   }
   w.close();
   return file;

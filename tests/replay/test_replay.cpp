@@ -78,8 +78,12 @@ TEST(ReportDiff, PairsOneToOneClosestFirst) {
   const auto d = rp::diff({f("L1", "CRACK", "P", 0.0), f("L2", "CRACK", "P", 0.2)}, {f("F1", "CRACK", "P", 0.19)});
   ASSERT_EQ(d.size(), 2U);
   for (const auto& e : d) {
-    if (e.change == rp::Change::lost) EXPECT_EQ(e.live_id, "L1");
-    if (e.change == rp::Change::same) EXPECT_EQ(e.live_id, "L2");
+    if (e.change == rp::Change::lost) {
+      EXPECT_EQ(e.live_id, "L1");
+    }
+    if (e.change == rp::Change::same) {
+      EXPECT_EQ(e.live_id, "L2");
+    }
   }
 }
 

@@ -108,11 +108,18 @@ void Reader::Impl::open() {
     if (code == SQLITE_NOTADB) {
       throw std::runtime_error(fmt::format("{}: not a SQLite file, so not a sunfleet recording", file.string()));
     }
-    if (code == SQLITE_CORRUPT) {
+    if (code != SQLITE_CORRUPT) throw;
+    // SQLite refuses a file shorter than its header says (a truncated copy) unless the schema is
+    // "writable"; this reader never writes the schema, and then reads every page still there.
+    const std::string first_error = error();
+    db->exec("PRAGMA writable_schema = ON", "read a damaged file");
+    try {
+      schema_version = sqlite::stored_version(*db, detail::kWhat);
+    } catch (const std::runtime_error&) {
       throw std::runtime_error(
-          fmt::format("{}: the file's table list is damaged, nothing can be read ({})", file.string(), error()));
+          fmt::format("{}: the file's table list is damaged, nothing can be read ({})", file.string(), first_error));
     }
-    throw;
+    problem(fmt::format("{}: damaged or truncated ({}); reading what is left", file.string(), first_error));
   }
   if (schema_version == 0) {
     throw std::runtime_error(fmt::format("{}: empty, not a sunfleet recording", file.string()));
@@ -256,25 +263,31 @@ std::int64_t Cursor::Impl::first_id_at(Nanoseconds t) const {
 }
 
 void Cursor::Impl::skip_damage() {
-  // Probe further and further ahead for a row that can be read again.
+  // Probe further and further ahead for a row that can be read again: as far as the last id the
+  // index knows, or (index lost too) far beyond any recording's length.
   const std::int64_t bad = next_id;
   const std::string message = reader->error();
-  std::int64_t step = 1;
-  std::int64_t resume = reader->last_id + 1;
+  const std::int64_t limit = reader->last_id > bad ? reader->last_id : bad + (std::int64_t{1} << 40);
   sqlite::Connection& c = *reader->db;
-  for (std::int64_t probe = bad + 1; probe <= reader->last_id; probe = bad + (step *= 2)) {
+  std::optional<std::int64_t> resume;
+  for (std::int64_t step = 1; bad + step <= limit && !resume; step *= 2) {
     try {
-      auto q = c.query("SELECT id, length(data) FROM messages WHERE id >= ?1 ORDER BY id LIMIT 1", "probe a row");
-      q.bind(1, probe);
-      if (q.step()) resume = q.integer(0);
-      break;
+      auto q = c.query("SELECT id FROM messages WHERE id >= ?1 ORDER BY id LIMIT 1", "probe a row");
+      q.bind(1, bad + step);
+      if (!q.step()) break;
+      resume = q.integer(0);
     } catch (const std::runtime_error&) {
-      continue;
     }
   }
+  if (!resume) {
+    reader->problem(fmt::format("{}: the samples from {} on cannot be read ({}); the file ends there for this reader",
+                                reader->file.string(), bad, message));
+    done = true;
+    return;
+  }
   reader->problem(fmt::format("{}: samples {} to {} cannot be read ({}); skipped", reader->file.string(), bad,
-                              resume - 1, message));
-  next_id = resume;
+                              *resume - 1, message));
+  next_id = *resume;
 }
 
 std::optional<Sample> Cursor::Impl::next() {

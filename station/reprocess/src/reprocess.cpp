@@ -38,19 +38,21 @@ Finding finding(const report_store::Report& r) {
 
 field::Field recorded_field(const recording::Reader& recording) {
   const std::string& text = recording.metadata().field_json;
-  const std::string source = recording.path().string() + " (embedded field " + recording.metadata().field_name + ")";
+  const std::string source =
+      fmt::format("{} (embedded field {})", recording.path().string(), recording.metadata().field_name);
   if (text.empty()) {
-    throw std::invalid_argument(recording.path().string() + ": no field is embedded; give --field");
+    throw std::invalid_argument(fmt::format("{}: no field is embedded; give --field", recording.path().string()));
   }
   const auto j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw std::invalid_argument(source + ": not JSON");
+  if (j.is_discarded()) throw std::invalid_argument(fmt::format("{}: not JSON", source));
   return field::field_from_json(j, source);
 }
 
 ReprocessResult reprocess(const recording::Reader& recording, const field::Field& field,
                           const ReprocessConfig& config) {
   if (std::error_code ec; std::filesystem::exists(config.store, ec)) {
-    throw std::invalid_argument(config.store.string() + ": already exists; reprocess writes a fresh database");
+    throw std::invalid_argument(
+        fmt::format("{}: already exists; reprocess writes a fresh database", config.store.string()));
   }
   ReprocessResult result;
   result.mission_id = !config.mission_id.empty()               ? config.mission_id

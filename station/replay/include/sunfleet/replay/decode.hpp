@@ -17,28 +17,26 @@
 
 namespace sunfleet::replay {
 
+namespace detail {
+/// "<file>: sample <id> of topic <name>", for messages about the sample.
+std::string where(const recording::Reader& file, const recording::Sample& sample);
+/// Throws std::invalid_argument unless the sample's topic carries `type`.
+void require_type(const recording::Reader& file, const recording::Sample& sample, const std::string& type);
+/// Logs a sample that does not decode on the "replay" logger.
+void log_undecodable(const std::string& message);
+}  // namespace detail
+
 /// The sample's payload as a T. Throws std::invalid_argument naming the file, the sample id and
 /// the topic when the sample's topic does not carry T or its payload does not deserialize.
 template <dds_io::Message T>
 T decode_or_throw(const recording::Reader& file, const recording::Sample& sample) {
-  const recording::Topic* topic = file.topic(sample.topic);
-  const std::string where = file.path().string() + ": sample " + std::to_string(sample.id) +
-                            " of topic " + (topic ? topic->name : "#" + std::to_string(sample.topic));
-  if (topic == nullptr || topic->type != dds_io::type_name<T>()) {
-    throw std::invalid_argument(where + " is " + (topic ? topic->type : "of an unknown topic") +
-                                ", not " + dds_io::type_name<T>());
-  }
+  detail::require_type(file, sample, dds_io::type_name<T>());
   try {
     return dds_io::from_cdr<T>(sample.payload);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(where + ": " + e.what());
+    throw std::invalid_argument(detail::where(file, sample) + ": " + e.what());
   }
 }
-
-namespace detail {
-/// Logs a sample that does not decode on the "replay" logger.
-void log_undecodable(const std::string& message);
-}  // namespace detail
 
 /// As decode_or_throw, but logs the problem on the "replay" logger and returns nothing.
 template <dds_io::Message T>
