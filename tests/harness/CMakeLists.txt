@@ -49,7 +49,7 @@ sunfleet_test(test_replay_e2e SOURCES fleet_fixture.cpp test_replay_e2e.cpp
     nlohmann_json::nlohmann_json
   TIMEOUT 400 LABELS harness SERIAL)
 target_compile_definitions(test_replay_e2e PRIVATE SUNFLEET_NPM_DIR="${SUNFLEET_NPM_DIR}"
-  SUNFLEET_MCAP_SCRIPT="${CMAKE_SOURCE_DIR}/tests/replay/mcap_read.mjs")
+  SUNFLEET_MCAP_SCRIPT="${CMAKE_SOURCE_DIR}/tests/replay/mcap_read.cjs")
 add_dependencies(test_replay_e2e sunfleet-replay sunfleet-station sunfleet-vehicle)
 if(SUNFLEET_NPM)
   add_dependencies(test_replay_e2e mcap_core_npm)

@@ -1,7 +1,10 @@
 // Reads an MCAP file with @mcap/core twice: streamed with every CRC checked, and through its
 // summary and indexes. Prints one JSON object for test_replay_e2e to compare with the recording.
-import { McapIndexedReader, McapStreamReader } from "@mcap/core";
-import { readFileSync } from "node:fs";
+// CommonJS, so that NODE_PATH (the build's npm folder) finds the package.
+const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
+const { readFileSync } = require("node:fs");
+
+async function main() {
 
 const bytes = new Uint8Array(readFileSync(process.argv[2]));
 
@@ -42,3 +45,9 @@ console.log(JSON.stringify({
   log_times: logTimes,
   metadata,
 }));
+}
+
+main().catch((e) => {
+  console.error(e);
+  process.exit(1);
+});
