@@ -15,5 +15,5 @@ target_compile_definitions(sunfleet_replay PRIVATE SUNFLEET_VERSION="${PROJECT_V
 sunfleet_program(sunfleet-replay
   SOURCES app/main.cpp app/keyboard.cpp app/reprocess_command.cpp app/export_command.cpp
   DEPS sunfleet::replay sunfleet::reprocess sunfleet::recording sunfleet::dds sunfleet::field sunfleet::report_store
-    sunfleet::inspection sunfleet::process sunfleet::log CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+    sunfleet::inspection sunfleet::process sunfleet::cli sunfleet::log CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(sunfleet-replay PRIVATE ${CMAKE_SOURCE_DIR}/station/app)

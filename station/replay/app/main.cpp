@@ -21,6 +21,8 @@
 #include <sunfleet/replay/player.hpp>
 #include <sunfleet/replay/recorder.hpp>
 
+#include <sunfleet/cli/cli.hpp>
+
 #include "cli.hpp"
 #include "export_command.hpp"
 #include "keyboard.hpp"
@@ -35,13 +37,10 @@ namespace exit_code = sunfleet::station_app::exit_code;
 namespace replay = sunfleet::replay;
 namespace recording = sunfleet::recording;
 
-constexpr const char* exit_codes_help =
-    "Exit codes:\n"
-    "  0  done\n"
-    "  1  could not run (DDS, disk)\n"
-    "  2  bad arguments or a bad file; for a damaged recording, after playing / reading all that\n"
-    "     could be read (what was skipped is named on stderr)\n"
-    "  9  SIGINT / SIGTERM (play, reprocess; for record it is the normal way to stop: 0)\n";
+/// What the exit codes mean for this program in particular.
+constexpr const char* exit_notes =
+    "\nFor a damaged recording, 2 comes after playing or reading all that could be read (what was skipped\n"
+    "is named on stderr). For record, SIGINT / SIGTERM is the normal way to stop: 0.\n";
 
 double seconds(Nanoseconds ns) { return static_cast<double>(ns) * 1e-9; }
 
@@ -283,7 +282,7 @@ int play(const PlayArgs& a) {
 int run(int argc, char** argv) {
   CLI::App cli{"sunfleet-replay: record a sunfleet fleet's DDS traffic, describe and play recordings, "
                "re-inspect their camera frames, export them as MCAP"};
-  cli.footer(exit_codes_help);
+  cli.footer(sunfleet::cli::exit_codes_help() + exit_notes);
   cli.require_subcommand(1);
   const int default_domain = sunfleet::dds_io::domain_from_env_or(0);
 
@@ -333,11 +332,7 @@ int run(int argc, char** argv) {
   sunfleet::replay_app::ExportCommand exporter{};
   sunfleet::replay_app::add_export_command(cli, exporter);
 
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? exit_code::ok : exit_code::usage;
-  }
+  if (const auto code = sunfleet::cli::parse(cli, argc, argv)) return *code;
   if (record_cmd->parsed()) return record(rec);
   if (info_cmd->parsed()) return info(info_file, info_json);
   if (play_cmd->parsed()) return play(pa);
