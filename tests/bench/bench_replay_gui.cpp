@@ -9,10 +9,13 @@
 //     trails, plots, plans, coverage, findings, the selected drone's camera frame decoded with the
 //     detector's boxes) and the whole window painted. Target: under 200 ms.
 // Counters: the file's size, MB per drone-hour, and the time to open the recording.
+// `--hours=H` (not a Google Benchmark flag) records H hours instead of 1: the ctest smoke run's
+// short file.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
@@ -47,7 +50,8 @@ using namespace sunfleet;
 namespace fs = std::filesystem;
 
 constexpr int kDrones = 10;
-constexpr double kHours = 1.0;
+/// Hours recorded (--hours).
+double hours = 1.0;
 constexpr double kRateHz = 50.0;
 constexpr double kFramePeriodS = 5.0;
 constexpr double kPlanPeriodS = 300.0;
@@ -80,7 +84,8 @@ Eigen::Vector3d where(int k, double t) {
 
 /// The recording, written once.
 fs::path recording_file() {
-  const fs::path file = fs::path(SUNFLEET_BENCH_DATA_DIR) / "replay_1h_10drones.sfrec";
+  const fs::path file = fs::path(SUNFLEET_BENCH_DATA_DIR) /
+                        ("replay_" + std::to_string(static_cast<int>(hours * 3600.0)) + "s_10drones.sfrec");
   if (fs::exists(file)) return file;
   fs::create_directories(file.parent_path());
   const fs::path part = file.string() + ".part";
@@ -115,10 +120,10 @@ fs::path recording_file() {
       s.payload = std::move(payload);
       while (!out.write(s)) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     };
-    const long ticks = static_cast<long>(kHours * 3600.0 * kRateHz);
+    const long ticks = static_cast<long>(hours * 3600.0 * kRateHz);
     const long frame_every = static_cast<long>(kFramePeriodS * kRateHz);
     const long plan_every = static_cast<long>(kPlanPeriodS * kRateHz);
-    const long report_every = ticks / (3 * kReports);
+    const long report_every = std::max(1L, ticks / (3 * kReports));
     int reports_made = 0;
     for (long tick = 0; tick < ticks; ++tick) {
       const double t = static_cast<double>(tick) / kRateHz;
@@ -265,7 +270,7 @@ void BM_ReplaySeek(benchmark::State& state) {
   state.counters["open_s"] = open_s;
   const double mb = static_cast<double>(fs::file_size(file)) / 1e6;
   state.counters["file_MB"] = mb;
-  state.counters["MB_per_drone_hour"] = mb / (kDrones * kHours);
+  state.counters["MB_per_drone_hour"] = mb / (kDrones * hours);
 }
 BENCHMARK(BM_ReplaySeek)->DenseRange(0, 2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(64);
 
@@ -273,6 +278,22 @@ BENCHMARK(BM_ReplaySeek)->DenseRange(0, 2)->UseRealTime()->Unit(benchmark::kMill
 
 int main(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--hours=", 0) == 0) {
+      hours = std::stod(a.substr(8));
+      if (!(hours > 0.0 && hours <= 10.0)) {
+        std::fprintf(stderr, "bench_replay_gui: --hours must be in (0, 10], got %s\n", a.c_str());
+        return 2;
+      }
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  argc = static_cast<int>(args.size());
+  args.push_back(nullptr);
+  argv = args.data();
   QApplication app(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

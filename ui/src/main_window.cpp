@@ -401,9 +401,9 @@ void MainWindow::show_replay_frame() {
   const std::optional<inspection::Frame> frame = timeline->frame(vehicle, replay_->time());
   if (!frame || frame->frame_seq + 1 == replay_frame_) return;
   try {
-    static const detector::Detector detector;
+    static const detector::Detector finder;
     const detector::Image image = inspection::decode(*frame);
-    const std::vector<detector::Detection> boxes = detector.detect(image);
+    const std::vector<detector::Detection> boxes = finder.detect(image);
     feed_->put({.vehicle_id = frame->vehicle_id, .frame_seq = frame->frame_seq, .visible = image.visible, .detections = boxes});
     replay_frame_ = frame->frame_seq + 1;
     camera_->refresh();
