@@ -7,6 +7,7 @@
 // frame and its boxes in the camera dock.
 #include <fstream>
 
+#include <QCheckBox>
 #include <QPushButton>
 #include <QSlider>
 #include <QSpinBox>

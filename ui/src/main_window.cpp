@@ -4,6 +4,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QCloseEvent>
 #include <QDateTime>
 #include <QDockWidget>
@@ -314,7 +315,7 @@ QString MainWindow::open_field(const std::filesystem::path& file) {
   try {
     show_field(field::load_field(file), std::filesystem::absolute(file));
     settings_->setValue("field", QString::fromStdString(field_file_.string()));
-    return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(f));
+    return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(*field_));
   } catch (const std::exception& e) {
     return "cannot open the field: " + QString::fromUtf8(e.what());
   }
