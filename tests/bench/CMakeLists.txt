@@ -41,7 +41,8 @@ if(SUNFLEET_GUI)
   # Seeking in the replay of a one-hour, 10-drone recording (written once into the build folder)
   # against reading the file alone and the empty map's redraw.
   sunfleet_benchmark(bench_replay_gui SOURCES bench_replay_gui.cpp
-    DEPS sunfleet::gui sunfleet::recording sunfleet::replay sunfleet::field opencv::opencv)
+    DEPS sunfleet::gui sunfleet::recording sunfleet::replay sunfleet::field opencv::opencv
+    SMOKE_ARGS --hours=0.02)
   target_compile_definitions(bench_replay_gui PRIVATE SUNFLEET_BENCH_DATA_DIR="${CMAKE_BINARY_DIR}/bench-data")
 endif()
 
