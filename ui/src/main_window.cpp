@@ -4,6 +4,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QCloseEvent>
 #include <QDateTime>
 #include <QDockWidget>
@@ -314,7 +315,7 @@ QString MainWindow::open_field(const std::filesystem::path& file) {
   try {
     show_field(field::load_field(file), std::filesystem::absolute(file));
     settings_->setValue("field", QString::fromStdString(field_file_.string()));
-    return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(f));
+    return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(*field_));
   } catch (const std::exception& e) {
     return "cannot open the field: " + QString::fromUtf8(e.what());
   }
@@ -401,9 +402,9 @@ void MainWindow::show_replay_frame() {
   const std::optional<inspection::Frame> frame = timeline->frame(vehicle, replay_->time());
   if (!frame || frame->frame_seq + 1 == replay_frame_) return;
   try {
-    static const detector::Detector detector;
+    static const detector::Detector finder;
     const detector::Image image = inspection::decode(*frame);
-    const std::vector<detector::Detection> boxes = detector.detect(image);
+    const std::vector<detector::Detection> boxes = finder.detect(image);
     feed_->put({.vehicle_id = frame->vehicle_id, .frame_seq = frame->frame_seq, .visible = image.visible, .detections = boxes});
     replay_frame_ = frame->frame_seq + 1;
     camera_->refresh();
