@@ -308,7 +308,7 @@ TEST_F(Files, TruthProblemsAreNamedByAnomaly) {
   j = base_truth();
   j["anomalies"][1]["class"] = "CRACK";
   j["anomalies"][1]["panel"] = "R01-P03";
-  j["anomalies"][1]["position"] = {-0.35, 1.0};
+  j["anomalies"][1]["position"] = {-0.45, 1.0};  // on R01-P02 at u 0.65 (the gap is 0.1 m)
   j["anomalies"].push_back({{"id", "a03"},
                             {"class", "BIRD"},
                             {"panel", "R03-P01"},
