@@ -102,7 +102,8 @@ TEST(Merge, ConfidenceIsTheMeanOfTheSightings) {
 TEST(Merge, OneStraySightingIsNotAReportAndFarApartAnomaliesStaySeparate) {
   const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
   const sf::Anomaly left{.id = "a", .anomaly_class = sf::AnomalyClass::bird, .panel = {1, 1},
-                         .position = {0.2, 0.5}, .size = {0.1, 0.1}, .severity = 0.3};
+                         .position = {0.2, 0.5}, .size = {0.1, 0.1}, .severity = 0.3,
+                         .shape = sf::Shape::unspecified, .angle = 0.0, .rise_c = 0.0, .look = {}};
   sf::Anomaly right = left;
   right.position = {0.8, 1.5};
   ReportMerger merger("m1", {.min_observations = 2});
@@ -126,7 +127,8 @@ TEST(Merge, AClassSeenInAFewFramesWhereAnotherIsSeenInManyIsNotReported) {
   // A bird dropping at a panel's edge that looks like a crack in two of eight frames.
   const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
   const sf::Anomaly bird{.id = "a", .anomaly_class = sf::AnomalyClass::bird, .panel = {1, 2},
-                         .position = {0.9, 0.1}, .size = {0.12, 0.12}, .severity = 0.3};
+                         .position = {0.9, 0.1}, .size = {0.12, 0.12}, .severity = 0.3,
+                         .shape = sf::Shape::unspecified, .angle = 0.0, .rise_c = 0.0, .look = {}};
   sf::Anomaly crack = bird;
   crack.anomaly_class = sf::AnomalyClass::crack;
   ReportMerger merger("m1");
