@@ -371,6 +371,7 @@ int main(int argc, char** argv) {
   st->add_option("--ntsmc", so.ntsmc, "NTSMC gains (default: shipped)");
   st->add_option("--smc", so.smc, "SMC gains (default: shipped)");
   st->add_option("--pid", so.pid, "PID gains (default: shipped)");
+  st->add_option("--candidate", so.extra, "another controller for the comparison and the Monte-Carlo, label=gains.json (repeatable)");
 
   CLI11_PARSE(app, argc, argv);
   try {

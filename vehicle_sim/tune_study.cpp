@@ -223,12 +223,20 @@ std::string monte_carlo(Report& report, const std::vector<tune::Candidate>& all,
     cdf[0].series.push_back(curve);
     pareto.series.push_back(cloud);
   }
+  // The medians on a panel of their own, in the same series order so each controller
+  // keeps its colour.
+  plot::Chart medians{"Pareto: median J(e) against median J(u)", "J(e) = Σ∫e²dt", "J(u) = Σ∫u²dt", {}, false, true};
   for (std::size_t i = 0; i < all.size(); ++i) {
     const tune::MonteCarloSummary s = tune::summarise(runs[i]);
-    if (std::isfinite(s.median_je)) pareto.series.push_back({all[i].label + " median", {s.median_je}, {s.median_ju}, false, true});
+    plot::Series point{all[i].label, {}, {}, false, true};
+    if (std::isfinite(s.median_je)) {
+      point.x.push_back(s.median_je);
+      point.y.push_back(s.median_ju);
+    }
+    medians.series.push_back(point);
   }
   report.plot("monte_carlo_rms.png", cdf, 1, 1200, 700);
-  report.plot("pareto.png", {pareto}, 1, 1200, 800);
+  report.plot("pareto.png", {pareto, medians}, 2, 1800, 750);
   std::ostringstream md;
   md << "## Monte-Carlo robustness (" << draws.size() << " seeded draws per controller, seed " << mc.seed << ")\n\n"
      << "The inspection sweep under draws of mean wind (0–" << mc.max_wind << " m/s, any heading), gusts (σ 0–"
@@ -313,6 +321,12 @@ int run_study(const flight::Params& nominal, const std::string& out_dir, const S
   all.push_back({"PID", gains_for(ControllerType::pid, o.pid)});
   const fs::path hand = log::share_file("gains_pid_hand.json");
   if (o.pid.empty() && fs::exists(hand)) all.push_back({"PID (hand-tuned, issue 2)", flight::load_controller_config(hand)});
+  for (const auto& e : o.extra) {
+    const auto eq = e.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == e.size())
+      throw std::invalid_argument("--candidate \"" + e + "\": expected label=gains.json");
+    all.push_back({e.substr(0, eq), flight::load_controller_config(e.substr(eq + 1))});
+  }
 
   std::fprintf(stderr, "study: boundary layer, reaching, Φ sweep, equal terms...\n");
   report.write("boundary_layer.md", layer_tables(sliding, nominal));

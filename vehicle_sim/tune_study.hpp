@@ -3,6 +3,7 @@
 // plots. The computations live in sunfleet::tune (study.hpp); this is the report.
 
 #include <string>
+#include <vector>
 
 #include "sunfleet/flight/gains.hpp"
 #include "sunfleet/tune/study.hpp"
@@ -15,6 +16,8 @@ flight::ControllerConfig gains_for(flight::ControllerType type, const std::strin
 struct StudyOptions {
   tune::MonteCarloConfig monte_carlo;
   std::string ntsmc, smc, pid;  ///< gains files; empty = shipped
+  /// More controllers for the comparison and the Monte-Carlo, as "label=gains.json".
+  std::vector<std::string> extra;
 };
 
 /// Writes every table and plot of the study to `out_dir`; returns the exit code.

@@ -301,3 +301,18 @@ TEST(SavePng, TinyRangesAndScatterOnLogXAreDrawn) {
   EXPECT_GT(count_pixels(image, QRect(600, 0, 600, 500), coloured), 4 * 20);
   expect_message([&] { save_png({Chart{"bad", "x", "y", {Series{"s", {0.0}, {1.0}}}, false, true}}, file); }, "log_x");
 }
+
+TEST(SavePng, RoundingNoiseAroundZeroIsDrawnFlatWithLabels) {
+  // 1e-17 rad of yaw error is a flat zero; its panel must still carry tick labels (dark
+  // text left of the plot area), like a panel of exact zeros.
+  const auto file = artifact("noise_vs_zero.png");
+  save_png({Chart{"noise", "t (s)", "e_ψ (rad)", {sampled("n", 500, 5.0, [](double t) { return 1e-17 * std::sin(t); })}},
+            Chart{"zero", "t (s)", "e_ψ (rad)", {sampled("z", 500, 5.0, [](double) { return 0.0; })}}},
+           file, 2, 1000, 400);
+  const QImage image = load(file);
+  const auto dark = [](QRgb p) { return qGray(p) < 120; };
+  const int noise_labels = count_pixels(image, QRect(0, 30, 60, 300), dark);
+  const int zero_labels = count_pixels(image, QRect(500, 30, 60, 300), dark);
+  EXPECT_GT(noise_labels, 50);
+  EXPECT_NEAR(noise_labels, zero_labels, 0.2 * zero_labels);
+}

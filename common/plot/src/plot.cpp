@@ -108,7 +108,17 @@ std::optional<Range> extent(const std::vector<Series>& series,
 
 /// `r` widened by 5 % of its span on each side; a flat range gets ±10 % of its value (±1 at 0)
 /// so the curve does not sit on the frame.
+///
+/// A span below kMinSpan of the values' magnitude (at least 1) is rounding noise around a
+/// constant — the yaw error of a yaw hold is ±1e-17 rad — and is drawn as that constant on
+/// flat line: ticks a billion times finer than the values cannot be labelled.
 Range padded(Range r) {
+  constexpr double kMinSpan = 1e-9;
+  const double magnitude = std::max({1.0, std::abs(r.lo), std::abs(r.hi)});
+  if (r.hi - r.lo < kMinSpan * magnitude) {
+    const double mid = std::abs(r.lo + r.hi) < kMinSpan * magnitude ? 0.0 : 0.5 * (r.lo + r.hi);
+    r = {mid, mid};
+  }
   const double span = r.hi - r.lo;
   const double pad = span > 0.0 ? 0.05 * span : (r.lo != 0.0 ? 0.1 * std::abs(r.lo) : 1.0);
   return {r.lo - pad, r.hi + pad};
