@@ -19,6 +19,7 @@
 #include <sunfleet/field/io.hpp>
 #include <sunfleet/inspection/score.hpp>
 #include <sunfleet/planner/fleet.hpp>
+#include <sunfleet/recording/reader.hpp>
 #include <sunfleet/report_store/report_store.hpp>
 #include <sunfleet/test_support.hpp>
 
@@ -140,6 +141,20 @@ TEST_F(Mission, ThreeSpawnedDronesCoverEveryPanelAndTheExportsAreWritten) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 37) << "a header and one line per panel";
   EXPECT_EQ(csv.find(",0,,,0"), std::string::npos) << "a panel not seen:\n" << csv;
   EXPECT_EQ(store.latest_plans("mission").size(), 3u);
+
+  // Recorded by default, beside the station database, and the summary names the file.
+  EXPECT_EQ(result->at("recording").get<std::string>(), (out() / "mission.sfrec").string());
+  const sunfleet::recording::Reader recording(out() / "mission.sfrec");
+  const sunfleet::recording::Summary summary = recording.summary();
+  EXPECT_TRUE(summary.closed_cleanly);
+  EXPECT_EQ(recording.metadata().mission_id, "mission");
+  EXPECT_FALSE(recording.metadata().field_json.empty()) << "the field is embedded";
+  std::map<std::string, std::int64_t> samples;
+  for (const auto& t : summary.topics) samples[t.topic.name] = t.samples;
+  EXPECT_GT(samples["sunfleet/telemetry"], 3 * 50) << "every drone's telemetry";
+  EXPECT_GE(samples["sunfleet/plan"], 3) << "every plan dispatched";
+  EXPECT_GT(samples["sunfleet/camera"], 0);
+  EXPECT_EQ(summary.vehicles, (std::vector<std::string>{"uav1", "uav2", "uav3"}));
 }
 
 TEST_F(Mission, ADroneKilledMidMissionLeavesItsLinesToTheOthersAndEveryPanelIsStillSeen) {
@@ -255,7 +270,8 @@ TEST_F(Mission, DronesWhosePackHoldsHalfTheirShareFlyTwoSortiesWithABatterySwapB
   // (2.3 Wh with the flight out and back), not the share in one (2.8 Wh).
   const CliRun run = run_station_cli({"mission", "--field", field().string(), "--truth", truth().string(), "--drones",
                                       "2", "--spawn", "--speed", std::to_string(kSpeed), "--battery-capacity", "3.6",
-                                      "--battery-swap", "10", "--out", out().string(), "--json", "--timeout", "90"},
+                                      "--battery-swap", "10", "--out", out().string(), "--json", "--timeout", "90",
+                                      "--no-record"},
                                      120s);
   ASSERT_EQ(run.status.kind, sunfleet::process::ExitStatus::Kind::exited) << run.output;
   const auto estimate = last_of(run.json, "estimate");
@@ -268,6 +284,8 @@ TEST_F(Mission, DronesWhosePackHoldsHalfTheirShareFlyTwoSortiesWithABatterySwapB
   std::cout << "mission: " << result->dump() << "\n";
   EXPECT_EQ(run.status.value, 0) << run.output;
   EXPECT_EQ(result->at("panels_seen"), 36);
+  EXPECT_EQ(result->at("recording"), "") << "--no-record";
+  EXPECT_FALSE(fs::exists(out() / "mission.sfrec"));
   EXPECT_EQ(run.output.find(" left ("), std::string::npos) << "a drone gave up its lines\n" << run.output;
   for (const char* id : {"uav1", "uav2"}) {
     const std::string log = read_all(out() / "vehicles" / (std::string(id) + ".log"));
@@ -320,6 +338,42 @@ TEST_F(Mission, SigintSendsEveryDroneHomeAndExitsWithNine) {
       << "not every drone landed at its home\n" << read_all(log);
   const rs::ReportStore store(out() / "station.db", rs::OpenMode::read_only);
   EXPECT_EQ(store.mission("mission")->state, rs::MissionState::aborted);
+}
+
+}  // namespace
+
+namespace {
+
+/// The whole mission on a field of the held-out family (field::evaluation_variety) the detector
+/// was never tuned on, with every hard case: cracks of every shape and size, droppings and nests,
+/// sand blobs, streaks and drifts at edges and across panels, hot cells and substrings under
+/// cracks and alone. Scored by the station's own scorer.
+TEST_F(Mission, AHeldOutFieldWithEveryHardCaseIsFoundPerClass) {
+  const sf::GeneratedField held_out = sf::generate_varied(3, 8, 40, 9101, sf::evaluation_variety());
+  sf::write_generated(dir() / "held_out", held_out);
+  const fs::path held_out_field = dir() / "held_out" / "field.json";
+  const CliRun run = run_station_cli({"mission", "--field", held_out_field.string(), "--truth",
+                                      (dir() / "held_out" / "truth.json").string(), "--drones", "3", "--spawn",
+                                      "--speed", std::to_string(kSpeed), "--out", out().string(), "--json",
+                                      "--timeout", "90"},
+                                     120s);
+  ASSERT_EQ(run.status.kind, sunfleet::process::ExitStatus::Kind::exited) << run.output;
+  ASSERT_TRUE(last_of(run.json, "result")) << run.output;
+  const rs::ReportStore store(out() / "station.db", rs::OpenMode::read_only);
+  const sunfleet::inspection::Score score =
+      sunfleet::inspection::score(held_out.field, held_out.truth, store.reports("mission"));
+  for (const auto& [c, s] : score.by_class) {
+    std::printf("%-9s precision %.3f recall %.3f (tp %d, fp %d, fn %d)\n", std::string(sf::to_string(c)).c_str(),
+                s.precision(), s.recall(), s.true_positives, s.false_positives, s.false_negatives);
+  }
+  std::printf("localisation median %.1f cm, p95 %.1f cm\n", 100.0 * score.median_error_m(), 100.0 * score.p95_error_m());
+  for (const auto& [c, s] : score.by_class) {
+    RecordProperty(std::string(sf::to_string(c)) + "_precision", std::to_string(s.precision()));
+    RecordProperty(std::string(sf::to_string(c)) + "_recall", std::to_string(s.recall()));
+    EXPECT_GE(s.precision(), 0.98) << sf::to_string(c);
+    EXPECT_GE(s.recall(), 0.98) << sf::to_string(c);
+  }
+  EXPECT_LE(score.median_error_m(), 0.03);
 }
 
 }  // namespace
