@@ -171,8 +171,9 @@ std::string equal_terms(const std::vector<tune::Candidate>& all, const flight::P
              num(m.chattering, 4)});
     }
   }
-  return "## The controllers on equal terms\n\nEvery gain set is the best of the same PSO protocol (6 runs × 20 "
-         "particles × 100 iterations, seeds 1–6, α = 0.99, the `offset` cost) unless its label says otherwise.\n\n" +
+  return "## The controllers on equal terms\n\nNTSMC, SMC, PID: the best of the same PSO protocol (6 runs × 20 "
+         "particles × 100 iterations, seeds 1–6, α = 0.99, the `offset` cost). (realism): the same PSO at 2 runs × 20 × 50 "
+         "on `offset_realistic`. PID (hand): the issue-2 hand-tuned baseline.\n\n" +
          t.str();
 }
 
@@ -320,7 +321,13 @@ int run_study(const flight::Params& nominal, const std::string& out_dir, const S
   std::vector<tune::Candidate> all = sliding;
   all.push_back({"PID", gains_for(ControllerType::pid, o.pid)});
   const fs::path hand = log::share_file("gains_pid_hand.json");
-  if (o.pid.empty() && fs::exists(hand)) all.push_back({"PID (hand-tuned, issue 2)", flight::load_controller_config(hand)});
+  if (o.pid.empty() && fs::exists(hand)) all.push_back({"PID (hand)", flight::load_controller_config(hand)});
+  // The same PSO with default_realism() in its cost (`tune --scenario offset_realistic`).
+  for (const auto& [type, label] : {std::pair{ControllerType::ntsmc, "NTSMC"}, std::pair{ControllerType::smc, "SMC"},
+                                    std::pair{ControllerType::pid, "PID"}}) {
+    const fs::path file = log::share_dir() / ("gains_" + std::string(flight::to_string(type)) + "_realistic.json");
+    if (fs::exists(file)) all.push_back({std::string(label) + " (realism)", flight::load_controller_config(file)});
+  }
   for (const auto& e : o.extra) {
     const auto eq = e.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == e.size())

@@ -19,5 +19,8 @@ sunfleet_share(flight_data FILES
   data/gains_smc.json
   data/gains_pid.json
   data/gains_pid_hand.json
+  data/gains_ntsmc_realistic.json
+  data/gains_smc_realistic.json
+  data/gains_pid_realistic.json
   data/paper_table1.json)
 add_dependencies(sunfleet_flight flight_data)

@@ -1,6 +1,7 @@
 #include "sunfleet/plot/plot.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -198,7 +199,15 @@ QChart* make_chart(const Chart& spec) {
   chart->addAxis(x_axis, Qt::AlignBottom);
   chart->addAxis(y_axis, Qt::AlignLeft);
 
+  // Ten distinguishable colours (the theme has five, so a sixth series would repeat one),
+  // by series index so that every panel of a figure colours its series alike.
+  static const QColor palette[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44),
+                                   QColor(214, 39, 40),  QColor(148, 103, 189), QColor(140, 86, 75),
+                                   QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
+                                   QColor(23, 190, 207)};
+  std::size_t index = 0;
   for (const Series& spec_series : spec.series) {
+    const QColor colour = palette[index++ % std::size(palette)];
     const Series drawn = decimate(spec_series);
     QList<QPointF> points;
     points.reserve(static_cast<qsizetype>(drawn.x.size()));
@@ -209,6 +218,7 @@ QChart* make_chart(const Chart& spec) {
       scatter->replace(points);
       scatter->setMarkerSize(7.0);
       scatter->setPen(Qt::NoPen);
+      scatter->setBrush(colour);
       chart->addSeries(scatter);
       scatter->attachAxis(x_axis);
       scatter->attachAxis(y_axis);
@@ -224,6 +234,7 @@ QChart* make_chart(const Chart& spec) {
     series->attachAxis(y_axis);
     // The theme picks the colour when the series is added, so the pen is styled afterwards.
     QPen pen = series->pen();
+    pen.setColor(colour);
     pen.setWidthF(1.5);
     pen.setStyle(drawn.dashed ? Qt::DashLine : Qt::SolidLine);
     series->setPen(pen);
