@@ -125,6 +125,11 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
   m.command->add_option("--timeout", m.timeout_s, "wall seconds for the whole mission")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  m.command->add_option("--link-loss", m.link_loss_s,
+                        "wall seconds a drone is not heard before it is lost and its lines go to others; late "
+                        "telemetry before that only shows it degraded")
+      ->capture_default_str()
+      ->check(CLI::Range(1.5, 3600.0));
   m.command->add_option("--wait-fleet", m.wait_fleet_s, "wall seconds to wait for the drones to be seen")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -220,7 +225,9 @@ int MissionCommand::run() const {
     }
   }
 
-  st::StationNode node({.domain = domain});
+  st::StationNode node({.domain = domain,
+                        .registry = {.lost_after = std::chrono::duration_cast<std::chrono::milliseconds>(
+                                         std::chrono::duration<double>(link_loss_s))}});
   const auto seen = wait_fleet(node, ids, static_cast<std::size_t>(drones),
                                std::min(deadline, st::Clock::now() + std::chrono::duration_cast<st::Clock::duration>(
                                                                          std::chrono::duration<double>(wait_fleet_s))));
@@ -298,7 +305,15 @@ int MissionCommand::run() const {
   if (code == exit_code::interrupted) std::this_thread::sleep_for(1s);  // the abort commands reach the drones
   const session::SessionResult& result = mission.finish();
   const inspection::Coverage& coverage = result.coverage;
-  if (code == exit_code::ok && !coverage.complete()) code = exit_code::incomplete;
+  // The store's coverage counts every panel a frame showed; the mission also holds back panels
+  // whose sightings lost frames left undecided, so a mission is complete only when both agree.
+  if (code == exit_code::ok && (!coverage.complete() || !mission.complete())) code = exit_code::incomplete;
+  if (const std::vector<field::PanelId> doubtful = mission.unconfirmed(); !doubtful.empty()) {
+    std::string panels;
+    for (const field::PanelId& p : doubtful) panels += (panels.empty() ? "" : ", ") + field::to_string(p);
+    log->warn("{} panel(s) hold a sighting seen too few times to report or dismiss, and count as not seen: {}",
+              doubtful.size(), panels);
+  }
 
   std::string latencies;
   for (const double l : mission.replan_latencies_s()) latencies += (latencies.empty() ? "" : ", ") + fmt::format("{:.0f} ms", 1000.0 * l);

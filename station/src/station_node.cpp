@@ -2,12 +2,14 @@
 
 #include <condition_variable>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <stdexcept>
 #include <stop_token>
 #include <thread>
 
 #include <sunfleet/dds/participant.hpp>
+#include <sunfleet/station/sample_checks.hpp>
 #include <sunfleet/log/log.hpp>
 #include <sunfleet/station/from_msg.hpp>
 
@@ -73,12 +75,11 @@ struct StationNode::Impl {
             {.on_sample = [this](const msg::MissionAck& a, const sd::SampleInfo&) { on_ack(a); }})),
         telemetry(participant.reader<msg::Telemetry>(
             {.on_sample =
-                 [this](const msg::Telemetry& t, const sd::SampleInfo& info) {
-                   registry.ingest(from_msg(t), Clock::now(), info.instance);
-                 },
+                 [this](const msg::Telemetry& t, const sd::SampleInfo& info) { on_telemetry(t, info); },
              .on_instance_state =
                  [this](const sd::SampleInfo& info) {
                    registry.stream_ended(info.instance, ended_reason(info.instance_state),
+                                         info.instance_state == sd::InstanceState::disposed,
                                          Clock::now());
                  },
              .on_matched = {},
@@ -108,6 +109,32 @@ struct StationNode::Impl {
     }
   }
 
+  void on_telemetry(const msg::Telemetry& m, const sd::SampleInfo& info) {
+    std::optional<std::string> problem;
+    Telemetry t;
+    try {
+      t = from_msg(m);
+      problem = telemetry_problem(t);
+    } catch (const std::exception& e) {
+      problem = e.what();
+    }
+    if (!problem) {
+      registry.ingest(t, Clock::now(), info.instance, info.writer);
+      return;
+    }
+    std::uint64_t count = 0;
+    {
+      const std::lock_guard lock(refused_mutex);
+      count = ++refused.count;
+      refused.last_vehicle = m.vehicle_id().substr(0, 64);
+      refused.last_reason = *problem;
+    }
+    // Logged the first time and then every 100th, so a flood cannot flood the log too.
+    if (count == 1 || count % 100 == 0) {
+      log->warn("telemetry sample of '{}' refused ({} so far): {}", m.vehicle_id().substr(0, 64), count, *problem);
+    }
+  }
+
   void expire_until(const std::stop_token& stop) {
     std::mutex sleep_mutex;
     std::condition_variable_any wake;
@@ -133,6 +160,8 @@ struct StationNode::Impl {
   std::condition_variable answer;
   Dispatcher dispatcher;
   CommandSequencer sequencer;
+  mutable std::mutex refused_mutex;
+  RefusedSamples refused;
   /// The last plan each vehicle accepted, as it was written.
   std::map<std::string, msg::MissionPlan> accepted;
   // DDS last, so that no callback outlives what it touches; the thread stops first.
@@ -154,8 +183,25 @@ FleetRegistry& StationNode::fleet() { return impl_->registry; }
 const FleetRegistry& StationNode::fleet() const { return impl_->registry; }
 int StationNode::domain() const { return impl_->participant.domain(); }
 
+RefusedSamples StationNode::refused() const {
+  const std::lock_guard lock(impl_->refused_mutex);
+  return impl_->refused;
+}
+
 DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& plan) {
   Impl& s = *impl_;
+  if (const auto v = s.registry.find(vehicle_id); v && v->duplicate) {
+    const DuplicateVehicle why(vehicle_id);
+    s.log->error("plan '{}' not sent: {}", plan.plan_id, why.what());
+    const TimePoint now = Clock::now();
+    return {.vehicle_id = vehicle_id,
+            .plan_id = plan.plan_id,
+            .outcome = DispatchOutcome::rejected,
+            .reason = std::string("not sent: ") + why.what(),
+            .attempts = 0,
+            .started = now,
+            .finished = now};
+  }
   wait_for_endpoints(s.config.dispatch.ack_timeout);
   const msg::MissionPlan sample = to_msg(vehicle_id, plan, s.stamp_for(vehicle_id));
 
@@ -202,6 +248,7 @@ DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& 
 
 Command StationNode::command(const std::string& vehicle_id, CommandKind kind) {
   Impl& s = *impl_;
+  if (const auto v = s.registry.find(vehicle_id); v && v->duplicate) throw DuplicateVehicle(vehicle_id);
   const std::lock_guard lock(s.mutex);
   const Command c = s.sequencer.next(vehicle_id, kind);
   msg::Command m;
@@ -217,7 +264,13 @@ Command StationNode::command(const std::string& vehicle_id, CommandKind kind) {
 std::vector<Command> StationNode::command_all(CommandKind kind) {
   std::vector<Command> sent;
   for (const VehicleStatus& v : impl_->registry.snapshot()) {
-    if (v.link == Link::online) sent.push_back(command(v.telemetry.vehicle_id, kind));
+    if (v.duplicate) {
+      impl_->log->error("command {} not sent to {}: {}", to_string(kind), v.telemetry.vehicle_id,
+                        DuplicateVehicle(v.telemetry.vehicle_id).what());
+    } else if (v.link != Link::lost) {
+      // A degraded vehicle is likely still there: an abort or a pause must reach it too.
+      sent.push_back(command(v.telemetry.vehicle_id, kind));
+    }
   }
   return sent;
 }

@@ -65,3 +65,7 @@ sunfleet_benchmark(bench_inspection SOURCES bench_inspection.cpp
 sunfleet_benchmark(bench_replay SOURCES bench_replay.cpp
   DEPS sunfleet::replay sunfleet::recording sunfleet::dds sunfleet::process SQLite::SQLite3 nlohmann_json::nlohmann_json)
 add_dependencies(bench_replay sunfleet-replay)
+
+# Fault handling: bounded JSON parsing against nlohmann's parse, registry ingest with duplicate-id
+# tracking against without.
+sunfleet_benchmark(bench_faults SOURCES bench_faults.cpp DEPS sunfleet::bounded_json sunfleet::field sunfleet::station)

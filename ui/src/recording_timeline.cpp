@@ -162,11 +162,11 @@ Moment RecordingTimeline::at(Nanoseconds t) const {
     const double silent_s = static_cast<double>(t - latest_ns) * 1e-9;
     if (last.kind != recording::SampleKind::data) {
       v.link = station::Link::lost;
-      v.lost_reason = last.kind == recording::SampleKind::disposed ? "left: it disposed its telemetry"
+      v.link_reason = last.kind == recording::SampleKind::disposed ? "left: it disposed its telemetry"
                                                                     : "liveliness lost: no live telemetry writer";
     } else if (silent_s > config_.stale_s) {
       v.link = station::Link::lost;
-      v.lost_reason = "telemetry stale: none for " + std::to_string(static_cast<int>(silent_s)) + " s";
+      v.link_reason = "telemetry stale: none for " + std::to_string(static_cast<int>(silent_s)) + " s";
     }
     v.progress.plan_id = v.telemetry.plan_id;
     v.progress.waypoint_index = v.telemetry.waypoint_index;

@@ -12,7 +12,7 @@ namespace sunfleet::cli {
 
 namespace {
 
-constexpr std::array<ExitCode, 11> kExitCodes{{
+constexpr std::array<ExitCode, 12> kExitCodes{{
     {exit_code::ok, "done"},
     {exit_code::failure, "the program could not run (DDS failure, a file it could not write)"},
     {exit_code::usage, "bad arguments or a bad file (the message names it)"},
@@ -24,6 +24,7 @@ constexpr std::array<ExitCode, 11> kExitCodes{{
     {exit_code::incomplete, "a mission ended with panels not seen"},
     {exit_code::interrupted, "stopped by SIGINT or SIGTERM"},
     {exit_code::diverged, "a simulated flight diverged"},
+    {exit_code::duplicate, "two live vehicles publish under one id: neither was commanded"},
 }};
 
 /// The number as a person writes it: 0.5, 1e-06, 100.

@@ -101,6 +101,20 @@ void check(const PanelSighting& s, std::string_view mission_id) {
           fmt::format("ground resolution {} m/px must be positive", s.gsd_m_per_px));
 }
 
+/// A file damaged on disk (a torn write, bytes overwritten) must not be read as if it were whole:
+/// SQLite's quick check reads every page and checks its structure, in time linear in the file.
+void check_integrity(Connection& c) {
+  auto q = c.query("PRAGMA quick_check(10)", "check the database's integrity");
+  std::string problems;
+  while (q.step()) {
+    const std::string row = q.text(0);
+    if (row == "ok") return;
+    problems += (problems.empty() ? "" : "; ") + row;
+  }
+  throw std::runtime_error(fmt::format("{}: the database is damaged (SQLite quick_check: {})", c.path().string(),
+                                       problems.empty() ? "no answer" : problems));
+}
+
 std::string select_missions(std::string_view rest) {
   return fmt::format("SELECT mission_id, name, field_name, started_ms, ended_ms, state FROM missions {}", rest);
 }
@@ -231,6 +245,7 @@ void Transaction::commit() {
 ReportStore::ReportStore(const std::filesystem::path& file, OpenMode mode)
     : connection_(std::make_unique<Connection>(file, mode == OpenMode::read_only, "the report store")) {
   Connection& c = *connection_;
+  check_integrity(c);
   schema_version_ = sqlite::stored_version(c, kWhat);
   sqlite::refuse_newer(schema_version_, kSchemaVersion, file);
   if (mode == OpenMode::read_only) {

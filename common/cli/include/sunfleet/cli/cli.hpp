@@ -24,6 +24,7 @@ constexpr int timed_out = 7;    ///< a wait or a mission ran out of time
 constexpr int incomplete = 8;   ///< a mission ended with panels not seen
 constexpr int interrupted = 9;  ///< SIGINT / SIGTERM
 constexpr int diverged = 10;    ///< a simulated flight diverged
+constexpr int duplicate = 11;   ///< two live vehicles share the id: neither was commanded
 }  // namespace exit_code
 
 struct ExitCode {

@@ -101,6 +101,10 @@ class MissionSession {
 
   bool finished() const { return mission_->finished(); }
   mission::MissionPhase phase() const { return mission_->phase(); }
+  /// Every panel seen, none holding a sighting left unconfirmed (mission::Mission::complete).
+  bool complete() const { return mission_->complete(); }
+  /// Panels holding a sighting too few frames confirmed: frames were lost (Mission::unconfirmed).
+  std::vector<field::PanelId> unconfirmed() const { return mission_->unconfirmed(); }
   mission::Progress progress() const;
   std::vector<mission::Assignment> assignments() const { return mission_->assignments(); }
   inspection::InspectionStats inspection() const { return inspection_->stats(); }
