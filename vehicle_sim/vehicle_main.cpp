@@ -77,6 +77,7 @@ struct Options {
   double battery_swap_s = 120.0;
   std::optional<double> battery_capacity_wh;
   std::string profile{sd::default_profile};
+  std::string secure;  ///< fleet PKI directory; empty: no DDS-Security
 };
 
 /// Plans and commands for this vehicle, handed from Fast DDS threads to the sim loop.
@@ -357,7 +358,12 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
   std::atomic<int> plan_writers{0}, command_writers{0};
 
   const sd::Participant participant(
-      {.domain = *o.domain, .profile = o.profile, .qos_file = {}, .name = o.id, .on_peer = {}});
+      {.domain = *o.domain,
+       .profile = o.profile,
+       .qos_file = {},
+       .name = o.id,
+       .on_peer = {},
+       .security = sd::security_from(o.secure, o.id)});
   auto telemetry = participant.writer<msg::Telemetry>();
   auto acks = participant.writer<msg::MissionAck>();
   const vh::CameraConfig camera_config = camera_setup.config;
@@ -419,7 +425,7 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
   };
 
   log.info("{}: on domain {} (profile {}), home {}, {}, speed x{}, telemetry {} Hz", o.id,
-           *o.domain, o.profile, text(sim.status().position_m.head<2>()),
+           *o.domain, participant.profile(), text(sim.status().position_m.head<2>()),
            sim.validator().geofence().bounded()
                ? std::to_string(sim.validator().geofence().vertices().size()) + "-vertex geofence"
                : std::string("no geofence"),
@@ -538,6 +544,9 @@ int main(int argc, char** argv) {
   app.add_option("--battery-capacity", o.battery_capacity_wh, "usable energy of a full pack, Wh (default: shipped)")
       ->check(CLI::PositiveNumber);
   app.add_option("--profile", o.profile, "participant profile of the QoS file");
+  app.add_option("--secure", o.secure,
+                 "DDS-Security with this fleet PKI (scripts/fleet-pki), as identity --id")
+      ->check(CLI::ExistingDirectory);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

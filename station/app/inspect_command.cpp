@@ -61,7 +61,8 @@ void check_store(const fs::path& file, rs::OpenMode mode) {
   }
 }
 
-int inspect(const InspectCommands& c, int domain, bool as_json) {
+int inspect(const InspectCommands& c, int domain, bool as_json,
+            const std::optional<dds_io::Security>& security) {
   const field::Field field = field::load_field(c.field_file);
   check_store(c.store_file, rs::OpenMode::read_write);
   std::set<std::string> printed;  // touched by the worker only
@@ -79,7 +80,9 @@ int inspect(const InspectCommands& c, int domain, bool as_json) {
             for (const rs::Report& r : changed) {
               if (printed.insert(r.id).second) print_report(r, as_json);
             }
-          }};
+          },
+      .on_frame = {},
+      .security = security};
   process::catch_stop_signals();
   inspection::InspectionNode node(std::move(config));
   const auto end = c.duration_s ? std::chrono::steady_clock::now() +
@@ -208,9 +211,10 @@ int score(const InspectCommands& c) {
 
 }  // namespace
 
-int InspectCommands::run(int domain, bool json) const {
+int InspectCommands::run(int domain, bool json,
+                         const std::optional<dds_io::Security>& security) const {
   if (score->parsed()) return station_app::score(*this);
-  return station_app::inspect(*this, domain, json);
+  return station_app::inspect(*this, domain, json, security);
 }
 
 }  // namespace sunfleet::station_app

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <sunfleet/dds/participant.hpp>
 
 #include "sunfleet/inspection/coverage.hpp"
 #include "sunfleet/inspection/merge.hpp"
@@ -16,8 +17,8 @@ struct InspectCommands {
   CLI::App* inspect = nullptr;
   CLI::App* score = nullptr;
   /// Runs whichever of the two was parsed; `inspect` listens on `domain` and prints JSON lines when
-  /// `json`. Exit codes: 0 done, 2 bad arguments or files.
-  int run(int domain, bool json) const;
+  /// `json`, with DDS-Security when `security` is set. Exit codes: 0 done, 2 bad arguments or files.
+  int run(int domain, bool json, const std::optional<dds_io::Security>& security) const;
 
   // inspect
   std::string field_file, store_file, mission;

@@ -45,6 +45,12 @@ constexpr auto delivery_grace = 1s;
 struct Common {
   int domain = 0;
   bool json = false;
+  std::string secure;               ///< fleet PKI directory; empty: no DDS-Security
+  std::string identity = "station";  ///< the station's identity in it
+
+  std::optional<sunfleet::dds_io::Security> security() const {
+    return sunfleet::dds_io::security_from(secure, identity);
+  }
 };
 
 Clock::duration seconds(double s) {
@@ -67,7 +73,7 @@ bool wait_for_vehicle(StationNode& node, const std::string& vehicle_id, TimePoin
 
 int status(const Common& common, double wait_s) {
   const app::Output out(common.json);
-  StationNode node({.domain = common.domain});
+  StationNode node({.domain = common.domain, .security = common.security()});
   std::this_thread::sleep_for(seconds(wait_s));
   const auto fleet = node.fleet().snapshot();
   const TimePoint now = Clock::now();
@@ -101,7 +107,8 @@ int fly(const Common& common, const FlyOptions& o) {
       {.domain = common.domain,
        .dispatch = {.ack_timeout = std::chrono::duration_cast<std::chrono::milliseconds>(
                         seconds(o.ack_timeout_s)),
-                    .attempts = o.attempts}});
+                    .attempts = o.attempts},
+       .security = common.security()});
   if (!wait_for_vehicle(node, o.vehicle, deadline, &out)) {
     out.result("not seen", o.vehicle + " not seen on domain " + std::to_string(common.domain),
                exit_code::not_seen);
@@ -159,7 +166,7 @@ struct CommandOptions {
 int command(const Common& common, const CommandOptions& o) {
   const app::Output out(common.json);
   const CommandKind kind = parse_command_kind(o.kind);
-  StationNode node({.domain = common.domain});
+  StationNode node({.domain = common.domain, .security = common.security()});
   std::vector<Command> sent;
   if (o.all) {
     std::this_thread::sleep_for(seconds(o.wait_s.value_or(2.0)));
@@ -192,6 +199,11 @@ int run(int argc, char** argv) {
     sub->add_option("--domain", common.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
         ->check(CLI::Range(0, sunfleet::dds_io::max_domain));
     sub->add_flag("--json", common.json, "one JSON object a line instead of readable lines");
+    sub->add_option("--secure", common.secure,
+                    "DDS-Security with this fleet PKI (scripts/fleet-pki)")
+        ->check(CLI::ExistingDirectory);
+    sub->add_option("--identity", common.identity,
+                    "the station's identity in the --secure PKI (default: station)");
   };
 
   double status_wait_s = 2.0;
@@ -262,7 +274,7 @@ int run(int argc, char** argv) {
   if (spawn_command.command->parsed()) return spawn_command.run();
   if (mission_command.command->parsed()) return mission_command.run();
   if (inspect_commands.inspect->parsed() || inspect_commands.score->parsed()) {
-    return inspect_commands.run(common.domain, common.json);
+    return inspect_commands.run(common.domain, common.json, common.security());
   }
   if (status_cmd->parsed()) return status(common, status_wait_s);
   if (fly_cmd->parsed()) return fly(common, fly_options);

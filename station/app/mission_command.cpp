@@ -190,6 +190,9 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
   m.command->add_option("--domain", m.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
       ->check(CLI::Range(0, dds_io::max_domain));
   m.command->add_flag("--json", m.json_lines, "JSON lines instead of a progress bar and tables");
+  m.command->add_option("--secure", m.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki), for the spawned drones too")
+      ->check(CLI::ExistingDirectory);
+  m.command->add_option("--identity", m.identity, "the station's identity in the --secure PKI (default: station)");
   m.command->add_option("--gsd", m.gsd_m, "coarsest ground resolution a panel must be seen at, m/px")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -291,6 +294,7 @@ int MissionCommand::run() const {
     spec.field_file = setup.field;
     spec.speed = speed;
     spec.log_dir = dir / "vehicles";
+    spec.secure = secure;
     if (!truth_file.empty()) spec.extra_args = {"--truth", truth_file.string()};
     if (!camera.empty()) spec.extra_args.insert(spec.extra_args.end(), {"--camera", setup.camera.string()});
     spec.extra_args.insert(spec.extra_args.end(), {"--battery-capacity", fmt::format("{}", setup.battery_capacity_wh),
@@ -303,7 +307,7 @@ int MissionCommand::run() const {
     }
   }
 
-  st::StationNode node({.domain = domain});
+  st::StationNode node({.domain = domain, .security = dds_io::security_from(secure, identity)});
   const auto seen = wait_fleet(node, ids, static_cast<std::size_t>(drones),
                                std::min(deadline, st::Clock::now() + std::chrono::duration_cast<st::Clock::duration>(
                                                                          std::chrono::duration<double>(wait_fleet_s))));
@@ -359,7 +363,9 @@ int MissionCommand::run() const {
                             .dump()
                      << std::endl;
          }
-       }});
+       },
+       .on_frame = {},
+       .security = dds_io::security_from(secure, identity)});
 
   mission::Mission m(f, plan.sweep, setup.drones, config);
   std::unique_ptr<sunfleet::log::ProgressBar> bar;

@@ -21,6 +21,8 @@ struct MissionCommand {
   bool resume = false;
   bool json_lines = false;
   int domain = 0;
+  std::string secure;               ///< fleet PKI directory; empty: no DDS-Security
+  std::string identity = "station";  ///< the station's identity in it
   double speed = 1.0;
   double gsd_m = 0.03;
   double forward_overlap = 0.5;

@@ -31,6 +31,8 @@ void add_spawn_command(CLI::App& cli, SpawnCommand& s) {
       ->check(CLI::ExistingFile);
   s.command->add_option("--speed", s.speed, "sim time per wall time")->check(CLI::PositiveNumber);
   s.command->add_option("--log-dir", s.log_dir, "write each vehicle's output to DIR/<id>.log");
+  s.command->add_option("--secure", s.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki)")
+      ->check(CLI::ExistingDirectory);
 }
 
 int SpawnCommand::run() const {
@@ -42,6 +44,7 @@ int SpawnCommand::run() const {
   launcher::FleetSpec spec;
   spec.drones = static_cast<std::size_t>(drones);
   spec.domain = domain;
+  spec.secure = secure;
   spec.field_file = field_file;
   spec.speed = speed;
   spec.log_dir = log_dir;

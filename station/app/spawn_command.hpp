@@ -12,6 +12,7 @@ struct SpawnCommand {
   CLI::App* command = nullptr;
   int drones = 3;
   int domain = 0;
+  std::string secure;  ///< fleet PKI directory the vehicles authenticate with; empty: none
   std::string field;  ///< empty: the shipped default field
   double speed = 1.0;
   std::string log_dir;

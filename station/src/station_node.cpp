@@ -97,7 +97,8 @@ struct StationNode::Impl {
             .profile = config.profile.empty() ? std::string(sd::default_profile) : config.profile,
             .qos_file = {},
             .name = "sunfleet-station",
-            .on_peer = {}}),
+            .on_peer = {},
+            .security = config.security}),
         plans(participant.writer<msg::MissionPlan>()),
         commands(participant.writer<msg::Command>()),
         acks(participant.reader<msg::MissionAck>(
@@ -184,6 +185,9 @@ StationNode::~StationNode() = default;
 FleetRegistry& StationNode::fleet() { return impl_->registry; }
 const FleetRegistry& StationNode::fleet() const { return impl_->registry; }
 int StationNode::domain() const { return impl_->participant.domain(); }
+const std::optional<dds_io::Security>& StationNode::security() const {
+  return impl_->config.security;
+}
 
 DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& plan) {
   Impl& s = *impl_;

@@ -1,5 +1,5 @@
-// sunfleet-gui [--field F] [--domain D] [--spawn N] [--speed S] [--truth FILE] [--store DB] [--start]: the Qt6
-// ground station.
+// sunfleet-gui [--field F] [--domain D] [--spawn N] [--speed S] [--truth FILE] [--store DB] [--start]
+// [--secure DIR [--identity NAME]]: the Qt6 ground station.
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -29,7 +29,10 @@ int main(int argc, char** argv) {
                                  "shipped field)",
                                  "FILE");
   const QCommandLineOption start("start", "preview and dispatch the mission once the drones are online");
-  parser.addOptions({field, domain, spawn, store, speed, truth, start});
+  const QCommandLineOption secure("secure", "DDS-Security with this fleet PKI (scripts/fleet-pki), for the spawned "
+                                  "drones too", "DIR");
+  const QCommandLineOption identity("identity", "the station's identity in the --secure PKI (default: station)", "NAME");
+  parser.addOptions({field, domain, spawn, store, speed, truth, start, secure, identity});
   parser.process(app);
 
   sunfleet::gui::MainWindowOptions options;
@@ -64,6 +67,14 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (parser.isSet(secure)) {
+    options.secure = parser.value(secure).toStdString();
+    if (!std::filesystem::is_directory(options.secure)) {
+      std::cerr << "sunfleet-gui: --secure " << options.secure << ": no such directory\n";
+      return 2;
+    }
+  }
+  if (parser.isSet(identity)) options.identity = parser.value(identity).toStdString();
   if (parser.isSet(field) && !std::filesystem::exists(options.field)) {
     std::cerr << "sunfleet-gui: --field " << options.field << ": no such file\n";
     return 2;

@@ -95,7 +95,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   anomalies_ = new AnomalyPanel(*reports_, this);
   plots_ = new PlotsWidget(this);
   vehicles_ = new VehiclesPanel([this] { return domain_box_->value(); },
-                                options_.log_dir.empty() ? default_log_dir() : options_.log_dir, this);
+                                options_.log_dir.empty() ? default_log_dir() : options_.log_dir, options_.secure,
+                                this);
   events_->setReadOnly(true);
   events_->setMaximumBlockCount(2000);
 
@@ -311,7 +312,8 @@ QString MainWindow::set_domain(int domain) {
   poller_->set_registry(nullptr);
   node_.reset();
   try {
-    node_ = std::make_unique<station::StationNode>(station::StationConfig{.domain = domain});
+    node_ = std::make_unique<station::StationNode>(station::StationConfig{
+        .domain = domain, .security = dds_io::security_from(options_.secure, options_.identity)});
   } catch (const std::exception& e) {
     return "no station on domain " + QString::number(domain) + ": " + QString::fromUtf8(e.what());
   }

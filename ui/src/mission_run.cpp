@@ -36,7 +36,8 @@ MissionRun::MissionRun(station::StationNode& node, MissionRunSetup setup) : setu
       .field = setup_.field,
       .inspector = {.detector = {}, .merge = {}, .coverage = {.required_gsd_m = setup_.required_gsd_m}},
       .on_reports = {},
-      .on_frame = setup_.on_frame});
+      .on_frame = setup_.on_frame,
+      .security = node.security()});
   mission_ = std::make_unique<mission::Mission>(setup_.field, setup_.plan.sweep, setup_.drones,
                                                 mission::MissionConfig{.mission_id = setup_.mission_id});
   runner_ = std::make_unique<mission::MissionRunner>(

@@ -30,10 +30,12 @@ QDoubleSpinBox* metres(QWidget* parent, double lo, double hi, double value, cons
 
 }  // namespace
 
-VehiclesPanel::VehiclesPanel(std::function<int()> domain, const std::filesystem::path& log_dir, QWidget* parent)
+VehiclesPanel::VehiclesPanel(std::function<int()> domain, const std::filesystem::path& log_dir,
+                             const std::filesystem::path& secure, QWidget* parent)
     : QWidget(parent),
       domain_(std::move(domain)),
       log_dir_(log_dir),
+      secure_(secure),
       count_(new QSpinBox(this)),
       spacing_(metres(this, 0.5, 100.0, 3.0, " m")),
       speed_(metres(this, 0.1, 50.0, 1.0, " ×")),
@@ -131,6 +133,7 @@ QString VehiclesPanel::spawn(int count) {
   spec.first_index = spawned_.size() + 1;
   spec.home_spacing_m = spacing_->value();
   spec.log_dir = log_dir_;
+  spec.secure = secure_;
   if (!gains_->text().isEmpty()) spec.extra_args = {"--gains", gains_->text().toStdString()};
   if (!truth_->text().isEmpty()) spec.extra_args.insert(spec.extra_args.end(), {"--truth", truth_->text().toStdString()});
   try {

@@ -181,6 +181,100 @@
     </participant>
 
     <!--
+      sunfleet_localhost with DDS-Security (`--secure DIR`): the builtin plugins PKI-DH
+      (authentication), Access-Permissions and AES-GCM-GMAC. The files of the identity (CA,
+      certificate, key, CRL, governance, permissions) are added by common/dds from the fleet PKI
+      directory made by scripts/fleet-pki; what each topic gets (encryption, signatures) is in
+      its governance.
+    -->
+    <participant profile_name="sunfleet_secure">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>sunfleet_shm</transport_id>
+          <transport_id>sunfleet_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>dds.sec.auth.plugin</name>
+              <value>builtin.PKI-DH</value>
+            </property>
+            <property>
+              <name>dds.sec.access.plugin</name>
+              <value>builtin.Access-Permissions</value>
+            </property>
+            <property>
+              <name>dds.sec.crypto.plugin</name>
+              <value>builtin.AES-GCM-GMAC</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!-- sunfleet_lan with DDS-Security: a fleet across hosts, `--profile sunfleet_lan_secure`. -->
+    <participant profile_name="sunfleet_lan_secure">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>sunfleet_shm</transport_id>
+          <transport_id>sunfleet_udp_lan</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>dds.sec.auth.plugin</name>
+              <value>builtin.PKI-DH</value>
+            </property>
+            <property>
+              <name>dds.sec.access.plugin</name>
+              <value>builtin.Access-Permissions</value>
+            </property>
+            <property>
+              <name>dds.sec.crypto.plugin</name>
+              <value>builtin.AES-GCM-GMAC</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!--
       Endpoints, one writer and one reader profile per topic; both sides of a topic carry the same
       policies so that they always match. Resource limits 0 mean unlimited: Fast DDS's default of
       10 instances would cap a reader at 10 vehicles (or 10 anomaly reports); memory stays bounded

@@ -83,6 +83,13 @@ class InstanceTracker {
     return orphans;
   }
 
+  /// Whether `writer` has written data of `instance` that was kept.
+  bool fed_by(const Handle& instance, const Handle& writer) const {
+    const std::lock_guard lock(mutex_);
+    const auto it = instances_.find(instance);
+    return it != instances_.end() && it->second.writers.contains(writer);
+  }
+
   /// Instances never seen count as alive.
   bool alive(const Handle& instance) const {
     const std::lock_guard lock(mutex_);
@@ -128,17 +135,42 @@ eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds timeout) {
 
 // --- writer -----------------------------------------------------------------------------------
 
+/// How long a station's first sample to a vehicle waits for the new writer of the vehicle's
+/// partition to match the vehicle's reader (a volatile command would be lost otherwise).
+constexpr std::chrono::seconds first_match_timeout{3};
+
 struct UntypedWriter::Impl final : fdds::DataWriterListener {
   std::shared_ptr<ParticipantCore> participant;
   std::shared_ptr<const TypeSupport> type;
   std::string topic;
+  std::string profile;
   WriterCallbacks callbacks;
-  MatchCounter matched;
+  fdds::Topic* fdds_topic = nullptr;
+  fdds::DataWriterQos qos;
+  /// A station with DDS-Security writes each vehicle's samples in the vehicle's partition, one
+  /// DataWriter per vehicle (see dds_io::Security); otherwise there is one DataWriter.
+  bool fan_out = false;
+
+  mutable std::mutex mutex;
+  mutable std::condition_variable changed;
+  /// Readers matched per DataWriter, and the DataWriter of each vehicle in fan-out mode.
+  std::map<fdds::DataWriter*, int> matched_by_writer;
+  std::map<std::string, fdds::DataWriter*, std::less<>> by_vehicle;
   fdds::DataWriter* writer = nullptr;
 
-  void on_publication_matched(fdds::DataWriter*,
+  int matched_total() const {
+    int total = 0;
+    for (const auto& [w, n] : matched_by_writer) total += n;
+    return total;
+  }
+
+  void on_publication_matched(fdds::DataWriter* w,
                               const fdds::PublicationMatchedStatus& status) override {
-    matched.set(status.current_count);
+    {
+      const std::lock_guard lock(mutex);
+      matched_by_writer[w] = status.current_count;
+    }
+    changed.notify_all();
     invoke_guarded(callbacks.on_matched, topic, "writer matched",
                    MatchEvent{status.current_count, status.current_count_change});
   }
@@ -151,7 +183,57 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
         topic, status.last_policy_id);
   }
 
-  void destroy() { participant->publisher()->delete_datawriter(writer); }
+  fdds::DataWriter* create(fdds::Publisher* publisher, const std::string& what) {
+    fdds::DataWriter* w = publisher->create_datawriter(
+        fdds_topic, qos, this,
+        fdds::StatusMask::publication_matched() << fdds::StatusMask::offered_incompatible_qos());
+    if (w == nullptr) {
+      fail<std::runtime_error>("Fast DDS cannot create a writer on '" + topic + "'" + what +
+                               " with profile '" + profile +
+                               "' (see the dds log; with DDS-Security: do the permissions allow "
+                               "it?)");
+    }
+    return w;
+  }
+
+  /// The DataWriter of `vehicle`'s partition, created on first use; the bool says it is new.
+  std::pair<fdds::DataWriter*, bool> writer_of(const std::string& vehicle) {
+    if (vehicle.empty() || vehicle.find_first_of("*?[]\\") != std::string::npos) {
+      fail<std::invalid_argument>(topic + ": vehicle id '" + vehicle +
+                                  "' cannot name a DDS partition (empty or a wildcard)");
+    }
+    const std::lock_guard lock(mutex);
+    if (const auto it = by_vehicle.find(vehicle); it != by_vehicle.end()) return {it->second, false};
+    fdds::DataWriter* w =
+        create(participant->partition_publisher(vehicle), " in partition '" + vehicle + "'");
+    by_vehicle.emplace(vehicle, w);
+    matched_by_writer.try_emplace(w, 0);
+    return {w, true};
+  }
+
+  /// Fan-out: a writer for every vehicle partition whose reader discovery announced.
+  void cover_discovered_readers() {
+    for (const std::string& p : participant->remote_readers().partitions_of(topic)) {
+      if (p.find_first_of("*?[]\\") == std::string::npos) writer_of(p);
+    }
+  }
+
+  fdds::DataWriter* writer_for(const void* sample) {
+    if (!fan_out) return writer;
+    const std::string vehicle = type->vehicle_of(sample);
+    const auto [w, fresh] = writer_of(vehicle);
+    if (fresh && participant->remote_readers().partitions_of(topic).contains(vehicle)) {
+      std::unique_lock lock(mutex);
+      changed.wait_for(lock, first_match_timeout, [&] { return matched_by_writer[w] > 0; });
+    }
+    return w;
+  }
+
+  void destroy() {
+    const std::lock_guard lock(mutex);
+    for (const auto& [w, n] : matched_by_writer) w->get_publisher()->delete_datawriter(w);
+    matched_by_writer.clear();
+  }
 
   void check_key(const void* sample) const {
     if (!type->key_fits(sample)) {
@@ -168,23 +250,21 @@ UntypedWriter::UntypedWriter(std::shared_ptr<ParticipantCore> participant,
   impl_->participant = std::move(participant);
   impl_->type = std::move(type);
   impl_->topic = std::string(topic);
+  impl_->profile = std::string(profile);
   impl_->callbacks = std::move(callbacks);
+  impl_->fan_out = impl_->participant->role() == Role::station && impl_->type->per_vehicle();
 
   fdds::Publisher* publisher = impl_->participant->publisher();
-  fdds::DataWriterQos qos;
-  if (publisher->get_datawriter_qos_from_profile(std::string(profile), qos) !=
+  if (publisher->get_datawriter_qos_from_profile(impl_->profile, impl_->qos) !=
       ReturnCode::RETCODE_OK) {
     fail<std::invalid_argument>("QoS profiles file " +
                                 impl_->participant->config().qos_file.string() +
-                                " has no data_writer profile '" + std::string(profile) + "'");
+                                " has no data_writer profile '" + impl_->profile + "'");
   }
-  fdds::Topic* t = impl_->participant->topic(topic, *impl_->type);
-  impl_->writer = publisher->create_datawriter(t, qos, impl_.get(),
-                                               fdds::StatusMask::publication_matched()
-                                                   << fdds::StatusMask::offered_incompatible_qos());
-  if (impl_->writer == nullptr) {
-    fail<std::runtime_error>("Fast DDS cannot create a writer on '" + impl_->topic +
-                             "' with profile '" + std::string(profile) + "' (see the dds log)");
+  impl_->fdds_topic = impl_->participant->topic(topic, *impl_->type);
+  if (!impl_->fan_out) {
+    impl_->writer = impl_->create(publisher, "");
+    impl_->matched_by_writer.try_emplace(impl_->writer, 0);
   }
 }
 
@@ -204,23 +284,39 @@ UntypedWriter& UntypedWriter::operator=(UntypedWriter&& other) noexcept {
 // Fast DDS takes samples as void* but only reads them.
 void UntypedWriter::write(const void* sample) {
   impl_->check_key(sample);
-  if (!impl_->writer->write(const_cast<void*>(sample))) {
+  if (!impl_->writer_for(sample)->write(const_cast<void*>(sample))) {
     fail<std::runtime_error>(impl_->topic + ": Fast DDS refused the sample (history full?)");
   }
 }
 
 void UntypedWriter::dispose(const void* sample) {
   impl_->check_key(sample);
-  if (impl_->writer->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL) !=
+  if (impl_->writer_for(sample)->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL) !=
       ReturnCode::RETCODE_OK) {
     fail<std::runtime_error>(impl_->topic + ": Fast DDS cannot dispose the instance");
   }
 }
 
-int UntypedWriter::matched() const { return impl_->matched.current(); }
+int UntypedWriter::matched() const {
+  if (impl_->fan_out) impl_->cover_discovered_readers();
+  const std::lock_guard lock(impl_->mutex);
+  return impl_->matched_total();
+}
 
 bool UntypedWriter::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
-  return impl_->matched.wait_for(count, timeout);
+  // Fan-out writers appear as discovery announces vehicles: look again every slice.
+  constexpr std::chrono::milliseconds slice{50};
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    if (impl_->fan_out) impl_->cover_discovered_readers();
+    std::unique_lock lock(impl_->mutex);
+    const auto now = std::chrono::steady_clock::now();
+    const auto until = impl_->fan_out ? std::min(end, now + slice) : end;
+    if (impl_->changed.wait_until(lock, until, [&] { return impl_->matched_total() >= count; })) {
+      return true;
+    }
+    if (std::chrono::steady_clock::now() >= end) return false;
+  }
 }
 
 const std::string& UntypedWriter::topic() const { return impl_->topic; }
@@ -235,6 +331,11 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
   MatchCounter matched;
   fdds::DataReader* reader = nullptr;
   InstanceTracker instances;
+  /// A station with DDS-Security keeps only the per-vehicle samples whose vehicle id is the
+  /// partition their writer was admitted in (see dds_io::Security).
+  bool bind_vehicle = false;
+  std::mutex refused_mutex;
+  std::set<std::pair<Handle, std::string>> refused;
   /// Where callback mode deserialises each sample; one per reader, reused.
   std::mutex scratch_mutex;
   std::shared_ptr<void> scratch;
@@ -243,7 +344,8 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
 
   /// Updates the instance tracking with a taken sample; true when the sample reports news (data,
   /// or an instance that just stopped being alive).
-  bool track(const SampleInfo& info) {
+  bool track(const void* data, const SampleInfo& info) {
+    if (bind_vehicle && !admitted(data, info)) return false;
     if (info.valid_data) {
       instances.saw(info.instance, info.writer);
       // Taken late, after its writer went: the sample itself tells the instance state.
@@ -253,12 +355,28 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
     return instances.ended(info.instance);
   }
 
+  /// Whether the sample's writer may speak for its vehicle; a refusal is logged once per writer
+  /// and vehicle.
+  bool admitted(const void* data, const SampleInfo& info) {
+    if (!info.valid_data) return instances.fed_by(info.instance, info.writer);
+    const std::string vehicle = type->vehicle_of(data);
+    if (participant->remote_writers().in_partition(info.writer, vehicle)) return true;
+    const std::lock_guard lock(refused_mutex);
+    if (refused.emplace(info.writer, vehicle).second) {
+      sunfleet::log::get("dds")->warn(
+          "{}: dropped a sample for vehicle '{}' from a writer not admitted in that vehicle's "
+          "partition (another identity speaking for it?)",
+          topic, vehicle);
+    }
+    return false;
+  }
+
   void on_data_available(fdds::DataReader* r) override {
     const std::lock_guard lock(scratch_mutex);
     fdds::SampleInfo info;
     while (r->take_next_sample(scratch.get(), &info) == ReturnCode::RETCODE_OK) {
       const SampleInfo converted = convert(info);
-      if (!track(converted)) continue;
+      if (!track(scratch.get(), converted)) continue;
       if (converted.valid_data) {
         invoke_guarded(hooks.on_sample, topic, "sample", scratch.get(), converted);
       } else {
@@ -330,6 +448,8 @@ UntypedReader::UntypedReader(std::shared_ptr<ParticipantCore> participant,
   impl_->type = std::move(type);
   impl_->topic = std::string(topic);
   impl_->hooks = std::move(hooks);
+  impl_->bind_vehicle =
+      impl_->participant->role() == Role::station && impl_->type->per_vehicle();
 
   fdds::Subscriber* subscriber = impl_->participant->subscriber();
   fdds::DataReaderQos qos;
@@ -375,7 +495,7 @@ bool UntypedReader::take_next(void* data, SampleInfo& info) {
   fdds::SampleInfo raw;
   while (impl_->reader->take_next_sample(data, &raw) == ReturnCode::RETCODE_OK) {
     info = convert(raw);
-    if (impl_->track(info)) return true;
+    if (impl_->track(data, info)) return true;
   }
   return false;
 }

@@ -13,6 +13,12 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/logger.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+#include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 
 #include "core.hpp"
 
@@ -91,6 +97,68 @@ std::vector<Locator> convert(const Locators& locators) {
   return out;
 }
 
+/// A file of the PKI directory that must be there, as the file:// URI Fast DDS's plugins read.
+std::string pki_file(const std::filesystem::path& file, const Security& security) {
+  if (std::error_code ec; !std::filesystem::is_regular_file(file, ec)) {
+    fail<std::invalid_argument>("secure participant '" + security.identity + "': " +
+                                file.string() +
+                                " is missing (make the fleet PKI with scripts/fleet-pki " +
+                                security.dir.string() + " ...)");
+  }
+  return "file://" + std::filesystem::absolute(file).lexically_normal().string();
+}
+
+std::filesystem::path identity_dir(const Security& security) {
+  return security.dir / "identities" / security.identity;
+}
+
+detail::Role read_role(const Security& security) {
+  const auto file = identity_dir(security) / "role";
+  pki_file(file, security);
+  std::string role;
+  std::ifstream(file) >> role;
+  if (role == "drone") return detail::Role::drone;
+  if (role == "station") return detail::Role::station;
+  fail<std::invalid_argument>(file.string() + ": role '" + role +
+                              "' is neither 'drone' nor 'station'");
+}
+
+/// The files of the identity; the plugins themselves come from the (secure) profile.
+void add_security(fdds::DomainParticipantQos& qos, const Security& security,
+                  const std::string& profile) {
+  auto& properties = qos.properties().properties();
+  const bool has_plugins = std::any_of(properties.begin(), properties.end(), [](const auto& p) {
+    return p.name() == "dds.sec.auth.plugin";
+  });
+  if (!has_plugins) {
+    fail<std::invalid_argument>("participant profile '" + profile +
+                                "' does not select the DDS-Security plugins; use " +
+                                std::string(secure_profile) + " or another secure profile");
+  }
+  const auto ca = pki_file(security.dir / "ca" / "ca.pem", security);
+  const auto id = identity_dir(security);
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  properties.emplace_back(auth + "identity_ca", ca);
+  properties.emplace_back(auth + "identity_certificate", pki_file(id / "cert.pem", security));
+  properties.emplace_back(auth + "private_key", pki_file(id / "key.pem", security));
+  properties.emplace_back(auth + "identity_crl", pki_file(security.dir / "ca" / "crl.pem", security));
+  properties.emplace_back(access + "permissions_ca", ca);
+  properties.emplace_back(access + "governance",
+                          pki_file(security.dir / "governance.p7s", security));
+  properties.emplace_back(access + "permissions", pki_file(id / "permissions.p7s", security));
+}
+
+fdds::PartitionQosPolicy partition(const std::string& name) {
+  fdds::PartitionQosPolicy policy;
+  policy.push_back(name.c_str());
+  return policy;
+}
+
+std::vector<std::string> names_of(const fdds::PartitionQosPolicy& policy) {
+  return policy.getNames();
+}
+
 PeerStatus status_of(rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS status) {
   using S = rtps::ParticipantDiscoveryInfo;
   switch (status) {
@@ -157,11 +225,38 @@ void ParticipantCore::Listener::on_participant_discovery(fdds::DomainParticipant
   invoke_guarded(on_peer_, "participant", "peer", event);
 }
 
+void ParticipantCore::Listener::on_publisher_discovery(fdds::DomainParticipant*,
+                                                       rtps::WriterDiscoveryInfo&& info) {
+  if (!track_endpoints_) return;
+  const Handle id = to_handle(fdds::InstanceHandle_t(info.info.guid()));
+  if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
+    writers.remove(id);
+  } else {
+    writers.add(id, info.info.topicName().to_string(), names_of(info.info.m_qos.m_partition));
+  }
+}
+
+void ParticipantCore::Listener::on_subscriber_discovery(fdds::DomainParticipant*,
+                                                        rtps::ReaderDiscoveryInfo&& info) {
+  if (!track_endpoints_) return;
+  const Handle id = to_handle(fdds::InstanceHandle_t(info.info.guid()));
+  if (info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER) {
+    readers.remove(id);
+  } else {
+    readers.add(id, info.info.topicName().to_string(), names_of(info.info.m_qos.m_partition));
+  }
+}
+
 ParticipantCore::ParticipantCore(ParticipantConfig config)
-    : config_(std::move(config)), listener_(std::move(config_.on_peer)) {
+    : config_(std::move(config)),
+      role_(config_.security ? std::optional(read_role(*config_.security)) : std::nullopt),
+      listener_(std::move(config_.on_peer), config_.security.has_value()) {
   if (config_.qos_file.empty()) config_.qos_file = default_qos_file();
   check_domain(config_.domain, "participant");
   load_profiles(config_.qos_file);
+  if (config_.security && config_.profile == default_profile) {
+    config_.profile = std::string(secure_profile);
+  }
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
@@ -170,15 +265,29 @@ ParticipantCore::ParticipantCore(ParticipantConfig config)
                                 " has no participant profile '" + config_.profile + "'");
   }
   if (!config_.name.empty()) qos.name(config_.name);
+  if (config_.security) add_security(qos, *config_.security, config_.profile);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(config_.domain), qos,
                                              &listener_, fdds::StatusMask::none());
   if (participant_ == nullptr) {
-    fail<std::runtime_error>("Fast DDS cannot create a participant with profile '" +
-                             config_.profile + "' on domain " + std::to_string(config_.domain) +
-                             " (see the dds log above)");
+    fail<std::runtime_error>(
+        "Fast DDS cannot create a participant with profile '" + config_.profile + "' on domain " +
+        std::to_string(config_.domain) +
+        (config_.security ? " as '" + config_.security->identity +
+                                "' (is its certificate expired, revoked or not of the fleet CA? "
+                                "see the dds log above)"
+                          : std::string(" (see the dds log above)")));
   }
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  if (role_) {
+    // A drone speaks and listens in its own partition only; a station listens in all of them
+    // (and writes per-vehicle samples through partition_publisher()).
+    const std::string own = *role_ == Role::drone ? config_.security->identity : "*";
+    publisher_qos.partition(partition(own));
+    subscriber_qos.partition(partition(own));
+  }
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     participant_->delete_contained_entities();
     factory->delete_participant(participant_);
@@ -189,9 +298,24 @@ ParticipantCore::ParticipantCore(ParticipantConfig config)
                                    config_.domain, config_.qos_file.string());
 }
 
+fdds::Publisher* ParticipantCore::partition_publisher(const std::string& name) {
+  const std::lock_guard lock(publishers_mutex_);
+  if (const auto it = partition_publishers_.find(name); it != partition_publishers_.end()) {
+    return it->second;
+  }
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  qos.partition(partition(name));
+  fdds::Publisher* publisher = participant_->create_publisher(qos);
+  if (publisher == nullptr) {
+    fail<std::runtime_error>("Fast DDS cannot create a publisher for partition '" + name + "'");
+  }
+  partition_publishers_.emplace(name, publisher);
+  return publisher;
+}
+
 ParticipantCore::~ParticipantCore() {
   // Every writer and reader is gone (they own a reference to this), so only the topics, the
-  // publisher and the subscriber are left.
+  // publishers and the subscriber are left.
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }

@@ -1,3 +1,6 @@
+#include <functional>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fastcdr/Cdr.h>
@@ -27,9 +30,21 @@ bool key_fits(const void* sample) {
   return true;
 }
 
+/// Every type keyed by a vehicle id is a per-vehicle topic (see dds_io::Security).
+template <class T>
+std::function<std::string(const void*)> vehicle_of() {
+  if constexpr (requires(const T& t) { t.vehicle_id(); } &&
+                !std::is_same_v<T, msg::AnomalyReport>) {
+    return [](const void* sample) { return static_cast<const T*>(sample)->vehicle_id(); };
+  } else {
+    return {};
+  }
+}
+
 template <class T, class PubSubType>
 std::shared_ptr<const TypeSupport> make() {
-  return std::make_shared<const TypeSupport>(fdds::TypeSupport(new PubSubType()), &key_fits<T>);
+  return std::make_shared<const TypeSupport>(fdds::TypeSupport(new PubSubType()), &key_fits<T>,
+                                             vehicle_of<T>());
 }
 
 }  // namespace

@@ -81,7 +81,8 @@ struct InspectionNode::Impl {
             .profile = config.profile.empty() ? std::string(sd::default_profile) : config.profile,
             .qos_file = {},
             .name = "sunfleet-station-inspection",
-            .on_peer = {}}),
+            .on_peer = {},
+            .security = config.security}),
         reports(participant.writer<msg::AnomalyReport>()) {
     const auto restored = inspector.reports();
     publish(restored);

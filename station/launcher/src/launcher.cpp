@@ -43,6 +43,10 @@ Fleet::Fleet(const FleetSpec& spec, const field::Field& field) {
       args.push_back("--field");
       args.push_back(spec.field_file.string());
     }
+    if (!spec.secure.empty()) {
+      args.push_back("--secure");
+      args.push_back(spec.secure.string());
+    }
     args.insert(args.end(), spec.extra_args.begin(), spec.extra_args.end());
     children_.emplace_back(
         process::Child(program, {.args = std::move(args), .env = {}, .log_file = v.log_file}));

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <sunfleet/dds/participant.hpp>
 #include <sunfleet/station/commands.hpp>
 #include <sunfleet/station/dispatcher.hpp>
 #include <sunfleet/station/fleet.hpp>
@@ -24,6 +25,8 @@ struct StationConfig {
   std::chrono::milliseconds housekeeping_period{100};
   /// The first command_seq of each vehicle; 0: first_sequence_at(now).
   std::uint64_t first_command_seq = 0;
+  /// DDS-Security identity (a station of the fleet PKI); empty: none.
+  std::optional<dds_io::Security> security{};
 };
 
 /// The station on DDS: the thin shell that feeds the fleet registry from the Telemetry topic
@@ -58,6 +61,8 @@ class StationNode {
   bool wait_for_endpoints(std::chrono::milliseconds timeout) const;
 
   int domain() const;
+  /// The DDS-Security identity it runs with; empty: none.
+  const std::optional<dds_io::Security>& security() const;
 
  private:
   struct Impl;

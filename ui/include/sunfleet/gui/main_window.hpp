@@ -47,6 +47,10 @@ struct MainWindowOptions {
   std::filesystem::path log_dir;            ///< vehicle logs; none: a folder under /tmp
   QString settings_file;                    ///< none: the user's settings
   int poll_ms = 50;                         ///< fleet registry poll period
+  /// DDS-Security: the fleet PKI (scripts/fleet-pki) and the station identity in it; the
+  /// spawned drones use it too. Empty: none.
+  std::filesystem::path secure;
+  std::string identity = "station";
 };
 
 /// Fusion with a dark palette: what an operator reads in a tent in the sun.

@@ -30,8 +30,10 @@ class VehiclesPanel : public QWidget {
   Q_OBJECT
 
  public:
-  /// `domain` gives the DDS domain the station is on now; logs go to `log_dir`.
-  VehiclesPanel(std::function<int()> domain, const std::filesystem::path& log_dir, QWidget* parent = nullptr);
+  /// `domain` gives the DDS domain the station is on now; logs go to `log_dir`; the drones
+  /// authenticate with the fleet PKI `secure` (empty: no DDS-Security).
+  VehiclesPanel(std::function<int()> domain, const std::filesystem::path& log_dir,
+                const std::filesystem::path& secure = {}, QWidget* parent = nullptr);
 
   /// The field the drones check their plans against; `truth` is what their cameras render
   /// (empty: clean panels).
@@ -71,6 +73,7 @@ class VehiclesPanel : public QWidget {
 
   std::function<int()> domain_;
   std::filesystem::path log_dir_;
+  std::filesystem::path secure_;
   std::vector<std::unique_ptr<launcher::Fleet>> fleets_;  ///< one per spawn, in order
   std::vector<Spawned> spawned_;
   std::optional<field::Field> field_;

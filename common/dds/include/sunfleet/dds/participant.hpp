@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -15,6 +16,10 @@ namespace sunfleet::dds_io {
 
 /// The participant profile every process uses unless told otherwise: localhost only.
 inline constexpr std::string_view default_profile = "sunfleet_localhost";
+
+/// What the default profile becomes for a participant with DDS-Security: localhost only, with
+/// the builtin authentication, access control and cryptography plugins.
+inline constexpr std::string_view secure_profile = "sunfleet_secure";
 
 /// Largest DDS domain id whose well-known UDP ports still fit in 16 bits.
 inline constexpr int max_domain = 232;
@@ -29,9 +34,33 @@ std::filesystem::path default_qos_file();
 /// [0, max_domain], and for a fallback out of that range.
 int domain_from_env_or(int fallback);
 
+/// DDS-Security of a participant: an identity of a fleet PKI made by scripts/fleet-pki. The
+/// participant authenticates with DIR/identities/<identity>/ (certificate, key, permissions
+/// signed by DIR/ca/ca.pem, revocations in DIR/ca/crl.pem) under DIR/governance.p7s.
+///
+/// Permissions are per topic and partition, so in secure mode the per-vehicle topics (Telemetry,
+/// CameraFrame, MissionPlan, MissionAck, Command) travel in a partition named after the vehicle:
+/// a drone (role file "drone") publishes and subscribes only in its own partition; a station
+/// reads every partition, keeps only the samples whose vehicle id is the partition their writer
+/// was authorised for (a drone cannot speak for another), and writes each vehicle's plans and
+/// commands through a writer of that vehicle's partition, so no drone receives another's. The
+/// plain (non-secure) topology has no partitions.
+struct Security {
+  std::filesystem::path dir;
+  std::string identity;
+};
+
+/// `--secure DIR` of the programs: no security for an empty DIR.
+inline std::optional<Security> security_from(const std::filesystem::path& dir,
+                                             std::string identity) {
+  if (dir.empty()) return std::nullopt;
+  return Security{.dir = dir, .identity = std::move(identity)};
+}
+
 struct ParticipantConfig {
   int domain = 0;
-  /// A participant profile of the QoS file.
+  /// A participant profile of the QoS file; with `security` the default profile stands for
+  /// secure_profile, and any other profile must select the DDS-Security plugins itself.
   std::string profile = std::string(default_profile);
   /// Empty: default_qos_file().
   std::filesystem::path qos_file{};
@@ -40,6 +69,8 @@ struct ParticipantConfig {
   /// Remote participants appearing and leaving; called on a Fast DDS thread (see
   /// WriterCallbacks for the rules).
   std::function<void(const PeerEvent&)> on_peer{};
+  /// Empty: no DDS-Security (the default demo).
+  std::optional<Security> security{};
 };
 
 /// One DDS domain participant, created from a profile of the XML QoS file. Writers and readers
@@ -47,8 +78,10 @@ struct ParticipantConfig {
 /// of the Participant, its writers and readers is destroyed. Move-only.
 class Participant {
  public:
-  /// Throws std::invalid_argument for a missing or unreadable QoS file, an unknown profile or a
-  /// domain id outside [0, max_domain], std::runtime_error when Fast DDS cannot create it.
+  /// Throws std::invalid_argument for a missing or unreadable QoS file, an unknown profile, a
+  /// domain id outside [0, max_domain] or an identity missing from the PKI directory,
+  /// std::runtime_error when Fast DDS cannot create it (with security: a certificate expired,
+  /// revoked or not signed by the fleet CA, permissions that do not match it).
   explicit Participant(ParticipantConfig config = {});
   ~Participant();
   Participant(Participant&&) noexcept;

@@ -10,10 +10,12 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <sunfleet/dds/participant.hpp>
 #include <sunfleet/msg/sunfleet.h>
 
 #include "sunfleet/detector/detector.hpp"
@@ -52,6 +54,8 @@ struct InspectionNodeConfig {
   /// Called on the worker after each frame is inspected (not for frames it skipped). Setting it
   /// costs a second decode and detection of every frame, since the Inspector keeps its own.
   std::function<void(const InspectedFrame&)> on_frame{};
+  /// DDS-Security identity (a station of the fleet PKI); empty: none.
+  std::optional<dds_io::Security> security{};
 };
 
 struct InspectionStats {

@@ -31,6 +31,8 @@ struct FleetSpec {
   /// The vehicle program; empty: sunfleet-vehicle next to this executable.
   std::filesystem::path program;
   std::vector<std::string> extra_args;  ///< appended to every vehicle's arguments
+  /// The fleet PKI the vehicles authenticate with (`--secure`); empty: no DDS-Security.
+  std::filesystem::path secure;
 };
 
 struct Vehicle {
