@@ -61,14 +61,14 @@ void check_store(const fs::path& file, rs::OpenMode mode) {
   }
 }
 
-int inspect(const InspectCommands& c, int domain, bool as_json,
+int inspect(const InspectCommands& c, int domain, bool as_json, const std::string& profile,
             const std::optional<dds_io::Security>& security) {
   const field::Field field = field::load_field(c.field_file);
   check_store(c.store_file, rs::OpenMode::read_write);
   std::set<std::string> printed;  // touched by the worker only
   inspection::InspectionNodeConfig config{
       .domain = domain,
-      .profile = {},
+      .profile = profile,
       .store = c.store_file,
       .mission_id = c.mission,
       .field = field,
@@ -211,10 +211,10 @@ int score(const InspectCommands& c) {
 
 }  // namespace
 
-int InspectCommands::run(int domain, bool json,
+int InspectCommands::run(int domain, bool json, const std::string& profile,
                          const std::optional<dds_io::Security>& security) const {
   if (score->parsed()) return station_app::score(*this);
-  return station_app::inspect(*this, domain, json, security);
+  return station_app::inspect(*this, domain, json, profile, security);
 }
 
 }  // namespace sunfleet::station_app

@@ -17,8 +17,10 @@ struct InspectCommands {
   CLI::App* inspect = nullptr;
   CLI::App* score = nullptr;
   /// Runs whichever of the two was parsed; `inspect` listens on `domain` and prints JSON lines when
-  /// `json`, with DDS-Security when `security` is set. Exit codes: 0 done, 2 bad arguments or files.
-  int run(int domain, bool json, const std::optional<dds_io::Security>& security) const;
+  /// `json`, with the participant `profile` (empty: the default) and DDS-Security when
+  /// `security` is set. Exit codes: 0 done, 2 bad arguments or files.
+  int run(int domain, bool json, const std::string& profile,
+          const std::optional<dds_io::Security>& security) const;
 
   // inspect
   std::string field_file, store_file, mission;

@@ -47,6 +47,7 @@ struct Common {
   bool json = false;
   std::string secure;               ///< fleet PKI directory; empty: no DDS-Security
   std::string identity = "station";  ///< the station's identity in it
+  std::string profile;               ///< participant profile; empty: the localhost default
 
   std::optional<sunfleet::dds_io::Security> security() const {
     return sunfleet::dds_io::security_from(secure, identity);
@@ -73,7 +74,7 @@ bool wait_for_vehicle(StationNode& node, const std::string& vehicle_id, TimePoin
 
 int status(const Common& common, double wait_s) {
   const app::Output out(common.json);
-  StationNode node({.domain = common.domain, .security = common.security()});
+  StationNode node({.domain = common.domain, .profile = common.profile, .security = common.security()});
   std::this_thread::sleep_for(seconds(wait_s));
   const auto fleet = node.fleet().snapshot();
   const TimePoint now = Clock::now();
@@ -105,6 +106,7 @@ int fly(const Common& common, const FlyOptions& o) {
   const TimePoint deadline = Clock::now() + seconds(o.timeout_s);
   StationNode node(
       {.domain = common.domain,
+       .profile = common.profile,
        .dispatch = {.ack_timeout = std::chrono::duration_cast<std::chrono::milliseconds>(
                         seconds(o.ack_timeout_s)),
                     .attempts = o.attempts},
@@ -166,7 +168,7 @@ struct CommandOptions {
 int command(const Common& common, const CommandOptions& o) {
   const app::Output out(common.json);
   const CommandKind kind = parse_command_kind(o.kind);
-  StationNode node({.domain = common.domain, .security = common.security()});
+  StationNode node({.domain = common.domain, .profile = common.profile, .security = common.security()});
   std::vector<Command> sent;
   if (o.all) {
     std::this_thread::sleep_for(seconds(o.wait_s.value_or(2.0)));
@@ -204,6 +206,8 @@ int run(int argc, char** argv) {
         ->check(CLI::ExistingDirectory);
     sub->add_option("--identity", common.identity,
                     "the station's identity in the --secure PKI (default: station)");
+    sub->add_option("--profile", common.profile,
+                    "participant profile of the QoS file (sunfleet_lan, sunfleet_discovery_client, ...)");
   };
 
   double status_wait_s = 2.0;
@@ -274,7 +278,7 @@ int run(int argc, char** argv) {
   if (spawn_command.command->parsed()) return spawn_command.run();
   if (mission_command.command->parsed()) return mission_command.run();
   if (inspect_commands.inspect->parsed() || inspect_commands.score->parsed()) {
-    return inspect_commands.run(common.domain, common.json, common.security());
+    return inspect_commands.run(common.domain, common.json, common.profile, common.security());
   }
   if (status_cmd->parsed()) return status(common, status_wait_s);
   if (fly_cmd->parsed()) return fly(common, fly_options);

@@ -193,6 +193,7 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
   m.command->add_option("--secure", m.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki), for the spawned drones too")
       ->check(CLI::ExistingDirectory);
   m.command->add_option("--identity", m.identity, "the station's identity in the --secure PKI (default: station)");
+  m.command->add_option("--profile", m.profile, "the station's participant profile (sunfleet_lan, sunfleet_discovery_client, ...)");
   m.command->add_option("--gsd", m.gsd_m, "coarsest ground resolution a panel must be seen at, m/px")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -307,7 +308,7 @@ int MissionCommand::run() const {
     }
   }
 
-  st::StationNode node({.domain = domain, .security = dds_io::security_from(secure, identity)});
+  st::StationNode node({.domain = domain, .profile = profile, .security = dds_io::security_from(secure, identity)});
   const auto seen = wait_fleet(node, ids, static_cast<std::size_t>(drones),
                                std::min(deadline, st::Clock::now() + std::chrono::duration_cast<st::Clock::duration>(
                                                                          std::chrono::duration<double>(wait_fleet_s))));
@@ -349,7 +350,7 @@ int MissionCommand::run() const {
   }
   inspection::InspectionNode inspection(
       {.domain = domain,
-       .profile = {},
+       .profile = profile,
        .store = store_file,
        .mission_id = mission_id,
        .field = f,

@@ -23,6 +23,7 @@ struct MissionCommand {
   int domain = 0;
   std::string secure;               ///< fleet PKI directory; empty: no DDS-Security
   std::string identity = "station";  ///< the station's identity in it
+  std::string profile;               ///< participant profile of the station; empty: localhost
   double speed = 1.0;
   double gsd_m = 0.03;
   double forward_overlap = 0.5;

@@ -42,3 +42,10 @@ target_link_libraries(bench_vision PRIVATE sunfleet_warnings sunfleet::renderer 
 add_executable(bench_inspection bench_inspection.cpp)
 target_link_libraries(bench_inspection PRIVATE sunfleet_warnings sunfleet::inspection sunfleet::renderer
   sunfleet::detector sunfleet::field benchmark::benchmark)
+
+# DDS-Security against plain DDS in the same run: telemetry latency and station ingest.
+add_executable(bench_security bench_security.cpp)
+target_include_directories(bench_security PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
+target_link_libraries(bench_security PRIVATE sunfleet_warnings sunfleet::dds sunfleet::station sunfleet::process
+  benchmark::benchmark)
+target_compile_definitions(bench_security PRIVATE SUNFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

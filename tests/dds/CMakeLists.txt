@@ -12,3 +12,12 @@ target_compile_definitions(test_lan PRIVATE
   SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>"
   SUNFLEET_LAN_PROBE_BIN="$<TARGET_FILE:dds_lan_probe>")
 add_dependencies(test_lan sunfleet-vehicle dds_lan_probe)
+
+# A mission across two network namespaces found through the Fast DDS Discovery Server (root only):
+# the server and the station in one, the drones in the other.
+sunfleet_test(test_discovery_server SOURCES test_discovery_server.cpp
+  DEPS sunfleet::process sunfleet::field sunfleet::planner TIMEOUT 200 LABELS dds SERIAL)
+target_compile_definitions(test_discovery_server PRIVATE
+  SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>"
+  SUNFLEET_STATION_BIN="$<TARGET_FILE:sunfleet-station>")
+add_dependencies(test_discovery_server sunfleet-vehicle sunfleet-station)

@@ -181,7 +181,7 @@
     </participant>
 
     <!--
-      sunfleet_localhost with DDS-Security (`--secure DIR`): the builtin plugins PKI-DH
+      sunfleet_localhost with DDS-Security (what the programs option "secure DIR" selects): the builtin plugins PKI-DH
       (authentication), Access-Permissions and AES-GCM-GMAC. The files of the identity (CA,
       certificate, key, CRL, governance, permissions) are added by common/dds from the fleet PKI
       directory made by scripts/fleet-pki; what each topic gets (encryption, signatures) is in
@@ -237,7 +237,7 @@
       </rtps>
     </participant>
 
-    <!-- sunfleet_lan with DDS-Security: a fleet across hosts, `--profile sunfleet_lan_secure`. -->
+    <!-- sunfleet_lan with DDS-Security: a fleet across hosts (program option "profile"). -->
     <participant profile_name="sunfleet_lan_secure">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -271,6 +271,42 @@
             </property>
           </properties>
         </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!--
+      Across hosts without multicast: every participant is a client of a Fast DDS Discovery Server
+      (`fastdds discovery -i 0 -l ADDRESS -p 11811`, Debian's fastdds-tools; server id 0 has the
+      GUID prefix below). Discovery goes through the server only; data still flows directly
+      between the participants, over every interface. The server is at 127.0.0.1 here: for a
+      server on another host, copy this file, put the server's address on the line of the
+      RemoteServer locator and point SUNFLEET_QOS_FILE at the copy on every host.
+    -->
+    <participant profile_name="sunfleet_discovery_client">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>sunfleet_shm</transport_id>
+          <transport_id>sunfleet_udp_lan</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator><udpv4><address>127.0.0.1</address><port>11811</port></udpv4></locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+            <leaseDuration>
+              <sec>4</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
 

@@ -153,14 +153,20 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
 
   mutable std::mutex mutex;
   mutable std::condition_variable changed;
-  /// Readers matched per DataWriter, and the DataWriter of each vehicle in fan-out mode.
-  std::map<fdds::DataWriter*, int> matched_by_writer;
+  std::mutex create_mutex;
+  /// Every DataWriter with its publisher and the readers it matched; the DataWriter of each
+  /// vehicle in fan-out mode.
+  struct Endpoint {
+    fdds::Publisher* publisher = nullptr;
+    int matched = 0;
+  };
+  std::map<fdds::DataWriter*, Endpoint> endpoints;
   std::map<std::string, fdds::DataWriter*, std::less<>> by_vehicle;
   fdds::DataWriter* writer = nullptr;
 
   int matched_total() const {
     int total = 0;
-    for (const auto& [w, n] : matched_by_writer) total += n;
+    for (const auto& [w, e] : endpoints) total += e.matched;
     return total;
   }
 
@@ -168,7 +174,7 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
                               const fdds::PublicationMatchedStatus& status) override {
     {
       const std::lock_guard lock(mutex);
-      matched_by_writer[w] = status.current_count;
+      endpoints[w].matched = status.current_count;
     }
     changed.notify_all();
     invoke_guarded(callbacks.on_matched, topic, "writer matched",
@@ -202,12 +208,17 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
       fail<std::invalid_argument>(topic + ": vehicle id '" + vehicle +
                                   "' cannot name a DDS partition (empty or a wildcard)");
     }
+    // Fast DDS may call the listener from inside create_datawriter: `mutex` is not held then.
+    const std::lock_guard creating(create_mutex);
+    {
+      const std::lock_guard lock(mutex);
+      if (const auto it = by_vehicle.find(vehicle); it != by_vehicle.end()) return {it->second, false};
+    }
+    fdds::Publisher* publisher = participant->partition_publisher(vehicle);
+    fdds::DataWriter* w = create(publisher, " in partition '" + vehicle + "'");
     const std::lock_guard lock(mutex);
-    if (const auto it = by_vehicle.find(vehicle); it != by_vehicle.end()) return {it->second, false};
-    fdds::DataWriter* w =
-        create(participant->partition_publisher(vehicle), " in partition '" + vehicle + "'");
     by_vehicle.emplace(vehicle, w);
-    matched_by_writer.try_emplace(w, 0);
+    endpoints[w].publisher = publisher;
     return {w, true};
   }
 
@@ -224,15 +235,18 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
     const auto [w, fresh] = writer_of(vehicle);
     if (fresh && participant->remote_readers().partitions_of(topic).contains(vehicle)) {
       std::unique_lock lock(mutex);
-      changed.wait_for(lock, first_match_timeout, [&] { return matched_by_writer[w] > 0; });
+      changed.wait_for(lock, first_match_timeout, [&] { return endpoints[w].matched > 0; });
     }
     return w;
   }
 
   void destroy() {
-    const std::lock_guard lock(mutex);
-    for (const auto& [w, n] : matched_by_writer) w->get_publisher()->delete_datawriter(w);
-    matched_by_writer.clear();
+    std::map<fdds::DataWriter*, Endpoint> gone;
+    {
+      const std::lock_guard lock(mutex);
+      gone.swap(endpoints);
+    }
+    for (const auto& [w, e] : gone) e.publisher->delete_datawriter(w);
   }
 
   void check_key(const void* sample) const {
@@ -263,8 +277,10 @@ UntypedWriter::UntypedWriter(std::shared_ptr<ParticipantCore> participant,
   }
   impl_->fdds_topic = impl_->participant->topic(topic, *impl_->type);
   if (!impl_->fan_out) {
-    impl_->writer = impl_->create(publisher, "");
-    impl_->matched_by_writer.try_emplace(impl_->writer, 0);
+    fdds::DataWriter* w = impl_->create(publisher, "");
+    const std::lock_guard lock(impl_->mutex);
+    impl_->writer = w;
+    impl_->endpoints[w].publisher = publisher;
   }
 }
 
