@@ -41,7 +41,9 @@ class TypeSupport {
   /// `vehicle_of`: the vehicle id of a sample of a per-vehicle topic; empty for other types.
   TypeSupport(fdds::TypeSupport type, std::function<bool(const void*)> key_fits,
               std::function<std::string(const void*)> vehicle_of)
-      : type_(std::move(type)), key_fits_(std::move(key_fits)), vehicle_of_(std::move(vehicle_of)) {}
+      : type_(std::move(type)),
+        key_fits_(std::move(key_fits)),
+        vehicle_of_(std::move(vehicle_of)) {}
 
   /// A handle sharing the one type object (Fast DDS's TypeSupport is a shared pointer).
   fdds::TypeSupport fastdds() const { return type_; }

@@ -4,7 +4,9 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <stop_token>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -163,6 +165,10 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
   std::map<fdds::DataWriter*, Endpoint> endpoints;
   std::map<std::string, fdds::DataWriter*, std::less<>> by_vehicle;
   fdds::DataWriter* writer = nullptr;
+  /// Fan-out: gives each vehicle discovery announces its writer within a tenth of a second, so
+  /// that the vehicle sees a station (its link watchdog counts matched plan and command writers)
+  /// before the station writes to it.
+  std::jthread coverer;
 
   int matched_total() const {
     int total = 0;
@@ -212,7 +218,9 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
     const std::lock_guard creating(create_mutex);
     {
       const std::lock_guard lock(mutex);
-      if (const auto it = by_vehicle.find(vehicle); it != by_vehicle.end()) return {it->second, false};
+      if (const auto it = by_vehicle.find(vehicle); it != by_vehicle.end()) {
+        return {it->second, false};
+      }
     }
     fdds::Publisher* publisher = participant->partition_publisher(vehicle);
     fdds::DataWriter* w = create(publisher, " in partition '" + vehicle + "'");
@@ -229,6 +237,23 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
     }
   }
 
+  void cover_until(const std::stop_token& stop) {
+    std::mutex m;
+    std::condition_variable_any tick;
+    std::unique_lock lock(m);
+    bool reported = false;
+    while (!tick.wait_for(lock, stop, std::chrono::milliseconds(100), [] { return false; }) &&
+           !stop.stop_requested()) {
+      try {
+        cover_discovered_readers();
+      } catch (const std::exception& e) {
+        if (!std::exchange(reported, true)) {
+          sunfleet::log::get("dds")->error("{}: {}", topic, e.what());
+        }
+      }
+    }
+  }
+
   fdds::DataWriter* writer_for(const void* sample) {
     if (!fan_out) return writer;
     const std::string vehicle = type->vehicle_of(sample);
@@ -241,6 +266,10 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
   }
 
   void destroy() {
+    if (coverer.joinable()) {
+      coverer.request_stop();
+      coverer.join();
+    }
     std::map<fdds::DataWriter*, Endpoint> gone;
     {
       const std::lock_guard lock(mutex);
@@ -276,7 +305,10 @@ UntypedWriter::UntypedWriter(std::shared_ptr<ParticipantCore> participant,
                                 " has no data_writer profile '" + impl_->profile + "'");
   }
   impl_->fdds_topic = impl_->participant->topic(topic, *impl_->type);
-  if (!impl_->fan_out) {
+  if (impl_->fan_out) {
+    impl_->coverer = std::jthread(
+        [impl = impl_.get()](const std::stop_token& stop) { impl->cover_until(stop); });
+  } else {
     fdds::DataWriter* w = impl_->create(publisher, "");
     const std::lock_guard lock(impl_->mutex);
     impl_->writer = w;

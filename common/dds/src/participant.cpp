@@ -142,7 +142,8 @@ void add_security(fdds::DomainParticipantQos& qos, const Security& security,
   properties.emplace_back(auth + "identity_ca", ca);
   properties.emplace_back(auth + "identity_certificate", pki_file(id / "cert.pem", security));
   properties.emplace_back(auth + "private_key", pki_file(id / "key.pem", security));
-  properties.emplace_back(auth + "identity_crl", pki_file(security.dir / "ca" / "crl.pem", security));
+  properties.emplace_back(auth + "identity_crl",
+                          pki_file(security.dir / "ca" / "crl.pem", security));
   properties.emplace_back(access + "permissions_ca", ca);
   properties.emplace_back(access + "governance",
                           pki_file(security.dir / "governance.p7s", security));
