@@ -11,8 +11,8 @@ sunfleet_library(station
     src/dispatcher.cpp
     src/commands.cpp
     src/station_node.cpp
-  DEPS Eigen3::Eigen
-  PRIVATE_DEPS sunfleet::dds sunfleet::log nlohmann_json::nlohmann_json)
+  DEPS Eigen3::Eigen sunfleet::dds
+  PRIVATE_DEPS sunfleet::log nlohmann_json::nlohmann_json)
 add_subdirectory(inspection)
 add_subdirectory(mission)
 
