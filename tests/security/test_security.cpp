@@ -208,14 +208,15 @@ std::set<std::tuple<int, std::string>> findings(const fs::path& db) {
 }
 
 TEST_F(Secure, ASecureMissionCompletesWithTheReportsOfThePlainOne) {
-  const auto generated = sunfleet::field::generate(2, 4, 3, 11);
+  // The field of the harness's mission tests: 6 rows of 6 panels with 6 anomalies.
+  const auto generated = sunfleet::field::generate(6, 6, 6, 5);
   sunfleet::field::write_generated(dir() / "field", generated);
   const auto fly = [&](const std::string& name, std::vector<std::string> extra) {
     std::vector<std::string> args{"mission", "--field", (dir() / "field" / "field.json").string(), "--truth",
-                                  (dir() / "field" / "truth.json").string(), "--drones", "2", "--spawn", "--speed",
+                                  (dir() / "field" / "truth.json").string(), "--drones", "3", "--spawn", "--speed",
                                   "8", "--out", (dir() / name).string(), "--json", "--timeout", "90"};
     args.insert(args.end(), extra.begin(), extra.end());
-    return run_station_cli(args, 150s);
+    return run_station_cli(args, 180s);
   };
   const CliRun plain = fly("plain", {});
   const CliRun secure = fly("secure", {"--secure", pki_.string()});
