@@ -218,6 +218,10 @@ TEST_F(Secure, ASecureMissionCompletesWithTheReportsOfThePlainOne) {
     args.insert(args.end(), extra.begin(), extra.end());
     return run_station_cli(args, 180s);
   };
+  // A third drone joins the PKI; the identities already issued stay as they are.
+  const std::string uav1_cert = read_all(pki_ / "identities" / "uav1" / "cert.pem");
+  ASSERT_NO_FATAL_FAILURE(fleet_pki({pki_.string(), "fleet", "3"}, dir() / "pki-uav3.log"));
+  EXPECT_EQ(read_all(pki_ / "identities" / "uav1" / "cert.pem"), uav1_cert);
   const CliRun plain = fly("plain", {});
   const CliRun secure = fly("secure", {"--secure", pki_.string()});
   for (const CliRun* run : {&plain, &secure}) {
