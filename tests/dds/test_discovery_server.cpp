@@ -1,7 +1,7 @@
 // A fleet across hosts found through a Fast DDS Discovery Server: two network namespaces joined by
 // a veth pair with no multicast route stand for two hosts where multicast discovery cannot work.
 // Host A runs the Discovery Server (fast-discovery-server, what `fastdds discovery` starts) and
-// `sunfleet-station mission`; host B runs two sunfleet-vehicle processes. Every participant uses
+// `sunfleet-station mission`; host B runs three sunfleet-vehicle processes. Every participant uses
 // the sunfleet_discovery_client profile, pointed at the server's address in a copy of the QoS
 // file. Needs root (CAP_SYS_ADMIN and CAP_NET_ADMIN); skipped, saying so, without it.
 #include <gtest/gtest.h>
@@ -95,7 +95,8 @@ class DiscoveryServer : public ::testing::Test {
 };
 
 TEST_F(DiscoveryServer, AMissionFliesWithTheStationAndTheDronesOnDifferentHosts) {
-  const auto generated = sunfleet::field::generate(2, 4, 2, 3);
+  // The field of the harness's mission tests: 6 rows of 6 panels with 6 anomalies, 3 drones.
+  const auto generated = sunfleet::field::generate(6, 6, 6, 5);
   sunfleet::field::write_generated(dir_ / "field", generated);
   const std::string field = (dir_ / "field" / "field.json").string();
   const std::string truth = (dir_ / "field" / "truth.json").string();
@@ -105,7 +106,7 @@ TEST_F(DiscoveryServer, AMissionFliesWithTheStationAndTheDronesOnDifferentHosts)
   sp::Child server = in(a_, "/usr/bin/fast-discovery-server", {"-i", "0", "-l", server_address, "-p", "11811"},
                         "server.log");
   std::vector<sp::Child> drones;
-  const auto homes = sunfleet::planner::spread_homes(generated.field, 2);
+  const auto homes = sunfleet::planner::spread_homes(generated.field, 3);
   for (std::size_t i = 0; i < homes.size(); ++i) {
     const std::string id = "uav" + std::to_string(i + 1);
     drones.push_back(in(b_, SUNFLEET_VEHICLE_BIN,
@@ -115,7 +116,7 @@ TEST_F(DiscoveryServer, AMissionFliesWithTheStationAndTheDronesOnDifferentHosts)
                         id + ".log"));
   }
   sp::Child station = in(a_, SUNFLEET_STATION_BIN,
-                         {"mission", "--field", field, "--truth", truth, "--drones", "2", "--out",
+                         {"mission", "--field", field, "--truth", truth, "--drones", "3", "--out",
                           (dir_ / "out").string(), "--json", "--timeout", "90", "--wait-fleet", "30", "--domain",
                           domain, "--profile", "sunfleet_discovery_client"},
                          "station.log");
