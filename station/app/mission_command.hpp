@@ -20,6 +20,7 @@ struct MissionCommand {
   bool spawn = false;
   bool resume = false;
   bool json_lines = false;
+  bool record = true;  ///< --no-record turns it off
   int domain = 0;
   std::string secure;               ///< fleet PKI directory; empty: no DDS-Security
   std::string identity = "station";  ///< the station's identity in it

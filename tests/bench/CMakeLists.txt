@@ -29,6 +29,12 @@ target_compile_definitions(bench_planner PRIVATE SUNFLEET_SHARE_DIR="${SUNFLEET_
 if(SUNFLEET_GUI)
   add_executable(bench_gui bench_gui.cpp)
   target_link_libraries(bench_gui PRIVATE sunfleet_warnings sunfleet::gui sunfleet::log benchmark::benchmark)
+  # Seeking in the replay of a one-hour, 10-drone recording (written once into the build folder)
+  # against reading the file alone and the empty map's redraw.
+  add_executable(bench_replay_gui bench_replay_gui.cpp)
+  target_link_libraries(bench_replay_gui PRIVATE sunfleet_warnings sunfleet::gui sunfleet::recording sunfleet::replay
+    sunfleet::field opencv::opencv benchmark::benchmark)
+  target_compile_definitions(bench_replay_gui PRIVATE SUNFLEET_BENCH_DATA_DIR="${CMAKE_BINARY_DIR}/bench-data")
 endif()
 
 # The synthetic camera and the detector, frames per second on one core, against a ray-per-pixel
@@ -36,12 +42,25 @@ endif()
 add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE sunfleet_warnings sunfleet::renderer sunfleet::detector sunfleet::field
   sunfleet::camera benchmark::benchmark)
+# Before the timings: the detector's per class table on the development and held-out families and
+# its reliability curve, from the test's evaluation (tests/detector/evaluation.hpp).
+target_include_directories(bench_vision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../detector ${CMAKE_CURRENT_SOURCE_DIR}/../renderer)
+target_compile_definitions(bench_vision PRIVATE SUNFLEET_ARTIFACT_DIR="${SUNFLEET_ARTIFACT_DIR}")
 
 # The station's ingest of camera frames (decode, detect, geolocate, merge, store) against
 # decoding alone (the baseline), frames per second on one core.
 add_executable(bench_inspection bench_inspection.cpp)
 target_link_libraries(bench_inspection PRIVATE sunfleet_warnings sunfleet::inspection sunfleet::renderer
   sunfleet::detector sunfleet::field benchmark::benchmark)
+
+# Recording and replay: the recording Writer against a plain SQLite insert loop, a live 100-drone
+# fleet into a sunfleet-replay record process, play --speed max against reading the file, seeks
+# in a one-hour recording.
+add_executable(bench_replay bench_replay.cpp)
+target_include_directories(bench_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
+target_link_libraries(bench_replay PRIVATE sunfleet_warnings sunfleet::replay sunfleet::recording sunfleet::dds
+  sunfleet::process SQLite::SQLite3 nlohmann_json::nlohmann_json benchmark::benchmark)
+add_dependencies(bench_replay sunfleet-replay)
 
 # DDS-Security against plain DDS in the same run: telemetry latency and station ingest.
 add_executable(bench_security bench_security.cpp)

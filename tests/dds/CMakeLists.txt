@@ -13,6 +13,9 @@ target_compile_definitions(test_lan PRIVATE
   SUNFLEET_LAN_PROBE_BIN="$<TARGET_FILE:dds_lan_probe>")
 add_dependencies(test_lan sunfleet-vehicle dds_lan_probe)
 
+# Raw-CDR endpoints (recording and replay) against the typed ones.
+sunfleet_test(test_dds_raw SOURCES test_raw.cpp DEPS sunfleet::dds TIMEOUT 60 LABELS dds)
+
 # A mission across two network namespaces found through the Fast DDS Discovery Server (root only):
 # the server and the station in one, the drones in the other.
 sunfleet_test(test_discovery_server SOURCES test_discovery_server.cpp

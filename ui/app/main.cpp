@@ -1,5 +1,5 @@
 // sunfleet-gui [--field F] [--domain D] [--spawn N] [--speed S] [--truth FILE] [--store DB] [--start]
-// [--secure DIR [--identity NAME]]: the Qt6 ground station.
+// [--replay FILE] [--secure DIR [--identity NAME]]: the Qt6 ground station.
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -29,10 +29,14 @@ int main(int argc, char** argv) {
                                  "shipped field)",
                                  "FILE");
   const QCommandLineOption start("start", "preview and dispatch the mission once the drones are online");
+  const QCommandLineOption replay("replay",
+                                  "open a mission recording (FILE.sfrec) and replay it from the file, with a timeline "
+                                  "(play, speed, seek)",
+                                  "FILE");
   const QCommandLineOption secure("secure", "DDS-Security with this fleet PKI (scripts/fleet-pki), for the spawned "
                                   "drones too", "DIR");
   const QCommandLineOption identity("identity", "the station's identity in the --secure PKI (default: station)", "NAME");
-  parser.addOptions({field, domain, spawn, store, speed, truth, start, secure, identity});
+  parser.addOptions({field, domain, spawn, store, speed, truth, start, replay, secure, identity});
   parser.process(app);
 
   sunfleet::gui::MainWindowOptions options;
@@ -64,6 +68,13 @@ int main(int argc, char** argv) {
     options.truth = parser.value(truth).toStdString();
     if (!std::filesystem::exists(options.truth)) {
       std::cerr << "sunfleet-gui: --truth " << options.truth << ": no such file\n";
+      return 2;
+    }
+  }
+  if (parser.isSet(replay)) {
+    options.replay = parser.value(replay).toStdString();
+    if (!std::filesystem::exists(options.replay)) {
+      std::cerr << "sunfleet-gui: --replay " << options.replay << ": no such file\n";
       return 2;
     }
   }

@@ -38,12 +38,14 @@ using ReturnCode = ::eprosima::fastrtps::types::ReturnCode_t;
 /// Fast DDS type support of one generated type, plus what Fast DDS does not check itself.
 class TypeSupport {
  public:
-  /// `vehicle_of`: the vehicle id of a sample of a per-vehicle topic; empty for other types.
+  /// `per_vehicle`: the type's key is a vehicle id (a per-vehicle topic, see dds_io::Security).
   TypeSupport(fdds::TypeSupport type, std::function<bool(const void*)> key_fits,
-              std::function<std::string(const void*)> vehicle_of)
+              std::function<std::string(const void*)> key_of, bool per_vehicle, bool raw = false)
       : type_(std::move(type)),
         key_fits_(std::move(key_fits)),
-        vehicle_of_(std::move(vehicle_of)) {}
+        key_of_(std::move(key_of)),
+        per_vehicle_(per_vehicle),
+        raw_(raw) {}
 
   /// A handle sharing the one type object (Fast DDS's TypeSupport is a shared pointer).
   fdds::TypeSupport fastdds() const { return type_; }
@@ -53,14 +55,21 @@ class TypeSupport {
   /// its write path otherwise.
   bool key_fits(const void* sample) const { return key_fits_(sample); }
 
+  /// The key field's value of `sample` (vehicle id, report id).
+  std::string key_of(const void* sample) const { return key_of_(sample); }
+
   /// Whether samples of this type belong to one vehicle (its key is the vehicle id).
-  bool per_vehicle() const { return static_cast<bool>(vehicle_of_); }
-  std::string vehicle_of(const void* sample) const { return vehicle_of_(sample); }
+  bool per_vehicle() const { return per_vehicle_; }
+
+  /// Whether samples are serialized bytes (raw.hpp) rather than generated message objects.
+  bool raw() const { return raw_; }
 
  private:
   fdds::TypeSupport type_;
   std::function<bool(const void*)> key_fits_;
-  std::function<std::string(const void*)> vehicle_of_;
+  std::function<std::string(const void*)> key_of_;
+  bool per_vehicle_;
+  bool raw_;
 };
 
 /// The remote endpoints discovery announced, with the partitions they were admitted in (with
@@ -189,6 +198,9 @@ class ParticipantCore {
   fdds::Subscriber* subscriber_ = nullptr;
   std::mutex topics_mutex_;
   std::map<std::string, fdds::Topic*, std::less<>> topics_;
+  /// Per registered type name, whether it was registered raw: one participant cannot carry a
+  /// type both ways (Fast DDS registers a type per name).
+  std::map<std::string, bool, std::less<>> raw_types_;
   std::mutex publishers_mutex_;
   std::map<std::string, fdds::Publisher*, std::less<>> partition_publishers_;
 };

@@ -256,7 +256,7 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
 
   fdds::DataWriter* writer_for(const void* sample) {
     if (!fan_out) return writer;
-    const std::string vehicle = type->vehicle_of(sample);
+    const std::string vehicle = type->key_of(sample);
     const auto [w, fresh] = writer_of(vehicle);
     if (fresh && participant->remote_readers().partitions_of(topic).contains(vehicle)) {
       std::unique_lock lock(mutex);
@@ -407,7 +407,7 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
   /// and vehicle.
   bool admitted(const void* data, const SampleInfo& info) {
     if (!info.valid_data) return instances.fed_by(info.instance, info.writer);
-    const std::string vehicle = type->vehicle_of(data);
+    const std::string vehicle = type->key_of(data);
     if (participant->remote_writers().in_partition(info.writer, vehicle)) return true;
     const std::lock_guard lock(refused_mutex);
     if (refused.emplace(info.writer, vehicle).second) {

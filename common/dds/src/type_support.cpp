@@ -30,21 +30,20 @@ bool key_fits(const void* sample) {
   return true;
 }
 
-/// Every type keyed by a vehicle id is a per-vehicle topic (see dds_io::Security).
+/// Every topic type is keyed by its vehicle, except the reports, keyed by their own id.
 template <class T>
-std::function<std::string(const void*)> vehicle_of() {
-  if constexpr (requires(const T& t) { t.vehicle_id(); } &&
-                !std::is_same_v<T, msg::AnomalyReport>) {
-    return [](const void* sample) { return static_cast<const T*>(sample)->vehicle_id(); };
-  } else {
-    return {};
-  }
+std::string key_of(const void* sample) {
+  return static_cast<const T*>(sample)->vehicle_id();
+}
+template <>
+std::string key_of<msg::AnomalyReport>(const void* sample) {
+  return static_cast<const msg::AnomalyReport*>(sample)->report_id();
 }
 
 template <class T, class PubSubType>
 std::shared_ptr<const TypeSupport> make() {
   return std::make_shared<const TypeSupport>(fdds::TypeSupport(new PubSubType()), &key_fits<T>,
-                                             vehicle_of<T>());
+                                             &key_of<T>, !std::is_same_v<T, msg::AnomalyReport>);
 }
 
 }  // namespace

@@ -61,6 +61,8 @@ class StationNode {
   bool wait_for_endpoints(std::chrono::milliseconds timeout) const;
 
   int domain() const;
+  /// The participant profile it runs with (sunfleet_secure for the default one made secure).
+  const std::string& profile() const;
   /// The DDS-Security identity it runs with; empty: none.
   const std::optional<dds_io::Security>& security() const;
 
