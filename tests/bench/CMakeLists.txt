@@ -66,8 +66,7 @@ sunfleet_benchmark(bench_replay SOURCES bench_replay.cpp
 add_dependencies(bench_replay sunfleet-replay)
 
 # DDS-Security against plain DDS in the same run: telemetry latency and station ingest.
-add_executable(bench_security bench_security.cpp)
-target_include_directories(bench_security PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
-target_link_libraries(bench_security PRIVATE sunfleet_warnings sunfleet::dds sunfleet::station sunfleet::process
-  benchmark::benchmark)
+# The smoke run flies the 10-drone ingest only: secure handshakes are the slow part.
+sunfleet_benchmark(bench_security SOURCES bench_security.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process
+  SMOKE_ARGS --benchmark_filter=StationIngest/drones:10/)
 target_compile_definitions(bench_security PRIVATE SUNFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
