@@ -336,7 +336,7 @@ int MissionCommand::run() const {
                                                             result.recording_stats + ")")
               << std::endl;
   }
-  if (const inspection::InspectionStats stats = inspection.stats(); stats.used > 0 && summary.reports.empty()) {
+  if (const inspection::InspectionStats stats = mission.inspection(); stats.used > 0 && result.reports == 0) {
     // Said plainly: a mission that saw its panels and found nothing is either a clean field or
     // cameras that render none (drones started without --truth).
     std::cout << fmt::format("note: {} frames were inspected and nothing was found ({} detections); if anomalies "
