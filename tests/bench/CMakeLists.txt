@@ -69,3 +69,9 @@ add_dependencies(bench_replay sunfleet-replay)
 # Fault handling: bounded JSON parsing against nlohmann's parse, registry ingest with duplicate-id
 # tracking against without.
 sunfleet_benchmark(bench_faults SOURCES bench_faults.cpp DEPS sunfleet::bounded_json sunfleet::field sunfleet::station)
+
+# DDS-Security against plain DDS in the same run: telemetry latency and station ingest.
+# The smoke run flies the 10-drone ingest only: secure handshakes are the slow part.
+sunfleet_benchmark(bench_security SOURCES bench_security.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process
+  SMOKE_ARGS --benchmark_filter=StationIngest/drones:10/)
+target_compile_definitions(bench_security PRIVATE SUNFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -181,6 +181,136 @@
     </participant>
 
     <!--
+      sunfleet_localhost with DDS-Security (what the programs option "secure DIR" selects): the builtin plugins PKI-DH
+      (authentication), Access-Permissions and AES-GCM-GMAC. The files of the identity (CA,
+      certificate, key, CRL, governance, permissions) are added by common/dds from the fleet PKI
+      directory made by scripts/fleet-pki; what each topic gets (encryption, signatures) is in
+      its governance.
+    -->
+    <participant profile_name="sunfleet_secure">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>sunfleet_shm</transport_id>
+          <transport_id>sunfleet_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>dds.sec.auth.plugin</name>
+              <value>builtin.PKI-DH</value>
+            </property>
+            <property>
+              <name>dds.sec.access.plugin</name>
+              <value>builtin.Access-Permissions</value>
+            </property>
+            <property>
+              <name>dds.sec.crypto.plugin</name>
+              <value>builtin.AES-GCM-GMAC</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!-- sunfleet_lan with DDS-Security: a fleet across hosts (program option "profile"). -->
+    <participant profile_name="sunfleet_lan_secure">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>sunfleet_shm</transport_id>
+          <transport_id>sunfleet_udp_lan</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>dds.sec.auth.plugin</name>
+              <value>builtin.PKI-DH</value>
+            </property>
+            <property>
+              <name>dds.sec.access.plugin</name>
+              <value>builtin.Access-Permissions</value>
+            </property>
+            <property>
+              <name>dds.sec.crypto.plugin</name>
+              <value>builtin.AES-GCM-GMAC</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!--
+      Across hosts without multicast: every participant is a client of a Fast DDS Discovery Server
+      (`fastdds discovery -i 0 -l ADDRESS -p 11811`, Debian's fastdds-tools; server id 0 has the
+      GUID prefix below). Discovery goes through the server only; data still flows directly
+      between the participants, over every interface. The server is at 127.0.0.1 here: for a
+      server on another host, copy this file, put the server's address on the line of the
+      RemoteServer locator and point SUNFLEET_QOS_FILE at the copy on every host.
+    -->
+    <participant profile_name="sunfleet_discovery_client">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>sunfleet_shm</transport_id>
+          <transport_id>sunfleet_udp_lan</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator><udpv4><address>127.0.0.1</address><port>11811</port></udpv4></locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+            <leaseDuration>
+              <sec>4</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!--
       Endpoints, one writer and one reader profile per topic; both sides of a topic carry the same
       policies so that they always match. Resource limits 0 mean unlimited: Fast DDS's default of
       10 instances would cap a reader at 10 vehicles (or 10 anomaly reports); memory stays bounded

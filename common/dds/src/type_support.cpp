@@ -1,3 +1,6 @@
+#include <functional>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fastcdr/Cdr.h>
@@ -40,7 +43,7 @@ std::string key_of<msg::AnomalyReport>(const void* sample) {
 template <class T, class PubSubType>
 std::shared_ptr<const TypeSupport> make() {
   return std::make_shared<const TypeSupport>(fdds::TypeSupport(new PubSubType()), &key_fits<T>,
-                                             &key_of<T>);
+                                             &key_of<T>, !std::is_same_v<T, msg::AnomalyReport>);
 }
 
 }  // namespace

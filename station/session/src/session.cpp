@@ -100,14 +100,20 @@ MissionSession::MissionSession(station::StationNode& node, field::Field field, S
     record.ended.reset();
     s.record_mission(record);
   }
+  // A station identity may not read plans and commands: a secure domain is recorded by
+  // `sunfleet-replay record` with a recorder identity of the fleet PKI (scripts/fleet-pki).
+  if (config_.record && node_.security()) {
+    log::get("mission")->warn("mission {}: not recorded: with DDS-Security record it with a recorder identity",
+                              config_.mission_id);
+  }
   // Recording first: it then hears the plans dispatched and every frame inspected.
-  if (config_.record) {
+  if (config_.record && !node_.security()) {
     recording::Metadata meta;
     meta.mission_id = config_.mission_id;
     for (const planner::DroneSpec& d : setup_.drones) meta.fleet.push_back(d.id);
     meta.extra = {{"required_gsd_m", fmt::format("{}", setup_.gsd_m)}, {"store", fs::absolute(store).string()}};
     recorder_ = std::make_unique<replay::Recorder>(replay::RecorderConfig{.domain = node_.domain(),
-                                                                          .profile = {},
+                                                                          .profile = node_.profile(),
                                                                           .qos_file = {},
                                                                           .file = recording_file(config_),
                                                                           .topics = {},
@@ -116,13 +122,14 @@ MissionSession::MissionSession(station::StationNode& node, field::Field field, S
   }
   inspection_ = std::make_unique<inspection::InspectionNode>(inspection::InspectionNodeConfig{
       .domain = node_.domain(),
-      .profile = {},
+      .profile = node_.profile(),
       .store = store,
       .mission_id = config_.mission_id,
       .field = field_,
       .inspector = {.detector = {}, .merge = {}, .coverage = {.required_gsd_m = setup_.gsd_m}},
       .on_reports = config_.on_reports,
-      .on_frame = config_.on_frame});
+      .on_frame = config_.on_frame,
+      .security = node_.security()});
   mission::MissionConfig mission_config{.mission_id = config_.mission_id};
   mission_config.model = vehicle_model(setup_);
   mission_ = std::make_unique<mission::Mission>(field_, plan_.sweep, setup_.drones, mission_config);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <sunfleet/dds/participant.hpp>
 #include <sunfleet/station/commands.hpp>
 #include <sunfleet/station/dispatcher.hpp>
 #include <sunfleet/station/fleet.hpp>
@@ -25,6 +26,8 @@ struct StationConfig {
   std::chrono::milliseconds housekeeping_period{100};
   /// The first command_seq of each vehicle; 0: first_sequence_at(now).
   std::uint64_t first_command_seq = 0;
+  /// DDS-Security identity (a station of the fleet PKI); empty: none.
+  std::optional<dds_io::Security> security{};
 };
 
 /// Telemetry samples refused before they reached the fleet registry (sample_checks.hpp).
@@ -78,6 +81,10 @@ class StationNode {
   int domain() const;
   /// The telemetry samples refused so far, with the reason of the latest.
   RefusedSamples refused() const;
+  /// The participant profile it runs with (sunfleet_secure for the default one made secure).
+  const std::string& profile() const;
+  /// The DDS-Security identity it runs with; empty: none.
+  const std::optional<dds_io::Security>& security() const;
 
  private:
   struct Impl;
