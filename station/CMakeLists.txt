@@ -13,8 +13,8 @@ sunfleet_library(station
     src/commands.cpp
     src/station_node.cpp
     src/sample_checks.cpp
-  DEPS Eigen3::Eigen
-  PRIVATE_DEPS sunfleet::dds sunfleet::log sunfleet::bounded_json nlohmann_json::nlohmann_json)
+  DEPS Eigen3::Eigen sunfleet::dds
+  PRIVATE_DEPS sunfleet::log sunfleet::bounded_json nlohmann_json::nlohmann_json)
 add_subdirectory(inspection)
 add_subdirectory(mission)
 add_subdirectory(replay)

@@ -95,6 +95,10 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
   m.command->add_option("--domain", m.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
       ->check(CLI::Range(0, dds_io::max_domain));
   m.command->add_flag("--json", m.json_lines, "JSON lines instead of a progress bar and tables");
+  m.command->add_option("--secure", m.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki), for the spawned drones too")
+      ->check(CLI::ExistingDirectory);
+  m.command->add_option("--identity", m.identity, "the station's identity in the --secure PKI (default: station)");
+  m.command->add_option("--profile", m.profile, "the station's participant profile (sunfleet_lan, sunfleet_discovery_client, ...)");
   m.command->add_option("--gsd", m.gsd_m, "coarsest ground resolution a panel must be seen at, m/px")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -215,6 +219,7 @@ int MissionCommand::run() const {
     spec.field_file = setup.field;
     spec.speed = speed;
     spec.log_dir = dir / "vehicles";
+    spec.secure = secure;
     spec.extra_args = vehicle_arguments(truth_file, camera.empty() ? fs::path() : setup.camera,
                                         setup.battery_capacity_wh, setup.turnaround_s);
     fleet.emplace(spec, f);
@@ -226,8 +231,10 @@ int MissionCommand::run() const {
   }
 
   st::StationNode node({.domain = domain,
+                        .profile = profile,
                         .registry = {.lost_after = std::chrono::duration_cast<std::chrono::milliseconds>(
-                                         std::chrono::duration<double>(link_loss_s))}});
+                                         std::chrono::duration<double>(link_loss_s))},
+                        .security = dds_io::security_from(secure, identity)});
   const auto seen = wait_fleet(node, ids, static_cast<std::size_t>(drones),
                                std::min(deadline, st::Clock::now() + std::chrono::duration_cast<st::Clock::duration>(
                                                                          std::chrono::duration<double>(wait_fleet_s))));

@@ -41,7 +41,8 @@ if(SUNFLEET_GUI)
   # Seeking in the replay of a one-hour, 10-drone recording (written once into the build folder)
   # against reading the file alone and the empty map's redraw.
   sunfleet_benchmark(bench_replay_gui SOURCES bench_replay_gui.cpp
-    DEPS sunfleet::gui sunfleet::recording sunfleet::replay sunfleet::field opencv::opencv)
+    DEPS sunfleet::gui sunfleet::recording sunfleet::replay sunfleet::field opencv::opencv
+    SMOKE_ARGS --hours=0.02)
   target_compile_definitions(bench_replay_gui PRIVATE SUNFLEET_BENCH_DATA_DIR="${CMAKE_BINARY_DIR}/bench-data")
 endif()
 
@@ -68,3 +69,9 @@ add_dependencies(bench_replay sunfleet-replay)
 # Fault handling: bounded JSON parsing against nlohmann's parse, registry ingest with duplicate-id
 # tracking against without.
 sunfleet_benchmark(bench_faults SOURCES bench_faults.cpp DEPS sunfleet::bounded_json sunfleet::field sunfleet::station)
+
+# DDS-Security against plain DDS in the same run: telemetry latency and station ingest.
+# The smoke run flies the 10-drone ingest only: secure handshakes are the slow part.
+sunfleet_benchmark(bench_security SOURCES bench_security.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process
+  SMOKE_ARGS --benchmark_filter=StationIngest/drones:10/)
+target_compile_definitions(bench_security PRIVATE SUNFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

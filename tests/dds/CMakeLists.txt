@@ -15,3 +15,12 @@ add_dependencies(test_lan sunfleet-vehicle dds_lan_probe)
 
 # Raw-CDR endpoints (recording and replay) against the typed ones.
 sunfleet_test(test_dds_raw SOURCES test_raw.cpp DEPS sunfleet::dds TIMEOUT 60 LABELS dds)
+
+# A mission across two network namespaces found through the Fast DDS Discovery Server (root only):
+# the server and the station in one, the drones in the other.
+sunfleet_test(test_discovery_server SOURCES test_discovery_server.cpp
+  DEPS sunfleet::process sunfleet::field sunfleet::planner TIMEOUT 200 LABELS dds SERIAL)
+target_compile_definitions(test_discovery_server PRIVATE
+  SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>"
+  SUNFLEET_STATION_BIN="$<TARGET_FILE:sunfleet-station>")
+add_dependencies(test_discovery_server sunfleet-vehicle sunfleet-station)

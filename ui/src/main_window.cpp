@@ -4,6 +4,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QCloseEvent>
 #include <QDateTime>
 #include <QDockWidget>
@@ -101,7 +102,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   anomalies_ = new AnomalyPanel(*reports_, this);
   plots_ = new PlotsWidget(this);
   vehicles_ = new VehiclesPanel([this] { return domain_box_->value(); },
-                                options_.log_dir.empty() ? default_log_dir() : options_.log_dir, this);
+                                options_.log_dir.empty() ? default_log_dir() : options_.log_dir, options_.secure,
+                                this);
   events_->setReadOnly(true);
   events_->setMaximumBlockCount(2000);
 
@@ -314,7 +316,7 @@ QString MainWindow::open_field(const std::filesystem::path& file) {
   try {
     show_field(field::load_field(file), std::filesystem::absolute(file));
     settings_->setValue("field", QString::fromStdString(field_file_.string()));
-    return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(f));
+    return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(*field_));
   } catch (const std::exception& e) {
     return "cannot open the field: " + QString::fromUtf8(e.what());
   }
@@ -401,9 +403,9 @@ void MainWindow::show_replay_frame() {
   const std::optional<inspection::Frame> frame = timeline->frame(vehicle, replay_->time());
   if (!frame || frame->frame_seq + 1 == replay_frame_) return;
   try {
-    static const detector::Detector detector;
+    static const detector::Detector finder;
     const detector::Image image = inspection::decode(*frame);
-    const std::vector<detector::Detection> boxes = detector.detect(image);
+    const std::vector<detector::Detection> boxes = finder.detect(image);
     feed_->put({.vehicle_id = frame->vehicle_id, .frame_seq = frame->frame_seq, .visible = image.visible, .detections = boxes});
     replay_frame_ = frame->frame_seq + 1;
     camera_->refresh();
@@ -433,7 +435,8 @@ QString MainWindow::set_domain(int domain) {
   poller_->set_registry(nullptr);
   node_.reset();
   try {
-    node_ = std::make_unique<station::StationNode>(station::StationConfig{.domain = domain});
+    node_ = std::make_unique<station::StationNode>(station::StationConfig{
+        .domain = domain, .security = dds_io::security_from(options_.secure, options_.identity)});
   } catch (const std::exception& e) {
     return "no station on domain " + QString::number(domain) + ": " + QString::fromUtf8(e.what());
   }

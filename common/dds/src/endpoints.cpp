@@ -4,7 +4,9 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <stop_token>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -83,6 +85,13 @@ class InstanceTracker {
     return orphans;
   }
 
+  /// Whether `writer` has written data of `instance` that was kept.
+  bool fed_by(const Handle& instance, const Handle& writer) const {
+    const std::lock_guard lock(mutex_);
+    const auto it = instances_.find(instance);
+    return it != instances_.end() && it->second.writers.contains(writer);
+  }
+
   /// Instances never seen count as alive.
   bool alive(const Handle& instance) const {
     const std::lock_guard lock(mutex_);
@@ -128,17 +137,52 @@ eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds timeout) {
 
 // --- writer -----------------------------------------------------------------------------------
 
+/// How long a station's first sample to a vehicle waits for the new writer of the vehicle's
+/// partition to match the vehicle's reader (a volatile command would be lost otherwise).
+constexpr std::chrono::seconds first_match_timeout{3};
+
 struct UntypedWriter::Impl final : fdds::DataWriterListener {
   std::shared_ptr<ParticipantCore> participant;
   std::shared_ptr<const TypeSupport> type;
   std::string topic;
+  std::string profile;
   WriterCallbacks callbacks;
-  MatchCounter matched;
-  fdds::DataWriter* writer = nullptr;
+  fdds::Topic* fdds_topic = nullptr;
+  fdds::DataWriterQos qos;
+  /// A station with DDS-Security writes each vehicle's samples in the vehicle's partition, one
+  /// DataWriter per vehicle (see dds_io::Security); otherwise there is one DataWriter.
+  bool fan_out = false;
 
-  void on_publication_matched(fdds::DataWriter*,
+  mutable std::mutex mutex;
+  mutable std::condition_variable changed;
+  std::mutex create_mutex;
+  /// Every DataWriter with its publisher and the readers it matched; the DataWriter of each
+  /// vehicle in fan-out mode.
+  struct Endpoint {
+    fdds::Publisher* publisher = nullptr;
+    int matched = 0;
+  };
+  std::map<fdds::DataWriter*, Endpoint> endpoints;
+  std::map<std::string, fdds::DataWriter*, std::less<>> by_vehicle;
+  fdds::DataWriter* writer = nullptr;
+  /// Fan-out: gives each vehicle discovery announces its writer within a tenth of a second, so
+  /// that the vehicle sees a station (its link watchdog counts matched plan and command writers)
+  /// before the station writes to it.
+  std::jthread coverer;
+
+  int matched_total() const {
+    int total = 0;
+    for (const auto& [w, e] : endpoints) total += e.matched;
+    return total;
+  }
+
+  void on_publication_matched(fdds::DataWriter* w,
                               const fdds::PublicationMatchedStatus& status) override {
-    matched.set(status.current_count);
+    {
+      const std::lock_guard lock(mutex);
+      endpoints[w].matched = status.current_count;
+    }
+    changed.notify_all();
     invoke_guarded(callbacks.on_matched, topic, "writer matched",
                    MatchEvent{status.current_count, status.current_count_change});
   }
@@ -151,7 +195,88 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
         topic, status.last_policy_id);
   }
 
-  void destroy() { participant->publisher()->delete_datawriter(writer); }
+  fdds::DataWriter* create(fdds::Publisher* publisher, const std::string& what) {
+    fdds::DataWriter* w = publisher->create_datawriter(
+        fdds_topic, qos, this,
+        fdds::StatusMask::publication_matched() << fdds::StatusMask::offered_incompatible_qos());
+    if (w == nullptr) {
+      fail<std::runtime_error>("Fast DDS cannot create a writer on '" + topic + "'" + what +
+                               " with profile '" + profile +
+                               "' (see the dds log; with DDS-Security: do the permissions allow "
+                               "it?)");
+    }
+    return w;
+  }
+
+  /// The DataWriter of `vehicle`'s partition, created on first use; the bool says it is new.
+  std::pair<fdds::DataWriter*, bool> writer_of(const std::string& vehicle) {
+    if (vehicle.empty() || vehicle.find_first_of("*?[]\\") != std::string::npos) {
+      fail<std::invalid_argument>(topic + ": vehicle id '" + vehicle +
+                                  "' cannot name a DDS partition (empty or a wildcard)");
+    }
+    // Fast DDS may call the listener from inside create_datawriter: `mutex` is not held then.
+    const std::lock_guard creating(create_mutex);
+    {
+      const std::lock_guard lock(mutex);
+      if (const auto it = by_vehicle.find(vehicle); it != by_vehicle.end()) {
+        return {it->second, false};
+      }
+    }
+    fdds::Publisher* publisher = participant->partition_publisher(vehicle);
+    fdds::DataWriter* w = create(publisher, " in partition '" + vehicle + "'");
+    const std::lock_guard lock(mutex);
+    by_vehicle.emplace(vehicle, w);
+    endpoints[w].publisher = publisher;
+    return {w, true};
+  }
+
+  /// Fan-out: a writer for every vehicle partition whose reader discovery announced.
+  void cover_discovered_readers() {
+    for (const std::string& p : participant->remote_readers().partitions_of(topic)) {
+      if (p.find_first_of("*?[]\\") == std::string::npos) writer_of(p);
+    }
+  }
+
+  void cover_until(const std::stop_token& stop) {
+    std::mutex m;
+    std::condition_variable_any tick;
+    std::unique_lock lock(m);
+    bool reported = false;
+    while (!tick.wait_for(lock, stop, std::chrono::milliseconds(100), [] { return false; }) &&
+           !stop.stop_requested()) {
+      try {
+        cover_discovered_readers();
+      } catch (const std::exception& e) {
+        if (!std::exchange(reported, true)) {
+          sunfleet::log::get("dds")->error("{}: {}", topic, e.what());
+        }
+      }
+    }
+  }
+
+  fdds::DataWriter* writer_for(const void* sample) {
+    if (!fan_out) return writer;
+    const std::string vehicle = type->key_of(sample);
+    const auto [w, fresh] = writer_of(vehicle);
+    if (fresh && participant->remote_readers().partitions_of(topic).contains(vehicle)) {
+      std::unique_lock lock(mutex);
+      changed.wait_for(lock, first_match_timeout, [&] { return endpoints[w].matched > 0; });
+    }
+    return w;
+  }
+
+  void destroy() {
+    if (coverer.joinable()) {
+      coverer.request_stop();
+      coverer.join();
+    }
+    std::map<fdds::DataWriter*, Endpoint> gone;
+    {
+      const std::lock_guard lock(mutex);
+      gone.swap(endpoints);
+    }
+    for (const auto& [w, e] : gone) e.publisher->delete_datawriter(w);
+  }
 
   void check_key(const void* sample) const {
     if (!type->key_fits(sample)) {
@@ -168,23 +293,26 @@ UntypedWriter::UntypedWriter(std::shared_ptr<ParticipantCore> participant,
   impl_->participant = std::move(participant);
   impl_->type = std::move(type);
   impl_->topic = std::string(topic);
+  impl_->profile = std::string(profile);
   impl_->callbacks = std::move(callbacks);
+  impl_->fan_out = impl_->participant->role() == Role::station && impl_->type->per_vehicle();
 
   fdds::Publisher* publisher = impl_->participant->publisher();
-  fdds::DataWriterQos qos;
-  if (publisher->get_datawriter_qos_from_profile(std::string(profile), qos) !=
+  if (publisher->get_datawriter_qos_from_profile(impl_->profile, impl_->qos) !=
       ReturnCode::RETCODE_OK) {
     fail<std::invalid_argument>("QoS profiles file " +
                                 impl_->participant->config().qos_file.string() +
-                                " has no data_writer profile '" + std::string(profile) + "'");
+                                " has no data_writer profile '" + impl_->profile + "'");
   }
-  fdds::Topic* t = impl_->participant->topic(topic, *impl_->type);
-  impl_->writer = publisher->create_datawriter(t, qos, impl_.get(),
-                                               fdds::StatusMask::publication_matched()
-                                                   << fdds::StatusMask::offered_incompatible_qos());
-  if (impl_->writer == nullptr) {
-    fail<std::runtime_error>("Fast DDS cannot create a writer on '" + impl_->topic +
-                             "' with profile '" + std::string(profile) + "' (see the dds log)");
+  impl_->fdds_topic = impl_->participant->topic(topic, *impl_->type);
+  if (impl_->fan_out) {
+    impl_->coverer = std::jthread(
+        [impl = impl_.get()](const std::stop_token& stop) { impl->cover_until(stop); });
+  } else {
+    fdds::DataWriter* w = impl_->create(publisher, "");
+    const std::lock_guard lock(impl_->mutex);
+    impl_->writer = w;
+    impl_->endpoints[w].publisher = publisher;
   }
 }
 
@@ -204,23 +332,39 @@ UntypedWriter& UntypedWriter::operator=(UntypedWriter&& other) noexcept {
 // Fast DDS takes samples as void* but only reads them.
 void UntypedWriter::write(const void* sample) {
   impl_->check_key(sample);
-  if (!impl_->writer->write(const_cast<void*>(sample))) {
+  if (!impl_->writer_for(sample)->write(const_cast<void*>(sample))) {
     fail<std::runtime_error>(impl_->topic + ": Fast DDS refused the sample (history full?)");
   }
 }
 
 void UntypedWriter::dispose(const void* sample) {
   impl_->check_key(sample);
-  if (impl_->writer->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL) !=
+  if (impl_->writer_for(sample)->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL) !=
       ReturnCode::RETCODE_OK) {
     fail<std::runtime_error>(impl_->topic + ": Fast DDS cannot dispose the instance");
   }
 }
 
-int UntypedWriter::matched() const { return impl_->matched.current(); }
+int UntypedWriter::matched() const {
+  if (impl_->fan_out) impl_->cover_discovered_readers();
+  const std::lock_guard lock(impl_->mutex);
+  return impl_->matched_total();
+}
 
 bool UntypedWriter::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
-  return impl_->matched.wait_for(count, timeout);
+  // Fan-out writers appear as discovery announces vehicles: look again every slice.
+  constexpr std::chrono::milliseconds slice{50};
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    if (impl_->fan_out) impl_->cover_discovered_readers();
+    std::unique_lock lock(impl_->mutex);
+    const auto now = std::chrono::steady_clock::now();
+    const auto until = impl_->fan_out ? std::min(end, now + slice) : end;
+    if (impl_->changed.wait_until(lock, until, [&] { return impl_->matched_total() >= count; })) {
+      return true;
+    }
+    if (std::chrono::steady_clock::now() >= end) return false;
+  }
 }
 
 const std::string& UntypedWriter::topic() const { return impl_->topic; }
@@ -235,6 +379,11 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
   MatchCounter matched;
   fdds::DataReader* reader = nullptr;
   InstanceTracker instances;
+  /// A station with DDS-Security keeps only the per-vehicle samples whose vehicle id is the
+  /// partition their writer was admitted in (see dds_io::Security).
+  bool bind_vehicle = false;
+  std::mutex refused_mutex;
+  std::set<std::pair<Handle, std::string>> refused;
   /// Where callback mode deserialises each sample; one per reader, reused.
   std::mutex scratch_mutex;
   std::shared_ptr<void> scratch;
@@ -243,7 +392,8 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
 
   /// Updates the instance tracking with a taken sample; true when the sample reports news (data,
   /// or an instance that just stopped being alive).
-  bool track(const SampleInfo& info) {
+  bool track(const void* data, const SampleInfo& info) {
+    if (bind_vehicle && !admitted(data, info)) return false;
     if (info.valid_data) {
       instances.saw(info.instance, info.writer);
       // Taken late, after its writer went: the sample itself tells the instance state.
@@ -253,12 +403,28 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
     return instances.ended(info.instance);
   }
 
+  /// Whether the sample's writer may speak for its vehicle; a refusal is logged once per writer
+  /// and vehicle.
+  bool admitted(const void* data, const SampleInfo& info) {
+    if (!info.valid_data) return instances.fed_by(info.instance, info.writer);
+    const std::string vehicle = type->key_of(data);
+    if (participant->remote_writers().in_partition(info.writer, vehicle)) return true;
+    const std::lock_guard lock(refused_mutex);
+    if (refused.emplace(info.writer, vehicle).second) {
+      sunfleet::log::get("dds")->warn(
+          "{}: dropped a sample for vehicle '{}' from a writer not admitted in that vehicle's "
+          "partition (another identity speaking for it?)",
+          topic, vehicle);
+    }
+    return false;
+  }
+
   void on_data_available(fdds::DataReader* r) override {
     const std::lock_guard lock(scratch_mutex);
     fdds::SampleInfo info;
     while (r->take_next_sample(scratch.get(), &info) == ReturnCode::RETCODE_OK) {
       const SampleInfo converted = convert(info);
-      if (!track(converted)) continue;
+      if (!track(scratch.get(), converted)) continue;
       if (converted.valid_data) {
         invoke_guarded(hooks.on_sample, topic, "sample", scratch.get(), converted);
       } else {
@@ -330,6 +496,8 @@ UntypedReader::UntypedReader(std::shared_ptr<ParticipantCore> participant,
   impl_->type = std::move(type);
   impl_->topic = std::string(topic);
   impl_->hooks = std::move(hooks);
+  impl_->bind_vehicle =
+      impl_->participant->role() == Role::station && impl_->type->per_vehicle();
 
   fdds::Subscriber* subscriber = impl_->participant->subscriber();
   fdds::DataReaderQos qos;
@@ -375,7 +543,7 @@ bool UntypedReader::take_next(void* data, SampleInfo& info) {
   fdds::SampleInfo raw;
   while (impl_->reader->take_next_sample(data, &raw) == ReturnCode::RETCODE_OK) {
     info = convert(raw);
-    if (impl_->track(info)) return true;
+    if (impl_->track(data, info)) return true;
   }
   return false;
 }

@@ -132,7 +132,7 @@ std::shared_ptr<const detail::TypeSupport> raw_support(const TopicDescription& t
       [typed](const void* sample) {
         return key_of(*find_topic(typed->name()), static_cast<const RawData*>(sample)->payload);
       },
-      true);
+      typed->per_vehicle(), true);
 }
 
 rtps::InstanceHandle_t to_instance(const Handle& h) {
