@@ -41,6 +41,7 @@
 #include <sunfleet/gui/map_widget.hpp>
 #include <sunfleet/gui/recording_timeline.hpp>
 #include <sunfleet/gui/replay_bar.hpp>
+#include <sunfleet/gui/report_source.hpp>
 #include <sunfleet/recording/writer.hpp>
 #include <sunfleet/replay/decode.hpp>
 
@@ -99,10 +100,10 @@ fs::path recording_file() {
   meta.start_ns = start;
   {
     recording::Writer out(part, meta);
-    const int telemetry = out.topic(topic_name<msg::Telemetry>(), dds_io::type_name<msg::Telemetry>());
-    const int camera = out.topic(topic_name<msg::CameraFrame>(), dds_io::type_name<msg::CameraFrame>());
-    const int plan = out.topic(topic_name<msg::MissionPlan>(), dds_io::type_name<msg::MissionPlan>());
-    const int anomaly = out.topic(topic_name<msg::AnomalyReport>(), dds_io::type_name<msg::AnomalyReport>());
+    const int telemetry = out.topic(topic_name<msg::Telemetry>(), dds_io::type_name<msg::Telemetry>(), "vehicle_id");
+    const int camera = out.topic(topic_name<msg::CameraFrame>(), dds_io::type_name<msg::CameraFrame>(), "vehicle_id");
+    const int plan = out.topic(topic_name<msg::MissionPlan>(), dds_io::type_name<msg::MissionPlan>(), "vehicle_id");
+    const int anomaly = out.topic(topic_name<msg::AnomalyReport>(), dds_io::type_name<msg::AnomalyReport>(), "report_id");
     // One frame image (a JPEG of the ground with a few panels), shared by every capture.
     cv::Mat image(480, 640, CV_8UC3, cv::Scalar(60, 110, 90));
     for (int i = 0; i < 4; ++i) cv::rectangle(image, cv::Rect(40 + 150 * i, 100, 120, 280), cv::Scalar(120, 60, 30), -1);

@@ -25,7 +25,7 @@
 #include <sunfleet/gui/report_source.hpp>
 #include <sunfleet/gui/vehicles_panel.hpp>
 #include <sunfleet/recording/reader.hpp>
-#include <sunfleet/replay/decode.hpp>
+#include <sunfleet/dds/cdr.hpp>
 
 #include "gui_fixture.hpp"
 
@@ -42,7 +42,7 @@ std::map<std::string, Eigen::Vector3d> recorded_positions(const recording::Reade
   const std::string topic(dds_io::topic_of(std::type_identity<msg::Telemetry>{}).name);
   for (const recording::Sample& s : file.latest(topic, t)) {
     if (s.kind != recording::SampleKind::data) continue;
-    const auto m = replay::decode_or_throw<msg::Telemetry>(file, s);
+    const auto m = dds_io::from_cdr<msg::Telemetry>(s.payload);
     out[s.key] = {m.position_m()[0], m.position_m()[1], m.position_m()[2]};
   }
   return out;
