@@ -61,6 +61,8 @@ sunfleet_benchmark(bench_inspection SOURCES bench_inspection.cpp
 # Recording and replay: the recording Writer against a plain SQLite insert loop, a live 100-drone
 # fleet into a sunfleet-replay record process, play --speed max against reading the file, seeks
 # in a one-hour recording.
+# The smoke run leaves out the live fleet (a process for 5 s) and the one-hour recording.
 sunfleet_benchmark(bench_replay SOURCES bench_replay.cpp
-  DEPS sunfleet::replay sunfleet::recording sunfleet::dds sunfleet::process SQLite::SQLite3 nlohmann_json::nlohmann_json)
+  DEPS sunfleet::replay sunfleet::recording sunfleet::dds sunfleet::process SQLite::SQLite3 nlohmann_json::nlohmann_json
+  SMOKE_ARGS "--benchmark_filter=-(Seek|Recorder_LiveFleet)")
 add_dependencies(bench_replay sunfleet-replay)

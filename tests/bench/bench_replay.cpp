@@ -73,6 +73,7 @@ std::map<std::string, double> results;
 void Writer_Max(benchmark::State& state) {
   const Load load;
   std::int64_t samples = 0, bytes = 0;
+  const auto started = std::chrono::steady_clock::now();
   for (auto _ : state) {
     rec::Writer w(fresh("writer.sfrec"), {});
     const int t = w.topic("sunfleet/telemetry", "sunfleet::msg::Telemetry", "vehicle_id");
@@ -101,12 +102,14 @@ void Writer_Max(benchmark::State& state) {
   }
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
   state.counters["MB/s"] = benchmark::Counter(static_cast<double>(bytes) / 1e6, benchmark::Counter::kIsRate);
-  results["writer"] = static_cast<double>(bytes) / 1e6;
+  results["writer"] =
+      static_cast<double>(bytes) / 1e6 / std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
 void PlainSqlite_Max(benchmark::State& state) {
   const Load load;
   std::int64_t samples = 0, bytes = 0;
+  const auto started = std::chrono::steady_clock::now();
   for (auto _ : state) {
     const fs::path file = fresh("plain.db");
     sqlite3* db = nullptr;
@@ -141,7 +144,8 @@ void PlainSqlite_Max(benchmark::State& state) {
   }
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
   state.counters["MB/s"] = benchmark::Counter(static_cast<double>(bytes) / 1e6, benchmark::Counter::kIsRate);
-  results["plain"] = static_cast<double>(bytes) / 1e6;
+  results["plain"] =
+      static_cast<double>(bytes) / 1e6 / std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
 double cpu_seconds(pid_t pid) {
@@ -308,8 +312,8 @@ void Seek(benchmark::State& state) {
   results["mb_per_drone_hour"] = static_cast<double>(bytes) / 1e6 / 10.0;
 }
 
-BENCHMARK(Writer_Max)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(PlainSqlite_Max)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(Writer_Max)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+BENCHMARK(PlainSqlite_Max)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 BENCHMARK(Recorder_LiveFleet)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(Read_File)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(Play_Max)->Unit(benchmark::kMillisecond)->Iterations(3);
