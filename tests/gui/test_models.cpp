@@ -98,7 +98,8 @@ TEST(Launcher, AFleetAddedLaterNumbersOnTakesTheNextHomesAndStopsOneVehicle) {
                            .home_spacing_m = 3.0,
                            .log_dir = logs,
                            .program = process::sibling_program("sunfleet-vehicle"),
-                           .extra_args = {}};
+                           .extra_args = {},
+                           .secure = {}};
   launcher::Fleet first(spec, f);
   spec.drones = 2;
   spec.first_index = 2;

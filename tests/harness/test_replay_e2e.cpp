@@ -44,7 +44,7 @@ std::string read_all(const fs::path& file) {
   return text.str();
 }
 
-struct Run {
+struct ReplayRun {
   ExitStatus status;
   std::string output;
 };
@@ -52,11 +52,11 @@ struct Run {
 class Replay : public sunfleet::harness::FleetFixture {
  protected:
   /// Runs sunfleet-replay with `args` to its end (killed after `timeout`).
-  Run replay(const std::vector<std::string>& args, std::chrono::milliseconds timeout = 120s) {
+  ReplayRun replay(const std::vector<std::string>& args, std::chrono::milliseconds timeout = 120s) {
     const fs::path log = dir() / ("replay-" + std::to_string(++runs_) + ".log");
     Child child(sunfleet::process::sibling_program("sunfleet-replay"), {.args = args, .env = {}, .log_file = log});
     const auto status = child.wait_for(timeout);
-    Run r{status ? *status : child.terminate(), read_all(log)};
+    ReplayRun r{status ? *status : child.terminate(), read_all(log)};
     if (!status) ADD_FAILURE() << "sunfleet-replay " << args.front() << " did not end in time:\n" << r.output;
     return r;
   }
@@ -218,7 +218,7 @@ TEST_F(Replay, ALiveMissionIsRecordedReplayedAt10xAndReprocessedTheSame) {
   // Replayed at 10x onto another domain into a station.
   const int other = sunfleet::test::random_domain();
   sunfleet::station::StationNode replayed({.domain = other});
-  const Run play = replay({"play", file.string(), "--domain", std::to_string(other), "--speed", "10", "--quiet"});
+  const ReplayRun play = replay({"play", file.string(), "--domain", std::to_string(other), "--speed", "10", "--quiet"});
   EXPECT_TRUE(play.status.success()) << play.output;
   const auto fleet = replayed.fleet().snapshot();
   ASSERT_EQ(fleet.size(), 3U) << play.output;
@@ -230,8 +230,8 @@ TEST_F(Replay, ALiveMissionIsRecordedReplayedAt10xAndReprocessedTheSame) {
   }
 
   // Reprocessed twice: byte-identical reports, and the live ones found again.
-  const Run first = replay({"reprocess", file.string(), "--out", (dir() / "re1").string(), "--json"});
-  const Run second = replay({"reprocess", file.string(), "--out", (dir() / "re2").string(), "--json"});
+  const ReplayRun first = replay({"reprocess", file.string(), "--out", (dir() / "re1").string(), "--json"});
+  const ReplayRun second = replay({"reprocess", file.string(), "--out", (dir() / "re2").string(), "--json"});
   ASSERT_TRUE(first.status.success()) << first.output;
   ASSERT_TRUE(second.status.success()) << second.output;
   for (const char* name : {"reports.csv", "reports.geojson", "diff.csv"}) {
@@ -252,7 +252,7 @@ TEST_F(Replay, PlayKeepsTheRecordedGapsAt1xAndTheOrderAt100x) {
   {
     const int d = sunfleet::test::random_domain();
     Listener listener(d);
-    const Run run = replay({"play", file.string(), "--domain", std::to_string(d), "--quiet"});
+    const ReplayRun run = replay({"play", file.string(), "--domain", std::to_string(d), "--quiet"});
     ASSERT_TRUE(run.status.success()) << run.output;
     const auto arrivals = listener.arrivals();
     ASSERT_GT(arrivals.size(), recorded.size() * 9 / 10) << run.output;
@@ -275,7 +275,7 @@ TEST_F(Replay, PlayKeepsTheRecordedGapsAt1xAndTheOrderAt100x) {
   {
     const int d = sunfleet::test::random_domain();
     Listener listener(d);
-    const Run run = replay({"play", file.string(), "--domain", std::to_string(d), "--speed", "100", "--quiet"});
+    const ReplayRun run = replay({"play", file.string(), "--domain", std::to_string(d), "--speed", "100", "--quiet"});
     ASSERT_TRUE(run.status.success()) << run.output;
     const auto arrivals = listener.arrivals();
     ASSERT_GT(arrivals.size(), recorded.size() / 2) << run.output;
@@ -300,10 +300,10 @@ TEST_F(Replay, ARecorderKilledMidRunLeavesAFileMissingAtMostTheLastSecond) {
   const rec::Reader r(file);
   EXPECT_FALSE(r.summary().closed_cleanly);
   EXPECT_GE(r.last_ns(), killed_at - 1'000'000'000) << "more than the last second is missing";
-  const Run info = replay({"info", file.string()});
+  const ReplayRun info = replay({"info", file.string()});
   EXPECT_TRUE(info.status.success()) << info.output;
   EXPECT_NE(info.output.find("NOT cleanly"), std::string::npos) << info.output;
-  const Run play = replay({"play", file.string(), "--domain", std::to_string(sunfleet::test::random_domain()),
+  const ReplayRun play = replay({"play", file.string(), "--domain", std::to_string(sunfleet::test::random_domain()),
                            "--speed", "max", "--quiet"});
   EXPECT_TRUE(play.status.success()) << play.output;
 }
@@ -333,7 +333,7 @@ TEST_F(Replay, DamagedAndForeignFilesAreNamedAndWhatIsReadableIsPlayed) {
     }
     w.close();
   }
-  const Run odd_play = replay({"play", odd.string(), "--domain", other, "--speed", "max", "--quiet"});
+  const ReplayRun odd_play = replay({"play", odd.string(), "--domain", other, "--speed", "max", "--quiet"});
   EXPECT_EQ(odd_play.status, (ExitStatus{ExitStatus::Kind::exited, 2})) << odd_play.output;
   EXPECT_EQ(published(odd_play.output), 19) << odd_play.output;
   EXPECT_NE(odd_play.output.find(odd.string() + ": sample 15 of topic 'sunfleet/telemetry' does not deserialize"),
@@ -347,10 +347,10 @@ TEST_F(Replay, DamagedAndForeignFilesAreNamedAndWhatIsReadableIsPlayed) {
   const fs::path cut = dir() / "cut.sfrec";
   fs::copy_file(big, cut);
   fs::resize_file(cut, fs::file_size(big) / 2);
-  const Run cut_info = replay({"info", cut.string()});
+  const ReplayRun cut_info = replay({"info", cut.string()});
   EXPECT_EQ(cut_info.status.value, 2) << cut_info.output;
   EXPECT_NE(cut_info.output.find(cut.string()), std::string::npos) << cut_info.output;
-  const Run cut_play = replay({"play", cut.string(), "--domain", other, "--speed", "max", "--quiet"});
+  const ReplayRun cut_play = replay({"play", cut.string(), "--domain", other, "--speed", "max", "--quiet"});
   EXPECT_EQ(cut_play.status.value, 2) << cut_play.output;
   EXPECT_GT(published(cut_play.output), 1000) << cut_play.output;
 
@@ -362,7 +362,7 @@ TEST_F(Replay, DamagedAndForeignFilesAreNamedAndWhatIsReadableIsPlayed) {
                                  {.args = {newer.string(), "INSERT INTO schema_version VALUES (7, 'future', 0)"}});
     ASSERT_TRUE(sql.wait_for(10s));
   }
-  const Run newer_info = replay({"info", newer.string()});
+  const ReplayRun newer_info = replay({"info", newer.string()});
   EXPECT_EQ(newer_info.status.value, 2) << newer_info.output;
   EXPECT_NE(newer_info.output.find(newer.string() + ": schema version 7 is newer"), std::string::npos)
       << newer_info.output;
@@ -376,7 +376,7 @@ TEST_F(Replay, McapExportReadsBackWithMcapCore) {
                                    << " (see npm.log there: the build's npm install failed)";
   const fs::path file = synthetic(dir() / "export.sfrec", 500);
   const fs::path out = dir() / "export.mcap";
-  const Run run = replay({"export", file.string(), "--mcap", out.string()});
+  const ReplayRun run = replay({"export", file.string(), "--mcap", out.string()});
   ASSERT_TRUE(run.status.success()) << run.output;
   const fs::path log = dir() / "mcap_read.log";
   Child check(node, {.args = {SUNFLEET_MCAP_SCRIPT, out.string()},

@@ -198,3 +198,13 @@ TEST(FleetPlan, HomePadsSayWhenTheFenceHasNoRoom) {
     EXPECT_NE(std::string(e.what()).find("of 30 home pads"), std::string::npos) << e.what();
   }
 }
+
+TEST(FleetPlan, ASweepWithNoOtherLineEndIsBoundedAtOnce) {
+  // A field this small is one sweep line: the search for the nearest other line end used to walk
+  // a million rings of empty grid cells before giving up.
+  const sf::Field f = sf::generate(2, 4, 0, 1).field;
+  const auto plan = sp::plan_fleet(f, request(), drones(f, 2), {});
+  ASSERT_EQ(plan.sweep.lines.size(), 1u);
+  EXPECT_GT(plan.lower_bound_s, 0.0);
+  EXPECT_GE(plan.end_s, plan.lower_bound_s);
+}

@@ -51,7 +51,11 @@ TEST_F(StoreTest, AFileWithFourKilobytesOverwrittenMidFileIsRefusedAsDamaged) {
     store.record_mission(mission("m1"));
     // Enough rows for pages well past the header, so that the overwritten block is data.
     for (int i = 0; i < 400; ++i) {
-      store.record_mission(mission("m" + std::to_string(i) + std::string(200, 'x')));
+      // Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict) on a literal + to_string chain.
+      std::string id = std::to_string(i);
+      id.insert(0, 1, 'm');
+      id.append(200, 'x');
+      store.record_mission(mission(id));
     }
   }
   const auto size = std::filesystem::file_size(db());

@@ -352,7 +352,7 @@
           participant of the same kind keeps asserting its own (eProsima/Fast-DDS #4373,
           fixed after 2.9): a SIGKILLed vehicle among three was only noticed when its
           participant lease ran out (4 s). A vehicle must publish at least once a lease,
-          i.e. run faster than --speed 0.02 at 50 Hz telemetry.
+          i.e. run faster than 0.02 times real time at 50 Hz telemetry.
         -->
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>

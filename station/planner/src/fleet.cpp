@@ -431,24 +431,42 @@ double lower_bound_s(const Sweep& sweep, std::span<const std::size_t> order,
   };
   std::map<std::pair<long, long>, std::vector<std::size_t>> ends;
   for (std::size_t i = 0; i < order.size(); ++i) ends[cell(sweep.lines[order[i]].end)].push_back(i);
+  // The rings around a start that can hold an end: beyond the occupied cells' extent there are
+  // none, so a line with no other line's end (a one-line sweep) ends the search at once.
+  long min_x = std::numeric_limits<long>::max(), max_x = std::numeric_limits<long>::min();
+  long min_y = min_x, max_y = max_x;
+  for (const auto& [c, _] : ends) {
+    min_x = std::min(min_x, c.first), max_x = std::max(max_x, c.first);
+    min_y = std::min(min_y, c.second), max_y = std::max(max_y, c.second);
+  }
   const auto nearest_end = [&](std::size_t i) {
     const Eigen::Vector3d& p = sweep.lines[order[i]].start;
     const auto [cx, cy] = cell(p);
     double best = std::numeric_limits<double>::infinity();
-    for (long ring = 0; ring < 1000000; ++ring) {
-      // Ends beyond this ring are farther than ring × cell.
-      if (best <= static_cast<double>(ring - 1) * kCell) break;
-      for (long x = cx - ring; x <= cx + ring; ++x) {
-        for (long y = cy - ring; y <= cy + ring; ++y) {
-          if (std::max(std::abs(x - cx), std::abs(y - cy)) != ring) continue;
-          const auto found = ends.find({x, y});
-          if (found == ends.end()) continue;
-          for (const std::size_t j : found->second) {
-            if (j != i) best = std::min(best, (sweep.lines[order[j]].end - p).norm());
-          }
-        }
+    const auto visit = [&](long x, long y) {
+      const auto found = ends.find({x, y});
+      if (found == ends.end()) return;
+      for (const std::size_t j : found->second) {
+        if (j != i) best = std::min(best, (sweep.lines[order[j]].end - p).norm());
       }
-      if (ring > 0 && static_cast<double>(ring) * kCell > 1e6) break;
+    };
+    const long last_ring = std::max({std::abs(min_x - cx), std::abs(max_x - cx), std::abs(min_y - cy),
+                                     std::abs(max_y - cy)});
+    for (long ring = 0; ring <= last_ring; ++ring) {
+      // Ends beyond this ring are farther than (ring - 1) × cell.
+      if (best <= static_cast<double>(ring - 1) * kCell) break;
+      if (ring == 0) {
+        visit(cx, cy);
+        continue;
+      }
+      for (long x = cx - ring; x <= cx + ring; ++x) {
+        visit(x, cy - ring);
+        visit(x, cy + ring);
+      }
+      for (long y = cy - ring + 1; y <= cy + ring - 1; ++y) {
+        visit(cx - ring, y);
+        visit(cx + ring, y);
+      }
     }
     return best;
   };

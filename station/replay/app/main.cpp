@@ -116,6 +116,12 @@ int record(const RecordOptions& o) {
 
 // --- info -------------------------------------------------------------------------------------
 
+/// Samples a second over the whole recording: a topic of a few samples close together (two plans
+/// dispatched at once) would show an absurd rate over its own span.
+double mean_rate_hz(std::int64_t samples, double duration_s) {
+  return duration_s > 0 ? static_cast<double>(samples) / duration_s : 0.0;
+}
+
 int info(const std::string& file, bool json) {
   const recording::Reader reader = sunfleet::replay_app::open_recording(file);
   const recording::Summary s = reader.summary();
@@ -125,12 +131,11 @@ int info(const std::string& file, bool json) {
   if (json) {
     nlohmann::json topics = nlohmann::json::array();
     for (const auto& t : s.topics) {
-      const double span = seconds(t.last_ns - t.first_ns);
       topics.push_back({{"name", t.topic.name},
                         {"type", t.topic.type},
                         {"samples", t.samples},
                         {"bytes", t.bytes},
-                        {"rate_hz", span > 0 ? static_cast<double>(t.samples - 1) / span : 0.0},
+                        {"rate_hz", mean_rate_hz(t.samples, duration)},
                         {"keys", t.keys}});
     }
     std::cout << nlohmann::json{{"file", file},
@@ -168,9 +173,8 @@ int info(const std::string& file, bool json) {
     std::cout << fmt::format("  {:<22} {:<30} {:>9} {:>12} {:>9} {:>6}\n", "topic", "type", "samples", "bytes",
                              "rate Hz", "keys");
     for (const auto& t : s.topics) {
-      const double span = seconds(t.last_ns - t.first_ns);
       std::cout << fmt::format("  {:<22} {:<30} {:>9} {:>12} {:>9.1f} {:>6}\n", t.topic.name, t.topic.type,
-                               t.samples, t.bytes, span > 0 ? static_cast<double>(t.samples - 1) / span : 0.0,
+                               t.samples, t.bytes, mean_rate_hz(t.samples, duration),
                                t.keys.size());
     }
     for (const auto& p : problems) std::cout << "problem   " << p << '\n';
