@@ -183,8 +183,9 @@ int score(const InspectCommands& c) {
       if (fs::exists(candidate) && field_file.empty()) field_file = candidate;
     }
     if (field_file.empty()) {
-      throw std::invalid_argument("no --field given and neither " + candidates[0].string() + " nor " +
-                                  candidates[1].string() + " beside the truth file");
+      throw std::invalid_argument("no --field given and no " + candidates[0].filename().string() + " or " +
+                                  candidates[1].filename().string() + " beside the truth file " +
+                                  truth_file.string());
     }
   }
   const field::Field field = field::load_field(field_file);

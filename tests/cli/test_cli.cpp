@@ -44,7 +44,7 @@ TEST(Cli, ExitCodesAreUniqueAndTheHelpListsEachOne) {
     EXPECT_TRUE(codes.insert(c.code).second) << "exit code " << c.code << " twice";
     EXPECT_NE(help.find(std::to_string(c.code) + "  " + std::string(c.meaning)), std::string::npos) << c.code;
   }
-  EXPECT_EQ(*codes.rbegin(), cli::exit_code::diverged);
+  EXPECT_EQ(*codes.rbegin() + 1, static_cast<int>(codes.size())) << "the codes have a gap";
 }
 
 TEST(Cli, AGoodCommandLineGoesOn) {

@@ -155,7 +155,17 @@ TEST_F(GuiFleet, MissionFromThePanelIsInspectedLiveWithCoverageFindingsAndTheCam
   ASSERT_TRUE(wait_for([&] { return mission.progress_permille() > 0 && !reports.panels_seen().empty(); }, 40s))
       << mission.log_text().toStdString();
   const int early = mission.progress_permille();
-  ASSERT_TRUE(wait_for([&] { return window.camera().boxes() > 0; }, 60s)) << "no frame with detections shown";
+  // The dock shows the selected drone's newest frame; which drone's line holds the anomalies is
+  // the planner's choice, so both drones are looked at in turn.
+  int look = 0;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        window.camera().set_vehicle(++look % 2 == 1 ? "uav1" : "uav2");
+        window.camera().refresh();
+        return window.camera().boxes() > 0;
+      },
+      60s))
+      << "no frame with detections shown";
   EXPECT_FALSE(window.camera().image().isNull());
   screenshot(window.camera(), "mission_camera_feed");
   ASSERT_TRUE(wait_for([&] { return !reports.reports().empty(); }, 60s)) << mission.log_text().toStdString();

@@ -45,7 +45,7 @@ nlohmann::json parse(std::string_view text, const std::string& source, const Lim
   } catch (const nlohmann::json::parse_error& e) {
     const bool at_end = e.byte >= text.size();
     throw std::invalid_argument(source + ": not valid JSON" + (at_end ? " (the file ends early: truncated?)" : "") +
-                                ": " + e.what());
+                                ": at byte " + std::to_string(e.byte) + ": " + e.what());
   } catch (const nlohmann::json::exception& e) {
     // A number too large for a double is reported by nlohmann as out_of_range.
     throw std::invalid_argument(source + ": not valid JSON: " + e.what());

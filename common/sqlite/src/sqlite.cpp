@@ -38,15 +38,24 @@ Query& Query::bind(int index, std::string_view text) {
   return *this;
 }
 
+namespace {
+
+/// An empty blob is bound as a zero-length blob: sqlite3_bind_blob64 turns the null pointer of an
+/// empty span into SQL NULL, which a NOT NULL column (a key-only DDS sample's payload) refuses.
+int bind_blob(sqlite3_stmt* statement, int index, std::span<const std::uint8_t> blob, sqlite3_destructor_type d) {
+  if (blob.empty()) return sqlite3_bind_zeroblob64(statement, index, 0);
+  return sqlite3_bind_blob64(statement, index, blob.data(), blob.size(), d);
+}
+
+}  // namespace
+
 Query& Query::bind(int index, std::span<const std::uint8_t> blob) {
-  if (sqlite3_bind_blob64(statement_, index, blob.data(), blob.size(), SQLITE_TRANSIENT) != SQLITE_OK)
-    connection_.fail(operation_);
+  if (bind_blob(statement_, index, blob, SQLITE_TRANSIENT) != SQLITE_OK) connection_.fail(operation_);
   return *this;
 }
 
 Query& Query::bind_unowned(int index, std::span<const std::uint8_t> blob) {
-  if (sqlite3_bind_blob64(statement_, index, blob.data(), blob.size(), SQLITE_STATIC) != SQLITE_OK)
-    connection_.fail(operation_);
+  if (bind_blob(statement_, index, blob, SQLITE_STATIC) != SQLITE_OK) connection_.fail(operation_);
   return *this;
 }
 

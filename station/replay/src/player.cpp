@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -78,7 +79,9 @@ void Player::Impl::prepare() {
   const Nanoseconds first = file.first_ns();
   const Nanoseconds last = file.last_ns();
   from = first + (options.from ? options.from->count() : 0);
-  to = options.to ? first + options.to->count() : last;
+  // A damaged file whose last sample cannot be read (last < first) is played as far as it reads.
+  const Nanoseconds end = last >= first ? last : std::numeric_limits<Nanoseconds>::max();
+  to = options.to ? first + options.to->count() : end;
   if (options.from && options.from->count() < 0) throw std::invalid_argument("--from must not be negative");
   if (to < from) {
     throw std::invalid_argument(fmt::format("the range ends ({:.3f} s) before it starts ({:.3f} s)",
