@@ -4,6 +4,7 @@
 // `sunfleet-station mission`; host B runs three sunfleet-vehicle processes. Every participant uses
 // the sunfleet_discovery_client profile, pointed at the server's address in a copy of the QoS
 // file. Needs root (CAP_SYS_ADMIN and CAP_NET_ADMIN); skipped, saying so, without it.
+#include <sunfleet/test_files.hpp>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -33,12 +34,7 @@ bool ip(const std::vector<std::string>& args) {
   return status && status->success();
 }
 
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sunfleet::test::read_all;
 
 class DiscoveryServer : public ::testing::Test {
  protected:

@@ -1,3 +1,4 @@
+#include <sunfleet/test_files.hpp>
 #include "fleet_fixture.hpp"
 
 #include <fstream>
@@ -12,12 +13,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::string read_all(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sunfleet::test::read_all;
 
 /// The last `count` lines of a text.
 std::string tail(const std::string& text, std::size_t count) {

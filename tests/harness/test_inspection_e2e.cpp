@@ -2,6 +2,7 @@
 // `sunfleet-station inspect` turning its frames into reports, `sunfleet-station score` judging
 // them against the ground truth. And a broken frame sent into the running station is skipped with
 // nothing stored lost.
+#include <sunfleet/test_files.hpp>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -30,12 +31,7 @@ using sunfleet::process::Child;
 
 class Inspection : public FleetFixture {};
 
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sunfleet::test::read_all;
 
 /// A boustrophedon over the rows of `field`: one line along each row at `height` (m), `margin`
 /// (m) beyond its ends, the camera firing every `spacing` m on the lines and not in between.

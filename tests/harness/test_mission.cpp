@@ -3,6 +3,7 @@
 // station SIGKILLed mid-mission and restarted with --resume, the drones flying on meanwhile, and
 // no report lost or counted twice and every anomaly found; two drones whose pack holds half their
 // share flying two sorties each with a battery swap in between; SIGINT sending every drone home.
+#include <sunfleet/test_files.hpp>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -40,12 +41,7 @@ using sunfleet::process::Child;
 
 constexpr double kSpeed = 8.0;
 
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sunfleet::test::read_all;
 
 /// The JSON lines of a log.
 std::vector<nlohmann::json> json_lines(const std::string& text) {

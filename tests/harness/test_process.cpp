@@ -1,4 +1,5 @@
 // Child processes: exit codes, termination, and no zombie or orphan left behind.
+#include <sunfleet/test_files.hpp>
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -32,12 +33,7 @@ std::filesystem::path temp_file(const std::string& name) {
   return std::filesystem::temp_directory_path() / (name + "." + std::to_string(::getpid()));
 }
 
-std::string read_all(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sunfleet::test::read_all;
 
 TEST(Process, ExitCodeIsReported) {
   Child child("/bin/sh", {.args = {"-c", "exit 3"}});

@@ -2,6 +2,7 @@
 // replayed at 10x into a station on another domain; reprocessed twice, byte-identical; the recorded
 // gaps kept at 1x and the order at 100x; a recorder SIGKILLed mid-run; damaged and foreign files;
 // the MCAP export read back by @mcap/core.
+#include <sunfleet/test_files.hpp>
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -37,12 +38,7 @@ namespace dds = sunfleet::dds_io;
 using sunfleet::process::Child;
 using sunfleet::process::ExitStatus;
 
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sunfleet::test::read_all;
 
 struct ReplayRun {
   ExitStatus status;

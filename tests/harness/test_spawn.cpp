@@ -1,5 +1,6 @@
 // sunfleet-station spawn: N vehicle processes at distinct homes on the test's domain, an exit
 // reported and not restarted, all stopped on SIGTERM.
+#include <sunfleet/test_files.hpp>
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -20,12 +21,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-std::string read_all(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sunfleet::test::read_all;
 
 class Spawn : public sh::FleetFixture {};
 

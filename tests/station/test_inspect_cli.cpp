@@ -1,6 +1,7 @@
 // `sunfleet-station score` and `inspect`, run as an operator runs them: real files, a real store,
 // camera frames over real DDS on a random domain.
 
+#include <sunfleet/test_files.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -30,12 +31,7 @@ namespace rs = sunfleet::report_store;
 using sunfleet::process::Child;
 using namespace std::chrono_literals;
 
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sunfleet::test::read_all;
 
 struct CliRun {
   int code = -1;
