@@ -9,6 +9,7 @@ sunfleet_library(inspection
     src/frame.cpp
     src/frame_queue.cpp
     src/score.cpp
+    src/exports.cpp
     src/inspector.cpp
     src/inspection_node.cpp
   DEPS sunfleet::camera sunfleet::field sunfleet::report_store sunfleet::detector sunfleet::dds

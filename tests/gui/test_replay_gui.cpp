@@ -63,11 +63,7 @@ void expect_drones_where_recorded(MainWindow& window, const recording::Reader& f
   }
 }
 
-// Disabled: the drones are where the recording says at the middle and at the end, but two checks
-// fail. The coverage shown at the end is no greater than at the middle (12 panels both times),
-// and after a jump to a finding the camera dock shows no recorded frame. Both are defects of the
-// replay timeline, not of the test. Run it with --gtest_also_run_disabled_tests while fixing them.
-TEST_F(GuiReplay, DISABLED_ARecordedMissionReplaysFromItsFileWithEveryDroneWhereTheRecordingSaysAtEveryMoment) {
+TEST_F(GuiReplay, ARecordedMissionReplaysFromItsFileWithEveryDroneWhereTheRecordingSaysAtEveryMoment) {
   field::write_generated(dir() / "field", field::generate(2, 6, 3, 11));
   MainWindowOptions o = options();
   o.field = dir() / "field" / "field.json";
@@ -112,11 +108,26 @@ TEST_F(GuiReplay, DISABLED_ARecordedMissionReplaysFromItsFileWithEveryDroneWhere
   const std::size_t findings_middle = window.reports().reports().size();
   screenshot(window, "replay_middle");
 
+  // The coverage grows: nothing before the first camera frame, some panels at it, all at the end.
+  // (This short sweep has seen every panel by the middle of the recording.)
+  const std::string camera(dds_io::topic_of(std::type_identity<msg::CameraFrame>{}).name);
+  auto frames = reader.cursor({.topics = {camera}, .payload = false});
+  const std::optional<recording::Sample> first_frame = frames.next();
+  ASSERT_TRUE(first_frame);
+  window.replay().seek(first_frame->receive_ns - 1);
+  QTest::qWait(50);
+  EXPECT_TRUE(window.reports().panels_seen().empty());
+  window.replay().seek(first_frame->receive_ns);
+  QTest::qWait(50);
+  const std::size_t seen_first_frame = window.reports().panels_seen().size();
+  EXPECT_GT(seen_first_frame, 0u);
+  EXPECT_LT(seen_first_frame, 12u);
+
   window.replay().seek(timeline.end_ns());
   QTest::qWait(100);
   expect_drones_where_recorded(window, reader, timeline.end_ns(), "end");
   EXPECT_EQ(window.reports().panels_seen().size(), 12u) << "the mission covered every panel";
-  EXPECT_GT(window.reports().panels_seen().size(), seen_middle);
+  EXPECT_GE(window.reports().panels_seen().size(), seen_middle);
   EXPECT_GE(window.reports().reports().size(), findings_middle);
   EXPECT_FALSE(window.reports().reports().empty());
   screenshot(window, "replay_end");
@@ -125,7 +136,7 @@ TEST_F(GuiReplay, DISABLED_ARecordedMissionReplaysFromItsFileWithEveryDroneWhere
   window.replay().seek(timeline.begin_ns());
   QTest::qWait(50);
   EXPECT_TRUE(window.reports().reports().empty());
-  EXPECT_LT(window.reports().panels_seen().size(), seen_middle);
+  EXPECT_TRUE(window.reports().panels_seen().empty());
 
   // A finding clicked: the timeline goes to its first sighting, the camera dock shows that frame.
   window.replay().seek(timeline.end_ns());

@@ -232,19 +232,17 @@ TEST_F(Replay, ALiveMissionIsRecordedReplayedAt10xAndReprocessedTheSame) {
   const ReplayRun second = replay({"reprocess", file.string(), "--out", (dir() / "re2").string(), "--json"});
   ASSERT_TRUE(first.status.success()) << first.output;
   ASSERT_TRUE(second.status.success()) << second.output;
-  for (const char* name : {"reports.csv", "reports.geojson", "diff.csv"}) {
+  for (const char* name : {"reports.csv", "reports.geojson", "coverage.csv", "diff.csv"}) {
     EXPECT_EQ(read_all(dir() / "re1" / name), read_all(dir() / "re2" / name)) << name;
   }
+  // The same frames cover the same panels as they did live.
+  EXPECT_EQ(read_all(dir() / "re1" / "coverage.csv"), read_all(dir() / "live" / "coverage.csv"));
   const std::string diff = read_all(dir() / "re1" / "diff.csv");
   EXPECT_EQ(diff.find("\r\nlost,"), std::string::npos) << diff;
   std::cout << "reprocess: " << first.output.substr(first.output.find('{')) << '\n';
 }
 
-// Disabled: at 100x every tenth sample arrived before the one recorded just ahead of it (arrival
-// 10 before 9, 20 before 19), so the cross-topic order the issue asks for does not hold yet at
-// that speed; the 1x gaps were not reached. Run it with --gtest_also_run_disabled_tests while
-// fixing the player.
-TEST_F(Replay, DISABLED_PlayKeepsTheRecordedGapsAt1xAndTheOrderAt100x) {
+TEST_F(Replay, PlayKeepsTheRecordedGapsAt1xAndTheOrderAt100x) {
   const fs::path file = synthetic(dir() / "timing.sfrec", 200);
   std::vector<rec::Nanoseconds> recorded;
   {

@@ -221,9 +221,25 @@ void scribble(const fs::path& file, std::uintmax_t offset, std::size_t bytes) {
 
 TEST(RecordingBadInput, ACorruptPageIsSkippedAndNamedTheRestIsRead) {
   const fs::path file = write_fleet("corrupt.sfrec", 20);
-  const auto size = fs::file_size(file);
-  // A page in the middle of the messages table (16 KiB pages).
-  scribble(file, (size / 2 / 16384) * 16384, 16384);
+  // A leaf page in the middle of the messages table (16 KiB pages), as SQLite's dbstat lists it.
+  std::int64_t page = 0;
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* q = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db,
+                                 "SELECT pageno FROM dbstat WHERE name = 'messages' AND pagetype = 'leaf' "
+                                 "ORDER BY pageno LIMIT 1 OFFSET (SELECT count(*) / 2 FROM dbstat "
+                                 "WHERE name = 'messages' AND pagetype = 'leaf')",
+                                 -1, &q, nullptr),
+              SQLITE_OK)
+        << sqlite3_errmsg(db);
+    ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);
+    page = sqlite3_column_int64(q, 0);
+    sqlite3_finalize(q);
+    sqlite3_close(db);
+  }
+  scribble(file, static_cast<std::uintmax_t>(page - 1) * 16384, 16384);
   const rec::Reader r(file);
   auto c = r.cursor();
   std::int64_t read = 0;

@@ -7,13 +7,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <tuple>
 
+#include <sunfleet/test_files.hpp>
 #include <sunfleet/dds/participant.hpp>
+#include <sunfleet/recording/reader.hpp>
 #include <sunfleet/field/generate.hpp>
 #include <sunfleet/process/child.hpp>
 #include <sunfleet/report_store/report_store.hpp>
@@ -33,13 +36,7 @@ namespace rs = sunfleet::report_store;
 using sunfleet::harness::CliRun;
 using sunfleet::harness::FleetFixture;
 using sunfleet::test::eventually;
-
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using sunfleet::test::read_all;
 
 /// Runs scripts/fleet-pki with `args`; its output goes to `log`.
 void fleet_pki(const std::vector<std::string>& args, const fs::path& log) {
@@ -233,6 +230,14 @@ TEST_F(Secure, ASecureMissionCompletesWithTheReportsOfThePlainOne) {
   EXPECT_EQ(findings(dir() / "secure" / "station.db"), plain_findings);
   EXPECT_NE(read_all(dir() / "secure" / "vehicles" / "uav1.log").find("sunfleet_secure"), std::string::npos)
       << "the spawned drones did not run secure";
+  // The secure mission is recorded as the plain one is: telemetry, camera, plans and reports.
+  const sunfleet::recording::Reader recording(dir() / "secure" / "mission.sfrec");
+  std::map<std::string, std::int64_t> per_topic;
+  for (const auto& t : recording.summary().topics) per_topic[t.topic.name] = t.samples;
+  EXPECT_GT(per_topic["sunfleet/telemetry"], 100);
+  EXPECT_GT(per_topic["sunfleet/camera"], 10);
+  EXPECT_GE(per_topic["sunfleet/plan"], 2);
+  EXPECT_GE(per_topic["sunfleet/anomaly"], 1);
 }
 
 }  // namespace

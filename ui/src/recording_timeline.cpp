@@ -11,6 +11,7 @@
 #include <sunfleet/inspection/coverage.hpp>
 #include <sunfleet/inspection/inspection_node.hpp>
 #include <sunfleet/replay/decode.hpp>
+#include <sunfleet/reprocess/reprocess.hpp>
 #include <sunfleet/station/from_msg.hpp>
 
 namespace sunfleet::gui {
@@ -38,14 +39,8 @@ RecordingTimeline::RecordingTimeline(const std::filesystem::path& file, Timeline
       throw std::invalid_argument(file.string() + ": the embedded field is not JSON (" + e.what() + ")");
     }
   }
-  if (const auto it = meta.extra.find("required_gsd_m"); it != meta.extra.end()) {
-    try {
-      config_.required_gsd_m = std::stod(it->second);
-    } catch (const std::exception&) {
-      problems_.push_back(file.string() + ": metadata required_gsd_m '" + it->second + "' is not a number");
-    }
-  }
-
+  // A frame covers a panel at the ground resolution the recorded mission asked for.
+  const inspection::CoverageConfig coverage{.required_gsd_m = reprocess::recorded_gsd_m(reader_)};
   // The one pass: which panels each frame covered, and when each vehicle's captures arrived.
   std::map<std::pair<std::string, double>, Nanoseconds> captured;
   auto frames = reader_.cursor({.topics = {topic_name<msg::CameraFrame>()}});
@@ -58,7 +53,7 @@ RecordingTimeline::RecordingTimeline(const std::filesystem::path& file, Timeline
       if (!field_) continue;
       const inspection::Frame f = inspection::from_msg(m);
       for (const report_store::PanelSighting& p :
-           inspection::covered_panels(*field_, f.intrinsics, f.pose, f.stamp_s, {.required_gsd_m = config_.required_gsd_m})) {
+           inspection::covered_panels(*field_, f.intrinsics, f.pose, f.stamp_s, coverage)) {
         covered_.push_back({.t = s->receive_ns, .sighting = p});
       }
     } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -91,6 +92,8 @@ struct Reader::Impl {
   void open();
   void read_header();
   Sample row(sqlite3_stmt* s, bool payload) const;
+  /// The first id whose receive time is at or after `t` (last_id + 1: none).
+  std::int64_t first_id_at(Nanoseconds t) const;
 };
 
 void Reader::Impl::open() {
@@ -168,28 +171,18 @@ void Reader::Impl::read_header() {
     auto q = c.query("SELECT id, guid FROM writers", "read the writers");
     while (q.step()) writers[q.integer(0)] = to_handle(q.blob(1));
   });
-  // Both ends through the time index; on a damaged index, through the ids.
-  const bool indexed = tolerate(name + ": the time index", [&] {
-    auto q = c.query("SELECT min(receive_ns), max(receive_ns), max(id) FROM messages INDEXED BY messages_time",
-                     "read the time range");
-    q.step();
-    first_ns = q.integer(0);
-    last_ns = q.integer(1);
-    last_id = q.integer(2);
+  // Both ends through the ids, along which receive times never decrease.
+  tolerate(name + ": the first sample", [&] {
+    auto q = c.query("SELECT receive_ns FROM messages ORDER BY id LIMIT 1", "read the first sample");
+    if (q.step()) first_ns = q.integer(0);
   });
-  if (!indexed) {
-    tolerate(name + ": the first sample", [&] {
-      auto q = c.query("SELECT receive_ns FROM messages ORDER BY id LIMIT 1", "read the first sample");
-      if (q.step()) first_ns = q.integer(0);
-    });
-    tolerate(name + ": the last sample", [&] {
-      auto q = c.query("SELECT receive_ns, id FROM messages ORDER BY id DESC LIMIT 1", "read the last sample");
-      if (q.step()) {
-        last_ns = q.integer(0);
-        last_id = q.integer(1);
-      }
-    });
-  }
+  tolerate(name + ": the last sample", [&] {
+    auto q = c.query("SELECT receive_ns, id FROM messages ORDER BY id DESC LIMIT 1", "read the last sample");
+    if (q.step()) {
+      last_ns = q.integer(0);
+      last_id = q.integer(1);
+    }
+  });
 }
 
 Sample Reader::Impl::row(sqlite3_stmt* s, bool payload) const {
@@ -213,42 +206,15 @@ Sample Reader::Impl::row(sqlite3_stmt* s, bool payload) const {
   return out;
 }
 
-// --- Cursor -----------------------------------------------------------------------------------
-
-struct Cursor::Impl {
-  const Reader::Impl* reader = nullptr;
-  Filter filter;
-  std::set<int> topics;  ///< empty: all
-  std::set<std::int64_t> instances;  ///< empty: all
-  bool any_instance = true;
-  std::unique_ptr<Statement> statement;
-  bool active = false;
-  bool done = false;
-  std::int64_t next_id = 1;
-
-  std::optional<Sample> next();
-  void skip_damage();
-  std::int64_t first_id_at(Nanoseconds t) const;
-};
-
-std::int64_t Cursor::Impl::first_id_at(Nanoseconds t) const {
-  sqlite::Connection& c = *reader->db;
-  std::int64_t id = reader->last_id + 1;
-  const bool found = reader->tolerate(reader->file.string() + ": the time index", [&] {
-    auto q = c.query(
-        "SELECT id FROM messages INDEXED BY messages_time WHERE receive_ns >= ?1 ORDER BY receive_ns, id LIMIT 1",
-        "seek by time");
-    q.bind(1, t);
-    if (q.step()) id = q.integer(0);
-  });
-  if (found) return id;
-  // Without the index: receive times never decrease along the ids, so bisect the ids.
+std::int64_t Reader::Impl::first_id_at(Nanoseconds t) const {
+  // Receive times never decrease along the ids: the first id at or after `t` is a bisection.
+  sqlite::Connection& c = *db;
   std::int64_t lo = 1;
-  std::int64_t hi = reader->last_id + 1;
+  std::int64_t hi = last_id + 1;
   while (lo < hi) {
     const std::int64_t mid = lo + (hi - lo) / 2;
     std::optional<Nanoseconds> at;
-    reader->tolerate(reader->file.string() + ": a sample's time", [&] {
+    tolerate(file.string() + ": a sample's time", [&] {
       auto q = c.query("SELECT receive_ns FROM messages WHERE id >= ?1 ORDER BY id LIMIT 1", "read a sample's time");
       q.bind(1, mid);
       if (q.step()) at = q.integer(0);
@@ -261,6 +227,26 @@ std::int64_t Cursor::Impl::first_id_at(Nanoseconds t) const {
   }
   return lo;
 }
+
+// --- Cursor -----------------------------------------------------------------------------------
+
+struct Cursor::Impl {
+  const Reader::Impl* reader = nullptr;
+  Filter filter;
+  /// The samples' SQL, selecting by topic and instance in the WHERE clause, so that SQLite never
+  /// reads the payload of a row that is not wanted (a camera frame's overflow pages).
+  std::string rowid_sql;
+  std::unique_ptr<Statement> statement;
+  bool active = false;
+  bool done = false;
+  std::int64_t next_id = 1;
+
+  std::optional<Sample> next();
+  void skip_damage();
+  void prepare() {
+    statement = std::make_unique<Statement>(reader->db->handle(), rowid_sql);
+  }
+};
 
 void Cursor::Impl::skip_damage() {
   // Probe further and further ahead for a row that can be read again: as far as the last id the
@@ -320,8 +306,6 @@ std::optional<Sample> Cursor::Impl::next() {
       done = true;
       break;
     }
-    if (!topics.empty() && !topics.contains(sqlite3_column_int(s, 1))) continue;
-    if (!any_instance && !instances.contains(sqlite3_column_int64(s, 2))) continue;
     if (filter.from && t < *filter.from) continue;
     // The payload's overflow pages were read by the step: a damaged one failed it above.
     return reader->row(s, filter.payload);
@@ -343,7 +327,7 @@ void Cursor::seek(Nanoseconds t) {
   if (impl_->statement && impl_->statement->get()) sqlite3_reset(impl_->statement->get());
   impl_->active = false;
   impl_->done = false;
-  impl_->next_id = impl_->first_id_at(t);
+  impl_->next_id = impl_->reader->first_id_at(t);
 }
 
 // --- Reader -----------------------------------------------------------------------------------
@@ -380,23 +364,35 @@ Nanoseconds Reader::last_ns() const { return impl_->last_ns; }
 Cursor Reader::cursor(Filter filter) const {
   auto c = std::make_unique<Cursor::Impl>();
   c->reader = impl_.get();
+  const auto in_list = [](const auto& ids) {
+    std::string out;
+    for (const auto id : ids) out += fmt::format("{}{}", out.empty() ? "" : ", ", id);
+    // Names that match nothing select nothing: they must not widen the filter to everything.
+    return out.empty() ? std::string("-1") : out;
+  };
+  std::string where;
+  std::set<int> topics;
   for (const std::string& name : filter.topics) {
-    // An unknown name selects nothing of its own, but must not widen the filter to all topics.
     const Topic* t = topic(name);
-    c->topics.insert(t ? t->id : -1);
+    topics.insert(t ? t->id : -1);
   }
+  if (!filter.topics.empty()) where += " AND topic_id IN (" + in_list(topics) + ")";
+  std::set<std::int64_t> instances;
   if (!filter.keys.empty()) {
-    c->any_instance = false;
     for (const auto& [id, instance] : impl_->instances) {
-      if (std::find(filter.keys.begin(), filter.keys.end(), instance.key) != filter.keys.end()) c->instances.insert(id);
+      const bool topic_wanted = topics.empty() || topics.contains(instance.topic);
+      if (topic_wanted && std::find(filter.keys.begin(), filter.keys.end(), instance.key) != filter.keys.end())
+        instances.insert(id);
     }
+    where += " AND instance_id IN (" + in_list(instances) + ")";
   }
-  c->statement = std::make_unique<Statement>(
-      impl_->db->handle(), fmt::format(kSelectMessage, filter.payload ? "data" : "NULL") + "WHERE id >= ?1 ORDER BY id");
+  const std::string select = fmt::format(kSelectMessage, filter.payload ? "data" : "NULL");
+  c->rowid_sql = select + "WHERE id >= ?1" + where + " ORDER BY id";
   c->filter = std::move(filter);
   if (c->filter.from) {
-    c->next_id = c->first_id_at(*c->filter.from);
+    c->next_id = impl_->first_id_at(*c->filter.from);
   }
+  c->prepare();
   return Cursor(std::move(c));
 }
 
@@ -404,24 +400,51 @@ std::vector<Sample> Reader::latest(std::string_view topic_name, Nanoseconds t, b
   std::vector<Sample> out;
   const Topic* t_info = topic(topic_name);
   if (t_info == nullptr) return out;
-  for (const auto& [id, instance] : impl_->instances) {
-    if (instance.topic != t_info->id) continue;
-    impl_->tolerate(fmt::format("{}: the last sample of {} '{}'", impl_->file.string(), topic_name, instance.key), [&] {
-      Statement s(impl_->db->handle(),
-                  fmt::format(kSelectMessage, payload ? "data" : "NULL") +
-                      "INDEXED BY messages_instance_time WHERE instance_id = ?1 AND receive_ns <= ?2 "
-                      "ORDER BY receive_ns DESC, id DESC LIMIT 1");
-      if (s.get() == nullptr) throw std::runtime_error(impl_->error());
-      sqlite3_bind_int64(s.get(), 1, id);
-      sqlite3_bind_int64(s.get(), 2, t);
-      const int rc = sqlite3_step(s.get());
+  std::set<std::int64_t> wanted;
+  for (const auto& [id, instance] : impl_->instances)
+    if (instance.topic == t_info->id) wanted.insert(id);
+  if (wanted.empty()) return out;
+  sqlite::Connection& c = *impl_->db;
+  const std::string what = fmt::format("{}: the last samples of {}", impl_->file.string(), topic_name);
+  std::map<std::int64_t, std::int64_t> last;  ///< instance -> its last id by t
+  impl_->tolerate(what, [&] {
+    // The commit that holds t: the rows after the last batch that ended by t, up to t.
+    std::int64_t after = 0;
+    auto batch = c.query("SELECT last_id FROM batches WHERE end_ns <= ?1 ORDER BY end_ns DESC LIMIT 1",
+                         "find the batch before a time");
+    batch.bind(1, t);
+    if (batch.step()) after = batch.integer(0);
+    const std::int64_t until = t == std::numeric_limits<Nanoseconds>::max() ? impl_->last_id
+                                                                           : impl_->first_id_at(t + 1) - 1;
+    auto rows = c.query("SELECT id, instance_id FROM messages WHERE id > ?1 AND id <= ?2 AND topic_id = ?3",
+                        "read the samples of a batch");
+    rows.bind(1, after).bind(2, until).bind(3, t_info->id);
+    while (rows.step()) last[rows.integer(1)] = rows.integer(0);
+    // The others stand where their mark of an earlier commit says.
+    for (const std::int64_t instance : wanted) {
+      if (last.contains(instance)) continue;
+      auto mark = c.query(
+          "SELECT last_id FROM instance_marks WHERE instance_id = ?1 AND end_ns <= ?2 ORDER BY end_ns DESC LIMIT 1",
+          "find an instance's mark");
+      mark.bind(1, instance).bind(2, t);
+      if (mark.step()) last[instance] = mark.integer(0);
+    }
+  });
+  const Statement by_id(c.handle(), fmt::format(kSelectMessage, payload ? "data" : "NULL") + "WHERE id = ?1");
+  for (const auto& [instance, id] : last) {
+    impl_->tolerate(fmt::format("{} (sample {})", what, id), [&] {
+      if (by_id.get() == nullptr) throw std::runtime_error(impl_->error());
+      sqlite3_reset(by_id.get());
+      sqlite3_bind_int64(by_id.get(), 1, id);
+      const int rc = sqlite3_step(by_id.get());
       if (rc == SQLITE_ROW) {
-        out.push_back(impl_->row(s.get(), payload));
+        out.push_back(impl_->row(by_id.get(), payload));
       } else if (rc != SQLITE_DONE) {
         throw std::runtime_error(impl_->error());
       }
     });
   }
+  if (by_id.get() != nullptr) sqlite3_reset(by_id.get());
   std::sort(out.begin(), out.end(), [](const Sample& a, const Sample& b) { return a.key < b.key; });
   return out;
 }

@@ -10,7 +10,7 @@ namespace {
 // Like rosbag2's sqlite3 storage: topics, messages, metadata. Instances (key values) and writers
 // are tables of their own so that a message row holds small integers besides its payload.
 // Times are *_ns, wall clock in nanoseconds since the Unix epoch. messages.id is the recorded
-// order; receive_ns never decreases along it, so the time index also finds ids.
+// order; receive_ns never decreases along it, so a time is found by bisecting the ids.
 constexpr std::string_view kV1 = R"sql(
 CREATE TABLE schema_version (
   version     INTEGER PRIMARY KEY,
@@ -61,8 +61,33 @@ CREATE INDEX messages_time ON messages (receive_ns);
 CREATE INDEX messages_instance_time ON messages (instance_id, receive_ns);
 )sql";
 
+// Version 2: no index is kept up per sample. The two time indexes cost every insert two more
+// b-trees (the writer reached half a plain insert loop's rate). A time is found by bisecting
+// the ids; an instance's last sample before a time through its marks, one per instance and
+// commit (the instance's last id in the batch, at the batch's last receive time), and one per
+// commit in `batches`. A migrated file gets them per second of its samples.
+constexpr std::string_view kV2 = R"sql(
+DROP INDEX IF EXISTS messages_time;
+DROP INDEX IF EXISTS messages_instance_time;
+CREATE TABLE batches (
+  end_ns  INTEGER PRIMARY KEY,
+  last_id INTEGER NOT NULL
+);
+CREATE TABLE instance_marks (
+  instance_id INTEGER NOT NULL,
+  end_ns      INTEGER NOT NULL,
+  last_id     INTEGER NOT NULL,
+  PRIMARY KEY (instance_id, end_ns)
+) WITHOUT ROWID;
+INSERT OR REPLACE INTO batches (end_ns, last_id)
+  SELECT max(receive_ns), max(id) FROM messages GROUP BY receive_ns / 1000000000;
+INSERT OR REPLACE INTO instance_marks (instance_id, end_ns, last_id)
+  SELECT instance_id, max(receive_ns), max(id) FROM messages GROUP BY instance_id, receive_ns / 1000000000;
+)sql";
+
 constexpr std::array kMigrations{
     sqlite::Migration{1, "topics, instances, writers, messages with time indexes, metadata", kV1},
+    sqlite::Migration{2, "no per-sample index: ids bisected by time, instance marks per commit", kV2},
 };
 static_assert(kMigrations.back().version == kSchemaVersion);
 

@@ -25,7 +25,7 @@ namespace {
 
 /// The writer thread also commits early when this much waits, so that a burst of camera frames
 /// becomes several moderate transactions rather than one huge one.
-constexpr std::size_t kEarlyCommitBytes = std::size_t{32} << 20;
+constexpr std::size_t kEarlyCommitBytes = std::size_t{4} << 20;
 
 /// Payload bytes plus a row's fixed part, for the queue's memory bound.
 std::size_t footprint(const Sample& s) { return s.payload.size() + s.key.size() + sizeof(Sample); }
@@ -112,6 +112,8 @@ void Writer::Impl::run() {
 void Writer::Impl::write_batch(std::vector<PendingTopic>& topics, std::map<std::string, std::string>& metadata,
                                std::deque<Sample>& samples) {
   sqlite::Connection& c = *db;
+  std::map<std::int64_t, std::int64_t> last_ids;  ///< per instance row id, its last message id
+  std::int64_t batch_last_id = 0;
   c.exec("BEGIN IMMEDIATE", "start a batch of samples");
   try {
     for (const PendingTopic& t : topics) {
@@ -152,6 +154,24 @@ void Writer::Impl::write_batch(std::vector<PendingTopic>& topics, std::map<std::
           .bind(6, s.receive_ns)
           .bind(7, static_cast<int>(s.kind))
           .bind_unowned(8, s.payload)
+          .run();
+      batch_last_id = sqlite3_last_insert_rowid(c.handle());
+      last_ids[instance] = batch_last_id;
+    }
+    if (!samples.empty()) {
+      // Where each instance stands at the batch's end: what Reader::latest starts from.
+      const Nanoseconds end_ns = samples.back().receive_ns;
+      for (const auto& [instance, last] : last_ids) {
+        c.query("INSERT OR REPLACE INTO instance_marks (instance_id, end_ns, last_id) VALUES (?1, ?2, ?3)",
+                "mark an instance")
+            .bind(1, instance)
+            .bind(2, end_ns)
+            .bind(3, last)
+            .run();
+      }
+      c.query("INSERT OR REPLACE INTO batches (end_ns, last_id) VALUES (?1, ?2)", "mark a batch")
+          .bind(1, end_ns)
+          .bind(2, batch_last_id)
           .run();
     }
     c.exec("COMMIT", "commit a batch of samples");
@@ -216,6 +236,7 @@ Writer::Writer(const std::filesystem::path& file, Metadata metadata, WriterOptio
   sqlite::Connection& c = *impl_->db;
   // Large pages: camera frames take fewer overflow pages; WAL before the first table.
   c.exec("PRAGMA page_size = 16384", "set the page size");
+  c.exec("PRAGMA cache_size = -65536", "set the cache size");
   sqlite::use_wal(c);
   sqlite::migrate(c, detail::migrations(), detail::kWhat);
   if (metadata.start_ns == 0) metadata.start_ns = now_ns();

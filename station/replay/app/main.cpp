@@ -63,6 +63,9 @@ struct RecordOptions {
   std::string mission{};
   std::string field{};
   std::vector<std::string> fleet{};
+  std::string secure{};
+  std::string identity = "recorder";
+  std::string profile{};
   bool json = false;
 };
 
@@ -98,10 +101,12 @@ void print_stats(const replay::RecorderStats& s, bool json) {
 int record(const RecordOptions& o) {
   sunfleet::process::catch_stop_signals();
   replay::Recorder recorder({.domain = o.domain,
+                             .profile = o.profile,
                              .file = o.out,
                              .topics = o.topics,
                              .metadata = {.mission_id = o.mission, .fleet = o.fleet},
-                             .field_file = o.field});
+                             .field_file = o.field,
+                             .security = sunfleet::dds_io::security_from(o.secure, o.identity)});
   const auto start = std::chrono::steady_clock::now();
   while (!sunfleet::process::stop_requested()) {
     if (o.duration_s && std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(*o.duration_s)) {
@@ -195,6 +200,7 @@ struct PlayArgs {
   bool loop = false;
   bool paused = false;
   bool quiet = false;
+  std::string profile{};
 };
 
 double parse_speed(const std::string& text) {
@@ -221,6 +227,7 @@ int play(const PlayArgs& a) {
   const recording::Reader reader = sunfleet::replay_app::open_recording(a.file);
   const bool terminal = ::isatty(STDIN_FILENO) != 0 && ::isatty(STDERR_FILENO) != 0;
   replay::PlayOptions options{.domain = a.domain,
+                              .profile = a.profile,
                               .speed = parse_speed(a.speed),
                               .from = a.from_s ? std::optional(to_ns(*a.from_s)) : std::nullopt,
                               .to = a.to_s ? std::optional(to_ns(*a.to_s)) : std::nullopt,
@@ -303,6 +310,12 @@ int run(int argc, char** argv) {
   record_cmd->add_option("--field", rec.field, "field file embedded in the recording")->check(CLI::ExistingFile);
   record_cmd->add_option("--fleet", rec.fleet, "vehicle ids of the fleet, stored in the recording")
       ->delimiter(',');
+  record_cmd->add_option("--secure", rec.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki)")
+      ->check(CLI::ExistingDirectory);
+  record_cmd->add_option("--identity", rec.identity,
+                         "a recorder or station identity of the --secure PKI (default: recorder)");
+  record_cmd->add_option("--profile", rec.profile,
+                         "participant profile of the QoS file (sunfleet_lan, sunfleet_discovery_client, ...)");
   record_cmd->add_flag("--json", rec.json, "the closing statistics as one JSON object");
 
   std::string info_file{};
@@ -330,6 +343,7 @@ int run(int argc, char** argv) {
   play_cmd->add_flag("--loop", pa.loop, "start again at the end, until interrupted");
   play_cmd->add_flag("--paused", pa.paused, "start paused (space resumes)");
   play_cmd->add_flag("--quiet", pa.quiet, "no progress line");
+  play_cmd->add_option("--profile", pa.profile, "participant profile of the QoS file (default: sunfleet_udp_only, which keeps the recorded order)");
 
   sunfleet::replay_app::ReprocessCommand reprocess{};
   sunfleet::replay_app::add_reprocess_command(cli, reprocess);

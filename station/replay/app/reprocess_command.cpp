@@ -1,6 +1,5 @@
 #include "reprocess_command.hpp"
 
-#include <fstream>
 #include <iostream>
 #include <map>
 
@@ -9,6 +8,7 @@
 
 #include <sunfleet/field/io.hpp>
 #include <sunfleet/field/truth.hpp>
+#include <sunfleet/inspection/exports.hpp>
 #include <sunfleet/inspection/score.hpp>
 #include <sunfleet/report_store/export.hpp>
 #include <sunfleet/reprocess/reprocess.hpp>
@@ -23,12 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace rs = report_store;
 
-void write_file(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out << text;
-  if (!out) throw std::runtime_error(file.string() + ": cannot be written");
-}
-
 }  // namespace
 
 void add_reprocess_command(CLI::App& cli, ReprocessCommand& c) {
@@ -37,14 +31,14 @@ void add_reprocess_command(CLI::App& cli, ReprocessCommand& c) {
       "run today's detector, geolocation and merging over the recorded camera frames, in recorded order, into a "
       "fresh station database with its exports, and compare with the reports recorded live (diff.csv)");
   c.command->add_option("file", c.file, "recording")->required();
-  c.command->add_option("--out", c.out, "folder for station.db, reports.csv, reports.geojson, summary.html, diff.csv")
+  c.command->add_option("--out", c.out, "folder for station.db, reports.csv, reports.geojson, coverage.csv, summary.html, diff.csv")
       ->required();
   c.command->add_option("--truth", c.truth, "ground truth to score the fresh reports against")
       ->check(CLI::ExistingFile);
   c.command->add_option("--field", c.field, "field file (default: the one embedded in the recording)")
       ->check(CLI::ExistingFile);
   c.command->add_option("--mission", c.mission, "mission id (default: the recorded one)");
-  c.command->add_option("--required-gsd", c.required_gsd_m, "ground resolution a panel counts as seen at, m/px")
+  c.command->add_option("--required-gsd", c.required_gsd_m, "ground resolution a panel counts as seen at, m/px (default: the recorded mission's, else 0.03)")
       ->check(CLI::PositiveNumber);
   c.command->add_flag("--json", c.json, "the outcome as one JSON object");
 }
@@ -60,16 +54,14 @@ int ReprocessCommand::run() const {
       reader, f,
       {.store = dir / "station.db",
        .mission_id = mission,
-       .inspector = {.detector = {}, .merge = {}, .coverage = {.required_gsd_m = required_gsd_m}}});
+       .inspector = {.detector = {}, .merge = {}, .coverage = {.required_gsd_m = required_gsd_m.value_or(reprocess::recorded_gsd_m(reader))}}});
   const rs::ReportStore store(dir / "station.db", rs::OpenMode::read_only);
-  const rs::MissionSummary summary = rs::summarize(store, r.mission_id);
-  write_file(dir / "reports.csv", rs::to_csv(summary.reports));
-  if (f.wgs84_origin) write_file(dir / "reports.geojson", rs::to_geojson(summary.reports, f).dump(2) + "\n");
-  write_file(dir / "summary.html", rs::to_html(summary, f));
+  const inspection::MissionExports exports = inspection::write_exports(dir, store, r.mission_id, f);
+  const rs::MissionSummary& summary = exports.summary;
   std::vector<reprocess::Finding> fresh;
   for (const rs::Report& report : summary.reports) fresh.push_back(reprocess::finding(report));
   const auto changes = reprocess::diff(r.live, fresh);
-  write_file(dir / "diff.csv", reprocess::diff_csv(changes));
+  inspection::write_file(dir / "diff.csv", reprocess::diff_csv(changes));
   std::map<std::string, int> counts;
   for (const auto& c : changes) ++counts[std::string(reprocess::to_string(c.change))];
 
@@ -84,14 +76,17 @@ int ReprocessCommand::run() const {
   if (json) {
     std::cout << nlohmann::json{{"mission_id", r.mission_id}, {"frames", r.frames},     {"used", r.used},
                                 {"skipped", r.skipped},       {"reports", summary.reports.size()},
-                                {"live_reports", r.live.size()}, {"changes", counts}, {"score", scored},
+                                {"live_reports", r.live.size()}, {"changes", counts},
+                                {"coverage", {{"seen", exports.coverage.seen.size()}, {"panels", exports.coverage.panels}}}, {"score", scored},
                                 {"problems", r.problems}}
                      .dump()
               << '\n';
   } else {
     std::cout << fmt::format("mission {}: {} camera frames, {} inspected, {} skipped\n", r.mission_id, r.frames,
                              r.used, r.skipped);
-    std::cout << fmt::format("reports: {} now, {} recorded live\n", summary.reports.size(), r.live.size());
+    std::cout << fmt::format("reports: {} now, {} recorded live; coverage {} of {} panels (coverage.csv)\n",
+                             summary.reports.size(), r.live.size(), exports.coverage.seen.size(),
+                             exports.coverage.panels);
     std::cout << fmt::format("against live: {} same, {} moved, {} reclassified, {} new, {} lost (diff.csv)\n",
                              counts["same"], counts["moved"], counts["reclassified"], counts["new"], counts["lost"]);
     if (!scored.is_null()) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -16,7 +17,7 @@ struct ReprocessCommand {
   std::string truth;
   std::string field;
   std::string mission;
-  double required_gsd_m = 0.03;
+  std::optional<double> required_gsd_m;  ///< default: the recorded mission's, else 0.03 m/px
   bool json = false;
   int run() const;
 };

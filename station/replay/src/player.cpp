@@ -26,6 +26,11 @@ constexpr auto kProgressPeriod = std::chrono::milliseconds(100);
 /// While paused, writers assert their liveliness this often, well within telemetry's 1 s lease,
 /// so that a paused fleet does not look lost.
 constexpr auto kLivelinessPeriod = std::chrono::milliseconds(250);
+/// The participant profile a replay publishes with unless told otherwise: user data over UDP on
+/// 127.0.0.1 only. The default profile sends each sample over shared memory and UDP at once, and
+/// a reader takes whichever copy its transport threads deliver first, so at 100x a command
+/// overtook the telemetry recorded after it; one transport, one socket, keeps the recorded order.
+constexpr const char* kOrderedProfile = "sunfleet_udp_only";
 
 }  // namespace
 
@@ -108,7 +113,7 @@ void Player::Impl::prepare() {
     topics[t.id] = d;
   }
   dds_io::ParticipantConfig pc{.domain = options.domain, .qos_file = options.qos_file, .name = "sunfleet-replay play"};
-  if (!options.profile.empty()) pc.profile = options.profile;
+  pc.profile = options.profile.empty() ? kOrderedProfile : options.profile;
   participant.emplace(std::move(pc));
   // Every writer up front, so that discovery is over before the first sample goes out.
   for (const auto& w : file.writers()) {

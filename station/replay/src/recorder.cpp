@@ -153,7 +153,10 @@ Recorder::Recorder(RecorderConfig config) : impl_(std::make_unique<Impl>()) {
     tr->id = r.writer->topic(t->name, t->type, t->vehicle_keyed ? "vehicle_id" : "report_id");
     r.topics.push_back(std::move(tr));
   }
-  dds_io::ParticipantConfig pc{.domain = r.config.domain, .qos_file = r.config.qos_file, .name = "sunfleet-replay record"};
+  dds_io::ParticipantConfig pc{.domain = r.config.domain,
+                               .qos_file = r.config.qos_file,
+                               .name = "sunfleet-replay record",
+                               .security = r.config.security};
   if (!r.config.profile.empty()) pc.profile = r.config.profile;
   r.participant.emplace(std::move(pc));
   for (auto& t : r.topics) {

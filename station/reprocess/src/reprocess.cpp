@@ -1,5 +1,7 @@
 #include <sunfleet/reprocess/reprocess.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -46,6 +48,18 @@ field::Field recorded_field(const recording::Reader& recording) {
   const auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) throw std::invalid_argument(fmt::format("{}: not JSON", source));
   return field::field_from_json(j, source);
+}
+
+double recorded_gsd_m(const recording::Reader& recording) {
+  const auto& extra = recording.metadata().extra;
+  const auto it = extra.find("required_gsd_m");
+  if (it == extra.end()) return inspection::CoverageConfig{}.required_gsd_m;
+  char* end = nullptr;
+  const double gsd = std::strtod(it->second.c_str(), &end);
+  if (end != it->second.c_str() && *end == '\0' && std::isfinite(gsd) && gsd > 0.0) return gsd;
+  log::get("reprocess")->warn("{}: metadata required_gsd_m '{}' is not a positive number; 0.03 m/px is used",
+                              recording.path().string(), it->second);
+  return inspection::CoverageConfig{}.required_gsd_m;
 }
 
 ReprocessResult reprocess(const recording::Reader& recording, const field::Field& field,

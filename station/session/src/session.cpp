@@ -1,53 +1,19 @@
 #include "sunfleet/session/session.hpp"
 
 #include <chrono>
-#include <fstream>
-#include <map>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <sunfleet/inspection/exports.hpp>
 #include <sunfleet/log/log.hpp>
 #include <sunfleet/replay/recorder.hpp>
-#include <sunfleet/report_store/export.hpp>
 
 namespace sunfleet::session {
-namespace {
-
 namespace fs = std::filesystem;
 namespace rs = report_store;
 using namespace std::chrono_literals;
-
-/// Written beside and renamed over, so that a reader never sees half a file.
-void write_file(const fs::path& file, const std::string& text) {
-  const fs::path part = file.string() + ".part";
-  {
-    std::ofstream out(part, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(file.string() + ": cannot be written");
-  }
-  fs::rename(part, file);
-}
-
-/// The panels of the field with whether and how well the mission saw them.
-std::string coverage_csv(const field::Field& field, const inspection::Coverage& coverage) {
-  std::string out = "panel_id,seen,first_seen_s,best_gsd_m_per_px,times_seen\r\n";
-  std::map<field::PanelId, rs::PanelSeen> seen;
-  for (const auto& p : coverage.seen) seen.emplace(p.panel, p);
-  for (std::size_t r = 0; r < field.rows.size(); ++r) {
-    for (int i = 1; i <= field.rows[r].panels; ++i) {
-      const field::PanelId id{static_cast<int>(r) + 1, i};
-      const auto it = seen.find(id);
-      out += it == seen.end() ? fmt::format("{},0,,,0\r\n", field::to_string(id))
-                              : fmt::format("{},1,{},{},{}\r\n", field::to_string(id), it->second.first_seen_s,
-                                            it->second.best_gsd_m_per_px, it->second.times_seen);
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 fs::path store_file(const SessionConfig& config) {
   return config.store.empty() ? config.out / "station.db" : config.store;
@@ -87,7 +53,7 @@ MissionSession::MissionSession(station::StationNode& node, field::Field field, S
   fs::create_directories(config_.out);
   if (!store.parent_path().empty()) fs::create_directories(store.parent_path());
   check_store(store, config_.mission_id, config_.resume);
-  if (!config_.resume) write_file(config_.out / "mission.json", setup_.to_json().dump(2) + "\n");
+  if (!config_.resume) inspection::write_file(config_.out / "mission.json", setup_.to_json().dump(2) + "\n");
   {
     rs::ReportStore s(store);
     rs::Mission record =
@@ -100,14 +66,9 @@ MissionSession::MissionSession(station::StationNode& node, field::Field field, S
     record.ended.reset();
     s.record_mission(record);
   }
-  // A station identity may not read plans and commands: a secure domain is recorded by
-  // `sunfleet-replay record` with a recorder identity of the fleet PKI (scripts/fleet-pki).
-  if (config_.record && node_.security()) {
-    log::get("mission")->warn("mission {}: not recorded: with DDS-Security record it with a recorder identity",
-                              config_.mission_id);
-  }
-  // Recording first: it then hears the plans dispatched and every frame inspected.
-  if (config_.record && !node_.security()) {
+  // Recording first: it then hears the plans dispatched and every frame inspected. With
+  // DDS-Security it records as the station, whose permissions read every vehicle topic.
+  if (config_.record) {
     recording::Metadata meta;
     meta.mission_id = config_.mission_id;
     for (const planner::DroneSpec& d : setup_.drones) meta.fleet.push_back(d.id);
@@ -118,7 +79,8 @@ MissionSession::MissionSession(station::StationNode& node, field::Field field, S
                                                                           .file = recording_file(config_),
                                                                           .topics = {},
                                                                           .metadata = std::move(meta),
-                                                                          .field_file = setup_.field});
+                                                                          .field_file = setup_.field,
+                                                                          .security = node_.security()});
   }
   inspection_ = std::make_unique<inspection::InspectionNode>(inspection::InspectionNodeConfig{
       .domain = node_.domain(),
@@ -183,13 +145,9 @@ const SessionResult& MissionSession::finish() {
                               result.recording_stats);
   }
   const rs::ReportStore store(store_file(config_), rs::OpenMode::read_only);
-  const rs::MissionSummary summary = rs::summarize(store, config_.mission_id);
-  result.coverage = inspection::mission_coverage(store, config_.mission_id, field_);
-  result.reports = summary.reports.size();
-  write_file(config_.out / "reports.csv", rs::to_csv(summary.reports));
-  if (field_.wgs84_origin) write_file(config_.out / "reports.geojson", rs::to_geojson(summary.reports, field_).dump(2) + "\n");
-  write_file(config_.out / "coverage.csv", coverage_csv(field_, result.coverage));
-  write_file(config_.out / "summary.html", rs::to_html(summary, field_));
+  inspection::MissionExports exports = inspection::write_exports(config_.out, store, config_.mission_id, field_);
+  result.reports = exports.summary.reports.size();
+  result.coverage = std::move(exports.coverage);
   result_ = std::move(result);
   return *result_;
 }

@@ -36,9 +36,6 @@ struct TimelineConfig {
   /// A vehicle whose latest telemetry is older than this at the moment is shown lost, s (the
   /// station's stale timeout).
   double stale_s = 1.5;
-  /// Coarsest ground resolution a frame must show a panel at to cover it, m/px (the mission's;
-  /// the recording's metadata key "required_gsd_m" overrides it).
-  double required_gsd_m = 0.03;
 };
 
 /// The fleet at one moment of a recording.

@@ -28,7 +28,7 @@ Nanoseconds now_ns();
 
 /// The schema this build writes; files of an older schema are migrated when opened for writing,
 /// read as they are otherwise; files of a newer one are refused with a message saying so.
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 /// Opaque 16-byte DDS identity (instance key hash, writer GUID), as sunfleet::dds_io::Handle.
 using Handle = std::array<std::uint8_t, 16>;

@@ -29,7 +29,9 @@ struct PlayProgress {
 
 struct PlayOptions {
   int domain = 0;
-  std::string profile{};            ///< participant profile; empty: the localhost default
+  /// Participant profile; empty: sunfleet_udp_only, localhost over one transport, which keeps the
+  /// recorded order across topics at every speed (a profile with two transports may not).
+  std::string profile{};
   std::filesystem::path qos_file{};  ///< empty: dds_io::default_qos_file()
   double speed = 1.0;               ///< 0.1 .. 100, or 0 for as fast as possible
   /// Played range, as offsets from the recording's first sample.

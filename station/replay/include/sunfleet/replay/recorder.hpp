@@ -11,10 +11,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <sunfleet/dds/participant.hpp>
 #include <sunfleet/recording/recording.hpp>
 
 namespace sunfleet::replay {
@@ -33,6 +35,9 @@ struct RecorderConfig {
   recording::Metadata metadata{};
   /// When set, its text is embedded as metadata.field_json (and its path as field_name).
   std::filesystem::path field_file{};
+  /// DDS-Security (a station or recorder identity of the fleet PKI: it reads every partition);
+  /// empty: a plain participant.
+  std::optional<dds_io::Security> security{};
 };
 
 struct TopicStats {

@@ -85,4 +85,9 @@ ReprocessResult reprocess(const recording::Reader& recording, const field::Field
 /// it does not parse.
 field::Field recorded_field(const recording::Reader& recording);
 
+/// The ground resolution the recorded mission counted a panel as seen at (metadata
+/// required_gsd_m), m/px; 0.03, the planner's default, when the recording does not say, or (logged)
+/// says something that is not a positive number.
+double recorded_gsd_m(const recording::Reader& recording);
+
 }  // namespace sunfleet::reprocess
