@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
@@ -114,6 +115,9 @@ fs::path recording_file() {
       recording::Sample s;
       s.topic = topic;
       s.key = key;
+      // The instance handle DDS gives each key (a recorder stores it as it came).
+      const std::size_t h = std::hash<std::string>{}(key);
+      std::memcpy(s.instance.data(), &h, sizeof h);
       s.writer[0] = static_cast<std::uint8_t>(writer);
       s.sequence = ++seq[static_cast<std::size_t>(writer)];
       s.source_ns = start + static_cast<recording::Nanoseconds>(t * 1e9);

@@ -146,7 +146,8 @@ TEST_F(GuiReplay, ARecordedMissionReplaysFromItsFileWithEveryDroneWhereTheRecord
   ASSERT_TRUE(sighted);
   EXPECT_EQ(window.replay().time(), *sighted);
   EXPECT_LT(window.replay().time(), timeline.end_ns());
-  window.fleet_table().select(first.first_vehicle);
+  ASSERT_TRUE(timeline.frame(first.first_vehicle, *sighted)) << "the recording has no frame of " << first.first_vehicle;
+  EXPECT_EQ(window.fleet_table().selected(), first.first_vehicle) << "the drone that saw it first is selected";
   window.raise_dock("Camera");
   ASSERT_TRUE(wait_for([&] { return !window.camera().image().isNull(); }, 2s)) << "no recorded frame shown";
   EXPECT_GT(window.camera().boxes(), 0u) << "the frame of a first sighting shows the anomaly";

@@ -4,8 +4,11 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
 #include <fstream>
+#include <map>
 #include <random>
+#include <thread>
 
 #include <sunfleet/recording/reader.hpp>
 #include <sunfleet/recording/writer.hpp>
@@ -185,6 +188,61 @@ void exec(const fs::path& file, const std::string& sql) {
   ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
   sqlite3_close(db);
 }
+
+/// The last sample of every instance of `topic` by `t`, by reading the whole file in order.
+std::map<std::string, rec::Nanoseconds> latest_by_scan(const rec::Reader& r, const std::string& topic,
+                                                       rec::Nanoseconds t) {
+  std::map<std::string, rec::Nanoseconds> out;
+  for (auto c = r.cursor({.topics = {topic}, .payload = false}); auto s = c.next();)
+    if (s->receive_ns <= t) out[s->key] = s->receive_ns;
+  return out;
+}
+
+std::map<std::string, rec::Nanoseconds> as_map(const std::vector<rec::Sample>& samples) {
+  std::map<std::string, rec::Nanoseconds> out;
+  for (const rec::Sample& s : samples) out[s.key] = s.receive_ns;
+  return out;
+}
+
+// Many small commits: an instance that stops early, one that starts late, samples sharing a
+// batch's end time. Reader::latest goes by the per-commit marks; a version-1 file (per-sample
+// indexes, no marks) is migrated on open and answers the same.
+TEST(Recording, LatestAgreesWithAWholeScanAtEveryMomentAcrossCommitsAndAfterMigration) {
+  const fs::path file = temp_file("latest_commits.sfrec");
+  {
+    rec::Writer w(file, {}, {.commit_interval = std::chrono::milliseconds(1)});
+    const int t = w.topic("sunfleet/telemetry", "sunfleet::msg::Telemetry", "vehicle_id");
+    for (int i = 0; i < 300; ++i) {
+      const rec::Nanoseconds at = kT0 + i * 10 * kMs;
+      if (i < 100) {
+        EXPECT_TRUE(w.write(sample(t, "early", 1, i + 1, at, 20)));
+      }
+      if (i >= 200) {
+        EXPECT_TRUE(w.write(sample(t, "late", 2, i + 1, at + kMs, 20)));
+      }
+      if (i % 3 == 0) {
+        EXPECT_TRUE(w.write(sample(t, "steady", 3, i + 1, at + 2 * kMs, 20)));
+      }
+      if (i % 25 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    }
+    w.close();
+  }
+  const auto check = [&](const char* what) {
+    const rec::Reader r(file);
+    EXPECT_EQ(r.schema_version(), rec::kSchemaVersion) << what;
+    for (rec::Nanoseconds t = kT0 - kMs; t <= kT0 + 3010 * kMs; t += 7 * kMs) {
+      ASSERT_EQ(as_map(r.latest("sunfleet/telemetry", t, false)), latest_by_scan(r, "sunfleet/telemetry", t))
+          << what << " at +" << (t - kT0) / kMs << " ms";
+    }
+  };
+  check("as written");
+  exec(file,
+       "DROP TABLE batches; DROP TABLE instance_marks; DELETE FROM schema_version WHERE version = 2;"
+       "CREATE INDEX messages_time ON messages (receive_ns);"
+       "CREATE INDEX messages_instance_time ON messages (instance_id, receive_ns);");
+  check("migrated from version 1");
+}
+
 
 TEST(RecordingBadInput, MissingForeignAndNewerFilesAreNamed) {
   const auto message = [](const fs::path& f) {

@@ -6,4 +6,4 @@ sunfleet_test(test_security SOURCES ../harness/fleet_fixture.cpp test_security.c
   TIMEOUT 400 LABELS security SERIAL)
 target_include_directories(test_security PRIVATE ../harness)
 target_compile_definitions(test_security PRIVATE SUNFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_security sunfleet-station sunfleet-vehicle)
+add_dependencies(test_security sunfleet-station sunfleet-vehicle sunfleet-replay)

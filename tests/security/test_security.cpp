@@ -194,6 +194,27 @@ TEST_F(Secure, AnExpiredOrRevokedCertificateIsRefused) {
   EXPECT_FALSE(station().fleet().find("uav2")) << "the station took a revoked drone's telemetry";
 }
 
+TEST_F(Secure, ARecorderIdentityRecordsASecureFleetAndAPlainRecorderHearsNothing) {
+  ASSERT_NO_FATAL_FAILURE(fleet_pki({pki_.string(), "recorder", "rec1"}, dir() / "pki-rec.log"));
+  start_secure_fleet();
+  const auto record = [&](const std::string& name, std::vector<std::string> extra) {
+    const fs::path file = dir() / (name + ".sfrec");
+    std::vector<std::string> args{"record", "--domain", std::to_string(domain()), "--out", file.string(),
+                                  "--duration", "4", "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    sunfleet::process::Child recorder(sunfleet::process::sibling_program("sunfleet-replay"),
+                                      {.args = args, .env = {}, .log_file = dir() / (name + ".log")});
+    const auto status = recorder.wait_for(60s);
+    EXPECT_TRUE(status && status->success()) << read_all(dir() / (name + ".log"));
+    std::map<std::string, std::int64_t> per_topic;
+    for (const auto& t : sunfleet::recording::Reader(file).summary().topics) per_topic[t.topic.name] = t.samples;
+    return per_topic;
+  };
+  const auto secure = record("secure", {"--secure", pki_.string(), "--identity", "rec1"});
+  EXPECT_GT(secure.at("sunfleet/telemetry"), 50) << "4 s of uav1 at 50 Hz";
+  EXPECT_EQ(record("plain", {}).at("sunfleet/telemetry"), 0) << "a recorder without a certificate heard the fleet";
+}
+
 /// The reports of a mission, as (class, panel) pairs.
 std::set<std::tuple<int, std::string>> findings(const fs::path& db) {
   const rs::ReportStore store(db, rs::OpenMode::read_only);

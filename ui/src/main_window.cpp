@@ -400,6 +400,7 @@ void MainWindow::show_replay_frame() {
   const RecordingTimeline* timeline = replay_->timeline();
   const std::string vehicle = fleet_table_->selected();
   if (timeline == nullptr || vehicle.empty()) return;
+  camera_->set_vehicle(vehicle);
   const std::optional<inspection::Frame> frame = timeline->frame(vehicle, replay_->time());
   if (!frame || frame->frame_seq + 1 == replay_frame_) return;
   try {
@@ -421,6 +422,13 @@ bool MainWindow::jump_to_report(const std::string& report_id) {
   if (!t) return false;
   replay_->pause();
   replay_->seek(*t);
+  // The drone that saw it first, with that frame in the camera dock.
+  for (const report_store::Report& r : reports_->reports()) {
+    if (r.id != report_id) continue;
+    fleet_table_->select(r.first_vehicle);
+    replay_frame_ = 0;
+    show_replay_frame();
+  }
   return true;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -95,70 +96,83 @@ Moment RecordingTimeline::at(Nanoseconds t) const {
   };
   const Nanoseconds history = seconds_ns(config_.history_s);
   const Nanoseconds period = seconds_ns(config_.sample_period_s);
-  for (const recording::Sample& last : reader_.latest(topic_name<msg::Telemetry>(), t, false)) {
-    std::vector<Sample>& samples = out.samples[last.key];
-    std::optional<station::Telemetry> latest;
+  const std::string telemetry = topic_name<msg::Telemetry>();
+  /// A vehicle's trail being gathered: its newest sample by t (no payload), the samples kept.
+  struct Trail {
+    recording::Sample last;
+    std::vector<Sample>* samples = nullptr;
+    std::optional<station::Telemetry> latest{};
     Nanoseconds latest_ns = 0;
-    const auto keep = [&](const recording::Sample& s) {
-      try {
-        station::Telemetry tm = station::from_msg(replay::decode_or_throw<msg::Telemetry>(reader_, s));
-        if (!samples.empty() && tm.stamp_s < samples.back().stamp_s) samples.clear();  // a restarted vehicle
-        samples.push_back({.stamp_s = tm.stamp_s,
-                           .position_m = tm.position_m,
-                           .tracking_error_m = tm.tracking_error_m,
-                           .battery_percent = tm.battery_percent,
-                           .waypoint_index = tm.waypoint_index,
-                           .reference_m = tm.reference_m,
-                           .inputs = tm.inputs});
-        latest = std::move(tm);
-        latest_ns = s.receive_ns;
-      } catch (const std::exception& e) {
-        note(e);
-      }
-    };
-    // One sample per sample_period_s is decoded (the live poll's rate, so trails are as long as
-    // live ones), and the newest one always: it is where the vehicle is.
-    std::optional<recording::Sample> newest;
+    std::optional<recording::Sample> newest{};
     Nanoseconds kept_ns = 0;
-    auto cursor = reader_.cursor(
-        {.topics = {topic_name<msg::Telemetry>()}, .keys = {last.key}, .from = t - history, .to = t, .payload = true});
-    while (auto s = cursor.next()) {
-      if (s->kind != recording::SampleKind::data) continue;
-      if (latest && s->receive_ns < kept_ns + period) {
-        newest = std::move(*s);
-        continue;
-      }
-      newest.reset();
-      keep(*s);
-      kept_ns = s->receive_ns;
+  };
+  std::map<std::string, Trail> trails;
+  for (recording::Sample& last : reader_.latest(telemetry, t, false)) {
+    const std::string key = last.key;
+    trails[key] = Trail{.last = std::move(last), .samples = &out.samples[key]};
+  }
+  const auto keep = [&](Trail& trail, const recording::Sample& s) {
+    try {
+      station::Telemetry tm = station::from_msg(replay::decode_or_throw<msg::Telemetry>(reader_, s));
+      std::vector<Sample>& samples = *trail.samples;
+      if (!samples.empty() && tm.stamp_s < samples.back().stamp_s) samples.clear();  // a restarted vehicle
+      samples.push_back({.stamp_s = tm.stamp_s,
+                         .position_m = tm.position_m,
+                         .tracking_error_m = tm.tracking_error_m,
+                         .battery_percent = tm.battery_percent,
+                         .waypoint_index = tm.waypoint_index,
+                         .reference_m = tm.reference_m,
+                         .inputs = tm.inputs});
+      trail.latest = std::move(tm);
+      trail.latest_ns = s.receive_ns;
+    } catch (const std::exception& e) {
+      note(e);
     }
-    if (newest) keep(*newest);
-    if (!latest) {
+  };
+  // One pass over the fleet's history: per vehicle one sample per sample_period_s is decoded (the
+  // live poll's rate, so trails are as long as live ones), and the newest one always: it is
+  // where the vehicle is.
+  for (auto cursor = reader_.cursor({.topics = {telemetry}, .from = t - history, .to = t, .payload = true});
+       auto s = cursor.next();) {
+    const auto it = trails.find(s->key);
+    if (s->kind != recording::SampleKind::data || it == trails.end()) continue;
+    Trail& trail = it->second;
+    if (trail.latest && s->receive_ns < trail.kept_ns + period) {
+      trail.newest = std::move(*s);
+      continue;
+    }
+    trail.newest.reset();
+    keep(trail, *s);
+    trail.kept_ns = s->receive_ns;
+  }
+  for (auto& [key, trail] : trails) {
+    if (trail.newest) keep(trail, *trail.newest);
+    if (!trail.latest) {
       // Nothing within the history: the vehicle was last heard long before, and is shown there.
-      for (const recording::Sample& s : reader_.latest(topic_name<msg::Telemetry>(), last.receive_ns)) {
-        if (s.key != last.key || s.kind != recording::SampleKind::data) continue;
+      for (const recording::Sample& s : reader_.latest(telemetry, trail.last.receive_ns)) {
+        if (s.key != key || s.kind != recording::SampleKind::data) continue;
         try {
-          latest = station::from_msg(replay::decode_or_throw<msg::Telemetry>(reader_, s));
-          latest_ns = s.receive_ns;
+          trail.latest = station::from_msg(replay::decode_or_throw<msg::Telemetry>(reader_, s));
+          trail.latest_ns = s.receive_ns;
         } catch (const std::exception& e) {
           note(e);
         }
       }
     }
-    if (!latest) {
-      out.samples.erase(last.key);
+    if (!trail.latest) {
+      out.samples.erase(key);
       continue;
     }
     station::VehicleStatus v;
-    v.telemetry = std::move(*latest);
-    v.last_seen = ago(latest_ns);
+    v.telemetry = std::move(*trail.latest);
+    v.last_seen = ago(trail.latest_ns);
     v.first_seen = v.last_seen;
-    v.samples = samples.size();
-    const double silent_s = static_cast<double>(t - latest_ns) * 1e-9;
-    if (last.kind != recording::SampleKind::data) {
+    v.samples = trail.samples->size();
+    const double silent_s = static_cast<double>(t - trail.latest_ns) * 1e-9;
+    if (trail.last.kind != recording::SampleKind::data) {
       v.link = station::Link::lost;
-      v.link_reason = last.kind == recording::SampleKind::disposed ? "left: it disposed its telemetry"
-                                                                    : "liveliness lost: no live telemetry writer";
+      v.link_reason = trail.last.kind == recording::SampleKind::disposed ? "left: it disposed its telemetry"
+                                                                          : "liveliness lost: no live telemetry writer";
     } else if (silent_s > config_.stale_s) {
       v.link = station::Link::lost;
       v.link_reason = "telemetry stale: none for " + std::to_string(static_cast<int>(silent_s)) + " s";

@@ -23,9 +23,13 @@ namespace sunfleet::recording {
 
 namespace {
 
-/// The writer thread also commits early when this much waits, so that a burst of camera frames
-/// becomes several moderate transactions rather than one huge one.
+/// The writer thread also commits early when this much waits, and no transaction holds more, so
+/// that a burst of camera frames becomes several moderate transactions rather than one huge one
+/// (SQLite's commits of a few MiB were the fastest measured).
 constexpr std::size_t kEarlyCommitBytes = std::size_t{4} << 20;
+/// No transaction spans more receive time than this, even when samples arrive faster than real
+/// time (a file written offline): Reader::latest reads at most one transaction's samples.
+constexpr Nanoseconds kMaxBatchSpanNs = 1'000'000'000;
 
 /// Payload bytes plus a row's fixed part, for the queue's memory bound.
 std::size_t footprint(const Sample& s) { return s.payload.size() + s.key.size() + sizeof(Sample); }
@@ -71,6 +75,7 @@ struct Writer::Impl {
 
 void Writer::Impl::run() {
   auto next_commit = std::chrono::steady_clock::now() + options.commit_interval;
+  bool backlog = false;
   for (;;) {
     std::vector<PendingTopic> topics;
     std::map<std::string, std::string> metadata;
@@ -78,12 +83,22 @@ void Writer::Impl::run() {
     bool last = false;
     {
       std::unique_lock lock(mutex);
-      wake.wait_until(lock, next_commit, [&] { return stopping || queued_bytes >= kEarlyCommitBytes; });
+      wake.wait_until(lock, next_commit,
+                      [&] { return backlog || stopping || queued_bytes >= kEarlyCommitBytes; });
       topics.swap(new_topics);
       metadata.swap(new_metadata);
-      samples.swap(queue);
-      queued_bytes = 0;
-      last = stopping;
+      std::size_t bytes = 0;
+      while (!queue.empty() && (samples.empty() || (bytes + footprint(queue.front()) <= kEarlyCommitBytes &&
+                                                    queue.front().receive_ns - samples.front().receive_ns <=
+                                                        kMaxBatchSpanNs))) {
+        bytes += footprint(queue.front());
+        samples.push_back(std::move(queue.front()));
+        queue.pop_front();
+      }
+      queued_bytes -= bytes;
+      // What is left goes into the next transaction at once.
+      backlog = !queue.empty();
+      last = stopping && !backlog;
     }
     next_commit = std::chrono::steady_clock::now() + options.commit_interval;
     if (!topics.empty() || !metadata.empty() || !samples.empty()) {
@@ -98,10 +113,14 @@ void Writer::Impl::run() {
         ++stats.commits;
         stats.queued = static_cast<std::int64_t>(queue.size());
       } catch (const std::exception& e) {
-        log::get("recording")->error("{} (the recording stops here; {} samples not written)", e.what(), count);
         const std::lock_guard lock(mutex);
+        const auto waiting = static_cast<std::int64_t>(queue.size());
+        log::get("recording")->error("{} (the recording stops here; {} samples not written)", e.what(),
+                                     count + waiting);
         failure = e.what();
-        stats.dropped += count;
+        stats.dropped += count + waiting;
+        queue.clear();
+        queued_bytes = 0;
         return;
       }
     }
