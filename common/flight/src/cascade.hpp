@@ -29,7 +29,7 @@ class Cascade final : public Controller {
         g_(nominal.gravity),
         inertia_(nominal.inertia),
         jr_(nominal.rotor_inertia),
-        kft_(nominal.translational_friction),
+        drag_per_mass_(nominal.translational_friction / nominal.mass),
         kfa_(nominal.rotational_drag),
         sin_max_tilt_(std::sin(c.max_tilt)),
         // Past this tilt the thrust needed to hold altitude grows without bound; the
@@ -50,13 +50,13 @@ class Cascade final : public Controller {
 
     // Outer loop: z → u1, then x, y → ux, uy (which carry m / u1).
     const double az = r.acceleration.z() + law_.accel(2, s[z] - r.position.z(), s[vz] - r.velocity.z(), dt, S[2]);
-    const double u1 = std::clamp(m_ * (az + g_ + kft_.z() / m_ * s[vz]) / std::max(cphi * ctheta, min_cos_tilt_),
+    const double u1 = std::clamp(m_ * (az + g_ + drag_per_mass_.z() * s[vz]) / std::max(cphi * ctheta, min_cos_tilt_),
                                  0.0, max_thrust_);
     const double ax = r.acceleration.x() + law_.accel(0, s[x] - r.position.x(), s[vx] - r.velocity.x(), dt, S[0]);
     const double ay = r.acceleration.y() + law_.accel(1, s[y] - r.position.y(), s[vy] - r.velocity.y(), dt, S[1]);
     const double inv_u1 = u1 > 1e-6 ? 1.0 / u1 : 0.0;
-    const double ux = m_ * (ax + kft_.x() / m_ * s[vx]) * inv_u1;
-    const double uy = m_ * (ay + kft_.y() / m_ * s[vy]) * inv_u1;
+    const double ux = m_ * (ax + drag_per_mass_.x() * s[vx]) * inv_u1;
+    const double uy = m_ * (ay + drag_per_mass_.y() * s[vy]) * inv_u1;
 
     // ux = cφ sθ cψ + sφ sψ and uy = cφ sθ sψ − sφ cψ solved for the desired φ, θ.
     const double sphi_d = std::clamp(ux * spsi - uy * cpsi, -sin_max_tilt_, sin_max_tilt_);
@@ -102,7 +102,7 @@ class Cascade final : public Controller {
   double m_, g_;
   Eigen::Vector3d inertia_;
   double jr_;
-  Eigen::Vector3d kft_, kfa_;
+  Eigen::Vector3d drag_per_mass_, kfa_;  ///< Kft/m (1/s), Kfa (N m s²)
   double sin_max_tilt_, min_cos_tilt_, max_thrust_;
 };
 

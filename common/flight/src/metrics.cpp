@@ -25,23 +25,28 @@ void MetricsAccumulator::add(double t, double dt, const State& x, const Referenc
 
 void MetricsAccumulator::add(double t, double dt, const State& x, const Reference& r,
                              const Command& c, const RotorSpeeds& achieved, const Inputs& achieved_inputs) {
+  // wrap_angle's ceil is a libm call on baseline x86-64; a yaw error inside (−π, π) is
+  // its own wrapped value.
+  const double yaw_error = x[idx::psi] - c.attitude_ref.z();
   Eigen::Matrix<double, kChannels, 1> e;
   e << x[idx::x] - r.position.x(), x[idx::y] - r.position.y(), x[idx::z] - r.position.z(),
       x[idx::phi] - c.attitude_ref.x(), x[idx::theta] - c.attitude_ref.y(),
-      wrap_angle(x[idx::psi] - c.attitude_ref.z());
+      std::abs(yaw_error) < M_PI ? yaw_error : wrap_angle(yaw_error);
   const double e2 = e.squaredNorm();
   // The inputs the rotors delivered, not those asked for: a command the motors cannot
   // follow saturates them, and the energy it costs is what J(u) is meant to count.
   const double u2 = achieved_inputs.squaredNorm() + c.virtual_xy.squaredNorm();
-  const double position_error = e.head<3>().norm();
-  const bool over = position_error >= threshold_;
+  // Squared, so the step needs no square root: the largest error is the root of the largest
+  // square, taken in finish().
+  const double sq_position_error = e.head<3>().squaredNorm();
+  const bool over = sq_position_error >= threshold_ * threshold_;
 
   m_.je += e2 * dt;
   m_.ju += u2 * dt;
   m_.j1 += t * e2;
   m_.j2 += u2;
-  sq_position_error_ += position_error * position_error * dt;
-  m_.max_position_error = std::max(m_.max_position_error, position_error);
+  sq_position_error_ += sq_position_error * dt;
+  max_sq_position_error_ = std::max(max_sq_position_error_, sq_position_error);
   // The sample stands for [t, t + dt): an error over the threshold here is over until t + dt.
   last_unsettled_ = over ? t + dt : last_unsettled_;
   m_.settled = !over;
@@ -61,6 +66,7 @@ Metrics MetricsAccumulator::finish() const {
   m.j1 /= k;
   m.j2 /= k;
   m.rms_position_error = std::sqrt(sq_position_error_ * per_second);
+  m.max_position_error = std::sqrt(max_sq_position_error_);
   m.settling_time = last_unsettled_;
   m.chattering *= per_second;
   m.ju_floor = mg_ * mg_ * m.duration;

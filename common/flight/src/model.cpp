@@ -32,11 +32,10 @@ Inputs Mixer::inputs(const RotorSpeeds& omega) const { return mix_ * omega.cwise
 namespace {
 
 Eigen::Array3d angles(const State& x) { return {x[idx::phi], x[idx::theta], x[idx::psi]}; }
+Eigen::Vector3d velocity(const State& x) { return {x[idx::vx], x[idx::vy], x[idx::vz]}; }
+Eigen::Vector3d rates(const State& x) { return {x[idx::dphi], x[idx::dtheta], x[idx::dpsi]}; }
 
-}  // namespace
-
-AttitudeTrig attitude_trig(const State& x) {
-  const Eigen::Array3d angle = angles(x);
+AttitudeTrig trig_of(const Eigen::Array3d& angle) {
   AttitudeTrig a;
   // Sine and cosine of the same angle side by side: GCC fuses them into one sincos call.
   for (int i = 0; i < 3; ++i) {
@@ -46,33 +45,37 @@ AttitudeTrig attitude_trig(const State& x) {
   return a;
 }
 
-namespace {
-
-/// Attitude at the angles `start` + `turn` (rad) of an RK4 stage, `stage` being that
-/// stage's state. The sines and cosines of a whole step otherwise cost twelve libm calls,
-/// as much as the rest of the step; by angle addition with sin δ and cos δ from their
-/// Taylor series, only the start of the step needs libm. Truncated after δ⁹ and δ¹⁰, the
-/// series err by less than δ¹¹/11! ≈ 3e-19 for |δ| ≤ 0.1 rad, below rounding; larger
-/// turns (over 100 rad/s at 1 kHz) go back to libm.
-AttitudeTrig turned(const AttitudeTrig& start, const Eigen::Array3d& turn, const State& stage) {
-  if ((turn.abs() > 0.1).any()) return attitude_trig(stage);
+/// Attitude at the angles `end` = start's angles + `turn` (rad). The sines and cosines of a
+/// whole step otherwise cost twelve libm calls, as much as the rest of the step; by angle
+/// addition with sin δ and cos δ from their Taylor series, only the start of the step needs
+/// libm. Truncated after δ⁹ and δ¹⁰, the series err by less than δ¹¹/11! ≈ 3e-19 for
+/// |δ| ≤ 0.1 rad, below rounding; larger turns (over 100 rad/s at 1 kHz) go back to libm.
+/// The turns of a 1 kHz step are mostly under 2e-3 rad (2 rad/s), where the terms past δ⁵
+/// and δ⁴ are below 1e-19: there the short series is as exact and costs half as much.
+AttitudeTrig turned(const AttitudeTrig& start, const Eigen::Array3d& turn, const Eigen::Array3d& end) {
+  const double largest = turn.abs().maxCoeff();
+  if (largest > 0.1) return trig_of(end);
   const Eigen::Array3d d2 = turn.square();
-  const Eigen::Array3d s =
-      turn * (1.0 - d2 * (1.0 / 6.0) *
-                        (1.0 - d2 * (1.0 / 20.0) *
-                                   (1.0 - d2 * (1.0 / 42.0) * (1.0 - d2 * (1.0 / 72.0)))));
-  const Eigen::Array3d c =
-      1.0 - d2 * (1.0 / 2.0) *
-                (1.0 - d2 * (1.0 / 12.0) *
-                           (1.0 - d2 * (1.0 / 30.0) *
-                                      (1.0 - d2 * (1.0 / 56.0) * (1.0 - d2 * (1.0 / 90.0)))));
+  Eigen::Array3d s, c;
+  if (largest <= 2e-3) {
+    s = turn * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+    c = 1.0 - d2 * (1.0 / 2.0) * (1.0 - d2 * (1.0 / 12.0));
+  } else {
+    s = turn * (1.0 - d2 * (1.0 / 6.0) *
+                          (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0) * (1.0 - d2 * (1.0 / 72.0)))));
+    c = 1.0 - d2 * (1.0 / 2.0) *
+                  (1.0 - d2 * (1.0 / 12.0) *
+                             (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0) * (1.0 - d2 * (1.0 / 90.0)))));
+  }
   return {start.sin * c + start.cos * s, start.cos * c - start.sin * s};
 }
 
 }  // namespace
 
+AttitudeTrig attitude_trig(const State& x) { return trig_of(angles(x)); }
+
 AttitudeTrig attitude_trig_after(const AttitudeTrig& start, const State& from, const State& to) {
-  return turned(start, angles(to) - angles(from), to);
+  return turned(start, angles(to) - angles(from), angles(to));
 }
 
 Quadrotor::Quadrotor(const Params& p)
@@ -88,17 +91,20 @@ Quadrotor::Quadrotor(const Params& p)
       translational_drag_(p.translational_friction / p.mass) {}
 
 State Quadrotor::derivative(const State& x, const Inputs& u, double omega_r, const Air& air) const {
-  const AttitudeTrig a = attitude_trig(x);
-  return derivative(x, a.sin, a.cos, u, omega_r, air);
+  const Eigen::Vector3d v = velocity(x), rate = rates(x);
+  const Accelerations a = accelerations(v, rate, attitude_trig(x), u, omega_r, air);
+  State dx;
+  dx << v.x(), a.linear.x(), v.y(), a.linear.y(), v.z(), a.linear.z(),  //
+      rate.x(), a.angular.x(), rate.y(), a.angular.y(), rate.z(), a.angular.z();
+  return dx;
 }
 
-State Quadrotor::derivative(const State& x, const Eigen::Array3d& sin, const Eigen::Array3d& cos,
-                            const Inputs& u, double omega_r, const Air& air) const {
-  const double sphi = sin[0], cphi = cos[0];
-  const double sth = sin[1], cth = cos[1];
-  const double spsi = sin[2], cpsi = cos[2];
-  const Eigen::Vector3d v(x[idx::vx], x[idx::vy], x[idx::vz]);
-  const Eigen::Vector3d rate(x[idx::dphi], x[idx::dtheta], x[idx::dpsi]);
+Quadrotor::Accelerations Quadrotor::accelerations(const Eigen::Vector3d& v, const Eigen::Vector3d& rate,
+                                                  const AttitudeTrig& trig, const Inputs& u, double omega_r,
+                                                  const Air& air) const {
+  const double sphi = trig.sin[0], cphi = trig.cos[0];
+  const double sth = trig.sin[1], cth = trig.cos[1];
+  const double spsi = trig.sin[2], cpsi = trig.cos[2];
 
   // Thrust direction of equation (1): (ux, uy, cosφ cosθ) is the body z axis in the world.
   const Eigen::Vector3d thrust_axis(cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi,
@@ -118,32 +124,46 @@ State Quadrotor::derivative(const State& x, const Eigen::Array3d& sin, const Eig
                             inv_inertia_.cwiseProduct(u.tail<3>());
   angular.x() -= gyro_.x() * omega_r * rate.y();
   angular.y() += gyro_.y() * omega_r * rate.x();
-
-  State dx;
-  dx << v.x(), accel.x(), v.y(), accel.y(), v.z(), accel.z(),  //
-      rate.x(), angular.x(), rate.y(), angular.y(), rate.z(), angular.z();
-  return dx;
+  return {accel, angular};
 }
 
 State Quadrotor::step(const State& x, const RotorSpeeds& omega, double h, const Air& air) const {
   return step(x, attitude_trig(x), mixer_.inputs(omega), gyro_speed(omega), h, air);
 }
 
-// Flattening inlines the four derivative() calls, which lets the stages' state stay in
-// registers; measured ≈ 40 % faster than calling out.
+// Flattening inlines the four accelerations() calls, which lets the stages stay in
+// registers; measured ≈ 40 % faster than calling out. Each stage is the textbook
+// x + c·h·k written for the velocities and rates alone: a stage's position and angles feed
+// nothing but the trigonometry, which follows from the turn.
 [[gnu::flatten]] State Quadrotor::step(const State& x, const AttitudeTrig& a1, const Inputs& u, double omega_r,
                                        double h, const Air& air) const {
-  const auto stage = [&](const State& xs, const AttitudeTrig& a) {
-    return derivative(xs, a.sin, a.cos, u, omega_r, air);
+  const Eigen::Vector3d v1 = velocity(x), w1 = rates(x);
+  const Eigen::Array3d angle = angles(x);
+  const auto stage = [&](const Eigen::Vector3d& v, const Eigen::Vector3d& w, const AttitudeTrig& a) {
+    return accelerations(v, w, a, u, omega_r, air);
   };
-  const State k1 = stage(x, a1);
-  const State x2 = x + (0.5 * h) * k1;
-  const State k2 = stage(x2, turned(a1, (0.5 * h) * angles(k1), x2));
-  const State x3 = x + (0.5 * h) * k2;
-  const State k3 = stage(x3, turned(a1, (0.5 * h) * angles(k2), x3));
-  const State x4 = x + h * k3;
-  const State k4 = stage(x4, turned(a1, h * angles(k3), x4));
-  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  const auto turn = [&](double c, const Eigen::Vector3d& w) {
+    const Eigen::Array3d delta = (c * h) * w.array();
+    return turned(a1, delta, angle + delta);
+  };
+  const Accelerations k1 = stage(v1, w1, a1);
+  const Eigen::Vector3d v2 = v1 + (0.5 * h) * k1.linear, w2 = w1 + (0.5 * h) * k1.angular;
+  const Accelerations k2 = stage(v2, w2, turn(0.5, w1));
+  const Eigen::Vector3d v3 = v1 + (0.5 * h) * k2.linear, w3 = w1 + (0.5 * h) * k2.angular;
+  const Accelerations k3 = stage(v3, w3, turn(0.5, w2));
+  const Eigen::Vector3d v4 = v1 + h * k3.linear, w4 = w1 + h * k3.angular;
+  const Accelerations k4 = stage(v4, w4, turn(1.0, w3));
+  const auto rk4 = [&](const Eigen::Vector3d& y, const Eigen::Vector3d& d1, const Eigen::Vector3d& d2,
+                       const Eigen::Vector3d& d3, const Eigen::Vector3d& d4) -> Eigen::Vector3d {
+    return y + (h / 6.0) * (d1 + 2.0 * d2 + 2.0 * d3 + d4);
+  };
+  const Eigen::Vector3d p = rk4({x[idx::x], x[idx::y], x[idx::z]}, v1, v2, v3, v4);
+  const Eigen::Vector3d v = rk4(v1, k1.linear, k2.linear, k3.linear, k4.linear);
+  const Eigen::Vector3d a = rk4(angle.matrix(), w1, w2, w3, w4);
+  const Eigen::Vector3d w = rk4(w1, k1.angular, k2.angular, k3.angular, k4.angular);
+  State next;
+  next << p.x(), v.x(), p.y(), v.y(), p.z(), v.z(), a.x(), w.x(), a.y(), w.y(), a.z(), w.z();
+  return next;
 }
 
 }  // namespace sunfleet::flight

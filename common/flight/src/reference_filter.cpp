@@ -6,7 +6,7 @@ namespace sunfleet::flight {
 
 ReferenceFilter::ReferenceFilter(const ReferenceFilterConfig& c) : c_(c) {}
 
-Filtered ReferenceFilter::update(double input, double dt) {
+Filtered ReferenceFilter::update_rarely(double input, double dt) {
   if (!primed_) {
     primed_ = true;
     x_ = input;
@@ -38,10 +38,7 @@ Filtered ReferenceFilter::update(double input, double dt) {
     gamma_ = a.inverse() * (phi_ - Eigen::Matrix2d::Identity()) * Eigen::Vector2d(0, wn * wn);
     cached_dt_ = dt;
   }
-  const Eigen::Vector2d next = phi_ * Eigen::Vector2d(x_, v_) + gamma_ * input;
-  x_ = next[0];
-  v_ = next[1];
-  return {x_, v_, wn * wn * (input - x_) - 2 * z * wn * v_};
+  return advance(input);
 }
 
 }  // namespace sunfleet::flight

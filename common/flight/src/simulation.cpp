@@ -145,7 +145,7 @@ Metrics simulate(const Params& nominal, Controller& controller, const Scenario& 
     if (observer) observer(smp);
     const State& x = loop.state();
     const Eigen::Vector3d p(x[idx::x], x[idx::y], x[idx::z]);
-    if (!x.allFinite() || (p - smp.r.position).norm() > kDivergedPositionError ||
+    if (!x.allFinite() || (p - smp.r.position).squaredNorm() > kDivergedPositionError * kDivergedPositionError ||
         std::abs(x[idx::phi]) > kDivergedTilt || std::abs(x[idx::theta]) > kDivergedTilt) {
       metrics.mark_diverged();
       break;

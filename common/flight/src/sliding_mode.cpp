@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/LU>
 
@@ -39,43 +40,45 @@ double sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
 
 }  // namespace
 
-OddRoot::OddRoot(int q) : q_(q), inv_q_(1.0 / q) {
-  // The cubic through m^(1/q) at the four Chebyshev nodes of [1, 2], which keeps the
-  // interpolation error within a few times its minimax value.
-  Eigen::Matrix4d v;
-  Eigen::Vector4d f;
-  for (int i = 0; i < 4; ++i) {
-    const double t = 0.5 * std::cos((2 * i + 1) * M_PI / 8.0);
-    for (int j = 0; j < 4; ++j) v(i, j) = std::pow(t, j);
-    f[i] = std::pow(1.5 + t, inv_q_);
+OddRoot::OddRoot(int q) : q_(q), inv_q_(1.0 / q), q_minus_1_(q - 1), q_plus_1_(q + 1) {
+  // Each quadratic interpolates m^(1/q) at the three Chebyshev nodes of its piece, which
+  // keeps the error within a few times its minimax value: |f'''| w³/24 ≤ 6e-8 for the
+  // half-width w = 1/64, so that the one Halley step lands below 1e-21.
+  constexpr double half_width = 0.5 / kPieces;
+  for (int j = 0; j < kPieces; ++j) {
+    const double centre = 1.0 + (j + 0.5) / kPieces;
+    Eigen::Matrix3d v;
+    Eigen::Vector3d f;
+    for (int i = 0; i < 3; ++i) {
+      const double t = half_width * std::cos((2 * i + 1) * M_PI / 6.0);
+      v.row(i) << 1.0, t, t * t;
+      f[i] = std::pow(centre + t, inv_q_);
+    }
+    const Eigen::Vector3d c = v.partialPivLu().solve(f);
+    pieces_[static_cast<std::size_t>(j)] = {centre, c[0], c[1], c[2]};
   }
-  const Eigen::Vector4d c = v.partialPivLu().solve(f);
-  for (int j = 0; j < 4; ++j) cubic_[static_cast<std::size_t>(j)] = c[j];
-  for (int r = 0; r < q; ++r) scale_.push_back(std::exp2(r * inv_q_));
+  // By repeated multiplication rather than 2048 exp2 calls: the thousand roundings leave
+  // the guess within 1e-13, which the Halley step does not notice.
+  exponent_scale_.assign(2048, 1.0);
+  const double step = std::exp2(inv_q_), inv_step = std::exp2(-inv_q_);
+  for (std::size_t e = 1024; e < exponent_scale_.size(); ++e) exponent_scale_[e] = exponent_scale_[e - 1] * step;
+  for (std::size_t e = 1023; e-- > 0;) exponent_scale_[e] = exponent_scale_[e + 1] * inv_step;
 }
 
 double OddRoot::operator()(double a) const {
-  if (a == 0.0) return 0.0;
-  // The exponent split needs a normal number; the rare others go to libm.
-  if (!std::isnormal(a)) return std::pow(a, inv_q_);
+  // Zero, subnormals, infinity and NaN all fail the one test of the common case; the
+  // exponent split needs a normal number, so those go to libm.
+  if (!(a >= std::numeric_limits<double>::min() && a <= std::numeric_limits<double>::max()))
+    return a == 0.0 ? 0.0 : std::pow(a, inv_q_);
   constexpr std::uint64_t mantissa_bits = 0x000FFFFFFFFFFFFFull;
   constexpr std::uint64_t one = 0x3FF0000000000000ull;  // the bits of 1.0
+  constexpr int piece_shift = 52 - std::countr_zero(static_cast<unsigned>(kPieces));
   const auto bits = std::bit_cast<std::uint64_t>(a);
-  const int exponent = static_cast<int>(bits >> 52) - 1023;
-  const double t = std::bit_cast<double>((bits & mantissa_bits) | one) - 1.5;
-  // E = kq + r with 0 ≤ r < q. Shifted positive so that truncation is floor (std::floor is
-  // a libm call on baseline x86-64); the ½ keeps it off the exact multiples of 1/q.
-  constexpr int shift = 2048;
-  const int k = static_cast<int>((exponent + shift * q_ + 0.5) * inv_q_) - shift;
-  const int r = exponent - k * q_;
-  const double two_k = std::bit_cast<double>(static_cast<std::uint64_t>(k + 1023) << 52);
-  double y = ((cubic_[3] * t + cubic_[2]) * t + cubic_[1]) * t + cubic_[0];
-  y *= scale_[static_cast<std::size_t>(r)] * two_k;
-  const double qm1 = q_ - 1, qp1 = q_ + 1;
-  for (int i = 0; i < 2; ++i) {
-    const double yq = ipow(y, q_);
-    y *= (qm1 * yq + qp1 * a) / (qp1 * yq + qm1 * a);
-  }
+  const Piece& c = pieces_[(bits >> piece_shift) & (kPieces - 1)];
+  const double t = std::bit_cast<double>((bits & mantissa_bits) | one) - c.centre;
+  double y = (c.c0 + t * (c.c1 + t * c.c2)) * exponent_scale_[bits >> 52];
+  const double yq = ipow(y, q_);
+  y *= (q_minus_1_ * yq + q_plus_1_ * a) / (q_plus_1_ * yq + q_minus_1_ * a);
   return y;
 }
 

@@ -23,10 +23,10 @@ struct Switching {
 };
 
 /// a ↦ a^(1/q) for a ≥ 0 and a fixed odd q, to ~1e-15 relative, several times cheaper
-/// than libm's pow: a = m·2^E is split into its mantissa m ∈ [1, 2) and exponent, m^(1/q) is
-/// guessed by a cubic fitted at construction (≈1e-4 relative), 2^(E/q) comes from a table
-/// of 2^(r/q) and a power of two, and two Halley steps on y^q = a, each of which cubes the
-/// relative error, finish it.
+/// than libm's pow: a = m·2^E is split into its mantissa m ∈ [1, 2) and exponent; m^(1/q)
+/// is guessed by a quadratic on the 1/32 of [1, 2) that holds m (≈6e-8 relative), 2^(E/q)
+/// comes from a table indexed by the exponent's bits, and one Halley step on y^q = a, which
+/// cubes the relative error, finishes it.
 class OddRoot {
  public:
   explicit OddRoot(int q);
@@ -34,10 +34,14 @@ class OddRoot {
   int q() const { return q_; }
 
  private:
+  static constexpr int kPieces = 32;
+  struct Piece {
+    double centre, c0, c1, c2;  ///< m^(1/q) ≈ c0 + c1 t + c2 t², t = m − centre
+  };
   int q_;
-  double inv_q_;
-  std::array<double, 4> cubic_{};  ///< m^(1/q) ≈ Σ c_i (m − 1.5)^i on [1, 2)
-  std::vector<double> scale_;      ///< 2^(r/q), r = 0 … q − 1
+  double inv_q_, q_minus_1_, q_plus_1_;
+  std::array<Piece, kPieces> pieces_{};
+  std::vector<double> exponent_scale_;  ///< ≈ 2^((e − 1023)/q) for each biased exponent e
 };
 
 /// Nonsingular terminal sliding mode: S = e + λ sign(ė)|ė|^γ,

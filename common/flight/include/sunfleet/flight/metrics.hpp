@@ -50,7 +50,8 @@ class MetricsAccumulator {
   double mg_, drag_factor_, threshold_;
   Metrics m_;
   std::size_t samples_ = 0;
-  double sq_position_error_ = 0;
+  double sq_position_error_ = 0;      ///< ∫|e_p|² dt
+  double max_sq_position_error_ = 0;  ///< max |e_p|²
   double last_unsettled_ = 0;
   bool have_last_ = false;
   Inputs last_u_ = Inputs::Zero();

@@ -50,14 +50,20 @@ class Quadrotor {
              const Air& air) const;
 
  private:
-  /// derivative() with the sines and cosines of x's φ, θ, ψ already evaluated, which
-  /// step() derives cheaply from those at the start of the step.
-  State derivative(const State& x, const Eigen::Array3d& sin, const Eigen::Array3d& cos,
-                   const Inputs& u, double omega_r, const Air& air) const;
+  /// The second-order half of derivative(): linear (m/s²) and angular (rad/s²)
+  /// accelerations at velocity `v` and body rates `rate`, with the sines and cosines of the
+  /// attitude already evaluated. The first-order half is v and rate themselves, and nothing
+  /// in equation (1) depends on the position or reads the angles other than through `trig`,
+  /// so step()'s stages carry only these six numbers.
+  struct Accelerations {
+    Eigen::Vector3d linear, angular;
+  };
+  Accelerations accelerations(const Eigen::Vector3d& v, const Eigen::Vector3d& rate, const AttitudeTrig& trig,
+                              const Inputs& u, double omega_r, const Air& air) const;
 
   Params p_;
   Mixer mixer_;
-  // Ratios of equation (1), precomputed because derivative() runs four times per step.
+  // Ratios of equation (1), precomputed because accelerations() runs four times per step.
   double inv_mass_;                 ///< 1/m, 1/kg
   Eigen::Vector3d inv_inertia_;     ///< 1/Ix, 1/Iy, 1/Iz, 1/(kg m²)
   Eigen::Vector3d coupling_;        ///< (Iy−Iz)/Ix, (Iz−Ix)/Iy, (Ix−Iy)/Iz
