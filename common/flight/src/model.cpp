@@ -32,8 +32,12 @@ Inputs Mixer::inputs(const RotorSpeeds& omega) const { return mix_ * omega.cwise
 namespace {
 
 Eigen::Array3d angles(const State& x) { return {x[idx::phi], x[idx::theta], x[idx::psi]}; }
-Eigen::Vector3d velocity(const State& x) { return {x[idx::vx], x[idx::vy], x[idx::vz]}; }
-Eigen::Vector3d rates(const State& x) { return {x[idx::dphi], x[idx::dtheta], x[idx::dpsi]}; }
+/// [v; ω] of x.
+Eigen::Matrix<double, 6, 1> motion(const State& x) {
+  Eigen::Matrix<double, 6, 1> y;
+  y << x[idx::vx], x[idx::vy], x[idx::vz], x[idx::dphi], x[idx::dtheta], x[idx::dpsi];
+  return y;
+}
 
 AttitudeTrig trig_of(const Eigen::Array3d& angle) {
   AttitudeTrig a;
@@ -91,25 +95,27 @@ Quadrotor::Quadrotor(const Params& p)
       translational_drag_(p.translational_friction / p.mass) {}
 
 State Quadrotor::derivative(const State& x, const Inputs& u, double omega_r, const Air& air) const {
-  const Eigen::Vector3d v = velocity(x), rate = rates(x);
-  const Accelerations a = accelerations(v, rate, attitude_trig(x), u, omega_r, air);
+  const Motion y = motion(x);
+  const Motion a = accelerations(y, attitude_trig(x), u, omega_r, air);
   State dx;
-  dx << v.x(), a.linear.x(), v.y(), a.linear.y(), v.z(), a.linear.z(),  //
-      rate.x(), a.angular.x(), rate.y(), a.angular.y(), rate.z(), a.angular.z();
+  dx << y[0], a[0], y[1], a[1], y[2], a[2], y[3], a[3], y[4], a[4], y[5], a[5];
   return dx;
 }
 
-Quadrotor::Accelerations Quadrotor::accelerations(const Eigen::Vector3d& v, const Eigen::Vector3d& rate,
-                                                  const AttitudeTrig& trig, const Inputs& u, double omega_r,
-                                                  const Air& air) const {
+Quadrotor::Motion Quadrotor::accelerations(const Motion& motion, const AttitudeTrig& trig, const Inputs& u,
+                                           double omega_r, const Air& air) const {
   const double sphi = trig.sin[0], cphi = trig.cos[0];
   const double sth = trig.sin[1], cth = trig.cos[1];
   const double spsi = trig.sin[2], cpsi = trig.cos[2];
+  const auto v = motion.head<3>();
+  const auto rate = motion.tail<3>();
 
   // Thrust direction of equation (1): (ux, uy, cosφ cosθ) is the body z axis in the world.
   const Eigen::Vector3d thrust_axis(cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi,
                                     cphi * cth);
-  Eigen::Vector3d accel = (u[0] * inv_mass_) * thrust_axis - translational_drag_.cwiseProduct(v);
+  Motion d;
+  auto accel = d.head<3>();
+  accel = (u[0] * inv_mass_) * thrust_axis - translational_drag_.cwiseProduct(v);
   accel.z() -= p_.gravity;
   // Still air, the tuning case, skips the square root.
   if (air.drag_coefficient != 0.0) {
@@ -119,12 +125,12 @@ Quadrotor::Accelerations Quadrotor::accelerations(const Eigen::Vector3d& v, cons
 
   // Rate-squared drag written as ω|ω| so that it always opposes the rotation.
   const Eigen::Vector3d cross(rate.y() * rate.z(), rate.x() * rate.z(), rate.x() * rate.y());
-  Eigen::Vector3d angular = coupling_.cwiseProduct(cross) -
-                            rotational_drag_.cwiseProduct(rate.cwiseProduct(rate.cwiseAbs())) +
-                            inv_inertia_.cwiseProduct(u.tail<3>());
+  auto angular = d.tail<3>();
+  angular = coupling_.cwiseProduct(cross) - rotational_drag_.cwiseProduct(rate.cwiseProduct(rate.cwiseAbs())) +
+            inv_inertia_.cwiseProduct(u.tail<3>());
   angular.x() -= gyro_.x() * omega_r * rate.y();
   angular.y() += gyro_.y() * omega_r * rate.x();
-  return {accel, angular};
+  return d;
 }
 
 State Quadrotor::step(const State& x, const RotorSpeeds& omega, double h, const Air& air) const {
@@ -137,32 +143,26 @@ State Quadrotor::step(const State& x, const RotorSpeeds& omega, double h, const 
 // nothing but the trigonometry, which follows from the turn.
 [[gnu::flatten]] State Quadrotor::step(const State& x, const AttitudeTrig& a1, const Inputs& u, double omega_r,
                                        double h, const Air& air) const {
-  const Eigen::Vector3d v1 = velocity(x), w1 = rates(x);
+  const Motion y1 = motion(x);
   const Eigen::Array3d angle = angles(x);
-  const auto stage = [&](const Eigen::Vector3d& v, const Eigen::Vector3d& w, const AttitudeTrig& a) {
-    return accelerations(v, w, a, u, omega_r, air);
-  };
-  const auto turn = [&](double c, const Eigen::Vector3d& w) {
-    const Eigen::Array3d delta = (c * h) * w.array();
+  const auto stage = [&](const Motion& y, const AttitudeTrig& a) { return accelerations(y, a, u, omega_r, air); };
+  const auto turn = [&](double c, const Motion& y) {
+    const Eigen::Array3d delta = (c * h) * y.tail<3>().array();
     return turned(a1, delta, angle + delta);
   };
-  const Accelerations k1 = stage(v1, w1, a1);
-  const Eigen::Vector3d v2 = v1 + (0.5 * h) * k1.linear, w2 = w1 + (0.5 * h) * k1.angular;
-  const Accelerations k2 = stage(v2, w2, turn(0.5, w1));
-  const Eigen::Vector3d v3 = v1 + (0.5 * h) * k2.linear, w3 = w1 + (0.5 * h) * k2.angular;
-  const Accelerations k3 = stage(v3, w3, turn(0.5, w2));
-  const Eigen::Vector3d v4 = v1 + h * k3.linear, w4 = w1 + h * k3.angular;
-  const Accelerations k4 = stage(v4, w4, turn(1.0, w3));
-  const auto rk4 = [&](const Eigen::Vector3d& y, const Eigen::Vector3d& d1, const Eigen::Vector3d& d2,
-                       const Eigen::Vector3d& d3, const Eigen::Vector3d& d4) -> Eigen::Vector3d {
-    return y + (h / 6.0) * (d1 + 2.0 * d2 + 2.0 * d3 + d4);
-  };
-  const Eigen::Vector3d p = rk4({x[idx::x], x[idx::y], x[idx::z]}, v1, v2, v3, v4);
-  const Eigen::Vector3d v = rk4(v1, k1.linear, k2.linear, k3.linear, k4.linear);
-  const Eigen::Vector3d a = rk4(angle.matrix(), w1, w2, w3, w4);
-  const Eigen::Vector3d w = rk4(w1, k1.angular, k2.angular, k3.angular, k4.angular);
+  const Motion k1 = stage(y1, a1);
+  const Motion y2 = y1 + (0.5 * h) * k1;
+  const Motion k2 = stage(y2, turn(0.5, y1));
+  const Motion y3 = y1 + (0.5 * h) * k2;
+  const Motion k3 = stage(y3, turn(0.5, y2));
+  const Motion y4 = y1 + h * k3;
+  const Motion k4 = stage(y4, turn(1.0, y3));
+  Motion pose;  // [position; angles], whose rates are the stages' [v; ω]
+  pose << x[idx::x], x[idx::y], x[idx::z], angle.matrix();
+  const Motion p = pose + (h / 6.0) * (y1 + 2.0 * y2 + 2.0 * y3 + y4);
+  const Motion y = y1 + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   State next;
-  next << p.x(), v.x(), p.y(), v.y(), p.z(), v.z(), a.x(), w.x(), a.y(), w.y(), a.z(), w.z();
+  next << p[0], y[0], p[1], y[1], p[2], y[2], p[3], y[3], p[4], y[4], p[5], y[5];
   return next;
 }
 

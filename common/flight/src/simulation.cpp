@@ -41,7 +41,7 @@ Realism default_realism() {
 
 ClosedLoop::ClosedLoop(const Params& nominal, Controller& controller, const Mismatch& mismatch,
                        const std::optional<WindConfig>& wind, const Realism& realism)
-    : plant_(apply(nominal, mismatch)), controller_(controller), realism_(realism) {
+    : plant_(apply(nominal, mismatch)), controller_(controller), realism_(realism), sensor_errors_(realism.sensors.any()) {
   const auto& n = realism.sensors;
   for (const double v : {realism.motor_time_constant, realism.still_air_drag, n.position_sigma, n.velocity_sigma,
                          n.attitude_sigma, n.rate_sigma, n.latency})
@@ -105,7 +105,7 @@ Sample ClosedLoop::step(double t, const Reference& r, double dt) {
   steps_since_anchor_ = (steps_since_anchor_ + 1) % kTrigAnchor;
   const AttitudeTrig& trig = trig_;
   const double omega_r = gyro_speed(omega_);
-  if (realism_.sensors.any()) {
+  if (sensor_errors_) {
     const State& seen = measure(x_, dt);
     c_ = controller_.update(seen, r_, omega_r, dt);
   } else {
@@ -159,7 +159,9 @@ const std::vector<std::string>& scenario_names() {
   return names;
 }
 
-Scenario make_scenario(const std::string& name) {
+namespace {
+
+Scenario named_scenario(const std::string& name) {
   Scenario s;
   s.name = name;
   if (name == "helix") {
@@ -195,6 +197,15 @@ Scenario make_scenario(const std::string& name) {
   std::string list;
   for (const auto& n : scenario_names()) list += (list.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown scenario \"" + name + "\" (expected one of: " + list + ")");
+}
+
+}  // namespace
+
+Scenario make_scenario(const std::string& name) {
+  Scenario s = named_scenario(name);
+  // Scenarios are flown many times over (tuning, Monte-Carlo) at their own step.
+  s.trajectory = std::make_shared<SampledTrajectory>(s.trajectory, s.dt, s.duration);
+  return s;
 }
 
 }  // namespace sunfleet::flight

@@ -98,21 +98,23 @@ double NtsmcLaw::surface(int i, double e, double de) const {
 }
 
 double NtsmcLaw::accel(int i, double e, double de, double dt, double& s) {
-  if (regularise_ && dt != cached_dt_) {
-    for (int c = 0; c < kChannels; ++c) {
-      const double slope = std::min(1.0 / (2.0 * dt), rate_gain_limit_[c]);
-      band_[c] = std::pow(inv_lambda_gamma_[c] / slope, 1.0 / (gamma_ - 1.0));
-      band_slope_[c] = std::pow(band_[c], 1.0 - gamma_) * inv_lambda_gamma_[c];
+  if (dt != cached_dt_) {
+    if (regularise_) {
+      for (int c = 0; c < kChannels; ++c) {
+        const double slope = std::min(1.0 / (2.0 * dt), rate_gain_limit_[c]);
+        band_[c] = std::pow(inv_lambda_gamma_[c] / slope, 1.0 / (gamma_ - 1.0));
+        band_slope_[c] = std::pow(band_[c], 1.0 - gamma_) * inv_lambda_gamma_[c];
+      }
     }
     cached_dt_ = dt;
   }
-  // |ė|^(1/q) once, then integer powers: |ė|^γ = r^p and |ė|^(2−γ) = r^(2q−p).
+  // |ė|^(1/q) once, then integer powers: |ė|^γ = r^p and |ė|^(2−γ) = r^(2q−p). The sign of
+  // ė goes on by copysign, exact like a multiplication by ±1, and at ė = 0 the powers are 0.
   const double a = std::abs(de);
   const double r = root_(a);
-  const double sgn = sign(de);
-  s = e + lambda_[i] * sgn * ipow(r, p_);
+  s = e + std::copysign(lambda_[i] * ipow(r, p_), de);
   const double equivalent =
-      a < band_[i] ? de * band_slope_[i] : sgn * ipow(r, two_q_minus_p_) * inv_lambda_gamma_[i];
+      a < band_[i] ? de * band_slope_[i] : std::copysign(ipow(r, two_q_minus_p_) * inv_lambda_gamma_[i], de);
   return -equivalent - k_[i] * switching_(s);
 }
 

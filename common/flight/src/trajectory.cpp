@@ -224,6 +224,26 @@ Reference Brake::at(double t) const {
   return r;
 }
 
+SampledTrajectory::SampledTrajectory(std::shared_ptr<const Trajectory> original, double dt, double until)
+    : original_(std::move(original)), dt_(dt), inv_dt_(1.0 / dt) {
+  if (!original_) throw std::invalid_argument("SampledTrajectory: no trajectory to sample");
+  require_positive(dt, "SampledTrajectory dt");
+  require_finite(until, "SampledTrajectory until");
+  const auto steps = static_cast<std::size_t>(std::max(0.0, std::ceil(until * inv_dt_))) + 1;
+  table_.reserve(steps);
+  // t = k·dt as the closed loop computes it, so that its lookups hit.
+  for (std::size_t k = 0; k < steps; ++k) table_.push_back(original_->at(static_cast<double>(k) * dt_));
+}
+
+Reference SampledTrajectory::at(double t) const {
+  const double k = t * inv_dt_ + 0.5;
+  if (k >= 0.0 && k < static_cast<double>(table_.size())) {
+    const auto i = static_cast<std::size_t>(k);
+    if (static_cast<double>(i) * dt_ == t) return table_[i];
+  }
+  return original_->at(t);
+}
+
 std::shared_ptr<const WaypointPath> inspection_sweep() {
   // Rows 5 m long, 1.5 m apart: the rows exercise x, the turns y, the climb onto the last
   // row z. The final hover gives the run a settling phase.

@@ -50,16 +50,16 @@ class Quadrotor {
              const Air& air) const;
 
  private:
-  /// The second-order half of derivative(): linear (m/s²) and angular (rad/s²)
-  /// accelerations at velocity `v` and body rates `rate`, with the sines and cosines of the
-  /// attitude already evaluated. The first-order half is v and rate themselves, and nothing
-  /// in equation (1) depends on the position or reads the angles other than through `trig`,
-  /// so step()'s stages carry only these six numbers.
-  struct Accelerations {
-    Eigen::Vector3d linear, angular;
-  };
-  Accelerations accelerations(const Eigen::Vector3d& v, const Eigen::Vector3d& rate, const AttitudeTrig& trig,
-                              const Inputs& u, double omega_r, const Air& air) const;
+  /// [v; ω] or its rate [a; α]: the half of the state whose derivative equation (1) has to
+  /// compute (the other half's derivative is this half itself). One vector of six, so the
+  /// stages' updates run two lanes at a time.
+  using Motion = Eigen::Matrix<double, 6, 1>;
+  /// The linear (m/s²) and angular (rad/s²) accelerations at velocity and body rates
+  /// `motion` = [v; ω], with the sines and cosines of the attitude already evaluated.
+  /// Nothing in equation (1) depends on the position or reads the angles other than
+  /// through `trig`, so step()'s stages carry only these six numbers.
+  Motion accelerations(const Motion& motion, const AttitudeTrig& trig, const Inputs& u, double omega_r,
+                       const Air& air) const;
 
   Params p_;
   Mixer mixer_;

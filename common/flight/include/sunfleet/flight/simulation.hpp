@@ -99,6 +99,7 @@ class ClosedLoop {
   Controller& controller_;
   std::optional<Wind> wind_;
   Realism realism_;
+  bool sensor_errors_;  ///< realism_.sensors.any(), asked at every step
   State x_ = State::Zero(), x_prev_ = State::Zero(), measured_ = State::Zero();
   RotorSpeeds omega_ = RotorSpeeds::Zero();
   Inputs achieved_ = Inputs::Zero();
@@ -128,6 +129,7 @@ Metrics simulate(const Params& nominal, Controller& controller, const Scenario& 
 /// in 5 m/s wind with 1 m/s gusts on a plant 20 % heavier in mass and inertia, with
 /// default_realism(); `robust_ideal`: the same without it (the issue-2 scenario);
 /// `offset_realistic`: `offset` with default_realism(), a tuning cost for the real vehicle.
+/// The trajectory comes tabulated at the scenario's dt (SampledTrajectory).
 Scenario make_scenario(const std::string& name);
 /// Names make_scenario accepts.
 const std::vector<std::string>& scenario_names();

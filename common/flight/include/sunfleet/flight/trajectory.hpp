@@ -121,6 +121,22 @@ class Brake final : public Trajectory {
   double duration_;
 };
 
+/// Another trajectory tabulated at t = k·dt, k = 0 … until/dt: a run at that step reads its
+/// reference instead of evaluating it, bit for bit the same. The tuning cost and the
+/// Monte-Carlo study fly one scenario thousands of times, and evaluating a WaypointPath
+/// costs as much as a tenth of the closed-loop step. Any other t goes to the original.
+class SampledTrajectory final : public Trajectory {
+ public:
+  SampledTrajectory(std::shared_ptr<const Trajectory> original, double dt, double until);
+  Reference at(double t) const override;
+  double duration() const override { return original_->duration(); }
+
+ private:
+  std::shared_ptr<const Trajectory> original_;
+  double dt_, inv_dt_;
+  std::vector<Reference> table_;
+};
+
 /// The inspection sweep that `sunfleet-tune compare` and the tuning cost fly by default:
 /// from hover at (0, 0, 2) m a boustrophedon over three panel rows, the last one 0.5 m
 /// higher, then a short hover at its end; about 20 s in all.
