@@ -1,7 +1,12 @@
 // Flight-core speed: one closed-loop step against the plain model step it is built on,
-// and the paper's whole PSO protocol.
+// the paper's whole PSO protocol and the Monte-Carlo study, each at 1 and 2 threads. After
+// the table, the ratios those comparisons are about, from the same run.
 
 #include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
 
 #include "sunfleet/flight/gains.hpp"
 #include "sunfleet/flight/model.hpp"
@@ -129,4 +134,66 @@ static void BM_MonteCarlo(benchmark::State& state) {
 }
 BENCHMARK(BM_MonteCarlo)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
-BENCHMARK_MAIN();
+namespace {
+
+/// The console table, plus each run's real time per iteration (s) and counters by name.
+class Recorder : public benchmark::ConsoleReporter {
+ public:
+  struct Result {
+    double seconds = 0;
+    std::map<std::string, double> counters;
+  };
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.error_occurred || r.run_type != Run::RT_Iteration) continue;
+      Result& out = results_[r.benchmark_name()];
+      // CPU time for the per-step figures, which a loaded machine distorts less; wall time
+      // for the protocol and the study, whose point is the wall time on the cores.
+      const bool wall = r.benchmark_name().find("/real_time") != std::string::npos;
+      const double t = wall ? r.GetAdjustedRealTime() : r.GetAdjustedCPUTime();
+      out.seconds = t / benchmark::GetTimeUnitMultiplier(r.time_unit);
+      for (const auto& [name, c] : r.counters) out.counters[name] = c.value;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  const Result* find(const std::string& name) const {
+    const auto it = results_.find(name);
+    return it == results_.end() ? nullptr : &it->second;
+  }
+
+ private:
+  std::map<std::string, Result> results_;
+};
+
+void print_scaling(const Recorder& rec, const std::string& what, const std::string& one, const std::string& two) {
+  const auto* a = rec.find(one);
+  const auto* b = rec.find(two);
+  if (!a || !b) return;
+  std::printf("%-34s %8.2f s at 1 thread, %8.2f s at 2 threads: speed-up %.2f\n", what.c_str(), a->seconds,
+              b->seconds, a->seconds / b->seconds);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  Recorder rec;
+  benchmark::RunSpecifiedBenchmarks(&rec);
+  std::printf("\n");
+  const auto* plain = rec.find("BM_PlainModelStep");
+  const auto* loop = rec.find("BM_ClosedLoopStep");
+  if (plain && loop) {
+    const double step_ns = loop->counters.at("ns_per_step");
+    std::printf("%-34s %8.1f ns (CPU) per step against %.1f ns for the plain RK4 step alone: ratio %.2f\n",
+                "closed-loop step (NTSMC)", step_ns, plain->seconds * 1e9, step_ns / (plain->seconds * 1e9));
+  }
+  print_scaling(rec, "paper protocol, 10 iterations", "BM_PaperProtocol/iterations:10/threads:1/iterations:1/real_time",
+                "BM_PaperProtocol/iterations:10/threads:2/iterations:1/real_time");
+  print_scaling(rec, "paper protocol, 100 iterations", "BM_PaperProtocol/iterations:100/threads:1/iterations:1/real_time",
+                "BM_PaperProtocol/iterations:100/threads:2/iterations:1/real_time");
+  print_scaling(rec, "Monte-Carlo, 200 draws x 3", "BM_MonteCarlo/threads:1/iterations:1/real_time",
+                "BM_MonteCarlo/threads:2/iterations:1/real_time");
+  benchmark::Shutdown();
+  return 0;
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -103,7 +104,10 @@ Evaluation evaluate_one(const Objective& objective, const Eigen::VectorXd& x) {
 
 /// Evaluates a swarm on the calling thread plus `threads` − 1 workers that live as long as
 /// the pool. Particles are handed out by an atomic index and each cost lands in its
-/// particle's slot, so the result does not depend on scheduling.
+/// particle's slot, so the result does not depend on scheduling. The handout goes longest
+/// first by each particle's last evaluation time: a particle that diverged early costs a
+/// fraction of one that flew the whole run, and the iteration waits for its slowest
+/// thread, so the long ones must not come last.
 class EvaluationPool {
  public:
   EvaluationPool(const Objective& objective, int threads) : objective_(objective) {
@@ -114,6 +118,17 @@ class EvaluationPool {
 
   /// out[i] = cost of column i of `positions`.
   void evaluate(const Eigen::MatrixXd& positions, std::vector<Evaluation>& out) {
+    const auto n = static_cast<std::size_t>(positions.cols());
+    if (order_.size() != n) {
+      order_.resize(n);
+      seconds_.assign(n, 0.0);
+      for (std::size_t i = 0; i < n; ++i) order_[i] = static_cast<Eigen::Index>(i);
+    }
+    // One thread keeps the index order PsoConfig::threads promises.
+    if (!workers_.empty())
+      std::stable_sort(order_.begin(), order_.end(), [&](Eigen::Index a, Eigen::Index b) {
+        return seconds_[static_cast<std::size_t>(a)] > seconds_[static_cast<std::size_t>(b)];
+      });
     {
       std::lock_guard lock(mutex_);
       positions_ = &positions;
@@ -144,10 +159,14 @@ class EvaluationPool {
   }
 
   void drain() {
-    const Eigen::Index n = positions_->cols();
-    for (Eigen::Index i = next_.fetch_add(1, std::memory_order_relaxed); i < n;
-         i = next_.fetch_add(1, std::memory_order_relaxed))
-      (*out_)[static_cast<std::size_t>(i)] = evaluate_one(objective_, positions_->col(i));
+    const std::size_t n = order_.size();
+    for (std::size_t k = next_.fetch_add(1, std::memory_order_relaxed); k < n;
+         k = next_.fetch_add(1, std::memory_order_relaxed)) {
+      const auto i = static_cast<std::size_t>(order_[k]);
+      const auto start = std::chrono::steady_clock::now();
+      (*out_)[i] = evaluate_one(objective_, positions_->col(order_[k]));
+      seconds_[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
   }
 
   const Objective& objective_;
@@ -158,7 +177,9 @@ class EvaluationPool {
   std::size_t busy_ = 0;
   const Eigen::MatrixXd* positions_ = nullptr;
   std::vector<Evaluation>* out_ = nullptr;
-  std::atomic<Eigen::Index> next_{0};
+  std::vector<Eigen::Index> order_;  ///< handout order of this generation
+  std::vector<double> seconds_;      ///< each particle's last evaluation, s; written by whoever ran it
+  std::atomic<std::size_t> next_{0};
   // Last, so the workers are stopped and joined before anything they use is destroyed.
   std::vector<std::jthread> workers_;
 };
