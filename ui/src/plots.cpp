@@ -1,20 +1,42 @@
 #include "sunfleet/gui/plots.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
+#include <QCategoryAxis>
 #include <QChart>
 #include <QChartView>
 #include <QGridLayout>
 #include <QLabel>
+#include <QLegendMarker>
 #include <QLineSeries>
-#include <QValueAxis>
 #include <QVBoxLayout>
+
+#include "sunfleet/plot/plot.hpp"
 
 namespace sunfleet::gui {
 namespace {
 
+/// Sets an axis to span [lo, hi] with ticks and labels from sunfleet::plot, as the PNG
+/// plots have them: round steps, and no float noise such as "-0" or 5.55e-17 at zero,
+/// which QValueAxis's printf formats show. A vertical axis keeps every other tick beyond
+/// four: the dock's plots are about 80 px high, and QCategoryAxis elides a label ("…")
+/// that is taller than its distance to the next.
+void set_axis(QCategoryAxis* axis, double lo, double hi) {
+  for (const QString& label : axis->categoriesLabels()) axis->remove(label);
+  std::vector<double> ticks = plot::ticks(lo, hi);
+  double step = ticks.size() > 1 ? ticks[1] - ticks[0] : hi - lo;
+  if (axis->orientation() == Qt::Vertical && ticks.size() > 4) {
+    std::erase_if(ticks, [&](double v) { return std::llround(v / step) % 2 != 0; });
+    step *= 2.0;
+  }
+  for (const double v : ticks) axis->append(QString::fromStdString(plot::tick_label(v, step)), v);
+  axis->setRange(lo, hi);
+}
+
 /// Sets an axis to span [lo, hi] with a little room, and at least `min_span`.
-void fit_axis(QValueAxis* axis, double lo, double hi, double min_span) {
+void fit_axis(QCategoryAxis* axis, double lo, double hi, double min_span) {
   if (!(hi >= lo)) {
     lo = 0.0;
     hi = min_span;
@@ -25,7 +47,14 @@ void fit_axis(QValueAxis* axis, double lo, double hi, double min_span) {
     hi = mid + min_span / 2.0;
   }
   const double pad = 0.05 * (hi - lo);
-  axis->setRange(lo - pad, hi + pad);
+  set_axis(axis, lo - pad, hi + pad);
+}
+
+QCategoryAxis* value_axis(const QString& title) {
+  auto* axis = new QCategoryAxis;
+  axis->setLabelsPosition(QCategoryAxis::AxisLabelsPositionOnValue);
+  axis->setTitleText(title);
+  return axis;
 }
 
 QLineSeries* series(QChart* chart, const QString& name, const QColor& colour, double width, Qt::PenStyle style = Qt::SolidLine) {
@@ -50,24 +79,22 @@ PlotsWidget::Plot PlotsWidget::make_plot(const QString& title, const QString& x_
   p.chart->setBackgroundRoundness(0);
   p.chart->legend()->setAlignment(Qt::AlignBottom);
   p.chart->setAnimationOptions(QChart::NoAnimation);
-  p.x = new QValueAxis;
-  p.y = new QValueAxis;
-  p.x->setTitleText(x_title);
-  p.y->setTitleText(y_title);
-  p.x->setLabelFormat("%.0f");
-  p.y->setLabelFormat("%.3g");
+  p.x = value_axis(x_title);
+  p.y = value_axis(y_title);
   p.chart->addAxis(p.x, Qt::AlignBottom);
   p.chart->addAxis(p.y, Qt::AlignLeft);
   return p;
 }
 
 PlotsWidget::PlotsWidget(QWidget* parent) : QWidget(parent), title_(new QLabel(this)) {
+  // The y titles are units, the quantity is in the chart's title: a rotated title longer
+  // than the plot's height is elided ("positi…"), and the plots are small in the dock.
   track_ = make_plot("Ground track", "x (m)", "y (m)");
-  position_ = make_plot("Position vs reference", "sim time (s)", "position (m)");
-  error_ = make_plot("Tracking error", "sim time (s)", "error (cm)");
-  battery_ = make_plot("Battery", "sim time (s)", "charge (%)");
-  thrust_ = make_plot("Thrust u1", "sim time (s)", "u1 (N)");
-  torques_ = make_plot("Torques u2..u4", "sim time (s)", "torque (N m)");
+  position_ = make_plot("Position (dashed: reference)", "sim time (s)", "m");
+  error_ = make_plot("Tracking error", "sim time (s)", "cm");
+  battery_ = make_plot("Battery charge", "sim time (s)", "%");
+  thrust_ = make_plot("Thrust u1", "sim time (s)", "N");
+  torques_ = make_plot("Torques u2..u4", "sim time (s)", "N m");
   track_planned_ = series(track_.chart, "planned path", QColor(255, 255, 255, 160), 1.5, Qt::DashLine);
   track_flown_ = series(track_.chart, "flown", QColor(0, 200, 255), 2.0);
   const std::array<QColor, 3> axes{QColor(255, 110, 110), QColor(120, 230, 120), QColor(90, 170, 255)};
@@ -75,6 +102,8 @@ PlotsWidget::PlotsWidget(QWidget* parent) : QWidget(parent), title_(new QLabel(t
   for (std::size_t i = 0; i < 3; ++i) {
     position_reference_[i] = series(position_.chart, names[i] + " ref", axes[i].lighter(150), 1.5, Qt::DashLine);
     position_flown_[i] = series(position_.chart, names[i], axes[i], 1.5);
+    // Six legend entries do not fit the plot's width; the title says what dashed means.
+    for (auto* marker : position_.chart->legend()->markers(position_reference_[i])) marker->setVisible(false);
   }
   error_series_ = series(error_.chart, "tracking error", QColor(255, 140, 80), 1.5);
   battery_series_ = series(battery_.chart, "state of charge", QColor(120, 230, 120), 2.0);
@@ -84,7 +113,7 @@ PlotsWidget::PlotsWidget(QWidget* parent) : QWidget(parent), title_(new QLabel(t
   error_.chart->legend()->hide();
   battery_.chart->legend()->hide();
   thrust_.chart->legend()->hide();
-  battery_.y->setRange(0, 100);
+  set_axis(battery_.y, 0, 100);
 
   auto* grid = new QGridLayout;
   int k = 0;
@@ -177,7 +206,7 @@ void PlotsWidget::refresh(const FleetHistory& history) {
   fit_axis(position_.y, p_lo, p_hi, 1.0);
   fit_axis(thrust_.y, u1_lo, u1_hi, 1.0);
   fit_axis(torques_.y, tq_lo, tq_hi, 0.01);
-  error_.y->setRange(0.0, std::max(1.0, e_hi * 1.15));
+  set_axis(error_.y, 0.0, std::max(1.0, e_hi * 1.15));
   if (status != nullptr) {
     title_->setText(QString("<b>%1</b> — %2, battery %3 %, tracking error %4 cm")
                         .arg(QString::fromStdString(vehicle_), QString::fromUtf8(station::to_string(status->telemetry.state)))

@@ -16,7 +16,7 @@
 class QChart;
 class QLineSeries;
 class QScatterSeries;
-class QValueAxis;
+class QCategoryAxis;
 class QLabel;
 
 namespace sunfleet::gui {
@@ -41,8 +41,8 @@ class PlotsWidget : public QWidget {
  private:
   struct Plot {
     QChart* chart = nullptr;
-    QValueAxis* x = nullptr;
-    QValueAxis* y = nullptr;
+    QCategoryAxis* x = nullptr;  ///< ticks placed and labelled by sunfleet::plot
+    QCategoryAxis* y = nullptr;
   };
   Plot make_plot(const QString& title, const QString& x_title, const QString& y_title);
 
