@@ -172,7 +172,7 @@ std::string equal_terms(const std::vector<tune::Candidate>& all, const flight::P
     }
   }
   return "## The controllers on equal terms\n\nNTSMC, SMC, PID: the best of the same PSO protocol (6 runs × 20 "
-         "particles × 100 iterations, seeds 1–6, α = 0.99, the `offset` cost). (realism): the same PSO at 2 runs × 20 × 50 "
+         "particles × 100 iterations, seeds 1–6, α = 0.99, the `offset` cost). (realism): the same protocol "
          "on `offset_realistic`. PID (hand): the issue-2 hand-tuned baseline.\n\n" +
          t.str();
 }
