@@ -40,9 +40,13 @@ Air Wind::advance(double dt) {
   // Exact discretisation of dg = −g/τ dt + σ√(2/τ) dW: the stationary standard deviation
   // stays σ for any step, unlike an Euler step. expm1 keeps 1 − e^(−2dt/τ) accurate for
   // dt ≪ τ.
-  const double decay = std::exp(-dt / c_.gust_time_constant);
-  const double kick = c_.gust_sigma * std::sqrt(-std::expm1(-2.0 * dt / c_.gust_time_constant));
-  for (int i = 0; i < 3; ++i) gust_[i] = decay * gust_[i] + kick * normal_(rng_);
+  // Two libm calls that depend on dt alone, once per step size rather than per step.
+  if (dt != cached_dt_) {
+    decay_ = std::exp(-dt / c_.gust_time_constant);
+    kick_ = c_.gust_sigma * std::sqrt(-std::expm1(-2.0 * dt / c_.gust_time_constant));
+    cached_dt_ = dt;
+  }
+  for (int i = 0; i < 3; ++i) gust_[i] = decay_ * gust_[i] + kick_ * normal_(rng_);
   return Air{c_.mean + gust_, 0.5 * c_.air_density * c_.drag_area};
 }
 

@@ -72,7 +72,11 @@ const State& ClosedLoop::measure(const State& x, double dt) {
   const SensorNoise& n = realism_.sensors;
   // Latency: the controller sees the true state of `delay` steps ago (the oldest one
   // there is while the ring fills).
-  const auto delay = static_cast<std::size_t>(std::llround(n.latency / dt));
+  if (dt != delay_dt_) {
+    delay_ = static_cast<std::size_t>(std::llround(n.latency / dt));
+    delay_dt_ = dt;
+  }
+  const std::size_t delay = delay_;
   if (history_.size() != delay + 1) {
     history_.assign(delay + 1, x);
     history_next_ = 0;

@@ -32,6 +32,7 @@ class Wind {
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   Eigen::Vector3d gust_ = Eigen::Vector3d::Zero();
+  double cached_dt_ = -1.0, decay_ = 0.0, kick_ = 0.0;  ///< the exact discretisation at cached_dt_
 };
 
 }  // namespace sunfleet::flight

@@ -112,6 +112,8 @@ class ClosedLoop {
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::vector<State> history_;  ///< ring of past true states for the latency
   std::size_t history_next_ = 0;
+  double delay_dt_ = -1.0;  ///< the step delay_ was rounded for
+  std::size_t delay_ = 0;   ///< latency in steps of delay_dt_
   long steps_ = 0;
   double next_fix_ = 0.0;
   Eigen::Matrix<double, 6, 1> fix_noise_ = Eigen::Matrix<double, 6, 1>::Zero();  ///< held position/velocity error
