@@ -32,11 +32,14 @@ Inputs Mixer::inputs(const RotorSpeeds& omega) const { return mix_ * omega.cwise
 namespace {
 
 Eigen::Array3d angles(const State& x) { return {x[idx::phi], x[idx::theta], x[idx::psi]}; }
+/// [v; ω] of x.
+Eigen::Matrix<double, 6, 1> motion(const State& x) {
+  Eigen::Matrix<double, 6, 1> y;
+  y << x[idx::vx], x[idx::vy], x[idx::vz], x[idx::dphi], x[idx::dtheta], x[idx::dpsi];
+  return y;
+}
 
-}  // namespace
-
-AttitudeTrig attitude_trig(const State& x) {
-  const Eigen::Array3d angle = angles(x);
+AttitudeTrig trig_of(const Eigen::Array3d& angle) {
   AttitudeTrig a;
   // Sine and cosine of the same angle side by side: GCC fuses them into one sincos call.
   for (int i = 0; i < 3; ++i) {
@@ -46,33 +49,37 @@ AttitudeTrig attitude_trig(const State& x) {
   return a;
 }
 
-namespace {
-
-/// Attitude at the angles `start` + `turn` (rad) of an RK4 stage, `stage` being that
-/// stage's state. The sines and cosines of a whole step otherwise cost twelve libm calls,
-/// as much as the rest of the step; by angle addition with sin δ and cos δ from their
-/// Taylor series, only the start of the step needs libm. Truncated after δ⁹ and δ¹⁰, the
-/// series err by less than δ¹¹/11! ≈ 3e-19 for |δ| ≤ 0.1 rad, below rounding; larger
-/// turns (over 100 rad/s at 1 kHz) go back to libm.
-AttitudeTrig turned(const AttitudeTrig& start, const Eigen::Array3d& turn, const State& stage) {
-  if ((turn.abs() > 0.1).any()) return attitude_trig(stage);
+/// Attitude at the angles `end` = start's angles + `turn` (rad). The sines and cosines of a
+/// whole step otherwise cost twelve libm calls, as much as the rest of the step; by angle
+/// addition with sin δ and cos δ from their Taylor series, only the start of the step needs
+/// libm. Truncated after δ⁹ and δ¹⁰, the series err by less than δ¹¹/11! ≈ 3e-19 for
+/// |δ| ≤ 0.1 rad, below rounding; larger turns (over 100 rad/s at 1 kHz) go back to libm.
+/// The turns of a 1 kHz step are mostly under 2e-3 rad (2 rad/s), where the terms past δ⁵
+/// and δ⁴ are below 1e-19: there the short series is as exact and costs half as much.
+AttitudeTrig turned(const AttitudeTrig& start, const Eigen::Array3d& turn, const Eigen::Array3d& end) {
+  const double largest = turn.abs().maxCoeff();
+  if (largest > 0.1) return trig_of(end);
   const Eigen::Array3d d2 = turn.square();
-  const Eigen::Array3d s =
-      turn * (1.0 - d2 * (1.0 / 6.0) *
-                        (1.0 - d2 * (1.0 / 20.0) *
-                                   (1.0 - d2 * (1.0 / 42.0) * (1.0 - d2 * (1.0 / 72.0)))));
-  const Eigen::Array3d c =
-      1.0 - d2 * (1.0 / 2.0) *
-                (1.0 - d2 * (1.0 / 12.0) *
-                           (1.0 - d2 * (1.0 / 30.0) *
-                                      (1.0 - d2 * (1.0 / 56.0) * (1.0 - d2 * (1.0 / 90.0)))));
+  Eigen::Array3d s, c;
+  if (largest <= 2e-3) {
+    s = turn * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+    c = 1.0 - d2 * (1.0 / 2.0) * (1.0 - d2 * (1.0 / 12.0));
+  } else {
+    s = turn * (1.0 - d2 * (1.0 / 6.0) *
+                          (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0) * (1.0 - d2 * (1.0 / 72.0)))));
+    c = 1.0 - d2 * (1.0 / 2.0) *
+                  (1.0 - d2 * (1.0 / 12.0) *
+                             (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0) * (1.0 - d2 * (1.0 / 90.0)))));
+  }
   return {start.sin * c + start.cos * s, start.cos * c - start.sin * s};
 }
 
 }  // namespace
 
+AttitudeTrig attitude_trig(const State& x) { return trig_of(angles(x)); }
+
 AttitudeTrig attitude_trig_after(const AttitudeTrig& start, const State& from, const State& to) {
-  return turned(start, angles(to) - angles(from), to);
+  return turned(start, angles(to) - angles(from), angles(to));
 }
 
 Quadrotor::Quadrotor(const Params& p)
@@ -88,22 +95,27 @@ Quadrotor::Quadrotor(const Params& p)
       translational_drag_(p.translational_friction / p.mass) {}
 
 State Quadrotor::derivative(const State& x, const Inputs& u, double omega_r, const Air& air) const {
-  const AttitudeTrig a = attitude_trig(x);
-  return derivative(x, a.sin, a.cos, u, omega_r, air);
+  const Motion y = motion(x);
+  const Motion a = accelerations(y, attitude_trig(x), u, omega_r, air);
+  State dx;
+  dx << y[0], a[0], y[1], a[1], y[2], a[2], y[3], a[3], y[4], a[4], y[5], a[5];
+  return dx;
 }
 
-State Quadrotor::derivative(const State& x, const Eigen::Array3d& sin, const Eigen::Array3d& cos,
-                            const Inputs& u, double omega_r, const Air& air) const {
-  const double sphi = sin[0], cphi = cos[0];
-  const double sth = sin[1], cth = cos[1];
-  const double spsi = sin[2], cpsi = cos[2];
-  const Eigen::Vector3d v(x[idx::vx], x[idx::vy], x[idx::vz]);
-  const Eigen::Vector3d rate(x[idx::dphi], x[idx::dtheta], x[idx::dpsi]);
+Quadrotor::Motion Quadrotor::accelerations(const Motion& motion, const AttitudeTrig& trig, const Inputs& u,
+                                           double omega_r, const Air& air) const {
+  const double sphi = trig.sin[0], cphi = trig.cos[0];
+  const double sth = trig.sin[1], cth = trig.cos[1];
+  const double spsi = trig.sin[2], cpsi = trig.cos[2];
+  const auto v = motion.head<3>();
+  const auto rate = motion.tail<3>();
 
   // Thrust direction of equation (1): (ux, uy, cosφ cosθ) is the body z axis in the world.
   const Eigen::Vector3d thrust_axis(cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi,
                                     cphi * cth);
-  Eigen::Vector3d accel = (u[0] * inv_mass_) * thrust_axis - translational_drag_.cwiseProduct(v);
+  Motion d;
+  auto accel = d.head<3>();
+  accel = (u[0] * inv_mass_) * thrust_axis - translational_drag_.cwiseProduct(v);
   accel.z() -= p_.gravity;
   // Still air, the tuning case, skips the square root.
   if (air.drag_coefficient != 0.0) {
@@ -113,37 +125,45 @@ State Quadrotor::derivative(const State& x, const Eigen::Array3d& sin, const Eig
 
   // Rate-squared drag written as ω|ω| so that it always opposes the rotation.
   const Eigen::Vector3d cross(rate.y() * rate.z(), rate.x() * rate.z(), rate.x() * rate.y());
-  Eigen::Vector3d angular = coupling_.cwiseProduct(cross) -
-                            rotational_drag_.cwiseProduct(rate.cwiseProduct(rate.cwiseAbs())) +
-                            inv_inertia_.cwiseProduct(u.tail<3>());
+  auto angular = d.tail<3>();
+  angular = coupling_.cwiseProduct(cross) - rotational_drag_.cwiseProduct(rate.cwiseProduct(rate.cwiseAbs())) +
+            inv_inertia_.cwiseProduct(u.tail<3>());
   angular.x() -= gyro_.x() * omega_r * rate.y();
   angular.y() += gyro_.y() * omega_r * rate.x();
-
-  State dx;
-  dx << v.x(), accel.x(), v.y(), accel.y(), v.z(), accel.z(),  //
-      rate.x(), angular.x(), rate.y(), angular.y(), rate.z(), angular.z();
-  return dx;
+  return d;
 }
 
 State Quadrotor::step(const State& x, const RotorSpeeds& omega, double h, const Air& air) const {
   return step(x, attitude_trig(x), mixer_.inputs(omega), gyro_speed(omega), h, air);
 }
 
-// Flattening inlines the four derivative() calls, which lets the stages' state stay in
-// registers; measured ≈ 40 % faster than calling out.
+// Flattening inlines the four accelerations() calls, which lets the stages stay in
+// registers; measured ≈ 40 % faster than calling out. Each stage is the textbook
+// x + c·h·k written for the velocities and rates alone: a stage's position and angles feed
+// nothing but the trigonometry, which follows from the turn.
 [[gnu::flatten]] State Quadrotor::step(const State& x, const AttitudeTrig& a1, const Inputs& u, double omega_r,
                                        double h, const Air& air) const {
-  const auto stage = [&](const State& xs, const AttitudeTrig& a) {
-    return derivative(xs, a.sin, a.cos, u, omega_r, air);
+  const Motion y1 = motion(x);
+  const Eigen::Array3d angle = angles(x);
+  const auto stage = [&](const Motion& y, const AttitudeTrig& a) { return accelerations(y, a, u, omega_r, air); };
+  const auto turn = [&](double c, const Motion& y) {
+    const Eigen::Array3d delta = (c * h) * y.tail<3>().array();
+    return turned(a1, delta, angle + delta);
   };
-  const State k1 = stage(x, a1);
-  const State x2 = x + (0.5 * h) * k1;
-  const State k2 = stage(x2, turned(a1, (0.5 * h) * angles(k1), x2));
-  const State x3 = x + (0.5 * h) * k2;
-  const State k3 = stage(x3, turned(a1, (0.5 * h) * angles(k2), x3));
-  const State x4 = x + h * k3;
-  const State k4 = stage(x4, turned(a1, h * angles(k3), x4));
-  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  const Motion k1 = stage(y1, a1);
+  const Motion y2 = y1 + (0.5 * h) * k1;
+  const Motion k2 = stage(y2, turn(0.5, y1));
+  const Motion y3 = y1 + (0.5 * h) * k2;
+  const Motion k3 = stage(y3, turn(0.5, y2));
+  const Motion y4 = y1 + h * k3;
+  const Motion k4 = stage(y4, turn(1.0, y3));
+  Motion pose;  // [position; angles], whose rates are the stages' [v; ω]
+  pose << x[idx::x], x[idx::y], x[idx::z], angle.matrix();
+  const Motion p = pose + (h / 6.0) * (y1 + 2.0 * y2 + 2.0 * y3 + y4);
+  const Motion y = y1 + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  State next;
+  next << p[0], y[0], p[1], y[1], p[2], y[2], p[3], y[3], p[4], y[4], p[5], y[5];
+  return next;
 }
 
 }  // namespace sunfleet::flight

@@ -41,7 +41,7 @@ Realism default_realism() {
 
 ClosedLoop::ClosedLoop(const Params& nominal, Controller& controller, const Mismatch& mismatch,
                        const std::optional<WindConfig>& wind, const Realism& realism)
-    : plant_(apply(nominal, mismatch)), controller_(controller), realism_(realism) {
+    : plant_(apply(nominal, mismatch)), controller_(controller), realism_(realism), sensor_errors_(realism.sensors.any()) {
   const auto& n = realism.sensors;
   for (const double v : {realism.motor_time_constant, realism.still_air_drag, n.position_sigma, n.velocity_sigma,
                          n.attitude_sigma, n.rate_sigma, n.latency})
@@ -72,7 +72,11 @@ const State& ClosedLoop::measure(const State& x, double dt) {
   const SensorNoise& n = realism_.sensors;
   // Latency: the controller sees the true state of `delay` steps ago (the oldest one
   // there is while the ring fills).
-  const auto delay = static_cast<std::size_t>(std::llround(n.latency / dt));
+  if (dt != delay_dt_) {
+    delay_ = static_cast<std::size_t>(std::llround(n.latency / dt));
+    delay_dt_ = dt;
+  }
+  const std::size_t delay = delay_;
   if (history_.size() != delay + 1) {
     history_.assign(delay + 1, x);
     history_next_ = 0;
@@ -105,7 +109,7 @@ Sample ClosedLoop::step(double t, const Reference& r, double dt) {
   steps_since_anchor_ = (steps_since_anchor_ + 1) % kTrigAnchor;
   const AttitudeTrig& trig = trig_;
   const double omega_r = gyro_speed(omega_);
-  if (realism_.sensors.any()) {
+  if (sensor_errors_) {
     const State& seen = measure(x_, dt);
     c_ = controller_.update(seen, r_, omega_r, dt);
   } else {
@@ -145,7 +149,7 @@ Metrics simulate(const Params& nominal, Controller& controller, const Scenario& 
     if (observer) observer(smp);
     const State& x = loop.state();
     const Eigen::Vector3d p(x[idx::x], x[idx::y], x[idx::z]);
-    if (!x.allFinite() || (p - smp.r.position).norm() > kDivergedPositionError ||
+    if (!x.allFinite() || (p - smp.r.position).squaredNorm() > kDivergedPositionError * kDivergedPositionError ||
         std::abs(x[idx::phi]) > kDivergedTilt || std::abs(x[idx::theta]) > kDivergedTilt) {
       metrics.mark_diverged();
       break;
@@ -159,7 +163,9 @@ const std::vector<std::string>& scenario_names() {
   return names;
 }
 
-Scenario make_scenario(const std::string& name) {
+namespace {
+
+Scenario named_scenario(const std::string& name) {
   Scenario s;
   s.name = name;
   if (name == "helix") {
@@ -195,6 +201,15 @@ Scenario make_scenario(const std::string& name) {
   std::string list;
   for (const auto& n : scenario_names()) list += (list.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown scenario \"" + name + "\" (expected one of: " + list + ")");
+}
+
+}  // namespace
+
+Scenario make_scenario(const std::string& name) {
+  Scenario s = named_scenario(name);
+  // Scenarios are flown many times over (tuning, Monte-Carlo) at their own step.
+  s.trajectory = std::make_shared<SampledTrajectory>(s.trajectory, s.dt, s.duration);
+  return s;
 }
 
 }  // namespace sunfleet::flight
