@@ -13,7 +13,7 @@ sunfleet_library(station
     src/commands.cpp
     src/station_node.cpp
     src/sample_checks.cpp
-  DEPS Eigen3::Eigen sunfleet::dds
+  DEPS Eigen3::Eigen sunfleet::fleet sunfleet::dds
   PRIVATE_DEPS sunfleet::log sunfleet::bounded_json nlohmann_json::nlohmann_json)
 add_subdirectory(inspection)
 add_subdirectory(mission)

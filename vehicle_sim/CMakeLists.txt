@@ -15,7 +15,7 @@ sunfleet_library(vehicle
     src/capture_trigger.cpp
     src/navigation_error.cpp
     src/camera_config.cpp
-  DEPS sunfleet::flight sunfleet::field sunfleet::route sunfleet::camera sunfleet::renderer Eigen3::Eigen nlohmann_json::nlohmann_json
+  DEPS sunfleet::fleet sunfleet::flight sunfleet::field sunfleet::route sunfleet::camera sunfleet::renderer Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS sunfleet::log sunfleet::bounded_json)
 
 # The shipped camera of every vehicle (camera_config.hpp describes the file).

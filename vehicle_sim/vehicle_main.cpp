@@ -26,6 +26,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sunfleet/dds/contract.hpp>
 #include <sunfleet/dds/participant.hpp>
 #include <thread>
 #include <utility>
@@ -105,66 +106,13 @@ std::string text(const Eigen::Vector2d& v) {
   return out.str();
 }
 
-vh::Plan from_msg(const msg::MissionPlan& m) {
-  vh::Plan plan{.id = m.plan_id(), .waypoints = {}, .capture_spacing_m = m.capture_spacing_m()};
-  for (const msg::Waypoint& w : m.waypoints()) {
-    const auto& p = w.position_m();
-    plan.waypoints.push_back({.position_m = {p[0], p[1], p[2]},
-                              .yaw_rad = w.yaw_rad(),
-                              .speed_mps = w.speed_mps(),
-                              .capture = w.capture(),
-                              .hold_s = w.hold_s()});
-  }
-  return plan;
-}
-
-std::optional<vh::CommandKind> from_msg(msg::CommandKind kind) {
-  switch (kind) {
-    case msg::COMMAND_KIND_TAKEOFF:
-      return vh::CommandKind::takeoff;
-    case msg::COMMAND_KIND_LAND:
-      return vh::CommandKind::land;
-    case msg::COMMAND_KIND_RETURN_HOME:
-      return vh::CommandKind::return_home;
-    case msg::COMMAND_KIND_PAUSE:
-      return vh::CommandKind::pause;
-    case msg::COMMAND_KIND_RESUME:
-      return vh::CommandKind::resume;
-    case msg::COMMAND_KIND_ABORT:
-      return vh::CommandKind::abort;
-  }
-  return std::nullopt;
-}
-
-msg::FlightState to_msg(vh::FlightState s) {
-  switch (s) {
-    case vh::FlightState::idle:
-      return msg::FLIGHT_STATE_IDLE;
-    case vh::FlightState::taking_off:
-      return msg::FLIGHT_STATE_TAKING_OFF;
-    case vh::FlightState::flying_plan:
-      return msg::FLIGHT_STATE_FLYING_PLAN;
-    case vh::FlightState::holding:
-      return msg::FLIGHT_STATE_HOLDING;
-    case vh::FlightState::returning_home:
-      return msg::FLIGHT_STATE_RETURNING_HOME;
-    case vh::FlightState::landing:
-      return msg::FLIGHT_STATE_LANDING;
-    case vh::FlightState::landed:
-      return msg::FLIGHT_STATE_LANDED;
-    case vh::FlightState::failsafe:
-      return msg::FLIGHT_STATE_FAILSAFE;
-  }
-  throw std::logic_error("unknown flight state " + std::to_string(static_cast<int>(s)));
-}
-
 std::array<double, 3> array(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 msg::Telemetry to_msg(const std::string& id, const vh::VehicleStatus& s) {
   msg::Telemetry t;
   t.vehicle_id(id);
   t.stamp_s(s.stamp_s);
-  t.state(to_msg(s.state));
+  t.state(sd::to_msg(s.state));
   t.position_m(array(s.position_m));
   t.velocity_mps(array(s.velocity_mps));
   t.attitude_rad(array(s.attitude_rad));
@@ -394,7 +342,7 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
   std::optional<std::uint64_t> last_command_seq;
   const auto handle = [&](const Inbox::Item& item) {
     if (const auto* m = std::get_if<msg::MissionPlan>(&item)) {
-      const vh::Verdict v = sim.submit_plan(from_msg(*m));
+      const vh::Verdict v = sim.submit_plan(sd::from_msg(*m));
       msg::MissionAck ack;
       ack.vehicle_id(o.id);
       ack.plan_id(m->plan_id());
@@ -417,16 +365,16 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
       return;
     }
     last_command_seq = c.command_seq();
-    const auto kind = from_msg(c.kind());
+    const auto kind = sd::from_msg(c.kind());
     if (!kind) {
       log.warn("{}: command {} has unknown kind {}, ignored", o.id, c.command_seq(),
                static_cast<int>(c.kind()));
       return;
     }
     if (const vh::Verdict v = sim.command(*kind); v) {
-      log.info("{}: command {} ({})", o.id, vh::to_string(*kind), c.command_seq());
+      log.info("{}: command {} ({})", o.id, sunfleet::fleet::words(*kind), c.command_seq());
     } else {
-      log.warn("{}: command {} ({}) refused: {}", o.id, vh::to_string(*kind), c.command_seq(),
+      log.warn("{}: command {} ({}) refused: {}", o.id, sunfleet::fleet::words(*kind), c.command_seq(),
                v.reason);
     }
   };
@@ -487,7 +435,7 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
                                                      : now.body_rates_radps}});
       }
       if (const auto now = sim.mission().state(); now != state) {
-        log.info("{}: {} -> {} ({})", o.id, vh::to_string(state), vh::to_string(now),
+        log.info("{}: {} -> {} ({})", o.id, sunfleet::fleet::words(state), sunfleet::fleet::words(now),
                  sim.mission().reason());
         state = now;
       }

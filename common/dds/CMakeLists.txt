@@ -6,7 +6,8 @@ sunfleet_library(dds
     src/type_support.cpp
     src/raw.cpp
     src/cdr.cpp
-  DEPS sunfleet::msgs
+    src/contract.cpp
+  DEPS sunfleet::msgs sunfleet::fleet
   PRIVATE_DEPS sunfleet::log)
 
 sunfleet_share(dds_profiles FILES profiles/sunfleet_qos.xml)

@@ -164,9 +164,7 @@ int MissionCommand::run() const {
                                               .on_frame = {},
                                               .on_event = [this](const mission::RunnerEvent& e) {
                                                 if (!json_lines) return;
-                                                static constexpr const char* kinds[] = {"note", "reassignment",
-                                                                                        "dispatch", "command"};
-                                                std::cout << json{{"type", kinds[static_cast<int>(e.kind)]},
+                                                std::cout << json{{"type", mission::to_string(e.kind)},
                                                                   {"vehicle", e.vehicle_id},
                                                                   {"text", e.text}}
                                                                  .dump()

@@ -5,20 +5,6 @@
 
 namespace sunfleet::station {
 
-std::string_view to_string(FlightState state) {
-  switch (state) {
-    case FlightState::idle: return "idle";
-    case FlightState::taking_off: return "taking_off";
-    case FlightState::flying_plan: return "flying_plan";
-    case FlightState::holding: return "holding";
-    case FlightState::returning_home: return "returning_home";
-    case FlightState::landing: return "landing";
-    case FlightState::landed: return "landed";
-    case FlightState::failsafe: return "failsafe";
-  }
-  return "unknown";
-}
-
 std::string_view to_string(Link link) {
   switch (link) {
     case Link::online: return "online";

@@ -8,6 +8,7 @@
 #include <stop_token>
 #include <thread>
 
+#include <sunfleet/dds/contract.hpp>
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/station/sample_checks.hpp>
 #include <sunfleet/log/log.hpp>
@@ -17,36 +18,6 @@ namespace sunfleet::station {
 namespace {
 
 namespace sd = dds_io;
-
-msg::CommandKind to_msg(CommandKind kind) {
-  switch (kind) {
-    case CommandKind::takeoff: return msg::COMMAND_KIND_TAKEOFF;
-    case CommandKind::land: return msg::COMMAND_KIND_LAND;
-    case CommandKind::return_home: return msg::COMMAND_KIND_RETURN_HOME;
-    case CommandKind::pause: return msg::COMMAND_KIND_PAUSE;
-    case CommandKind::resume: return msg::COMMAND_KIND_RESUME;
-    case CommandKind::abort: return msg::COMMAND_KIND_ABORT;
-  }
-  throw std::invalid_argument("command: unknown kind " + std::to_string(static_cast<int>(kind)));
-}
-
-msg::MissionPlan to_msg(const std::string& vehicle_id, const Plan& plan, double stamp_s) {
-  msg::MissionPlan m;
-  m.vehicle_id(vehicle_id);
-  m.plan_id(plan.plan_id);
-  m.stamp_s(stamp_s);
-  m.capture_spacing_m(plan.capture_spacing_m);
-  for (const Waypoint& w : plan.waypoints) {
-    msg::Waypoint mw;
-    mw.position_m({w.position_m.x(), w.position_m.y(), w.position_m.z()});
-    mw.yaw_rad(w.yaw_rad);
-    mw.speed_mps(w.speed_mps);
-    mw.capture(w.capture);
-    mw.hold_s(w.hold_s);
-    m.waypoints().push_back(mw);
-  }
-  return m;
-}
 
 std::string ended_reason(sd::InstanceState state) {
   return state == sd::InstanceState::disposed ? "left: it disposed its telemetry"
@@ -208,7 +179,7 @@ DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& 
             .finished = now};
   }
   wait_for_endpoints(s.config.dispatch.ack_timeout);
-  const msg::MissionPlan sample = to_msg(vehicle_id, plan, s.stamp_for(vehicle_id));
+  const msg::MissionPlan sample = sd::to_msg(vehicle_id, plan, s.stamp_for(vehicle_id));
 
   std::unique_lock lock(s.mutex);
   s.dispatcher.begin(vehicle_id, plan, Clock::now());
@@ -246,7 +217,7 @@ DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& 
     for (const PlanWrite& retry : s.dispatcher.poll(Clock::now())) {
       s.log->warn("no answer from {} to plan '{}': sending it again", retry.vehicle_id,
                   retry.plan.plan_id);
-      s.plans.write(to_msg(retry.vehicle_id, retry.plan, s.stamp_for(retry.vehicle_id)));
+      s.plans.write(sd::to_msg(retry.vehicle_id, retry.plan, s.stamp_for(retry.vehicle_id)));
     }
   }
 }
@@ -260,7 +231,7 @@ Command StationNode::command(const std::string& vehicle_id, CommandKind kind) {
   m.vehicle_id(c.vehicle_id);
   m.command_seq(c.seq);
   m.stamp_s(s.stamp_for(vehicle_id));
-  m.kind(to_msg(kind));
+  m.kind(sd::to_msg(kind));
   s.commands.write(m);
   s.log->info("command {} #{} sent to {}", to_string(kind), c.seq, vehicle_id);
   return c;

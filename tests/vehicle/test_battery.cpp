@@ -94,7 +94,7 @@ bool fly_until(VehicleSim& sim, FlightState state, double timeout) {
 
 Plan far_east() {
   return {
-      .id = "far-east",
+      .plan_id = "far-east",
       .waypoints = {
           {.position_m = {30, 0, 5}, .yaw_rad = 0, .speed_mps = 2, .capture = false, .hold_s = 0}}};
 }
@@ -113,7 +113,7 @@ TEST(Battery, LowBatteryReturnsHomeAndLands) {
   EXPECT_GT(turned_at_x, 1.0);
   EXPECT_LT(turned_at_x, 29.0);
 
-  EXPECT_FALSE(sim.submit_plan({.id = "more", .waypoints = far_east().waypoints}));
+  EXPECT_FALSE(sim.submit_plan({.plan_id = "more", .waypoints = far_east().waypoints}));
   EXPECT_FALSE(sim.command(CommandKind::resume));
   ASSERT_TRUE(fly_until(sim, FlightState::landing, 60.0));
   ASSERT_TRUE(fly_until(sim, FlightState::landed, 60.0));

@@ -9,7 +9,7 @@
 namespace sunfleet::vehicle {
 namespace {
 
-PlanWaypoint at(double x, double y, double z, bool capture, double hold = 0.0) {
+Waypoint at(double x, double y, double z, bool capture, double hold = 0.0) {
   return {.position_m = {x, y, z}, .yaw_rad = 0.0, .speed_mps = 2.0, .capture = capture, .hold_s = hold};
 }
 
@@ -41,7 +41,7 @@ std::vector<Shot> fly(const Plan& plan, CaptureTrigger& trigger, double seconds)
 
 TEST(CaptureTrigger, FiresEverySpacingOnCaptureLegsAndOnArrival) {
   // A 12 m capture leg east, then a 4 m leg north without capture, then 6 m west with capture.
-  const Plan plan{.id = "sweep",
+  const Plan plan{.plan_id = "sweep",
                   .waypoints = {at(0, 0, 5, false), at(12, 0, 5, true), at(12, 4, 5, false), at(6, 4, 5, true, 1.0)},
                   .capture_spacing_m = 2.0};
   CaptureTrigger trigger(10.0);
@@ -76,7 +76,7 @@ TEST(CaptureTrigger, FiresEverySpacingOnCaptureLegsAndOnArrival) {
 }
 
 TEST(CaptureTrigger, ZeroSpacingFiresOnArrivalOnly) {
-  const Plan plan{.id = "points", .waypoints = {at(0, 3, 5, true), at(4, 3, 5, true), at(4, 0, 5, false)}};
+  const Plan plan{.plan_id = "points", .waypoints = {at(0, 3, 5, true), at(4, 3, 5, true), at(4, 0, 5, false)}};
   CaptureTrigger trigger(10.0);
   const auto shots = fly(plan, trigger, 25.0);
   ASSERT_EQ(shots.size(), 2U);
@@ -86,7 +86,7 @@ TEST(CaptureTrigger, ZeroSpacingFiresOnArrivalOnly) {
 
 TEST(CaptureTrigger, NeverFasterThanTheFrameRate) {
   // 0.1 m spacing at 2 m/s wants 20 shots a second; the camera does 2.
-  const Plan plan{.id = "dense", .waypoints = {at(0, 0, 5, false), at(10, 0, 5, true)}, .capture_spacing_m = 0.1};
+  const Plan plan{.plan_id = "dense", .waypoints = {at(0, 0, 5, false), at(10, 0, 5, true)}, .capture_spacing_m = 0.1};
   CaptureTrigger trigger(2.0);
   const auto shots = fly(plan, trigger, 20.0);
   ASSERT_GT(shots.size(), 5U);
@@ -96,7 +96,7 @@ TEST(CaptureTrigger, NeverFasterThanTheFrameRate) {
 
 TEST(CaptureTrigger, PassingAWaypointFiresWhenTheNextLegStarts) {
   // Positions that never come within the arrival radius of waypoint 0.
-  const Plan plan{.id = "pass", .waypoints = {at(5, 0, 5, true), at(5, 5, 5, false)}};
+  const Plan plan{.plan_id = "pass", .waypoints = {at(5, 0, 5, true), at(5, 5, 5, false)}};
   CaptureTrigger trigger(10.0);
   EXPECT_FALSE(trigger.update(0.0, {0, 0, 5}, &plan, 0, true));
   EXPECT_FALSE(trigger.update(1.0, {4.8, 0.3, 5}, &plan, 0, true));
@@ -104,7 +104,7 @@ TEST(CaptureTrigger, PassingAWaypointFiresWhenTheNextLegStarts) {
   EXPECT_FALSE(trigger.update(1.2, {5.0, 0.6, 5}, &plan, 1, true));
   // Not flying: nothing; a new plan starts afresh.
   EXPECT_FALSE(trigger.update(2.0, {5, 0, 5}, &plan, 0, false));
-  const Plan again{.id = "again", .waypoints = plan.waypoints};
+  const Plan again{.plan_id = "again", .waypoints = plan.waypoints};
   EXPECT_TRUE(trigger.update(3.0, {5, 0, 5}, &again, 0, true));
   EXPECT_THROW(CaptureTrigger(0.0), std::invalid_argument);
 }

@@ -20,14 +20,14 @@ namespace {
 
 using Eigen::Vector3d;
 
-PlanWaypoint wp(double x, double y, double z, double speed, double hold = 0.0) {
+Waypoint wp(double x, double y, double z, double speed, double hold = 0.0) {
   return {
       .position_m = {x, y, z}, .yaw_rad = 0.0, .speed_mps = speed, .capture = true, .hold_s = hold};
 }
 
 /// A square at 5–6 m with holds, back over home.
 Plan square() {
-  return {.id = "square",
+  return {.plan_id = "square",
           .waypoints = {wp(10, 0, 5, 2.0), wp(10, 10, 6, 2.0, 1.0), wp(0, 10, 6, 1.5),
                         wp(0, 0, 5, 2.0, 2.0)}};
 }
@@ -183,7 +183,7 @@ TEST(Mission, PauseHoldsWhereItIsAndResumeContinues) {
   VehicleSim sim = make_sim();
   const flight::MotionLimits limits = MissionConfig{}.limits;
   Flight flight(sim, 2.0, limits.max_acceleration);
-  const Plan east{.id = "east", .waypoints = {wp(20, 0, 5, 2.0)}};
+  const Plan east{.plan_id = "east", .waypoints = {wp(20, 0, 5, 2.0)}};
   ASSERT_TRUE(sim.command(CommandKind::takeoff));
   ASSERT_TRUE(flight.until(FlightState::holding, 30.0));
   EXPECT_FALSE(sim.command(CommandKind::resume)) << "nothing was paused";
@@ -223,7 +223,7 @@ TEST(Mission, PauseHoldsWhereItIsAndResumeContinues) {
 TEST(Mission, FailsafeHoldsThenReturnsHomeAndLands) {
   VehicleSim sim = make_sim(2.0, 3.0);
   Flight flight(sim, 3.0, MissionConfig{}.limits.max_acceleration);
-  ASSERT_TRUE(sim.submit_plan({.id = "east", .waypoints = {wp(20, 0, 5, 2.0)}}));
+  ASSERT_TRUE(sim.submit_plan({.plan_id = "east", .waypoints = {wp(20, 0, 5, 2.0)}}));
   ASSERT_TRUE(sim.command(CommandKind::takeoff));
   // A station heard all along, until the vehicle is out east.
   ASSERT_TRUE(flight.until([&] { return position(sim).x() > 10.0; }, 60.0));
@@ -256,7 +256,7 @@ TEST(Mission, TheWayHomeGoesAroundANoFlyZone) {
     if (routed) c.mission.router = std::make_shared<const route::Router>(f);
     VehicleSim sim(c);
     Flight flight(sim, 3.0, c.mission.limits.max_acceleration);
-    EXPECT_TRUE(sim.submit_plan({.id = "around", .waypoints = {wp(10, 8, 5, 2.0), wp(20, 0, 5, 2.0)}}));
+    EXPECT_TRUE(sim.submit_plan({.plan_id = "around", .waypoints = {wp(10, 8, 5, 2.0), wp(20, 0, 5, 2.0)}}));
     EXPECT_TRUE(sim.command(CommandKind::takeoff));
     EXPECT_TRUE(flight.until(FlightState::holding, 90.0));
     if (how == CommandKind::abort) {
@@ -282,7 +282,7 @@ TEST(Mission, TheWayHomeGoesAroundANoFlyZone) {
 TEST(Mission, StationHeardAgainEndsTheFailsafeAndResumeContinues) {
   VehicleSim sim = make_sim(1.0, 30.0);
   Flight flight(sim, 2.0, MissionConfig{}.limits.max_acceleration);
-  const Plan east{.id = "east", .waypoints = {wp(20, 0, 5, 2.0)}};
+  const Plan east{.plan_id = "east", .waypoints = {wp(20, 0, 5, 2.0)}};
   ASSERT_TRUE(sim.submit_plan(east));
   ASSERT_TRUE(sim.command(CommandKind::takeoff));
   flight.silent = true;
@@ -323,7 +323,7 @@ TEST(Mission, RejectedAndRepeatedPlansChangeNothing) {
   const flight::Reference before = sim.mission().reference();
 
   Plan bad = square();
-  bad.id = "bad";
+  bad.plan_id = "bad";
   bad.waypoints[1].position_m.x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(sim.submit_plan(bad).reason, "waypoint 1: position_m[0] is NaN");
   // The station resends the plan it is flying (its ack was lost): not restarted.
@@ -345,7 +345,7 @@ TEST(Mission, ANewPlanInFlightBrakesAndTakesOver) {
   ASSERT_TRUE(sim.submit_plan(square()));
   ASSERT_TRUE(sim.command(CommandKind::takeoff));
   ASSERT_TRUE(flight.until([&] { return position(sim).x() > 5.0; }, 60.0));
-  const Plan north{.id = "north", .waypoints = {wp(5, 15, 5, 2.0)}};
+  const Plan north{.plan_id = "north", .waypoints = {wp(5, 15, 5, 2.0)}};
   ASSERT_TRUE(sim.submit_plan(north));
   EXPECT_EQ(sim.status().plan_id, "north");
   EXPECT_EQ(sim.status().waypoint_index, 0);
@@ -360,7 +360,7 @@ TEST(Mission, CommandsThatDoNotApplyAreRefused) {
        {CommandKind::land, CommandKind::return_home, CommandKind::pause, CommandKind::resume}) {
     const Verdict v = sim.command(k);
     EXPECT_FALSE(v.accepted) << to_string(k);
-    EXPECT_EQ(v.reason, std::string(to_string(k)) + ": the vehicle is idle");
+    EXPECT_EQ(v.reason, words(k) + ": the vehicle is idle");
   }
   ASSERT_TRUE(sim.command(CommandKind::takeoff));
   EXPECT_EQ(sim.command(CommandKind::takeoff).reason, "takeoff: the vehicle is taking off");

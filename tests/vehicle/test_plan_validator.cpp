@@ -18,14 +18,14 @@ PlanValidator u_field(PlanLimits limits = {}) {
       limits);
 }
 
-PlanWaypoint at(double x, double y, double z) {
+Waypoint at(double x, double y, double z) {
   return {
       .position_m = {x, y, z}, .yaw_rad = 0.0, .speed_mps = 2.0, .capture = false, .hold_s = 0.0};
 }
 
 /// Around the notch through the base: every leg inside.
 Plan good_plan() {
-  return {.id = "sweep", .waypoints = {at(5, 15, 4), at(5, 4, 4), at(25, 4, 4), at(25, 15, 4)}};
+  return {.plan_id = "sweep", .waypoints = {at(5, 15, 4), at(5, 4, 4), at(25, 4, 4), at(25, 15, 4)}};
 }
 
 TEST(PlanValidator, AcceptsAGoodPlan) {
@@ -52,8 +52,8 @@ TEST(PlanValidator, LimitsTheNumberOfWaypoints) {
   p.waypoints.push_back(at(25, 10, 4));
   EXPECT_EQ(u_field({.max_waypoints = 4}).check(p).reason,
             "the plan has 5 waypoints, at most 4 are allowed");
-  EXPECT_EQ(u_field().check({.id = "empty", .waypoints = {}}).reason, "the plan has no waypoints");
-  EXPECT_EQ(u_field().check({.id = "", .waypoints = {at(5, 5, 4)}}).reason, "the plan id is empty");
+  EXPECT_EQ(u_field().check({.plan_id = "empty", .waypoints = {}}).reason, "the plan has no waypoints");
+  EXPECT_EQ(u_field().check({.plan_id = "", .waypoints = {at(5, 5, 4)}}).reason, "the plan id is empty");
 }
 
 TEST(PlanValidator, ChecksAltitudeSpeedAndHold) {
@@ -88,7 +88,7 @@ TEST(PlanValidator, NamesTheWaypointOutsideTheGeofence) {
 
 TEST(PlanValidator, RejectsALegAcrossTheNotch) {
   // Both ends are inside, the straight line between them crosses the notch.
-  const Plan p{.id = "shortcut", .waypoints = {at(5, 15, 4), at(25, 15, 4)}};
+  const Plan p{.plan_id = "shortcut", .waypoints = {at(5, 15, 4), at(25, 15, 4)}};
   const std::string reason = u_field().check(p).reason;
   EXPECT_EQ(reason.rfind("the leg from waypoint 0 to waypoint 1 leaves the geofence at (", 0), 0U)
       << reason;
@@ -97,7 +97,7 @@ TEST(PlanValidator, RejectsALegAcrossTheNotch) {
 }
 
 TEST(PlanValidator, ChecksTheLegFromTheVehicle) {
-  const Plan p{.id = "east", .waypoints = {at(25, 15, 4)}};
+  const Plan p{.plan_id = "east", .waypoints = {at(25, 15, 4)}};
   EXPECT_TRUE(u_field().check(p, Eigen::Vector3d(25, 2, 4)).accepted);
   const std::string reason = u_field().check(p, Eigen::Vector3d(5, 15, 4)).reason;
   EXPECT_EQ(
@@ -112,18 +112,18 @@ PlanValidator with_zone() {
 }
 
 TEST(PlanValidator, KeepsOutOfNoFlyZones) {
-  const Plan around{.id = "around", .waypoints = {at(10, 10, 5), at(30, 10, 5), at(30, 30, 5), at(22, 30, 5)}};
+  const Plan around{.plan_id = "around", .waypoints = {at(10, 10, 5), at(30, 10, 5), at(30, 30, 5), at(22, 30, 5)}};
   const Verdict ok = with_zone().check(around, Eigen::Vector3d(10, 5, 0));
   EXPECT_TRUE(ok.accepted) << ok.reason;
-  const Plan inside{.id = "inside", .waypoints = {at(10, 10, 5), at(20, 21, 5)}};
+  const Plan inside{.plan_id = "inside", .waypoints = {at(10, 10, 5), at(20, 21, 5)}};
   EXPECT_EQ(with_zone().check(inside).reason, "waypoint 1 (20, 21) is inside no-fly zone 0");
-  const Plan across{.id = "across", .waypoints = {at(10, 20, 5), at(30, 20, 5)}};
+  const Plan across{.plan_id = "across", .waypoints = {at(10, 20, 5), at(30, 20, 5)}};
   const std::string reason = with_zone().check(across).reason;
   EXPECT_EQ(reason.rfind("the leg from waypoint 0 to waypoint 1 enters no-fly zone 0 at (18.", 0), 0U) << reason;
-  const std::string from = with_zone().check({.id = "in", .waypoints = {at(30, 20, 5)}}, Eigen::Vector3d(10, 20, 5)).reason;
+  const std::string from = with_zone().check({.plan_id = "in", .waypoints = {at(30, 20, 5)}}, Eigen::Vector3d(10, 20, 5)).reason;
   EXPECT_EQ(from.rfind("the leg from the vehicle's position to waypoint 0 enters no-fly zone 0", 0), 0U) << from;
   // Along the zone's edge is allowed.
-  const Plan edge{.id = "edge", .waypoints = {at(18, 10, 5), at(18, 30, 5)}};
+  const Plan edge{.plan_id = "edge", .waypoints = {at(18, 10, 5), at(18, 30, 5)}};
   EXPECT_TRUE(with_zone().check(edge).accepted) << with_zone().check(edge).reason;
 }
 

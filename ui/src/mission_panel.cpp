@@ -368,8 +368,7 @@ bool MissionPanel::dispatch() {
 
 void MissionPanel::control(MissionRun::Control c) {
   if (!run_) return;
-  static constexpr const char* names[] = {"pause", "resume", "abort", "return home"};
-  log(QString("%1 requested").arg(names[static_cast<int>(c)]));
+  log(QString("%1 requested").arg(QString::fromStdString(words(c))));
   run_->request(c);
 }
 
@@ -395,7 +394,6 @@ void MissionPanel::update_progress() {
   const mission::Progress& p = snapshot_.progress;
   progress_->setValue(p.panels == 0 ? 0 : static_cast<int>(1000.0 * static_cast<double>(p.panels_seen) / p.panels));
   progress_->setFormat(QString("panels seen: %1 of %2 (%p%)").arg(p.panels_seen).arg(p.panels));
-  static constexpr const char* phases[] = {"running", "paused", "finished", "aborted"};
   QString drones;
   for (const mission::DroneProgress& d : p.drones) {
     drones += QString("<br>%1: %2, %3 line(s) left, %4 left")
@@ -405,7 +403,7 @@ void MissionPanel::update_progress() {
                   .arg(duration(d.time_left_s));
   }
   eta_->setText(QString("Mission %1: %2 of %3 lines done, ~%4 left (sim time); %5 frames inspected, %6 findings%7")
-                    .arg(phases[static_cast<int>(snapshot_.phase)])
+                    .arg(QString::fromUtf8(mission::to_string(snapshot_.phase).data(), static_cast<qsizetype>(mission::to_string(snapshot_.phase).size())))
                     .arg(p.lines_done)
                     .arg(p.lines)
                     .arg(duration(p.time_left_s))

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include <sunfleet/fleet/contract.hpp>
 #include <sunfleet/log/log.hpp>
 
 namespace sunfleet::gui {
@@ -11,6 +12,17 @@ using namespace std::chrono_literals;
 
 /// The runner's round, as runner.hpp asks.
 constexpr auto kStep = 100ms;
+
+/// What the mission log puts before an event's text.
+std::string prefix(mission::RunnerEvent::Kind kind) {
+  switch (kind) {
+    case mission::RunnerEvent::Kind::note: return "";
+    case mission::RunnerEvent::Kind::reassignment: return "re-plan: ";
+    case mission::RunnerEvent::Kind::dispatch:
+    case mission::RunnerEvent::Kind::command: return std::string(mission::to_string(kind)) + ": ";
+  }
+  return "";
+}
 
 }  // namespace
 
@@ -25,8 +37,7 @@ MissionRun::MissionRun(station::StationNode& node, MissionRunSetup setup) : setu
                              .on_reports = {},
                              .on_frame = setup_.on_frame,
                              .on_event = [this](const mission::RunnerEvent& e) {
-                               static constexpr const char* kinds[] = {"", "re-plan: ", "dispatch: ", "command: "};
-                               std::string line = kinds[static_cast<int>(e.kind)];
+                               std::string line = prefix(e.kind);
                                if (!e.vehicle_id.empty()) line.append(e.vehicle_id).append(": ");
                                line.append(e.text);
                                const std::lock_guard lock(mutex_);
@@ -39,6 +50,16 @@ MissionRun::~MissionRun() {
   thread_.request_stop();
   if (thread_.joinable()) thread_.join();
   session_.reset();
+}
+
+std::string words(MissionRun::Control control) {
+  switch (control) {
+    case MissionRun::Control::pause: return fleet::words(fleet::CommandKind::pause);
+    case MissionRun::Control::resume: return fleet::words(fleet::CommandKind::resume);
+    case MissionRun::Control::abort: return fleet::words(fleet::CommandKind::abort);
+    case MissionRun::Control::return_home: return fleet::words(fleet::CommandKind::return_home);
+  }
+  return "unknown";
 }
 
 void MissionRun::request(Control control) {

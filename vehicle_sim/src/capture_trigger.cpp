@@ -37,7 +37,7 @@ bool CaptureTrigger::update(double t, const Eigen::Vector3d& position, const Pla
     if (!plan) plan_.reset();
     return false;
   }
-  if (!plan_ || plan_->id != plan->id || plan_->waypoints != plan->waypoints) start(*plan);
+  if (!plan_ || plan_->plan_id != plan->plan_id || plan_->waypoints != plan->waypoints) start(*plan);
 
   if (waypoint != leg_) {
     // Flown past a capture waypoint without coming close: its arrival shot is due now.

@@ -11,8 +11,6 @@ namespace sunfleet::vehicle {
 
 namespace {
 
-/// A quintic of height h flown in T seconds peaks at 15/8 h / T.
-constexpr double kQuinticPeakRate = 15.0 / 8.0;
 /// A shorter climb or descent would divide by ~0, s.
 constexpr double kMinVerticalTime = 0.1;
 /// Reference speeds below these count as at rest (m/s, rad/s).
@@ -33,46 +31,6 @@ std::string str(double v) {
 }
 
 }  // namespace
-
-std::string_view to_string(FlightState s) {
-  switch (s) {
-    case FlightState::idle:
-      return "idle";
-    case FlightState::taking_off:
-      return "taking off";
-    case FlightState::flying_plan:
-      return "flying plan";
-    case FlightState::holding:
-      return "holding";
-    case FlightState::returning_home:
-      return "returning home";
-    case FlightState::landing:
-      return "landing";
-    case FlightState::landed:
-      return "landed";
-    case FlightState::failsafe:
-      return "failsafe";
-  }
-  return "unknown";
-}
-
-std::string_view to_string(CommandKind k) {
-  switch (k) {
-    case CommandKind::takeoff:
-      return "takeoff";
-    case CommandKind::land:
-      return "land";
-    case CommandKind::return_home:
-      return "return home";
-    case CommandKind::pause:
-      return "pause";
-    case CommandKind::resume:
-      return "resume";
-    case CommandKind::abort:
-      return "abort";
-  }
-  return "unknown";
-}
 
 void validate(const MissionConfig& c) {
   const std::pair<const char*, double> positive[] = {
@@ -139,24 +97,24 @@ Verdict MissionExecutor::accept_plan(const Plan& plan, double t) {
   heard_station(t);
   if (battery_ != BatteryLevel::normal) {
     return Verdict::reject(battery_text(battery_) + ": no plan is accepted, the vehicle is " +
-                           std::string(to_string(state_)));
+                           words(state_));
   }
   plan_ = plan;
   next_waypoint_ = 0;
   resume_.reset();
   if (airborne() && state_ != FlightState::taking_off) {
-    go(FlightState::flying_plan, t, "plan " + plan.id);
+    go(FlightState::flying_plan, t, "plan " + plan.plan_id);
   }
   return Verdict::accept();
 }
 
 Verdict MissionExecutor::command(CommandKind kind, double t) {
   heard_station(t);
-  const std::string name(to_string(kind));
+  const std::string name = words(kind);
   const auto refuse = [&name](const std::string& why) {
     return Verdict::reject(name + ": " + why);
   };
-  const std::string now = "the vehicle is " + std::string(to_string(state_));
+  const std::string now = "the vehicle is " + words(state_);
   const bool low = battery_ != BatteryLevel::normal;
   if (kind != CommandKind::takeoff && kind != CommandKind::abort && !airborne()) return refuse(now);
   const std::string reason = "command " + name;
@@ -304,8 +262,7 @@ void MissionExecutor::begin(double t, const flight::Reference& from) {
   segment_start_ = t;
   const Eigen::Vector3d& p = from.position;
   const auto vertical = [&](double altitude, double speed) {
-    const double T =
-        std::max(kQuinticPeakRate * std::abs(altitude - p.z()) / speed, kMinVerticalTime);
+    const double T = std::max(flight::vertical_time(std::abs(altitude - p.z()), speed), kMinVerticalTime);
     return std::make_shared<const flight::TakeoffHover>(p, altitude, T, from.yaw);
   };
   switch (state_) {
@@ -318,7 +275,7 @@ void MissionExecutor::begin(double t, const flight::Reference& from) {
     case FlightState::flying_plan: {
       std::vector<flight::Waypoint> path{{.position = p, .yaw = from.yaw}};
       for (std::size_t i = next_waypoint_; i < plan_->waypoints.size(); ++i) {
-        const PlanWaypoint& w = plan_->waypoints[i];
+        const Waypoint& w = plan_->waypoints[i];
         path.push_back({.position = w.position_m,
                         .yaw = w.yaw_rad,
                         .hold = w.hold_s,

@@ -25,7 +25,7 @@ std::string str(const Eigen::Vector2d& v) {
 }
 
 /// The first non-finite field of a waypoint, by its name in the MissionPlan topic.
-std::optional<std::string> non_finite_field(const PlanWaypoint& w) {
+std::optional<std::string> non_finite_field(const Waypoint& w) {
   for (int k = 0; k < 3; ++k) {
     if (!std::isfinite(w.position_m[k])) {
       return "position_m[" + std::to_string(k) + "] is " + str(w.position_m[k]);
@@ -57,7 +57,7 @@ PlanValidator::PlanValidator(Geofence geofence, PlanLimits limits)
 }
 
 Verdict PlanValidator::check(const Plan& plan, const std::optional<Eigen::Vector3d>& from) const {
-  if (plan.id.empty()) return Verdict::reject("the plan id is empty");
+  if (plan.plan_id.empty()) return Verdict::reject("the plan id is empty");
   const std::size_t n = plan.waypoints.size();
   if (n == 0) return Verdict::reject("the plan has no waypoints");
   if (n > limits_.max_waypoints) {
@@ -70,7 +70,7 @@ Verdict PlanValidator::check(const Plan& plan, const std::optional<Eigen::Vector
   }
   const AltitudeLimits& altitude = geofence_.altitude();
   for (std::size_t i = 0; i < n; ++i) {
-    const PlanWaypoint& w = plan.waypoints[i];
+    const Waypoint& w = plan.waypoints[i];
     const std::string name = "waypoint " + std::to_string(i);
     if (const auto bad = non_finite_field(w)) return Verdict::reject(name + ": " + *bad);
     if (!geofence_.altitude_ok(w.position_m.z())) {

@@ -86,10 +86,10 @@ VehicleSim::VehicleSim(VehicleConfig config)
 }
 
 Verdict VehicleSim::submit_plan(const Plan& plan) {
-  if (const auto& current = mission_.plan(); current && current->id == plan.id) {
+  if (const auto& current = mission_.plan(); current && current->plan_id == plan.plan_id) {
     mission_.heard_station(time());
     if (*current == plan) return Verdict::accept();
-    return Verdict::reject("plan id \"" + plan.id + "\" is already in use for other waypoints");
+    return Verdict::reject("plan id \"" + plan.plan_id + "\" is already in use for other waypoints");
   }
   if (Verdict v = validator_.check(plan, mission_.plan_start()); !v) return v;
   return mission_.accept_plan(plan, time());
@@ -158,7 +158,7 @@ VehicleStatus VehicleSim::status() const {
   s.battery_percent = battery_.percent();
   s.battery_voltage_v = battery_.voltage_v();
   s.battery_energy_wh = battery_.energy_wh();
-  if (const auto& plan = mission_.plan()) s.plan_id = plan->id;
+  if (const auto& plan = mission_.plan()) s.plan_id = plan->plan_id;
   s.waypoint_index = mission_.waypoint_index();
   s.tracking_error_m = tracking_error_;
   s.reference_m = loop_running_ ? mission_.reference().position : s.position_m;

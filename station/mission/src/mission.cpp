@@ -6,16 +6,14 @@
 
 #include <fmt/format.h>
 
+#include <sunfleet/flight/trajectory.hpp>
+
 namespace sunfleet::mission {
 
 namespace {
 
 using station::FlightState;
 using station::VehicleStatus;
-
-/// Peak rate of the vehicle's rest-to-rest climb and descent profiles (a quintic): a height h at
-/// peak speed v takes 15/8 h / v, as the planner prices it.
-constexpr double kQuinticPeakRate = 15.0 / 8.0;
 
 bool on_ground(FlightState s) { return s == FlightState::idle || s == FlightState::landed; }
 bool in_air_with_plan(FlightState s) { return s == FlightState::flying_plan || s == FlightState::holding; }
@@ -91,6 +89,16 @@ std::string_view to_string(DroneStage stage) {
     case DroneStage::done: return "done";
     case DroneStage::lost: return "lost";
     case DroneStage::left: return "left";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(MissionPhase phase) {
+  switch (phase) {
+    case MissionPhase::running: return "running";
+    case MissionPhase::paused: return "paused";
+    case MissionPhase::finished: return "finished";
+    case MissionPhase::aborted: return "aborted";
   }
   return "unknown";
 }
@@ -596,7 +604,7 @@ Actions Mission::update(std::span<const VehicleStatus> fleet, TimePoint now) {
 double Mission::time_left_s(const Drone& d, const VehicleStatus* v) const {
   if (!d.assignment || d.assignment->sorties.empty()) return 0.0;
   const planner::VehicleModel& m = config_.model;
-  const double descent = kQuinticPeakRate * m.cruise_altitude_m / m.descent_speed_mps;
+  const double descent = flight::vertical_time(m.cruise_altitude_m, m.descent_speed_mps);
   const Assignment& a = *d.assignment;
   const planner::Sortie& first = a.sorties.front();
   double t = 0.0;
@@ -619,7 +627,7 @@ double Mission::time_left_s(const Drone& d, const VehicleStatus* v) const {
       break;
     }
     case DroneStage::landing:
-      t = v ? kQuinticPeakRate * std::max(0.0, v->telemetry.position_m.z()) / m.descent_speed_mps : descent;
+      t = v ? flight::vertical_time(std::max(0.0, v->telemetry.position_m.z()), m.descent_speed_mps) : descent;
       break;
     default: return 0.0;
   }

@@ -25,6 +25,16 @@ MissionRunner::~MissionRunner() {
   }
 }
 
+std::string_view to_string(RunnerEvent::Kind kind) {
+  switch (kind) {
+    case RunnerEvent::Kind::note: return "note";
+    case RunnerEvent::Kind::reassignment: return "reassignment";
+    case RunnerEvent::Kind::dispatch: return "dispatch";
+    case RunnerEvent::Kind::command: return "command";
+  }
+  return "unknown";
+}
+
 void MissionRunner::report(RunnerEvent::Kind kind, const std::string& vehicle, const std::string& text) const {
   if (config_.on_event) config_.on_event({.kind = kind, .vehicle_id = vehicle, .text = text});
 }

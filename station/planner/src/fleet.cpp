@@ -10,14 +10,13 @@
 #include <tuple>
 
 #include "sunfleet/field/polygon.hpp"
+#include "sunfleet/flight/trajectory.hpp"
 #include "sunfleet/planner/energy.hpp"
 
 namespace sunfleet::planner {
 
 namespace {
 
-/// Peak ds/dτ of the rest-to-rest quintic: a climb of h at peak speed v takes 15/8 h / v.
-constexpr double kQuinticPeakRate = 15.0 / 8.0;
 /// The short leg before each line that ends at its start, so the first frame is taken there at
 /// rest, m.
 constexpr double kLeadIn = 1.0;
@@ -144,8 +143,8 @@ Costs price(const Sweep& sweep, std::span<const std::size_t> order, std::span<co
             const VehicleModel& model, const Legs& legs) {
   Costs c;
   const std::size_t n = order.size();
-  c.climb = kQuinticPeakRate * model.cruise_altitude_m / model.climb_speed_mps;
-  c.descent = kQuinticPeakRate * model.cruise_altitude_m / model.descent_speed_mps;
+  c.climb = flight::vertical_time(model.cruise_altitude_m, model.climb_speed_mps);
+  c.descent = flight::vertical_time(model.cruise_altitude_m, model.descent_speed_mps);
   c.power = hover_power_w(model.params, model.efficiency);
   c.line.resize(n);
   c.step.resize(n);
@@ -418,8 +417,8 @@ double lower_bound_s(const Sweep& sweep, std::span<const std::size_t> order,
   const auto leg = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return leg_time_s(a, b, model.limits.max_speed, model.limits);
   };
-  const double climb = kQuinticPeakRate * model.cruise_altitude_m / model.climb_speed_mps;
-  const double descent = kQuinticPeakRate * model.cruise_altitude_m / model.descent_speed_mps;
+  const double climb = flight::vertical_time(model.cruise_altitude_m, model.climb_speed_mps);
+  const double descent = flight::vertical_time(model.cruise_altitude_m, model.descent_speed_mps);
   const double speed =
       std::min(sweep.speed_mps > 0.0 ? sweep.speed_mps : model.limits.max_speed, model.limits.max_speed);
 

@@ -6,15 +6,13 @@
 #include <string>
 #include <string_view>
 
+#include <sunfleet/fleet/contract.hpp>
+
 namespace sunfleet::station {
 
-enum class CommandKind { takeoff, land, return_home, pause, resume, abort };
-
-/// "takeoff", "land", "return_home", "pause", "resume", "abort".
-std::string_view to_string(CommandKind kind);
-/// The kind named by to_string() (also "return-home"); throws std::invalid_argument listing the
-/// valid names for anything else.
-CommandKind parse_command_kind(std::string_view name);
+using fleet::CommandKind;
+using fleet::parse_command_kind;
+using fleet::to_string;
 
 struct Command {
   std::string vehicle_id;

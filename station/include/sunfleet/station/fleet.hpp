@@ -14,24 +14,13 @@
 
 #include <Eigen/Core>
 
+#include <sunfleet/fleet/contract.hpp>
 #include <sunfleet/station/clock.hpp>
 
 namespace sunfleet::station {
 
-/// The mission executor's state of a vehicle (the FlightState of the Telemetry topic).
-enum class FlightState {
-  idle,
-  taking_off,
-  flying_plan,
-  holding,
-  returning_home,
-  landing,
-  landed,
-  failsafe,
-};
-
-/// "idle", "taking_off", "flying_plan", ...
-std::string_view to_string(FlightState state);
+using fleet::FlightState;
+using fleet::to_string;
 
 /// One telemetry sample of a vehicle: what the station keeps of the Telemetry topic.
 struct Telemetry {

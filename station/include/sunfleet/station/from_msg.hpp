@@ -1,20 +1,15 @@
 #pragma once
-// The station's view of the Telemetry and MissionPlan topics' samples: what StationNode makes of
+// The station's view of the Telemetry topic's samples: what StationNode makes of
 // them as they arrive, and what a recording's samples become when read back (the GUI's replay).
-// Callers include <sunfleet/msg/sunfleet.h> for the message types.
+// Plans convert where the vehicle converts them, in common/dds.
 
+#include <sunfleet/dds/contract.hpp>
 #include <sunfleet/station/fleet.hpp>
-#include <sunfleet/station/plan.hpp>
-
-namespace sunfleet::msg {
-class Telemetry;
-class MissionPlan;
-}  // namespace sunfleet::msg
 
 namespace sunfleet::station {
 
 /// Throws std::runtime_error for a flight state the IDL does not have.
 Telemetry from_msg(const msg::Telemetry& sample);
-Plan from_msg(const msg::MissionPlan& sample);
+using dds_io::from_msg;
 
 }  // namespace sunfleet::station

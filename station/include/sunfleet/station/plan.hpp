@@ -5,26 +5,12 @@
 #include <string_view>
 #include <vector>
 
-#include <Eigen/Core>
+#include <sunfleet/fleet/contract.hpp>
 
 namespace sunfleet::station {
 
-struct Waypoint {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< world ENU, m
-  double yaw_rad = 0.0;                                  ///< heading to hold at the waypoint, rad
-  double speed_mps = 1.0;  ///< cruise speed on the leg towards it, m/s
-  bool capture = false;    ///< the camera fires on the leg towards it and on arrival
-  double hold_s = 0.0;     ///< hover time on arrival, s
-};
-
-/// A mission for one vehicle, as a waypoint file gives it.
-struct Plan {
-  std::string plan_id;
-  std::vector<Waypoint> waypoints;
-  /// On legs to capture waypoints the camera fires every this many metres flown, m; 0: on
-  /// arrival only.
-  double capture_spacing_m = 0.0;
-};
+using fleet::Plan;
+using fleet::Waypoint;
 
 /// Parses a waypoint file's text:
 /// `{"plan_id": "p1", "capture_spacing": 4, "waypoints": [{"position": [x, y, z], "yaw": 0, "speed": 2,

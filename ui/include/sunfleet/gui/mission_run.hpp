@@ -84,4 +84,7 @@ class MissionRun {
   std::jthread thread_;
 };
 
+/// "pause", "resume", "abort", "return home": the fleet command each control sends, in words.
+std::string words(MissionRun::Control control);
+
 }  // namespace sunfleet::gui

@@ -15,22 +15,8 @@
 
 namespace sunfleet::vehicle {
 
-/// The states of the MissionPlan topic's FlightState, in the same order.
-enum class FlightState {
-  idle,        ///< on the ground, not flown yet
-  taking_off,  ///< climbing to the cruise altitude
-  flying_plan,
-  holding,         ///< hovering: paused, at the end of the plan, or airborne without a plan
-  returning_home,  ///< flying to home at or above the cruise altitude (commanded, low battery)
-  landing,         ///< descending where it is
-  landed,          ///< on the ground after a flight
-  failsafe,        ///< hovering because no station was heard; returns home if that lasts
-};
-std::string_view to_string(FlightState s);
-
-/// The Command topic's kinds, in the same order.
-enum class CommandKind { takeoff, land, return_home, pause, resume, abort };
-std::string_view to_string(CommandKind k);
+using fleet::CommandKind;
+using fleet::FlightState;
 
 struct MissionConfig {
   Eigen::Vector2d home = Eigen::Vector2d::Zero();  ///< where return home goes, m (x, y)

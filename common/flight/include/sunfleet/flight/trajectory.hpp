@@ -35,6 +35,11 @@ class Trajectory {
   virtual double duration() const = 0;
 };
 
+/// Climb time (s) of a TakeoffHover over `height` (m) whose vertical speed peaks at
+/// `peak_speed` (m/s): a quintic of height h flown in T seconds peaks at 15/8 h / T. The vehicle
+/// flies its climbs and descents with it and the station prices them with it.
+constexpr double vertical_time(double height, double peak_speed) { return 15.0 / 8.0 * height / peak_speed; }
+
 /// Climbs from `start` to `altitude` (m, world z) along a quintic (zero velocity and
 /// acceleration at both ends) in `climb_time` seconds, then hovers there.
 class TakeoffHover final : public Trajectory {

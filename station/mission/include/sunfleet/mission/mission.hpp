@@ -151,6 +151,8 @@ struct Progress {
 };
 
 enum class MissionPhase { running, paused, finished, aborted };
+/// "running", "paused", "finished", "aborted".
+std::string_view to_string(MissionPhase phase);
 
 class Mission {
  public:

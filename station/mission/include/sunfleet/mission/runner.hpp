@@ -28,6 +28,9 @@ struct RunnerEvent {
   std::string text;
 };
 
+/// "note", "reassignment", "dispatch", "command".
+std::string_view to_string(RunnerEvent::Kind kind);
+
 struct RunnerConfig {
   /// How often the coverage is read back from the store.
   std::chrono::milliseconds coverage_period{200};
