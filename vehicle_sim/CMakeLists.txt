@@ -18,10 +18,6 @@ sunfleet_library(vehicle
   DEPS sunfleet::fleet sunfleet::flight sunfleet::field sunfleet::route sunfleet::camera sunfleet::renderer Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS sunfleet::log sunfleet::bounded_json)
 
-# The shipped camera of every vehicle (camera_config.hpp describes the file).
-sunfleet_share(camera_data FILES data/default_camera.json)
-add_dependencies(sunfleet_vehicle camera_data)
-
 # One drone as one process: VehicleSim behind the DDS topics.
 sunfleet_program(sunfleet-vehicle SOURCES vehicle_main.cpp
   DEPS sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log sunfleet::process CLI11::CLI11)

@@ -322,7 +322,7 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
   auto telemetry = participant.writer<msg::Telemetry>();
   auto acks = participant.writer<msg::MissionAck>();
   const vh::CameraConfig camera_config = camera_setup.config;
-  vh::CaptureTrigger trigger(camera_config.max_frame_rate_hz);
+  vh::CaptureTrigger trigger(camera_config.spec.max_frame_rate_hz);
   vh::NavigationError navigation(camera_config.navigation, camera_config.render.seed);
   CameraThread camera_thread(o.id, camera_config, std::move(camera_setup.renderer),
                              participant.writer<msg::CameraFrame>(), log);
@@ -425,11 +425,11 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
         const vh::VehicleStatus now = sim.status();
         const vh::NavigationError::Estimate estimate =
             navigation.estimate(now.stamp_s, now.position_m, now.attitude_rad);
-        const bool gimbal = camera_config.mount == camera::MountKind::gimbal;
+        const bool gimbal = camera_config.spec.mount == camera::MountKind::gimbal;
         camera_thread.push(
             {.stamp_s = now.stamp_s,
-             .true_pose = camera::mount_pose(camera_config.mount, now.position_m, now.attitude_rad),
-             .estimated_pose = camera::mount_pose(camera_config.mount, estimate.position, estimate.attitude),
+             .true_pose = camera::mount_pose(camera_config.spec.mount, now.position_m, now.attitude_rad),
+             .estimated_pose = camera::mount_pose(camera_config.spec.mount, estimate.position, estimate.attitude),
              .motion = {.velocity_mps = now.velocity_mps,
                         .angular_rate_radps = gimbal ? Eigen::Vector3d(0.0, 0.0, now.body_rates_radps.z())
                                                      : now.body_rates_radps}});

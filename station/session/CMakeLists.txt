@@ -5,4 +5,4 @@ sunfleet_library(session
   SOURCES src/setup.cpp src/session.cpp
   DEPS sunfleet::mission sunfleet::inspection sunfleet::planner sunfleet::station sunfleet::report_store
     sunfleet::field nlohmann_json::nlohmann_json
-  PRIVATE_DEPS sunfleet::replay sunfleet::vehicle sunfleet::log)
+  PRIVATE_DEPS sunfleet::replay sunfleet::camera sunfleet::log)

@@ -1,1 +1,1 @@
-sunfleet_test(test_camera SOURCES test_camera.cpp DEPS sunfleet::camera)
+sunfleet_test(test_camera SOURCES test_camera.cpp test_spec.cpp DEPS sunfleet::camera)

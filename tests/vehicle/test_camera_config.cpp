@@ -29,13 +29,13 @@ TEST(CameraConfig, ShippedFileIsTheDefault) {
   EXPECT_EQ(c.render.intrinsics.height, 480);
   EXPECT_NEAR(c.render.intrinsics.fx, 320.0 / std::tan(M_PI / 6.0), 1e-9);
   EXPECT_NEAR(c.render.intrinsics.fx, d.render.intrinsics.fx, 1e-9);
-  EXPECT_EQ(c.mount, camera::MountKind::fixed);
+  EXPECT_EQ(c.spec.mount, camera::MountKind::fixed);
   EXPECT_EQ(c.jpeg_quality, d.jpeg_quality);
   EXPECT_EQ(c.thermal_encoding, "mono8");
   EXPECT_NEAR(c.navigation.attitude_noise_rad, d.navigation.attitude_noise_rad, 1e-12);
   const CameraConfig g = camera_config_from_json(
       nlohmann::json::parse(R"({"mount": "gimbal", "resolution": [320, 240], "thermal": {"enabled": false}})"), "g");
-  EXPECT_EQ(g.mount, camera::MountKind::gimbal);
+  EXPECT_EQ(g.spec.mount, camera::MountKind::gimbal);
   EXPECT_EQ(g.render.intrinsics.width, 320);
   EXPECT_FALSE(g.render.thermal);
 }

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <sunfleet/vehicle/camera_config.hpp>
+#include <sunfleet/camera/spec.hpp>
 
 namespace sunfleet::session {
 
@@ -58,9 +58,9 @@ Setup Setup::read(const fs::path& file) {
 }
 
 planner::SweepRequest sweep_request(const Setup& setup) {
-  const vehicle::CameraConfig camera = vehicle::load_camera_config(setup.camera);
+  const camera::CameraSpec camera = camera::load_camera_spec(setup.camera);
   planner::SweepRequest r;
-  r.camera = camera.render.intrinsics;
+  r.camera = camera.intrinsics;
   r.mount = camera.mount;
   r.gsd_m_per_px = setup.gsd_m;
   r.height_m = setup.height_m;

@@ -1,13 +1,10 @@
 #pragma once
-// The vehicle's camera, part of its parameters: optics, mount, frame rate, image quality, the
-// thermal channel and the error of the navigation estimate frames are stamped with. The file
-// (JSON; every key optional, the defaults are the shipped default_camera.json; unknown keys are
-// errors):
+// The vehicle's camera: the physical camera (camera::CameraSpec, read by common/camera) and how
+// the simulation renders it: image quality, the thermal channel and the error of the navigation
+// estimate frames are stamped with. The simulation's keys of the camera file (JSON; every key
+// optional, the defaults are the shipped default_camera.json; unknown keys are errors):
 //   {
-//     "resolution": [640, 480],            px
-//     "horizontal_fov_deg": 60,            deg, across the width (square pixels)
-//     "mount": "fixed",                    "fixed" (to the body) or "gimbal" (level, body yaw)
-//     "max_frame_rate_hz": 10,             the camera never fires faster
+//     ... the physical keys of camera/spec.hpp,
 //     "exposure_time_s": 0.004,            motion blur
 //     "exposure_variation": 0.06,          relative std. deviation of the gain frame to frame
 //     "noise_sigma": 2.0,                  grey levels
@@ -24,16 +21,15 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
-#include "sunfleet/camera/camera.hpp"
+#include "sunfleet/camera/spec.hpp"
 #include "sunfleet/renderer/renderer.hpp"
 #include "sunfleet/vehicle/navigation_error.hpp"
 
 namespace sunfleet::vehicle {
 
 struct CameraConfig {
-  renderer::Settings render;  ///< intrinsics, exposure, noise, thermal range, seed
-  camera::MountKind mount = camera::MountKind::fixed;
-  double max_frame_rate_hz = 10.0;
+  camera::CameraSpec spec;    ///< resolution, field of view, mount, frame rate
+  renderer::Settings render;  ///< spec's intrinsics, exposure, noise, thermal range, seed
   int jpeg_quality = 90;
   std::string thermal_encoding = "mono8";  ///< "mono8" or "jpeg"
   NavigationErrorConfig navigation;

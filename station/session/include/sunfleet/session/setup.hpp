@@ -20,7 +20,7 @@ namespace sunfleet::session {
 
 struct Setup {
   std::filesystem::path field;
-  std::filesystem::path camera;  ///< the drones' camera file (vehicle::CameraConfig)
+  std::filesystem::path camera;  ///< the drones' camera file (camera::CameraSpec)
   double gsd_m = 0.03;           ///< coarsest ground resolution on the panels, m/px
   /// Flies at this height above the panels, m, instead of the one gsd_m allows.
   std::optional<double> height_m{};
@@ -39,7 +39,7 @@ struct Setup {
 
 /// The planner's request: the camera of `setup.camera` (its intrinsics and mount) with the
 /// setup's resolution or height, overlaps and speed. Throws std::invalid_argument naming the
-/// camera file and the key for a camera file vehicle::load_camera_config refuses.
+/// camera file and the key for a camera file camera::load_camera_spec refuses.
 planner::SweepRequest sweep_request(const Setup& setup);
 
 /// The vehicle model the setup's sorties are cut for (pack, turnaround).
