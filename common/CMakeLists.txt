@@ -1,4 +1,5 @@
 add_subdirectory(cli)
+add_subdirectory(install)
 add_subdirectory(log)
 add_subdirectory(bounded_json)
 add_subdirectory(sqlite)

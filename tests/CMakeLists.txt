@@ -19,6 +19,7 @@ endfunction()
 
 add_subdirectory(bounded_json)
 add_subdirectory(cli)
+add_subdirectory(install)
 add_subdirectory(flight)
 add_subdirectory(tune)
 add_subdirectory(plot)

@@ -25,7 +25,7 @@ sunfleet_library(gui
     sunfleet::launcher sunfleet::planner sunfleet::mission sunfleet::session sunfleet::inspection sunfleet::detector
     sunfleet::recording sunfleet::replay
     opencv::opencv Qt6::Core Qt6::Gui Qt6::Widgets Qt6::Charts Eigen3::Eigen
-  PRIVATE_DEPS sunfleet::log sunfleet::dds nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS sunfleet::log sunfleet::install sunfleet::dds nlohmann_json::nlohmann_json)
 
 sunfleet_program(sunfleet-gui SOURCES app/main.cpp
   DEPS sunfleet::gui sunfleet::field sunfleet::log sunfleet::dds sunfleet::process Qt6::Widgets)

@@ -1,7 +1,7 @@
 add_subdirectory(renderer)
 
 sunfleet_program(sunfleet-tune SOURCES tune_main.cpp tune_study.cpp
-  DEPS sunfleet::tune sunfleet::flight sunfleet::plot sunfleet::log CLI11::CLI11)
+  DEPS sunfleet::tune sunfleet::flight sunfleet::plot sunfleet::log sunfleet::install CLI11::CLI11)
 
 # The vehicle's algorithms, free of DDS: geofence, plan validation, battery, mission executor,
 # the simulated vehicle that steps them, capture triggering, navigation error, camera parameters.
@@ -16,8 +16,8 @@ sunfleet_library(vehicle
     src/navigation_error.cpp
     src/camera_config.cpp
   DEPS sunfleet::fleet sunfleet::flight sunfleet::field sunfleet::route sunfleet::camera sunfleet::renderer Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS sunfleet::log sunfleet::bounded_json)
+  PRIVATE_DEPS sunfleet::log sunfleet::install sunfleet::bounded_json)
 
 # One drone as one process: VehicleSim behind the DDS topics.
 sunfleet_program(sunfleet-vehicle SOURCES vehicle_main.cpp
-  DEPS sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log sunfleet::process CLI11::CLI11)
+  DEPS sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log sunfleet::install sunfleet::process CLI11::CLI11)

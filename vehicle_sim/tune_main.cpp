@@ -16,7 +16,7 @@
 #include "sunfleet/flight/simulation.hpp"
 #include "sunfleet/log/log.hpp"
 #include "sunfleet/log/progress.hpp"
-#include "sunfleet/log/share.hpp"
+#include "sunfleet/install/paths.hpp"
 #include "sunfleet/plot/plot.hpp"
 #include "sunfleet/tune/cost.hpp"
 #include "sunfleet/tune/pso.hpp"
@@ -40,7 +40,7 @@ struct Common {
   std::string out_dir = "sunfleet-tune-out";
 
   flight::Params params() const {
-    return params_file.empty() ? flight::load_params(log::share_file("default_params.json"))
+    return params_file.empty() ? flight::load_params(install::share_file("default_params.json"))
                                : flight::load_params(params_file);
   }
   fs::path out(const std::string& name) const {

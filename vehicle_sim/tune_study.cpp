@@ -11,7 +11,7 @@
 
 #include "sunfleet/log/log.hpp"
 #include "sunfleet/log/progress.hpp"
-#include "sunfleet/log/share.hpp"
+#include "sunfleet/install/paths.hpp"
 #include "sunfleet/plot/plot.hpp"
 #include "sunfleet/tune/cost.hpp"
 
@@ -309,7 +309,7 @@ std::string derivation_tables(const ControllerConfig& ntsmc, const flight::Param
 }  // namespace
 
 ControllerConfig gains_for(ControllerType type, const std::string& file) {
-  return flight::load_controller_config(file.empty() ? log::share_file("gains_" + std::string(flight::to_string(type)) + ".json")
+  return flight::load_controller_config(file.empty() ? install::share_file("gains_" + std::string(flight::to_string(type)) + ".json")
                                                      : fs::path(file));
 }
 
@@ -320,12 +320,12 @@ int run_study(const flight::Params& nominal, const std::string& out_dir, const S
                                              {"SMC", gains_for(ControllerType::smc, o.smc)}};
   std::vector<tune::Candidate> all = sliding;
   all.push_back({"PID", gains_for(ControllerType::pid, o.pid)});
-  const fs::path hand = log::share_file("gains_pid_hand.json");
+  const fs::path hand = install::share_file("gains_pid_hand.json");
   if (o.pid.empty() && fs::exists(hand)) all.push_back({"PID (hand)", flight::load_controller_config(hand)});
   // The same PSO with default_realism() in its cost (`tune --scenario offset_realistic`).
   for (const auto& [type, label] : {std::pair{ControllerType::ntsmc, "NTSMC"}, std::pair{ControllerType::smc, "SMC"},
                                     std::pair{ControllerType::pid, "PID"}}) {
-    const fs::path file = log::share_dir() / ("gains_" + std::string(flight::to_string(type)) + "_realistic.json");
+    const fs::path file = install::share_dir() / ("gains_" + std::string(flight::to_string(type)) + "_realistic.json");
     if (fs::exists(file)) all.push_back({std::string(label) + " (realism)", flight::load_controller_config(file)});
   }
   for (const auto& e : o.extra) {

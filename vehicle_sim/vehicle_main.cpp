@@ -39,7 +39,7 @@
 #include "sunfleet/flight/params.hpp"
 #include "sunfleet/log/log.hpp"
 #include "sunfleet/process/stop_signal.hpp"
-#include "sunfleet/log/share.hpp"
+#include "sunfleet/install/paths.hpp"
 #include "sunfleet/renderer/renderer.hpp"
 #include "sunfleet/vehicle/camera_config.hpp"
 #include "sunfleet/vehicle/capture_trigger.hpp"
@@ -294,7 +294,7 @@ struct CameraSetup {
 
 CameraSetup configure_camera(const Options& o, const std::optional<field::Field>& field) {
   vh::CameraConfig config =
-      vh::load_camera_config(o.camera.empty() ? sunfleet::log::share_file("default_camera.json")
+      vh::load_camera_config(o.camera.empty() ? sunfleet::install::share_file("default_camera.json")
                                                : std::filesystem::path(o.camera));
   // Each vehicle's noise and navigation error of its own, the same in every run.
   config.render.seed ^= std::hash<std::string>{}(o.id);

@@ -8,7 +8,7 @@ sunfleet_library(dds
     src/cdr.cpp
     src/contract.cpp
   DEPS sunfleet::msgs sunfleet::fleet
-  PRIVATE_DEPS sunfleet::log)
+  PRIVATE_DEPS sunfleet::log sunfleet::install)
 
 sunfleet_share(dds_profiles FILES profiles/sunfleet_qos.xml)
 add_dependencies(sunfleet_dds dds_profiles)

@@ -1,3 +1,3 @@
 sunfleet_library(log
-  SOURCES src/log.cpp src/progress.cpp src/share.cpp
+  SOURCES src/log.cpp src/progress.cpp
   DEPS spdlog::spdlog fmt::fmt)

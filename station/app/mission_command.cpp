@@ -21,7 +21,7 @@
 #include <sunfleet/launcher/launcher.hpp>
 #include <sunfleet/log/log.hpp>
 #include <sunfleet/log/progress.hpp>
-#include <sunfleet/log/share.hpp>
+#include <sunfleet/install/paths.hpp>
 #include <sunfleet/planner/estimate.hpp>
 #include <sunfleet/session/session.hpp>
 #include <sunfleet/station/station_node.hpp>
@@ -183,8 +183,8 @@ int MissionCommand::run() const {
     }
     setup = session::Setup::read(setup_file);
   } else {
-    setup = {.field = field.empty() ? sunfleet::log::share_file("default_field.json") : fs::path(field),
-             .camera = camera.empty() ? sunfleet::log::share_file("default_camera.json") : fs::path(camera),
+    setup = {.field = field.empty() ? sunfleet::install::share_file("default_field.json") : fs::path(field),
+             .camera = camera.empty() ? sunfleet::install::share_file("default_camera.json") : fs::path(camera),
              .gsd_m = gsd_m,
              .height_m = {},
              .forward_overlap = forward_overlap,
@@ -198,7 +198,7 @@ int MissionCommand::run() const {
   // A camera file the planner cannot use is bad input, found before any drone is started.
   session::sweep_request(setup);
   const fs::path truth_file = !truth.empty()          ? fs::path(truth)
-                              : field.empty() && !resume ? sunfleet::log::share_file("default_truth.json")
+                              : field.empty() && !resume ? sunfleet::install::share_file("default_truth.json")
                                                          : fs::path();
 
   fs::create_directories(dir);

@@ -12,7 +12,7 @@
 #include <fmt/format.h>
 #include <sunfleet/launcher/launcher.hpp>
 #include <sunfleet/log/log.hpp>
-#include <sunfleet/log/share.hpp>
+#include <sunfleet/install/paths.hpp>
 #include <sunfleet/process/stop_signal.hpp>
 
 namespace sunfleet::station_app {
@@ -55,7 +55,7 @@ std::vector<std::string> vehicle_arguments(const std::filesystem::path& truth, c
 int SpawnCommand::run() const {
   const auto log = sunfleet::log::get("spawn");
   const std::filesystem::path field_file =
-      field.empty() ? sunfleet::log::share_file("default_field.json") : std::filesystem::path(field);
+      field.empty() ? sunfleet::install::share_file("default_field.json") : std::filesystem::path(field);
   const field::Field f = field::load_field(field_file);
   process::catch_stop_signals();
   launcher::FleetSpec spec;
@@ -67,7 +67,7 @@ int SpawnCommand::run() const {
   spec.log_dir = log_dir;
   const std::filesystem::path truth_file =
       !truth.empty() ? std::filesystem::path(truth)
-                     : field.empty() ? sunfleet::log::share_file("default_truth.json") : std::filesystem::path();
+                     : field.empty() ? sunfleet::install::share_file("default_truth.json") : std::filesystem::path();
   if (truth_file.empty()) {
     log->warn("no --truth: the drones' cameras render a field without anomalies");
   } else {

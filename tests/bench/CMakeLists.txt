@@ -37,7 +37,7 @@ sunfleet_benchmark(bench_planner SOURCES bench_planner.cpp DEPS sunfleet::planne
 # The GUI's map with 10 000 panels and 50 drones at 50 Hz: frames per second of a repaint against
 # the empty map, and the GUI thread's event-loop latency against an idle window.
 if(SUNFLEET_GUI)
-  sunfleet_benchmark(bench_gui SOURCES bench_gui.cpp DEPS sunfleet::gui sunfleet::log)
+  sunfleet_benchmark(bench_gui SOURCES bench_gui.cpp DEPS sunfleet::gui sunfleet::log sunfleet::install)
   # Seeking in the replay of a one-hour, 10-drone recording (written once into the build folder)
   # against reading the file alone and the empty map's redraw.
   sunfleet_benchmark(bench_replay_gui SOURCES bench_replay_gui.cpp

@@ -25,7 +25,7 @@
 #include <sunfleet/gui/fleet_poller.hpp>
 #include <sunfleet/gui/map_widget.hpp>
 #include <sunfleet/gui/mission_panel.hpp>
-#include <sunfleet/log/share.hpp>
+#include <sunfleet/install/paths.hpp>
 #include <sunfleet/planner/fleet.hpp>
 #include <sunfleet/station/fleet.hpp>
 
@@ -105,7 +105,7 @@ struct Scene {
     std::vector<planner::DroneSpec> drones;
     const auto homes = planner::spread_homes(big_field(), kDrones);
     for (int k = 0; k < kDrones; ++k) drones.push_back({.id = name("uav", 100 + k), .home = homes[static_cast<std::size_t>(k)]});
-    const auto request = gui::sweep_request(gui::MissionSettings{}, log::share_file("default_camera.json"));
+    const auto request = gui::sweep_request(gui::MissionSettings{}, install::share_file("default_camera.json"));
     std::map<std::string, station::Plan> plans;
     const auto planned = gui::sortie_plans(planner::plan_fleet(big_field(), request, drones, planner::VehicleModel{}));
     for (std::size_t k = 0; k < planned.size(); ++k) plans[name("plan", static_cast<long>(k))] = planned[k];

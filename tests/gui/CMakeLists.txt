@@ -5,7 +5,7 @@ find_package(Qt6 REQUIRED COMPONENTS Test)
 sunfleet_test(test_gui
   SOURCES gui_fixture.cpp test_models.cpp test_fleet_gui.cpp test_anomalies_gui.cpp test_window_gui.cpp
     test_replay_gui.cpp
-  DEPS sunfleet::gui sunfleet::report_store sunfleet::field sunfleet::process sunfleet::log sunfleet::planner
+  DEPS sunfleet::gui sunfleet::report_store sunfleet::field sunfleet::process sunfleet::log sunfleet::install sunfleet::planner
     sunfleet::mission sunfleet::launcher sunfleet::recording sunfleet::replay Qt6::Test Qt6::Widgets
     nlohmann_json::nlohmann_json
   TIMEOUT 90 LABELS gui SERIAL)

@@ -13,7 +13,7 @@
 #include <sunfleet/launcher/launcher.hpp>
 #include <sunfleet/process/child.hpp>
 #include <sunfleet/test_support.hpp>
-#include <sunfleet/log/share.hpp>
+#include <sunfleet/install/paths.hpp>
 #include <sunfleet/planner/sweep.hpp>
 
 namespace sunfleet::gui {
@@ -57,7 +57,7 @@ TEST(MissionPreview, EverySortieOfTheStationPlanIsDrawnInsideTheGeofence) {
   const field::Field f = field::generate(6, 10, 0, 1).field;
   MissionSettings s;
   s.drones = 3;
-  const auto request = sweep_request(s, log::share_file("default_camera.json"));
+  const auto request = sweep_request(s, install::share_file("default_camera.json"));
   EXPECT_EQ(request.camera.width, 640);
   std::vector<planner::DroneSpec> drones;
   const auto homes = planner::spread_homes(f, 3);
@@ -80,7 +80,7 @@ TEST(MissionPreview, EverySortieOfTheStationPlanIsDrawnInsideTheGeofence) {
   // Finer resolution: the planner flies lower.
   MissionSettings fine = s;
   fine.gsd_m_per_px = 0.015;
-  EXPECT_LT(planner::plan_sweep(f, sweep_request(fine, log::share_file("default_camera.json"))).height_m,
+  EXPECT_LT(planner::plan_sweep(f, sweep_request(fine, install::share_file("default_camera.json"))).height_m,
             plan.sweep.height_m);
 }
 

@@ -35,7 +35,7 @@
 #include <sunfleet/gui/replay_bar.hpp>
 #include <sunfleet/gui/report_source.hpp>
 #include <sunfleet/gui/vehicles_panel.hpp>
-#include <sunfleet/log/share.hpp>
+#include <sunfleet/install/paths.hpp>
 
 namespace sunfleet::gui {
 namespace {
@@ -239,7 +239,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   std::filesystem::path field_file = options_.field;
   if (field_file.empty()) field_file = settings_->value("field").toString().toStdString();
   if (field_file.empty() || !std::filesystem::exists(field_file)) {
-    const auto shipped = log::share_dir() / "default_field.json";
+    const auto shipped = install::share_dir() / "default_field.json";
     if (std::filesystem::exists(shipped)) field_file = shipped;
   }
   if (!field_file.empty()) status(open_field(field_file));
@@ -270,9 +270,9 @@ std::filesystem::path MainWindow::store_file() const {
 std::filesystem::path MainWindow::truth_for(const std::filesystem::path& field_file) const {
   if (!options_.truth.empty()) return options_.truth;
   std::error_code error;
-  const auto shipped = log::share_dir() / "default_field.json";
+  const auto shipped = install::share_dir() / "default_field.json";
   if (std::filesystem::exists(shipped) && std::filesystem::equivalent(field_file, shipped, error)) {
-    return log::share_dir() / "default_truth.json";
+    return install::share_dir() / "default_truth.json";
   }
   return {};
 }

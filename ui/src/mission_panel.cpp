@@ -19,7 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <sunfleet/log/share.hpp>
+#include <sunfleet/install/paths.hpp>
 #include <sunfleet/planner/estimate.hpp>
 
 namespace sunfleet::gui {
@@ -246,7 +246,7 @@ std::vector<planner::DroneSpec> MissionPanel::drones(bool& online) const {
 std::optional<planner::FleetPlan> MissionPanel::plan(const std::vector<planner::DroneSpec>& drones,
                                                       QString& problem) const {
   try {
-    return session::plan(*field_, session_setup(settings(), field_file_, sunfleet::log::share_file("default_camera.json")),
+    return session::plan(*field_, session_setup(settings(), field_file_, sunfleet::install::share_file("default_camera.json")),
                          drones);
   } catch (const std::exception& e) {
     problem = QString::fromUtf8(e.what());
@@ -334,7 +334,7 @@ bool MissionPanel::dispatch() {
   if (!online) return refuse(QString("%1 drone(s) asked for, fewer online").arg(drones_->value()));
   const std::string id = "gui-" + QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss").toStdString();
   const MissionSettings s = settings();
-  session::Setup setup = session_setup(s, field_file_, sunfleet::log::share_file("default_camera.json"));
+  session::Setup setup = session_setup(s, field_file_, sunfleet::install::share_file("default_camera.json"));
   for (const planner::DroneSpec& d : specs) setup.drones.push_back({.id = d.id, .home = d.home});
   const std::filesystem::path store = store_();
   run_.reset();

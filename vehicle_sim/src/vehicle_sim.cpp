@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "sunfleet/log/share.hpp"
+#include "sunfleet/install/paths.hpp"
 
 namespace sunfleet::vehicle {
 
@@ -59,8 +59,8 @@ const VehicleConfig& checked(const VehicleConfig& c) {
 
 VehicleConfig shipped_config() {
   VehicleConfig c;
-  c.params = flight::load_params(log::share_file("default_params.json"));
-  c.controller = flight::load_controller_config(log::share_file("gains_ntsmc.json"));
+  c.params = flight::load_params(install::share_file("default_params.json"));
+  c.controller = flight::load_controller_config(install::share_file("gains_ntsmc.json"));
   return c;
 }
 

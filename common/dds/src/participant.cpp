@@ -20,6 +20,8 @@
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 
+#include <sunfleet/install/paths.hpp>
+
 #include "core.hpp"
 
 namespace sunfleet::dds_io {
@@ -177,13 +179,11 @@ std::filesystem::path default_qos_file() {
   if (const char* env = std::getenv("SUNFLEET_QOS_FILE"); env != nullptr && *env != '\0') {
     return env;
   }
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) {
-    fail<std::runtime_error>("cannot locate the running executable through /proc/self/exe (" +
-                             ec.message() + "); set SUNFLEET_QOS_FILE");
+  try {
+    return install::share_dir() / "sunfleet_qos.xml";
+  } catch (const std::runtime_error& e) {
+    fail<std::runtime_error>(std::string(e.what()) + "; set SUNFLEET_QOS_FILE");
   }
-  return (exe.parent_path() / ".." / "share" / "sunfleet" / "sunfleet_qos.xml").lexically_normal();
 }
 
 int domain_from_env_or(int fallback) {

@@ -12,6 +12,8 @@
 #include <thread>
 #include <utility>
 
+#include <sunfleet/install/paths.hpp>
+
 extern char** environ;
 
 namespace sunfleet::process {
@@ -224,11 +226,7 @@ ExitStatus Child::reap_blocking() {
 }
 
 std::filesystem::path sibling_program(std::string_view name) {
-  std::error_code error;
-  const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (error)
-    throw std::runtime_error("cannot locate the running program (/proc/self/exe): " +
-                             error.message());
+  const auto self = install::running_program();
   auto path = self.parent_path() / name;
   if (!std::filesystem::exists(path)) {
     throw std::runtime_error(path.string() + ": program not found next to " + self.string());

@@ -34,7 +34,7 @@ struct VehicleConfig {
 };
 
 /// The shipped defaults: default_params.json and gains_ntsmc.json from the share folder
-/// (sunfleet::log::share_file), default battery, mission and plan limits, no geofence.
+/// (sunfleet::install::share_file), default battery, mission and plan limits, no geofence.
 VehicleConfig shipped_config();
 
 /// What a vehicle reports, with the units of the Telemetry topic.

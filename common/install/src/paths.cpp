@@ -1,17 +1,22 @@
-#include "sunfleet/log/share.hpp"
+#include "sunfleet/install/paths.hpp"
 
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 
-namespace sunfleet::log {
+namespace sunfleet::install {
+
+std::filesystem::path running_program() {
+  std::error_code ec;
+  auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot locate the running program (/proc/self/exe): " + ec.message());
+  return exe;
+}
 
 std::filesystem::path share_dir() {
   if (const char* env = std::getenv("SUNFLEET_SHARE_DIR"); env && *env) return env;
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot locate the running program (/proc/self/exe): " + ec.message());
-  return exe.parent_path().parent_path() / "share" / "sunfleet";
+  return running_program().parent_path().parent_path() / "share" / "sunfleet";
 }
 
 std::filesystem::path share_file(std::string_view name) {
@@ -21,4 +26,4 @@ std::filesystem::path share_file(std::string_view name) {
   return p;
 }
 
-}  // namespace sunfleet::log
+}  // namespace sunfleet::install
