@@ -28,6 +28,6 @@ sunfleet_library(gui
   PRIVATE_DEPS sunfleet::log sunfleet::install sunfleet::dds nlohmann_json::nlohmann_json)
 
 sunfleet_program(sunfleet-gui SOURCES app/main.cpp
-  DEPS sunfleet::gui sunfleet::field sunfleet::log sunfleet::dds sunfleet::process Qt6::Widgets)
+  DEPS sunfleet::gui sunfleet::field sunfleet::log sunfleet::dds sunfleet::process sunfleet::cli CLI11::CLI11 Qt6::Widgets)
 # Spawned drones are the sunfleet-vehicle next to the GUI's own binary.
 add_dependencies(sunfleet-gui sunfleet-vehicle)

@@ -1,7 +1,7 @@
 add_subdirectory(renderer)
 
 sunfleet_program(sunfleet-tune SOURCES tune_main.cpp tune_study.cpp
-  DEPS sunfleet::tune sunfleet::flight sunfleet::plot sunfleet::log sunfleet::install CLI11::CLI11)
+  DEPS sunfleet::tune sunfleet::flight sunfleet::plot sunfleet::log sunfleet::install sunfleet::cli CLI11::CLI11)
 
 # The vehicle's algorithms, free of DDS: geofence, plan validation, battery, mission executor,
 # the simulated vehicle that steps them, capture triggering, navigation error, camera parameters.

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <CLI/CLI.hpp>
+#include <sunfleet/cli/cli.hpp>
 #include <nlohmann/json.hpp>
 
 #include "sunfleet/flight/gains.hpp"
@@ -121,7 +122,7 @@ int run_simulate(const Common& common, const std::string& controller, const std:
   write_csv(tr, csv);
   print_metrics(std::string(flight::to_string(cfg.type)) + " on " + scenario, m);
   logger()->info("wrote {} ({} rows)", csv.string(), tr.t.size());
-  return m.diverged ? 3 : 0;
+  return m.diverged ? cli::exit_code::diverged : cli::exit_code::ok;
 }
 
 std::string table1(const ControllerConfig& c) {
@@ -188,7 +189,7 @@ int run_tune(const Common& common, const TuneOptions& o) {
   bar.finish(status.str());
   if (!best.found_finite()) {
     logger()->error("every evaluation failed: {}", best.first_failure);
-    return 3;
+    return cli::exit_code::failure;
   }
 
   const ControllerConfig tuned = tune::with_parameters(cost.base, best.best);
@@ -321,7 +322,7 @@ int run_compare(const Common& common, const std::string& scenario, const std::st
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"sunfleet-tune: fly, tune (PSO) and compare the quadrotor controllers of the paper"};
+  CLI::App app{"sunfleet-tune: fly, tune (PSO) and compare the quadrotor controllers of the paper", "sunfleet-tune"};
   app.require_subcommand(1);
   Common common;
   app.add_option("--params", common.params_file, "vehicle parameters JSON (default: the shipped defaults)");
@@ -334,15 +335,15 @@ int main(int argc, char** argv) {
   sim->add_option("--gains", gains_file, "gains JSON (overrides --controller)");
   sim->add_option("--scenario", scenario, "sweep, offset, helix or robust")->capture_default_str();
   sim->add_option("--reference-derivatives", filter_mode, "filter, finite_difference or zero (overrides the gains file)");
-  sim->add_option("--every", every, "write one row per N steps")->capture_default_str()->check(CLI::PositiveNumber);
+  sim->add_option("--every", every, "write one row per N steps")->capture_default_str()->check(cli::positive());
 
   auto* tn = app.add_subcommand("tune", "PSO of the gains (k and λ, or kp, ki, kd, of six channels) against J = αJ1 + (1−α)J2");
   TuneOptions t;
   tn->add_option("--controller", t.controller, "ntsmc, smc or pid")->capture_default_str();
-  tn->add_option("--runs", t.runs, "independent runs, the best kept")->capture_default_str()->check(CLI::PositiveNumber);
-  tn->add_option("--particles", t.pso.particles, "swarm size")->capture_default_str()->check(CLI::PositiveNumber);
-  tn->add_option("--iterations", t.pso.iterations, "iterations per run")->capture_default_str()->check(CLI::NonNegativeNumber);
-  tn->add_option("--alpha", t.alpha, "weight of J1 against J2")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  tn->add_option("--runs", t.runs, "independent runs, the best kept")->capture_default_str()->check(cli::positive());
+  tn->add_option("--particles", t.pso.particles, "swarm size")->capture_default_str()->check(cli::positive());
+  tn->add_option("--iterations", t.pso.iterations, "iterations per run")->capture_default_str()->check(cli::non_negative());
+  tn->add_option("--alpha", t.alpha, "weight of J1 against J2")->capture_default_str()->check(cli::between(0.0, 1.0));
   tn->add_option("--seed", t.pso.seed, "RNG seed of the first run")->capture_default_str();
   tn->add_option("--threads", t.pso.threads, "evaluation threads (0 = all cores)")->capture_default_str();
   tn->add_option("--w-start", t.pso.w_start, "inertia weight at the first iteration")->capture_default_str();
@@ -364,7 +365,7 @@ int main(int argc, char** argv) {
 
   auto* st = app.add_subcommand("study", "the controller study: boundary layer, reaching, Φ sweep, Monte-Carlo, Pareto");
   StudyOptions so;
-  st->add_option("--draws", so.monte_carlo.draws, "Monte-Carlo draws per controller")->capture_default_str()->check(CLI::PositiveNumber);
+  st->add_option("--draws", so.monte_carlo.draws, "Monte-Carlo draws per controller")->capture_default_str()->check(cli::positive());
   st->add_option("--seed", so.monte_carlo.seed, "seed of the draws")->capture_default_str();
   st->add_option("--threads", so.monte_carlo.threads, "simulation threads (0 = all cores)")->capture_default_str();
   st->add_flag("!--ideal", so.monte_carlo.realism, "Monte-Carlo without motor lag, sensor errors and still-air drag");
@@ -373,7 +374,8 @@ int main(int argc, char** argv) {
   st->add_option("--pid", so.pid, "PID gains (default: shipped)");
   st->add_option("--candidate", so.extra, "another controller for the comparison and the Monte-Carlo, label=gains.json (repeatable)");
 
-  CLI11_PARSE(app, argc, argv);
+  app.footer(cli::exit_codes_help());
+  if (const auto done = cli::parse(app, argc, argv)) return *done;
   try {
     if (*sim) return run_simulate(common, controller, gains_file, scenario, filter_mode, every);
     if (*tn) return run_tune(common, t);
@@ -381,6 +383,6 @@ int main(int argc, char** argv) {
     return run_compare(common, scenario, ntsmc_file, smc_file, pid_file);
   } catch (const std::exception& e) {
     logger()->error("{}", e.what());
-    return 2;
+    return cli::exit_code::usage;
   }
 }

@@ -5,103 +5,59 @@
 #include <string>
 
 #include <QApplication>
-#include <QCommandLineParser>
 #include <QTimer>
 
+#include <sunfleet/cli/cli.hpp>
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/gui/main_window.hpp>
 #include <sunfleet/process/stop_signal.hpp>
 
+namespace cli = sunfleet::cli;
+
 int main(int argc, char** argv) {
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("sunfleet");
-  QApplication::setApplicationName("sunfleet-gui");
-  sunfleet::gui::apply_theme(app);
-
-  QCommandLineParser parser;
-  parser.setApplicationDescription("sunfleet-gui: the ground station of the sunfleet drones");
-  parser.addHelpOption();
-  const QCommandLineOption field({"f", "field"}, "field JSON file (default: the last one, else the shipped field)", "F");
-  const QCommandLineOption domain({"d", "domain"}, "DDS domain id (default: $SUNFLEET_DOMAIN, else the last one)", "D");
-  const QCommandLineOption spawn("spawn", "start N simulated drones (sunfleet-vehicle) at once", "N");
-  const QCommandLineOption store("store", "the station database (SQLite) to show findings from", "DB");
-  const QCommandLineOption speed("speed", "sim time per wall time of the spawned drones", "S");
-  const QCommandLineOption truth("truth",
-                                 "ground truth the spawned drones' cameras render (default: the shipped one with the "
-                                 "shipped field)",
-                                 "FILE");
-  const QCommandLineOption start("start", "preview and dispatch the mission once the drones are online");
-  const QCommandLineOption replay("replay",
-                                  "open a mission recording (FILE.sfrec) and replay it from the file, with a timeline "
-                                  "(play, speed, seek)",
-                                  "FILE");
-  const QCommandLineOption secure("secure", "DDS-Security with this fleet PKI (scripts/fleet-pki), for the spawned "
-                                  "drones too", "DIR");
-  const QCommandLineOption identity("identity", "the station's identity in the --secure PKI (default: station)", "NAME");
-  parser.addOptions({field, domain, spawn, store, speed, truth, start, replay, secure, identity});
-  parser.process(app);
-
+  // The command line is read before the QApplication exists, so that --help and a mistake are
+  // answered on a machine without a display too.
   sunfleet::gui::MainWindowOptions options;
-  const auto integer = [&](const QCommandLineOption& o, int lo, int hi) {
-    bool ok = false;
-    const int v = parser.value(o).toInt(&ok);
-    if (!ok || v < lo || v > hi) {
-      std::cerr << "sunfleet-gui: --" << o.names().back().toStdString() << " must be an integer in [" << lo << ", "
-                << hi << "], got '" << parser.value(o).toStdString() << "'\n";
-      std::exit(2);
-    }
-    return v;
-  };
-  if (parser.isSet(domain)) {
-    options.domain = integer(domain, 0, sunfleet::dds_io::max_domain);
+  CLI::App app{"sunfleet-gui: the ground station of the sunfleet drones", "sunfleet-gui"};
+  std::optional<int> domain;
+  app.add_option("-f,--field", options.field, "field JSON file (default: the last one, else the shipped field)")
+      ->check(CLI::ExistingFile);
+  app.add_option("-d,--domain", domain, "DDS domain id (default: $SUNFLEET_DOMAIN, else the last one)")
+      ->check(cli::between(0, sunfleet::dds_io::max_domain));
+  app.add_option("--spawn", options.spawn, "start N simulated drones (sunfleet-vehicle) at once")
+      ->check(cli::between(0, 50));
+  app.add_option("--store", options.store, "the station database (SQLite) to show findings from");
+  app.add_option("--speed", options.spawn_speed, "sim time per wall time of the spawned drones")
+      ->check(cli::positive())
+      ->check(cli::between(0, 50));
+  app.add_option("--truth", options.truth,
+                 "ground truth the spawned drones' cameras render (default: the shipped one with the shipped field)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--start", options.start, "preview and dispatch the mission once the drones are online");
+  app.add_option("--replay", options.replay,
+                 "open a mission recording (FILE.sfrec) and replay it from the file, with a timeline (play, speed, "
+                 "seek)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--secure", options.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki), for the spawned drones too")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--identity", options.identity, "the station's identity in the --secure PKI (default: station)");
+  app.footer(cli::exit_codes_help());
+  if (const auto done = cli::parse(app, argc, argv)) return *done;
+  if (domain) {
+    options.domain = *domain;
   } else if (std::getenv("SUNFLEET_DOMAIN") != nullptr) {
     try {
       options.domain = sunfleet::dds_io::domain_from_env_or(0);
     } catch (const std::exception& e) {
       std::cerr << "sunfleet-gui: " << e.what() << "\n";
-      return 2;
+      return cli::exit_code::usage;
     }
-  }
-  if (parser.isSet(field)) options.field = parser.value(field).toStdString();
-  if (parser.isSet(store)) options.store = parser.value(store).toStdString();
-  if (parser.isSet(spawn)) options.spawn = integer(spawn, 0, 50);
-  options.start = parser.isSet(start);
-  if (parser.isSet(truth)) {
-    options.truth = parser.value(truth).toStdString();
-    if (!std::filesystem::exists(options.truth)) {
-      std::cerr << "sunfleet-gui: --truth " << options.truth << ": no such file\n";
-      return 2;
-    }
-  }
-  if (parser.isSet(replay)) {
-    options.replay = parser.value(replay).toStdString();
-    if (!std::filesystem::exists(options.replay)) {
-      std::cerr << "sunfleet-gui: --replay " << options.replay << ": no such file\n";
-      return 2;
-    }
-  }
-  if (parser.isSet(secure)) {
-    options.secure = parser.value(secure).toStdString();
-    if (!std::filesystem::is_directory(options.secure)) {
-      std::cerr << "sunfleet-gui: --secure " << options.secure << ": no such directory\n";
-      return 2;
-    }
-  }
-  if (parser.isSet(identity)) options.identity = parser.value(identity).toStdString();
-  if (parser.isSet(field) && !std::filesystem::exists(options.field)) {
-    std::cerr << "sunfleet-gui: --field " << options.field << ": no such file\n";
-    return 2;
   }
 
-  if (parser.isSet(speed)) {
-    bool ok = false;
-    options.spawn_speed = parser.value(speed).toDouble(&ok);
-    if (!ok || !(options.spawn_speed > 0.0 && options.spawn_speed <= 50.0)) {
-      std::cerr << "sunfleet-gui: --speed must be a number in (0, 50], got '" << parser.value(speed).toStdString()
-                << "'\n";
-      return 2;
-    }
-  }
+  QApplication qt(argc, argv);
+  QApplication::setOrganizationName("sunfleet");
+  QApplication::setApplicationName("sunfleet-gui");
+  sunfleet::gui::apply_theme(qt);
 
   sunfleet::gui::MainWindow window(options);
   window.show();
@@ -117,5 +73,5 @@ int main(int argc, char** argv) {
     QApplication::quit();
   });
   stop_poll.start(100);
-  return app.exec();
+  return qt.exec();
 }

@@ -1,0 +1,82 @@
+// sunfleet-tune and sunfleet-gui as the operator starts them: help exits 0 and lists the exit
+// codes, a mistake on the command line exits 2 (usage) like every other sunfleet program.
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <sunfleet/cli/cli.hpp>
+#include <sunfleet/process/child.hpp>
+
+#include "sunfleet/test_files.hpp"
+
+namespace fs = std::filesystem;
+namespace cli = sunfleet::cli;
+using sunfleet::process::Child;
+
+namespace {
+
+struct ProgramRun {
+  int code = -1;
+  std::string output;
+};
+
+ProgramRun run(const std::string& program, const std::vector<std::string>& args, const std::string& log_name,
+        std::map<std::string, std::string> env = {}) {
+  const fs::path dir = fs::path(SUNFLEET_ARTIFACT_DIR) / "program_cli";
+  fs::create_directories(dir);
+  const fs::path log = dir / (log_name + ".log");
+  Child c(sunfleet::process::sibling_program(program), {.args = args, .env = std::move(env), .log_file = log});
+  const auto status = c.wait_for(std::chrono::seconds(30));
+  return {status ? status->value : -1, sunfleet::test::read_all(log)};
+}
+
+#ifdef SUNFLEET_WITH_GUI
+constexpr bool kWithGui = true;
+#else
+constexpr bool kWithGui = false;
+#endif
+
+/// No display of any kind: a QApplication made here would abort.
+const std::map<std::string, std::string> kNoDisplay{{"DISPLAY", ""}, {"WAYLAND_DISPLAY", ""}, {"QT_QPA_PLATFORM", "xcb"}};
+
+}  // namespace
+
+TEST(TuneCli, HelpListsTheExitCodes) {
+  const ProgramRun help = run("sunfleet-tune", {"--help"}, "tune_help");
+  EXPECT_EQ(help.code, cli::exit_code::ok) << help.output;
+  EXPECT_NE(help.output.find("Exit codes:"), std::string::npos) << help.output;
+  EXPECT_NE(help.output.find("10  a simulated flight diverged"), std::string::npos) << help.output;
+}
+
+TEST(TuneCli, BadArgumentsExitWithUsage) {
+  const ProgramRun unknown = run("sunfleet-tune", {"--bogus"}, "tune_bogus");
+  EXPECT_EQ(unknown.code, cli::exit_code::usage) << unknown.output;
+  const ProgramRun range = run("sunfleet-tune", {"tune", "--alpha", "2"}, "tune_alpha");
+  EXPECT_EQ(range.code, cli::exit_code::usage) << range.output;
+  EXPECT_NE(range.output.find("must be between 0 and 1"), std::string::npos) << range.output;
+  const ProgramRun word = run("sunfleet-tune", {"simulat"}, "tune_simulat");
+  EXPECT_EQ(word.code, cli::exit_code::usage) << word.output;
+  EXPECT_NE(word.output.find("unknown subcommand 'simulat'"), std::string::npos) << word.output;
+}
+
+TEST(GuiCli, HelpWorksWithoutADisplay) {
+  if (!kWithGui) GTEST_SKIP() << "built without the GUI";
+  const ProgramRun help = run("sunfleet-gui", {"--help"}, "gui_help", kNoDisplay);
+  EXPECT_EQ(help.code, cli::exit_code::ok) << help.output;
+  EXPECT_NE(help.output.find("--replay"), std::string::npos) << help.output;
+  EXPECT_NE(help.output.find("Exit codes:"), std::string::npos) << help.output;
+}
+
+TEST(GuiCli, BadArgumentsExitWithUsage) {
+  if (!kWithGui) GTEST_SKIP() << "built without the GUI";
+  const ProgramRun unknown = run("sunfleet-gui", {"--bogus"}, "gui_bogus", kNoDisplay);
+  EXPECT_EQ(unknown.code, cli::exit_code::usage) << unknown.output;
+  const ProgramRun spawn = run("sunfleet-gui", {"--spawn", "99"}, "gui_spawn", kNoDisplay);
+  EXPECT_EQ(spawn.code, cli::exit_code::usage) << spawn.output;
+  const ProgramRun missing = run("sunfleet-gui", {"--field", "/nonexistent/field.json"}, "gui_field", kNoDisplay);
+  EXPECT_EQ(missing.code, cli::exit_code::usage) << missing.output;
+}
