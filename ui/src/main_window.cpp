@@ -21,6 +21,7 @@
 #include <QStyleFactory>
 #include <QToolBar>
 
+#include <sunfleet/dds/participant.hpp>
 #include <sunfleet/detector/detector.hpp>
 #include <sunfleet/field/io.hpp>
 #include <sunfleet/inspection/frame.hpp>
@@ -152,7 +153,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   auto* tools = addToolBar("Station");
   tools->setObjectName("toolbar");
   tools->addWidget(new QLabel(" DDS domain "));
-  domain_box_->setRange(0, 232);
+  domain_box_->setRange(0, dds_io::max_domain);
   tools->addWidget(domain_box_);
   connect(domain_box_, &QSpinBox::editingFinished, this, [this] {
     if (!node_ || node_->domain() != domain_box_->value()) status(set_domain(domain_box_->value()));

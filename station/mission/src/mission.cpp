@@ -12,6 +12,10 @@ namespace sunfleet::mission {
 
 namespace {
 
+/// A takeoff or resume the drone has not acted on after this long is sent again: the first may
+/// have been refused while the drone was still settling, or lost with a link that came back.
+constexpr auto kCommandRetry = std::chrono::seconds(3);
+
 using station::FlightState;
 using station::VehicleStatus;
 
@@ -355,7 +359,7 @@ void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& o
                                         d.spec.id, t.battery_percent, needed_percent(a)));
       }
       d.waiting_charge = true;
-    } else if (on_ground(t.state) && (!d.takeoff_sent || now - *d.takeoff_sent > std::chrono::seconds(3))) {
+    } else if (on_ground(t.state) && (!d.takeoff_sent || now - *d.takeoff_sent > kCommandRetry)) {
       d.waiting_charge = false;
       d.takeoff_sent = now;
       out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::takeoff, .why = "plan " + a.plan_id + " loaded"});
@@ -402,7 +406,7 @@ void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& o
     // A vehicle that did not hear the station for a while holds mid-plan (failsafe, or this
     // station restarted); heard again it waits for a resume.
     if (ours && t.state == FlightState::holding && phase_ == MissionPhase::running &&
-        (!d.resume_sent || now - *d.resume_sent > std::chrono::seconds(3))) {
+        (!d.resume_sent || now - *d.resume_sent > kCommandRetry)) {
       d.resume_sent = now;
       out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::resume, .why = "holding mid-plan " + a.plan_id});
     }

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "sunfleet/flight/params.hpp"
+
 namespace sunfleet::planner {
 
 namespace {
@@ -211,7 +213,7 @@ Sweep plan_sweep(const field::Field& f, const SweepRequest& request) {
   if (f.rows.empty()) throw std::invalid_argument("field " + f.name + " has no rows to sweep");
   std::vector<Block> blocks = blocks_of(f);
   const double max_pitch =
-      request.mount == camera::MountKind::fixed ? std::atan(request.limits.max_acceleration / 9.81) : 0.0;
+      request.mount == camera::MountKind::fixed ? std::atan(request.limits.max_acceleration / flight::Params{}.gravity) : 0.0;
   const std::vector<double> pitches =
       max_pitch > 0.0 ? std::vector<double>{0.0, max_pitch, -max_pitch} : std::vector<double>{0.0};
 
