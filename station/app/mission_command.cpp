@@ -76,27 +76,15 @@ double max_stamp(const std::vector<st::VehicleStatus>& fleet) {
 }  // namespace
 
 void add_mission_command(CLI::App& cli, MissionCommand& m) {
-  m.domain = dds_io::domain_from_env_or(0);
   m.command = cli.add_subcommand(
       "mission", "plan the sweep of a field for N drones, fly it with recovery, inspect the frames and write the "
                  "reports, the coverage and the summary page into --out");
   m.command->footer(mission_exit_codes);
-  m.command->add_option("--field", m.field, "field file (default: the shipped default field)")->check(CLI::ExistingFile);
   m.command->add_option("--drones", m.drones, "drones flying the mission")->required()->check(CLI::Range(1, 100));
   m.command->add_option("--out", m.out, "folder of the station database and the exports")->required();
   m.command->add_flag("--spawn", m.spawn, "start the drones (sunfleet-vehicle uav1..uavN) at spread homes");
-  m.command->add_option("--speed", m.speed, "sim time per wall time of the spawned drones")->check(CLI::PositiveNumber);
-  m.command->add_option("--truth", m.truth,
-                        "ground truth the spawned drones' cameras render (default: the shipped one with the default "
-                        "field, none otherwise)")
-      ->check(CLI::ExistingFile);
-  m.command->add_option("--camera", m.camera, "the drones' camera file (default: the shipped default_camera.json)")
-      ->check(CLI::ExistingFile);
-  m.command->add_option("--domain", m.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
-      ->check(CLI::Range(0, dds_io::max_domain));
+  add_vehicle_options(*m.command, m);
   m.command->add_flag("--json", m.json_lines, "JSON lines instead of a progress bar and tables");
-  m.command->add_option("--secure", m.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki), for the spawned drones too")
-      ->check(CLI::ExistingDirectory);
   m.command->add_option("--identity", m.identity, "the station's identity in the --secure PKI (default: station)");
   m.command->add_option("--profile", m.profile, "the station's participant profile (sunfleet_lan, sunfleet_discovery_client, ...)");
   m.command->add_option("--gsd", m.gsd_m, "coarsest ground resolution a panel must be seen at, m/px")
@@ -111,15 +99,6 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
   m.command->add_option("--line-speed", m.line_speed_mps, "speed along the sweep lines, m/s")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  m.command->add_option("--battery-capacity", m.battery_capacity_wh,
-                        "usable energy of the drones' full pack, Wh: the planner's sorties (and the spawned drones')")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  m.command->add_option("--battery-swap", m.battery_swap_s,
-                        "sim seconds a drone stays on its home pad between sorties for a fresh pack (the spawned "
-                        "drones' --battery-swap)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
   m.command->add_flag_function("--no-record", [&m](std::int64_t) { m.record = false; },
                       "do not record the domain's topics into DIR/mission.sfrec (recorded by default)");
   m.command->add_option("--mission-id", m.mission_id, "the mission's id in the station database")->capture_default_str();

@@ -7,13 +7,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "spawn_command.hpp"
+
 namespace sunfleet::station_app {
 
-struct MissionCommand {
+/// The drones' options (VehicleOptions) are those of the spawned drones and the planner's.
+struct MissionCommand : VehicleOptions {
   CLI::App* command = nullptr;
-  std::string field;  ///< empty: the shipped default field
-  std::string truth;  ///< empty: the shipped default truth with the default field, else none
-  std::string camera;  ///< empty: the shipped default_camera.json
   std::string out;
   std::string mission_id = "mission";
   int drones = 3;
@@ -21,17 +21,12 @@ struct MissionCommand {
   bool resume = false;
   bool json_lines = false;
   bool record = true;  ///< --no-record turns it off
-  int domain = 0;
-  std::string secure;               ///< fleet PKI directory; empty: no DDS-Security
   std::string identity = "station";  ///< the station's identity in it
   std::string profile;               ///< participant profile of the station; empty: localhost
-  double speed = 1.0;
   double gsd_m = 0.03;
   double forward_overlap = 0.5;
   double side_overlap = 0.2;
   double line_speed_mps = 3.0;
-  double battery_capacity_wh = 24.0;  ///< planner::VehicleModel's and the vehicle's default
-  double battery_swap_s = 120.0;      ///< the vehicle's default, the planner's turnaround
   double timeout_s = 3600.0;
   double wait_fleet_s = 30.0;
   /// A drone not heard this long is lost and its lines re-planned (PX4's COM_DL_LOSS_T), s.

@@ -17,29 +17,40 @@
 
 namespace sunfleet::station_app {
 
+void add_vehicle_options(CLI::App& command, VehicleOptions& v) {
+  v.domain = dds_io::domain_from_env_or(0);
+  command.add_option("--field", v.field, "field file (default: the shipped default field)")->check(CLI::ExistingFile);
+  command.add_option("--speed", v.speed, "sim time per wall time of the spawned drones")->check(CLI::PositiveNumber);
+  command
+      .add_option("--truth", v.truth,
+                  "ground truth the spawned drones' cameras render (default: the shipped one with the default field, "
+                  "none otherwise)")
+      ->check(CLI::ExistingFile);
+  command.add_option("--camera", v.camera, "the drones' camera file (default: the shipped default_camera.json)")
+      ->check(CLI::ExistingFile);
+  command.add_option("--domain", v.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
+      ->check(CLI::Range(0, dds_io::max_domain));
+  command.add_option("--secure", v.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki), for the spawned drones too")
+      ->check(CLI::ExistingDirectory);
+  command
+      .add_option("--battery-capacity", v.battery_capacity_wh,
+                  "usable energy of the drones' full pack, Wh: the planner's sorties (and the spawned drones')")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  command
+      .add_option("--battery-swap", v.battery_swap_s,
+                  "sim seconds a drone stays on its home pad between sorties for a fresh pack (the spawned drones' "
+                  "--battery-swap)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+}
+
 void add_spawn_command(CLI::App& cli, SpawnCommand& s) {
-  s.domain = dds_io::domain_from_env_or(0);
   s.command = cli.add_subcommand(
       "spawn", "start N simulated vehicles (sunfleet-vehicle) and supervise them until interrupted");
   s.command->add_option("--drones", s.drones, "vehicles to start, ids uav1..uavN")->check(CLI::Range(1, 100));
-  s.command->add_option("--domain", s.domain, "DDS domain id (default: $SUNFLEET_DOMAIN or 0)")
-      ->check(CLI::Range(0, dds_io::max_domain));
-  s.command->add_option("--field", s.field, "field file (default: the shipped default field)")
-      ->check(CLI::ExistingFile);
-  s.command->add_option("--speed", s.speed, "sim time per wall time")->check(CLI::PositiveNumber);
+  add_vehicle_options(*s.command, s);
   s.command->add_option("--log-dir", s.log_dir, "write each vehicle's output to DIR/<id>.log");
-  s.command->add_option("--secure", s.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki)")
-      ->check(CLI::ExistingDirectory);
-  s.command->add_option("--truth", s.truth,
-                        "ground truth the drones' cameras render (default: the shipped one with the default field, "
-                        "else none)")
-      ->check(CLI::ExistingFile);
-  s.command->add_option("--camera", s.camera, "the drones' camera file (default: the shipped default_camera.json)")
-      ->check(CLI::ExistingFile);
-  s.command->add_option("--battery-capacity", s.battery_capacity_wh, "usable energy of the drones' full pack, Wh")
-      ->check(CLI::PositiveNumber);
-  s.command->add_option("--battery-swap", s.battery_swap_s, "sim seconds a drone stays on its home pad for a fresh pack")
-      ->check(CLI::NonNegativeNumber);
 }
 
 std::vector<std::string> vehicle_arguments(const std::filesystem::path& truth, const std::filesystem::path& camera,

@@ -42,8 +42,11 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <sunfleet/dds/participant.hpp>
+#include <sunfleet/install/paths.hpp>
 #include <sunfleet/process/child.hpp>
 #include <sunfleet/station/station_node.hpp>
+#include <sunfleet/ping_log.hpp>
+#include <sunfleet/receive_window.hpp>
 #include <sunfleet/test_messages.hpp>
 #include <sunfleet/test_support.hpp>
 
@@ -57,49 +60,15 @@ namespace st = sunfleet::station;
 namespace fdds = eprosima::fastdds::dds;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
+using sunfleet::test::percentile;
+using sunfleet::test::PingLog;
+using sunfleet::test::ping_in_turn;
 
-double percentile(std::vector<double> values, double fraction) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1))];
-}
 
-/// Steady-clock time in the sample's stamp: sender and receiver share this process's clock.
-double now_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 
 // --- telemetry latency --------------------------------------------------------------------------
 
-/// One-way latencies of pings, handed from the reader's thread to the pinging one.
-class PingLog {
- public:
-  void arrived(double stamp_s) {
-    {
-      const std::lock_guard lock(mutex_);
-      latencies_us_.push_back((now_s() - stamp_s) * 1e6);
-    }
-    cv_.notify_all();
-  }
-  /// Writes with `write` and waits for its arrival; false when it was lost (100 ms).
-  template <class Write>
-  bool ping(Write write) {
-    std::unique_lock lock(mutex_);
-    const std::size_t before = latencies_us_.size();
-    lock.unlock();
-    write(now_s());
-    lock.lock();
-    return cv_.wait_for(lock, 100ms, [&] { return latencies_us_.size() > before; });
-  }
-  std::vector<double> latencies_us() const {
-    const std::lock_guard lock(mutex_);
-    return latencies_us_;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
-  std::vector<double> latencies_us_;
-};
 
 /// Writer and reader of Telemetry through Fast DDS's own API, with sunfleet's XML profiles.
 class RawPair : public fdds::DataReaderListener {
@@ -184,17 +153,16 @@ RoundLatency latency_round(int pings) {
   while ((!writer.wait_for_readers(1, 10ms) || !raw.matched()) && Clock::now() < end) {
   }
   msg::Telemetry sample = sunfleet::test::sample_telemetry("uav1");
-  int lost = 0;
-  for (int i = 0; i < pings; ++i) {
-    lost += !raw_log.ping([&](double stamp) {
-      sample.stamp_s(stamp);
-      raw.write(sample);
-    });
-    lost += !wrapped_log.ping([&](double stamp) {
-      sample.stamp_s(stamp);
-      writer.write(sample);
-    });
-  }
+  const int lost = ping_in_turn(pings, {{.log = raw_log,
+                                         .write =
+                                             [&](double stamp) {
+                                               sample.stamp_s(stamp);
+                                               raw.write(sample);
+                                             }},
+                                        {.log = wrapped_log, .write = [&](double stamp) {
+                                           sample.stamp_s(stamp);
+                                           writer.write(sample);
+                                         }}});
   const auto wrapped = wrapped_log.latencies_us();
   const auto direct = raw_log.latencies_us();
   return {percentile(wrapped, 0.5), percentile(wrapped, 0.99), percentile(direct, 0.5),
@@ -283,15 +251,6 @@ int publish_fleet(int domain, int vehicles, double rate_hz, double seconds, bool
   return 0;
 }
 
-/// CPU time of this whole process (all threads), s.
-double process_cpu_s() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) {
-    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
-  };
-  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
-}
 
 /// Runs the publisher process for one ingest run; `received` counts what arrived so far.
 template <class Received>
@@ -299,35 +258,22 @@ void ingest(benchmark::State& state, int domain, bool reliable, Received receive
   const auto log = std::filesystem::temp_directory_path() /
                    ("bench_dds_fleet." + std::to_string(::getpid()) + ".log");
   sunfleet::process::Child publisher(
-      std::filesystem::read_symlink("/proc/self/exe"),
+      sunfleet::install::running_program(),
       {.args = {"--fleet-publisher", std::to_string(domain), std::to_string(ingest_vehicles),
                 std::to_string(ingest_rate_hz), std::to_string(ingest_seconds),
                 reliable ? "reliable" : "best_effort"},
        .env = {},
        .log_file = log});
-  const auto deadline = Clock::now() + 30s;
-  while (received() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(1ms);
-  // CPU over the steady part of the publishing window.
-  const auto t0 = Clock::now();
-  const double cpu0 = process_cpu_s();
-  std::this_thread::sleep_for(std::chrono::duration<double>(ingest_seconds - 1.0));
-  const double cpu = process_cpu_s() - cpu0;
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  const auto status = publisher.wait_for(30s);
-  std::ifstream in(log);
-  std::string word;
-  long sent = 0;
-  in >> word >> sent;
-  std::filesystem::remove(log);
-  if (!status || !status->success() || word != "sent") {
+  const auto window = sunfleet::test::receive_window(publisher, log, received, ingest_seconds, 30s, 30s);
+  if (!window.ok) {
     state.SkipWithError("the fleet publisher failed");
     return;
   }
-  state.counters["sent"] = static_cast<double>(sent);
+  state.counters["sent"] = static_cast<double>(window.sent);
   state.counters["received"] = static_cast<double>(received());
-  state.counters["lost"] = static_cast<double>(sent - received());
+  state.counters["lost"] = static_cast<double>(window.sent - received());
   state.counters["rate_hz"] = ingest_vehicles * ingest_rate_hz;
-  state.counters["station_cpu_pct"] = 100.0 * cpu / wall;
+  state.counters["station_cpu_pct"] = window.cpu_pct;
 }
 
 void StationIngestBestEffort(benchmark::State& state) {

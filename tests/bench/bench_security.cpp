@@ -27,8 +27,11 @@
 #include <vector>
 
 #include <sunfleet/dds/participant.hpp>
+#include <sunfleet/install/paths.hpp>
 #include <sunfleet/process/child.hpp>
 #include <sunfleet/station/station_node.hpp>
+#include <sunfleet/ping_log.hpp>
+#include <sunfleet/receive_window.hpp>
 #include <sunfleet/test_messages.hpp>
 #include <sunfleet/test_support.hpp>
 
@@ -41,16 +44,14 @@ namespace st = sunfleet::station;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
+using sunfleet::test::percentile;
+using sunfleet::test::PingLog;
+using sunfleet::test::PingPath;
+using sunfleet::test::ping_in_turn;
 
 constexpr int pki_drones = 20;
 
-double percentile(std::vector<double> values, double fraction) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1))];
-}
 
-double now_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 fs::path pki_dir() { return fs::temp_directory_path() / ("bench_security_pki." + std::to_string(::getpid())); }
 
@@ -73,36 +74,6 @@ std::optional<sd::Security> identity(bool secure, const std::string& name) {
   return secure ? sd::security_from(pki(), name) : std::nullopt;
 }
 
-/// One-way latencies of pings, from the reader's thread to the pinging one.
-class PingLog {
- public:
-  void arrived(double stamp_s) {
-    {
-      const std::lock_guard lock(mutex_);
-      latencies_us_.push_back((now_s() - stamp_s) * 1e6);
-    }
-    cv_.notify_all();
-  }
-  /// Writes with `write` and waits for its arrival; false when it was lost (100 ms).
-  template <class Write>
-  bool ping(Write write) {
-    std::unique_lock lock(mutex_);
-    const std::size_t before = latencies_us_.size();
-    lock.unlock();
-    write(now_s());
-    lock.lock();
-    return cv_.wait_for(lock, 100ms, [&] { return latencies_us_.size() > before; });
-  }
-  std::vector<double> latencies_us() const {
-    const std::lock_guard lock(mutex_);
-    return latencies_us_;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
-  std::vector<double> latencies_us_;
-};
 
 /// A drone and a station participant on a fresh domain, plain or secure.
 struct Pair {
@@ -134,14 +105,13 @@ void TelemetryLatency(benchmark::State& state) {
              Clock::now() < end) {
       }
       msg::Telemetry sample = sunfleet::test::sample_telemetry("uav1");
-      for (int i = 0; i < pings; ++i) {
-        for (Pair* p : {&plain, &secure}) {
-          lost += !p->log.ping([&](double stamp) {
-            sample.stamp_s(stamp);
-            p->writer.write(sample);
-          });
-        }
-      }
+      const auto through = [&sample](Pair& p) {
+        return PingPath{.log = p.log, .write = [&sample, &p](double stamp) {
+                          sample.stamp_s(stamp);
+                          p.writer.write(sample);
+                        }};
+      };
+      lost += ping_in_turn(pings, {through(plain), through(secure)});
       plain50.push_back(percentile(plain.log.latencies_us(), 0.5));
       plain99.push_back(percentile(plain.log.latencies_us(), 0.99));
       secure50.push_back(percentile(secure.log.latencies_us(), 0.5));
@@ -199,12 +169,6 @@ int publish_drones(const std::string& dir, int domain, int drones, double rate_h
   return 0;
 }
 
-double process_cpu_s() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
-}
 
 void StationIngest(benchmark::State& state) {
   const int drones = static_cast<int>(state.range(0));
@@ -219,32 +183,20 @@ void StationIngest(benchmark::State& state) {
     };
     const fs::path log = fs::temp_directory_path() / ("bench_security_drones." + std::to_string(::getpid()) + ".log");
     sunfleet::process::Child publisher(
-        fs::read_symlink("/proc/self/exe"),
+        sunfleet::install::running_program(),
         {.args = {"--drones", secure ? pki().string() : std::string(), std::to_string(domain), std::to_string(drones),
                   std::to_string(ingest_rate_hz), std::to_string(ingest_seconds)},
          .env = {},
          .log_file = log});
-    const auto deadline = Clock::now() + 90s;
-    while (received() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(1ms);
-    const auto t0 = Clock::now();
-    const double cpu0 = process_cpu_s();
-    std::this_thread::sleep_for(std::chrono::duration<double>(ingest_seconds - 1.0));
-    const double cpu = process_cpu_s() - cpu0;
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    const auto status = publisher.wait_for(60s);
-    std::ifstream in(log);
-    std::string word;
-    long sent = 0;
-    in >> word >> sent;
-    if (!status || !status->success() || word != "sent") {
+    const auto window = sunfleet::test::receive_window(publisher, log, received, ingest_seconds, 90s, 60s);
+    if (!window.ok) {
       state.SkipWithError("the drone publisher failed");
       return;
     }
-    fs::remove(log);
-    state.counters["sent"] = static_cast<double>(sent);
-    state.counters["lost"] = static_cast<double>(sent - received());
+    state.counters["sent"] = static_cast<double>(window.sent);
+    state.counters["lost"] = static_cast<double>(window.sent - received());
     state.counters["rate_hz"] = drones * ingest_rate_hz;
-    state.counters["station_cpu_pct"] = 100.0 * cpu / wall;
+    state.counters["station_cpu_pct"] = window.cpu_pct;
   }
 }
 BENCHMARK(StationIngest)

@@ -1,6 +1,5 @@
 // sunfleet-tune and sunfleet-gui as the operator starts them: help exits 0 and lists the exit
 // codes, a mistake on the command line exits 2 (usage) like every other sunfleet program.
-#include <chrono>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -9,29 +8,20 @@
 #include <gtest/gtest.h>
 
 #include <sunfleet/cli/cli.hpp>
-#include <sunfleet/process/child.hpp>
-
-#include "sunfleet/test_files.hpp"
+#include "sunfleet/program_run.hpp"
 
 namespace fs = std::filesystem;
 namespace cli = sunfleet::cli;
-using sunfleet::process::Child;
 
 namespace {
 
-struct ProgramRun {
-  int code = -1;
-  std::string output;
-};
+using sunfleet::test::ProgramRun;
 
 ProgramRun run(const std::string& program, const std::vector<std::string>& args, const std::string& log_name,
-        std::map<std::string, std::string> env = {}) {
+               std::map<std::string, std::string> env = {}) {
   const fs::path dir = fs::path(SUNFLEET_ARTIFACT_DIR) / "program_cli";
   fs::create_directories(dir);
-  const fs::path log = dir / (log_name + ".log");
-  Child c(sunfleet::process::sibling_program(program), {.args = args, .env = std::move(env), .log_file = log});
-  const auto status = c.wait_for(std::chrono::seconds(30));
-  return {status ? status->value : -1, sunfleet::test::read_all(log)};
+  return sunfleet::test::run_program(program, args, dir / (log_name + ".log"), std::move(env));
 }
 
 #ifdef SUNFLEET_WITH_GUI

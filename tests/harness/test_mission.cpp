@@ -60,6 +60,22 @@ std::optional<nlohmann::json> last_of(const std::vector<nlohmann::json>& lines, 
   return std::nullopt;
 }
 
+/// The drone `victim` frozen (SIGSTOP) for `pause` while it flies its first line, then thawed.
+void freeze(pid_t pid, std::chrono::milliseconds pause) {
+  ASSERT_EQ(::kill(pid, SIGSTOP), 0);
+  std::this_thread::sleep_for(pause);
+  ASSERT_EQ(::kill(pid, SIGCONT), 0);
+}
+
+/// What a mission of the started fleet said when its busiest drone was frozen for 5 s on its
+/// first line.
+struct FrozenDroneRun {
+  std::string victim;
+  std::string text;  ///< the mission's output
+  int code = -1;
+  nlohmann::json result;
+};
+
 class Mission : public FleetFixture {
  protected:
   /// 6 rows of 6 panels with 6 anomalies: four sweep lines for three drones.
@@ -91,6 +107,35 @@ class Mission : public FleetFixture {
                                   "--json",  "--domain", std::to_string(domain()), "--timeout", "120"};
     args.insert(args.end(), extra.begin(), extra.end());
     return Child(sunfleet::process::sibling_program("sunfleet-station"), {.args = args, .env = {}, .log_file = log});
+  }
+  /// Flies a mission of the started fleet (with `mission_args`, described as `what`) whose busiest
+  /// drone is frozen for 5 s once it flies its first line, into `run`; the mission must end with
+  /// exit code 0 and every panel seen.
+  void fly_with_a_frozen_drone(const std::vector<std::string>& mission_args, const std::string& what,
+                               FrozenDroneRun& run) {
+    start_fleet();
+    const fs::path log = dir() / "mission.log";
+    Child mission_process = mission(log, mission_args);
+    std::optional<nlohmann::json> estimate;
+    ASSERT_TRUE(sunfleet::test::eventually([&] { return (estimate = last_of(json_lines(read_all(log)), "estimate")).has_value(); }, 30s));
+    run.victim = busiest(estimate->at("estimate"));
+    ASSERT_TRUE(sunfleet::test::eventually(
+        [&] {
+          const auto v = this->station().fleet().find(run.victim);
+          return v && v->telemetry.state == st::FlightState::flying_plan && v->telemetry.waypoint_index >= 2;
+        },
+        60s));
+    freeze(vehicle_pid(run.victim), 5s);
+    const auto status = mission_process.wait_for(120s);
+    ASSERT_TRUE(status) << read_all(log);
+    run.text = read_all(log);
+    const auto result = last_of(json_lines(run.text), "result");
+    ASSERT_TRUE(result) << run.text;
+    run.code = status->value;
+    run.result = *result;
+    std::cout << run.victim << " frozen 5 s" << what << "; mission: " << run.result.dump() << "\n";
+    EXPECT_EQ(run.code, 0) << run.text;
+    EXPECT_EQ(run.result.at("panels_seen"), 36);
   }
   /// The drone whose first plan holds the most sweep lines, from the mission's estimate.
   static std::string busiest(const nlohmann::json& estimate) {
@@ -385,62 +430,22 @@ TEST_F(Mission, UnderACpuHogOnEveryCoreThreeDronesFinishWithNoFalseLoss) {
   EXPECT_EQ(run.output.find("re-assignment"), std::string::npos) << run.output;
 }
 
-/// The drone `victim` frozen (SIGSTOP) for `pause` while it flies its first line, then thawed.
-void freeze(pid_t pid, std::chrono::milliseconds pause) {
-  ASSERT_EQ(::kill(pid, SIGSTOP), 0);
-  std::this_thread::sleep_for(pause);
-  ASSERT_EQ(::kill(pid, SIGCONT), 0);
-}
-
 TEST_F(Mission, ADronePausedForLessThanTheLinkLossTimeKeepsItsLines) {
-  start_fleet();
-  const fs::path log = dir() / "mission.log";
-  Child station = mission(log);  // the default link-loss time, 10 s
-  std::optional<nlohmann::json> estimate;
-  ASSERT_TRUE(sunfleet::test::eventually([&] { return (estimate = last_of(json_lines(read_all(log)), "estimate")).has_value(); }, 30s));
-  const std::string victim = busiest(estimate->at("estimate"));
-  ASSERT_TRUE(sunfleet::test::eventually(
-      [&] {
-        const auto v = this->station().fleet().find(victim);
-        return v && v->telemetry.state == st::FlightState::flying_plan && v->telemetry.waypoint_index >= 2;
-      },
-      60s));
-  freeze(vehicle_pid(victim), 5s);
-  const auto status = station.wait_for(120s);
-  ASSERT_TRUE(status) << read_all(log);
-  const std::string text = read_all(log);
-  const auto result = last_of(json_lines(text), "result");
-  ASSERT_TRUE(result) << text;
-  std::cout << victim << " frozen 5 s; mission: " << result->dump() << "\n";
-  EXPECT_EQ(status->value, 0) << text;
-  EXPECT_EQ(result->at("panels_seen"), 36);
+  FrozenDroneRun run;
+  fly_with_a_frozen_drone({}, "", run);  // the default link-loss time, 10 s
+  if (HasFatalFailure()) return;
+  const std::string& text = run.text;
   EXPECT_TRUE(losses(text).empty()) << "late is not lost:\n" << text;
   EXPECT_EQ(text.find("re-assignment"), std::string::npos) << text;
 }
 
 TEST_F(Mission, ADroneLostThenBackIsToldWhatToDoAndLandsAtHome) {
-  start_fleet();
   const auto homes = sunfleet::planner::spread_homes(generated_.field, 3);
-  const fs::path log = dir() / "mission.log";
-  Child station = mission(log, {"--link-loss", "2"});
-  std::optional<nlohmann::json> estimate;
-  ASSERT_TRUE(sunfleet::test::eventually([&] { return (estimate = last_of(json_lines(read_all(log)), "estimate")).has_value(); }, 30s));
-  const std::string victim = busiest(estimate->at("estimate"));
-  ASSERT_TRUE(sunfleet::test::eventually(
-      [&] {
-        const auto v = this->station().fleet().find(victim);
-        return v && v->telemetry.state == st::FlightState::flying_plan && v->telemetry.waypoint_index >= 2;
-      },
-      60s));
-  freeze(vehicle_pid(victim), 5s);
-  const auto status = station.wait_for(120s);
-  ASSERT_TRUE(status) << read_all(log);
-  const std::string text = read_all(log);
-  const auto result = last_of(json_lines(text), "result");
-  ASSERT_TRUE(result) << text;
-  std::cout << victim << " frozen 5 s with a 2 s link-loss time; mission: " << result->dump() << "\n";
-  EXPECT_EQ(status->value, 0) << text;
-  EXPECT_EQ(result->at("panels_seen"), 36);
+  FrozenDroneRun run;
+  fly_with_a_frozen_drone({"--link-loss", "2"}, " with a 2 s link-loss time", run);
+  if (HasFatalFailure()) return;
+  const std::string& victim = run.victim;
+  const std::string& text = run.text;
   EXPECT_NE(text.find("re-assignment after " + victim + " lost"), std::string::npos) << text;
   EXPECT_NE(text.find(victim + " is back"), std::string::npos) << text;
   EXPECT_NE(text.find("pause to " + victim + " (back after it was lost)"), std::string::npos) << text;

@@ -100,7 +100,6 @@ struct InspectionNode::Impl {
         store(config.store),
         inspector(config.field, config.mission_id, store, config.inspector),
         queue(config.frames_per_vehicle),
-        viewer_detector(config.inspector.detector),
         participant(sd::ParticipantConfig{
             .domain = config.domain,
             .profile = config.profile.empty() ? std::string(sd::default_profile) : config.profile,
@@ -151,8 +150,15 @@ struct InspectionNode::Impl {
 
   void inspect(const Frame& frame) {
     FrameOutcome out;
+    // What the inspector saw, kept for the live view (a cv::Mat copy shares its pixels).
+    cv::Mat visible;
+    std::vector<detector::Detection> detections;
+    const FrameSeen keep = [&](const detector::Image& image, const std::vector<detector::Detection>& found) {
+      visible = image.visible;
+      detections = found;
+    };
     try {
-      out = inspector.ingest(frame);
+      out = inspector.ingest(frame, config.on_frame ? keep : FrameSeen{});
     } catch (const std::exception& e) {
       // A detector or geometry failure on one frame must not end the inspection of the others.
       out = {.used = false, .problem = e.what()};
@@ -164,18 +170,16 @@ struct InspectionNode::Impl {
       stats.detections += out.detections;
       stats.sightings += out.sightings;
     }
-    if (out.used && config.on_frame) show(frame);
+    if (out.used && config.on_frame) show(frame, visible, detections);
   }
 
   /// The frame with its detections to the live view; its failures are the viewer's, not the
   /// inspection's.
-  void show(const Frame& frame) {
+  void show(const Frame& frame, const cv::Mat& visible, const std::vector<detector::Detection>& detections) {
     try {
-      const detector::Image image = decode(frame);
-      const std::vector<detector::Detection> detections = viewer_detector.detect(image);
       config.on_frame({.vehicle_id = frame.vehicle_id,
                        .frame_seq = frame.frame_seq,
-                       .visible = image.visible,
+                       .visible = visible,
                        .detections = detections});
     } catch (const std::exception& e) {
       log->warn("frame {} of {} could not be shown: {}", frame.frame_seq, frame.vehicle_id, e.what());
@@ -234,7 +238,6 @@ struct InspectionNode::Impl {
   report_store::ReportStore store;
   Inspector inspector;
   FrameQueue queue;
-  detector::Detector viewer_detector;  ///< for on_frame: the Inspector's is its own
   sd::Participant participant;
   sd::Writer<msg::AnomalyReport> reports;
   mutable std::mutex stats_mutex;

@@ -84,7 +84,7 @@ Inspector::Inspector(const field::Field& field, std::string mission_id, report_s
   }
 }
 
-FrameOutcome Inspector::ingest(const Frame& frame) {
+FrameOutcome Inspector::ingest(const Frame& frame, const FrameSeen& seen) {
   detector::Image image;
   try {
     image = decode(frame);
@@ -106,6 +106,7 @@ FrameOutcome Inspector::ingest(const Frame& frame) {
   auto covered = covered_panels(field_, frame.intrinsics, frame.pose, frame.stamp_s, config_.coverage);
   const std::size_t panels = covered.size();
   batch_.panels.insert(batch_.panels.end(), covered.begin(), covered.end());
+  if (seen) seen(image, detections);
   return {.used = true,
           .problem = {},
           .detections = detections.size(),

@@ -408,8 +408,7 @@ std::vector<DronePlan> allocate(const Sweep& sweep, std::span<const std::size_t>
 }
 
 double lower_bound_s(const Sweep& sweep, std::span<const std::size_t> order,
-                     std::span<const DroneSpec> drones, const VehicleModel& model, const route::Router& router) {
-  (void)router;
+                     std::span<const DroneSpec> drones, const VehicleModel& model) {
   check(model);
   if (order.empty() || drones.empty()) return 0.0;
   // Legs straight and at the fastest speed: any real path between the same points takes at least
@@ -507,7 +506,7 @@ FleetPlan plan_fleet(const field::Field& f, const SweepRequest& request, std::sp
   std::vector<std::size_t> order(plan.sweep.lines.size());
   std::iota(order.begin(), order.end(), 0);
   plan.drones = allocate(plan.sweep, order, drones, model, router);
-  plan.lower_bound_s = lower_bound_s(plan.sweep, order, drones, model, router);
+  plan.lower_bound_s = lower_bound_s(plan.sweep, order, drones, model);
   plan.hover_power_w = hover_power_w(model.params, model.efficiency);
   for (const DronePlan& d : plan.drones) plan.end_s = std::max(plan.end_s, d.end_s);
   for (const SweepLine& l : plan.sweep.lines) plan.panels += l.panels();

@@ -55,8 +55,8 @@ struct InspectionNodeConfig {
   std::chrono::milliseconds flush_period{250};
   /// Called on the worker after each batch with the reports it changed, as published.
   std::function<void(const std::vector<report_store::Report>&)> on_reports{};
-  /// Called on the worker after each frame is inspected (not for frames it skipped). Setting it
-  /// costs a second decode and detection of every frame, since the Inspector keeps its own.
+  /// Called on the worker after each frame is inspected (not for frames it skipped), with the
+  /// image and detections of the inspection itself.
   std::function<void(const InspectedFrame&)> on_frame{};
   /// DDS-Security identity (a station of the fleet PKI); empty: none.
   std::optional<dds_io::Security> security{};

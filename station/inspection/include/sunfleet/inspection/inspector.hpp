@@ -5,6 +5,7 @@
 // thread ingests and flushes (InspectionNode's worker).
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <span>
 #include <string>
@@ -49,6 +50,10 @@ struct FrameOutcome {
   std::size_t panels_covered = 0;  ///< at the required resolution
 };
 
+/// A used frame as the inspection decoded it and what it detected in it, for a live view;
+/// valid during the call only.
+using FrameSeen = std::function<void(const detector::Image& image, const std::vector<detector::Detection>& detections)>;
+
 class Inspector {
  public:
   /// Inspects for mission `mission_id` of `field` into `store` (kept by reference). Records the
@@ -59,8 +64,9 @@ class Inspector {
             InspectorConfig config = {});
 
   /// Decodes, detects, locates and merges; a frame that cannot be decoded (BadFrame) is logged
-  /// with its vehicle and sequence number and skipped, changing nothing.
-  FrameOutcome ingest(const Frame& frame);
+  /// with its vehicle and sequence number and skipped, changing nothing. A used frame is handed
+  /// to `seen` (when set) with its image and detections, so that a viewer decodes nothing again.
+  FrameOutcome ingest(const Frame& frame, const FrameSeen& seen = {});
 
   /// Writes what the frames since the last successful flush found, in one transaction: the
   /// vehicles heard, report summaries, their sightings, the sightings of reports not confirmed

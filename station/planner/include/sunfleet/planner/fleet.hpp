@@ -105,7 +105,7 @@ FleetPlan plan_fleet(const field::Field& field, const SweepRequest& request,
 
 /// The lower bound of FleetPlan for these lines and drones, s.
 double lower_bound_s(const Sweep& sweep, std::span<const std::size_t> lines,
-                     std::span<const DroneSpec> drones, const VehicleModel& model, const route::Router& router);
+                     std::span<const DroneSpec> drones, const VehicleModel& model);
 
 /// Time of a rest-to-rest leg from a to b (m) at `speed` (m/s) as the vehicle flies it
 /// (flight::WaypointPath with the model's limits), s.
