@@ -15,6 +15,8 @@ sunfleet_library(vehicle
     src/capture_trigger.cpp
     src/navigation_error.cpp
     src/camera_config.cpp
+    src/pacer.cpp
+    src/frame_encoding.cpp
   DEPS sunfleet::fleet sunfleet::flight sunfleet::field sunfleet::route sunfleet::camera sunfleet::renderer Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS sunfleet::log sunfleet::install sunfleet::bounded_json)
 

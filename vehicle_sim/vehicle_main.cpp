@@ -21,7 +21,6 @@
 #include <functional>
 #include <iostream>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -43,7 +42,10 @@
 #include "sunfleet/renderer/renderer.hpp"
 #include "sunfleet/vehicle/camera_config.hpp"
 #include "sunfleet/vehicle/capture_trigger.hpp"
+#include "sunfleet/vehicle/command_filter.hpp"
+#include "sunfleet/vehicle/frame_encoding.hpp"
 #include "sunfleet/vehicle/navigation_error.hpp"
+#include "sunfleet/vehicle/pacer.hpp"
 #include "sunfleet/vehicle/vehicle_sim.hpp"
 
 namespace {
@@ -57,7 +59,7 @@ namespace renderer = sunfleet::renderer;
 using Clock = std::chrono::steady_clock;
 
 /// Most steps one loop iteration runs before it looks at its inbox again; also how far (in
-/// steps) the sim may lag the wall clock before it stops trying to catch up.
+/// steps) the sim may lag the wall clock before it stops trying to catch up (Pacer).
 constexpr long kMaxBatch = 100;
 /// Shortest wall time between two iterations: at high --speed several steps run per wake
 /// instead of one sleep per 1 ms step, which the timer cannot resolve.
@@ -214,19 +216,12 @@ class CameraThread {
     intrinsics.width_px(static_cast<std::uint32_t>(in.width));
     intrinsics.height_px(static_cast<std::uint32_t>(in.height));
     m.intrinsics(intrinsics);
-    const std::vector<int> quality{cv::IMWRITE_JPEG_QUALITY, config_.jpeg_quality};
-    std::vector<std::uint8_t> bytes;
-    if (!cv::imencode(".jpg", image.visible, bytes, quality)) throw std::runtime_error("JPEG encoding failed");
+    vh::EncodedFrame encoded = vh::encode(image, config_.jpeg_quality, config_.thermal_encoding);
     m.encoding("jpeg");
-    m.data(std::move(bytes));
-    if (!image.thermal.empty()) {
-      if (config_.thermal_encoding == "jpeg") {
-        if (!cv::imencode(".jpg", image.thermal, bytes, quality)) throw std::runtime_error("thermal JPEG encoding failed");
-      } else {
-        bytes.assign(image.thermal.datastart, image.thermal.dataend);
-      }
-      m.thermal_encoding(config_.thermal_encoding);
-      m.thermal_data(std::move(bytes));
+    m.data(std::move(encoded.visible));
+    if (!encoded.thermal_encoding.empty()) {
+      m.thermal_encoding(encoded.thermal_encoding);
+      m.thermal_data(std::move(encoded.thermal));
       m.thermal_min_c(image.thermal_min_c);
       m.thermal_max_c(image.thermal_max_c);
     }
@@ -339,7 +334,7 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
   const auto plans = participant.reader<msg::MissionPlan>(std::move(on_plan));
   const auto commands = participant.reader<msg::Command>(std::move(on_command));
 
-  std::optional<std::uint64_t> last_command_seq;
+  vh::CommandFilter commands_seen;
   const auto handle = [&](const Inbox::Item& item) {
     if (const auto* m = std::get_if<msg::MissionPlan>(&item)) {
       const vh::Verdict v = sim.submit_plan(sd::from_msg(*m));
@@ -360,11 +355,10 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
     }
     const auto& c = std::get<msg::Command>(item);
     sim.heard_station();
-    if (last_command_seq == c.command_seq()) {
+    if (!commands_seen.fresh(c.command_seq())) {
       log.debug("{}: command {} repeated, ignored", o.id, c.command_seq());
       return;
     }
-    last_command_seq = c.command_seq();
     const auto kind = sd::from_msg(c.kind());
     if (!kind) {
       log.warn("{}: command {} has unknown kind {}, ignored", o.id, c.command_seq(),
@@ -387,10 +381,8 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
            o.speed, o.telemetry_rate_hz);
 
   const double telemetry_period = 1.0 / o.telemetry_rate_hz;
-  const auto wall_step = std::chrono::duration<double>(sim.dt() / o.speed);
   const auto wall_start = Clock::now();
-  auto origin = wall_start;  // wall time at which step 0 was due
-  long done = 0;
+  vh::Pacer pacer(sim.dt(), o.speed, wall_start, kMaxBatch);
   double next_telemetry = 0.0;
   bool warned_behind = false;
   vh::FlightState state = sim.status().state;
@@ -401,17 +393,12 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
     for (const auto& item : inbox.take()) handle(item);
     if (plan_writers.load() + command_writers.load() > 0) sim.heard_station();
 
-    long due = static_cast<long>((wake - origin) / wall_step);
-    const bool behind = due - done > kMaxBatch;
-    if (behind) {
-      if (!warned_behind) {
-        log.warn("{}: cannot keep up with --speed {}: running as fast as it can", o.id, o.speed);
-        warned_behind = true;
-      }
-      origin += std::chrono::duration_cast<Clock::duration>((due - done - kMaxBatch) * wall_step);
-      due = done + kMaxBatch;
+    const long steps = pacer.due(wake);
+    if (pacer.behind() && !warned_behind) {
+      log.warn("{}: cannot keep up with --speed {}: running as fast as it can", o.id, o.speed);
+      warned_behind = true;
     }
-    for (; done < due; ++done) {
+    for (long k = 0; k < steps; ++k) {
       if (sim.time() >= next_telemetry) {
         telemetry.write(to_msg(o.id, sim.status()));
         next_telemetry += telemetry_period;
@@ -444,10 +431,8 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
         log.info("{}: battery swapped on the home pad (swap {})", o.id, swaps);
       }
     }
-    if (behind) continue;
-    const auto next_step = origin + std::chrono::duration_cast<Clock::duration>(
-                                        static_cast<double>(done + 1) * wall_step);
-    std::this_thread::sleep_until(std::max(next_step, wake + kMinTick));
+    if (pacer.behind()) continue;
+    std::this_thread::sleep_until(pacer.next_wake(wake, kMinTick));
   }
 
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();

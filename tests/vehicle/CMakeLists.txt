@@ -1,6 +1,6 @@
 sunfleet_test(test_vehicle
   SOURCES test_geofence.cpp test_plan_validator.cpp test_battery.cpp test_mission.cpp
-    test_capture_trigger.cpp test_camera_config.cpp
+    test_capture_trigger.cpp test_camera_config.cpp test_shell_parts.cpp
   DEPS sunfleet::vehicle sunfleet::log)
 
 # The real sunfleet-vehicle process on a random domain, seen through the DDS layer.
