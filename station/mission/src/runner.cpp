@@ -15,9 +15,9 @@ double seconds_between(station::TimePoint a, station::TimePoint b) {
 
 }  // namespace
 
-MissionRunner::MissionRunner(station::StationNode& node, Mission& mission, const std::filesystem::path& store,
+MissionRunner::MissionRunner(station::FleetLink& link, Mission& mission, const std::filesystem::path& store,
                              RunnerConfig config)
-    : node_(node), mission_(mission), store_(store), config_(std::move(config)) {}
+    : link_(link), mission_(mission), store_(store), config_(std::move(config)) {}
 
 MissionRunner::~MissionRunner() {
   for (Pending& p : pending_) {
@@ -96,13 +96,13 @@ void MissionRunner::carry_out(Actions actions) {
     if (replan) ++replans_[*replan].waiting;
     pending_.push_back({.answer = std::async(std::launch::async,
                                              [this, vehicle = a.vehicle_id, plan = to_plan(a)] {
-                                               return node_.dispatch(vehicle, plan);
+                                               return link_.dispatch(vehicle, plan);
                                              }),
                         .replan = replan});
   }
   for (const CommandOrder& c : actions.commands) {
     try {
-      node_.command(c.vehicle_id, c.kind);
+      link_.command(c.vehicle_id, c.kind);
     } catch (const station::DuplicateVehicle& e) {
       log->error("{} not sent to {}: {}", station::to_string(c.kind), c.vehicle_id, e.what());
       continue;
@@ -115,7 +115,7 @@ void MissionRunner::carry_out(Actions actions) {
 
 void MissionRunner::step() {
   const auto log = log::get("mission");
-  for (const station::FleetEvent& e : node_.fleet().drain_events()) {
+  for (const station::FleetEvent& e : link_.fleet().drain_events()) {
     if (e.kind == station::FleetEventKind::lost) lost_at_[e.vehicle_id] = e.at;
   }
   for (auto it = pending_.begin(); it != pending_.end();) {
@@ -151,7 +151,7 @@ void MissionRunner::step() {
       log->warn("coverage could not be read: {}", e.what());
     }
   }
-  carry_out(mission_.update(node_.fleet().snapshot(), now));
+  carry_out(mission_.update(link_.fleet().snapshot(), now));
   if (mission_.finished() && !recorded_end_) {
     recorded_end_ = true;
     record_state(mission_.complete() ? rs::MissionState::completed : rs::MissionState::aborted);
@@ -160,7 +160,7 @@ void MissionRunner::step() {
 
 void MissionRunner::command_all(station::CommandKind kind) {
   const auto log = log::get("mission");
-  for (const station::Command& c : node_.command_all(kind)) {
+  for (const station::Command& c : link_.command_all(kind)) {
     log->info("{} to {}", station::to_string(kind), c.vehicle_id);
     report(RunnerEvent::Kind::command, c.vehicle_id, std::string(station::to_string(kind)) + " to " + c.vehicle_id);
   }

@@ -10,6 +10,7 @@
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/station/commands.hpp>
 #include <sunfleet/station/dispatcher.hpp>
+#include <sunfleet/station/fleet_link.hpp>
 #include <sunfleet/station/fleet.hpp>
 #include <sunfleet/station/plan.hpp>
 
@@ -37,27 +38,19 @@ struct RefusedSamples {
   std::string last_reason;
 };
 
-/// A command for a vehicle id that two live vehicles publish under: it would reach both.
-class DuplicateVehicle : public std::runtime_error {
- public:
-  explicit DuplicateVehicle(const std::string& vehicle_id)
-      : std::runtime_error("two live vehicles publish telemetry as " + vehicle_id +
-                           ": not commanded until only one is left") {}
-};
-
 /// The station on DDS: the thin shell that feeds the fleet registry from the Telemetry topic
 /// (samples and the end of each vehicle's stream), writes MissionPlan and Command samples and
 /// hands MissionAck samples to the dispatcher. The only part of the station that knows DDS.
 /// Thread-safe; not movable (DDS callbacks hold on to it).
-class StationNode {
+class StationNode final : public FleetLink {
  public:
   /// Throws what dds_io::Participant throws for a bad domain, profile or QoS file.
   explicit StationNode(StationConfig config = {});
-  ~StationNode();
+  ~StationNode() override;
   StationNode(const StationNode&) = delete;
   StationNode& operator=(const StationNode&) = delete;
 
-  FleetRegistry& fleet();
+  FleetRegistry& fleet() override;
   const FleetRegistry& fleet() const;
 
   /// Writes `plan` for `vehicle_id` and blocks until the vehicle answers or the dispatch policy's
@@ -65,13 +58,13 @@ class StationNode {
   /// waiting for the DDS endpoints of the vehicles already seen to match). Throws
   /// std::invalid_argument for empty ids or while a plan for that vehicle is being dispatched.
   /// A plan for a duplicate id (FleetRegistry) is not written: rejected, with the reason.
-  DispatchResult dispatch(const std::string& vehicle_id, const Plan& plan);
+  DispatchResult dispatch(const std::string& vehicle_id, const Plan& plan) override;
 
   /// Writes one command to one vehicle; returns it with its sequence number. Throws
   /// DuplicateVehicle for a duplicate id.
-  Command command(const std::string& vehicle_id, CommandKind kind);
+  Command command(const std::string& vehicle_id, CommandKind kind) override;
   /// The command to every vehicle online or degraded now and not a duplicate id, in id order.
-  std::vector<Command> command_all(CommandKind kind);
+  std::vector<Command> command_all(CommandKind kind) override;
 
   /// Waits until the plan and command writers reach a reader, and the ack reader a writer, of
   /// every vehicle online (counted: DDS does not say whose endpoint matched). Commands are not

@@ -2,7 +2,7 @@
 // The mission on the station: the thin shell that carries out what Mission decides. Each step()
 // reads the coverage the inspection wrote to the station database, gives Mission the fleet's
 // telemetry, saves every new plan in the database before it is sent, sends plans (each on its
-// own thread: StationNode::dispatch blocks until the answer) and commands, logs what moved from
+// own thread: FleetLink::dispatch blocks until the answer) and commands, logs what moved from
 // whom to whom, and keeps the mission's record (running, paused, completed, aborted) up to date.
 
 #include <chrono>
@@ -16,7 +16,7 @@
 
 #include "sunfleet/mission/mission.hpp"
 #include "sunfleet/report_store/report_store.hpp"
-#include "sunfleet/station/station_node.hpp"
+#include "sunfleet/station/fleet_link.hpp"
 
 namespace sunfleet::mission {
 
@@ -42,7 +42,7 @@ class MissionRunner {
  public:
   /// Opens its own connection to `store` (the file the inspection writes). Throws what
   /// ReportStore throws.
-  MissionRunner(station::StationNode& node, Mission& mission, const std::filesystem::path& store,
+  MissionRunner(station::FleetLink& link, Mission& mission, const std::filesystem::path& store,
                 RunnerConfig config = {});
   /// Waits for the dispatches still on their way (each ends within the dispatch policy).
   ~MissionRunner();
@@ -61,7 +61,7 @@ class MissionRunner {
   void abort();
   void return_home();
 
-  Progress progress() const { return mission_.progress(node_.fleet().snapshot()); }
+  Progress progress() const { return mission_.progress(link_.fleet().snapshot()); }
   /// Each re-plan's time from noticing its cause to the last of its plans accepted, s.
   const std::vector<double>& replan_latencies_s() const { return latencies_; }
 
@@ -79,7 +79,7 @@ class MissionRunner {
   void record_state(report_store::MissionState state);
   void command_all(station::CommandKind kind);
 
-  station::StationNode& node_;
+  station::FleetLink& link_;
   Mission& mission_;
   report_store::ReportStore store_;
   RunnerConfig config_;
