@@ -21,11 +21,11 @@
 #include <functional>
 #include <iostream>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sunfleet/dds/contract.hpp>
 #include <sunfleet/dds/participant.hpp>
 #include <thread>
 #include <utility>
@@ -38,11 +38,14 @@
 #include "sunfleet/flight/params.hpp"
 #include "sunfleet/log/log.hpp"
 #include "sunfleet/process/stop_signal.hpp"
-#include "sunfleet/log/share.hpp"
+#include "sunfleet/install/paths.hpp"
 #include "sunfleet/renderer/renderer.hpp"
 #include "sunfleet/vehicle/camera_config.hpp"
 #include "sunfleet/vehicle/capture_trigger.hpp"
+#include "sunfleet/vehicle/command_filter.hpp"
+#include "sunfleet/vehicle/frame_encoding.hpp"
 #include "sunfleet/vehicle/navigation_error.hpp"
+#include "sunfleet/vehicle/pacer.hpp"
 #include "sunfleet/vehicle/vehicle_sim.hpp"
 
 namespace {
@@ -56,7 +59,7 @@ namespace renderer = sunfleet::renderer;
 using Clock = std::chrono::steady_clock;
 
 /// Most steps one loop iteration runs before it looks at its inbox again; also how far (in
-/// steps) the sim may lag the wall clock before it stops trying to catch up.
+/// steps) the sim may lag the wall clock before it stops trying to catch up (Pacer).
 constexpr long kMaxBatch = 100;
 /// Shortest wall time between two iterations: at high --speed several steps run per wake
 /// instead of one sleep per 1 ms step, which the timer cannot resolve.
@@ -105,66 +108,13 @@ std::string text(const Eigen::Vector2d& v) {
   return out.str();
 }
 
-vh::Plan from_msg(const msg::MissionPlan& m) {
-  vh::Plan plan{.id = m.plan_id(), .waypoints = {}, .capture_spacing_m = m.capture_spacing_m()};
-  for (const msg::Waypoint& w : m.waypoints()) {
-    const auto& p = w.position_m();
-    plan.waypoints.push_back({.position_m = {p[0], p[1], p[2]},
-                              .yaw_rad = w.yaw_rad(),
-                              .speed_mps = w.speed_mps(),
-                              .capture = w.capture(),
-                              .hold_s = w.hold_s()});
-  }
-  return plan;
-}
-
-std::optional<vh::CommandKind> from_msg(msg::CommandKind kind) {
-  switch (kind) {
-    case msg::COMMAND_KIND_TAKEOFF:
-      return vh::CommandKind::takeoff;
-    case msg::COMMAND_KIND_LAND:
-      return vh::CommandKind::land;
-    case msg::COMMAND_KIND_RETURN_HOME:
-      return vh::CommandKind::return_home;
-    case msg::COMMAND_KIND_PAUSE:
-      return vh::CommandKind::pause;
-    case msg::COMMAND_KIND_RESUME:
-      return vh::CommandKind::resume;
-    case msg::COMMAND_KIND_ABORT:
-      return vh::CommandKind::abort;
-  }
-  return std::nullopt;
-}
-
-msg::FlightState to_msg(vh::FlightState s) {
-  switch (s) {
-    case vh::FlightState::idle:
-      return msg::FLIGHT_STATE_IDLE;
-    case vh::FlightState::taking_off:
-      return msg::FLIGHT_STATE_TAKING_OFF;
-    case vh::FlightState::flying_plan:
-      return msg::FLIGHT_STATE_FLYING_PLAN;
-    case vh::FlightState::holding:
-      return msg::FLIGHT_STATE_HOLDING;
-    case vh::FlightState::returning_home:
-      return msg::FLIGHT_STATE_RETURNING_HOME;
-    case vh::FlightState::landing:
-      return msg::FLIGHT_STATE_LANDING;
-    case vh::FlightState::landed:
-      return msg::FLIGHT_STATE_LANDED;
-    case vh::FlightState::failsafe:
-      return msg::FLIGHT_STATE_FAILSAFE;
-  }
-  throw std::logic_error("unknown flight state " + std::to_string(static_cast<int>(s)));
-}
-
 std::array<double, 3> array(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 msg::Telemetry to_msg(const std::string& id, const vh::VehicleStatus& s) {
   msg::Telemetry t;
   t.vehicle_id(id);
   t.stamp_s(s.stamp_s);
-  t.state(to_msg(s.state));
+  t.state(sd::to_msg(s.state));
   t.position_m(array(s.position_m));
   t.velocity_mps(array(s.velocity_mps));
   t.attitude_rad(array(s.attitude_rad));
@@ -266,19 +216,12 @@ class CameraThread {
     intrinsics.width_px(static_cast<std::uint32_t>(in.width));
     intrinsics.height_px(static_cast<std::uint32_t>(in.height));
     m.intrinsics(intrinsics);
-    const std::vector<int> quality{cv::IMWRITE_JPEG_QUALITY, config_.jpeg_quality};
-    std::vector<std::uint8_t> bytes;
-    if (!cv::imencode(".jpg", image.visible, bytes, quality)) throw std::runtime_error("JPEG encoding failed");
+    vh::EncodedFrame encoded = vh::encode(image, config_.jpeg_quality, config_.thermal_encoding);
     m.encoding("jpeg");
-    m.data(std::move(bytes));
-    if (!image.thermal.empty()) {
-      if (config_.thermal_encoding == "jpeg") {
-        if (!cv::imencode(".jpg", image.thermal, bytes, quality)) throw std::runtime_error("thermal JPEG encoding failed");
-      } else {
-        bytes.assign(image.thermal.datastart, image.thermal.dataend);
-      }
-      m.thermal_encoding(config_.thermal_encoding);
-      m.thermal_data(std::move(bytes));
+    m.data(std::move(encoded.visible));
+    if (!encoded.thermal_encoding.empty()) {
+      m.thermal_encoding(encoded.thermal_encoding);
+      m.thermal_data(std::move(encoded.thermal));
       m.thermal_min_c(image.thermal_min_c);
       m.thermal_max_c(image.thermal_max_c);
     }
@@ -346,7 +289,7 @@ struct CameraSetup {
 
 CameraSetup configure_camera(const Options& o, const std::optional<field::Field>& field) {
   vh::CameraConfig config =
-      vh::load_camera_config(o.camera.empty() ? sunfleet::log::share_file("default_camera.json")
+      vh::load_camera_config(o.camera.empty() ? sunfleet::install::share_file("default_camera.json")
                                                : std::filesystem::path(o.camera));
   // Each vehicle's noise and navigation error of its own, the same in every run.
   config.render.seed ^= std::hash<std::string>{}(o.id);
@@ -374,7 +317,7 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
   auto telemetry = participant.writer<msg::Telemetry>();
   auto acks = participant.writer<msg::MissionAck>();
   const vh::CameraConfig camera_config = camera_setup.config;
-  vh::CaptureTrigger trigger(camera_config.max_frame_rate_hz);
+  vh::CaptureTrigger trigger(camera_config.spec.max_frame_rate_hz);
   vh::NavigationError navigation(camera_config.navigation, camera_config.render.seed);
   CameraThread camera_thread(o.id, camera_config, std::move(camera_setup.renderer),
                              participant.writer<msg::CameraFrame>(), log);
@@ -391,10 +334,10 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
   const auto plans = participant.reader<msg::MissionPlan>(std::move(on_plan));
   const auto commands = participant.reader<msg::Command>(std::move(on_command));
 
-  std::optional<std::uint64_t> last_command_seq;
+  vh::CommandFilter commands_seen;
   const auto handle = [&](const Inbox::Item& item) {
     if (const auto* m = std::get_if<msg::MissionPlan>(&item)) {
-      const vh::Verdict v = sim.submit_plan(from_msg(*m));
+      const vh::Verdict v = sim.submit_plan(sd::from_msg(*m));
       msg::MissionAck ack;
       ack.vehicle_id(o.id);
       ack.plan_id(m->plan_id());
@@ -412,21 +355,20 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
     }
     const auto& c = std::get<msg::Command>(item);
     sim.heard_station();
-    if (last_command_seq == c.command_seq()) {
+    if (!commands_seen.fresh(c.command_seq())) {
       log.debug("{}: command {} repeated, ignored", o.id, c.command_seq());
       return;
     }
-    last_command_seq = c.command_seq();
-    const auto kind = from_msg(c.kind());
+    const auto kind = sd::from_msg(c.kind());
     if (!kind) {
       log.warn("{}: command {} has unknown kind {}, ignored", o.id, c.command_seq(),
                static_cast<int>(c.kind()));
       return;
     }
     if (const vh::Verdict v = sim.command(*kind); v) {
-      log.info("{}: command {} ({})", o.id, vh::to_string(*kind), c.command_seq());
+      log.info("{}: command {} ({})", o.id, sunfleet::fleet::words(*kind), c.command_seq());
     } else {
-      log.warn("{}: command {} ({}) refused: {}", o.id, vh::to_string(*kind), c.command_seq(),
+      log.warn("{}: command {} ({}) refused: {}", o.id, sunfleet::fleet::words(*kind), c.command_seq(),
                v.reason);
     }
   };
@@ -439,10 +381,8 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
            o.speed, o.telemetry_rate_hz);
 
   const double telemetry_period = 1.0 / o.telemetry_rate_hz;
-  const auto wall_step = std::chrono::duration<double>(sim.dt() / o.speed);
   const auto wall_start = Clock::now();
-  auto origin = wall_start;  // wall time at which step 0 was due
-  long done = 0;
+  vh::Pacer pacer(sim.dt(), o.speed, wall_start, kMaxBatch);
   double next_telemetry = 0.0;
   bool warned_behind = false;
   vh::FlightState state = sim.status().state;
@@ -453,17 +393,12 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
     for (const auto& item : inbox.take()) handle(item);
     if (plan_writers.load() + command_writers.load() > 0) sim.heard_station();
 
-    long due = static_cast<long>((wake - origin) / wall_step);
-    const bool behind = due - done > kMaxBatch;
-    if (behind) {
-      if (!warned_behind) {
-        log.warn("{}: cannot keep up with --speed {}: running as fast as it can", o.id, o.speed);
-        warned_behind = true;
-      }
-      origin += std::chrono::duration_cast<Clock::duration>((due - done - kMaxBatch) * wall_step);
-      due = done + kMaxBatch;
+    const long steps = pacer.due(wake);
+    if (pacer.behind() && !warned_behind) {
+      log.warn("{}: cannot keep up with --speed {}: running as fast as it can", o.id, o.speed);
+      warned_behind = true;
     }
-    for (; done < due; ++done) {
+    for (long k = 0; k < steps; ++k) {
       if (sim.time() >= next_telemetry) {
         telemetry.write(to_msg(o.id, sim.status()));
         next_telemetry += telemetry_period;
@@ -477,17 +412,17 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
         const vh::VehicleStatus now = sim.status();
         const vh::NavigationError::Estimate estimate =
             navigation.estimate(now.stamp_s, now.position_m, now.attitude_rad);
-        const bool gimbal = camera_config.mount == camera::MountKind::gimbal;
+        const bool gimbal = camera_config.spec.mount == camera::MountKind::gimbal;
         camera_thread.push(
             {.stamp_s = now.stamp_s,
-             .true_pose = camera::mount_pose(camera_config.mount, now.position_m, now.attitude_rad),
-             .estimated_pose = camera::mount_pose(camera_config.mount, estimate.position, estimate.attitude),
+             .true_pose = camera::mount_pose(camera_config.spec.mount, now.position_m, now.attitude_rad),
+             .estimated_pose = camera::mount_pose(camera_config.spec.mount, estimate.position, estimate.attitude),
              .motion = {.velocity_mps = now.velocity_mps,
                         .angular_rate_radps = gimbal ? Eigen::Vector3d(0.0, 0.0, now.body_rates_radps.z())
                                                      : now.body_rates_radps}});
       }
       if (const auto now = sim.mission().state(); now != state) {
-        log.info("{}: {} -> {} ({})", o.id, vh::to_string(state), vh::to_string(now),
+        log.info("{}: {} -> {} ({})", o.id, sunfleet::fleet::words(state), sunfleet::fleet::words(now),
                  sim.mission().reason());
         state = now;
       }
@@ -496,10 +431,8 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
         log.info("{}: battery swapped on the home pad (swap {})", o.id, swaps);
       }
     }
-    if (behind) continue;
-    const auto next_step = origin + std::chrono::duration_cast<Clock::duration>(
-                                        static_cast<double>(done + 1) * wall_step);
-    std::this_thread::sleep_until(std::max(next_step, wake + kMinTick));
+    if (pacer.behind()) continue;
+    std::this_thread::sleep_until(pacer.next_wake(wake, kMinTick));
   }
 
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();

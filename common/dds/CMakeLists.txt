@@ -6,8 +6,9 @@ sunfleet_library(dds
     src/type_support.cpp
     src/raw.cpp
     src/cdr.cpp
-  DEPS sunfleet::msgs
-  PRIVATE_DEPS sunfleet::log)
+    src/contract.cpp
+  DEPS sunfleet::msgs sunfleet::fleet
+  PRIVATE_DEPS sunfleet::log sunfleet::install)
 
 sunfleet_share(dds_profiles FILES profiles/sunfleet_qos.xml)
 add_dependencies(sunfleet_dds dds_profiles)

@@ -25,7 +25,7 @@ sunfleet_benchmark(bench_field SOURCES bench_field.cpp DEPS sunfleet::field)
 
 # DDS latency, station ingest and camera frames; compares the DDS layer with raw Fast DDS, the
 # one program besides common/dds allowed to use Fast DDS directly (as the baseline).
-sunfleet_benchmark(bench_dds SOURCES bench_dds.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process)
+sunfleet_benchmark(bench_dds SOURCES bench_dds.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process sunfleet::install)
 
 # Report store inserts: batched transactions against a plain SQLite autocommit loop (the
 # baseline, on raw sqlite3).
@@ -37,7 +37,7 @@ sunfleet_benchmark(bench_planner SOURCES bench_planner.cpp DEPS sunfleet::planne
 # The GUI's map with 10 000 panels and 50 drones at 50 Hz: frames per second of a repaint against
 # the empty map, and the GUI thread's event-loop latency against an idle window.
 if(SUNFLEET_GUI)
-  sunfleet_benchmark(bench_gui SOURCES bench_gui.cpp DEPS sunfleet::gui sunfleet::log)
+  sunfleet_benchmark(bench_gui SOURCES bench_gui.cpp DEPS sunfleet::gui sunfleet::log sunfleet::install)
   # Seeking in the replay of a one-hour, 10-drone recording (written once into the build folder)
   # against reading the file alone and the empty map's redraw.
   sunfleet_benchmark(bench_replay_gui SOURCES bench_replay_gui.cpp
@@ -74,6 +74,6 @@ sunfleet_benchmark(bench_faults SOURCES bench_faults.cpp DEPS sunfleet::bounded_
 
 # DDS-Security against plain DDS in the same run: telemetry latency and station ingest.
 # The smoke run flies the 10-drone ingest only: secure handshakes are the slow part.
-sunfleet_benchmark(bench_security SOURCES bench_security.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process
+sunfleet_benchmark(bench_security SOURCES bench_security.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process sunfleet::install
   SMOKE_ARGS --benchmark_filter=StationIngest/drones:10/)
 target_compile_definitions(bench_security PRIVATE SUNFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

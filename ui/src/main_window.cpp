@@ -21,6 +21,7 @@
 #include <QStyleFactory>
 #include <QToolBar>
 
+#include <sunfleet/dds/participant.hpp>
 #include <sunfleet/detector/detector.hpp>
 #include <sunfleet/field/io.hpp>
 #include <sunfleet/inspection/frame.hpp>
@@ -35,7 +36,7 @@
 #include <sunfleet/gui/replay_bar.hpp>
 #include <sunfleet/gui/report_source.hpp>
 #include <sunfleet/gui/vehicles_panel.hpp>
-#include <sunfleet/log/share.hpp>
+#include <sunfleet/install/paths.hpp>
 
 namespace sunfleet::gui {
 namespace {
@@ -152,7 +153,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   auto* tools = addToolBar("Station");
   tools->setObjectName("toolbar");
   tools->addWidget(new QLabel(" DDS domain "));
-  domain_box_->setRange(0, 232);
+  domain_box_->setRange(0, dds_io::max_domain);
   tools->addWidget(domain_box_);
   connect(domain_box_, &QSpinBox::editingFinished, this, [this] {
     if (!node_ || node_->domain() != domain_box_->value()) status(set_domain(domain_box_->value()));
@@ -239,7 +240,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   std::filesystem::path field_file = options_.field;
   if (field_file.empty()) field_file = settings_->value("field").toString().toStdString();
   if (field_file.empty() || !std::filesystem::exists(field_file)) {
-    const auto shipped = log::share_dir() / "default_field.json";
+    const auto shipped = install::share_dir() / "default_field.json";
     if (std::filesystem::exists(shipped)) field_file = shipped;
   }
   if (!field_file.empty()) status(open_field(field_file));
@@ -270,9 +271,9 @@ std::filesystem::path MainWindow::store_file() const {
 std::filesystem::path MainWindow::truth_for(const std::filesystem::path& field_file) const {
   if (!options_.truth.empty()) return options_.truth;
   std::error_code error;
-  const auto shipped = log::share_dir() / "default_field.json";
+  const auto shipped = install::share_dir() / "default_field.json";
   if (std::filesystem::exists(shipped) && std::filesystem::equivalent(field_file, shipped, error)) {
-    return log::share_dir() / "default_truth.json";
+    return install::share_dir() / "default_truth.json";
   }
   return {};
 }

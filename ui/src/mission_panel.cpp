@@ -19,7 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <sunfleet/log/share.hpp>
+#include <sunfleet/install/paths.hpp>
 #include <sunfleet/planner/estimate.hpp>
 
 namespace sunfleet::gui {
@@ -246,7 +246,7 @@ std::vector<planner::DroneSpec> MissionPanel::drones(bool& online) const {
 std::optional<planner::FleetPlan> MissionPanel::plan(const std::vector<planner::DroneSpec>& drones,
                                                       QString& problem) const {
   try {
-    return session::plan(*field_, session_setup(settings(), field_file_, sunfleet::log::share_file("default_camera.json")),
+    return session::plan(*field_, session_setup(settings(), field_file_, sunfleet::install::share_file("default_camera.json")),
                          drones);
   } catch (const std::exception& e) {
     problem = QString::fromUtf8(e.what());
@@ -334,7 +334,7 @@ bool MissionPanel::dispatch() {
   if (!online) return refuse(QString("%1 drone(s) asked for, fewer online").arg(drones_->value()));
   const std::string id = "gui-" + QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss").toStdString();
   const MissionSettings s = settings();
-  session::Setup setup = session_setup(s, field_file_, sunfleet::log::share_file("default_camera.json"));
+  session::Setup setup = session_setup(s, field_file_, sunfleet::install::share_file("default_camera.json"));
   for (const planner::DroneSpec& d : specs) setup.drones.push_back({.id = d.id, .home = d.home});
   const std::filesystem::path store = store_();
   run_.reset();
@@ -368,8 +368,7 @@ bool MissionPanel::dispatch() {
 
 void MissionPanel::control(MissionRun::Control c) {
   if (!run_) return;
-  static constexpr const char* names[] = {"pause", "resume", "abort", "return home"};
-  log(QString("%1 requested").arg(names[static_cast<int>(c)]));
+  log(QString("%1 requested").arg(QString::fromStdString(words(c))));
   run_->request(c);
 }
 
@@ -395,7 +394,6 @@ void MissionPanel::update_progress() {
   const mission::Progress& p = snapshot_.progress;
   progress_->setValue(p.panels == 0 ? 0 : static_cast<int>(1000.0 * static_cast<double>(p.panels_seen) / p.panels));
   progress_->setFormat(QString("panels seen: %1 of %2 (%p%)").arg(p.panels_seen).arg(p.panels));
-  static constexpr const char* phases[] = {"running", "paused", "finished", "aborted"};
   QString drones;
   for (const mission::DroneProgress& d : p.drones) {
     drones += QString("<br>%1: %2, %3 line(s) left, %4 left")
@@ -405,7 +403,7 @@ void MissionPanel::update_progress() {
                   .arg(duration(d.time_left_s));
   }
   eta_->setText(QString("Mission %1: %2 of %3 lines done, ~%4 left (sim time); %5 frames inspected, %6 findings%7")
-                    .arg(phases[static_cast<int>(snapshot_.phase)])
+                    .arg(QString::fromUtf8(mission::to_string(snapshot_.phase).data(), static_cast<qsizetype>(mission::to_string(snapshot_.phase).size())))
                     .arg(p.lines_done)
                     .arg(p.lines)
                     .arg(duration(p.time_left_s))
