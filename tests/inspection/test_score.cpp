@@ -78,7 +78,7 @@ TEST(Score, ReportsReadBackFromTheCsvExportScoreAsTheReportsThemselves) {
   for (std::size_t i = 0; i < g.truth.anomalies.size(); ++i) {
     reports.push_back(report_of(g.field, g.truth.anomalies[i], {0.003, -0.01}, "id, \"quoted\" " + std::to_string(i)));
   }
-  const auto back = sunfleet::inspection::reports_from_csv(rs::to_csv(reports), "reports.csv");
+  const auto back = sunfleet::inspection::reports_from_csv(rs::to_csv(reports, g.field.wgs84_origin), "reports.csv");
   ASSERT_EQ(back.size(), reports.size());
   EXPECT_EQ(back[3].id, reports[3].id);
   EXPECT_EQ(back[3].panel, reports[3].panel);

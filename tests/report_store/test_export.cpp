@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/Geodesic.hpp>
@@ -92,6 +94,8 @@ std::size_t occurrences(const std::string& text, const std::string& what) {
 field::Field small_field() { return field::generate(2, 4, 0, 1).field; }
 
 TEST(Csv, ParsesBackWithQuotesCommasAndLineBreaks) {
+  const auto field = small_field();
+  ASSERT_TRUE(field.wgs84_origin);
   auto awkward = report("r,1 \"the crack\"", "m1", AnomalyClass::crack, {2, 3});
   awkward.first_vehicle = "drone 7,\nwest";
   awkward.position = {0.1 + 0.2, -3.0e-7, 1.0 / 3.0};
@@ -100,12 +104,13 @@ TEST(Csv, ParsesBackWithQuotesCommasAndLineBreaks) {
   plain.observations = 12;
   const std::vector<Report> reports{awkward, plain};
 
-  const auto records = parse_csv(to_csv(reports));
+  const auto records = parse_csv(to_csv(reports, field.wgs84_origin));
   ASSERT_EQ(records.size(), 3u);
   const std::vector<std::string> header{
       "report_id",    "mission_id",   "class",       "panel_id",      "x_m",
       "y_m",          "z_m",          "u_m",         "v_m",           "confidence",
-      "observations", "first_seen_s", "last_seen_s", "first_vehicle", "thumbnail_confidence"};
+      "observations", "first_seen_s", "last_seen_s", "first_vehicle", "thumbnail_confidence",
+      "latitude_deg", "longitude_deg", "severity"};
   EXPECT_EQ(records[0], header);
   for (std::size_t i = 0; i < reports.size(); ++i) {
     const Report& r = reports[i];
@@ -126,11 +131,33 @@ TEST(Csv, ParsesBackWithQuotesCommasAndLineBreaks) {
     EXPECT_EQ(std::stod(f[11]), r.first_seen_s);
     EXPECT_EQ(std::stod(f[12]), r.last_seen_s);
     EXPECT_EQ(f[13], r.first_vehicle);
+    // The same point as the GeoJSON gives, which the GeoJSON test checks by geodesics.
+    const nlohmann::json geo = to_geojson(std::span(&r, 1), field);
+    const auto& coordinates = geo["features"][0]["geometry"]["coordinates"];
+    EXPECT_EQ(std::stod(f[15]), coordinates[1].get<double>());
+    EXPECT_EQ(std::stod(f[16]), coordinates[0].get<double>());
   }
   EXPECT_EQ(records[1][14], "0.875");
   EXPECT_EQ(records[2][14], "");
   EXPECT_EQ(records[2][3], "R104-P07");
-  EXPECT_EQ(parse_csv(to_csv({})).size(), 1u);
+  EXPECT_EQ(records[1][17], "major") << "a crack";
+  EXPECT_EQ(records[2][17], "moderate") << "a hot spot";
+  EXPECT_EQ(parse_csv(to_csv({}, field.wgs84_origin)).size(), 1u);
+}
+
+TEST(Severity, FollowsTheClassForLackOfTemperatures) {
+  const std::map<AnomalyClass, std::string> expected{{AnomalyClass::crack, "major"},
+                                                     {AnomalyClass::hot_spot, "moderate"},
+                                                     {AnomalyClass::bird, "moderate"},
+                                                     {AnomalyClass::other, "moderate"},
+                                                     {AnomalyClass::soiling, "minor"}};
+  for (const auto& [c, name] : expected) {
+    const auto r = report("r", "m1", c, {1, 1});
+    EXPECT_EQ(to_string(severity(r)), name) << field::to_string(c);
+    EXPECT_FALSE(recommended_action(r).empty()) << field::to_string(c);
+    EXPECT_GE(affected_share(c), 0.0);
+    EXPECT_LE(affected_share(c), 1.0);
+  }
 }
 
 TEST(GeoJson, MapsTheFieldFrameToWgs84) {
@@ -154,7 +181,10 @@ TEST(GeoJson, MapsTheFieldFrameToWgs84) {
     EXPECT_EQ(f["properties"]["report_id"], reports[i].id);
     EXPECT_EQ(f["properties"]["class"], "SOILING");
     EXPECT_EQ(f["properties"]["panel_id"], "R01-P01");
+    EXPECT_EQ(f["properties"]["severity"], "minor");
     const auto& c = f["geometry"]["coordinates"];
+    EXPECT_EQ(f["properties"]["latitude_deg"], c[1]);
+    EXPECT_EQ(f["properties"]["longitude_deg"], c[0]);
     return Eigen::Vector3d(c[0].get<double>(), c[1].get<double>(), c[2].get<double>());
   };
 
@@ -214,7 +244,11 @@ TEST(GeoJson, FieldWithoutOriginIsAnErrorButCsvWorks) {
   EXPECT_THAT([&] { (void)to_geojson(reports, field); },
               ::testing::ThrowsMessage<std::invalid_argument>(
                   HasSubstr("field '" + field.name + "' has no WGS84 origin for GeoJSON")));
-  EXPECT_EQ(parse_csv(to_csv(reports)).size(), 2u);
+  const auto records = parse_csv(to_csv(reports, field.wgs84_origin));
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[1][15], "") << "no latitude without an origin";
+  EXPECT_EQ(records[1][16], "");
+  EXPECT_EQ(records[1][17], "major");
 }
 
 TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
@@ -257,6 +291,22 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
   EXPECT_EQ(html.find("<b>&crack"), std::string::npos);
   EXPECT_THAT(html, HasSubstr("&lt;b&gt;&amp;crack"));
 
+  // The findings table: one row per report, with its severity and WGS84 position.
+  EXPECT_EQ(occurrences(html, "<td class=\"sev "), reports.size());
+  EXPECT_EQ(occurrences(html, "<td class=\"sev major\">major</td>"), 2u);
+  EXPECT_EQ(occurrences(html, "<td class=\"sev minor\">minor</td>"), 1u);
+  const Eigen::Vector2d ll = lat_lon(reports[2], *field.wgs84_origin);
+  EXPECT_THAT(html, HasSubstr(fmt::format("{:.7f}, {:.7f}", ll.x(), ll.y())));
+  EXPECT_THAT(html, HasSubstr("Clean the panel at the next scheduled cleaning round."));
+  // Coverage per row: R01-P01, P02 and R02-P02 were seen.
+  EXPECT_THAT(html, HasSubstr("<td>R01</td><td>4</td><td>2 (50 %)</td>"));
+  EXPECT_THAT(html, HasSubstr("R01-P03, R01-P04</td>"));
+  EXPECT_THAT(html, HasSubstr("<td>R02</td><td>4</td><td>1 (25 %)</td>"));
+  // A third of 400 W on each of the four panels with a crack, hot spot or bird, 5 % on the soiled one.
+  EXPECT_THAT(html, HasSubstr("<b>553 W</b> of 3.2 kW installed (17.29 %), on 5 panels"));
+  EXPECT_THAT(html, HasSubstr("taken as 400 W"));
+  EXPECT_THAT(html, HasSubstr("<ul class=\"legend\">"));
+
   // Every image is inline, one per thumbnail, with the stored bytes.
   EXPECT_EQ(occurrences(html, "<img "), thumbnails.size());
   EXPECT_EQ(occurrences(html, "src="), thumbnails.size());
@@ -268,6 +318,7 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
     EXPECT_EQ(decode_base64((*it)[1].str()), thumbnails[alt]) << alt;
   }
   EXPECT_EQ(decoded, thumbnails.size());
+  EXPECT_EQ(occurrences(html, "width=\"200\" height=\"150\""), thumbnails.size()) << "64 x 48 crops shown 200 px wide";
 
   // Each marker lies on the drawing of its report's panel.
   std::map<std::string, Eigen::AlignedBox2d> drawn_panels;

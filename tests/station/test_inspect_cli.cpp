@@ -98,7 +98,7 @@ TEST(ScoreCli, PrintsPrecisionRecallAndTheLocalisationErrorOfAStoreOrItsCsvExpor
     store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
     store.record_mission({.id = "m2", .name = "m2", .field_name = g.field.name});
     for (const auto& r : reports) store.upsert_report(r);
-    std::ofstream(dir / "reports.csv", std::ios::binary) << rs::to_csv(reports);
+    std::ofstream(dir / "reports.csv", std::ios::binary) << rs::to_csv(reports, g.field.wgs84_origin);
   }
   const std::string truth = (dir / "field/truth.json").string();
 

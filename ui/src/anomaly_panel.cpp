@@ -186,7 +186,9 @@ QString AnomalyPanel::export_to(ExportKind kind, const std::filesystem::path& fi
   try {
     const std::vector<report_store::Report> reports = filter_->visible();
     switch (kind) {
-      case ExportKind::csv: write_file(file, report_store::to_csv(reports)); break;
+      case ExportKind::csv:
+        write_file(file, report_store::to_csv(reports, field_ ? field_->wgs84_origin : std::nullopt));
+        break;
       case ExportKind::geojson:
         if (!field_) return "GeoJSON needs the field: open the field file first";
         write_file(file, report_store::to_geojson(reports, *field_).dump(2));

@@ -42,7 +42,7 @@ MissionExports write_exports(const fs::path& dir, const report_store::ReportStor
                              std::string_view mission_id, const field::Field& field) {
   MissionExports e{.summary = report_store::summarize(store, mission_id),
                    .coverage = mission_coverage(store, mission_id, field)};
-  write_file(dir / "reports.csv", report_store::to_csv(e.summary.reports));
+  write_file(dir / "reports.csv", report_store::to_csv(e.summary.reports, field.wgs84_origin));
   if (field.wgs84_origin) {
     write_file(dir / "reports.geojson", report_store::to_geojson(e.summary.reports, field).dump(2) + "\n");
   }

@@ -19,7 +19,61 @@ std::string csv_field(std::string_view text) {
   return quoted + '"';
 }
 
+std::string number_or_empty(const std::optional<double>& value) {
+  return value ? fmt::format("{}", *value) : std::string();
+}
+
 }  // namespace
+
+std::string_view to_string(Severity severity) {
+  switch (severity) {
+    case Severity::minor: return "minor";
+    case Severity::moderate: return "moderate";
+    case Severity::major: return "major";
+  }
+  throw std::invalid_argument(fmt::format("severity {} is none of minor, moderate, major", static_cast<int>(severity)));
+}
+
+Severity severity(const Report& report) {
+  switch (report.anomaly_class) {
+    case AnomalyClass::crack: return Severity::major;
+    case AnomalyClass::soiling: return Severity::minor;
+    case AnomalyClass::hot_spot:
+    case AnomalyClass::bird:
+    case AnomalyClass::other: return Severity::moderate;
+  }
+  throw std::invalid_argument(fmt::format("report '{}': unknown class {}", report.id, static_cast<int>(report.anomaly_class)));
+}
+
+std::string_view recommended_action(const Report& report) {
+  switch (report.anomaly_class) {
+    case AnomalyClass::crack: return "Isolate the string and replace the panel; do not touch the glass while it is live.";
+    case AnomalyClass::hot_spot:
+      return "Measure the hot spot's ΔT under load (IEC TS 62446-3) and check the bypass diodes; replace the panel if it persists.";
+    case AnomalyClass::bird: return "Clean the panel; fit bird deterrents if droppings come back.";
+    case AnomalyClass::soiling: return "Clean the panel at the next scheduled cleaning round.";
+    case AnomalyClass::other: return "Inspect on site to classify the finding.";
+  }
+  throw std::invalid_argument(fmt::format("report '{}': unknown class {}", report.id, static_cast<int>(report.anomaly_class)));
+}
+
+double affected_share(AnomalyClass anomaly_class) {
+  switch (anomaly_class) {
+    case AnomalyClass::crack:
+    case AnomalyClass::hot_spot:
+    case AnomalyClass::bird: return 1.0 / 3.0;
+    case AnomalyClass::soiling: return 0.05;
+    case AnomalyClass::other: return 0.0;
+  }
+  throw std::invalid_argument(fmt::format("unknown anomaly class {}", static_cast<int>(anomaly_class)));
+}
+
+Eigen::Vector2d lat_lon(const Report& report, const field::Wgs84Origin& origin) {
+  const GeographicLib::LocalCartesian enu(origin.lat, origin.lon, origin.alt);
+  double lat = 0.0, lon = 0.0, height = 0.0;
+  enu.Reverse(report.position.x(), report.position.y(), report.position.z(), lat, lon, height);
+  return {lat, lon};
+}
 
 MissionSummary summarize(const ReportStore& store, std::string_view mission_id) {
   auto mission = store.mission(mission_id);
@@ -27,16 +81,20 @@ MissionSummary summarize(const ReportStore& store, std::string_view mission_id) 
   return {std::move(*mission), store.reports(mission_id), store.panels_seen(mission_id)};
 }
 
-std::string to_csv(std::span<const Report> reports) {
+std::string to_csv(std::span<const Report> reports, const std::optional<field::Wgs84Origin>& origin) {
   std::string out =
       "report_id,mission_id,class,panel_id,x_m,y_m,z_m,u_m,v_m,confidence,observations,first_seen_s,last_seen_s,"
-      "first_vehicle,thumbnail_confidence\r\n";
+      "first_vehicle,thumbnail_confidence,latitude_deg,longitude_deg,severity\r\n";
   for (const Report& r : reports) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\r\n", csv_field(r.id), csv_field(r.mission_id),
+    const std::optional<Eigen::Vector2d> wgs84 =
+        origin ? std::optional<Eigen::Vector2d>(lat_lon(r, *origin)) : std::nullopt;
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\r\n", csv_field(r.id), csv_field(r.mission_id),
                        field::to_string(r.anomaly_class), field::to_string(r.panel), r.position.x(), r.position.y(),
                        r.position.z(), r.panel_uv.x(), r.panel_uv.y(), r.confidence, r.observations, r.first_seen_s,
                        r.last_seen_s, csv_field(r.first_vehicle),
-                       r.thumbnail ? fmt::format("{}", r.thumbnail->confidence) : std::string());
+                       r.thumbnail ? fmt::format("{}", r.thumbnail->confidence) : std::string(),
+                       number_or_empty(wgs84 ? std::optional(wgs84->x()) : std::nullopt),
+                       number_or_empty(wgs84 ? std::optional(wgs84->y()) : std::nullopt), to_string(severity(r)));
   }
   return out;
 }
@@ -62,6 +120,9 @@ nlohmann::json to_geojson(std::span<const Report> reports, const field::Field& f
         {"first_seen_s", r.first_seen_s},
         {"last_seen_s", r.last_seen_s},
         {"first_vehicle", r.first_vehicle},
+        {"latitude_deg", lat},
+        {"longitude_deg", lon},
+        {"severity", to_string(severity(r))},
     };
     features.push_back({{"type", "Feature"},
                         {"id", r.id},

@@ -5,6 +5,7 @@
 #include <array>
 #include <ctime>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -17,6 +18,8 @@ constexpr double kMapMaxWidthPx = 900.0;
 constexpr double kMapMaxHeightPx = 700.0;
 constexpr double kMapMarginPx = 12.0;
 constexpr double kMarkerRadiusPx = 4.5;
+/// Thumbnails are cut 64 px and up; shown smaller than this a defect cannot be made out.
+constexpr int kThumbnailMinWidthPx = 200;
 
 /// CSS names and marker colours, by class in kAnomalyClasses order.
 constexpr std::array<std::string_view, 5> kClassCss{"soiling", "crack", "bird", "hot_spot", "other"};
@@ -149,11 +152,116 @@ std::string svg_map(const MissionSummary& summary, const field::Field& field) {
   return svg + "</svg>\n";
 }
 
+/// The map's key: what each colour and outline stands for.
+std::string legend() {
+  std::string out = "<ul class=\"legend\">\n";
+  for (AnomalyClass c : kAnomalyClasses)
+    out += fmt::format("<li><span class=\"swatch {}\"></span>{}</li>\n", css(c), field::to_string(c));
+  out +=
+      "<li><span class=\"key panel seen\"></span>panel seen</li>\n"
+      "<li><span class=\"key panel\"></span>panel not seen</li>\n"
+      "<li><span class=\"key no-fly\"></span>no-fly zone</li>\n"
+      "<li><span class=\"key geofence\"></span>geofence</li>\n";
+  return out + "</ul>\n";
+}
+
+/// The panel's size, m, when the field has its row; a report may name a panel of another
+/// version of the field.
+std::optional<Eigen::Vector2d> panel_size(const field::Field& field, PanelId id) {
+  if (id.row < 1 || static_cast<std::size_t>(id.row) > field.rows.size()) return std::nullopt;
+  const field::Row& row = field.rows[static_cast<std::size_t>(id.row) - 1];
+  if (id.index < 1 || id.index > row.panels) return std::nullopt;
+  return Eigen::Vector2d(row.panel_width, row.panel_length);
+}
+
+std::string findings_table(const MissionSummary& summary, const field::Field& field) {
+  std::string out =
+      "<table class=\"findings\">\n<tr><th>id</th><th>class</th><th>severity</th><th>row</th><th>panel</th>"
+      "<th>on the panel (u along the row, v up the slope)</th><th>latitude, longitude</th><th>first seen</th>"
+      "<th>observations</th><th>confidence</th><th>recommended action</th></tr>\n";
+  for (const Report& r : summary.reports) {
+    const auto size = panel_size(field, r.panel);
+    const std::string on_panel =
+        size ? fmt::format("u {:.2f} of {:.2f} m, v {:.2f} of {:.2f} m", r.panel_uv.x(), size->x(), r.panel_uv.y(),
+                           size->y())
+             : fmt::format("u {:.2f} m, v {:.2f} m (panel not in the field)", r.panel_uv.x(), r.panel_uv.y());
+    std::string where = "—";
+    if (field.wgs84_origin) {
+      const Eigen::Vector2d ll = lat_lon(r, *field.wgs84_origin);
+      where = fmt::format("{:.7f}, {:.7f}", ll.x(), ll.y());
+    }
+    const Severity sev = severity(r);
+    out += fmt::format(
+        "<tr><td>{}</td><td><span class=\"swatch {}\"></span>{}</td><td class=\"sev {}\">{}</td><td>{}</td>"
+        "<td>{}</td><td>{}</td><td>{}</td><td>{:.1f} s</td><td>{}</td><td>{:.2f}</td><td>{}</td></tr>\n",
+        escape(r.id), css(r.anomaly_class), field::to_string(r.anomaly_class), to_string(sev), to_string(sev),
+        field::row_name(r.panel.row), field::to_string(r.panel), on_panel, where, r.first_seen_s, r.observations,
+        r.confidence, escape(recommended_action(r)));
+  }
+  return out + "</table>\n";
+}
+
+/// Seen panels per row, counting only the panels the field has.
+std::string row_coverage(const MissionSummary& summary, const field::Field& field) {
+  std::set<PanelId> seen;
+  for (const auto& s : summary.panels_seen) seen.insert(s.panel);
+  std::string out = "<table class=\"coverage\">\n<tr><th>row</th><th>panels</th><th>seen</th><th></th><th>not seen</th></tr>\n";
+  for (std::size_t r = 0; r < field.rows.size(); ++r) {
+    const int row = static_cast<int>(r) + 1;
+    int n = 0;
+    std::string missing;
+    for (int i = 1; i <= field.rows[r].panels; ++i) {
+      if (seen.contains({row, i})) {
+        ++n;
+      } else {
+        missing += (missing.empty() ? "" : ", ") + field::to_string({row, i});
+      }
+    }
+    const double percent = 100.0 * n / std::max(1, field.rows[r].panels);
+    out += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{} ({:.0f} %)</td><td><span class=\"bar\"><span style=\"width: {:.0f}%\">"
+        "</span></span></td><td>{}</td></tr>\n",
+        field::row_name(row), field.rows[r].panels, n, percent, percent, missing.empty() ? "—" : missing);
+  }
+  return out + "</table>\n";
+}
+
+/// The power the findings take: on each panel the largest affected share of its findings
+/// (two findings on one substring do not take it twice), times the rating.
+std::string power_affected(const MissionSummary& summary, const field::Field& field) {
+  std::map<PanelId, double> share;
+  for (const auto& r : summary.reports) share[r.panel] = std::max(share[r.panel], affected_share(r.anomaly_class));
+  double affected_w = 0.0;
+  for (const auto& [panel, s] : share) affected_w += s * kDefaultPanelRatingW;
+  const double installed_w = static_cast<double>(field::panel_count(field)) * kDefaultPanelRatingW;
+  return fmt::format(
+      "<p class=\"power\">Estimated power affected: <b>{:.0f} W</b> of {:.1f} kW installed ({:.2f} %), on {} panels. "
+      "The field file gives no panel rating, so every panel is taken as {:.0f} W. A crack, hot spot or bird dropping "
+      "is taken to cost a third of its panel (one of three bypass-diode substrings), soiling 5 %, an unclassified "
+      "finding nothing until it is classified.</p>\n",
+      affected_w, installed_w / 1000.0, installed_w > 0 ? 100.0 * affected_w / installed_w : 0.0, share.size(),
+      kDefaultPanelRatingW);
+}
+
 std::string style() {
   std::string css_text = R"(body { font-family: sans-serif; margin: 1.5em; color: #222; }
-table.counts { border-collapse: collapse; margin: 1em 0; }
-table.counts td, table.counts th { border: 1px solid #bbb; padding: 0.2em 0.8em; text-align: left; }
+table { border-collapse: collapse; margin: 1em 0; }
+td, th { border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: left; vertical-align: top; }
+table.findings { font-size: 0.85em; }
+.sev.major { background: #f4b6b6; font-weight: bold; }
+.sev.moderate { background: #fbe0a8; }
+.sev.minor { background: #e3efd9; }
 .swatch { display: inline-block; width: 0.8em; height: 0.8em; border-radius: 50%; margin-right: 0.4em; }
+.map-box { display: flex; gap: 1.5em; align-items: flex-start; }
+ul.legend { list-style: none; padding: 0; margin: 0; }
+ul.legend li { margin: 0.3em 0; }
+.key { display: inline-block; width: 1.4em; height: 0.9em; margin-right: 0.4em; vertical-align: middle; }
+span.key.geofence { border: 2px dashed #2a7f2a; background: none; }
+span.key.no-fly { background: #e8b0b0; border: 1px solid #b03030; }
+span.key.panel { background: #cfd6de; border: 1px solid #7f8c99; }
+span.key.panel.seen { background: #5b8fc7; }
+.bar { display: inline-block; width: 10em; height: 0.8em; background: #ddd; }
+.bar span { display: block; height: 100%; background: #5b8fc7; }
 svg.map { border: 1px solid #bbb; background: #f4f1e8; }
 .geofence { fill: none; stroke: #2a7f2a; stroke-width: 1.5; stroke-dasharray: 6 4; }
 .no-fly { fill: #e8b0b0; fill-opacity: 0.6; stroke: #b03030; }
@@ -162,7 +270,8 @@ svg.map { border: 1px solid #bbb; background: #f4f1e8; }
 .finding { stroke: #fff; stroke-width: 1.2; }
 .thumbs { display: flex; flex-wrap: wrap; gap: 1em; }
 figure { margin: 0; }
-figcaption { font-size: 0.85em; }
+figure img { border: 1px solid #888; }
+figcaption { font-size: 0.85em; max-width: 260px; }
 )";
   for (AnomalyClass c : kAnomalyClasses) {
     const auto colour = kClassColour.at(static_cast<std::size_t>(c));
@@ -176,8 +285,9 @@ figcaption { font-size: 0.85em; }
 std::string to_html(const MissionSummary& summary, const field::Field& field) {
   const Mission& m = summary.mission;
   const std::size_t panels = field::panel_count(field);
-  const double coverage =
-      panels ? 100.0 * static_cast<double>(summary.panels_seen.size()) / static_cast<double>(panels) : 0.0;
+  std::size_t seen = 0;
+  for (const auto& s : summary.panels_seen) seen += panel_size(field, s.panel) ? 1 : 0;
+  const double coverage = panels ? 100.0 * static_cast<double>(seen) / static_cast<double>(panels) : 0.0;
 
   std::string html = fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{} — sunfleet inspection</title>\n"
@@ -187,27 +297,47 @@ std::string to_html(const MissionSummary& summary, const field::Field& field) {
       "<p>Mission <code>{}</code> over field <b>{}</b>, {}. Started {}, ended {}.</p>\n"
       "<p>{} reports; {} of {} panels seen ({:.1f} %).</p>\n",
       escape(m.id), escape(m.field_name), to_string(m.state), time_text(m.started), time_text(m.ended),
-      summary.reports.size(), summary.panels_seen.size(), panels, coverage);
+      summary.reports.size(), seen, panels, coverage);
 
   std::map<AnomalyClass, int> counts;
-  for (const auto& r : summary.reports) ++counts[r.anomaly_class];
+  std::map<Severity, int> by_severity;
+  for (const auto& r : summary.reports) {
+    ++counts[r.anomaly_class];
+    ++by_severity[severity(r)];
+  }
   html += "<table class=\"counts\">\n<tr><th>class</th><th>reports</th></tr>\n";
   for (AnomalyClass c : kAnomalyClasses)
     html += fmt::format("<tr><td><span class=\"swatch {}\"></span>{}</td><td>{}</td></tr>\n", css(c),
                         field::to_string(c), counts[c]);
   html += "</table>\n";
+  html += fmt::format("<p>By severity: {} major, {} moderate, {} minor.</p>\n", by_severity[Severity::major],
+                      by_severity[Severity::moderate], by_severity[Severity::minor]);
+  html += power_affected(summary, field);
 
-  html += "<h2>Map</h2>\n" + svg_map(summary, field);
+  html +=
+      "<h2>Findings</h2>\n<p>Severity after IEC TS 62446-3's classes of abnormality: major is safety relevant (CoA 3), "
+      "moderate an abnormality that costs output (CoA 2), minor a maintenance item. It is set by the class: the "
+      "station does not keep temperatures, so a hot spot's ΔT against its panel is not known here and its severity "
+      "wants a measurement on site.</p>\n";
+  html += summary.reports.empty() ? std::string("<p>No findings.</p>\n") : findings_table(summary, field);
 
-  html += "<h2>Thumbnails</h2>\n<div class=\"thumbs\">\n";
+  html += "<h2>Map</h2>\n<div class=\"map-box\">\n" + svg_map(summary, field) + legend() + "</div>\n";
+  html += "<h2>Coverage per row</h2>\n" + row_coverage(summary, field);
+
+  html +=
+      "<h2>Thumbnails</h2>\n<p>Each thumbnail is the camera frame cut around the detector's box, centred on it, "
+      "twice its longest side or larger (thermal frame for hot spots). The box itself is not stored, so the crop is "
+      "the evidence; images are shown at least 200 px wide.</p>\n<div class=\"thumbs\">\n";
   for (const auto& r : summary.reports) {
     if (!r.thumbnail) continue;
     const Thumbnail& t = *r.thumbnail;
+    const int width = std::max(kThumbnailMinWidthPx, t.width_px);
+    const int height = t.width_px > 0 ? t.height_px * width / t.width_px : width;
     html += fmt::format(
         "<figure><img src=\"data:image/jpeg;base64,{}\" width=\"{}\" height=\"{}\" alt=\"{}\">"
-        "<figcaption>{} — {} on {}, confidence {:.2f}</figcaption></figure>\n",
-        base64(t.jpeg), t.width_px, t.height_px, escape(r.id), escape(r.id), field::to_string(r.anomaly_class),
-        field::to_string(r.panel), t.confidence);
+        "<figcaption>{} — {} on {}, {}, confidence {:.2f}</figcaption></figure>\n",
+        base64(t.jpeg), width, height, escape(r.id), escape(r.id), field::to_string(r.anomaly_class),
+        field::to_string(r.panel), to_string(severity(r)), t.confidence);
   }
   return html + "</div>\n</body>\n</html>\n";
 }

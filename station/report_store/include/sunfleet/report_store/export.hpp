@@ -2,7 +2,9 @@
 // A mission's findings for people and GIS tools: CSV, GeoJSON in WGS84, and a one-page HTML
 // summary that needs nothing but itself (no external URL: it opens offline, in the field).
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -23,22 +25,60 @@ struct MissionSummary {
 /// mission and the file when the store has no such mission.
 MissionSummary summarize(const ReportStore& store, std::string_view mission_id);
 
+/// How urgently a finding needs someone on site, after the classes of abnormality of
+/// IEC TS 62446-3: major is its CoA 3 (safety relevant), moderate its CoA 2 (an abnormality
+/// that costs output and wants investigating), minor a maintenance item with no thermal
+/// abnormality expected.
+enum class Severity { minor, moderate, major };
+
+/// "minor", "moderate", "major".
+std::string_view to_string(Severity severity);
+
+/// The store keeps neither the anomaly's temperature nor its panel's (a hot spot's thumbnail is
+/// an 8-bit crop without its frame's scale), so IEC's split of hot spots by ΔT against the
+/// panel cannot be made: severity is the class's. Cracked glass is major (IEC counts broken
+/// front glass as safety relevant: the cells' voltage is exposed to water); hot spots, bird
+/// droppings (shading a cell, which then heats) and unclassified findings are moderate; soiling
+/// is minor.
+Severity severity(const Report& report);
+
+/// What the asset owner should do about the finding, one sentence.
+std::string_view recommended_action(const Report& report);
+
+/// The share of its panel's output the finding is assumed to take, 0..1: a cracked, hot or
+/// shaded cell drives its substring's bypass diode into conduction, which takes one of a
+/// panel's usual three substrings (1/3); soiling dims the panel a few percent (0.05); an
+/// unclassified finding is counted as 0, the page saying so.
+double affected_share(AnomalyClass anomaly_class);
+
+/// The report's position in WGS84, deg: (lat, lon).
+Eigen::Vector2d lat_lon(const Report& report, const field::Wgs84Origin& origin);
+
 /// RFC 4180: a header line, then one line per report, CRLF line ends, fields holding a comma,
 /// a quote or a line break quoted with quotes doubled. Columns: report_id, mission_id, class,
 /// panel_id, x_m, y_m, z_m (field frame), u_m, v_m (on the panel), confidence, observations,
 /// first_seen_s, last_seen_s (sim time), first_vehicle, thumbnail_confidence (empty without a
-/// thumbnail). Numbers in the shortest form that reads back to the same double.
-std::string to_csv(std::span<const Report> reports);
+/// thumbnail), latitude_deg, longitude_deg (WGS84, empty without an origin), severity (see
+/// severity()). Numbers in the shortest form that reads back to the same double.
+std::string to_csv(std::span<const Report> reports, const std::optional<field::Wgs84Origin>& origin);
 
 /// A GeoJSON (RFC 7946) FeatureCollection with one Point per report at [lon, lat, height]
 /// (deg, deg, ellipsoidal m), mapped from the field frame (local ENU at the field's WGS84
-/// origin) by GeographicLib's LocalCartesian; the report's other columns are its properties.
+/// origin) by GeographicLib's LocalCartesian; the report's other columns, the CSV's
+/// latitude_deg, longitude_deg and severity included, are its properties.
 /// Throws std::invalid_argument when the field has no WGS84 origin.
 nlohmann::json to_geojson(std::span<const Report> reports, const field::Field& field);
 
-/// One self-contained HTML page: the mission, counts per class, an inline SVG map of the
-/// field (geofence, no-fly zones, every panel with the ones seen shaded, one marker per report
-/// coloured by class) and every report's thumbnail as an inline base64 JPEG.
+/// Rated power of a panel when the field says none (the field format has no rating), W: a
+/// common crystalline module of today.
+inline constexpr double kDefaultPanelRatingW = 400.0;
+
+/// One self-contained HTML page: the mission, counts per class and severity, the power the
+/// findings are estimated to take (kDefaultPanelRatingW × the largest affected_share() on each
+/// panel), a table of findings (severity, place on the panel, WGS84, recommended action), an
+/// inline SVG map of the field with a legend (geofence, no-fly zones, every panel with the ones
+/// seen shaded, one marker per report coloured by class), coverage per row, and every report's
+/// thumbnail as an inline base64 JPEG, at least 200 px wide.
 std::string to_html(const MissionSummary& summary, const field::Field& field);
 
 }  // namespace sunfleet::report_store
