@@ -4,11 +4,18 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
 
 #include "sunfleet/field/generate.hpp"
+#include "sunfleet/inspection/exports.hpp"
 #include "sunfleet/inspection/inspector.hpp"
 #include "sunfleet/inspection/score.hpp"
 #include "sunfleet/renderer/renderer.hpp"
@@ -91,6 +98,67 @@ TEST(Inspector, RenderedFramesOfASweepBecomeReportsThatFindTheTruth) {
   EXPECT_GE(s.overall.precision(), 0.95);
   EXPECT_LE(s.median_error_m(), 0.05);
   EXPECT_EQ(si::mission_coverage(store, "m1", g.field).missing.size(), 0u) << "every panel seen whole at 1.75 cm/px";
+}
+
+/// Debian's chromium on the PATH, looked up when the test runs so that installing it later needs
+/// no new configure.
+std::optional<std::filesystem::path> chromium() {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const auto candidate = std::filesystem::path(dir) / "chromium";
+    if (!dir.empty() && std::filesystem::exists(candidate)) return candidate;
+  }
+  return std::nullopt;
+}
+
+TEST(Inspector, TheSummaryOfARealSweepRendersInHeadlessChromium) {
+  const auto browser = chromium();
+  if (!browser) GTEST_SKIP() << "chromium is not on the PATH (scripts/deps installs it): summary.html not rendered";
+  const sf::GeneratedField g = sf::generate(2, 6, 10, 21);
+  const auto frames = sweep(g, 0.0175, 1.5);
+  const auto dir = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "inspection" / "summary";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  rs::ReportStore store(fresh_store("inspector_summary"));
+  si::Inspector inspector(g.field, "m1", store);
+  for (const si::Frame& f : frames) ASSERT_TRUE(inspector.ingest(f).used);
+  inspector.flush();
+  const auto exports = si::write_exports(dir, store, "m1", g.field);
+  ASSERT_FALSE(exports.summary.reports.empty());
+
+  const auto png = dir / "summary.png";
+  // No sandbox: the tests run as root in CI; the profile stays in the artifact folder.
+  const std::string command = "timeout 120 '" + browser->string() +
+                              "' --headless --no-sandbox --disable-gpu --hide-scrollbars --user-data-dir='" +
+                              (dir / "profile").string() + "' --screenshot='" + png.string() +
+                              "' --window-size=1400,3000 'file://" + (dir / "summary.html").string() + "' > '" +
+                              (dir / "chromium.log").string() + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command << ": see " << (dir / "chromium.log");
+  std::filesystem::remove_all(dir / "profile");
+  const cv::Mat shot = cv::imread(png.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(shot.empty()) << png << " is not a PNG";
+  EXPECT_EQ(shot.cols, 1400);
+  EXPECT_EQ(shot.rows, 3000);
+
+  // The map's seen panels (#5b8fc7) are drawn, and the thumbnails (JPEG crops of rendered
+  // frames) are on the page: they bring tens of thousands of colours, where the page without
+  // them (text, tables and flat fills, antialiased) has about 1,400.
+  const auto pixels_of = [&](cv::Scalar bgr) {
+    cv::Mat mask;
+    cv::inRange(shot, bgr - cv::Scalar::all(3), bgr + cv::Scalar::all(3), mask);
+    return cv::countNonZero(mask);
+  };
+  const int seen_panels = pixels_of({0xc7, 0x8f, 0x5b});
+  EXPECT_GT(seen_panels, 5000) << "the map's seen panels";
+  cv::Mat labels;
+  shot.reshape(1, static_cast<int>(shot.total())).convertTo(labels, CV_32S);
+  std::set<int> colours;
+  for (int i = 0; i < labels.rows; ++i)
+    colours.insert((labels.at<int>(i, 0) << 16) | (labels.at<int>(i, 1) << 8) | labels.at<int>(i, 2));
+  EXPECT_GT(colours.size(), 10000u) << "a blank page, or one whose thumbnails are not shown";
+  std::cout << exports.summary.reports.size() << " reports; screenshot " << png << ": " << seen_panels
+            << " px of seen panels, " << colours.size() << " colours\n";
 }
 
 TEST(Inspector, AStationRestartedMidSweepTakesUpItsReportsAndDuplicatesNone) {
