@@ -18,6 +18,7 @@
 #include <sunfleet/camera/camera.hpp>
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/field/generate.hpp>
+#include <sunfleet/field/io.hpp>
 #include <sunfleet/process/child.hpp>
 #include <sunfleet/report_store/export.hpp>
 #include <sunfleet/report_store/report_store.hpp>
@@ -123,6 +124,24 @@ TEST(ScoreCli, PrintsPrecisionRecallAndTheLocalisationErrorOfAStoreOrItsCsvExpor
     EXPECT_NEAR(overall.at("recall").get<double>(), 7.0 / 8.0, 1e-9);
     EXPECT_NEAR(s.at("median_error_m").get<double>(), 0.01, 1e-9);
   }
+}
+
+TEST(ScoreCli, FindsTheShippedFieldForTheShippedTruthWithoutField) {
+  const fs::path dir = fresh_dir("score_shipped");
+  const fs::path share(SUNFLEET_SHARE_DIR);
+  sf::GeneratedField shipped;
+  shipped.field = sf::load_field(share / "default_field.json");
+  shipped.truth = sf::load_truth(share / "default_truth.json", shipped.field);
+  ASSERT_GE(shipped.truth.anomalies.size(), 2u);
+  std::ofstream(dir / "reports.csv", std::ios::binary) << rs::to_csv(reports_of(shipped), shipped.field.wgs84_origin);
+  const CliRun run = station({"score", "--truth", (share / "default_truth.json").string(), "--reports",
+                              (dir / "reports.csv").string(), "--json"},
+                             dir / "score.log");
+  ASSERT_EQ(run.code, 0) << run.output;
+  const auto s = json_line(run.output);
+  ASSERT_TRUE(s.is_object()) << run.output;
+  EXPECT_EQ(s.at("overall").at("true_positives"), shipped.truth.anomalies.size() - 1);
+  EXPECT_EQ(s.at("overall").at("false_negatives"), 1) << "the last anomaly has no report";
 }
 
 TEST(ScoreCli, BadInputExitsTwoWithAMessageNamingIt) {
