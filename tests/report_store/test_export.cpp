@@ -338,6 +338,12 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
   }
   EXPECT_EQ(markers, reports.size());
 
+  store.record_mission(mission("m2", MissionState::completed));
+  store.mark_panels_seen("m2", seen);
+  const std::string empty = to_html(summarize(store, "m2"), field);
+  EXPECT_THAT(empty, HasSubstr("No findings: nothing was found on the 3 panels seen."));
+  EXPECT_THAT(empty, HasSubstr("<b>0 W</b>"));
+
   EXPECT_THAT([&] { (void)summarize(store, "m9"); },
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no mission 'm9'")));
 }

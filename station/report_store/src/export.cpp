@@ -42,19 +42,23 @@ Severity severity(const Report& report) {
     case AnomalyClass::bird:
     case AnomalyClass::other: return Severity::moderate;
   }
-  throw std::invalid_argument(fmt::format("report '{}': unknown class {}", report.id, static_cast<int>(report.anomaly_class)));
+  throw std::invalid_argument(
+      fmt::format("report '{}': unknown class {}", report.id, static_cast<int>(report.anomaly_class)));
 }
 
 std::string_view recommended_action(const Report& report) {
   switch (report.anomaly_class) {
-    case AnomalyClass::crack: return "Isolate the string and replace the panel; do not touch the glass while it is live.";
+    case AnomalyClass::crack:
+      return "Isolate the string and replace the panel; do not touch the glass while it is live.";
     case AnomalyClass::hot_spot:
-      return "Measure the hot spot's ΔT under load (IEC TS 62446-3) and check the bypass diodes; replace the panel if it persists.";
+      return "Measure the hot spot's ΔT under load (IEC TS 62446-3) and check the bypass diodes; replace the panel "
+             "if it persists.";
     case AnomalyClass::bird: return "Clean the panel; fit bird deterrents if droppings come back.";
     case AnomalyClass::soiling: return "Clean the panel at the next scheduled cleaning round.";
     case AnomalyClass::other: return "Inspect on site to classify the finding.";
   }
-  throw std::invalid_argument(fmt::format("report '{}': unknown class {}", report.id, static_cast<int>(report.anomaly_class)));
+  throw std::invalid_argument(
+      fmt::format("report '{}': unknown class {}", report.id, static_cast<int>(report.anomaly_class)));
 }
 
 double affected_share(AnomalyClass anomaly_class) {
@@ -88,7 +92,8 @@ std::string to_csv(std::span<const Report> reports, const std::optional<field::W
   for (const Report& r : reports) {
     const std::optional<Eigen::Vector2d> wgs84 =
         origin ? std::optional<Eigen::Vector2d>(lat_lon(r, *origin)) : std::nullopt;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\r\n", csv_field(r.id), csv_field(r.mission_id),
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\r\n", csv_field(r.id),
+                       csv_field(r.mission_id),
                        field::to_string(r.anomaly_class), field::to_string(r.panel), r.position.x(), r.position.y(),
                        r.position.z(), r.panel_uv.x(), r.panel_uv.y(), r.confidence, r.observations, r.first_seen_s,
                        r.last_seen_s, csv_field(r.first_vehicle),

@@ -205,7 +205,8 @@ std::string findings_table(const MissionSummary& summary, const field::Field& fi
 std::string row_coverage(const MissionSummary& summary, const field::Field& field) {
   std::set<PanelId> seen;
   for (const auto& s : summary.panels_seen) seen.insert(s.panel);
-  std::string out = "<table class=\"coverage\">\n<tr><th>row</th><th>panels</th><th>seen</th><th></th><th>not seen</th></tr>\n";
+  std::string out =
+      "<table class=\"coverage\">\n<tr><th>row</th><th>panels</th><th>seen</th><th></th><th>not seen</th></tr>\n";
   for (std::size_t r = 0; r < field.rows.size(); ++r) {
     const int row = static_cast<int>(r) + 1;
     int n = 0;
@@ -319,7 +320,9 @@ std::string to_html(const MissionSummary& summary, const field::Field& field) {
       "moderate an abnormality that costs output (CoA 2), minor a maintenance item. It is set by the class: the "
       "station does not keep temperatures, so a hot spot's ΔT against its panel is not known here and its severity "
       "wants a measurement on site.</p>\n";
-  html += summary.reports.empty() ? std::string("<p>No findings.</p>\n") : findings_table(summary, field);
+  html += summary.reports.empty()
+              ? fmt::format("<p class=\"none\">No findings: nothing was found on the {} panels seen.</p>\n", seen)
+              : findings_table(summary, field);
 
   html += "<h2>Map</h2>\n<div class=\"map-box\">\n" + svg_map(summary, field) + legend() + "</div>\n";
   html += "<h2>Coverage per row</h2>\n" + row_coverage(summary, field);
