@@ -309,6 +309,17 @@ TEST(RecordingBadInput, ACorruptPageIsSkippedAndNamedTheRestIsRead) {
   EXPECT_NE(r.problems().front().find(file.string()), std::string::npos) << r.problems().front();
 }
 
+TEST(RecordingBadInput, ASampleOfAnUnknownKindIsSkippedAndNamed) {
+  const fs::path file = write_fleet("kind.sfrec", 2);
+  exec(file, "UPDATE messages SET kind = 7 WHERE id = 5");
+  const rec::Reader r(file);
+  std::int64_t read = 0;
+  for (auto c = r.cursor(); auto s = c.next();) ++read;
+  EXPECT_EQ(read, 2 * 50 * 2 + 2 - 1);
+  ASSERT_FALSE(r.problems().empty());
+  EXPECT_NE(r.problems().front().find("sample 5 has kind 7"), std::string::npos) << r.problems().front();
+}
+
 TEST(RecordingBadInput, ATruncatedFileGivesWhatItHolds) {
   const fs::path file = write_fleet("truncated.sfrec", 20);
   fs::resize_file(file, fs::file_size(file) * 2 / 3);

@@ -307,6 +307,12 @@ std::optional<Sample> Cursor::Impl::next() {
       break;
     }
     if (filter.from && t < *filter.from) continue;
+    if (const int kind = sqlite3_column_int(s, 7); kind < 0 || kind > 2) {
+      reader->problem(fmt::format("{}: sample {} has kind {}, which is none of data, disposed, unregistered; "
+                                  "skipped",
+                                  reader->file.string(), next_id - 1, kind));
+      continue;
+    }
     // The payload's overflow pages were read by the step: a damaged one failed it above.
     return reader->row(s, filter.payload);
   }
@@ -437,6 +443,10 @@ std::vector<Sample> Reader::latest(std::string_view topic_name, Nanoseconds t, b
       sqlite3_reset(by_id.get());
       sqlite3_bind_int64(by_id.get(), 1, id);
       const int rc = sqlite3_step(by_id.get());
+      if (rc == SQLITE_ROW && (sqlite3_column_int(by_id.get(), 7) < 0 || sqlite3_column_int(by_id.get(), 7) > 2)) {
+        throw std::runtime_error(fmt::format("kind {} is none of data, disposed, unregistered",
+                                             sqlite3_column_int(by_id.get(), 7)));
+      }
       if (rc == SQLITE_ROW) {
         out.push_back(impl_->row(by_id.get(), payload));
       } else if (rc != SQLITE_DONE) {

@@ -61,14 +61,31 @@ CREATE INDEX messages_time ON messages (receive_ns);
 CREATE INDEX messages_instance_time ON messages (instance_id, receive_ns);
 )sql";
 
-// Version 2: no index is kept up per sample. The two time indexes cost every insert two more
-// b-trees (the writer reached half a plain insert loop's rate). A time is found by bisecting
-// the ids; an instance's last sample before a time through its marks, one per instance and
-// commit (the instance's last id in the batch, at the batch's last receive time), and one per
-// commit in `batches`. A migrated file gets them per second of its samples.
+// Version 2: no index is kept up per sample, and messages has no constraints. The two time
+// indexes cost every insert two more b-trees and the NOT NULL / CHECK constraints another fifth
+// of a plain insert's time (the writer reached half a plain insert loop's rate); the Writer
+// writes valid rows and the Reader checks each kind it reads. A time is found by bisecting the
+// ids; an instance's last sample before a time through its marks, one per instance and commit
+// (the instance's last id in the batch, at the batch's last receive time), and one per commit
+// in `batches`. A migrated file gets them per second of its samples.
 constexpr std::string_view kV2 = R"sql(
 DROP INDEX IF EXISTS messages_time;
 DROP INDEX IF EXISTS messages_instance_time;
+CREATE TABLE messages_v2 (
+  id          INTEGER PRIMARY KEY,
+  topic_id    INTEGER,
+  instance_id INTEGER,
+  writer_id   INTEGER,
+  sequence    INTEGER,
+  source_ns   INTEGER,
+  receive_ns  INTEGER,
+  kind        INTEGER,
+  data        BLOB
+);
+INSERT INTO messages_v2 SELECT id, topic_id, instance_id, writer_id, sequence, source_ns, receive_ns, kind, data
+  FROM messages;
+DROP TABLE messages;
+ALTER TABLE messages_v2 RENAME TO messages;
 CREATE TABLE batches (
   end_ns  INTEGER PRIMARY KEY,
   last_id INTEGER NOT NULL
@@ -87,7 +104,7 @@ INSERT OR REPLACE INTO instance_marks (instance_id, end_ns, last_id)
 
 constexpr std::array kMigrations{
     sqlite::Migration{1, "topics, instances, writers, messages with time indexes, metadata", kV1},
-    sqlite::Migration{2, "no per-sample index: ids bisected by time, instance marks per commit", kV2},
+    sqlite::Migration{2, "messages without indexes or constraints: ids bisected by time, instance marks per commit", kV2},
 };
 static_assert(kMigrations.back().version == kSchemaVersion);
 
