@@ -107,15 +107,23 @@ struct RunnerTest : ::testing::Test {
 TEST_F(RunnerTest, EveryPlanGoesThroughTheLinkAndALoadedDroneIsToldToTakeOff) {
   sm::MissionRunner runner(link, mission, store, config());
   runner.carry_out(mission.start(f.plan.drones));
-  ASSERT_TRUE(step_until(runner, [&] { return link.plans().size() == 3; })) << link.plans().size();
-  EXPECT_EQ(count(sm::RunnerEvent::Kind::dispatch), 3u);
-  for (const st::Plan& p : link.plans()) EXPECT_EQ(p.plan_id.rfind("m1/", 0), 0u) << p.plan_id;
-  EXPECT_TRUE(link.commands().empty()) << "no takeoff before the plan is loaded";
-
-  for (const sm::Assignment& a : mission.assignments()) link.heard(a.vehicle_id, st::FlightState::idle, a.plan_id);
+  // The link accepts every plan at once, and an accepted plan is a loaded one: each drone is
+  // then told to take off, never before its own plan went out.
   ASSERT_TRUE(step_until(runner, [&] { return link.commands().size() == 3; })) << link.commands().size();
-  for (const st::Command& c : link.commands()) EXPECT_EQ(c.kind, st::CommandKind::takeoff) << c.vehicle_id;
+  ASSERT_EQ(link.plans().size(), 3u);
+  EXPECT_EQ(count(sm::RunnerEvent::Kind::dispatch), 3u);
   EXPECT_EQ(count(sm::RunnerEvent::Kind::command), 3u);
+  for (const st::Plan& p : link.plans()) EXPECT_EQ(p.plan_id.rfind("m1/", 0), 0u) << p.plan_id;
+  for (const st::Command& c : link.commands()) {
+    EXPECT_EQ(c.kind, st::CommandKind::takeoff) << c.vehicle_id;
+    const auto first = [&](sm::RunnerEvent::Kind kind) {
+      return std::find_if(events.begin(), events.end(),
+                          [&](const sm::RunnerEvent& e) { return e.kind == kind && e.vehicle_id == c.vehicle_id; });
+    };
+    ASSERT_NE(first(sm::RunnerEvent::Kind::dispatch), events.end()) << c.vehicle_id;
+    EXPECT_LT(first(sm::RunnerEvent::Kind::dispatch) - events.begin(), first(sm::RunnerEvent::Kind::command) - events.begin())
+        << c.vehicle_id << " was told to take off before its plan went out";
+  }
 }
 
 TEST_F(RunnerTest, FleetWideCommandsReachEveryDroneTheLinkSeesAndStopTheMission) {

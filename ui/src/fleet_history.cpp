@@ -5,6 +5,16 @@
 
 namespace sunfleet::gui {
 
+Sample sample_of(const station::Telemetry& t) {
+  return {.stamp_s = t.stamp_s,
+          .position_m = t.position_m,
+          .tracking_error_m = t.tracking_error_m,
+          .battery_percent = t.battery_percent,
+          .waypoint_index = t.waypoint_index,
+          .reference_m = t.reference_m,
+          .inputs = t.inputs};
+}
+
 FleetHistory::FleetHistory(HistoryConfig config) : config_(config) {
   if (config_.max_samples == 0) throw std::invalid_argument("fleet history: max_samples must be positive");
   if (config_.trail_samples > config_.max_samples) {
@@ -19,13 +29,7 @@ void FleetHistory::update(std::vector<station::VehicleStatus> snapshot) {
     auto& samples = samples_[t.vehicle_id];
     if (!samples.empty() && t.stamp_s < samples.back().stamp_s) samples.clear();
     if (!samples.empty() && t.stamp_s == samples.back().stamp_s) continue;
-    samples.push_back({.stamp_s = t.stamp_s,
-                       .position_m = t.position_m,
-                       .tracking_error_m = t.tracking_error_m,
-                       .battery_percent = t.battery_percent,
-                       .waypoint_index = t.waypoint_index,
-                       .reference_m = t.reference_m,
-                       .inputs = t.inputs});
+    samples.push_back(sample_of(t));
     if (samples.size() > config_.max_samples) samples.pop_front();
   }
   vehicles_ = std::move(snapshot);

@@ -116,13 +116,7 @@ Moment RecordingTimeline::at(Nanoseconds t) const {
       station::Telemetry tm = station::from_msg(replay::decode_or_throw<msg::Telemetry>(reader_, s));
       std::vector<Sample>& samples = *trail.samples;
       if (!samples.empty() && tm.stamp_s < samples.back().stamp_s) samples.clear();  // a restarted vehicle
-      samples.push_back({.stamp_s = tm.stamp_s,
-                         .position_m = tm.position_m,
-                         .tracking_error_m = tm.tracking_error_m,
-                         .battery_percent = tm.battery_percent,
-                         .waypoint_index = tm.waypoint_index,
-                         .reference_m = tm.reference_m,
-                         .inputs = tm.inputs});
+      samples.push_back(sample_of(tm));
       trail.latest = std::move(tm);
       trail.latest_ns = s.receive_ns;
     } catch (const std::exception& e) {

@@ -25,6 +25,9 @@ struct Sample {
   Eigen::Vector4d inputs = Eigen::Vector4d::Zero();       ///< u1 thrust N, u2..u4 torques N m
 };
 
+/// The plotted part of a telemetry sample.
+Sample sample_of(const station::Telemetry& t);
+
 struct HistoryConfig {
   /// Samples kept per vehicle (oldest dropped first): at the 20 Hz poll, 2.5 min of wall time.
   std::size_t max_samples = 3000;
