@@ -66,14 +66,18 @@ std::string_view to_string(ReferenceDerivatives m) {
   return "filter";
 }
 
+/// No channel of this plant needs a gain near this (the PSO searches up to 3000): far beyond it
+/// a gain only saturates the rotors and overflows the cost (k = 1e300 flew to J(u) = inf).
+constexpr double kMaxGain = 1e6;
+
 void check_channels(const ChannelVector& v, const std::string& key, bool strictly_positive,
                     const std::string& source) {
   for (int i = 0; i < kChannels; ++i) {
-    const bool ok = std::isfinite(v[i]) && (strictly_positive ? v[i] > 0 : v[i] >= 0);
+    const bool ok = std::isfinite(v[i]) && (strictly_positive ? v[i] > 0 : v[i] >= 0) && v[i] <= kMaxGain;
     if (!ok) {
       std::ostringstream s;
       s << "gain \"" << key << "." << kChannelNames[i] << "\" must be " << (strictly_positive ? "> 0" : ">= 0")
-        << ", got " << v[i];
+        << " and at most " << kMaxGain << ", got " << v[i];
       fail(source, s.str());
     }
   }
