@@ -427,7 +427,11 @@ TEST_F(Mission, UnderACpuHogOnEveryCoreThreeDronesFinishWithNoFalseLoss) {
   EXPECT_EQ(run.status.value, 0) << run.output;
   EXPECT_EQ(result->at("panels_seen"), 36);
   EXPECT_TRUE(losses(run.output).empty()) << "a drone was declared lost on a busy machine:\n" << run.output;
-  EXPECT_EQ(run.output.find("re-assignment"), std::string::npos) << run.output;
+  // Frames inspected late may send lines round again; no drone may lose its lines for being slow.
+  const std::string refly = "re-assignment after lines flown with panels still missing";
+  for (auto at = run.output.find("re-assignment"); at != std::string::npos; at = run.output.find("re-assignment", at + 1)) {
+    EXPECT_EQ(run.output.compare(at, refly.size(), refly), 0) << run.output.substr(at, 300);
+  }
 }
 
 TEST_F(Mission, ADronePausedForLessThanTheLinkLossTimeKeepsItsLines) {

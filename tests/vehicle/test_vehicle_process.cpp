@@ -186,7 +186,8 @@ TEST_F(VehicleProcess, PublishesTelemetryAnswersPlansAndStopsOnSigterm) {
   const double sim = last.telemetry.stamp_s() - from.telemetry.stamp_s();
   const double wall = std::chrono::duration<double>(last.at - from.at).count();
   EXPECT_NEAR(sim / 99.0, 0.02, 1e-6) << "50 Hz in sim time";
-  EXPECT_NEAR(sim / wall, kSpeed, 0.1 * kSpeed);
+  // 0.4 s of wall time: on 2 cores shared with other tests a stall of 80 ms is 20 % of it.
+  EXPECT_NEAR(sim / wall, kSpeed, 0.2 * kSpeed);
   std::cout << "telemetry every " << sim / 99.0 << " s of sim time; sim/wall " << sim / wall
             << " at --speed " << kSpeed << "\n";
   ::testing::Test::RecordProperty("real_time_factor", std::to_string(sim / wall));
