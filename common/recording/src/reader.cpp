@@ -233,9 +233,6 @@ std::int64_t Reader::Impl::first_id_at(Nanoseconds t) const {
 struct Cursor::Impl {
   const Reader::Impl* reader = nullptr;
   Filter filter;
-  /// The samples' SQL, selecting by topic and instance in the WHERE clause, so that SQLite never
-  /// reads the payload of a row that is not wanted (a camera frame's overflow pages).
-  std::string rowid_sql;
   std::unique_ptr<Statement> statement;
   bool active = false;
   bool done = false;
@@ -243,9 +240,6 @@ struct Cursor::Impl {
 
   std::optional<Sample> next();
   void skip_damage();
-  void prepare() {
-    statement = std::make_unique<Statement>(reader->db->handle(), rowid_sql);
-  }
 };
 
 void Cursor::Impl::skip_damage() {
@@ -393,12 +387,13 @@ Cursor Reader::cursor(Filter filter) const {
     where += " AND instance_id IN (" + in_list(instances) + ")";
   }
   const std::string select = fmt::format(kSelectMessage, filter.payload ? "data" : "NULL");
-  c->rowid_sql = select + "WHERE id >= ?1" + where + " ORDER BY id";
+  // Topic and instance are selected in the WHERE clause, so SQLite never reads the payload of a
+  // row that is not wanted (a camera frame's overflow pages under a telemetry cursor).
+  c->statement = std::make_unique<Statement>(impl_->db->handle(), select + "WHERE id >= ?1" + where + " ORDER BY id");
   c->filter = std::move(filter);
   if (c->filter.from) {
     c->next_id = impl_->first_id_at(*c->filter.from);
   }
-  c->prepare();
   return Cursor(std::move(c));
 }
 
@@ -443,11 +438,9 @@ std::vector<Sample> Reader::latest(std::string_view topic_name, Nanoseconds t, b
       sqlite3_reset(by_id.get());
       sqlite3_bind_int64(by_id.get(), 1, id);
       const int rc = sqlite3_step(by_id.get());
-      if (rc == SQLITE_ROW && (sqlite3_column_int(by_id.get(), 7) < 0 || sqlite3_column_int(by_id.get(), 7) > 2)) {
-        throw std::runtime_error(fmt::format("kind {} is none of data, disposed, unregistered",
-                                             sqlite3_column_int(by_id.get(), 7)));
-      }
       if (rc == SQLITE_ROW) {
+        if (const int kind = sqlite3_column_int(by_id.get(), 7); kind < 0 || kind > 2)
+          throw std::runtime_error(fmt::format("kind {} is none of data, disposed, unregistered", kind));
         out.push_back(impl_->row(by_id.get(), payload));
       } else if (rc != SQLITE_DONE) {
         throw std::runtime_error(impl_->error());
