@@ -211,6 +211,50 @@ TEST(Mission, ADroneLeavingOnLowBatteryOrRefusingItsPlanGivesItsLinesUp) {
   for (std::size_t l = 0; l < owners.size(); ++l) EXPECT_EQ(owners[l], "uav2") << "line " << l;
 }
 
+TEST(Mission, ADroneThatIsHeardButSlowToAnswerItsPlanIsAskedAgainAndLeavesOnlyAfterThreeRounds) {
+  Fixture f;
+  sm::Mission m = f.mission();
+  const sm::Actions start = m.start(f.plan.drones);
+  std::vector<st::VehicleStatus> fleet;
+  for (const auto& d : start.dispatches) {
+    fleet.push_back(f.status(d.assignment.vehicle_id, st::FlightState::idle, "", -1,
+                             d.assignment.sorties.front().waypoints.front().position));
+  }
+  std::string plan = of(m.assignments(), "uav3").plan_id;
+  for (const auto& d : start.dispatches) {
+    if (d.assignment.vehicle_id != "uav3") m.dispatched(accepted(d), f.t0);
+  }
+  auto t = f.t0;
+  for (int round = 1; round <= 3; ++round) {
+    st::DispatchResult late = accepted({.assignment = of(m.assignments(), "uav3"), .saved = false});
+    late.plan_id = plan;
+    late.outcome = st::DispatchOutcome::timed_out;
+    m.dispatched(late, t);
+    t += 10s;  // past the settle time, so the re-plan is due
+    const sm::Actions a = m.update(fleet, t);
+    ASSERT_EQ(a.reassignments.size(), 1u) << "round " << round;
+    const std::string& trigger = a.reassignments[0].trigger;
+    bool asked_again = false;
+    for (const auto& d : a.dispatches) {
+      if (d.assignment.vehicle_id != "uav3") {
+        m.dispatched(accepted(d), t);
+        continue;
+      }
+      asked_again = true;
+      plan = d.assignment.plan_id;
+    }
+    if (round < 3) {
+      EXPECT_NE(trigger.find("uav3 lost (did not answer plan"), std::string::npos) << trigger;
+      EXPECT_NE(trigger.find("round " + std::to_string(round) + " of 3"), std::string::npos) << trigger;
+      EXPECT_TRUE(asked_again) << "round " << round << ": heard on its pad, it takes work again";
+    } else {
+      EXPECT_NE(trigger.find("uav3 left (did not answer plan"), std::string::npos) << trigger;
+      EXPECT_FALSE(asked_again) << "three rounds unanswered: it is not asked again";
+    }
+  }
+  for (const std::string& owner : m.owners()) EXPECT_NE(owner, "uav3");
+}
+
 TEST(Mission, AFlownLineWithPanelsMissingIsFlownAgainOnceItsFramesHadTimeToArrive) {
   Fixture f;
   f.config.max_attempts = 2;

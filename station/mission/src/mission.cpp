@@ -15,6 +15,9 @@ namespace {
 /// A takeoff or resume the drone has not acted on after this long is sent again: the first may
 /// have been refused while the drone was still settling, or lost with a link that came back.
 constexpr auto kCommandRetry = std::chrono::seconds(3);
+/// Dispatch rounds (each the station's attempts × ack timeout) a vehicle that is heard may leave
+/// unanswered before it leaves the mission.
+constexpr int kUnansweredRounds = 3;
 
 using station::FlightState;
 using station::VehicleStatus;
@@ -264,13 +267,22 @@ void Mission::dispatched(const station::DispatchResult& result, TimePoint now) {
   d.saved = true;
   if (result.outcome == station::DispatchOutcome::accepted) {
     d.stage = DroneStage::loaded;
+    d.unanswered = 0;
     return;
   }
   Actions ignored;  // the reason goes out with the next update's re-plan trigger
-  release(d, DroneStage::left,
-          result.outcome == station::DispatchOutcome::rejected ? "rejected plan " + result.plan_id + ": " + result.reason
-                                                               : "did not answer plan " + result.plan_id,
-          now, ignored);
+  if (result.outcome == station::DispatchOutcome::rejected) {
+    release(d, DroneStage::left, "rejected plan " + result.plan_id + ": " + result.reason, now, ignored);
+  } else if (++d.unanswered < kUnansweredRounds) {
+    // A vehicle starved of CPU answers late, not never: counted as lost, it takes work again as
+    // soon as its telemetry is heard, instead of leaving the mission for one slow moment.
+    release(d, DroneStage::lost,
+            fmt::format("did not answer plan {}, round {} of {}", result.plan_id, d.unanswered, kUnansweredRounds), now,
+            ignored);
+  } else {
+    release(d, DroneStage::left,
+            fmt::format("did not answer plan {} in {} rounds", result.plan_id, kUnansweredRounds), now, ignored);
+  }
   for (std::string& note : ignored.notes) pending_notes_.push_back(std::move(note));
 }
 

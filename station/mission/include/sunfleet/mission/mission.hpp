@@ -219,6 +219,7 @@ class Mission {
     bool commanded_home = false;    ///< land / return home was ours
     bool waiting_charge = false;    ///< loaded, on the pad until its pack holds the sortie
     bool rejoined = false;          ///< heard again after it was lost; paused, waiting for work
+    int unanswered = 0;             ///< dispatch rounds in a row it did not answer
     std::optional<TimePoint> resume_sent{};
     std::optional<TimePoint> takeoff_sent{};
   };
