@@ -51,6 +51,15 @@ bool Dispatcher::on_ack(const PlanAck& ack, TimePoint now) {
   return true;
 }
 
+bool Dispatcher::on_plan_held(const std::string& vehicle_id, const std::string& plan_id, TimePoint now) {
+  const auto it = pending_.find(vehicle_id);
+  if (it == pending_.end() || plan_id.empty() || it->second.plan.plan_id != plan_id) return false;
+  const Pending done = std::move(it->second);
+  pending_.erase(it);
+  finish(vehicle_id, done, DispatchOutcome::accepted, "no answer heard; its telemetry holds the plan", now);
+  return true;
+}
+
 std::vector<PlanWrite> Dispatcher::poll(TimePoint now) {
   std::vector<PlanWrite> writes;
   for (auto it = pending_.begin(); it != pending_.end();) {

@@ -91,7 +91,14 @@ struct StationNode::Impl {
       problem = e.what();
     }
     if (!problem) {
-      registry.ingest(t, Clock::now(), info.instance, info.writer);
+      const TimePoint now = Clock::now();
+      registry.ingest(t, now, info.instance, info.writer);
+      bool answered = false;
+      {
+        const std::lock_guard lock(mutex);
+        answered = dispatcher.on_plan_held(t.vehicle_id, t.plan_id, now);
+      }
+      if (answered) answer.notify_all();
       return;
     }
     std::uint64_t count = 0;

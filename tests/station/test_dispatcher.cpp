@@ -101,6 +101,24 @@ TEST(Dispatcher, AnswersToOtherPlansAndVehiclesAreIgnored) {
   EXPECT_EQ(d.take_result("uav1")->outcome, DispatchOutcome::accepted);
 }
 
+TEST(Dispatcher, TelemetryHoldingThePlanAcceptsItWhenTheAnswerIsLost) {
+  Dispatcher d({.ack_timeout = 1s, .attempts = 3});
+  d.begin("uav1", plan("new"), t0);
+  EXPECT_FALSE(d.on_plan_held("uav1", "old", t0 + 100ms)) << "still the plan it flew before";
+  EXPECT_FALSE(d.on_plan_held("uav1", "", t0 + 100ms));
+  EXPECT_FALSE(d.on_plan_held("uav2", "new", t0 + 100ms));
+  EXPECT_EQ(d.poll(t0 + 1s).size(), 1U);
+  EXPECT_TRUE(d.on_plan_held("uav1", "new", t0 + 1500ms));
+  EXPECT_FALSE(d.pending("uav1"));
+  EXPECT_TRUE(d.poll(t0 + 10s).empty());
+  const auto r = d.take_result("uav1");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->outcome, DispatchOutcome::accepted);
+  EXPECT_EQ(r->attempts, 2);
+  EXPECT_NE(r->reason.find("telemetry"), std::string::npos) << r->reason;
+  EXPECT_FALSE(d.on_ack(ack("uav1", "new", true), t0 + 1600ms)) << "the late answer finds nothing pending";
+}
+
 TEST(Dispatcher, VehiclesAreIndependent) {
   Dispatcher d({.ack_timeout = 1s, .attempts = 1});
   d.begin("uav1", plan("a"), t0);

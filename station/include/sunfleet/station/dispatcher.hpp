@@ -35,7 +35,8 @@ struct DispatchResult {
   std::string vehicle_id;
   std::string plan_id;
   DispatchOutcome outcome = DispatchOutcome::timed_out;
-  std::string reason;  ///< the vehicle's reason for a rejection
+  /// The vehicle's reason for a rejection; for an acceptance known from telemetry, that.
+  std::string reason;
   int attempts = 0;    ///< writes of the plan made
   TimePoint started{};
   TimePoint finished{};
@@ -62,6 +63,11 @@ class Dispatcher {
   /// An answer from a vehicle; true when it answered a pending dispatch, which then finishes.
   /// Answers to other plans (an older one, another station's) and repeated answers are ignored.
   bool on_ack(const PlanAck& ack, TimePoint now);
+  /// The plan a vehicle's telemetry says it holds; true when that is the plan a pending dispatch
+  /// waits on, which then finishes accepted. An answer can be lost where telemetry is not (the
+  /// ack topic is volatile: an ack written before the vehicle matched this station's reader is
+  /// never delivered), and a vehicle holds only a plan it accepted.
+  bool on_plan_held(const std::string& vehicle_id, const std::string& plan_id, TimePoint now);
   /// The plans whose answer is overdue and that have attempts left, to write again now; those
   /// out of attempts finish timed out.
   std::vector<PlanWrite> poll(TimePoint now);
