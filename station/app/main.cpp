@@ -51,12 +51,8 @@ Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-/// How long a vehicle is listened to before it is commanded: two vehicles sharing its id show
-/// up as samples alternating between two writers within a few telemetry periods.
-constexpr auto duplicate_check = 500ms;
-
-/// Waits until `vehicle_id` is online and has been heard for duplicate_check, or `deadline`
-/// passes, showing its events when `out` is given.
+/// Waits until `vehicle_id` is online and a second vehicle under its id would be seen
+/// (StationNode::settle_identities), or `deadline` passes, showing its events when `out` is given.
 bool wait_for_vehicle(StationNode& node, const std::string& vehicle_id, TimePoint deadline,
                       const app::Output* out) {
   for (;;) {
@@ -64,7 +60,10 @@ bool wait_for_vehicle(StationNode& node, const std::string& vehicle_id, TimePoin
       if (out && e.vehicle_id == vehicle_id) out->event(e);
     }
     const auto v = node.fleet().find(vehicle_id);
-    if (v && v->link == Link::online && Clock::now() - v->first_seen >= duplicate_check) return true;
+    if (v && v->link == Link::online) {
+      node.settle_identities(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
+      return true;
+    }
     if (Clock::now() >= deadline) return false;
   }
 }

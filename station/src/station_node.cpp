@@ -2,8 +2,9 @@
 
 #include <condition_variable>
 #include <map>
-#include <optional>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <stop_token>
 #include <thread>
@@ -54,7 +55,7 @@ struct StationNode::Impl {
                                          info.instance_state == sd::InstanceState::disposed,
                                          Clock::now());
                  },
-             .on_matched = {},
+             .on_matched = [this](const sd::MatchEvent& e) { on_telemetry_writer(e); },
              .on_liveliness_changed =
                  [this](const sd::LivelinessEvent& e) {
                    log->debug("telemetry writers: {} alive ({:+}), {} not alive ({:+})", e.alive,
@@ -81,7 +82,20 @@ struct StationNode::Impl {
     }
   }
 
+  void on_telemetry_writer(const sd::MatchEvent& e) {
+    const std::lock_guard lock(writers_mutex);
+    if (e.change > 0) {
+      unheard_writers.insert(e.remote);
+    } else if (e.change < 0) {
+      unheard_writers.erase(e.remote);
+    }
+  }
+
   void on_telemetry(const msg::Telemetry& m, const sd::SampleInfo& info) {
+    {
+      const std::lock_guard lock(writers_mutex);
+      if (unheard_writers.erase(info.writer) > 0) last_writer_heard = Clock::now();
+    }
     std::optional<std::string> problem;
     Telemetry t;
     try {
@@ -131,8 +145,21 @@ struct StationNode::Impl {
     return status ? status->telemetry.stamp_s : 0.0;
   }
 
+  /// Discovery of the vehicles already flying, from the station's start: a participant that
+  /// missed the initial announcements is found at the next one, which the shipped profiles send
+  /// every second; two periods.
+  static constexpr auto kIdentitySettle = std::chrono::milliseconds(2000);
+  /// After a writer's first sample, long enough for two writers on one id to alternate a few
+  /// times at the default 50 Hz telemetry (a vehicle sending below 8 Hz may alternate later).
+  static constexpr auto kAlternation = std::chrono::milliseconds(250);
+
   StationConfig config;
+  TimePoint started = Clock::now();
   std::shared_ptr<spdlog::logger> log = sunfleet::log::get("station");
+  std::mutex writers_mutex;
+  /// Telemetry writers matched and not heard yet.
+  std::set<sd::Handle> unheard_writers;
+  TimePoint last_writer_heard{};
   FleetRegistry registry;
   /// Guards dispatcher and sequencer; `answer` signals a finished dispatch.
   std::mutex mutex;
@@ -171,8 +198,24 @@ RefusedSamples StationNode::refused() const {
   return impl_->refused;
 }
 
+void StationNode::settle_identities(std::chrono::milliseconds timeout) {
+  Impl& s = *impl_;
+  const TimePoint end = Clock::now() + timeout;
+  for (;;) {
+    const TimePoint now = Clock::now();
+    bool settled = now - s.started >= Impl::kIdentitySettle;
+    if (settled) {
+      const std::lock_guard lock(s.writers_mutex);
+      settled = s.unheard_writers.empty() && now - s.last_writer_heard >= Impl::kAlternation;
+    }
+    if (settled || now >= end) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
 DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& plan) {
   Impl& s = *impl_;
+  settle_identities(s.config.dispatch.ack_timeout);
   if (const auto v = s.registry.find(vehicle_id); v && v->duplicate) {
     const DuplicateVehicle why(vehicle_id);
     s.log->error("plan '{}' not sent: {}", plan.plan_id, why.what());
@@ -231,6 +274,7 @@ DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& 
 
 Command StationNode::command(const std::string& vehicle_id, CommandKind kind) {
   Impl& s = *impl_;
+  settle_identities(s.config.dispatch.ack_timeout);
   if (const auto v = s.registry.find(vehicle_id); v && v->duplicate) throw DuplicateVehicle(vehicle_id);
   const std::lock_guard lock(s.mutex);
   const Command c = s.sequencer.next(vehicle_id, kind);

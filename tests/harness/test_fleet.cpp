@@ -376,11 +376,9 @@ TEST_F(Fleet, FlyCliFliesAWaypointFileToTheGround) {
             << " s\n";
 }
 
-// Disabled: `status` reports the duplicate id, but the twin still accepted the plan and the command
-// that `fly` sent (the duplicate is noticed only after two changes of writer within 1.5 s, later
-// than the dispatch). A real defect of the duplicate detection; run it with
-// --gtest_also_run_disabled_tests while fixing it.
-TEST_F(Fleet, DISABLED_TwoVehiclesUnderOneIdAreReportedAndNeitherIsCommanded) {
+// A fresh `fly` station may hear one twin before it has discovered the other: it must not dispatch
+// until every telemetry writer it matched has spoken.
+TEST_F(Fleet, TwoVehiclesUnderOneIdAreReportedAndNeitherIsCommanded) {
   start_vehicle({"uav1", {2.0, 0.0}});
   ASSERT_TRUE(wait_online({"uav1"}, 30s));
   // A second drone started by mistake under the same id, somewhere else.

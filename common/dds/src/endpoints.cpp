@@ -184,7 +184,8 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
     }
     changed.notify_all();
     invoke_guarded(callbacks.on_matched, topic, "writer matched",
-                   MatchEvent{status.current_count, status.current_count_change});
+                   MatchEvent{status.current_count, status.current_count_change,
+                              to_handle(status.last_subscription_handle)});
   }
 
   void on_offered_incompatible_qos(fdds::DataWriter*,
@@ -449,7 +450,8 @@ struct UntypedReader::Impl final : fdds::DataReaderListener {
                                const fdds::SubscriptionMatchedStatus& status) override {
     matched.set(status.current_count);
     invoke_guarded(hooks.on_matched, topic, "reader matched",
-                   MatchEvent{status.current_count, status.current_count_change});
+                   MatchEvent{status.current_count, status.current_count_change,
+                              to_handle(status.last_publication_handle)});
     // Topics without a liveliness lease report a vanished writer only by unmatching it.
     if (status.current_count_change < 0) writer_gone(status.last_publication_handle);
   }

@@ -244,7 +244,8 @@ struct RawReader::Impl final : fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
     matched.set(status.current_count);
     detail::invoke_guarded(callbacks.on_matched, topic, "reader matched",
-                           MatchEvent{status.current_count, status.current_count_change});
+                           MatchEvent{status.current_count, status.current_count_change,
+                                      detail::to_handle(status.last_publication_handle)});
   }
 
   void on_requested_incompatible_qos(fdds::DataReader*,
@@ -310,7 +311,8 @@ struct RawWriter::Impl final : fdds::DataWriterListener {
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
     matched.set(status.current_count);
     detail::invoke_guarded(callbacks.on_matched, topic, "raw writer matched",
-                           MatchEvent{status.current_count, status.current_count_change});
+                           MatchEvent{status.current_count, status.current_count_change,
+                                      detail::to_handle(status.last_subscription_handle)});
   }
 };
 

@@ -57,14 +57,22 @@ class StationNode final : public FleetLink {
   /// attempts have all timed out (at most attempts × ack_timeout, plus up to one ack_timeout
   /// waiting for the DDS endpoints of the vehicles already seen to match). Throws
   /// std::invalid_argument for empty ids or while a plan for that vehicle is being dispatched.
-  /// A plan for a duplicate id (FleetRegistry) is not written: rejected, with the reason.
+  /// A plan for a duplicate id (FleetRegistry) is not written: rejected, with the reason. In the
+  /// station's first two seconds, and while a matched telemetry writer has not been heard, it first
+  /// waits (up to one ack_timeout) so that a second vehicle under the same id is seen.
   DispatchResult dispatch(const std::string& vehicle_id, const Plan& plan) override;
 
   /// Writes one command to one vehicle; returns it with its sequence number. Throws
-  /// DuplicateVehicle for a duplicate id.
+  /// DuplicateVehicle for a duplicate id, after the same wait as dispatch().
   Command command(const std::string& vehicle_id, CommandKind kind) override;
   /// The command to every vehicle online or degraded now and not a duplicate id, in id order.
   std::vector<Command> command_all(CommandKind kind) override;
+
+  /// Waits, at most `timeout`, until a second vehicle under an id already heard would be seen:
+  /// the station has run for two seconds (discovery of the vehicles already flying) and every
+  /// telemetry writer it matched has been heard, a quarter second ago or more (two writers on
+  /// one instance show as a duplicate only once both alternate). dispatch() and command() call it.
+  void settle_identities(std::chrono::milliseconds timeout);
 
   /// Waits until the plan and command writers reach a reader, and the ack reader a writer, of
   /// every vehicle online (counted: DDS does not say whose endpoint matched). Commands are not

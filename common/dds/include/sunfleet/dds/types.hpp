@@ -50,6 +50,9 @@ struct Sample {
 struct MatchEvent {
   int current = 0;  ///< matched now
   int change = 0;   ///< change since the previous event
+  /// The remote endpoint that matched or unmatched; for a reader, the same id a sample's
+  /// SampleInfo::writer carries.
+  Handle remote{};
 };
 
 /// Liveliness of the remote writers of a reader's topic.
