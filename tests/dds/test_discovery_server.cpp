@@ -5,6 +5,7 @@
 // the sunfleet_discovery_client profile, pointed at the server's address in a copy of the QoS
 // file. Needs root (CAP_SYS_ADMIN and CAP_NET_ADMIN); skipped, saying so, without it.
 #include <sunfleet/test_files.hpp>
+#include <sunfleet/test_support.hpp>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sunfleet/field/generate.hpp"
@@ -90,11 +92,7 @@ class DiscoveryServer : public ::testing::Test {
   fs::path dir_, qos_file_;
 };
 
-// Disabled: it passed on the security branch, and after that branch was merged with the fault
-// handling and the mission session the station no longer sees the drones across the namespaces
-// within 30 s ("not every drone was seen"). Not yet diagnosed; run it with
-// --gtest_also_run_disabled_tests while fixing it.
-TEST_F(DiscoveryServer, DISABLED_AMissionFliesWithTheStationAndTheDronesOnDifferentHosts) {
+TEST_F(DiscoveryServer, AMissionFliesWithTheStationAndTheDronesOnDifferentHosts) {
   // The field of the harness's mission tests: 6 rows of 6 panels with 6 anomalies, 3 drones.
   const auto generated = sunfleet::field::generate(6, 6, 6, 5);
   sunfleet::field::write_generated(dir_ / "field", generated);
@@ -105,6 +103,14 @@ TEST_F(DiscoveryServer, DISABLED_AMissionFliesWithTheStationAndTheDronesOnDiffer
 
   sp::Child server = in(a_, "/usr/bin/fast-discovery-server", {"-i", "0", "-l", server_address, "-p", "11811"},
                         "server.log");
+  // The server runs before the fleet, as a service would: Fast DDS 2.9 clients that first pinged
+  // it within about a second of its start were found only 8 to over 30 s later (measured here:
+  // three drones and a station started with the server were not seen in 30 s; one second later,
+  // the mission completes in about 13 s).
+  ASSERT_TRUE(sunfleet::test::eventually(
+      [&] { return read_all(dir_ / "server.log").find("Server is running") != std::string::npos; }, 10s))
+      << read_all(dir_ / "server.log");
+  std::this_thread::sleep_for(1s);
   std::vector<sp::Child> drones;
   const auto homes = sunfleet::planner::spread_homes(generated.field, 3);
   for (std::size_t i = 0; i < homes.size(); ++i) {
