@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -570,5 +571,104 @@ TEST_F(Mission, DISABLED_AHeldOutFieldWithEveryHardCaseIsFoundPerClass) {
   }
   EXPECT_LE(score.median_error_m(), 0.03);
 }
+
+/// Trials of the chaos test: $SUNFLEET_CHAOS_TRIALS (the benchmark run: 20), 2 in CI.
+int chaos_trials() {
+  const char* env = std::getenv("SUNFLEET_CHAOS_TRIALS");
+  const int n = env != nullptr ? std::atoi(env) : 0;
+  return n > 0 ? n : 2;
+}
+
+/// One seeded trial: the station or one drone SIGKILLed at a moment of the flight the seed picks,
+/// then started again after a pause the seed picks (the station with --resume, the
+/// drone under its id at its home); the mission must end complete with no report lost, none
+/// counted twice and every anomaly of the truth found.
+class Chaos : public Mission, public ::testing::WithParamInterface<int> {};
+
+TEST_P(Chaos, AProcessKilledAndRestartedAtASeededMomentLosesNoReportAndCountsNoneTwice) {
+  const int trial = GetParam();
+  std::mt19937 rng(static_cast<std::uint32_t>(7919 * trial + 11));
+  const std::vector<std::string> processes{"station", "uav1", "uav2", "uav3"};
+  const std::string victim = processes[std::uniform_int_distribution<std::size_t>(0, 3)(rng)];
+  // The mission flies about 8 s of wall time at --speed 8 once its plans are out.
+  const auto kill_after = std::chrono::milliseconds(std::uniform_int_distribution<int>(500, 8000)(rng));
+  const auto restart_after = std::chrono::milliseconds(std::uniform_int_distribution<int>(100, 2000)(rng));
+  const auto started = std::chrono::steady_clock::now();
+
+  const std::vector<std::string> vehicle_args{"--link-timeout", "60"};
+  start_fleet(vehicle_args);
+  const fs::path db = out() / "station.db";
+  const fs::path first_log = dir() / "mission-1.log";
+  Child first = mission(first_log);
+  ASSERT_TRUE(sunfleet::test::eventually(
+      [&] { return last_of(json_lines(read_all(first_log)), "estimate").has_value(); }, 30s))
+      << read_all(first_log);
+  std::this_thread::sleep_for(kill_after);
+  const bool reached = first.running();
+  std::size_t panels_at_kill = 0;
+  std::map<std::string, int> before;
+  Child* last = &first;
+  std::optional<Child> resumed;
+  fs::path last_log = first_log;
+  if (reached) {
+    if (victim == "station") {
+      first.kill();
+      killed_a_process();
+    } else {
+      kill_vehicle(victim);
+    }
+    {
+      const rs::ReportStore store(db, rs::OpenMode::read_only);
+      panels_at_kill = store.panels_seen("mission").size();
+      for (const rs::Report& r : store.reports("mission")) before[r.id] = r.observations;
+    }
+    std::this_thread::sleep_for(restart_after);
+    if (victim == "station") {
+      last_log = dir() / "mission-2.log";
+      resumed.emplace(mission(last_log, {"--resume"}));
+      last = &*resumed;
+    } else {
+      const auto homes = sunfleet::planner::spread_homes(generated_.field, 3);
+      const std::size_t i = static_cast<std::size_t>(victim.back() - '1');
+      start_vehicle({.id = victim, .home = homes[i], .speed = kSpeed, .field = field(), .truth = truth(),
+                     .extra_args = vehicle_args});
+    }
+  }
+  const auto status = last->wait_for(150s);
+  ASSERT_TRUE(status) << "the mission did not end\n" << read_all(last_log);
+  const std::string text = read_all(last_log);
+  const auto result = last_of(json_lines(text), "result");
+  ASSERT_TRUE(result) << text;
+
+  const rs::ReportStore store(db, rs::OpenMode::read_only);
+  const std::vector<rs::Report> after = store.reports("mission");
+  std::set<std::string> ids;
+  for (const rs::Report& r : after) ids.insert(r.id);
+  std::size_t lost = 0;
+  for (const auto& [id, observations] : before) lost += ids.contains(id) ? 0 : 1;
+  const sunfleet::inspection::Score score = sunfleet::inspection::score(generated_.field, generated_.truth, after);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::printf("chaos trial %d: killed %s %lld ms into the flight, at %zu of 36 panels (%s), restarted after %lld "
+              "ms; exit %d, %s, "
+              "panels %d of 36, reports %zu, lost %zu, recall %.3f, precision %.3f, %.1f s wall\n",
+              trial, victim.c_str(), static_cast<long long>(kill_after.count()), panels_at_kill,
+              reached ? "killed" : "the mission ended first",
+              static_cast<long long>(restart_after.count()), status->value, result->value("outcome", "?").c_str(),
+              result->value("panels_seen", -1), after.size(), lost, score.overall.recall(),
+              score.overall.precision(), wall_s);
+  RecordProperty("victim", victim);
+  RecordProperty("kill_at_panels", std::to_string(panels_at_kill));
+  EXPECT_EQ(status->value, 0) << text;
+  EXPECT_EQ(result->at("panels_seen"), 36) << text;
+  EXPECT_EQ(lost, 0u) << "reports stored before the kill are gone";
+  EXPECT_EQ(score.overall.recall(), 1.0) << "an anomaly of the truth was not reported";
+  EXPECT_EQ(score.overall.precision(), 1.0) << "a false or repeated report";
+  for (const rs::Report& r : after) {
+    EXPECT_EQ(store.observations(r.id).size(), static_cast<std::size_t>(r.observations))
+        << r.id << ": its count and its sightings differ";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Trials, Chaos, ::testing::Range(0, chaos_trials()));
 
 }  // namespace

@@ -105,6 +105,46 @@ TEST(Mission, StartHandsEachDroneItsShareAndFollowsItToTheLanding) {
   EXPECT_EQ(m.progress(fleet).fraction(), 1.0);
 }
 
+TEST(Mission, ADroneRestartedOnItsPadWithItsPlanUnfinishedIsToldToTakeOffAgain) {
+  Fixture f;
+  sm::Mission m = f.mission();
+  const sm::Actions start = m.start(f.plan.drones);
+  for (const auto& d : start.dispatches) m.dispatched(accepted(d), f.t0);
+  std::vector<st::VehicleStatus> fleet;
+  for (const auto& d : start.dispatches) {
+    fleet.push_back(f.status(d.assignment.vehicle_id, st::FlightState::flying_plan, d.assignment.plan_id, 1));
+  }
+  m.update(fleet, f.t0);
+  // uav1 is killed and started again within the link-loss time: on its pad, it took its plan up
+  // from the plan topic at the first waypoint.
+  fleet[0].telemetry.state = st::FlightState::idle;
+  fleet[0].telemetry.waypoint_index = 0;
+  sm::Actions a = m.update(fleet, f.t0 + 1s);
+  ASSERT_EQ(a.notes.size(), 1u);
+  EXPECT_NE(a.notes[0].find("uav1 holds " + fleet[0].telemetry.plan_id + " on the ground"), std::string::npos)
+      << a.notes[0];
+  EXPECT_TRUE(a.reassignments.empty()) << "its lines stay its own";
+  a = m.update(fleet, f.t0 + 1200ms);
+  ASSERT_EQ(a.commands.size(), 1u);
+  EXPECT_EQ(a.commands[0].vehicle_id, "uav1");
+  EXPECT_EQ(a.commands[0].kind, st::CommandKind::takeoff);
+  fleet[0].telemetry.state = st::FlightState::flying_plan;
+  fleet[0].telemetry.waypoint_index = 1;
+  EXPECT_TRUE(m.update(fleet, f.t0 + 2s).commands.empty()) << "flying again: nothing more to tell it";
+
+  // Told to land after its sortie, it is killed and started again on its pad: idle, not landed,
+  // and down all the same.
+  const sm::Assignment mine = of(m.assignments(), "uav1");
+  fleet[0].telemetry.waypoint_index = static_cast<int>(mine.sorties.front().waypoints.size());
+  a = m.update(fleet, f.t0 + 3s);
+  ASSERT_EQ(a.commands.size(), 1u);
+  EXPECT_EQ(a.commands[0].kind, st::CommandKind::land);
+  fleet[0].telemetry.state = st::FlightState::idle;
+  fleet[0].telemetry.waypoint_index = 0;
+  m.update(fleet, f.t0 + 4s);
+  EXPECT_EQ(m.progress(fleet).drones[0].stage, sm::DroneStage::done);
+}
+
 TEST(Mission, ALostDronesUncoveredLinesGoToTheOthersFromWhereTheyAre) {
   Fixture f;
   sm::Mission m = f.mission();

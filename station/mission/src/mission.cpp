@@ -378,6 +378,15 @@ void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& o
       return;
     }
   }
+  if (d.stage == DroneStage::flying && ours && on_ground(t.state) && !flown) {
+    // On the ground with its plan unfinished: the vehicle restarted and took the plan up again
+    // from the plan topic, or landed on a failsafe and heard the station again. It waits to be
+    // told to take off.
+    out.notes.push_back(d.spec.id + " holds " + a.plan_id + " on the ground, not started: it is told to take off again");
+    d.stage = DroneStage::loaded;
+    d.takeoff_sent.reset();
+    return;
+  }
   if (d.stage == DroneStage::flying) {
     if (ours) {
       const std::size_t k = static_cast<std::size_t>(std::max(0, t.waypoint_index));
@@ -424,7 +433,8 @@ void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& o
     }
     return;
   }
-  if (d.stage == DroneStage::landing && t.state == FlightState::landed) {
+  // Idle is a vehicle restarted on its pad while it landed: down all the same.
+  if (d.stage == DroneStage::landing && on_ground(t.state)) {
     if (a.sorties.size() > 1) {
       Assignment next = a;
       next.sorties.erase(next.sorties.begin());
