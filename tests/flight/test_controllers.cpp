@@ -1,6 +1,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -52,6 +53,38 @@ TEST(Root, MatchesLibmToFourteenDigits) {
   EXPECT_EQ(cbrt_nonnegative(0.0), 0.0);
   EXPECT_DOUBLE_EQ(cbrt_nonnegative(27.0), 3.0);
   EXPECT_NEAR(cbrt_nonnegative(1e-310), std::cbrt(1e-310), 1e-115);  // subnormal
+}
+
+// The compile-time γ is a speed-up only: the same numbers as γ read at run time, bit for
+// bit, across the band, the boundary layer and zero rate.
+template <int P, int Q>
+void expect_same_as_runtime_gamma() {
+  SlidingModeGains g;
+  g.p = P;
+  g.q = Q;
+  g.k << 3, 3.5, 4, 190, 200, 50;
+  g.lambda << 0.28, 0.24, 0.31, 0.015, 0.019, 0.01;
+  g.boundary_layer = 0.05;
+  NtsmcLaw<P, Q> fixed(g);
+  NtsmcLaw<> runtime(g);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> exponent(-12, 2), unit(-1, 1);
+  for (int i = 0; i < 20000; ++i) {
+    const int channel = i % kChannels;
+    const double e = unit(rng), de = i % 97 == 0 ? 0.0 : std::copysign(std::exp(exponent(rng)), unit(rng));
+    double s_fixed = 0, s_runtime = 0;
+    ASSERT_EQ(fixed.accel(channel, e, de, 1e-3, s_fixed), runtime.accel(channel, e, de, 1e-3, s_runtime))
+        << "gamma " << P << "/" << Q << ", e " << e << ", de " << de;
+    ASSERT_EQ(s_fixed, s_runtime);
+    ASSERT_EQ(fixed.surface(channel, e, de), runtime.surface(channel, e, de));
+  }
+}
+
+TEST(Ntsmc, CompileTimeGammaComputesWhatTheRuntimeGammaDoes) {
+  expect_same_as_runtime_gamma<5, 3>();
+  expect_same_as_runtime_gamma<7, 5>();
+  using SevenFifths = NtsmcLaw<7, 5>;
+  EXPECT_THROW(SevenFifths(SlidingModeGains{}), std::invalid_argument);  // the default γ is 5/3
 }
 
 // One channel, a pure double integrator ë = v: the law must reach S = 0 and then

@@ -3,7 +3,11 @@
 // and error rate ė into the error acceleration ë it asks for (m/s² or rad/s²). The
 // cascade (model inversion) around them is shared; see DERIVATION.md.
 
+#include <algorithm>
 #include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -22,6 +26,20 @@ struct Switching {
   }
 };
 
+/// b^n for n ≥ 0: b² multiplied in up to four times, then b for the rest, always in that
+/// order so that every caller rounds alike. Inline, so that where n is a constant (a law
+/// with a compile-time γ) the loops unroll into a few multiplications and no branch.
+inline double ipow(double b, int n) {
+  if (n == 0) return 1.0;
+  if (n == 1) return b;
+  const double b2 = b * b;
+  const int even = std::min(n, 8) / 2 * 2;
+  double r = b2;
+  for (int i = 4; i <= even; i += 2) r *= b2;
+  for (int i = even; i < n; ++i) r *= b;
+  return r;
+}
+
 /// a ↦ a^(1/q) for a ≥ 0 and a fixed odd q, to ~1e-15 relative, several times cheaper
 /// than libm's pow: a = m·2^E is split into its mantissa m ∈ [1, 2) and exponent; m^(1/q)
 /// is guessed by a quadratic on the 1/32 of [1, 2) that holds m (≈6e-8 relative), 2^(E/q)
@@ -30,7 +48,26 @@ struct Switching {
 class OddRoot {
  public:
   explicit OddRoot(int q);
-  double operator()(double a) const;
+  double operator()(double a) const { return of(a, q_); }
+  /// The same for the caller's `q`, which must be q(): a law whose γ is a compile-time
+  /// constant passes it as one, and the Halley step's powers unroll.
+  double of(double a, int q) const {
+    // Zero, subnormals, infinity and NaN all fail the one test of the common case; the
+    // exponent split needs a normal number, so those go to libm.
+    if (!(a >= std::numeric_limits<double>::min() && a <= std::numeric_limits<double>::max())) [[unlikely]]
+      return a == 0.0 ? 0.0 : std::pow(a, inv_q_);
+    constexpr std::uint64_t mantissa_bits = 0x000FFFFFFFFFFFFFull;
+    constexpr std::uint64_t one = 0x3FF0000000000000ull;  // the bits of 1.0
+    constexpr int piece_shift = 52 - std::countr_zero(static_cast<unsigned>(kPieces));
+    const auto bits = std::bit_cast<std::uint64_t>(a);
+    const Piece& c = pieces_[(bits >> piece_shift) & (kPieces - 1)];
+    const double t = std::bit_cast<double>((bits & mantissa_bits) | one) - c.centre;
+    double y = (c.c0 + t * (c.c1 + t * c.c2)) * exponent_scale_[bits >> 52];
+    const double yq = ipow(y, q);
+    const double q_minus_1 = q - 1, q_plus_1 = q + 1;
+    y *= (q_minus_1 * yq + q_plus_1 * a) / (q_plus_1 * yq + q_minus_1 * a);
+    return y;
+  }
   int q() const { return q_; }
 
  private:
@@ -39,7 +76,7 @@ class OddRoot {
     double centre, c0, c1, c2;  ///< m^(1/q) ≈ c0 + c1 t + c2 t², t = m − centre
   };
   int q_;
-  double inv_q_, q_minus_1_, q_plus_1_;
+  double inv_q_;
   std::array<Piece, kPieces> pieces_{};
   std::vector<double> exponent_scale_;  ///< ≈ 2^((e − 1023)/q) for each biased exponent e
 };
@@ -52,6 +89,12 @@ class OddRoot {
 /// linear for |ė| < ε, where ε is the rate at which the term's gain reaches half the
 /// sampling rate (ε^(1−γ)/(λγ) = 1/(2 dt)). Below that band a sampled loop cannot follow
 /// the term and it only chatters; above it the law is the paper's.
+///
+/// γ = P/Q: fixed at compile time when P, Q > 0, which the gains must then carry (the
+/// shipped γ have such a law, see make_controller, and its powers are a few
+/// multiplications with no branch); P = Q = 0 takes γ from the gains at run time. Both
+/// compute the same numbers in the same order.
+template <int P = 0, int Q = 0>
 class NtsmcLaw {
  public:
   /// `rate_gain_limit` (1/s per channel) caps the slope of the equivalent term further
@@ -65,9 +108,14 @@ class NtsmcLaw {
   void reset() {}
 
  private:
+  int p() const { return P > 0 ? P : p_; }
+  int q() const { return Q > 0 ? Q : q_; }
+  /// The bands for a new step size, out of the per-step path.
+  void set_step(double dt);
+
   OddRoot root_;  ///< |ė|^(1/q), the one root the law needs
   ChannelVector k_, lambda_, inv_lambda_gamma_;
-  int p_, q_, two_q_minus_p_;
+  int p_, q_;
   double gamma_;
   Switching switching_;
   bool regularise_;
