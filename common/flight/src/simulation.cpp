@@ -142,9 +142,12 @@ Metrics simulate(const Params& nominal, Controller& controller, const Scenario& 
   MetricsAccumulator metrics(loop.plant());
   loop.reset(start_state(s.trajectory->at(0.0), s.initial_offset));
   const auto steps = static_cast<long>(std::llround(s.duration / s.dt));
+  const auto* sampled = dynamic_cast<const SampledTrajectory*>(s.trajectory.get());
+  if (sampled && sampled->step() != s.dt) sampled = nullptr;
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * s.dt;
-    const Sample smp = loop.step(t, s.trajectory->at(t), s.dt);
+    const Reference* tabulated = sampled ? sampled->at_step(k) : nullptr;
+    const Sample smp = tabulated ? loop.step(t, *tabulated, s.dt) : loop.step(t, s.trajectory->at(t), s.dt);
     metrics.add(t, s.dt, smp.x, smp.r, smp.command, smp.omega, smp.achieved);
     if (observer) observer(smp);
     const State& x = loop.state();

@@ -135,6 +135,12 @@ class SampledTrajectory final : public Trajectory {
   SampledTrajectory(std::shared_ptr<const Trajectory> original, double dt, double until);
   Reference at(double t) const override;
   double duration() const override { return original_->duration(); }
+  double step() const { return dt_; }
+  /// at(k·step()) where the table holds it, else null: a run at the table's own step
+  /// reads its reference in place, without turning t back into k or copying it.
+  const Reference* at_step(long k) const {
+    return k >= 0 && static_cast<std::size_t>(k) < table_.size() ? &table_[static_cast<std::size_t>(k)] : nullptr;
+  }
 
  private:
   std::shared_ptr<const Trajectory> original_;
