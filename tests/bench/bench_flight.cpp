@@ -98,7 +98,9 @@ BENCHMARK(BM_ClosedLoopStep)->Unit(benchmark::kMillisecond);
 
 // The paper's protocol: 6 runs x 20 particles x 100 iterations of a 20 s sweep at
 // 1 kHz. Args: iterations (100 = the full protocol), evaluation threads; the result is
-// the same for any thread count, so 1 against 2 threads is the scaling alone.
+// the same for any thread count, so 1 against 2 threads is the scaling alone. CPU time is
+// the whole process's: against the wall time it says how many cores the run really got,
+// which on a shared machine is what bounds the speed-up.
 static void BM_PaperProtocol(benchmark::State& state) {
   tune::CostConfig cost = tune::default_cost(ntsmc());
   tune::PsoConfig pso;
@@ -118,6 +120,7 @@ BENCHMARK(BM_PaperProtocol)
     ->Args({100, 2})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 // The Monte-Carlo study at its default size: 200 draws x 3 controllers of the sweep
@@ -132,7 +135,14 @@ static void BM_MonteCarlo(benchmark::State& state) {
     benchmark::DoNotOptimize(tune::monte_carlo(candidates, kParams, flight::make_scenario("sweep"), draws,
                                                static_cast<int>(state.range(0))));
 }
-BENCHMARK(BM_MonteCarlo)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_MonteCarlo)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 namespace {
 
@@ -141,6 +151,7 @@ class Recorder : public benchmark::ConsoleReporter {
  public:
   struct Result {
     double seconds = 0;
+    double cpu_seconds = 0;
     std::map<std::string, double> counters;
   };
   void ReportRuns(const std::vector<Run>& runs) override {
@@ -152,6 +163,7 @@ class Recorder : public benchmark::ConsoleReporter {
       const bool wall = r.benchmark_name().find("/real_time") != std::string::npos;
       const double t = wall ? r.GetAdjustedRealTime() : r.GetAdjustedCPUTime();
       out.seconds = t / benchmark::GetTimeUnitMultiplier(r.time_unit);
+      out.cpu_seconds = r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
       for (const auto& [name, c] : r.counters) out.counters[name] = c.value;
     }
     ConsoleReporter::ReportRuns(runs);
@@ -165,12 +177,15 @@ class Recorder : public benchmark::ConsoleReporter {
   std::map<std::string, Result> results_;
 };
 
-void print_scaling(const Recorder& rec, const std::string& what, const std::string& one, const std::string& two) {
-  const auto* a = rec.find(one);
-  const auto* b = rec.find(two);
+/// Wall time at 1 and 2 threads of one workload, and the cores the 2-thread run got (its
+/// process CPU time over its wall time): a speed-up short of 2 with fewer than 2 cores
+/// busy is the machine's load, not the code.
+void print_scaling(const Recorder& rec, const std::string& what, const std::string& name) {
+  const auto* a = rec.find(name + "/threads:1/iterations:1/process_time/real_time");
+  const auto* b = rec.find(name + "/threads:2/iterations:1/process_time/real_time");
   if (!a || !b) return;
-  std::printf("%-34s %8.2f s at 1 thread, %8.2f s at 2 threads: speed-up %.2f\n", what.c_str(), a->seconds,
-              b->seconds, a->seconds / b->seconds);
+  std::printf("%-34s %8.2f s at 1 thread, %8.2f s at 2 threads: speed-up %.2f, %.2f cores busy at 2 threads\n",
+              what.c_str(), a->seconds, b->seconds, a->seconds / b->seconds, b->cpu_seconds / b->seconds);
 }
 
 }  // namespace
@@ -188,12 +203,9 @@ int main(int argc, char** argv) {
     std::printf("%-34s %8.1f ns (CPU) per step against %.1f ns for the plain RK4 step alone: ratio %.2f\n",
                 "closed-loop step (NTSMC)", step_ns, plain->seconds * 1e9, step_ns / (plain->seconds * 1e9));
   }
-  print_scaling(rec, "paper protocol, 10 iterations", "BM_PaperProtocol/iterations:10/threads:1/iterations:1/real_time",
-                "BM_PaperProtocol/iterations:10/threads:2/iterations:1/real_time");
-  print_scaling(rec, "paper protocol, 100 iterations", "BM_PaperProtocol/iterations:100/threads:1/iterations:1/real_time",
-                "BM_PaperProtocol/iterations:100/threads:2/iterations:1/real_time");
-  print_scaling(rec, "Monte-Carlo, 200 draws x 3", "BM_MonteCarlo/threads:1/iterations:1/real_time",
-                "BM_MonteCarlo/threads:2/iterations:1/real_time");
+  print_scaling(rec, "paper protocol, 10 iterations", "BM_PaperProtocol/iterations:10");
+  print_scaling(rec, "paper protocol, 100 iterations", "BM_PaperProtocol/iterations:100");
+  print_scaling(rec, "Monte-Carlo, 200 draws x 3", "BM_MonteCarlo");
   benchmark::Shutdown();
   return 0;
 }
