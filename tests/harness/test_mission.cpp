@@ -573,9 +573,9 @@ TEST_F(Mission, DISABLED_AHeldOutFieldWithEveryHardCaseIsFoundPerClass) {
 }
 
 /// Trials of the chaos test: $SUNFLEET_CHAOS_TRIALS (the benchmark run: 20), else one (a station
-/// kill). Trial 1, a drone killed and restarted mid-line, fails about one run in three: the
-/// station stops hearing the restarted drone's telemetry about 4 s after the kill (the dead
-/// participant's lease), while the mission's recorder, on UDP alone, records it throughout.
+/// kill). Trial 1, a drone killed and restarted mid-line, failed once in six runs, at a load of 6:
+/// the station stopped hearing the restarted drone's telemetry about 4 s after the kill (the dead
+/// participant's lease), while the mission's recorder, on UDP alone, recorded it throughout.
 int chaos_trials() {
   const char* env = std::getenv("SUNFLEET_CHAOS_TRIALS");
   const int n = env != nullptr ? std::atoi(env) : 0;
