@@ -1,5 +1,6 @@
 #include "sunfleet/station/station_node.hpp"
 
+#include <atomic>
 #include <condition_variable>
 #include <map>
 #include <mutex>
@@ -89,12 +90,15 @@ struct StationNode::Impl {
     } else if (e.change < 0) {
       unheard_writers.erase(e.remote);
     }
+    unheard_count = static_cast<int>(unheard_writers.size());
   }
 
   void on_telemetry(const msg::Telemetry& m, const sd::SampleInfo& info) {
-    {
+    // The counts keep this callback free of locks while no writer is new and no plan is out.
+    if (unheard_count.load(std::memory_order_relaxed) > 0) {
       const std::lock_guard lock(writers_mutex);
       if (unheard_writers.erase(info.writer) > 0) last_writer_heard = Clock::now();
+      unheard_count = static_cast<int>(unheard_writers.size());
     }
     std::optional<std::string> problem;
     Telemetry t;
@@ -107,12 +111,14 @@ struct StationNode::Impl {
     if (!problem) {
       const TimePoint now = Clock::now();
       registry.ingest(t, now, info.instance, info.writer);
-      bool answered = false;
-      {
-        const std::lock_guard lock(mutex);
-        answered = dispatcher.on_plan_held(t.vehicle_id, t.plan_id, now);
+      if (dispatches_out.load(std::memory_order_relaxed) > 0) {
+        bool answered = false;
+        {
+          const std::lock_guard lock(mutex);
+          answered = dispatcher.on_plan_held(t.vehicle_id, t.plan_id, now);
+        }
+        if (answered) answer.notify_all();
       }
-      if (answered) answer.notify_all();
       return;
     }
     std::uint64_t count = 0;
@@ -157,12 +163,15 @@ struct StationNode::Impl {
   TimePoint started = Clock::now();
   std::shared_ptr<spdlog::logger> log = sunfleet::log::get("station");
   std::mutex writers_mutex;
-  /// Telemetry writers matched and not heard yet.
+  /// Telemetry writers matched and not heard yet, and their number.
   std::set<sd::Handle> unheard_writers;
+  std::atomic<int> unheard_count{0};
   TimePoint last_writer_heard{};
   FleetRegistry registry;
   /// Guards dispatcher and sequencer; `answer` signals a finished dispatch.
   std::mutex mutex;
+  /// Calls of dispatch() under way.
+  std::atomic<int> dispatches_out{0};
   std::condition_variable answer;
   Dispatcher dispatcher;
   CommandSequencer sequencer;
@@ -232,6 +241,14 @@ DispatchResult StationNode::dispatch(const std::string& vehicle_id, const Plan& 
   const msg::MissionPlan sample = sd::to_msg(vehicle_id, plan, s.stamp_for(vehicle_id));
 
   std::unique_lock lock(s.mutex);
+  // Counted before the plan is written, so that the telemetry holding it is looked at.
+  struct Counted {
+    std::atomic<int>& n;
+    explicit Counted(std::atomic<int>& count) : n(count) { ++n; }
+    ~Counted() { --n; }
+    Counted(const Counted&) = delete;
+    Counted& operator=(const Counted&) = delete;
+  } counted(s.dispatches_out);
   s.dispatcher.begin(vehicle_id, plan, Clock::now());
   try {
     s.plans.write(sample);
