@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <thread>
@@ -71,7 +72,7 @@ TEST(Frame, TruncatedCorruptMisSizedAndUnknownFramesAreNamedAndRefused) {
 
   si::Frame garbage = jpeg_frame();
   std::fill(garbage.data.begin() + 2, garbage.data.end() - 2, 0x11);
-  EXPECT_NE(problem(garbage).find("does not decode"), std::string::npos) << problem(garbage);
+  EXPECT_NE(problem(garbage).find("no frame header"), std::string::npos) << problem(garbage);
 
   si::Frame empty = jpeg_frame();
   empty.data.clear();
@@ -99,6 +100,21 @@ TEST(Frame, TruncatedCorruptMisSizedAndUnknownFramesAreNamedAndRefused) {
   thermal_range.thermal_data.assign(640 * 480, 0);
   thermal_range.thermal_min_c = thermal_range.thermal_max_c = 20;
   EXPECT_NE(problem(thermal_range).find("thermal range"), std::string::npos);
+}
+
+TEST(Frame, AJpegThatDeclaresAnotherSizeIsRefusedBeforeItIsDecoded) {
+  // A header claiming 60000 x 60000 px would have libjpeg allocate about 10 GB.
+  si::Frame liar = jpeg_frame();
+  const std::uint8_t frame_header[] = {0xFF, 0xC0};
+  const auto marker = std::search(liar.data.begin(), liar.data.end(), std::begin(frame_header), std::end(frame_header));
+  ASSERT_NE(marker, liar.data.end());
+  const auto sof = marker + 1;
+  for (int i : {4, 6}) {  // height then width, big-endian, after the length and the precision
+    *(sof + i) = 0xEA;
+    *(sof + i + 1) = 0x60;
+  }
+  EXPECT_NE(problem(liar).find("the JPEG declares 60000x60000 px, the frame announces 640x480"), std::string::npos)
+      << problem(liar);
 }
 
 TEST(Frame, AThumbnailIsASmallJpegAroundTheBoxClippedToTheImage) {

@@ -70,6 +70,23 @@ TEST_F(StoreTest, AFileWithFourKilobytesOverwrittenMidFileIsRefusedAsDamaged) {
   EXPECT_THROW(ReportStore{db()}, std::runtime_error);
 }
 
+TEST_F(StoreTest, StoredValuesNoWriteLetsInAreReadAsDamageNamingTheFileAndTheRow) {
+  {
+    ReportStore store(db());
+    store.record_mission(mission("m1"));
+    store.upsert_report(report("m1-r1", "m1", AnomalyClass::crack, {.row = 1, .index = 2}));
+    store.upsert_report(report("m1-r2", "m1", AnomalyClass::bird, {.row = 2, .index = 3}));
+  }
+  // SQLite reads 9e999 as +infinity: a value the store's own writes refuse.
+  raw_sql(db(), "UPDATE reports SET x_m = 9e999 WHERE report_id = 'm1-r2'");
+  const ReportStore store(db(), OpenMode::read_only);
+  EXPECT_THAT([&] { (void)store.reports("m1"); },
+              ThrowsMessage<std::runtime_error>(AllOf(HasSubstr(db().string()), HasSubstr("report 'm1-r2'"),
+                                                      HasSubstr("not finite"), HasSubstr("damaged"))));
+  ASSERT_TRUE(store.report("m1-r1"));
+  EXPECT_THROW((void)store.report("m1-r2"), std::runtime_error);
+}
+
 TEST_F(StoreTest, SqliteFileOfAnotherProgramIsRefused) {
   raw_sql(db(), "CREATE TABLE songs (title TEXT)");
   EXPECT_THAT(

@@ -13,9 +13,11 @@ sunfleet_test(test_field_cli SOURCES test_field_cli.cpp
   TIMEOUT 60 LABELS station)
 add_dependencies(test_field_cli sunfleet-station)
 
+find_package(SQLite3 REQUIRED)
+
 # sunfleet-station inspect (camera frames over DDS into a store) and score, as processes.
 sunfleet_test(test_inspect_cli SOURCES test_inspect_cli.cpp
-  DEPS sunfleet::process sunfleet::dds sunfleet::camera sunfleet::field sunfleet::report_store opencv::opencv
-    nlohmann_json::nlohmann_json
+  DEPS sunfleet::process sunfleet::dds sunfleet::camera sunfleet::field sunfleet::report_store sunfleet::session
+    opencv::opencv nlohmann_json::nlohmann_json SQLite::SQLite3
   TIMEOUT 120 LABELS station)
 add_dependencies(test_inspect_cli sunfleet-station)

@@ -22,6 +22,8 @@
 #include <sunfleet/process/child.hpp>
 #include <sunfleet/report_store/export.hpp>
 #include <sunfleet/report_store/report_store.hpp>
+#include <sunfleet/session/setup.hpp>
+#include <sqlite3.h>
 #include <sunfleet/test_support.hpp>
 
 namespace {
@@ -173,6 +175,38 @@ TEST(ScoreCli, BadInputExitsTwoWithAMessageNamingIt) {
              "no --field given and no");
   expect_bad({"score", "--truth", (dir / "missing.json").string(), "--reports", (dir / "station.db").string()},
              "missing.json");
+}
+
+TEST(MissionCli, AResumeOfAStoreHoldingAValueNoStationWritesExitsTwoNamingTheFileAndTheReport) {
+  const fs::path dir = fresh_dir("resume_damaged");
+  const sf::GeneratedField g = sf::generate(2, 4, 4, 3);
+  sf::write_generated(dir / "field", g);
+  const sunfleet::session::Setup setup{.field = dir / "field/field.json",
+                                       .camera = fs::path(SUNFLEET_SHARE_DIR) / "default_camera.json",
+                                       .drones = {{.id = "uav1", .home = {0.0, -5.0}}}};
+  std::ofstream(dir / "mission.json") << setup.to_json().dump(2);
+  {
+    rs::ReportStore store(dir / "station.db");
+    store.record_mission({.id = "mission", .name = "mission", .field_name = g.field.name,
+                          .state = rs::MissionState::running});
+    store.upsert_report({.id = "mission-r1", .mission_id = "mission", .anomaly_class = rs::AnomalyClass::crack,
+                         .panel = {.row = 1, .index = 2}, .position = {3.0, 0.5, 0.6}, .panel_uv = {0.4, 0.5},
+                         .confidence = 0.9, .first_seen_s = 4.0, .last_seen_s = 4.0, .first_vehicle = "uav1"});
+  }
+  {
+    // What a damaged page or another program leaves: a value the store's writes refuse.
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "station.db").c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "UPDATE reports SET y_m = 9e999", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  const CliRun run = station({"mission", "--out", dir.string(), "--resume", "--drones", "1", "--domain",
+                              std::to_string(sunfleet::test::random_domain())},
+                             dir / "resume.log");
+  EXPECT_EQ(run.code, 2) << run.output;
+  EXPECT_NE(run.output.find((dir / "station.db").string()), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("report 'mission-r1'"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("not finite"), std::string::npos) << run.output;
 }
 
 /// A frame of a plain grey-green image from `pose` over the field, as a vehicle sends it.

@@ -1,6 +1,7 @@
 #include "sunfleet/inspection/frame.hpp"
 
 #include <cmath>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -20,6 +21,33 @@ std::string name(const Frame& f) {
 
 [[noreturn]] void bad(const Frame& f, const std::string& what) { throw BadFrame(name(f) + ": " + what); }
 
+/// The size a JPEG's frame header (its SOFn segment) declares, read without decoding anything;
+/// empty when no frame header comes before the image data. libjpeg allocates what the header
+/// declares, so a frame that lies about its size is refused before it can cost gigabytes.
+std::optional<cv::Size> jpeg_size(std::span<const std::uint8_t> bytes) {
+  std::size_t at = 2;  // past SOI
+  while (at + 1 < bytes.size()) {
+    if (bytes[at] != kMarker) return std::nullopt;
+    const std::uint8_t marker = bytes[at + 1];
+    at += 2;
+    if (marker == kMarker) {  // fill byte before a marker
+      --at;
+      continue;
+    }
+    if ((marker >= 0xD0 && marker <= 0xD7) || marker == 0x01) continue;  // no length field
+    if (marker == kEoi || marker == 0xDA || at + 2 > bytes.size()) return std::nullopt;
+    const std::size_t length = (std::size_t{bytes[at]} << 8) | bytes[at + 1];
+    const bool frame_header = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (frame_header) {
+      if (length < 7 || at + 7 > bytes.size()) return std::nullopt;
+      return cv::Size((bytes[at + 5] << 8) | bytes[at + 6], (bytes[at + 3] << 8) | bytes[at + 4]);
+    }
+    if (length < 2) return std::nullopt;
+    at += length;
+  }
+  return std::nullopt;
+}
+
 /// The image in `bytes` with `channels` channels (3: BGR, 1: grey), checked against the frame's size.
 cv::Mat decode_channel(const Frame& f, const char* channel, const std::string& encoding,
                        std::span<const std::uint8_t> bytes, int channels) {
@@ -30,6 +58,12 @@ cv::Mat decode_channel(const Frame& f, const char* channel, const std::string& e
     if (!complete_jpeg(bytes)) {
       bad(f, what + " is not a complete JPEG (" + std::to_string(bytes.size()) +
                  " bytes; a JPEG starts with FF D8 and ends with FF D9): truncated or corrupt");
+    }
+    const auto declared = jpeg_size(bytes);
+    if (!declared) bad(f, what + ": the JPEG has no frame header before its image data");
+    if (declared->width != w || declared->height != h) {
+      bad(f, what + ": the JPEG declares " + std::to_string(declared->width) + "x" + std::to_string(declared->height) +
+                 " px, the frame announces " + std::to_string(w) + "x" + std::to_string(h));
     }
     const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::uint8_t*>(bytes.data()));
     image = cv::imdecode(raw, channels == 3 ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);

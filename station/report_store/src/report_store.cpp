@@ -101,6 +101,29 @@ void check(const PanelSighting& s, std::string_view mission_id) {
           fmt::format("ground resolution {} m/px must be positive", s.gsd_m_per_px));
 }
 
+void check(const PanelSeen& p) {
+  const std::string what = fmt::format("panel {} seen", field::to_string(p.panel));
+  require_panel(p.panel, what);
+  require(std::isfinite(p.first_seen_s), what, "first capture time is not finite");
+  require(std::isfinite(p.best_gsd_m_per_px) && p.best_gsd_m_per_px > 0.0, what,
+          fmt::format("ground resolution {} m/px must be positive", p.best_gsd_m_per_px));
+  require(p.times_seen >= 1, what, fmt::format("times seen {} must be ≥ 1", p.times_seen));
+}
+
+/// `row` as read from `file`, if it passes the checks its writes passed: a value no store write
+/// lets in (an infinite position, a confidence of 7) means the file was damaged or written by
+/// something else, and a resumed mission must not act on it.
+template <class Row>
+Row stored(Row row, const std::filesystem::path& file) {
+  try {
+    check(row);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(fmt::format("{}: the stored {}; the database is damaged or was written by another program",
+                                         file.string(), e.what()));
+  }
+  return row;
+}
+
 /// A file damaged on disk (a torn write, bytes overwritten) must not be read as if it were whole:
 /// SQLite's quick check reads every page and checks its structure, in time linear in the file.
 void check_integrity(Connection& c) {
@@ -164,7 +187,7 @@ Report read_report(const Query& q, const std::filesystem::path& file) {
                             .width_px = static_cast<int>(q.integer(16)),
                             .height_px = static_cast<int>(q.integer(17)),
                             .confidence = q.real(18)};
-  return r;
+  return stored(std::move(r), file);
 }
 
 std::string describe(const Report& r) {
@@ -430,12 +453,13 @@ std::vector<Observation> ReportStore::observations(std::string_view report_id) c
   q.bind(1, report_id);
   std::vector<Observation> out;
   while (q.step())
-    out.push_back({.report_id = q.text(0),
-                   .vehicle_id = q.text(1),
-                   .frame_seq = static_cast<std::uint64_t>(q.integer(2)),
-                   .stamp_s = q.real(3),
-                   .position = {q.real(4), q.real(5), q.real(6)},
-                   .confidence = q.real(7)});
+    out.push_back(stored(Observation{.report_id = q.text(0),
+                                     .vehicle_id = q.text(1),
+                                     .frame_seq = static_cast<std::uint64_t>(q.integer(2)),
+                                     .stamp_s = q.real(3),
+                                     .position = {q.real(4), q.real(5), q.real(6)},
+                                     .confidence = q.real(7)},
+                         path()));
   return out;
 }
 
@@ -493,17 +517,18 @@ FROM pending_sightings WHERE mission_id = ?1 ORDER BY report_id, stamp_s, vehicl
   q.bind(1, mission_id);
   std::vector<PendingSighting> out;
   while (q.step())
-    out.push_back({.report_id = q.text(0),
-                   .mission_id = std::string(mission_id),
-                   .anomaly_class = parse_class(q.text(1), path()),
-                   .panel = {static_cast<int>(q.integer(2)), static_cast<int>(q.integer(3))},
-                   .vehicle_id = q.text(4),
-                   .frame_seq = static_cast<std::uint64_t>(q.integer(5)),
-                   .stamp_s = q.real(6),
-                   .position = {q.real(7), q.real(8), q.real(9)},
-                   .panel_uv = {q.real(10), q.real(11)},
-                   .extent_m = q.real(12),
-                   .confidence = q.real(13)});
+    out.push_back(stored(PendingSighting{.report_id = q.text(0),
+                                         .mission_id = std::string(mission_id),
+                                         .anomaly_class = parse_class(q.text(1), path()),
+                                         .panel = {static_cast<int>(q.integer(2)), static_cast<int>(q.integer(3))},
+                                         .vehicle_id = q.text(4),
+                                         .frame_seq = static_cast<std::uint64_t>(q.integer(5)),
+                                         .stamp_s = q.real(6),
+                                         .position = {q.real(7), q.real(8), q.real(9)},
+                                         .panel_uv = {q.real(10), q.real(11)},
+                                         .extent_m = q.real(12),
+                                         .confidence = q.real(13)},
+                         path()));
   return out;
 }
 
@@ -539,10 +564,11 @@ std::vector<PanelSeen> ReportStore::panels_seen(std::string_view mission_id) con
   q.bind(1, mission_id);
   std::vector<PanelSeen> out;
   while (q.step())
-    out.push_back({.panel = {static_cast<int>(q.integer(0)), static_cast<int>(q.integer(1))},
-                   .first_seen_s = q.real(2),
-                   .best_gsd_m_per_px = q.real(3),
-                   .times_seen = static_cast<int>(q.integer(4))});
+    out.push_back(stored(PanelSeen{.panel = {static_cast<int>(q.integer(0)), static_cast<int>(q.integer(1))},
+                                   .first_seen_s = q.real(2),
+                                   .best_gsd_m_per_px = q.real(3),
+                                   .times_seen = static_cast<int>(q.integer(4))},
+                         path()));
   return out;
 }
 

@@ -29,7 +29,16 @@ fs::path recording_file(const SessionConfig& config) {
 void check_store(const fs::path& store, const std::string& mission_id, bool resume) {
   std::optional<rs::Mission> stored;
   try {
-    stored = rs::ReportStore(store).mission(mission_id);
+    const rs::ReportStore s(store);
+    stored = s.mission(mission_id);
+    if (resume && stored) {
+      // Everything a resumed mission reads back, read once here, where a damaged store is still
+      // bad input refused before any drone flies, and not a failure halfway through the mission.
+      (void)s.latest_plans(mission_id);
+      for (const rs::Report& r : s.reports(mission_id)) (void)s.observations(r.id);
+      (void)s.pending_sightings(mission_id);
+      (void)s.panels_seen(mission_id);
+    }
   } catch (const std::runtime_error& e) {
     throw std::invalid_argument(e.what());
   }

@@ -60,7 +60,8 @@ std::filesystem::path store_file(const SessionConfig& config);
 std::filesystem::path recording_file(const SessionConfig& config);
 
 /// Throws std::invalid_argument when `store` already holds `mission_id` (a new mission) or does
-/// not (a resumed one), or cannot be opened; the message names the file and what to do.
+/// not (a resumed one), or cannot be opened, or (resumed) holds a damaged row in what the mission
+/// reads back; the message names the file and what to do.
 void check_store(const std::filesystem::path& store, const std::string& mission_id, bool resume);
 
 /// What a finished session wrote.
