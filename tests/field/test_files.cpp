@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -135,6 +137,33 @@ TEST_F(Files, OverlappingRowsAreNamedWithWhereTheyOverlap) {
   EXPECT_THAT(field_problems(j), ElementsAre("rows R01 and R02 overlap at (4.75, 1.38)"));
 }
 
+TEST_F(Files, RowsPiledAtOnePlaceAreListedUpToALimitAndCheckedInLinearTime) {
+  // Each row overlaps every other: 2·10^8 pairs, which a pairwise check would list one by one.
+  json j = base_field();
+  j["rows"] = json::array();
+  for (int i = 0; i < 20000; ++i) j["rows"].push_back(base_field()["rows"][0]);
+  const auto start = std::chrono::steady_clock::now();
+  const auto problems = field_problems(j);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+  ASSERT_EQ(problems.size(), 51u);
+  EXPECT_THAT(problems.front(), HasSubstr("rows R01 and R02 overlap"));
+  EXPECT_EQ(problems.back(), "more rows overlap; only the first 50 overlaps are listed");
+
+  j["rows"] = json::array();
+  for (int i = 0; i < 100001; ++i) j["rows"].push_back(base_field()["rows"][0]);
+  EXPECT_THAT(field_problems(j), ElementsAre("the field has 100001 rows, more than the limit of 100000"));
+}
+
+TEST_F(Files, AFenceOfMoreVerticesThanAnAutopilotTakesIsRefused) {
+  json j = base_field();
+  j["geofence"] = json::array();
+  for (int k = 0; k < 1001; ++k) {
+    const double a = 2.0 * M_PI * k / 1001;
+    j["geofence"].push_back({6 + 40 * std::cos(a), 6 + 40 * std::sin(a)});
+  }
+  EXPECT_THAT(field_problems(j), ElementsAre("geofence has 1001 vertices, more than the limit of 1000: simplify it"));
+}
+
 TEST_F(Files, PanelsOutsideTheConcaveFenceAreNamedAsARun) {
   json j = base_field();
   // Above y = 8 the fence ends at x = 12: from (7, 10) panel 5 spans x 11.4..12.4, panel 6
@@ -249,6 +278,27 @@ TEST_F(Files, AFileWithSeveralProblemsReportsEachOfThem) {
     EXPECT_THAT(what, HasSubstr(file.string() + ": rows[0].tilt"));
     EXPECT_THAT(what, HasSubstr("\n" + file.string() + ": panels R02-P05"));
   }
+}
+
+TEST_F(Files, AnomaliesPiledOnOnePanelAreBoundedAndTheirOverlapsListedUpToALimit) {
+  json t = base_truth();
+  t["anomalies"] = json::array();
+  const auto add_crack = [&](int i) {
+    json a = base_truth()["anomalies"][0];
+    // Built by inserting: GCC 12 at -O3 warns falsely (-Wrestrict) on a literal + to_string.
+    std::string id = std::to_string(i);
+    id.insert(0, 1, 'c');
+    a["id"] = id;
+    t["anomalies"].push_back(a);
+  };
+  for (int i = 0; i < 60; ++i) add_crack(i);
+  const auto listed = truth_problems(t);
+  ASSERT_EQ(listed.size(), 51u);
+  EXPECT_EQ(listed.front(), "anomalies c0 and c1 overlap on panel R01-P02");
+  EXPECT_EQ(listed.back(), "more anomalies overlap; only the first 50 overlaps are listed");
+
+  for (int i = 60; i < 1001; ++i) add_crack(i);
+  EXPECT_THAT(truth_problems(t), ElementsAre("panel R01-P02 holds 1001 anomalies, more than the limit of 1000"));
 }
 
 TEST_F(Files, TruthProblemsAreNamedByAnomaly) {

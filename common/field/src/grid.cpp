@@ -27,8 +27,23 @@ BoxGrid::BoxGrid(std::vector<Eigen::AlignedBox2d> boxes) : boxes_(std::move(boxe
   const double n = static_cast<double>(boxes_.size());
   // About one box per cell; never so small a cell that an axis needs more than the cap.
   cell_size_ = std::max({std::sqrt(extent.prod() / n), extent.maxCoeff() / kMaxCellsPerAxis, 1e-6});
-  for (int axis = 0; axis < 2; ++axis) {
-    dims_[axis] = std::min(static_cast<int>(extent[axis] / cell_size_) + 1, kMaxCellsPerAxis);
+  const auto place = [&] {
+    for (int axis = 0; axis < 2; ++axis) {
+      dims_[axis] = std::min(static_cast<int>(extent[axis] / cell_size_) + 1, kMaxCellsPerAxis);
+    }
+  };
+  // Boxes piled on each other, or many boxes much larger than the cell, would each be listed in
+  // many cells (100 000 rows at one place: 10^10 entries). Coarser cells until the entries stay
+  // within a few per box bound memory and time, whatever the layout.
+  const double budget = 8.0 * n + 4096.0;
+  for (place();; place()) {
+    double entries = 0.0;
+    for (const auto& box : boxes_) {
+      const Eigen::Vector2i lo = cell_of(box.min()), hi = cell_of(box.max());
+      entries += static_cast<double>(hi.x() - lo.x() + 1) * static_cast<double>(hi.y() - lo.y() + 1);
+    }
+    if (entries <= budget || dims_.prod() == 1) break;
+    cell_size_ *= 2.0;
   }
 
   const auto cells = static_cast<std::size_t>(dims_.x()) * static_cast<std::size_t>(dims_.y());
@@ -118,22 +133,10 @@ std::vector<std::uint32_t> BoxGrid::along(const Eigen::Vector2d& a,
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> BoxGrid::overlapping_pairs() const {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  for (int cy = 0; cy < dims_.y(); ++cy) {
-    for (int cx = 0; cx < dims_.x(); ++cx) {
-      const auto items = cell(cx, cy);
-      for (std::size_t k = 0; k < items.size(); ++k) {
-        for (std::size_t l = k + 1; l < items.size(); ++l) {
-          const auto [i, j] = std::minmax(items[k], items[l]);
-          const Eigen::AlignedBox2d common = boxes_[i].intersection(boxes_[j]);
-          // A pair shares several cells; only the one holding the corner of their common box
-          // reports it.
-          if (!common.isEmpty() && cell_of(common.min()) == Eigen::Vector2i(cx, cy)) {
-            pairs.emplace_back(i, j);
-          }
-        }
-      }
-    }
-  }
+  for_each_overlapping_pair([&](std::uint32_t i, std::uint32_t j) {
+    pairs.emplace_back(i, j);
+    return true;
+  });
   return pairs;
 }
 

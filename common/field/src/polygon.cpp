@@ -176,6 +176,11 @@ std::vector<std::string> shape_problems(const Polygon& polygon, const std::strin
   }
   if (!problems.empty()) return problems;
   const std::size_t n = polygon.size();
+  if (n > kMaxVertices) {
+    problems.push_back(name + " has " + std::to_string(n) + " vertices, more than the limit of " +
+                       std::to_string(kMaxVertices) + ": simplify it");
+    return problems;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     // Edge i runs from vertex i to vertex i + 1; neighbouring edges share a vertex by design.
     for (std::size_t k = i + 2; k < n; ++k) {

@@ -246,6 +246,16 @@ std::optional<AnomalyClass> parse_anomaly_class(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+/// Anomalies one panel may hold: far more than a panel can show apart, and a bound on the
+/// pairwise overlap check of each panel.
+constexpr std::size_t kMaxAnomaliesPerPanel = 1000;
+/// Overlapping anomalies listed before the check stops looking.
+constexpr std::size_t kMaxOverlapsListed = 50;
+
+}  // namespace
+
 std::vector<std::string> validate(const Truth& truth, const Field& field) {
   std::vector<std::string> out;
   if (!truth.field.empty() && truth.field != field.name) {
@@ -268,9 +278,15 @@ std::vector<std::string> validate(const Truth& truth, const Field& field) {
       for (const AnomalyOnPanel& part : panels_touched(field, a)) on_panel[part.panel].emplace_back(i, part.position);
     }
   }
+  std::size_t overlaps = 0;
   for (const auto& [id, members] : on_panel) {
-    for (std::size_t k = 0; k < members.size(); ++k) {
-      for (std::size_t l = k + 1; l < members.size(); ++l) {
+    if (members.size() > kMaxAnomaliesPerPanel) {
+      out.push_back("panel " + to_string(id) + " holds " + std::to_string(members.size()) +
+                    " anomalies, more than the limit of " + std::to_string(kMaxAnomaliesPerPanel));
+      continue;
+    }
+    for (std::size_t k = 0; k < members.size() && overlaps <= kMaxOverlapsListed; ++k) {
+      for (std::size_t l = k + 1; l < members.size() && overlaps <= kMaxOverlapsListed; ++l) {
         const Anomaly& a = truth.anomalies[members[k].first];
         const Anomaly& b = truth.anomalies[members[l].first];
         // Different kinds may lie on each other: a hot spot under its crack.
@@ -279,9 +295,12 @@ std::vector<std::string> validate(const Truth& truth, const Field& field) {
                                                .intersection(Eigen::AlignedBox2d(members[l].second - 0.5 * b.size,
                                                                                  members[l].second + 0.5 * b.size));
         // Rectangles that only touch share no area and stay two findings.
-        if (!common.isEmpty() && common.volume() > 0.0) {
-          out.push_back("anomalies " + a.id + " and " + b.id + " overlap on panel " +
-                        to_string(id));
+        if (common.isEmpty() || common.volume() <= 0.0) continue;
+        if (++overlaps > kMaxOverlapsListed) {
+          out.push_back("more anomalies overlap; only the first " + std::to_string(kMaxOverlapsListed) +
+                        " overlaps are listed");
+        } else {
+          out.push_back("anomalies " + a.id + " and " + b.id + " overlap on panel " + to_string(id));
         }
       }
     }

@@ -19,6 +19,11 @@ namespace {
 
 /// Most panels a row may have.
 constexpr int kMaxPanels = 100000;
+/// Most rows a field may have: several times a gigawatt plant's. More are refused before any
+/// geometric check, which would cost time in proportion to them.
+constexpr std::size_t kMaxRows = 100000;
+/// Overlapping rows listed; a field with more says how many were listed and stops looking.
+constexpr std::size_t kMaxOverlapsListed = 50;
 /// Smallest common area (m²) that counts as rows overlapping: less is rounding of touching rows.
 constexpr double kMinOverlapArea = 1e-6;
 
@@ -83,15 +88,19 @@ void check_overlaps(std::vector<std::string>& out, const Field& field,
     for (const auto& p : footprints.back()) box.extend(p);
     boxes.push_back(box);
   }
-  auto pairs = BoxGrid(std::move(boxes)).overlapping_pairs();
-  std::sort(pairs.begin(), pairs.end());
-  for (const auto& [a, b] : pairs) {
+  std::size_t listed = 0;
+  BoxGrid(std::move(boxes)).for_each_overlapping_pair([&](std::uint32_t a, std::uint32_t b) {
     const Polygon common = intersect_convex(footprints[a], footprints[b]);
-    if (common.empty() || std::abs(signed_area(common)) <= kMinOverlapArea) continue;
+    if (common.empty() || std::abs(signed_area(common)) <= kMinOverlapArea) return true;
+    if (listed == kMaxOverlapsListed) {
+      out.push_back("more rows overlap; only the first " + std::to_string(kMaxOverlapsListed) + " overlaps are listed");
+      return false;
+    }
+    ++listed;
     out.push_back("rows " + row_name(static_cast<int>(rows[a]) + 1) + " and " +
-                  row_name(static_cast<int>(rows[b]) + 1) + " overlap at " +
-                  text::point(centroid(common)));
-  }
+                  row_name(static_cast<int>(rows[b]) + 1) + " overlap at " + text::point(centroid(common)));
+    return true;
+  });
 }
 
 void check_home(std::vector<std::string>& out, const Field& field, bool fence_ok,
@@ -218,6 +227,11 @@ std::vector<std::string> validate(const Field& field) {
   }
 
   if (field.rows.empty()) out.push_back("the field has no rows");
+  if (field.rows.size() > kMaxRows) {
+    out.push_back("the field has " + std::to_string(field.rows.size()) + " rows, more than the limit of " +
+                  std::to_string(kMaxRows));
+    return out;
+  }
   // Rows with bad numbers are reported once, here, and left out of the geometric checks.
   std::vector<std::size_t> rows;
   for (std::size_t i = 0; i < field.rows.size(); ++i) {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -25,6 +26,26 @@ class BoxGrid {
   std::vector<std::uint32_t> along(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   /// Every pair (i < j) of boxes that intersect, boundaries included; each pair once.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs() const;
+  /// Calls `visit(i, j)` for the pairs overlapping_pairs() lists, in the same order, until it
+  /// returns false: a check that lists only its first findings stops early, which keeps it
+  /// linear even when every box overlaps every other.
+  template <typename Visit>
+  void for_each_overlapping_pair(Visit&& visit) const {
+    for (int cy = 0; cy < dims_.y(); ++cy) {
+      for (int cx = 0; cx < dims_.x(); ++cx) {
+        const auto items = cell(cx, cy);
+        for (std::size_t k = 0; k < items.size(); ++k) {
+          for (std::size_t l = k + 1; l < items.size(); ++l) {
+            const auto [i, j] = std::minmax(items[k], items[l]);
+            const Eigen::AlignedBox2d common = boxes_[i].intersection(boxes_[j]);
+            // A pair shares several cells; only the one holding the corner of their common box
+            // reports it.
+            if (!common.isEmpty() && cell_of(common.min()) == Eigen::Vector2i(cx, cy) && !visit(i, j)) return;
+          }
+        }
+      }
+    }
+  }
 
   const std::vector<Eigen::AlignedBox2d>& boxes() const { return boxes_; }
   /// Box around all boxes; empty when there are none.

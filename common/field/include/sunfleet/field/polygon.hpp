@@ -3,6 +3,7 @@
 // predicates the field checks need.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,11 @@ using Polygon = std::vector<Eigen::Vector2d>;
 
 /// Distance from an edge within which a point counts as on it, m.
 inline constexpr double kBoundaryTolerance = 1e-6;
+
+/// Most vertices a geofence or no-fly zone may have. Autopilots take a few hundred at most
+/// (PX4 stores fence vertices in a fixed table), and every check against a polygon (each planned
+/// leg, each row) costs time in proportion to its vertices.
+inline constexpr std::size_t kMaxVertices = 1000;
 
 /// Signed area, m²: positive for counter-clockwise vertices.
 double signed_area(const Polygon& polygon);
@@ -37,8 +43,8 @@ bool interiors_meet(const Polygon& a, const Polygon& b);
 /// overlap.
 Polygon intersect_convex(const Polygon& a, const Polygon& b);
 
-/// What is wrong with the polygon as a region: fewer than 3 vertices, a non-finite vertex,
-/// no enclosed area, edges that cross or touch. Each message starts with `name`
+/// What is wrong with the polygon as a region: fewer than 3 or more than kMaxVertices
+/// vertices, a non-finite vertex, no enclosed area, edges that cross or touch. Each message starts with `name`
 /// ("geofence has 2 vertices, needs at least 3"); empty when the polygon is simple.
 std::vector<std::string> shape_problems(const Polygon& polygon, const std::string& name);
 
