@@ -211,6 +211,30 @@ TEST(Merge, ARestartedStationTakesUpTheStoredReportsWithoutDuplicatingAny) {
   EXPECT_FALSE(std::any_of(before.begin(), before.end(), [&](const rs::Report& r) { return r.id == found->id; }));
 }
 
+TEST(Merge, ARestartedStationGatesALargeAnomalysNextSightingAsALiveOneDoes) {
+  const sf::GeneratedField g = sf::generate(1, 4, 4, 2);
+  sf::Anomaly a = g.truth.anomalies[0];
+  a.size = {0.6, 0.2};  // gate 0.10 m + 0.25 × 0.6 m = 0.25 m
+  a.position = {0.5, 1.0};
+  const auto file = fresh_store("merge_restart_extent");
+  {
+    rs::ReportStore store(file);
+    store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
+    ReportMerger merger("m1");
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) merger.add(seen(g.field, a, "uav1", seq, Eigen::Vector2d::Zero()));
+    write(store, merger.take_changes());
+  }
+  rs::ReportStore store(file);
+  const auto before = store.reports("m1");
+  ASSERT_EQ(before.size(), 1u);
+  EXPECT_DOUBLE_EQ(before[0].extent_m, 0.6);
+  ReportMerger merger("m1");
+  merger.restore(before[0], store.observations(before[0].id));
+  // 11 cm off: beyond the bare tolerance, within the extent's share of the gate.
+  const auto m = merger.add(seen(g.field, a, "uav2", 1, {0.11, 0.0}));
+  EXPECT_EQ(m.report_id, before[0].id) << "the same anomaly, not a second report";
+}
+
 TEST(Merge, SightingsTooFewToReportAreHandedOutAndARestartedStationGoesOnCountingThem) {
   const sf::GeneratedField g = sf::generate(2, 6, 4, 3);
   const auto file = fresh_store("merge_pending");

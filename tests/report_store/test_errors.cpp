@@ -112,7 +112,7 @@ TEST_F(StoreTest, OlderSchemaIsMigratedKeepingItsData) {
           std::string(first.sql) + "INSERT INTO schema_version VALUES (1, 'v1', 0);" +
               "INSERT INTO missions (mission_id, name, field_name, state) VALUES ('m0', 'old', 'demo', 'completed');");
   EXPECT_THAT([&] { ReportStore store(db(), OpenMode::read_only); },
-              ThrowsMessage<std::runtime_error>(HasSubstr("schema version 1 needs migrating to 3")));
+              ThrowsMessage<std::runtime_error>(HasSubstr("schema version 1 needs migrating to " + std::to_string(kSchemaVersion))));
 
   ReportStore store(db());
   EXPECT_EQ(store.schema_version(), kSchemaVersion);
@@ -123,7 +123,7 @@ TEST_F(StoreTest, OlderSchemaIsMigratedKeepingItsData) {
   EXPECT_EQ(ReportStore(db(), OpenMode::read_only).schema_version(), kSchemaVersion);
 }
 
-TEST_F(StoreTest, AVersion2FileGainsThePendingSightingsAndKeepsItsReportsAndPlans) {
+TEST_F(StoreTest, AVersion2FileGainsThePendingSightingsAndReportExtentsAndKeepsItsReportsAndPlans) {
   // The file a version-2 sunfleet left mid-mission: a report with its sighting and a plan.
   std::string sql;
   for (const Migration& m : migrations()) {
@@ -139,11 +139,12 @@ INSERT INTO observations VALUES ('m2/R01-P01/CRACK/1', 'uav1', 7, 10, 1, 2, 3, 0
 INSERT INTO plans VALUES ('m2', 'uav1', 1, '{"lines": [0]}');
 )sql");
   EXPECT_THAT([&] { ReportStore store(db(), OpenMode::read_only); },
-              ThrowsMessage<std::runtime_error>(HasSubstr("schema version 2 needs migrating to 3")));
+              ThrowsMessage<std::runtime_error>(HasSubstr("schema version 2 needs migrating to " + std::to_string(kSchemaVersion))));
 
   ReportStore store(db());
-  EXPECT_EQ(store.schema_version(), 3);
+  EXPECT_EQ(store.schema_version(), kSchemaVersion);
   ASSERT_EQ(store.reports("m2").size(), 1u);
+  EXPECT_EQ(store.reports("m2")[0].extent_m, 0.0) << "unknown before version 4";
   EXPECT_EQ(store.observations("m2/R01-P01/CRACK/1").size(), 1u);
   EXPECT_EQ(store.latest_plans("m2").size(), 1u);
   EXPECT_TRUE(store.pending_sightings("m2").empty());

@@ -258,8 +258,9 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
   fdds::DataWriter* writer_for(const void* sample) {
     if (!fan_out) return writer;
     const std::string vehicle = type->key_of(sample);
-    const auto [w, fresh] = writer_of(vehicle);
-    if (fresh && participant->remote_readers().partitions_of(topic).contains(vehicle)) {
+    const auto found = writer_of(vehicle);
+    fdds::DataWriter* const w = found.first;  // a plain variable: clang 14 lambdas cannot capture bindings
+    if (found.second && participant->remote_readers().partitions_of(topic).contains(vehicle)) {
       std::unique_lock lock(mutex);
       changed.wait_for(lock, first_match_timeout, [&] { return endpoints[w].matched > 0; });
     }

@@ -97,7 +97,8 @@ std::string known_keys() {
 }
 
 void check_known(const json& j, const std::string& source) {
-  for (const auto& [key, value] : j.items()) {
+  for (const auto& item : j.items()) {
+    const std::string& key = item.key();  // a plain reference: clang 14 lambdas cannot capture bindings
     const auto is_key = [&](const auto& k) { return k.name == key; };
     if (std::none_of(kScalarKeys.begin(), kScalarKeys.end(), is_key) &&
         std::none_of(kVectorKeys.begin(), kVectorKeys.end(), is_key)) {

@@ -432,7 +432,8 @@ std::vector<Sample> Reader::latest(std::string_view topic_name, Nanoseconds t, b
     }
   });
   const Statement by_id(c.handle(), fmt::format(kSelectMessage, payload ? "data" : "NULL") + "WHERE id = ?1");
-  for (const auto& [instance, id] : last) {
+  for (const auto& entry : last) {
+    const std::int64_t id = entry.second;  // a plain variable: clang 14 lambdas cannot capture bindings
     impl_->tolerate(fmt::format("{} (sample {})", what, id), [&] {
       if (by_id.get() == nullptr) throw std::runtime_error(impl_->error());
       sqlite3_reset(by_id.get());

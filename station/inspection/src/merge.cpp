@@ -57,7 +57,7 @@ void ReportMerger::restore(const report_store::Report& report,
           .position_sum = report.position * report.observations,
           .uv_sum = report.panel_uv * report.observations,
           .best_confidence = report.thumbnail ? report.thumbnail->confidence : 0.0,
-          .extent_m = 0.0,
+          .extent_m = report.extent_m,
           .confirmed = true,
           .frames = {},
           .pending = {},
@@ -272,6 +272,7 @@ Changes ReportMerger::take_changes() {
     summary.first_seen_s = p.first_s;
     summary.last_seen_s = p.last_s;
     summary.first_vehicle = p.first_vehicle;
+    summary.extent_m = e.extent_m;
     if (!p.new_thumbnail) summary.thumbnail.reset();
     changes.summaries.push_back(std::move(summary));
     changes.observations.insert(changes.observations.end(), p.observations.begin(), p.observations.end());

@@ -60,6 +60,7 @@ void check(const Report& r) {
   require(std::isfinite(r.first_seen_s) && std::isfinite(r.last_seen_s) && r.first_seen_s <= r.last_seen_s, what,
           fmt::format("first seen {} s and last seen {} s must be finite and in order", r.first_seen_s, r.last_seen_s));
   require(!r.first_vehicle.empty(), what, "empty first vehicle id");
+  require(r.extent_m >= 0.0 && std::isfinite(r.extent_m), what, fmt::format("extent {} m must be ≥ 0", r.extent_m));
   if (const auto& t = r.thumbnail) {
     // Every JPEG starts with the SOI marker and a marker segment.
     require(t->jpeg.size() >= 3 && t->jpeg[0] == 0xFF && t->jpeg[1] == 0xD8 && t->jpeg[2] == 0xFF, what,
@@ -159,7 +160,7 @@ std::string select_reports(std::string_view where) {
   return fmt::format(
       "SELECT report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, u_m, v_m, confidence, observations, "
       "first_seen_s, last_seen_s, first_vehicle, thumbnail, thumbnail_width_px, thumbnail_height_px, "
-      "thumbnail_confidence FROM reports WHERE {}",
+      "thumbnail_confidence, extent_m FROM reports WHERE {}",
       where);
 }
 
@@ -187,6 +188,7 @@ Report read_report(const Query& q, const std::filesystem::path& file) {
                             .width_px = static_cast<int>(q.integer(16)),
                             .height_px = static_cast<int>(q.integer(17)),
                             .confidence = q.real(18)};
+  r.extent_m = q.real(19);
   return stored(std::move(r), file);
 }
 
@@ -202,8 +204,8 @@ std::string describe(const Report& r) {
 constexpr std::string_view kUpsertReport = R"sql(
 INSERT INTO reports (report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, u_m, v_m,
                      confidence, observations, first_seen_s, last_seen_s, first_vehicle,
-                     thumbnail, thumbnail_width_px, thumbnail_height_px, thumbnail_confidence)
-VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)
+                     thumbnail, thumbnail_width_px, thumbnail_height_px, thumbnail_confidence, extent_m)
+VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20)
 ON CONFLICT (report_id) DO UPDATE SET
   x_m = (x_m * observations + excluded.x_m * excluded.observations) / (observations + excluded.observations),
   y_m = (y_m * observations + excluded.y_m * excluded.observations) / (observations + excluded.observations),
@@ -215,6 +217,7 @@ ON CONFLICT (report_id) DO UPDATE SET
   first_vehicle = iif(excluded.first_seen_s < first_seen_s, excluded.first_vehicle, first_vehicle),
   first_seen_s = min(first_seen_s, excluded.first_seen_s),
   last_seen_s = max(last_seen_s, excluded.last_seen_s),
+  extent_m = max(extent_m, excluded.extent_m),
   thumbnail = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1), excluded.thumbnail, thumbnail),
   thumbnail_width_px = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
                            excluded.thumbnail_width_px, thumbnail_width_px),
@@ -380,6 +383,7 @@ void ReportStore::upsert_report(const Report& r) {
   } else {
     q.bind_null(16).bind_null(17).bind_null(18).bind_null(19);
   }
+  q.bind(20, r.extent_m);
   q.run();
   if (connection_->changes() == 0) {
     const auto stored = report(r.id);

@@ -106,10 +106,17 @@ CREATE TABLE pending_sightings (
 CREATE INDEX pending_sightings_by_mission ON pending_sightings (mission_id);
 )sql";
 
+// A report's extent on its panel, so that a restarted station merges a sighting of a large anomaly
+// into its stored report with the same gate a live one uses.
+constexpr std::string_view kReportExtent = R"sql(
+ALTER TABLE reports ADD COLUMN extent_m REAL NOT NULL DEFAULT 0 CHECK (extent_m >= 0);
+)sql";
+
 constexpr std::array kMigrations{
     Migration{1, "missions, vehicles, reports, observations, panels seen", kReports},
     Migration{2, "mission plans per vehicle, for a station restart", kPlans},
     Migration{3, "sightings of anomalies not yet reported, for a station restart", kPendingSightings},
+    Migration{4, "the extent of each report on its panel", kReportExtent},
 };
 static_assert(kMigrations.back().version == kSchemaVersion);
 

@@ -137,7 +137,7 @@ class ReportMerger {
     Eigen::Vector3d position_sum = Eigen::Vector3d::Zero();
     Eigen::Vector2d uv_sum = Eigen::Vector2d::Zero();
     double best_confidence = 0.0;
-    double extent_m = 0.0;  ///< largest sighting extent, m; 0 for restored reports
+    double extent_m = 0.0;  ///< largest sighting extent, m; as stored for restored reports
     bool confirmed = false;
     std::set<FrameKey> frames;
     Pending pending;

@@ -88,6 +88,8 @@ struct Report {
   double last_seen_s = 0.0;                            ///< sim time, s
   std::string first_vehicle;                           ///< vehicle of the first sighting
   std::optional<Thumbnail> thumbnail = std::nullopt;   ///< the best one
+  /// Longest side on the panel of its largest sighting, m; 0 when unknown (schema 3 stores).
+  double extent_m = 0.0;
 };
 
 /// One sighting of a report's anomaly in one camera frame.
