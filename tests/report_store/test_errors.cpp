@@ -36,6 +36,11 @@ void raw_sql(const std::filesystem::path& file, const std::string& sql) {
   ASSERT_EQ(rc, SQLITE_OK) << message;
 }
 
+std::string read_all_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 TEST_F(StoreTest, GarbageFileIsNotADatabase) {
   std::mt19937 rng(7);
   std::ofstream out(db(), std::ios::binary);
@@ -85,6 +90,29 @@ TEST_F(StoreTest, StoredValuesNoWriteLetsInAreReadAsDamageNamingTheFileAndTheRow
                                                       HasSubstr("not finite"), HasSubstr("damaged"))));
   ASSERT_TRUE(store.report("m1-r1"));
   EXPECT_THROW((void)store.report("m1-r2"), std::runtime_error);
+}
+
+TEST_F(StoreTest, ADatabaseWhoseWriteAheadLogWasLostSaysHowManyCommitsItLacks) {
+  const std::filesystem::path copy = dir_ / "copy.db";
+  {
+    ReportStore store(db());
+    store.record_mission(mission("m1"));
+    for (int i = 1; i <= 3; ++i) {
+      Transaction tx = store.transaction();
+      store.upsert_report(report("m1-r" + std::to_string(i), "m1", AnomalyClass::crack, {.row = 1, .index = i}));
+      tx.commit();
+    }
+    EXPECT_EQ(read_all_text(commit_count_file(db())), "3\n");
+    // The commits are still in station.db-wal: the file alone, copied now, is what a lost log leaves.
+    std::filesystem::copy_file(db(), copy);
+    std::filesystem::copy_file(commit_count_file(db()), commit_count_file(copy));
+  }
+  EXPECT_EQ(ReportStore(db(), OpenMode::read_only).reports("m1").size(), 3u) << "the whole store opens";
+  EXPECT_THAT([&] { ReportStore store(copy); },
+              ThrowsMessage<std::runtime_error>(AllOf(HasSubstr(copy.string()), HasSubstr("holds 0 commits"),
+                                                      HasSubstr("counts 3"), HasSubstr("was lost or cut short"))));
+  std::filesystem::remove(commit_count_file(copy));
+  EXPECT_NO_THROW(ReportStore{copy}) << "a copy without its count has nothing to be compared with";
 }
 
 TEST_F(StoreTest, SqliteFileOfAnotherProgramIsRefused) {

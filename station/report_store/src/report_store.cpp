@@ -1,5 +1,7 @@
 #include "sunfleet/report_store/report_store.hpp"
 
+#include <fstream>
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -139,6 +141,22 @@ void check_integrity(Connection& c) {
                                        problems.empty() ? "no answer" : problems));
 }
 
+/// A database holding fewer commits than the count beside it lost its last commits with its
+/// write-ahead log. Without the count (a copy of the file alone) there is nothing to compare.
+void check_commit_count(Connection& c) {
+  std::ifstream in(commit_count_file(c.path()));
+  std::int64_t counted = 0;
+  if (!(in >> counted)) return;
+  auto q = c.query("SELECT commits FROM commit_count WHERE id = 1", "read the count of write transactions");
+  const std::int64_t stored = q.step() ? q.integer(0) : 0;
+  if (stored < counted) {
+    throw std::runtime_error(fmt::format(
+        "{}: the database holds {} commits, {} counts {}: its write-ahead log {}-wal was lost or cut short, "
+        "and the last {} commits (reports, sightings, panels seen) with it",
+        c.path().string(), stored, commit_count_file(c.path()).string(), counted, c.path().string(), counted - stored));
+  }
+}
+
 std::string select_missions(std::string_view rest) {
   return fmt::format("SELECT mission_id, name, field_name, started_ms, ended_ms, state FROM missions {}", rest);
 }
@@ -260,10 +278,37 @@ Transaction::~Transaction() {
   }
 }
 
+std::filesystem::path commit_count_file(const std::filesystem::path& store) { return store.string() + ".commits"; }
+
 void Transaction::commit() {
   if (!connection_) throw std::logic_error("report store transaction committed twice");
-  connection_->exec(nested_ ? "RELEASE sunfleet_write" : "COMMIT", "commit a write transaction");
+  if (nested_) {
+    connection_->exec("RELEASE sunfleet_write", "commit a write transaction");
+    connection_ = nullptr;
+    return;
+  }
+  std::int64_t commits = 0;
+  {
+    // Stepped to its end and reset before COMMIT, which a statement still running would block.
+    auto count = connection_->query("UPDATE commit_count SET commits = commits + 1 RETURNING commits",
+                                    "count a write transaction");
+    if (count.step()) commits = count.integer(0);
+    while (count.step()) {
+    }
+  }
+  connection_->exec("COMMIT", "commit a write transaction");
+  const std::filesystem::path file = commit_count_file(connection_->path());
   connection_ = nullptr;
+  // Written whole under another name, then renamed over the old one: a crash leaves one of the two.
+  const std::filesystem::path part = file.string() + ".part";
+  std::ofstream(part, std::ios::trunc) << commits << '\n';
+  std::error_code error;
+  std::filesystem::rename(part, file, error);
+  if (error) {
+    log::get("report_store")
+        ->error("{}: commit {} is stored but could not be counted beside the file: {}", file.string(), commits,
+                error.message());
+  }
 }
 
 // --- ReportStore ------------------------------------------------------------------------
@@ -278,15 +323,18 @@ ReportStore::ReportStore(const std::filesystem::path& file, OpenMode mode)
     if (schema_version_ < kSchemaVersion)
       throw std::runtime_error(fmt::format("{}: schema version {} needs migrating to {}; open it read-write once",
                                            file.string(), schema_version_, kSchemaVersion));
+    check_commit_count(c);
     return;
   }
   sqlite::use_wal(c);
-  if (schema_version_ == kSchemaVersion) return;
-  const int from = sqlite::migrate(c, migrations(), kWhat);
-  if (from > 0)
-    log::get("report_store")
-        ->info("{}: migrated the schema from version {} to {}", file.string(), from, kSchemaVersion);
-  schema_version_ = kSchemaVersion;
+  if (schema_version_ != kSchemaVersion) {
+    const int from = sqlite::migrate(c, migrations(), kWhat);
+    if (from > 0)
+      log::get("report_store")
+          ->info("{}: migrated the schema from version {} to {}", file.string(), from, kSchemaVersion);
+    schema_version_ = kSchemaVersion;
+  }
+  check_commit_count(c);
 }
 
 ReportStore::ReportStore(ReportStore&&) noexcept = default;

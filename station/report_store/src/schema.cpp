@@ -107,16 +107,23 @@ CREATE INDEX pending_sightings_by_mission ON pending_sightings (mission_id);
 )sql";
 
 // A report's extent on its panel, so that a restarted station merges a sighting of a large anomaly
-// into its stored report with the same gate a live one uses.
+// into its stored report with the same gate a live one uses; and the count of write transactions,
+// which the file beside the database (<file>.commits) repeats, so that a database whose
+// write-ahead log was lost or cut short says so instead of being read without its last commits.
 constexpr std::string_view kReportExtent = R"sql(
 ALTER TABLE reports ADD COLUMN extent_m REAL NOT NULL DEFAULT 0 CHECK (extent_m >= 0);
+CREATE TABLE commit_count (
+  id      INTEGER PRIMARY KEY CHECK (id = 1),
+  commits INTEGER NOT NULL CHECK (commits >= 0)
+);
+INSERT INTO commit_count VALUES (1, 0);
 )sql";
 
 constexpr std::array kMigrations{
     Migration{1, "missions, vehicles, reports, observations, panels seen", kReports},
     Migration{2, "mission plans per vehicle, for a station restart", kPlans},
     Migration{3, "sightings of anomalies not yet reported, for a station restart", kPendingSightings},
-    Migration{4, "the extent of each report on its panel", kReportExtent},
+    Migration{4, "the extent of each report on its panel; the count of write transactions", kReportExtent},
 };
 static_assert(kMigrations.back().version == kSchemaVersion);
 

@@ -158,6 +158,11 @@ class ReportStore;
 /// the file at once or not at all. Destroyed without commit() (an exception on the way), it
 /// rolls back. Writes outside a Transaction each commit on their own; inside one they cost
 /// no commit each, which is what makes batches fast. One at a time per store.
+///
+/// Each commit is counted in the database and the count is then written to `<file>.commits`
+/// beside it. A commit lives in the write-ahead log (`<file>-wal`) until SQLite copies it into
+/// the file; a log deleted or cut short loses it silently, and only the larger count beside the
+/// file tells (ReportStore refuses such a file on open).
 class Transaction {
  public:
   Transaction(const Transaction&) = delete;
@@ -180,12 +185,16 @@ class Transaction {
   bool nested_;
 };
 
+/// The file beside `store` that repeats its count of committed write transactions.
+std::filesystem::path commit_count_file(const std::filesystem::path& store);
+
 class ReportStore {
  public:
   /// Opens `file`, creating it and the schema when missing and migrating an older schema
   /// in one transaction. Throws std::runtime_error naming the file when it cannot be opened
   /// or created, is not an SQLite database or not a report store, has a schema newer than
-  /// schema.hpp's kSchemaVersion, or (read-only) still needs a migration.
+  /// schema.hpp's kSchemaVersion, or (read-only) still needs a migration; fails SQLite's quick
+  /// check; or holds fewer commits than commit_count_file() counts (its log was lost).
   explicit ReportStore(const std::filesystem::path& file, OpenMode mode = OpenMode::read_write);
   ReportStore(ReportStore&&) noexcept;
   ReportStore& operator=(ReportStore&&) noexcept;
