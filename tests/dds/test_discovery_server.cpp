@@ -7,12 +7,10 @@
 #include <sunfleet/test_files.hpp>
 #include <sunfleet/test_support.hpp>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -20,7 +18,7 @@
 #include "sunfleet/field/generate.hpp"
 #include "sunfleet/planner/fleet.hpp"
 #include "sunfleet/process/child.hpp"
-#include "sunfleet/test_support.hpp"
+#include "sunfleet/two_hosts.hpp"
 
 namespace sp = sunfleet::process;
 namespace fs = std::filesystem;
@@ -28,34 +26,13 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr const char* server_address = "10.78.0.1";
-
-bool ip(const std::vector<std::string>& args) {
-  sp::Child child("/usr/sbin/ip", {.args = args, .env = {}, .log_file = {}});
-  const auto status = child.wait_for(10s);
-  return status && status->success();
-}
-
 using sunfleet::test::read_all;
+using Host = sunfleet::test::TwoHosts::Host;
 
 class DiscoveryServer : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string tag = std::to_string(::getpid());
-    a_ = "sf-ds-a-" + tag;
-    b_ = "sf-ds-b-" + tag;
-    if (::geteuid() != 0 || !ip({"netns", "add", a_})) GTEST_SKIP() << "needs root to make network namespaces";
-    ASSERT_TRUE(ip({"netns", "add", b_}));
-    veth_b_ = "sdb" + tag;
-    const std::string veth_a = "sda" + tag;
-    ASSERT_TRUE(ip({"link", "add", veth_a, "netns", a_, "type", "veth", "peer", "name", veth_b_, "netns", b_}));
-    for (const auto& [ns, dev, address] :
-         {std::tuple{a_, veth_a, std::string(server_address) + "/24"}, std::tuple{b_, veth_b_, std::string("10.78.0.2/24")}}) {
-      ASSERT_TRUE(ip({"-n", ns, "link", "set", "lo", "up"}));
-      ASSERT_TRUE(ip({"-n", ns, "addr", "add", address, "dev", dev}));
-      ASSERT_TRUE(ip({"-n", ns, "link", "set", dev, "up", "multicast", "off"}));
-    }
-    dir_ = fs::path(SUNFLEET_ARTIFACT_DIR) / "discovery_server";
+    if (!hosts_.make()) GTEST_SKIP() << "needs root to make network namespaces";
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // The shipped QoS file with the server's address in place of 127.0.0.1.
@@ -63,33 +40,20 @@ class DiscoveryServer : public ::testing::Test {
     const std::string local = "<address>127.0.0.1</address><port>11811</port>";
     const auto at = qos.find(local);
     ASSERT_NE(at, std::string::npos) << "the discovery client profile's server locator moved";
-    qos.replace(at, local.size(), "<address>" + std::string(server_address) + "</address><port>11811</port>");
+    qos.replace(at, local.size(), "<address>" + server_address() + "</address><port>11811</port>");
     qos_file_ = dir_ / "sunfleet_qos.xml";
     std::ofstream(qos_file_) << qos;
   }
-  void TearDown() override {
-    for (const auto& ns : {a_, b_}) {
-      if (!ns.empty()) ip({"netns", "del", ns});
-    }
-  }
 
-  sp::Child in(const std::string& ns, const std::string& program, std::vector<std::string> args,
-               const std::string& log) const {
-    args.insert(args.begin(), {"netns", "exec", ns, program});
-    return sp::Child("/usr/sbin/ip",
-                     {.args = args, .env = {{"SUNFLEET_QOS_FILE", qos_file_.string()}}, .log_file = dir_ / log});
+  sp::Child in(Host h, const std::string& program, std::vector<std::string> args, const std::string& log) const {
+    return hosts_.start(h, program, std::move(args), log, {{"SUNFLEET_QOS_FILE", qos_file_.string()}});
   }
+  std::string server_address() const { return hosts_.address(Host::a); }
 
-  long received_by_b() const {
-    sp::Child cat = in(b_, "/bin/cat", {"/sys/class/net/" + veth_b_ + "/statistics/rx_packets"}, "rx_packets.txt");
-    cat.wait_for(10s);
-    long packets = -1;
-    std::ifstream(dir_ / "rx_packets.txt") >> packets;
-    return packets;
-  }
-
-  std::string a_, b_, veth_b_;
-  fs::path dir_, qos_file_;
+  fs::path dir_ = fs::path(SUNFLEET_ARTIFACT_DIR) / "discovery_server";
+  // No multicast on the link: discovery has to go through the server.
+  sunfleet::test::TwoHosts hosts_{{.tag = "sd", .subnet = "10.78.0", .multicast = false, .logs = dir_}};
+  fs::path qos_file_;
 };
 
 TEST_F(DiscoveryServer, AMissionFliesWithTheStationAndTheDronesOnDifferentHosts) {
@@ -99,9 +63,9 @@ TEST_F(DiscoveryServer, AMissionFliesWithTheStationAndTheDronesOnDifferentHosts)
   const std::string field = (dir_ / "field" / "field.json").string();
   const std::string truth = (dir_ / "field" / "truth.json").string();
   const std::string domain = std::to_string(sunfleet::test::random_domain());
-  const long before = received_by_b();
+  const long before = hosts_.received(Host::b);
 
-  sp::Child server = in(a_, "/usr/bin/fast-discovery-server", {"-i", "0", "-l", server_address, "-p", "11811"},
+  sp::Child server = in(Host::a, "/usr/bin/fast-discovery-server", {"-i", "0", "-l", server_address(), "-p", "11811"},
                         "server.log");
   // The server runs before the fleet, as a service would: Fast DDS 2.9 clients that first pinged
   // it within about a second of its start were found only 8 to over 30 s later (measured here:
@@ -115,13 +79,13 @@ TEST_F(DiscoveryServer, AMissionFliesWithTheStationAndTheDronesOnDifferentHosts)
   const auto homes = sunfleet::planner::spread_homes(generated.field, 3);
   for (std::size_t i = 0; i < homes.size(); ++i) {
     const std::string id = "uav" + std::to_string(i + 1);
-    drones.push_back(in(b_, SUNFLEET_VEHICLE_BIN,
+    drones.push_back(in(Host::b, SUNFLEET_VEHICLE_BIN,
                         {"--id", id, "--domain", domain, "--profile", "sunfleet_discovery_client", "--field", field,
                          "--truth", truth, "--speed", "8", "--home",
                          std::to_string(homes[i].x()) + "," + std::to_string(homes[i].y())},
                         id + ".log"));
   }
-  sp::Child station = in(a_, SUNFLEET_STATION_BIN,
+  sp::Child station = in(Host::a, SUNFLEET_STATION_BIN,
                          {"mission", "--field", field, "--truth", truth, "--drones", "3", "--out",
                           (dir_ / "out").string(), "--json", "--timeout", "90", "--wait-fleet", "30", "--domain",
                           domain, "--profile", "sunfleet_discovery_client"},
@@ -136,7 +100,7 @@ TEST_F(DiscoveryServer, AMissionFliesWithTheStationAndTheDronesOnDifferentHosts)
   EXPECT_NE(log.find("\"outcome\":\"complete\""), std::string::npos) << log;
   // Discovery and data crossed the link: there is no other way between the namespaces but
   // shared memory, which carries no discovery.
-  EXPECT_GT(received_by_b() - before, 100);
+  EXPECT_GT(hosts_.received(Host::b) - before, 100);
 }
 
 }  // namespace
