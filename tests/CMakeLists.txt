@@ -17,6 +17,8 @@ function(sunfleet_test name)
     PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" RUN_SERIAL ${ARG_SERIAL})
 endfunction()
 
+# Test tooling that is built, not a header: link_delay.
+add_subdirectory(support/link_delay)
 add_subdirectory(bounded_json)
 add_subdirectory(cli)
 add_subdirectory(install)
