@@ -54,3 +54,17 @@ add_dependencies(test_replay_e2e sunfleet-replay sunfleet-station sunfleet-vehic
 if(SUNFLEET_NPM)
   add_dependencies(test_replay_e2e mcap_core_npm)
 endif()
+
+# A mission across two network namespaces over a lossy, slow link and one that blacks out (root
+# only): iptables and link_delay impair it.
+if(TARGET link_delay)
+  sunfleet_test(test_lossy_link SOURCES test_lossy_link.cpp
+    DEPS sunfleet::process sunfleet::field sunfleet::planner sunfleet::report_store sunfleet::inspection
+      nlohmann_json::nlohmann_json
+    TIMEOUT 240 LABELS harness faults SERIAL)
+  target_compile_definitions(test_lossy_link PRIVATE
+    SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>"
+    SUNFLEET_STATION_BIN="$<TARGET_FILE:sunfleet-station>"
+    SUNFLEET_LINK_DELAY_BIN="$<TARGET_FILE:link_delay>")
+  add_dependencies(test_lossy_link sunfleet-vehicle sunfleet-station link_delay)
+endif()
