@@ -25,7 +25,11 @@
 #include <thread>
 #include <vector>
 
+#include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
 #include <sunfleet/dds/participant.hpp>
+#include <sunfleet/dds/raw.hpp>
 #include <sunfleet/test_messages.hpp>
 #include <sunfleet/test_support.hpp>
 
@@ -120,6 +124,26 @@ TEST(Dds, EveryTopicHasMatchingProfiles) {
   expect_topic_matches<msg::MissionAck>(a, b);
   expect_topic_matches<msg::Command>(a, b);
   expect_topic_matches<msg::AnomalyReport>(a, b);
+}
+
+// A reliable sample lost on the wire is sent again only after its writer's next heartbeat, and
+// newer samples of the writer wait behind it: with Fast DDS's default of 3 s, plans and commands
+// took 5 to 6 s over a link that lost 20 % of its packets (test_lossy_link), and drones that had
+// not answered three writes of a plan were declared lost.
+TEST(Dds, EveryReliableWriterHeartbeatsAtLeastEveryHundredMilliseconds) {
+  namespace xml = eprosima::fastrtps::xmlparser;
+  ASSERT_EQ(xml::XMLProfileManager::loadXMLFile(sd::default_qos_file().string()), xml::XMLP_ret::XML_OK);
+  int reliable = 0;
+  for (const sd::TopicDescription& topic : sd::sunfleet_topics()) {
+    eprosima::fastrtps::PublisherAttributes writer;
+    ASSERT_EQ(xml::XMLProfileManager::fillPublisherAttributes(std::string(topic.writer_profile), writer),
+              xml::XMLP_ret::XML_OK)
+        << topic.writer_profile;
+    if (writer.qos.m_reliability.kind != eprosima::fastrtps::RELIABLE_RELIABILITY_QOS) continue;
+    ++reliable;
+    EXPECT_LE(writer.times.heartbeatPeriod.to_ns(), 100'000'000) << topic.writer_profile;
+  }
+  EXPECT_GE(reliable, 4) << "plans, acks, commands and reports are reliable";
 }
 
 // Fast DDS's default resource limits would stop a reader at 10 instances, i.e. 10 vehicles.

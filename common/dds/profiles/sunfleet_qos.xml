@@ -312,9 +312,15 @@
 
     <!--
       Endpoints, one writer and one reader profile per topic; both sides of a topic carry the same
-      policies so that they always match. Resource limits 0 mean unlimited: Fast DDS's default of
-      10 instances would cap a reader at 10 vehicles (or 10 anomaly reports); memory stays bounded
-      by the number of keys times the history depth.
+      policies so that they always match. Every reliable writer announces a heartbeat every 100 ms
+      while a sample is unacknowledged (Fast DDS's default is 3 s): a lost sample is repaired only
+      after the next heartbeat, and a newer one waits behind it. Over a link losing 20 % of its
+      packets each way with 100 ms delay (test_lossy_link), plans and commands took 5 to 6 s to
+      arrive, so that a drone that had not answered three writes of its plan in 6 s was declared
+      lost. Acknowledged writers send no periodic heartbeat, so a healthy link pays nothing.
+      Resource limits 0 mean unlimited: Fast DDS's default of 10 instances would cap a reader at 10
+      vehicles (or 10 anomaly reports); memory stays bounded by the number of keys times the
+      history depth.
     -->
 
     <!--
@@ -461,6 +467,12 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="plan_reader">
       <topic>
@@ -505,6 +517,12 @@
           <kind>VOLATILE</kind>
         </durability>
       </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="ack_reader">
       <topic>
@@ -552,6 +570,12 @@
           <kind>VOLATILE</kind>
         </durability>
       </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="command_reader">
       <topic>
@@ -601,6 +625,12 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="anomaly_reader">
       <topic>
