@@ -216,9 +216,9 @@ TEST(Dds, DefaultProfileAnnouncesLoopbackAndSharedMemoryOnly) {
 
 class LargeFrame : public testing::TestWithParam<const char*> {};
 
-// A raw 640x480 rgb8 frame, best effort: every frame must arrive whole with the default profile
-// (shared memory and UDP), over shared memory alone and over UDP alone.
-TEST_P(LargeFrame, ArrivesWholeBestEffort) {
+// A raw 640x480 rgb8 frame: every frame must arrive whole with the default profile (shared memory
+// and UDP), over shared memory alone and over UDP alone.
+TEST_P(LargeFrame, ArrivesWhole) {
   const int domain = random_domain();
   const std::string profile = GetParam();
   const sd::Participant camera({.domain = domain, .profile = profile});

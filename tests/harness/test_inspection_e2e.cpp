@@ -135,7 +135,7 @@ TEST_F(Inspection, ADroneSweepsAFieldAndTheStationFindsItsAnomalies) {
         bytes.back() = 0xD9;
       }
       f.data(bytes);
-      // Camera frames are best effort: send again until the station has seen it.
+      // A volatile writer the station may not have matched yet: send again until it has seen it.
       const std::string logged = "skipped frame " + std::to_string(seq) + " of uav-broken";
       EXPECT_TRUE(sunfleet::test::eventually(
           [&] {

@@ -312,7 +312,7 @@
 
     <!--
       Endpoints, one writer and one reader profile per topic; both sides of a topic carry the same
-      policies so that they always match. Every reliable writer announces a heartbeat every 100 ms
+      policies so that they always match. Every reliable writer sends a heartbeat every 100 ms
       while a sample is unacknowledged (Fast DDS's default is 3 s): a lost sample is repaired only
       after the next heartbeat, and a newer one waits behind it. Over a link losing 20 % of its
       packets each way with 100 ms delay (test_lossy_link), plans and commands took 5 to 6 s to
@@ -402,12 +402,20 @@
       </qos>
     </data_reader>
 
-    <!-- Camera frames: large, newest only; a lost frame is replaced by the next one. -->
+    <!--
+      Camera frames: large, the newest few per vehicle. Reliable, so that a frame that lost a
+      fragment on the way is repaired instead of lost: a frame is some 700 kB, a dozen UDP
+      datagrams, and over a link losing 20 % of its datagrams (test_lossy_link) best effort lost
+      about two frames in three, lines were flown three times and still left panels unseen, and
+      the mission ended incomplete; reliable, every frame arrived and no line was flown twice.
+      Keep last 4: a frame still being repaired is not pushed out by the next capture. A writer
+      never blocks on a slow reader (keep last drops its oldest frame).
+    -->
     <data_writer profile_name="camera_writer">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>1</depth>
+          <depth>4</depth>
         </historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples>
@@ -417,18 +425,24 @@
       </topic>
       <qos>
         <reliability>
-          <kind>BEST_EFFORT</kind>
+          <kind>RELIABLE</kind>
         </reliability>
         <durability>
           <kind>VOLATILE</kind>
         </durability>
       </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="camera_reader">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>1</depth>
+          <depth>4</depth>
         </historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples>
@@ -438,7 +452,7 @@
       </topic>
       <qos>
         <reliability>
-          <kind>BEST_EFFORT</kind>
+          <kind>RELIABLE</kind>
         </reliability>
         <durability>
           <kind>VOLATILE</kind>
