@@ -50,7 +50,6 @@ constexpr const char* kIptables = "/usr/sbin/iptables-nft";
 constexpr const char* kPing = "/usr/bin/ping";
 constexpr double kLoss = 0.2;   // each way
 constexpr int kDelayMs = 100;   // each way
-constexpr double kSpeed = 4.0;  // sim time per wall time of the drones
 
 /// What ping -D said.
 struct PingRun {
@@ -140,6 +139,7 @@ class LossyLink : public ::testing::Test {
     ASSERT_TRUE(sunfleet::test::eventually(
         [&] { return read_all(dir_ / "link_delay.log").find("ready") != std::string::npos; }, 10s))
         << read_all(dir_ / "link_delay.log");
+    delay_started_ = std::chrono::steady_clock::now();
     const std::string link = hosts_.link(Host::b);
     for (const auto& [chain, direction] : {std::pair{"INPUT", "-i"}, std::pair{"OUTPUT", "-o"}}) {
       const auto rule = [&](std::vector<std::string> tail) {
@@ -150,6 +150,25 @@ class LossyLink : public ::testing::Test {
       };
       rule({"-m", "statistic", "--mode", "random", "--probability", std::to_string(kLoss), "-j", "DROP"});
       rule({"-j", "NFQUEUE", "--queue-num", "0"});
+    }
+  }
+
+  /// Over the mission, each way: the packets the loss rule dropped against those it let on to the
+  /// delay, which must be kLoss of all.
+  void expect_loss_held() const {
+    for (const std::string chain : {"INPUT", "OUTPUT"}) {
+      const auto run = hosts_.run(Host::b, kIptables, {"-L", chain, "-v", "-x", "-n"}, "iptables_counters.log");
+      ASSERT_EQ(run.code, 0) << run.output;
+      long dropped = 0, queued = 0;
+      const std::regex rule(R"(\n\s*(\d+)\s+\d+\s+(DROP|NFQUEUE)\s)");
+      for (auto it = std::sregex_iterator(run.output.begin(), run.output.end(), rule); it != std::sregex_iterator();
+           ++it) {
+        ((*it)[2] == "DROP" ? dropped : queued) += std::stol((*it)[1]);
+      }
+      const double loss = static_cast<double>(dropped) / static_cast<double>(std::max(1L, dropped + queued));
+      std::printf("%s: %ld packets dropped, %ld delayed: %.1f %% lost\n", chain.c_str(), dropped, queued, 100.0 * loss);
+      EXPECT_GT(dropped + queued, 1000) << run.output;
+      EXPECT_NEAR(loss, kLoss, 0.03) << run.output;
     }
   }
 
@@ -169,11 +188,13 @@ class LossyLink : public ::testing::Test {
     std::string log;
     nlohmann::json result;
     double wall_s = 0.0;
+    std::chrono::steady_clock::time_point started, ended;
     long crossed_bytes = 0;  ///< received by both ends of the link during the mission
   };
 
-  /// The station in A, three drones in B, over the LAN profile without shared memory.
-  MissionRun fly() {
+  /// The station in A, three drones in B flying at `speed` times real time, over the LAN profile
+  /// without shared memory.
+  MissionRun fly(double speed) {
     const fs::path field = dir_ / "field" / "field.json", truth = dir_ / "field" / "truth.json";
     const std::string domain = std::to_string(sunfleet::test::random_domain());
     const std::map<std::string, std::string> env{{"SUNFLEET_QOS_FILE", (dir_ / "sunfleet_qos.xml").string()}};
@@ -185,7 +206,7 @@ class LossyLink : public ::testing::Test {
       const std::string id = "uav" + std::to_string(i + 1);
       drones.push_back(hosts_.start(Host::b, SUNFLEET_VEHICLE_BIN,
                                     {"--id", id, "--domain", domain, "--profile", "sunfleet_lan", "--field",
-                                     field.string(), "--truth", truth.string(), "--speed", std::to_string(kSpeed),
+                                     field.string(), "--truth", truth.string(), "--speed", std::to_string(speed),
                                      "--home", std::to_string(homes[i].x()) + "," + std::to_string(homes[i].y())},
                                     id + ".log", env));
     }
@@ -196,7 +217,9 @@ class LossyLink : public ::testing::Test {
                                      "station.log", env);
     MissionRun run;
     const auto status = station.wait_for(200s);
-    run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    run.started = started;
+    run.ended = std::chrono::steady_clock::now();
+    run.wall_s = std::chrono::duration<double>(run.ended - started).count();
     for (auto& d : drones) d.terminate();
     run.log = read_all(dir_ / "station.log");
     run.code = status && status->kind == sp::ExitStatus::Kind::exited ? status->value : -1;
@@ -217,13 +240,14 @@ class LossyLink : public ::testing::Test {
                                                     sunfleet::report_store::OpenMode::read_only);
     const auto reports = store.reports(run.result.value("mission", "mission"));
     const auto score = sunfleet::inspection::score(generated_.field, generated_.truth, reports);
-    // Given up: a drone whose stage ever read lost or left.
+    // Given up: a drone the mission said it lost or that left, even when it came back at once
+    // (a progress line, once a second, would miss that).
     std::set<std::string> given_up;
+    const std::regex released(R"(^(\S+) (lost|left) \()");
     for (const auto& line : json_lines(run.log)) {
-      if (!line.is_object() || line.value("type", "") != "progress") continue;
-      for (const auto& d : line.at("drones")) {
-        if (d.value("stage", "") == "lost" || d.value("stage", "") == "left") given_up.insert(d.value("id", ""));
-      }
+      std::smatch m;
+      const std::string text = line.is_object() && line.value("type", "") == "note" ? line.value("text", "") : "";
+      if (std::regex_search(text, m, released)) given_up.insert(m[1]);
     }
     int retried = 0;
     const std::regex attempts(R"(after (\d+) attempt\(s\))");
@@ -250,6 +274,7 @@ class LossyLink : public ::testing::Test {
   sunfleet::test::TwoHosts hosts_{{.tag = "ll", .subnet = "10.79.0", .multicast = true, .logs = dir_}};
   sunfleet::field::GeneratedField generated_;
   std::optional<sp::Child> delay_;
+  std::chrono::steady_clock::time_point delay_started_;
 };
 
 /// Each way: a loss of kLoss and a delay of kDelayMs; ping sees both ways together.
@@ -267,8 +292,9 @@ TEST_F(LossyLink, AMissionCompletesWithTwentyPercentLossAndAHundredMillisecondsE
   const long before = hosts_.received(Host::b);
   ASSERT_NO_FATAL_FAILURE(impair());
   expect_lossy_and_slow(ping(300, 0.01));
-  const MissionRun run = fly();
+  const MissionRun run = fly(4.0);
   expect_complete(run);
+  expect_loss_held();
   EXPECT_GT(hosts_.received(Host::b) - before, 1000);
 }
 
@@ -282,16 +308,20 @@ TEST_F(LossyLink, AMissionCompletesWithTwoSecondBlackoutsEveryTwentySecondsToo) 
   std::printf("longest silence %.2f s\n", silence_s);
   EXPECT_GT(silence_s, 1.7);
   EXPECT_LT(silence_s, 2.8);
-  const MissionRun run = fly();
+  // Slow enough that the flight outlasts two blackouts.
+  const MissionRun run = fly(1.25);
   expect_complete(run);
+  expect_loss_held();
   const std::string delay_log = read_all(dir_ / "link_delay.log");
-  const std::regex blackout(R"(blackout (\d+) at)");
-  long last = 0;
+  const std::regex blackout(R"(blackout \d+ at ([\d.]+) s)");
+  int during = 0;
   for (auto it = std::sregex_iterator(delay_log.begin(), delay_log.end(), blackout); it != std::sregex_iterator(); ++it) {
-    last = std::stol((*it)[1]);
+    const auto began = delay_started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                            std::chrono::duration<double>(std::stod((*it)[1])));
+    during += began > run.started && began + 2s < run.ended;
   }
-  std::printf("%ld blackouts by the end of the mission\n", last);
-  EXPECT_GE(last, 3) << "the mission flew through fewer than two blackouts:\n" << delay_log;
+  std::printf("%d blackouts of 2 s during the mission\n", during);
+  EXPECT_GE(during, 2) << "the mission flew through fewer than two blackouts:\n" << delay_log;
 }
 
 }  // namespace
