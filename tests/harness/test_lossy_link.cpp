@@ -172,6 +172,22 @@ class LossyLink : public ::testing::Test {
     }
   }
 
+  /// Stops link_delay and returns how many packets it dropped in blackouts; none may have found
+  /// its line full, which would be loss the test did not ask for.
+  long stop_delay() {
+    delay_->terminate();
+    const std::string summary = read_all(dir_ / "link_delay.log");
+    std::smatch m;
+    if (!std::regex_search(summary, m, std::regex(R"(passed (\d+) dropped_dark (\d+) dropped_full (\d+))"))) {
+      ADD_FAILURE() << "link_delay said nothing at its end:\n" << summary;
+      return -1;
+    }
+    std::printf("link_delay: %s packets passed, %s dropped in blackouts, %s dropped for a full line\n",
+                m[1].str().c_str(), m[2].str().c_str(), m[3].str().c_str());
+    EXPECT_EQ(std::stol(m[3]), 0) << "the delay line overflowed";
+    return std::stol(m[2]);
+  }
+
   /// `count` echoes from A to B, one every `interval_s`.
   PingRun ping(int count, double interval_s) const {
     const auto run = hosts_.run(Host::a, kPing,
@@ -295,6 +311,7 @@ TEST_F(LossyLink, AMissionCompletesWithTwentyPercentLossAndAHundredMillisecondsE
   const MissionRun run = fly(4.0);
   expect_complete(run);
   expect_loss_held();
+  EXPECT_EQ(stop_delay(), 0);
   EXPECT_GT(hosts_.received(Host::b) - before, 1000);
 }
 
@@ -322,6 +339,7 @@ TEST_F(LossyLink, AMissionCompletesWithTwoSecondBlackoutsEveryTwentySecondsToo) 
   }
   std::printf("%d blackouts of 2 s during the mission\n", during);
   EXPECT_GE(during, 2) << "the mission flew through fewer than two blackouts:\n" << delay_log;
+  EXPECT_GT(stop_delay(), 0) << "no packet was dropped in a blackout";
 }
 
 }  // namespace
