@@ -469,8 +469,9 @@ GeneratedField generate_varied(int rows, int panels_per_row, int anomalies, std:
     return out;
   };
   const auto free = [&](PanelId id, const Footprint& f) {
-    for (const auto& [pid, pf] : parts(id, f)) {
-      const auto& here = placed[pid];
+    for (const auto& part : parts(id, f)) {
+      const auto& here = placed[part.first];
+      const auto& pf = part.second;  // a plain reference: clang 14 lambdas cannot capture bindings
       if (std::any_of(here.begin(), here.end(), [&](const auto& o) { return pf.near(o.first); })) return false;
     }
     return true;

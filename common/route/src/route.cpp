@@ -140,7 +140,9 @@ std::vector<Eigen::Vector2d> Router::route(const Eigen::Vector2d& a, const Eigen
   dist[n] = 0.0;
   queue.emplace(0.0, n);
   while (!queue.empty()) {
-    const auto [d, i] = queue.top();
+    // Plain variables: clang 14 lambdas (the fuzz build) cannot capture structured bindings.
+    const double d = queue.top().first;
+    const std::size_t i = queue.top().second;
     queue.pop();
     if (d > dist[i]) continue;
     if (i == n + 1) break;
