@@ -99,15 +99,7 @@ PingRun parse_ping(const std::string& text) {
   return p;
 }
 
-/// The JSON lines of a log.
-std::vector<nlohmann::json> json_lines(const std::string& text) {
-  std::vector<nlohmann::json> out;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    if (line.starts_with('{')) out.push_back(nlohmann::json::parse(line, nullptr, false));
-  }
-  return out;
-}
+using sunfleet::test::json_lines;
 
 class LossyLink : public ::testing::Test {
  protected:

@@ -44,15 +44,7 @@ constexpr double kSpeed = 8.0;
 
 using sunfleet::test::read_all;
 
-/// The JSON lines of a log.
-std::vector<nlohmann::json> json_lines(const std::string& text) {
-  std::vector<nlohmann::json> out;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    if (line.starts_with('{')) out.push_back(nlohmann::json::parse(line, nullptr, false));
-  }
-  return out;
-}
+using sunfleet::test::json_lines;
 
 std::optional<nlohmann::json> last_of(const std::vector<nlohmann::json>& lines, std::string_view type) {
   for (auto it = lines.rbegin(); it != lines.rend(); ++it) {
