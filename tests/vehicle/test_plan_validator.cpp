@@ -34,6 +34,16 @@ TEST(PlanValidator, AcceptsAGoodPlan) {
   EXPECT_TRUE(v.reason.empty());
 }
 
+TEST(PlanValidator, AStartFarOffOrNotFiniteIsRefusedWithoutWalkingTheLeg) {
+  // Found by fuzz_mission_plan: an infinite start made the sample count undefined behaviour.
+  EXPECT_EQ(u_field().check(good_plan(), Eigen::Vector3d(kNaN, 2, 0)).reason,
+            "the vehicle's own position is not finite: no leg can start there");
+  const Verdict far = u_field().check(good_plan(), Eigen::Vector3d(1e300, 2, 0));
+  EXPECT_FALSE(far.accepted);
+  EXPECT_NE(far.reason.find("the leg from the vehicle's position to waypoint 0 leaves the geofence"), std::string::npos)
+      << far.reason;
+}
+
 TEST(PlanValidator, NamesTheNonFiniteField) {
   Plan p = good_plan();
   p.waypoints[3].position_m[1] = kNaN;

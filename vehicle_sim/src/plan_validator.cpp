@@ -100,6 +100,7 @@ Verdict PlanValidator::check(const Plan& plan, const std::optional<Eigen::Vector
     return Verdict::reject(leg + " enters no-fly zone " + std::to_string(*bad->zone) + " at " + str(bad->point));
   };
   if (from) {
+    if (!from->allFinite()) return Verdict::reject("the vehicle's own position is not finite: no leg can start there");
     const Verdict v = check_leg(from->head<2>(), plan.waypoints[0].position_m.head<2>(),
                                 "the leg from the vehicle's position to waypoint 0");
     if (!v) return v;
@@ -115,7 +116,10 @@ Verdict PlanValidator::check(const Plan& plan, const std::optional<Eigen::Vector
 std::optional<PlanValidator::OffLimits> PlanValidator::off_limits(const Eigen::Vector2d& a,
                                                                   const Eigen::Vector2d& b) const {
   if (!geofence_.bounded()) return std::nullopt;
-  const auto samples = static_cast<long>(std::ceil((b - a).norm() / limits_.leg_sample_m));
+  // A leg beyond 10^8 m (10^9 samples) is sampled more coarsely: its first samples already lie
+  // far outside any fence, and a count past the range of long would be undefined behaviour.
+  const double count = std::ceil((b - a).norm() / limits_.leg_sample_m);
+  const long samples = count < 1e9 ? static_cast<long>(count) : 1'000'000'000L;
   for (long k = 1; k < samples; ++k) {
     const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / static_cast<double>(samples));
     if (!geofence_.contains(p)) return OffLimits{.point = p, .zone = std::nullopt};
