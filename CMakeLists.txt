@@ -13,6 +13,27 @@ if(SUNFLEET_FUZZ)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# A gcc build of its own with sanitizers on every target (`./scripts/run sanitize`): "address,undefined"
+# (build-asan) or "thread" (build-tsan). The default build leaves it empty.
+set(SUNFLEET_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined or thread (empty: none)")
+# Every ctest timeout is multiplied by this; the sanitizer builds set it to their slowdown, and the
+# job hands the same factor to the tests' own waits (SUNFLEET_TEST_TIME_SCALE in the environment).
+set(SUNFLEET_TEST_TIME_SCALE 1 CACHE STRING "Factor on every ctest timeout (slow instrumented builds)")
+if(SUNFLEET_SANITIZE)
+  if(SUNFLEET_FUZZ)
+    message(FATAL_ERROR "SUNFLEET_SANITIZE and SUNFLEET_FUZZ are separate builds: choose one")
+  endif()
+  if(SUNFLEET_SANITIZE MATCHES "thread" AND SUNFLEET_SANITIZE MATCHES "address")
+    message(FATAL_ERROR "SUNFLEET_SANITIZE: thread and address cannot be combined (${SUNFLEET_SANITIZE})")
+  endif()
+  # Frame pointers for whole stack traces in every report.
+  add_compile_options(-fsanitize=${SUNFLEET_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SUNFLEET_SANITIZE})
+  if(SUNFLEET_SANITIZE MATCHES "undefined")
+    # Undefined behaviour ends the program, so that it fails its test instead of scrolling by.
+    add_compile_options(-fno-sanitize-recover=all)
+  endif()
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,6 +44,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # RelWithDebInfo defaults to -O2; the 1 kHz model loop and the PSO want -O3.
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
+if(SUNFLEET_SANITIZE)
+  # -O1 and line tables only: an instrumented build of every target compiles in far less time, and
+  # reports keep exact file:line frames.
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)

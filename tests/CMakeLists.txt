@@ -1,6 +1,8 @@
 # sunfleet_test(NAME SOURCES ... DEPS ... [LABELS ...] [SERIAL]): a GoogleTest program whose
 # cases ctest discovers one by one. SERIAL cases run with no other test beside them: whole
 # missions flown at many times real time, whose recovery deadlines a loaded machine would blur.
+# The label `threads` marks the tests of DDS callbacks and threads that the ThreadSanitizer build
+# runs (target `threaded_tests`, `./scripts/run sanitize`).
 function(sunfleet_test name)
   cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -13,8 +15,13 @@ function(sunfleet_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" RUN_SERIAL ${ARG_SERIAL})
+  math(EXPR timeout "${ARG_TIMEOUT} * ${SUNFLEET_TEST_TIME_SCALE}")
+  math(EXPR discovery_timeout "30 * ${SUNFLEET_TEST_TIME_SCALE}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT ${discovery_timeout}
+    PROPERTIES TIMEOUT ${timeout} LABELS "${ARG_LABELS}" RUN_SERIAL ${ARG_SERIAL})
+  if("threads" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY SUNFLEET_THREADED_TESTS ${name})
+  endif()
 endfunction()
 
 add_subdirectory(bounded_json)
@@ -48,3 +55,7 @@ endif()
 if(SUNFLEET_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+get_property(sunfleet_threaded_tests GLOBAL PROPERTY SUNFLEET_THREADED_TESTS)
+add_custom_target(threaded_tests)
+add_dependencies(threaded_tests ${sunfleet_threaded_tests})

@@ -12,7 +12,8 @@ function(sunfleet_benchmark name)
   target_compile_definitions(${name} PRIVATE SUNFLEET_SHARE_DIR="${SUNFLEET_SHARE_DIR}"
     SUNFLEET_ARTIFACT_DIR="${SUNFLEET_ARTIFACT_DIR}")
   add_test(NAME bench_smoke.${name} COMMAND ${name} --benchmark_min_time=0 ${ARG_SMOKE_ARGS})
-  set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench-smoke TIMEOUT 240
+  math(EXPR timeout "240 * ${SUNFLEET_TEST_TIME_SCALE}")
+  set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench-smoke TIMEOUT ${timeout}
     ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 endfunction()
 

@@ -1,7 +1,7 @@
 # A vehicle stand-in that test_dds starts and SIGKILLs.
 sunfleet_program(dds_liveliness_peer SOURCES liveliness_peer.cpp DEPS sunfleet::dds)
 
-sunfleet_test(test_dds SOURCES test_dds.cpp DEPS sunfleet::dds TIMEOUT 60 LABELS dds)
+sunfleet_test(test_dds SOURCES test_dds.cpp DEPS sunfleet::dds TIMEOUT 60 LABELS dds threads)
 add_dependencies(test_dds dds_liveliness_peer)
 
 # The LAN profile between two network namespaces (root only): a real vehicle in one, the probe in
@@ -14,7 +14,7 @@ target_compile_definitions(test_lan PRIVATE
 add_dependencies(test_lan sunfleet-vehicle dds_lan_probe)
 
 # Raw-CDR endpoints (recording and replay) against the typed ones.
-sunfleet_test(test_dds_raw SOURCES test_raw.cpp DEPS sunfleet::dds TIMEOUT 60 LABELS dds)
+sunfleet_test(test_dds_raw SOURCES test_raw.cpp DEPS sunfleet::dds TIMEOUT 60 LABELS dds threads)
 
 # A mission across two network namespaces found through the Fast DDS Discovery Server (root only):
 # the server and the station in one, the drones in the other.

@@ -4,7 +4,7 @@ sunfleet_test(test_process SOURCES test_process.cpp DEPS sunfleet::process TIMEO
 
 sunfleet_test(test_harness SOURCES fleet_fixture.cpp test_fleet.cpp
   DEPS sunfleet::process sunfleet::station nlohmann_json::nlohmann_json
-  TIMEOUT 300 LABELS harness)
+  TIMEOUT 300 LABELS harness threads)
 # The programs it runs, found next to it in build/bin.
 add_dependencies(test_harness sunfleet-station sunfleet-vehicle)
 

@@ -100,6 +100,7 @@ station::StationNode& FleetFixture::station(station::StationConfig config) {
 
 ::testing::AssertionResult FleetFixture::wait_online(const std::vector<std::string>& ids,
                                                      std::chrono::milliseconds timeout) {
+  timeout = test::scaled(timeout);
   const auto end = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     std::vector<std::string> missing;
@@ -132,7 +133,7 @@ CliRun FleetFixture::run_station_cli(std::vector<std::string> args,
   const auto log = dir_ / ("station-cli-" + std::to_string(++cli_runs_) + ".log");
   process::Child cli(process::sibling_program("sunfleet-station"),
                      {.args = args, .env = {}, .log_file = log});
-  const auto status = cli.wait_for(timeout);
+  const auto status = cli.wait_for(test::scaled(timeout));
   CliRun run{.status = status ? *status : cli.kill(), .output = read_all(log), .json = {}};
   std::istringstream lines(run.output);
   for (std::string line; std::getline(lines, line);) {

@@ -68,12 +68,12 @@ class FleetFixture : public ::testing::Test {
 
   /// The station in this process, created on first use with `config` (its domain is the test's).
   station::StationNode& station(station::StationConfig config = {});
-  /// Waits until the station sees every vehicle of `ids` online; fails at once when one of their
-  /// processes has exited.
+  /// Waits up to `timeout` (test::scaled()) until the station sees every vehicle of `ids` online;
+  /// fails at once when one of their processes has exited.
   ::testing::AssertionResult wait_online(const std::vector<std::string>& ids,
                                          std::chrono::milliseconds timeout);
 
-  /// Runs sunfleet-station with `args` and `--domain`, killing it after `timeout`.
+  /// Runs sunfleet-station with `args` and `--domain`, killing it after `timeout` (test::scaled()).
   CliRun run_station_cli(std::vector<std::string> args, std::chrono::milliseconds timeout);
 
  private:

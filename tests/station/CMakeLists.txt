@@ -2,11 +2,11 @@
 sunfleet_test(test_station
   SOURCES test_fleet.cpp test_dispatcher.cpp test_commands.cpp test_plan.cpp
   DEPS sunfleet::station
-  TIMEOUT 60 LABELS station)
+  TIMEOUT 60 LABELS station threads)
 
 sunfleet_test(test_station_node SOURCES test_station_node.cpp
   DEPS sunfleet::station sunfleet::dds
-  TIMEOUT 120 LABELS station)
+  TIMEOUT 120 LABELS station threads)
 
 sunfleet_test(test_field_cli SOURCES test_field_cli.cpp
   DEPS sunfleet::process nlohmann_json::nlohmann_json

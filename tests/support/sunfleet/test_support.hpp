@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <thread>
@@ -32,10 +33,28 @@ inline int random_domain() {
   return pick(device);
 }
 
-/// Polls `done` every 5 ms until it holds or `timeout` passes; returns its last value.
+/// How much slower than a plain build this one runs: SUNFLEET_TEST_TIME_SCALE from the environment
+/// (the sanitizer builds of `./scripts/run sanitize` set it), 1 when unset. Only for how long a
+/// test waits before it gives up; what a test asserts about time stays as it is.
+inline double time_scale() {
+  const char* text = std::getenv("SUNFLEET_TEST_TIME_SCALE");
+  if (text == nullptr) return 1.0;
+  char* end = nullptr;
+  const double scale = std::strtod(text, &end);
+  return end != text && scale >= 1.0 ? scale : 1.0;
+}
+
+/// `timeout` stretched by time_scale().
+template <class Rep, class Period>
+std::chrono::milliseconds scaled(std::chrono::duration<Rep, Period> timeout) {
+  return std::chrono::milliseconds(static_cast<std::chrono::milliseconds::rep>(
+      std::chrono::duration<double, std::milli>(timeout).count() * time_scale()));
+}
+
+/// Polls `done` every 5 ms until it holds or `timeout` (scaled()) passes; returns its last value.
 template <class Predicate>
 bool eventually(Predicate done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
+  const auto end = std::chrono::steady_clock::now() + scaled(timeout);
   while (!done()) {
     if (std::chrono::steady_clock::now() > end) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
