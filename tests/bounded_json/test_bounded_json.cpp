@@ -9,6 +9,7 @@
 #include <string>
 
 #include <sunfleet/bounded_json/parse.hpp>
+#include <sunfleet/test_support.hpp>
 
 namespace {
 
@@ -42,7 +43,7 @@ TEST(BoundedJson, AMillionLevelsDeepIsRefusedQuicklyWithoutTouchingTheStack) {
   const std::string why = message_of(deep);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   EXPECT_NE(why.find("nested deeper than 64 levels"), std::string::npos) << why;
-  EXPECT_LT(ms, 1000.0);
+  EXPECT_LT(ms, 1000.0 * sunfleet::test::time_scale()) << "an instrumented build is given its slowdown";
   std::cout << "10^6 levels refused in " << ms << " ms\n";
 }
 

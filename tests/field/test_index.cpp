@@ -12,6 +12,7 @@
 #include "sunfleet/field/generate.hpp"
 #include "sunfleet/field/grid.hpp"
 #include "sunfleet/field/index.hpp"
+#include "sunfleet/test_support.hpp"
 
 namespace sunfleet::field {
 namespace {
@@ -196,8 +197,10 @@ TEST(FieldIndex, AnswersOneHundredThousandQueriesOnAQuarterMillionPanelsQuickly)
             << " ray casts in " << ms(t3, t4) << " ms (" << ray_hits << " hits)\n";
   RecordProperty("point_lookups_ms", std::to_string(ms(t2, t3)));
   RecordProperty("ray_casts_ms", std::to_string(ms(t3, t4)));
-  EXPECT_LT(ms(t2, t3), 1000.0);
-  EXPECT_LT(ms(t3, t4), 1000.0);
+  // A second for each at -O3; an instrumented build is given its slowdown on top.
+  const double limit_ms = 1000.0 * sunfleet::test::time_scale();
+  EXPECT_LT(ms(t2, t3), limit_ms);
+  EXPECT_LT(ms(t3, t4), limit_ms);
   // The panels cover about 1 m² of each 1.02 m × 5 m of rows: hits are a fraction of the area.
   EXPECT_GT(hits, kQueries / 5);
   EXPECT_LT(hits, kQueries / 2);

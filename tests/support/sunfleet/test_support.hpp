@@ -34,8 +34,9 @@ inline int random_domain() {
 }
 
 /// How much slower than a plain build this one runs: SUNFLEET_TEST_TIME_SCALE from the environment
-/// (the sanitizer builds of `./scripts/run sanitize` set it), 1 when unset. Only for how long a
-/// test waits before it gives up; what a test asserts about time stays as it is.
+/// (the sanitizer builds of `./scripts/run sanitize` set it), 1 when unset. For how long a test
+/// waits before it gives up, and for the wall-time bounds of tests that time sunfleet's own code;
+/// a bound on what the code decides (a deadline it keeps, a latency it reports) stays as it is.
 inline double time_scale() {
   const char* text = std::getenv("SUNFLEET_TEST_TIME_SCALE");
   if (text == nullptr) return 1.0;
