@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "checks.hpp"
 #include "reader.hpp"
 #include "text.hpp"
 
@@ -251,8 +252,6 @@ namespace {
 /// Anomalies one panel may hold: far more than a panel can show apart, and a bound on the
 /// pairwise overlap check of each panel.
 constexpr std::size_t kMaxAnomaliesPerPanel = 1000;
-/// Overlapping anomalies listed before the check stops looking.
-constexpr std::size_t kMaxOverlapsListed = 50;
 
 }  // namespace
 
@@ -285,8 +284,8 @@ std::vector<std::string> validate(const Truth& truth, const Field& field) {
                     " anomalies, more than the limit of " + std::to_string(kMaxAnomaliesPerPanel));
       continue;
     }
-    for (std::size_t k = 0; k < members.size() && overlaps <= kMaxOverlapsListed; ++k) {
-      for (std::size_t l = k + 1; l < members.size() && overlaps <= kMaxOverlapsListed; ++l) {
+    for (std::size_t k = 0; k < members.size() && overlaps <= checks::kMaxListed; ++k) {
+      for (std::size_t l = k + 1; l < members.size() && overlaps <= checks::kMaxListed; ++l) {
         const Anomaly& a = truth.anomalies[members[k].first];
         const Anomaly& b = truth.anomalies[members[l].first];
         // Different kinds may lie on each other: a hot spot under its crack.
@@ -296,9 +295,8 @@ std::vector<std::string> validate(const Truth& truth, const Field& field) {
                                                                                  members[l].second + 0.5 * b.size));
         // Rectangles that only touch share no area and stay two findings.
         if (common.isEmpty() || common.volume() <= 0.0) continue;
-        if (++overlaps > kMaxOverlapsListed) {
-          out.push_back("more anomalies overlap; only the first " + std::to_string(kMaxOverlapsListed) +
-                        " overlaps are listed");
+        if (++overlaps > checks::kMaxListed) {
+          out.push_back(checks::more_not_listed("anomalies"));
         } else {
           out.push_back("anomalies " + a.id + " and " + b.id + " overlap on panel " + to_string(id));
         }

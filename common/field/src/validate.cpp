@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <tuple>
 
 #include "checks.hpp"
 #include "sunfleet/field/field.hpp"
@@ -22,8 +23,6 @@ constexpr int kMaxPanels = 100000;
 /// Most rows a field may have: several times a gigawatt plant's. More are refused before any
 /// geometric check, which would cost time in proportion to them.
 constexpr std::size_t kMaxRows = 100000;
-/// Overlapping rows listed; a field with more says how many were listed and stops looking.
-constexpr std::size_t kMaxOverlapsListed = 50;
 /// Smallest common area (m²) that counts as rows overlapping: less is rounding of touching rows.
 constexpr double kMinOverlapArea = 1e-6;
 
@@ -88,19 +87,24 @@ void check_overlaps(std::vector<std::string>& out, const Field& field,
     for (const auto& p : footprints.back()) box.extend(p);
     boxes.push_back(box);
   }
-  std::size_t listed = 0;
+  // Found in the grid's order, listed in the rows' order.
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, Eigen::Vector2d>> found;
   BoxGrid(std::move(boxes)).for_each_overlapping_pair([&](std::uint32_t a, std::uint32_t b) {
     const Polygon common = intersect_convex(footprints[a], footprints[b]);
     if (common.empty() || std::abs(signed_area(common)) <= kMinOverlapArea) return true;
-    if (listed == kMaxOverlapsListed) {
-      out.push_back("more rows overlap; only the first " + std::to_string(kMaxOverlapsListed) + " overlaps are listed");
-      return false;
-    }
-    ++listed;
-    out.push_back("rows " + row_name(static_cast<int>(rows[a]) + 1) + " and " +
-                  row_name(static_cast<int>(rows[b]) + 1) + " overlap at " + text::point(centroid(common)));
-    return true;
+    found.emplace_back(a, b, centroid(common));
+    return found.size() <= checks::kMaxListed;
   });
+  const bool cut = found.size() > checks::kMaxListed;
+  if (cut) found.pop_back();
+  std::sort(found.begin(), found.end(), [](const auto& x, const auto& y) {
+    return std::pair(std::get<0>(x), std::get<1>(x)) < std::pair(std::get<0>(y), std::get<1>(y));
+  });
+  for (const auto& [a, b, where] : found) {
+    out.push_back("rows " + row_name(static_cast<int>(rows[a]) + 1) + " and " +
+                  row_name(static_cast<int>(rows[b]) + 1) + " overlap at " + text::point(where));
+  }
+  if (cut) out.push_back(checks::more_not_listed("rows"));
 }
 
 void check_home(std::vector<std::string>& out, const Field& field, bool fence_ok,
