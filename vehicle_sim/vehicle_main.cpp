@@ -399,7 +399,9 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
       warned_behind = true;
     }
     for (long k = 0; k < steps; ++k) {
-      if (sim.time() >= next_telemetry) {
+      // Half a step of slack: sim time and the schedule are sums of rounded steps, and without it
+      // a sample due at 0.06 s could wait for the step after 0.0599999, one step late.
+      if (sim.time() >= next_telemetry - 0.5 * sim.dt()) {
         telemetry.write(to_msg(o.id, sim.status()));
         next_telemetry += telemetry_period;
       }
