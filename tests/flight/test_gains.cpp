@@ -71,7 +71,7 @@ TEST(Gains, NegativeLambdaIsNamed) {
 TEST(Gains, AnAbsurdlyLargeGainIsNamed) {
   json j = shipped("gains_ntsmc.json");
   j["gains"]["k"]["x"] = 1e300;
-  EXPECT_NE(error_of(j).find("k.x\" must be >= 0 and at most 1e+06, got 1e+300"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("gains.k.x\" must be in [0, 1e+06], got 1e+300"), std::string::npos) << error_of(j);
   j = shipped("gains_pid.json");
   j["gains"]["kd"]["z"] = 2e6;
   EXPECT_NE(error_of(j).find("kd.z"), std::string::npos) << error_of(j);

@@ -106,9 +106,9 @@ TEST(Params, RejectsBadValuesNamingTheKey) {
   EXPECT_NE(rejection(json{{"inertia", 0.005}}).find("array of 3"), std::string::npos);
 
   const std::string unknown = rejection(json{{"mas", 0.5}});
-  EXPECT_NE(unknown.find("unknown key \"mas\""), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("key \"mas\" is not a known key"), std::string::npos) << unknown;
 
-  EXPECT_NE(rejection(json::array({1, 2})).find("JSON object"), std::string::npos);
+  EXPECT_NE(rejection(json::array({1, 2})).find("the parameter file must be an object"), std::string::npos);
 }
 
 TEST(Params, RejectsAVehicleThatCannotHover) {

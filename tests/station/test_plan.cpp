@@ -1,4 +1,4 @@
-// Waypoint files: what is read, and every mistake named with its file, waypoint and key.
+// Waypoint files: what is read, and every mistake named with its file and key ("waypoints[1].speed").
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -45,25 +45,25 @@ struct BadFile {
 TEST(PlanFile, MistakesAreNamed) {
   const std::vector<BadFile> cases{
       {R"({"plan_id": "p", "waypoints": [)", {"mission.json", "not valid JSON"}},
-      {R"([1, 2])", {"mission.json", "JSON object"}},
-      {R"({"waypoints": [{"position": [0, 0, 1]}]})", {"mission.json", "'plan_id'"}},
-      {R"({"plan_id": "", "waypoints": [{"position": [0, 0, 1]}]})", {"'plan_id'", "non-empty"}},
-      {R"({"plan_id": "p", "waypoints": []})", {"'waypoints'", "non-empty"}},
-      {R"({"plan_id": "p", "waypoint": []})", {"unknown key 'waypoint'"}},
+      {R"([1, 2])", {"mission.json", "the waypoint file must be an object"}},
+      {R"({"waypoints": [{"position": [0, 0, 1]}]})", {"mission.json", "key \"plan_id\" is missing"}},
+      {R"({"plan_id": "", "waypoints": [{"position": [0, 0, 1]}]})", {"\"plan_id\"", "non-empty"}},
+      {R"({"plan_id": "p", "waypoints": []})", {"\"waypoints\"", "non-empty"}},
+      {R"({"plan_id": "p", "waypoint": []})", {"key \"waypoint\" is not a known key"}},
       {R"({"plan_id": "p", "waypoints": [{"position": [0, 0, 1]}, {"position": [0, 1]}]})",
-       {"mission.json: waypoint 1", "'position'", "[0,1]"}},
-      {R"({"plan_id": "p", "waypoints": [{"speed": 2}]})", {"waypoint 0", "missing 'position'"}},
-      {R"({"plan_id": "p", "waypoints": [{"position": [0, "a", 1]}]})", {"waypoint 0", "number"}},
+       {"mission.json: key \"waypoints[1].position\"", "array of 3 numbers", "[0,1]"}},
+      {R"({"plan_id": "p", "waypoints": [{"speed": 2}]})", {"waypoints[0]", "\"waypoints[0].position\" is missing"}},
+      {R"({"plan_id": "p", "waypoints": [{"position": [0, "a", 1]}]})", {"waypoints[0]", "number"}},
       {R"({"plan_id": "p", "waypoints": [{"position": [0, 1e999, 1]}]})",
        {"mission.json", "1e999"}},
       {R"({"plan_id": "p", "waypoints": [{"position": [0, 0, 1]}, {"position": [0, 0, 1], "speed": -1}]})",
-       {"waypoint 1", "'speed'", "positive"}},
+       {"waypoints[1]", "speed\"", "must be > 0"}},
       {R"({"plan_id": "p", "waypoints": [{"position": [0, 0, 1], "hold": -0.5}]})",
-       {"waypoint 0", "'hold'"}},
+       {"waypoints[0]", "hold\""}},
       {R"({"plan_id": "p", "waypoints": [{"position": [0, 0, 1], "capture": 1}]})",
-       {"waypoint 0", "'capture'"}},
+       {"waypoints[0]", "capture\""}},
       {R"({"plan_id": "p", "waypoints": [{"position": [0, 0, 1], "yaw_deg": 90}]})",
-       {"waypoint 0", "unknown key 'yaw_deg'"}},
+       {"waypoints[0]", "key \"waypoints[0].yaw_deg\" is not a known key"}},
   };
   for (const auto& c : cases) {
     const std::string what = error_of(c.text);

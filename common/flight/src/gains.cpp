@@ -1,13 +1,15 @@
 #include "sunfleet/flight/gains.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <set>
-#include <sstream>
+#include <iterator>
+#include <limits>
 #include <stdexcept>
+#include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include <sunfleet/bounded_json/keys.hpp>
 #include <sunfleet/bounded_json/parse.hpp>
 
 #include "cascade.hpp"
@@ -15,38 +17,22 @@
 namespace sunfleet::flight {
 namespace {
 
+using bounded_json::Keys;
+using bounded_json::Range;
 using nlohmann::json;
 
-[[noreturn]] void fail(const std::string& source, const std::string& what) {
-  throw std::invalid_argument(source + ": " + what);
-}
+/// No channel of this plant needs a gain near this (the PSO searches up to 3000): far beyond it
+/// a gain only saturates the rotors and overflows the cost (k = 1e300 flew to J(u) = inf).
+constexpr double kMaxGain = 1e6;
 
-void reject_unknown(const json& j, const std::set<std::string>& allowed, const std::string& source,
-                    const std::string& where) {
-  for (const auto& [key, value] : j.items()) {
-    if (!allowed.contains(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(source, "unknown key \"" + where + key + "\" (expected one of: " + list + ")");
-    }
-  }
-}
+const std::vector<std::string_view> kChannelKeys(std::begin(kChannelNames), std::end(kChannelNames));
 
-double number(const json& j, const std::string& key, const std::string& source) {
-  if (!j.is_number()) fail(source, "key \"" + key + "\" must be a number, got " + j.dump());
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) fail(source, "key \"" + key + "\" must be finite");
-  return v;
-}
-
-ChannelVector channels(const json& j, const std::string& key, const std::string& source) {
-  if (!j.is_object()) fail(source, "key \"" + key + "\" must be an object with keys x, y, z, phi, theta, psi");
-  reject_unknown(j, {kChannelNames, kChannelNames + kChannels}, source, key + ".");
+ChannelVector channels(const Keys& gains, const char* key) {
+  const Keys channel = gains.object(key, kChannelKeys);
   ChannelVector v;
   for (int i = 0; i < kChannels; ++i) {
-    const std::string name = kChannelNames[i];
-    if (!j.contains(name)) fail(source, "key \"" + key + "." + name + "\" is missing");
-    v[i] = number(j[name], key + "." + name, source);
+    channel.require({kChannelNames[i]});
+    v[i] = channel.number(kChannelNames[i], 0.0, Range::any());
   }
   return v;
 }
@@ -66,21 +52,48 @@ std::string_view to_string(ReferenceDerivatives m) {
   return "filter";
 }
 
-/// No channel of this plant needs a gain near this (the PSO searches up to 3000): far beyond it
-/// a gain only saturates the rotors and overflows the cost (k = 1e300 flew to J(u) = inf).
-constexpr double kMaxGain = 1e6;
+ReferenceDerivatives reference_derivatives_from_string(std::string_view s) {
+  if (s == "finite_difference") return ReferenceDerivatives::finite_difference;
+  if (s == "zero") return ReferenceDerivatives::zero;
+  return ReferenceDerivatives::filter;
+}
 
-void check_channels(const ChannelVector& v, const std::string& key, bool strictly_positive,
-                    const std::string& source) {
-  for (int i = 0; i < kChannels; ++i) {
-    const bool ok = std::isfinite(v[i]) && (strictly_positive ? v[i] > 0 : v[i] >= 0) && v[i] <= kMaxGain;
-    if (!ok) {
-      std::ostringstream s;
-      s << "gain \"" << key << "." << kChannelNames[i] << "\" must be " << (strictly_positive ? "> 0" : ">= 0")
-        << " and at most " << kMaxGain << ", got " << v[i];
-      fail(source, s.str());
-    }
+void check_channels(const ChannelVector& v, const std::string& key, const Range& range, const std::string& source) {
+  for (int i = 0; i < kChannels; ++i) bounded_json::check(source, key + "." + kChannelNames[i], v[i], range);
+}
+
+void read_pid(const Keys& file, ControllerConfig& c) {
+  const Keys gains = file.object("gains", {"kp", "ki", "kd"});
+  gains.require({"kp", "ki", "kd"});
+  c.pid.kp = channels(gains, "kp");
+  c.pid.ki = channels(gains, "ki");
+  c.pid.kd = channels(gains, "kd");
+  c.pid.integral_limit = file.number("integral_limit", c.pid.integral_limit, Range::any());
+}
+
+void read_sliding_mode(const Keys& file, ControllerConfig& c) {
+  const char* second = c.type == ControllerType::smc ? "c" : "lambda";
+  const Keys gains = file.object("gains", {"k", second});
+  gains.require({"k", second});
+  c.sliding.k = channels(gains, "k");
+  c.sliding.lambda = channels(gains, second);
+  if (file.find("gamma")) {
+    if (c.type != ControllerType::ntsmc) file.fail("gamma", "belongs to ntsmc only");
+    const Keys gamma = file.object("gamma", {"p", "q"});
+    gamma.require({"p", "q"});
+    constexpr int lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+    c.sliding.p = gamma.integer("p", c.sliding.p, lo, hi);
+    c.sliding.q = gamma.integer("q", c.sliding.q, lo, hi);
   }
+  c.sliding.boundary_layer = file.number("boundary_layer", c.sliding.boundary_layer, Range::any());
+}
+
+void read_attitude_reference(const Keys& file, ReferenceFilterConfig& f) {
+  const Keys reference = file.object("attitude_reference", {"mode", "natural_frequency", "damping"});
+  f.mode = reference_derivatives_from_string(
+      reference.choice("mode", std::string(to_string(f.mode)), {"filter", "finite_difference", "zero"}));
+  f.natural_frequency = reference.number("natural_frequency", f.natural_frequency, Range::any());
+  f.damping = reference.number("damping", f.damping, Range::any());
 }
 
 }  // namespace
@@ -102,92 +115,48 @@ ControllerType controller_type_from_string(std::string_view s) {
 }
 
 void validate(const ControllerConfig& c, const std::string& source) {
+  const Range gain = Range::between(0.0, kMaxGain);
   if (c.type == ControllerType::pid) {
-    check_channels(c.pid.kp, "kp", false, source);
-    check_channels(c.pid.ki, "ki", false, source);
-    check_channels(c.pid.kd, "kd", false, source);
-    if (!(c.pid.integral_limit > 0) || !std::isfinite(c.pid.integral_limit))
-      fail(source, "\"integral_limit\" must be a positive number");
+    check_channels(c.pid.kp, "gains.kp", gain, source);
+    check_channels(c.pid.ki, "gains.ki", gain, source);
+    check_channels(c.pid.kd, "gains.kd", gain, source);
+    bounded_json::check(source, "integral_limit", c.pid.integral_limit, Range::positive());
   } else {
-    check_channels(c.sliding.k, "k", false, source);
-    check_channels(c.sliding.lambda, c.type == ControllerType::smc ? "c" : "lambda", true, source);
-    if (!(c.sliding.boundary_layer >= 0) || !std::isfinite(c.sliding.boundary_layer))
-      fail(source, "\"boundary_layer\" must be >= 0 (0 keeps sign(S))");
+    check_channels(c.sliding.k, "gains.k", gain, source);
+    check_channels(c.sliding.lambda, c.type == ControllerType::smc ? "gains.c" : "gains.lambda",
+                   {.lo = 0.0, .hi = kMaxGain, .lo_open = true}, source);
+    // 0 keeps sign(S), as in the paper.
+    bounded_json::check(source, "boundary_layer", c.sliding.boundary_layer, Range::non_negative());
     if (c.type == ControllerType::ntsmc) {
       const int p = c.sliding.p, q = c.sliding.q;
       if (p <= 0 || q <= 0 || p % 2 == 0 || q % 2 == 0)
-        fail(source, "\"gamma\" needs positive odd p and q, got p = " + std::to_string(p) + ", q = " + std::to_string(q));
+        bounded_json::fail_key(source, "gamma",
+                               "needs positive odd p and q, got p = " + std::to_string(p) + ", q = " + std::to_string(q));
       if (!(p > q && p < 2 * q))
-        fail(source, "\"gamma\" = p/q = " + std::to_string(p) + "/" + std::to_string(q) + " must lie in (1, 2)");
+        bounded_json::fail_key(source, "gamma",
+                               "p/q = " + std::to_string(p) + "/" + std::to_string(q) + " must lie in (1, 2)");
     }
   }
-  const auto& f = c.attitude_reference;
-  if (!(f.natural_frequency > 0) || !std::isfinite(f.natural_frequency))
-    fail(source, "\"attitude_reference.natural_frequency\" must be > 0 rad/s");
-  if (!(f.damping > 0) || !std::isfinite(f.damping)) fail(source, "\"attitude_reference.damping\" must be > 0");
-  if (!(c.max_tilt > 0 && c.max_tilt < M_PI / 2)) fail(source, "\"max_tilt\" must lie in (0, pi/2) rad");
+  bounded_json::check(source, "attitude_reference.natural_frequency", c.attitude_reference.natural_frequency,
+                      Range::positive());
+  bounded_json::check(source, "attitude_reference.damping", c.attitude_reference.damping, Range::positive());
+  bounded_json::check(source, "max_tilt", c.max_tilt, {.lo = 0.0, .hi = M_PI / 2, .lo_open = true, .hi_open = true});
 }
 
 ControllerConfig controller_config_from_json(const json& j, const std::string& source) {
-  if (!j.is_object()) fail(source, "a gains file holds one JSON object");
-  reject_unknown(j, {"controller", "gains", "gamma", "boundary_layer", "attitude_reference", "max_tilt",
-                     "integral_limit", "description"},
-                 source, "");
+  const Keys file(j, source, "", "the gains file",
+                  {"controller", "gains", "gamma", "boundary_layer", "attitude_reference", "max_tilt", "integral_limit",
+                   "description"});
+  file.require({"controller", "gains"});
   ControllerConfig c;
-  if (!j.contains("controller") || !j["controller"].is_string())
-    fail(source, "key \"controller\" must name the controller (ntsmc, smc or pid)");
-  try {
-    c.type = controller_type_from_string(j["controller"].get<std::string>());
-  } catch (const std::invalid_argument& e) {
-    fail(source, e.what());
-  }
-  if (!j.contains("gains")) fail(source, "key \"gains\" is missing");
-  const json& g = j["gains"];
-  if (!g.is_object()) fail(source, "key \"gains\" must be an object");
+  c.type = controller_type_from_string(file.choice("controller", "", {"ntsmc", "smc", "pid"}));
   if (c.type == ControllerType::pid) {
-    reject_unknown(g, {"kp", "ki", "kd"}, source, "gains.");
-    for (const char* key : {"kp", "ki", "kd"})
-      if (!g.contains(key)) fail(source, std::string("key \"gains.") + key + "\" is missing");
-    c.pid.kp = channels(g["kp"], "gains.kp", source);
-    c.pid.ki = channels(g["ki"], "gains.ki", source);
-    c.pid.kd = channels(g["kd"], "gains.kd", source);
-    if (j.contains("integral_limit")) c.pid.integral_limit = number(j["integral_limit"], "integral_limit", source);
+    read_pid(file, c);
   } else {
-    const std::string second = c.type == ControllerType::smc ? "c" : "lambda";
-    reject_unknown(g, {"k", second}, source, "gains.");
-    for (const std::string& key : {std::string("k"), second})
-      if (!g.contains(key)) fail(source, "key \"gains." + key + "\" is missing");
-    c.sliding.k = channels(g["k"], "gains.k", source);
-    c.sliding.lambda = channels(g[second], "gains." + second, source);
-    if (j.contains("gamma")) {
-      const json& gm = j["gamma"];
-      if (c.type != ControllerType::ntsmc) fail(source, "key \"gamma\" belongs to ntsmc only");
-      if (!gm.is_object()) fail(source, "key \"gamma\" must be an object {\"p\": odd, \"q\": odd}");
-      reject_unknown(gm, {"p", "q"}, source, "gamma.");
-      for (const char* key : {"p", "q"})
-        if (!gm.contains(key) || !gm[key].is_number_integer())
-          fail(source, std::string("key \"gamma.") + key + "\" must be an integer");
-      c.sliding.p = gm["p"].get<int>();
-      c.sliding.q = gm["q"].get<int>();
-    }
-    if (j.contains("boundary_layer")) c.sliding.boundary_layer = number(j["boundary_layer"], "boundary_layer", source);
+    read_sliding_mode(file, c);
   }
-  if (j.contains("attitude_reference")) {
-    const json& f = j["attitude_reference"];
-    if (!f.is_object()) fail(source, "key \"attitude_reference\" must be an object");
-    reject_unknown(f, {"mode", "natural_frequency", "damping"}, source, "attitude_reference.");
-    if (f.contains("mode")) {
-      const std::string m = f["mode"].is_string() ? f["mode"].get<std::string>() : f["mode"].dump();
-      if (m == "filter") c.attitude_reference.mode = ReferenceDerivatives::filter;
-      else if (m == "finite_difference") c.attitude_reference.mode = ReferenceDerivatives::finite_difference;
-      else if (m == "zero") c.attitude_reference.mode = ReferenceDerivatives::zero;
-      else fail(source, "key \"attitude_reference.mode\" must be filter, finite_difference or zero, got " + m);
-    }
-    if (f.contains("natural_frequency"))
-      c.attitude_reference.natural_frequency = number(f["natural_frequency"], "attitude_reference.natural_frequency", source);
-    if (f.contains("damping")) c.attitude_reference.damping = number(f["damping"], "attitude_reference.damping", source);
-  }
-  if (j.contains("max_tilt")) c.max_tilt = number(j["max_tilt"], "max_tilt", source);
+  read_attitude_reference(file, c.attitude_reference);
+  c.max_tilt = file.number("max_tilt", c.max_tilt, Range::any());
   validate(c, source);
   return c;
 }
