@@ -2,6 +2,7 @@
 // battery, the energy priced by the vehicle's own battery model, and the estimate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -201,10 +202,108 @@ TEST(FleetPlan, HomePadsSayWhenTheFenceHasNoRoom) {
 
 TEST(FleetPlan, ASweepWithNoOtherLineEndIsBoundedAtOnce) {
   // A field this small is one sweep line: the search for the nearest other line end used to walk
-  // a million rings of empty grid cells before giving up.
+  // a million rings of empty grid cells before giving up. (One drone: two would get the line cut
+  // in two.)
   const sf::Field f = sf::generate(2, 4, 0, 1).field;
-  const auto plan = sp::plan_fleet(f, request(), drones(f, 2), {});
+  const auto plan = sp::plan_fleet(f, request(), drones(f, 1), {});
   ASSERT_EQ(plan.sweep.lines.size(), 1u);
   EXPECT_GT(plan.lower_bound_s, 0.0);
   EXPECT_GE(plan.end_s, plan.lower_bound_s);
+}
+
+namespace {
+
+/// Every panel of `sweep` with the number of lines that show it.
+std::map<std::pair<std::size_t, int>, int> panels_of(const sp::Sweep& sweep) {
+  std::map<std::pair<std::size_t, int>, int> shown;
+  for (const sp::SweepLine& l : sweep.lines) {
+    for (const sp::RowSpan& r : l.rows) {
+      for (int p = r.first; p <= r.last; ++p) ++shown[{r.row, p}];
+    }
+  }
+  return shown;
+}
+
+}  // namespace
+
+TEST(SplitLines, EveryPanelStaysOnExactlyOneLineAndThePiecesRunAlongTheirLine) {
+  const sf::Field f = sf::generate(4, 40, 0, 1).field;
+  const sp::Sweep sweep = sp::plan_sweep(f, request());
+  const sp::Sweep cut = sp::split_lines(sweep, 7);
+  // 40 panels along in pieces of at most 7: 6 pieces a line.
+  ASSERT_EQ(cut.lines.size(), 6 * sweep.lines.size());
+  EXPECT_EQ(panels_of(cut), panels_of(sweep));
+  for (const auto& [panel, lines] : panels_of(cut)) EXPECT_EQ(lines, 1) << "row " << panel.first << " panel " << panel.second;
+  const double pitch = sf::panel_pitch(f.rows.front());
+  for (std::size_t l = 0; l < sweep.lines.size(); ++l) {
+    const sp::SweepLine& line = sweep.lines[l];
+    const Eigen::Vector3d dir = (line.end - line.start).normalized();
+    for (std::size_t k = 0; k < 6; ++k) {
+      const sp::SweepLine& piece = cut.lines[6 * l + k];
+      EXPECT_EQ(piece.block, line.block);
+      EXPECT_EQ(piece.yaw, line.yaw);
+      EXPECT_LE(piece.panels() / piece.rows.size(), 7u);
+      // On the line, in its direction, each piece over its first and last panel's centres.
+      EXPECT_NEAR((piece.start - line.start).cross(dir).norm(), 0.0, 1e-9);
+      EXPECT_NEAR((piece.end - piece.start).norm(),
+                  pitch * static_cast<double>(piece.rows.front().last - piece.rows.front().first), 1e-9);
+      if (k + 1 < 6) {
+        EXPECT_NEAR((cut.lines[6 * l + k + 1].start - piece.end).dot(dir), pitch, 1e-9);
+      }
+    }
+    EXPECT_NEAR((cut.lines[6 * l].start - line.start).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((cut.lines[6 * l + 5].end - line.end).norm(), 0.0, 1e-9);
+  }
+  // Pieces as long as the lines leave the sweep as it was; a piece holds at least one panel.
+  EXPECT_EQ(sp::split_lines(sweep, 40).lines.size(), sweep.lines.size());
+  EXPECT_THROW(sp::split_lines(sweep, 0), std::invalid_argument);
+}
+
+TEST(FleetPlan, MoreDronesThanLinesCutTheLinesWhenThatEndsSooner) {
+  const sf::Field f = sf::generate(4, 40, 0, 1).field;
+  const sp::Sweep sweep = sp::plan_sweep(f, request());
+  ASSERT_EQ(sweep.lines.size(), 2u) << "the case of the issue: a fleet of 3 and a sweep of 2 lines";
+  const std::vector<sp::DroneSpec> fleet = drones(f, 3);
+  const sp::VehicleModel model;
+  // Whole lines leave the third drone on its pad.
+  std::vector<std::size_t> order{0, 1};
+  const auto whole = sp::allocate(sweep, order, fleet, model, sunfleet::route::Router(f));
+  double whole_end = 0.0;
+  for (const sp::DronePlan& d : whole) whole_end = std::max(whole_end, d.end_s);
+  EXPECT_EQ(std::count_if(whole.begin(), whole.end(), [](const sp::DronePlan& d) { return d.sorties.empty(); }), 1);
+
+  const sp::FleetPlan plan = sp::plan_fleet(f, request(), fleet, model);
+  EXPECT_GT(plan.sweep.lines.size(), 2u);
+  EXPECT_LT(plan.end_s, whole_end) << sp::estimate_table(plan);
+  for (const sp::DronePlan& d : plan.drones) {
+    EXPECT_FALSE(d.sorties.empty()) << d.drone.id;
+    EXPECT_TRUE(d.idle_reason.empty()) << d.drone.id;
+  }
+  expect_each_line_once(plan);
+  // Every panel of the uncut sweep on exactly one of the lines flown.
+  EXPECT_EQ(panels_of(plan.sweep), panels_of(sweep));
+  for (const auto& [panel, lines] : panels_of(plan.sweep)) EXPECT_EQ(lines, 1);
+  EXPECT_EQ(plan.panels, 160u);
+  std::cout << "3 drones over 2 lines: whole lines end at " << whole_end << " s, " << plan.sweep.lines.size()
+            << " cut lines at " << plan.end_s << " s\n";
+}
+
+TEST(FleetPlan, ADroneLeftWithoutLinesIsToldWhy) {
+  // One panel along each row: no line can be cut, and 3 drones share 1 line.
+  const sf::Field f = sf::generate(2, 1, 0, 1).field;
+  const sp::FleetPlan plan = sp::plan_fleet(f, request(), drones(f, 3), {});
+  ASSERT_EQ(plan.sweep.lines.size(), 1u);
+  std::size_t idle = 0;
+  for (const sp::DronePlan& d : plan.drones) {
+    if (!d.sorties.empty()) continue;
+    ++idle;
+    EXPECT_EQ(d.idle_reason, "1 line for 3 drones: no line left for it, and cut shorter they end no sooner");
+  }
+  EXPECT_EQ(idle, 2u);
+  const std::string table = sp::estimate_table(plan);
+  EXPECT_NE(table.find("idle: 1 line for 3 drones"), std::string::npos) << table;
+  const nlohmann::json estimate = sp::estimate_json(plan);
+  std::size_t told = 0;
+  for (const auto& d : estimate["drones"]) told += d.contains("idle_reason") ? 1 : 0;
+  EXPECT_EQ(told, 2u);
 }

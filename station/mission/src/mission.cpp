@@ -23,6 +23,10 @@ using station::FlightState;
 using station::VehicleStatus;
 
 bool on_ground(FlightState s) { return s == FlightState::idle || s == FlightState::landed; }
+/// Stages in which the mission watches the drone's telemetry for its next step.
+bool followed(DroneStage s) {
+  return s != DroneStage::unassigned && s != DroneStage::done && s != DroneStage::lost && s != DroneStage::left;
+}
 bool in_air_with_plan(FlightState s) { return s == FlightState::flying_plan || s == FlightState::holding; }
 /// In the air and able to take a plan (a drone back from a lost link may be on its failsafe).
 bool in_air_for_work(FlightState s) {
@@ -179,6 +183,7 @@ Actions Mission::start(std::span<const planner::DronePlan> plans) {
     Drone& d = it->second;
     if (p.sorties.empty()) {
       d.stage = DroneStage::done;
+      out.notes.push_back(d.spec.id + " stays on its pad" + (p.idle_reason.empty() ? "" : ": " + p.idle_reason));
       continue;
     }
     assign(d, {.vehicle_id = d.spec.id,
@@ -320,132 +325,161 @@ void Mission::rejoin(Drone& d, const VehicleStatus& v, Actions& out) {
   d.commanded_home = false;
 }
 
+Mission::Standing Mission::standing(const Assignment& a, const station::Telemetry& t) {
+  const bool ours = t.plan_id == a.plan_id;
+  const std::size_t size = a.sorties.empty() ? 0 : a.sorties.front().waypoints.size();
+  return {.ours = ours, .flown = ours && t.waypoint_index >= 0 && static_cast<std::size_t>(t.waypoint_index) >= size};
+}
+
+bool Mission::released_on_link(Drone& d, const VehicleStatus* v, TimePoint now, Actions& out) {
+  if (!v || v->link == station::Link::lost) {
+    release(d, DroneStage::lost, v ? v->link_reason : "not seen", now, out);
+    return true;
+  }
+  if (v->duplicate) {
+    release(d, DroneStage::lost, "two live vehicles publish as " + d.spec.id, now, out);
+    return true;
+  }
+  return false;
+}
+
+bool Mission::resend_restored(Drone& d, const station::Telemetry& t, Standing s, Actions& out) {
+  const Assignment& a = *d.assignment;
+  if (!s.ours) {
+    out.notes.push_back(d.spec.id + " flies " + (t.plan_id.empty() ? std::string("no plan") : "plan " + t.plan_id) +
+                        ", not its stored plan " + a.plan_id + ": sending it again");
+    d.stage = DroneStage::dispatching;
+    out.dispatches.push_back({.assignment = a, .saved = true});
+    return true;
+  }
+  d.stage = on_ground(t.state) ? (s.flown ? DroneStage::landing : DroneStage::loaded) : DroneStage::flying;
+  d.commanded_home = s.flown;
+  return false;
+}
+
+bool Mission::take_off_loaded(Drone& d, const station::Telemetry& t, Standing s, TimePoint now, Actions& out) {
+  const Assignment& a = *d.assignment;
+  if (s.ours && !on_ground(t.state)) {
+    d.stage = DroneStage::flying;
+  } else if (on_ground(t.state) && !charged_for(a, t.battery_percent)) {
+    // A later sortie is sent on landing; the vehicle swaps its pack on the home pad.
+    if (!d.waiting_charge) {
+      out.notes.push_back(fmt::format("{} waits on its pad for a fresh pack: {:.0f} % charge, the sortie needs {:.0f} %",
+                                      d.spec.id, t.battery_percent, needed_percent(a)));
+    }
+    d.waiting_charge = true;
+  } else if (on_ground(t.state) && (!d.takeoff_sent || now - *d.takeoff_sent > kCommandRetry)) {
+    d.waiting_charge = false;
+    d.takeoff_sent = now;
+    out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::takeoff, .why = "plan " + a.plan_id + " loaded"});
+    return true;
+  }
+  return false;
+}
+
+bool Mission::back_on_the_ground(Drone& d, const station::Telemetry& t, Standing s, Actions& out) {
+  if (!s.ours || !on_ground(t.state) || s.flown) return false;
+  // On the ground with its plan unfinished: the vehicle restarted and took the plan up again
+  // from the plan topic, or landed on a failsafe and heard the station again. It waits to be
+  // told to take off.
+  out.notes.push_back(d.spec.id + " holds " + d.assignment->plan_id + " on the ground, not started: it is told to take off again");
+  d.stage = DroneStage::loaded;
+  d.takeoff_sent.reset();
+  return true;
+}
+
+void Mission::hand_back_passed_lines(const Drone& d, int waypoint_index, TimePoint now) {
+  const Assignment& a = *d.assignment;
+  const std::size_t reached = static_cast<std::size_t>(std::max(0, waypoint_index));
+  for (const std::size_t l : a.sorties.front().lines) {
+    Line& line = lines_[l];
+    if (line.owner == d.spec.id && end_waypoint(a, l) < reached) {
+      line.owner.clear();
+      line.flown_at = now;
+      ++line.attempts;
+    }
+  }
+}
+
+bool Mission::leaves_its_plan(Drone& d, const VehicleStatus& v, Standing s, TimePoint now, Actions& out) {
+  const station::Telemetry& t = v.telemetry;
+  if (t.battery_percent < config_.low_battery_percent) {
+    std::ostringstream why;
+    why << "battery low, " << t.battery_percent << " %";
+    release(d, DroneStage::left, why.str(), now, out);
+    return true;
+  }
+  if ((t.state == FlightState::returning_home || t.state == FlightState::landing) && !d.commanded_home) {
+    // With a good battery that is its failsafe: it heard no station for its link timeout (the
+    // link went, or this station restarted). It is not leaving: it is re-planned like a drone
+    // back from a lost link.
+    release(d, DroneStage::lost, std::string(station::to_string(t.state)) + " on its failsafe", now, out);
+    rejoin(d, v, out);
+    return true;
+  }
+  if (!s.ours && !on_ground(t.state) && t.state != FlightState::taking_off) {
+    release(d, DroneStage::left, "flies " + (t.plan_id.empty() ? std::string("no plan") : "plan " + t.plan_id) +
+                                     " instead of " + d.assignment->plan_id, now, out);
+    return true;
+  }
+  return false;
+}
+
+void Mission::fly(Drone& d, const VehicleStatus& v, Standing s, TimePoint now, Actions& out) {
+  const station::Telemetry& t = v.telemetry;
+  if (s.ours) hand_back_passed_lines(d, t.waypoint_index, now);
+  if (s.flown) {
+    d.stage = DroneStage::landing;
+    d.commanded_home = true;
+    out.commands.push_back(
+        {.vehicle_id = d.spec.id, .kind = station::CommandKind::land, .why = "sortie " + d.assignment->plan_id + " flown"});
+    return;
+  }
+  if (leaves_its_plan(d, v, s, now, out)) return;
+  // A vehicle that did not hear the station for a while holds mid-plan (failsafe, or this
+  // station restarted); heard again it waits for a resume.
+  if (s.ours && t.state == FlightState::holding && phase_ == MissionPhase::running &&
+      (!d.resume_sent || now - *d.resume_sent > kCommandRetry)) {
+    d.resume_sent = now;
+    out.commands.push_back(
+        {.vehicle_id = d.spec.id, .kind = station::CommandKind::resume, .why = "holding mid-plan " + d.assignment->plan_id});
+  }
+}
+
+void Mission::next_sortie(Drone& d, Actions& out) {
+  const Assignment& a = *d.assignment;
+  if (a.sorties.size() <= 1) {
+    d.stage = DroneStage::done;
+    return;
+  }
+  Assignment next = a;
+  next.sorties.erase(next.sorties.begin());
+  next.version = a.version + 1;
+  next.plan_id = plan_id(config_.mission_id, d.spec.id, next.version);
+  assign(d, std::move(next));
+  out.dispatches.push_back({.assignment = *d.assignment, .saved = false});
+}
+
 void Mission::follow(Drone& d, const VehicleStatus* v, TimePoint now, Actions& out) {
   const bool heard = v && v->link == station::Link::online && !v->duplicate;
   if (d.stage == DroneStage::lost && heard) {
     rejoin(d, *v, out);
     return;
   }
-  switch (d.stage) {
-    case DroneStage::unassigned:
-    case DroneStage::done:
-    case DroneStage::lost:
-    case DroneStage::left: return;
-    default: break;
-  }
-  if (!v || v->link == station::Link::lost) {
-    release(d, DroneStage::lost, v ? v->link_reason : "not seen", now, out);
-    return;
-  }
-  if (v->duplicate) {
-    release(d, DroneStage::lost, "two live vehicles publish as " + d.spec.id, now, out);
-    return;
-  }
+  if (!followed(d.stage) || released_on_link(d, v, now, out)) return;
   // Late is not lost: its lines stay its own, and nothing is decided on stale telemetry.
-  if (v->link == station::Link::degraded) return;
-  if (d.stage == DroneStage::dispatching) return;
-  const Assignment& a = *d.assignment;
+  if (v->link == station::Link::degraded || d.stage == DroneStage::dispatching) return;
+  // Each step may move the drone on to the next stage, which is then looked at at once.
   const station::Telemetry& t = v->telemetry;
-  const bool ours = t.plan_id == a.plan_id;
-  const std::size_t size = a.sorties.empty() ? 0 : a.sorties.front().waypoints.size();
-  const bool flown = ours && t.waypoint_index >= 0 && static_cast<std::size_t>(t.waypoint_index) >= size;
-
-  if (d.stage == DroneStage::restored) {
-    if (!ours) {
-      out.notes.push_back(d.spec.id + " flies " + (t.plan_id.empty() ? std::string("no plan") : "plan " + t.plan_id) +
-                          ", not its stored plan " + a.plan_id + ": sending it again");
-      d.stage = DroneStage::dispatching;
-      out.dispatches.push_back({.assignment = a, .saved = true});
-      return;
-    }
-    d.stage = on_ground(t.state) ? (flown ? DroneStage::landing : DroneStage::loaded) : DroneStage::flying;
-    d.commanded_home = flown;
-  }
-  if (d.stage == DroneStage::loaded) {
-    if (ours && !on_ground(t.state)) {
-      d.stage = DroneStage::flying;
-    } else if (on_ground(t.state) && !charged_for(a, t.battery_percent)) {
-      // A later sortie is sent on landing; the vehicle swaps its pack on the home pad.
-      if (!d.waiting_charge) {
-        out.notes.push_back(fmt::format("{} waits on its pad for a fresh pack: {:.0f} % charge, the sortie needs {:.0f} %",
-                                        d.spec.id, t.battery_percent, needed_percent(a)));
-      }
-      d.waiting_charge = true;
-    } else if (on_ground(t.state) && (!d.takeoff_sent || now - *d.takeoff_sent > kCommandRetry)) {
-      d.waiting_charge = false;
-      d.takeoff_sent = now;
-      out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::takeoff, .why = "plan " + a.plan_id + " loaded"});
-      return;
-    }
-  }
-  if (d.stage == DroneStage::flying && ours && on_ground(t.state) && !flown) {
-    // On the ground with its plan unfinished: the vehicle restarted and took the plan up again
-    // from the plan topic, or landed on a failsafe and heard the station again. It waits to be
-    // told to take off.
-    out.notes.push_back(d.spec.id + " holds " + a.plan_id + " on the ground, not started: it is told to take off again");
-    d.stage = DroneStage::loaded;
-    d.takeoff_sent.reset();
-    return;
-  }
+  const Standing s = standing(*d.assignment, t);
+  if (d.stage == DroneStage::restored && resend_restored(d, t, s, out)) return;
+  if (d.stage == DroneStage::loaded && take_off_loaded(d, t, s, now, out)) return;
   if (d.stage == DroneStage::flying) {
-    if (ours) {
-      const std::size_t k = static_cast<std::size_t>(std::max(0, t.waypoint_index));
-      for (const std::size_t l : a.sorties.front().lines) {
-        Line& line = lines_[l];
-        if (line.owner == d.spec.id && end_waypoint(a, l) < k) {
-          line.owner.clear();
-          line.flown_at = now;
-          ++line.attempts;
-        }
-      }
-    }
-    if (flown) {
-      d.stage = DroneStage::landing;
-      d.commanded_home = true;
-      out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::land, .why = "sortie " + a.plan_id + " flown"});
-      return;
-    }
-    if (t.battery_percent < config_.low_battery_percent) {
-      std::ostringstream why;
-      why << "battery low, " << t.battery_percent << " %";
-      release(d, DroneStage::left, why.str(), now, out);
-      return;
-    }
-    if ((t.state == FlightState::returning_home || t.state == FlightState::landing) && !d.commanded_home) {
-      // With a good battery that is its failsafe: it heard no station for its link timeout (the
-      // link went, or this station restarted). It is not leaving: it is re-planned like a drone
-      // back from a lost link.
-      release(d, DroneStage::lost, std::string(station::to_string(t.state)) + " on its failsafe", now, out);
-      rejoin(d, *v, out);
-      return;
-    }
-    if (!ours && !on_ground(t.state) && t.state != FlightState::taking_off) {
-      release(d, DroneStage::left, "flies " + (t.plan_id.empty() ? std::string("no plan") : "plan " + t.plan_id) +
-                                       " instead of " + a.plan_id, now, out);
-      return;
-    }
-    // A vehicle that did not hear the station for a while holds mid-plan (failsafe, or this
-    // station restarted); heard again it waits for a resume.
-    if (ours && t.state == FlightState::holding && phase_ == MissionPhase::running &&
-        (!d.resume_sent || now - *d.resume_sent > kCommandRetry)) {
-      d.resume_sent = now;
-      out.commands.push_back({.vehicle_id = d.spec.id, .kind = station::CommandKind::resume, .why = "holding mid-plan " + a.plan_id});
-    }
+    if (!back_on_the_ground(d, t, s, out)) fly(d, *v, s, now, out);
     return;
   }
   // Idle is a vehicle restarted on its pad while it landed: down all the same.
-  if (d.stage == DroneStage::landing && on_ground(t.state)) {
-    if (a.sorties.size() > 1) {
-      Assignment next = a;
-      next.sorties.erase(next.sorties.begin());
-      next.version = a.version + 1;
-      next.plan_id = plan_id(config_.mission_id, d.spec.id, next.version);
-      assign(d, std::move(next));
-      out.dispatches.push_back({.assignment = *d.assignment, .saved = false});
-    } else {
-      d.stage = DroneStage::done;
-    }
-  }
+  if (d.stage == DroneStage::landing && on_ground(t.state)) next_sortie(d, out);
 }
 
 double Mission::needed_percent(const Assignment& a) const {
@@ -471,8 +505,10 @@ bool Mission::available(const Drone& d, const VehicleStatus* v) const {
   }
 }
 
-void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Actions& out) {
-  std::vector<std::size_t> orphans, given_up;
+Mission::Unowned Mission::unowned_lines(TimePoint now, Actions& out) {
+  Unowned u;
+  std::vector<std::size_t>& orphans = u.orphans;
+  std::vector<std::size_t>& given_up = u.given_up;
   for (std::size_t l = 0; l < lines_.size(); ++l) {
     Line& line = lines_[l];
     if (line.given_up || !line.owner.empty() || covered(l)) continue;
@@ -488,28 +524,34 @@ void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Action
     out.notes.push_back("lines " + join_lines(given_up) + " (" + panel_range(sweep_, given_up) + ") flown " +
                         std::to_string(config_.max_attempts) + " times and still not covered: given up");
   }
-  if (orphans.empty()) {
-    pending_triggers_.clear();
-    pending_since_.reset();
-    if (phase_ != MissionPhase::running) return;
-    // A drone back from a lost link with nothing left to fly is sent home, not left hovering.
-    for (auto& [id, d] : drones_) {
-      const VehicleStatus* v = find(fleet, id);
-      if (!d.rejoined || !available(d, v)) continue;
-      if (on_ground(v->telemetry.state)) {
-        d.rejoined = false;
-        d.stage = DroneStage::done;
-      } else {
-        send_home(d, v->telemetry.position_m, issues_++, out);
-      }
-    }
-    return;
-  }
+  return u;
+}
+
+void Mission::settle_rejoined(std::span<const VehicleStatus> fleet, Actions& out) {
+  pending_triggers_.clear();
+  pending_since_.reset();
   if (phase_ != MissionPhase::running) return;
-  for (const auto& [id, d] : drones_) {
+  // A drone back from a lost link with nothing left to fly is sent home, not left hovering.
+  for (auto& [id, d] : drones_) {
     const VehicleStatus* v = find(fleet, id);
-    if (d.stage == DroneStage::dispatching && v && v->link == station::Link::online) return;
+    if (!d.rejoined || !available(d, v)) continue;
+    if (on_ground(v->telemetry.state)) {
+      d.rejoined = false;
+      d.stage = DroneStage::done;
+    } else {
+      send_home(d, v->telemetry.position_m, issues_++, out);
+    }
   }
+}
+
+bool Mission::dispatch_pending(std::span<const VehicleStatus> fleet) const {
+  return std::any_of(drones_.begin(), drones_.end(), [&](const auto& entry) {
+    const VehicleStatus* v = find(fleet, entry.first);
+    return entry.second.stage == DroneStage::dispatching && v && v->link == station::Link::online;
+  });
+}
+
+std::vector<planner::DroneSpec> Mission::available_drones(std::span<const VehicleStatus> fleet) const {
   std::vector<planner::DroneSpec> specs;
   for (const auto& [id, d] : drones_) {
     const VehicleStatus* v = find(fleet, id);
@@ -519,8 +561,11 @@ void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Action
     if (in_air_for_work(v->telemetry.state)) spec.airborne_at = v->telemetry.position_m;
     specs.push_back(std::move(spec));
   }
-  if (specs.empty()) return;  // a drone landing or reappearing may take them later
+  return specs;
+}
 
+std::vector<std::size_t> Mission::lines_to_plan(const std::vector<std::size_t>& orphans,
+                                                std::span<const planner::DroneSpec> specs) const {
   std::vector<std::size_t> lines = orphans;
   for (std::size_t l = 0; l < lines_.size(); ++l) {
     const std::string& owner = lines_[l].owner;
@@ -528,6 +573,39 @@ void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Action
       lines.push_back(l);
   }
   std::sort(lines.begin(), lines.end());
+  return lines;
+}
+
+void Mission::hand_out(planner::DronePlan& p, int issue, Actions& out) {
+  Drone& d = drones_.at(p.drone.id);
+  if (p.sorties.empty()) {
+    // Its lines went to others: a drone in the air flies home around the zones, one on the
+    // ground stays there (its loaded plan is never started).
+    for (Line& line : lines_) {
+      if (line.owner == d.spec.id) line.owner.clear();
+    }
+    if (p.drone.airborne_at) {
+      send_home(d, *p.drone.airborne_at, issue, out);
+    } else {
+      d.rejoined = false;
+      d.stage = DroneStage::done;
+    }
+    return;
+  }
+  dispatch_next(d, std::move(p.sorties), issue, out);
+}
+
+void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Actions& out) {
+  const Unowned unowned = unowned_lines(now, out);
+  const std::vector<std::size_t>& orphans = unowned.orphans;
+  if (orphans.empty()) {
+    settle_rejoined(fleet, out);
+    return;
+  }
+  if (phase_ != MissionPhase::running || dispatch_pending(fleet)) return;
+  const std::vector<planner::DroneSpec> specs = available_drones(fleet);
+  if (specs.empty()) return;  // a drone landing or reappearing may take them later
+  const std::vector<std::size_t> lines = lines_to_plan(orphans, specs);
   std::vector<planner::DronePlan> plans;
   try {
     plans = planner::allocate(sweep_, lines, specs, config_.model, router_);
@@ -541,36 +619,11 @@ void Mission::replan(std::span<const VehicleStatus> fleet, TimePoint now, Action
   r.trigger = pending_triggers_.empty() ? std::string("lines flown with panels still missing") : "";
   for (const std::string& t : pending_triggers_) r.trigger += (r.trigger.empty() ? "" : "; ") + t;
   r.noticed = pending_since_.value_or(now);
-  r.given_up = given_up;
+  r.given_up = unowned.given_up;
   std::map<std::size_t, std::string> before;
   for (const std::size_t l : lines) before[l] = lines_[l].owner.empty() ? lines_[l].last_owner : lines_[l].owner;
   const int issue = issues_++;
-  for (planner::DronePlan& p : plans) {
-    Drone& d = drones_.at(p.drone.id);
-    const int version = d.assignment ? d.assignment->version + 1 : 1;
-    if (p.sorties.empty()) {
-      // Its lines went to others: a drone in the air flies home around the zones, one on the
-      // ground stays there (its loaded plan is never started).
-      const bool airborne = p.drone.airborne_at.has_value();
-      for (std::size_t l = 0; l < lines_.size(); ++l) {
-        if (lines_[l].owner == d.spec.id) lines_[l].owner.clear();
-      }
-      if (!airborne) {
-        d.rejoined = false;
-        d.stage = DroneStage::done;
-        continue;
-      }
-      send_home(d, *p.drone.airborne_at, issue, out);
-      continue;
-    }
-    assign(d, {.vehicle_id = d.spec.id,
-               .version = version,
-               .issue = issue,
-               .plan_id = plan_id(config_.mission_id, d.spec.id, version),
-               .home = d.spec.home,
-               .sorties = std::move(p.sorties)});
-    out.dispatches.push_back({.assignment = *d.assignment, .saved = false});
-  }
+  for (planner::DronePlan& p : plans) hand_out(p, issue, out);
   const std::set<std::size_t> orphan_set(orphans.begin(), orphans.end());
   for (const std::size_t l : lines) {
     const std::string& to = lines_[l].owner;
@@ -588,13 +641,17 @@ void Mission::send_home(Drone& d, const Eigen::Vector3d& at, int issue, Actions&
     home.waypoints.push_back(
         {.position = {q.x(), q.y(), z}, .yaw = 0.0, .speed_mps = config_.model.transit_speed_mps, .capture = false, .line = -1});
   }
+  dispatch_next(d, {std::move(home)}, issue, out);
+}
+
+void Mission::dispatch_next(Drone& d, std::vector<planner::Sortie> sorties, int issue, Actions& out) {
   const int version = d.assignment ? d.assignment->version + 1 : 1;
   assign(d, {.vehicle_id = d.spec.id,
              .version = version,
              .issue = issue,
              .plan_id = plan_id(config_.mission_id, d.spec.id, version),
              .home = d.spec.home,
-             .sorties = {std::move(home)}});
+             .sorties = std::move(sorties)});
   out.dispatches.push_back({.assignment = *d.assignment, .saved = false});
 }
 

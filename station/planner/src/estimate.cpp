@@ -48,14 +48,16 @@ nlohmann::json estimate_json(const FleetPlan& plan) {
                          {"panels", s.panels},
                          {"waypoints", s.waypoints.size()}});
     }
-    drones.push_back({{"id", d.drone.id},
-                      {"home", {d.drone.home.x(), d.drone.home.y()}},
-                      {"end_s", d.end_s},
-                      {"captures", t.captures},
-                      {"flight_time_s", t.flight_s},
-                      {"energy_wh", t.energy_wh},
-                      {"panels", t.panels},
-                      {"sorties", std::move(sorties)}});
+    nlohmann::json drone = {{"id", d.drone.id},
+                            {"home", {d.drone.home.x(), d.drone.home.y()}},
+                            {"end_s", d.end_s},
+                            {"captures", t.captures},
+                            {"flight_time_s", t.flight_s},
+                            {"energy_wh", t.energy_wh},
+                            {"panels", t.panels},
+                            {"sorties", std::move(sorties)}};
+    if (!d.idle_reason.empty()) drone["idle_reason"] = d.idle_reason;
+    drones.push_back(std::move(drone));
   }
   const Sweep& s = plan.sweep;
   return {{"panels", plan.panels},
@@ -88,7 +90,7 @@ std::string estimate_table(const FleetPlan& plan) {
   out += fmt::format("{:<12} {:>6} {:>9} {:>9} {:>8} {:>7} {:>9} {:>9} {:>6}\n", "drone", "sortie", "start",
                      "duration", "energy", "panels", "captures", "distance", "wps");
   for (const DronePlan& d : plan.drones) {
-    if (d.sorties.empty()) out += fmt::format("{:<12} {:>6}\n", d.drone.id, "-");
+    if (d.sorties.empty()) out += fmt::format("{:<12} {:>6}  idle: {}\n", d.drone.id, "-", d.idle_reason);
     for (std::size_t k = 0; k < d.sorties.size(); ++k) {
       const Sortie& so = d.sorties[k];
       out += fmt::format("{:<12} {:>6} {:>9} {:>9} {:>6.2f}Wh {:>7} {:>9} {:>8.0f}m {:>6}\n", d.drone.id,

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include <fmt/format.h>
+
 #include "sunfleet/field/polygon.hpp"
 #include "sunfleet/flight/trajectory.hpp"
 #include "sunfleet/planner/energy.hpp"
@@ -277,18 +279,13 @@ class Allocator {
   const VehicleModel& m_;
 };
 
-}  // namespace
-
-double leg_time_s(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double speed,
-                  const flight::MotionLimits& limits) {
-  const flight::WaypointPath path({{.position = a}, {.position = b, .max_speed = speed}}, limits);
-  return path.duration();
+/// The camera's speed along the lines: the sweep's, within the vehicle's top speed.
+double line_speed(const Sweep& sweep, const VehicleModel& model) {
+  return std::min(sweep.speed_mps > 0.0 ? sweep.speed_mps : model.limits.max_speed, model.limits.max_speed);
 }
 
-std::vector<DronePlan> allocate(const Sweep& sweep, std::span<const std::size_t> order,
-                                std::span<const DroneSpec> drones, const VehicleModel& model,
-                                const route::Router& router) {
-  check(model);
+void check_allocation(const Sweep& sweep, std::span<const std::size_t> order, std::span<const DroneSpec> drones,
+                      const route::Router& router) {
   if (drones.empty()) throw std::invalid_argument("allocation: no drone to fly the sweep");
   for (const DroneSpec& d : drones) {
     if (!router.clear(d.home, d.home)) {
@@ -305,105 +302,160 @@ std::vector<DronePlan> allocate(const Sweep& sweep, std::span<const std::size_t>
       throw std::invalid_argument("allocation: line " + num(static_cast<double>(i)) + " is not in the sweep");
     }
   }
-  const Legs legs(
-      sweep, model, router,
-      std::min(sweep.speed_mps > 0.0 ? sweep.speed_mps : model.limits.max_speed, model.limits.max_speed));
-  const Costs costs = price(sweep, order, drones, model, legs);
+}
 
-  // Drones take stretches in the order of the line nearest their start.
-  std::vector<std::size_t> by_start(drones.size());
-  std::iota(by_start.begin(), by_start.end(), 0);
-  std::vector<std::size_t> nearest(drones.size(), 0);
-  for (std::size_t d = 0; d < drones.size(); ++d) {
+/// The drones in the order they take stretches: by the line of the order nearest their start.
+std::vector<std::size_t> by_nearest_line(const Costs& costs, std::size_t drones) {
+  std::vector<std::size_t> takers(drones);
+  std::iota(takers.begin(), takers.end(), 0);
+  std::vector<std::size_t> nearest(drones, 0);
+  for (std::size_t d = 0; d < drones; ++d) {
     const auto& out = costs.out_first[d];
-    if (!out.empty())
-      nearest[d] = static_cast<std::size_t>(std::min_element(out.begin(), out.end()) - out.begin());
+    if (!out.empty()) nearest[d] = static_cast<std::size_t>(std::min_element(out.begin(), out.end()) - out.begin());
   }
-  std::stable_sort(by_start.begin(), by_start.end(),
-                   [&](std::size_t a, std::size_t b) { return nearest[a] < nearest[b]; });
+  std::stable_sort(takers.begin(), takers.end(), [&](std::size_t a, std::size_t b) { return nearest[a] < nearest[b]; });
+  return takers;
+}
 
-  std::vector<std::size_t> ends(drones.size(), order.size());
-  std::vector<Stretch> stretches(drones.size());
-  if (!order.empty()) {
-    const Allocator alloc(costs, drones, model);
-    const auto feasible = [&](double limit, bool keep) {
-      std::size_t i = 0;
-      for (const std::size_t d : by_start) {
-        Stretch s = alloc.extend(d, i, limit);
-        i = s.end;
-        if (keep) {
-          ends[d] = s.end;
-          stretches[d] = std::move(s);
-        }
-      }
-      return i == order.size();
-    };
-    // Bisection on the mission's end: the first drone alone can always fly everything.
-    double hi = alloc.extend(by_start.front(), 0, std::numeric_limits<double>::infinity()).finish;
-    double lo = 0.0;
-    for (int k = 0; k < 60 && hi - lo > 1e-4 * hi; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      (feasible(mid, false) ? hi : lo) = mid;
+/// Bisection steps on the mission's end, and the relative width at which it stops.
+constexpr int kMaxBisections = 60;
+constexpr double kEndTolerance = 1e-4;
+
+/// Each drone's stretch of the `lines` lines of the order (by drone index), the drones taking
+/// consecutive stretches in the order of `takers`, with the earliest end the bisection finds.
+std::vector<Stretch> share_out(const Allocator& alloc, std::span<const std::size_t> takers, std::size_t lines) {
+  std::vector<Stretch> stretches(takers.size());
+  if (lines == 0) return stretches;
+  const auto feasible = [&](double limit, bool keep) {
+    std::size_t i = 0;
+    for (const std::size_t d : takers) {
+      Stretch s = alloc.extend(d, i, limit);
+      i = s.end;
+      if (keep) stretches[d] = std::move(s);
     }
-    feasible(hi, true);
+    return i == lines;
+  };
+  // The first drone alone can always fly everything.
+  double hi = alloc.extend(takers.front(), 0, std::numeric_limits<double>::infinity()).finish;
+  double lo = 0.0;
+  for (int k = 0; k < kMaxBisections && hi - lo > kEndTolerance * hi; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (feasible(mid, false) ? hi : lo) = mid;
   }
+  feasible(hi, true);
+  return stretches;
+}
 
-  std::vector<DronePlan> plans;
-  for (std::size_t d = 0; d < drones.size(); ++d) {
-    DronePlan plan{.drone = drones[d], .sorties = {}, .end_s = 0.0};
-    const Stretch& s = stretches[d];
-    const Eigen::Vector3d above_home = at_height(drones[d].home, model.cruise_altitude_m);
+/// Frames the camera takes along the waypoints from `start`: one at each capture waypoint and
+/// one every `spacing` m on the leg towards it.
+std::size_t captures_of(const std::vector<Waypoint>& waypoints, const Eigen::Vector3d& start, double spacing) {
+  std::size_t captures = 0;
+  Eigen::Vector3d p = start;
+  for (const Waypoint& w : waypoints) {
+    const double len = (w.position - p).norm();
+    if (w.capture) captures += 1 + (spacing > 0.0 ? static_cast<std::size_t>(std::floor(len / spacing - 1e-9)) : 0);
+    p = w.position;
+  }
+  return captures;
+}
+
+double distance_of(const std::vector<Waypoint>& waypoints, const Eigen::Vector3d& start) {
+  double distance = 0.0;
+  Eigen::Vector3d p = start;
+  for (const Waypoint& w : waypoints) {
+    distance += (w.position - p).norm();
+    p = w.position;
+  }
+  return distance;
+}
+
+/// The sorties of one drone's stretch as waypoints, with their times, energy and frames.
+class SortieBuilder {
+ public:
+  SortieBuilder(const Sweep& sweep, std::span<const std::size_t> order, const VehicleModel& model, const Legs& legs,
+                const Costs& costs)
+      : sweep_(sweep), order_(order), model_(model), legs_(legs), costs_(costs) {}
+
+  DronePlan plan(const DroneSpec& drone, const Stretch& s) const {
+    DronePlan plan{.drone = drone, .sorties = {}, .end_s = 0.0, .idle_reason = {}};
     double t = 0.0;
-    const auto add = [&](Sortie sortie, const Eigen::Vector3d& start, bool airborne) {
-      sortie.capture_spacing_m = sweep.capture_spacing_m;
-      sortie.start_s = t;
-      sortie.duration_s = (airborne ? 0.0 : costs.climb) + legs.time(start, sortie.waypoints) + costs.descent;
-      sortie.energy_wh = costs.power * sortie.duration_s / 3600.0;
-      Eigen::Vector3d p = start;
-      for (const Waypoint& w : sortie.waypoints) {
-        const double len = (w.position - p).norm();
-        sortie.distance_m += len;
-        if (w.capture) {
-          sortie.captures +=
-              1 + (sweep.capture_spacing_m > 0.0
-                       ? static_cast<std::size_t>(std::floor(len / sweep.capture_spacing_m - 1e-9))
-                       : 0);
-        }
-        p = w.position;
-      }
-      t += sortie.duration_s;
-      plan.sorties.push_back(std::move(sortie));
-    };
     if (s.swap_first && !s.sortie_starts.empty()) {
-      if (drones[d].airborne_at) {
+      if (drone.airborne_at) {
         Sortie home;
-        legs.home(home.waypoints, *drones[d].airborne_at, drones[d].home, 0.0);
-        add(std::move(home), *drones[d].airborne_at, true);
+        legs_.home(home.waypoints, *drone.airborne_at, drone.home, 0.0);
+        plan.sorties.push_back(finish(std::move(home), *drone.airborne_at, true, t));
       }
-      t += model.turnaround_s;
+      t += model_.turnaround_s;
     }
     for (std::size_t k = 0; k < s.sortie_starts.size(); ++k) {
-      const std::size_t a = s.sortie_starts[k];
-      const std::size_t b = k + 1 < s.sortie_starts.size() ? s.sortie_starts[k + 1] : ends[d];
-      const bool airborne = k == 0 && !s.swap_first && drones[d].airborne_at.has_value();
-      const Eigen::Vector3d start = airborne ? *drones[d].airborne_at : above_home;
-      if (k > 0) t += model.turnaround_s;
-      Sortie sortie;
-      Eigen::Vector3d at = start;
-      std::optional<std::size_t> prev;
-      for (std::size_t i = a; i < b; ++i) {
-        legs.line(sortie.waypoints, prev, at, order[i]);
-        sortie.lines.push_back(order[i]);
-        sortie.panels += sweep.lines[order[i]].panels();
-        prev = order[i];
-        at = sweep.lines[order[i]].end;
-      }
-      legs.home(sortie.waypoints, at, drones[d].home, sweep.lines[order[b - 1]].yaw);
-      add(std::move(sortie), start, airborne);
+      const std::size_t last = k + 1 < s.sortie_starts.size() ? s.sortie_starts[k + 1] : s.end;
+      const bool airborne = k == 0 && !s.swap_first && drone.airborne_at.has_value();
+      const Eigen::Vector3d start = airborne ? *drone.airborne_at : at_height(drone.home, model_.cruise_altitude_m);
+      if (k > 0) t += model_.turnaround_s;
+      plan.sorties.push_back(finish(lines(s.sortie_starts[k], last, start, drone.home), start, airborne, t));
     }
     plan.end_s = t;
-    plans.push_back(std::move(plan));
+    return plan;
   }
+
+ private:
+  /// Lines first..last-1 of the order from `start`, then back above `home`.
+  Sortie lines(std::size_t first, std::size_t last, const Eigen::Vector3d& start, const Eigen::Vector2d& home) const {
+    Sortie sortie;
+    Eigen::Vector3d at = start;
+    std::optional<std::size_t> prev;
+    for (std::size_t i = first; i < last; ++i) {
+      const SweepLine& line = sweep_.lines[order_[i]];
+      legs_.line(sortie.waypoints, prev, at, order_[i]);
+      sortie.lines.push_back(order_[i]);
+      sortie.panels += line.panels();
+      prev = order_[i];
+      at = line.end;
+    }
+    legs_.home(sortie.waypoints, at, home, sweep_.lines[order_[last - 1]].yaw);
+    return sortie;
+  }
+
+  /// The sortie's figures, flown from `start` (taking off unless `airborne`) at `t` s; `t`
+  /// moves on to its touchdown.
+  Sortie finish(Sortie sortie, const Eigen::Vector3d& start, bool airborne, double& t) const {
+    sortie.capture_spacing_m = sweep_.capture_spacing_m;
+    sortie.start_s = t;
+    sortie.duration_s = (airborne ? 0.0 : costs_.climb) + legs_.time(start, sortie.waypoints) + costs_.descent;
+    sortie.energy_wh = costs_.power * sortie.duration_s / 3600.0;
+    sortie.distance_m = distance_of(sortie.waypoints, start);
+    sortie.captures = captures_of(sortie.waypoints, start, sweep_.capture_spacing_m);
+    t += sortie.duration_s;
+    return sortie;
+  }
+
+  const Sweep& sweep_;
+  std::span<const std::size_t> order_;
+  const VehicleModel& model_;
+  const Legs& legs_;
+  const Costs& costs_;
+};
+
+}  // namespace
+
+double leg_time_s(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double speed,
+                  const flight::MotionLimits& limits) {
+  const flight::WaypointPath path({{.position = a}, {.position = b, .max_speed = speed}}, limits);
+  return path.duration();
+}
+
+std::vector<DronePlan> allocate(const Sweep& sweep, std::span<const std::size_t> order,
+                                std::span<const DroneSpec> drones, const VehicleModel& model,
+                                const route::Router& router) {
+  check(model);
+  check_allocation(sweep, order, drones, router);
+  const Legs legs(sweep, model, router, line_speed(sweep, model));
+  const Costs costs = price(sweep, order, drones, model, legs);
+  const Allocator alloc(costs, drones, model);
+  const std::vector<Stretch> stretches = share_out(alloc, by_nearest_line(costs, drones.size()), order.size());
+  const SortieBuilder builder(sweep, order, model, legs, costs);
+  std::vector<DronePlan> plans;
+  for (std::size_t d = 0; d < drones.size(); ++d) plans.push_back(builder.plan(drones[d], stretches[d]));
   return plans;
 }
 
@@ -418,8 +470,7 @@ double lower_bound_s(const Sweep& sweep, std::span<const std::size_t> order,
   };
   const double climb = flight::vertical_time(model.cruise_altitude_m, model.climb_speed_mps);
   const double descent = flight::vertical_time(model.cruise_altitude_m, model.descent_speed_mps);
-  const double speed =
-      std::min(sweep.speed_mps > 0.0 ? sweep.speed_mps : model.limits.max_speed, model.limits.max_speed);
+  const double speed = line_speed(sweep, model);
 
   // Nearest other line end to each line's start, found on a grid of the ends.
   constexpr double kCell = 10.0;
@@ -498,11 +549,12 @@ double lower_bound_s(const Sweep& sweep, std::span<const std::size_t> order,
   return std::max((lines + n * ((all_airborne ? 0.0 : climb) + shortest_home + descent)) / n, longest_unit);
 }
 
-FleetPlan plan_fleet(const field::Field& f, const SweepRequest& request, std::span<const DroneSpec> drones,
-                     const VehicleModel& model) {
+namespace {
+
+FleetPlan fleet_plan(Sweep sweep, std::span<const DroneSpec> drones, const VehicleModel& model,
+                     const route::Router& router) {
   FleetPlan plan;
-  plan.sweep = plan_sweep(f, request);
-  const route::Router router(f);
+  plan.sweep = std::move(sweep);
   std::vector<std::size_t> order(plan.sweep.lines.size());
   std::iota(order.begin(), order.end(), 0);
   plan.drones = allocate(plan.sweep, order, drones, model, router);
@@ -510,6 +562,64 @@ FleetPlan plan_fleet(const field::Field& f, const SweepRequest& request, std::sp
   plan.hover_power_w = hover_power_w(model.params, model.efficiency);
   for (const DronePlan& d : plan.drones) plan.end_s = std::max(plan.end_s, d.end_s);
   for (const SweepLine& l : plan.sweep.lines) plan.panels += l.panels();
+  return plan;
+}
+
+/// Pieces beyond this many per drone only add transit: no cut is tried past it.
+constexpr std::size_t kMaxPiecesPerDrone = 4;
+
+/// The piece lengths (panels along the rows) to try for `drones` drones over `sweep`: the
+/// longest line cut in 2, 3, 4, 6, 9, 13, ... pieces (each time half as many again), while the whole sweep stays within
+/// kMaxPiecesPerDrone pieces a drone.
+std::vector<std::size_t> cut_lengths(const Sweep& sweep, std::size_t drones) {
+  std::size_t longest = 0;
+  for (const SweepLine& l : sweep.lines) {
+    for (const RowSpan& r : l.rows) longest = std::max(longest, static_cast<std::size_t>(r.last - r.first + 1));
+  }
+  std::vector<std::size_t> lengths;
+  for (std::size_t pieces = 2; pieces <= longest; pieces += pieces / 2) {
+    const std::size_t length = (longest + pieces - 1) / pieces;
+    if (!lengths.empty() && length == lengths.back()) continue;
+    if (split_lines(sweep, length).lines.size() > kMaxPiecesPerDrone * drones) break;
+    lengths.push_back(length);
+  }
+  return lengths;
+}
+
+/// Says for each drone left without a sortie why, `uncut` being the lines of the sweep before
+/// any cut.
+void explain_idle(FleetPlan& plan, std::size_t uncut) {
+  const std::size_t lines = plan.sweep.lines.size(), drones = plan.drones.size();
+  const auto count = [](std::size_t n, const char* what) { return fmt::format("{} {}{}", n, what, n == 1 ? "" : "s"); };
+  for (DronePlan& d : plan.drones) {
+    if (!d.sorties.empty()) continue;
+    if (lines >= drones) {
+      d.idle_reason = "the others fly the " + count(lines, "line") + " and land sooner without it";
+    } else if (lines > uncut) {
+      d.idle_reason = count(lines, "line") + " (the sweep's " + std::to_string(uncut) + " cut shorter) for " +
+                      count(drones, "drone") + ": no line left for it";
+    } else {
+      d.idle_reason = count(lines, "line") + " for " + count(drones, "drone") +
+                      ": no line left for it, and cut shorter they end no sooner";
+    }
+  }
+}
+
+}  // namespace
+
+FleetPlan plan_fleet(const field::Field& f, const SweepRequest& request, std::span<const DroneSpec> drones,
+                     const VehicleModel& model) {
+  const route::Router router(f);
+  const Sweep sweep = plan_sweep(f, request);
+  FleetPlan plan = fleet_plan(sweep, drones, model, router);
+  // More drones than lines leaves some without work: shorter lines give them a share.
+  if (drones.size() > sweep.lines.size()) {
+    for (const std::size_t length : cut_lengths(sweep, drones.size())) {
+      FleetPlan cut = fleet_plan(split_lines(sweep, length), drones, model, router);
+      if (cut.end_s < plan.end_s) plan = std::move(cut);
+    }
+  }
+  explain_idle(plan, sweep.lines.size());
   return plan;
 }
 

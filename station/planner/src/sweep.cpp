@@ -186,6 +186,144 @@ std::vector<Block> blocks_of(const field::Field& f) {
   return out;
 }
 
+/// The pitches the legs fly with: level, and with a fixed camera the pitch of the vehicle's
+/// full acceleration either way.
+std::vector<double> pitches_for(const SweepRequest& request) {
+  const double max_pitch = request.mount == camera::MountKind::fixed
+                               ? std::atan(request.limits.max_acceleration / flight::Params{}.gravity)
+                               : 0.0;
+  return max_pitch > 0.0 ? std::vector<double>{0.0, max_pitch, -max_pitch} : std::vector<double>{0.0};
+}
+
+/// How one panel shape is swept: the capture spacing along the rows, the camera offsets across
+/// them that show the panel whole, and the coarsest resolution there.
+struct Fit {
+  double spacing;
+  std::pair<double, double> across;
+  double worst_gsd;
+};
+
+Fit fit_shape(const BlockView& view, const Block& block, const std::string& row_name, double height,
+              const SweepRequest& request, const std::vector<double>& pitches) {
+  const Eigen::Vector2d foot = view.footprint();
+  const double reach = foot.y() + block.shape.panel_length;
+  const auto centred = view.across_interval({0.0}, {0.0}, reach);
+  if (!centred || foot.x() <= 0.0) {
+    throw std::invalid_argument("no camera position at " + num(height) + " m above the panels shows a whole panel of row " +
+                                row_name + " at " + num(request.gsd_m_per_px) + " m/px");
+  }
+  const double centre_across = 0.5 * (centred->first + centred->second);
+  // How far along the row the camera may be from a panel's centre and still show it, for every
+  // pitch the legs fly with.
+  double along_max = 0.0;
+  while (along_max + kSearchStep < foot.x() &&
+         view.ok_all({along_max + kSearchStep, -along_max - kSearchStep}, centre_across, pitches)) {
+    along_max += kSearchStep;
+  }
+  if (along_max <= 0.0) {
+    throw std::invalid_argument("at " + num(height) + " m above the panels of row " + row_name +
+                                " the drone's pitch leaves no room along the row: fly higher or slower-accelerating");
+  }
+  // Half the room goes to the spacing, half stays for the offsets across.
+  const double spacing = std::min(foot.x() * (1.0 - request.forward_overlap), along_max);
+  const std::vector<double> alongs{-0.5 * spacing, 0.0, 0.5 * spacing};
+  const auto across = view.across_interval(alongs, pitches, reach);
+  if (!across) {
+    throw std::invalid_argument("no line at " + num(height) + " m above the panels of row " + row_name +
+                                " shows them whole at " + num(request.gsd_m_per_px) + " m/px");
+  }
+  return {spacing, *across,
+          std::max(view.worst_gsd(alongs, across->first, pitches), view.worst_gsd(alongs, across->second, pitches))};
+}
+
+/// The sweep's height and resolution at the image centre, from the first block's tilt: blocks
+/// of other tilts get the same camera height, and their own lines.
+Sweep sweep_heading(const Block& first, const SweepRequest& request, std::size_t blocks) {
+  Sweep sweep;
+  sweep.blocks = blocks;
+  const field::Plane plane = field::row_plane(first.shape);
+  sweep.height_m = request.height_m.value_or(
+      request.gsd_height_factor * camera::range_for_gsd(request.camera, request.gsd_m_per_px, plane.normal));
+  sweep.gsd_centre_m_per_px =
+      sweep.height_m / (std::min(request.camera.fx, request.camera.fy) * std::abs(plane.normal.z()));
+  sweep.capture_spacing_m = INFINITY;
+  sweep.speed_mps = request.speed_mps;
+  return sweep;
+}
+
+/// The lines of block `index` at altitude `z`, each over as many neighbouring rows as the
+/// offsets across allow, appended to `lines` (their indices kept in the block).
+void block_lines(Block& block, std::size_t index, const BlockView& view, const Fit& fit, double z,
+                 std::vector<SweepLine>& lines) {
+  const double depth = block.shape.panel_length * std::cos(block.shape.tilt);
+  const double first_along = block.along_start + view.centre_along();
+  const double last_along = first_along + (block.shape.panels - 1) * field::panel_pitch(block.shape);
+  const double width = fit.across.second - fit.across.first;
+  for (std::size_t first = 0; first < block.rows.size();) {
+    std::size_t last = first;
+    while (last + 1 < block.rows.size() && block.rows[last + 1].first - block.rows[first].first <= width) ++last;
+    const double first_offset = block.rows[first].first, last_offset = block.rows[last].first;
+    const double lo = last_offset + fit.across.first, hi = first_offset + fit.across.second;
+    // Over the rows themselves where the interval allows: a line over panels stays inside the
+    // fence and out of the zones as the panels do.
+    const double over_lo = std::max(lo, first_offset), over_hi = std::min(hi, last_offset + depth);
+    const double across = over_lo <= over_hi ? 0.5 * (over_lo + over_hi) : 0.5 * (lo + hi);
+    SweepLine line;
+    line.block = index;
+    line.yaw = block.shape.direction;
+    for (std::size_t k = first; k <= last; ++k) line.rows.push_back({block.rows[k].second, 1, block.shape.panels});
+    const Eigen::Vector2d start = first_along * block.axis + across * block.left;
+    const Eigen::Vector2d end = last_along * block.axis + across * block.left;
+    line.start = {start.x(), start.y(), z};
+    line.end = {end.x(), end.y(), z};
+    block.lines.push_back(lines.size());
+    lines.push_back(std::move(line));
+    first = last + 1;
+  }
+}
+
+/// The blocks chained nearest first from `home`; each is entered at the nearest of its four
+/// corners (first or last line, either end) and swept line by line, alternating.
+std::vector<SweepLine> chain_blocks(const std::vector<Block>& blocks, const std::vector<SweepLine>& unordered,
+                                    const Eigen::Vector2d& home) {
+  std::vector<bool> done(blocks.size(), false);
+  Eigen::Vector2d at = home;
+  std::vector<SweepLine> chained;
+  chained.reserve(unordered.size());
+  for (std::size_t n = 0; n < blocks.size(); ++n) {
+    double best = INFINITY;
+    std::size_t best_block = 0;
+    bool from_last = false, reversed = false;
+    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+      if (done[bi]) continue;
+      const SweepLine& first = unordered[blocks[bi].lines.front()];
+      const SweepLine& last = unordered[blocks[bi].lines.back()];
+      const std::tuple<const SweepLine*, bool, bool> corners[] = {
+          {&first, false, false}, {&first, false, true}, {&last, true, false}, {&last, true, true}};
+      for (const auto& [line, use_last, flip] : corners) {
+        const double distance = ((flip ? line->end : line->start).head<2>() - at).norm();
+        if (distance < best) {
+          best = distance;
+          best_block = bi;
+          from_last = use_last;
+          reversed = flip;
+        }
+      }
+    }
+    done[best_block] = true;
+    std::vector<std::size_t> order = blocks[best_block].lines;
+    if (from_last) std::reverse(order.begin(), order.end());
+    for (const std::size_t li : order) {
+      SweepLine line = unordered[li];
+      if (reversed) std::swap(line.start, line.end);
+      reversed = !reversed;
+      at = line.end.head<2>();
+      chained.push_back(std::move(line));
+    }
+  }
+  return chained;
+}
+
 }  // namespace
 
 std::size_t SweepLine::panels() const {
@@ -208,153 +346,95 @@ bool shows(const camera::Intrinsics& cam, const camera::Pose& pose, const field:
   return true;
 }
 
-Sweep plan_sweep(const field::Field& f, const SweepRequest& request) {
+Sweep plan_sweep(const field::Field& field, const SweepRequest& request) {
   check(request);
-  if (f.rows.empty()) throw std::invalid_argument("field " + f.name + " has no rows to sweep");
-  std::vector<Block> blocks = blocks_of(f);
-  const double max_pitch =
-      request.mount == camera::MountKind::fixed ? std::atan(request.limits.max_acceleration / flight::Params{}.gravity) : 0.0;
-  const std::vector<double> pitches =
-      max_pitch > 0.0 ? std::vector<double>{0.0, max_pitch, -max_pitch} : std::vector<double>{0.0};
+  if (field.rows.empty()) throw std::invalid_argument("field " + field.name + " has no rows to sweep");
+  std::vector<Block> blocks = blocks_of(field);
+  const std::vector<double> pitches = pitches_for(request);
+  Sweep sweep = sweep_heading(blocks.front(), request, blocks.size());
 
-  Sweep sweep;
-  sweep.blocks = blocks.size();
-  // One height for the whole field, from its first block's tilt: blocks of other tilts get the
-  // same camera height, and their own lines.
-  const field::Plane plane = field::row_plane(blocks.front().shape);
-  sweep.height_m = request.height_m.value_or(
-      request.gsd_height_factor * camera::range_for_gsd(request.camera, request.gsd_m_per_px, plane.normal));
-  sweep.gsd_centre_m_per_px =
-      sweep.height_m / (std::min(request.camera.fx, request.camera.fy) * std::abs(plane.normal.z()));
-  sweep.capture_spacing_m = INFINITY;
-  sweep.speed_mps = request.speed_mps;
-
+  // Blocks of one panel geometry see the same view: generated fields have a few shapes in
+  // thousands of rows.
   using ShapeKey = std::tuple<long long, long long, long long, long long, long long>;
-  struct Fit {
-    double spacing;
-    std::pair<double, double> across;
-    double worst_gsd;
-  };
   std::map<ShapeKey, Fit> fits;
-  const auto fit = [&](const BlockView& view, const Block& b, const std::string& row_name) -> Fit {
-    const Eigen::Vector2d foot = view.footprint();
-    const double reach = foot.y() + b.shape.panel_length;
-    const auto centred = view.across_interval({0.0}, {0.0}, reach);
-    if (!centred || foot.x() <= 0.0) {
-      throw std::invalid_argument("no camera position at " + num(sweep.height_m) +
-                                  " m above the panels shows a whole panel of row " + row_name + " at " +
-                                  num(request.gsd_m_per_px) + " m/px");
-    }
-    const double r0 = 0.5 * (centred->first + centred->second);
-    // How far along the row the camera may be from a panel's centre and still show it, for every
-    // pitch the legs fly with.
-    double along_max = 0.0;
-    while (along_max + kSearchStep < foot.x() &&
-           view.ok_all({along_max + kSearchStep, -along_max - kSearchStep}, r0, pitches)) {
-      along_max += kSearchStep;
-    }
-    if (along_max <= 0.0) {
-      throw std::invalid_argument(
-          "at " + num(sweep.height_m) + " m above the panels of row " + row_name +
-          " the drone's pitch leaves no room along the row: fly higher or slower-accelerating");
-    }
-    // Half the room goes to the spacing, half stays for the offsets across.
-    const double spacing = std::min(foot.x() * (1.0 - request.forward_overlap), along_max);
-    const std::vector<double> alongs{-0.5 * spacing, 0.0, 0.5 * spacing};
-    const auto across = view.across_interval(alongs, pitches, reach);
-    if (!across) {
-      throw std::invalid_argument("no line at " + num(sweep.height_m) + " m above the panels of row " +
-                                  row_name + " shows them whole at " + num(request.gsd_m_per_px) + " m/px");
-    }
-    return {spacing, *across,
-            std::max(view.worst_gsd(alongs, across->first, pitches),
-                     view.worst_gsd(alongs, across->second, pitches))};
-  };
-
   std::vector<SweepLine> unordered;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
-    Block& b = blocks[bi];
-    const std::string row_name = field::row_name(static_cast<int>(b.rows.front().second) + 1);
-    const BlockView view(b, request, sweep.height_m);
-    // Blocks of one panel geometry see the same view: generated fields have a few shapes in
-    // thousands of rows.
-    const ShapeKey shape{micro(flight::wrap_angle(b.shape.direction)), mm(b.shape.panel_width),
-                         mm(b.shape.panel_length), micro(b.shape.tilt), mm(b.shape.height)};
+    Block& block = blocks[bi];
+    const std::string row_name = field::row_name(static_cast<int>(block.rows.front().second) + 1);
+    const BlockView view(block, request, sweep.height_m);
+    const ShapeKey shape{micro(flight::wrap_angle(block.shape.direction)), mm(block.shape.panel_width),
+                         mm(block.shape.panel_length), micro(block.shape.tilt), mm(block.shape.height)};
     auto found = fits.find(shape);
-    if (found == fits.end()) found = fits.emplace(shape, fit(view, b, row_name)).first;
-    const auto [spacing, across, worst] = found->second;
-    sweep.capture_spacing_m = std::min(sweep.capture_spacing_m, spacing);
-    sweep.gsd_worst_m_per_px = std::max(sweep.gsd_worst_m_per_px, worst);
+    if (found == fits.end()) {
+      found = fits.emplace(shape, fit_shape(view, block, row_name, sweep.height_m, request, pitches)).first;
+    }
+    const Fit& fit = found->second;
+    sweep.capture_spacing_m = std::min(sweep.capture_spacing_m, fit.spacing);
+    sweep.gsd_worst_m_per_px = std::max(sweep.gsd_worst_m_per_px, fit.worst_gsd);
 
     const double z = view.centre_z() + sweep.height_m;
-    if (z < f.altitude_limits.min || z > f.altitude_limits.max) {
+    if (z < field.altitude_limits.min || z > field.altitude_limits.max) {
       throw std::invalid_argument("the lines over row " + row_name + " need an altitude of " + num(z) +
-                                  " m, outside the field's altitude limits [" + num(f.altitude_limits.min) +
-                                  ", " + num(f.altitude_limits.max) + "] m");
+                                  " m, outside the field's altitude limits [" + num(field.altitude_limits.min) +
+                                  ", " + num(field.altitude_limits.max) + "] m");
     }
-    const double depth = b.shape.panel_length * std::cos(b.shape.tilt);
-    const double first_along = b.along_start + view.centre_along();
-    const double last_along = first_along + (b.shape.panels - 1) * field::panel_pitch(b.shape);
-    const double width = across.second - across.first;
-    for (std::size_t i = 0; i < b.rows.size();) {
-      std::size_t j = i;
-      while (j + 1 < b.rows.size() && b.rows[j + 1].first - b.rows[i].first <= width) ++j;
-      const double t_i = b.rows[i].first, t_j = b.rows[j].first;
-      const double lo = t_j + across.first, hi = t_i + across.second;
-      // Over the rows themselves where the interval allows: a line over panels stays inside the
-      // fence and out of the zones as the panels do.
-      const double over_lo = std::max(lo, t_i), over_hi = std::min(hi, t_j + depth);
-      const double c = over_lo <= over_hi ? 0.5 * (over_lo + over_hi) : 0.5 * (lo + hi);
-      SweepLine line;
-      line.block = bi;
-      line.yaw = b.shape.direction;
-      for (std::size_t k = i; k <= j; ++k) line.rows.push_back({b.rows[k].second, 1, b.shape.panels});
-      const Eigen::Vector2d s = first_along * b.axis + c * b.left, e = last_along * b.axis + c * b.left;
-      line.start = {s.x(), s.y(), z};
-      line.end = {e.x(), e.y(), z};
-      b.lines.push_back(unordered.size());
-      unordered.push_back(std::move(line));
-      i = j + 1;
-    }
+    block_lines(block, bi, view, fit, z, unordered);
   }
-
-  // Chain the blocks nearest first from home; each is entered at the nearest of its four corners
-  // (first or last line, either end) and swept line by line, alternating.
-  std::vector<bool> done(blocks.size(), false);
-  Eigen::Vector2d at = f.home.head<2>();
-  sweep.lines.reserve(unordered.size());
-  for (std::size_t n = 0; n < blocks.size(); ++n) {
-    double best = INFINITY;
-    std::size_t best_block = 0;
-    bool from_last = false, reversed = false;
-    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
-      if (done[bi]) continue;
-      const SweepLine& first = unordered[blocks[bi].lines.front()];
-      const SweepLine& last = unordered[blocks[bi].lines.back()];
-      const std::tuple<const SweepLine*, bool, bool> corners[] = {
-          {&first, false, false}, {&first, false, true}, {&last, true, false}, {&last, true, true}};
-      for (const auto& [line, use_last, flip] : corners) {
-        const double d = ((flip ? line->end : line->start).head<2>() - at).norm();
-        if (d < best) {
-          best = d;
-          best_block = bi;
-          from_last = use_last;
-          reversed = flip;
-        }
-      }
-    }
-    done[best_block] = true;
-    std::vector<std::size_t> order = blocks[best_block].lines;
-    if (from_last) std::reverse(order.begin(), order.end());
-    for (const std::size_t li : order) {
-      SweepLine line = unordered[li];
-      if (reversed) std::swap(line.start, line.end);
-      reversed = !reversed;
-      at = line.end.head<2>();
-      sweep.lines.push_back(std::move(line));
-    }
-  }
+  sweep.lines = chain_blocks(blocks, unordered, field.home.head<2>());
   return sweep;
+}
+
+namespace {
+
+/// Line `line` cut into `pieces` consecutive pieces along its rows, in its flying direction.
+/// Its rows span the same panels (as every line plan_sweep makes and every piece of one).
+std::vector<SweepLine> cut(const SweepLine& line, std::size_t pieces) {
+  const int first = line.rows.front().first, last = line.rows.front().last;
+  const int along = last - first + 1;
+  // Panel `first` lies at the line's start when the line is flown along the rows' direction.
+  const Eigen::Vector2d axis(std::cos(line.yaw), std::sin(line.yaw));
+  const bool forward = (line.end - line.start).head<2>().dot(axis) >= 0.0;
+  const auto at = [&](int panel) {
+    const double from_start = forward ? panel - first : last - panel;
+    return Eigen::Vector3d(line.start + from_start / (along - 1) * (line.end - line.start));
+  };
+  std::vector<SweepLine> out;
+  const int count = static_cast<int>(pieces);
+  for (int k = 0; k < count; ++k) {
+    // Pieces k of `count` in flying order, as panel offsets from the start end.
+    const int lo = along * k / count, hi = along * (k + 1) / count - 1;
+    const int a = forward ? first + lo : last - lo, b = forward ? first + hi : last - hi;
+    SweepLine piece = line;
+    for (RowSpan& r : piece.rows) {
+      r.first = std::min(a, b);
+      r.last = std::max(a, b);
+    }
+    piece.start = at(a);
+    piece.end = at(b);
+    out.push_back(std::move(piece));
+  }
+  return out;
+}
+
+}  // namespace
+
+Sweep split_lines(const Sweep& sweep, std::size_t max_panels_along) {
+  if (max_panels_along == 0) throw std::invalid_argument("split_lines: a piece must hold at least one panel along");
+  Sweep out = sweep;
+  out.lines.clear();
+  for (const SweepLine& line : sweep.lines) {
+    const bool even = !line.rows.empty() && std::all_of(line.rows.begin(), line.rows.end(), [&](const RowSpan& r) {
+      return r.first == line.rows.front().first && r.last == line.rows.front().last;
+    });
+    const std::size_t along = even ? static_cast<std::size_t>(line.rows.front().last - line.rows.front().first + 1) : 1;
+    const std::size_t pieces = (along + max_panels_along - 1) / max_panels_along;
+    if (pieces <= 1) {
+      out.lines.push_back(line);
+      continue;
+    }
+    for (SweepLine& piece : cut(line, pieces)) out.lines.push_back(std::move(piece));
+  }
+  return out;
 }
 
 }  // namespace sunfleet::planner

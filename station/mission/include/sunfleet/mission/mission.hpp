@@ -232,12 +232,62 @@ class Mission {
     bool given_up = false;
   };
 
+  /// What a drone's telemetry says of its current assignment.
+  struct Standing {
+    bool ours = false;   ///< it flies the assignment's plan
+    bool flown = false;  ///< and has passed its last waypoint
+  };
+  static Standing standing(const Assignment& a, const station::Telemetry& t);
+
+  /// One drone's next step by its telemetry (`v` null: not seen). The steps of follow(), each
+  /// returning whether it acted so that nothing more is decided this update:
   void follow(Drone& d, const station::VehicleStatus* v, TimePoint now, Actions& out);
+  /// Released: not seen, its link lost or its id published twice.
+  bool released_on_link(Drone& d, const station::VehicleStatus* v, TimePoint now, Actions& out);
+  /// A plan restored from the store sent again, as the vehicle does not fly it; else the stage
+  /// it is in by its telemetry.
+  bool resend_restored(Drone& d, const station::Telemetry& t, Standing s, Actions& out);
+  /// Told to take off (again after kCommandRetry) once its pack holds the sortie; flying once
+  /// it is up.
+  bool take_off_loaded(Drone& d, const station::Telemetry& t, Standing s, TimePoint now, Actions& out);
+  /// Back to loaded: it was flying its plan and is on the ground with the plan unfinished.
+  bool back_on_the_ground(Drone& d, const station::Telemetry& t, Standing s, Actions& out);
+  /// Lines it has flown past, its own no more, told to land once the sortie is flown, released
+  /// when it leaves its plan, resumed when it holds mid-plan.
+  void fly(Drone& d, const station::VehicleStatus& v, Standing s, TimePoint now, Actions& out);
+  /// The lines of its sortie whose end waypoint lies before `waypoint_index`: flown, no one's.
+  void hand_back_passed_lines(const Drone& d, int waypoint_index, TimePoint now);
+  /// Released for a low battery, a failsafe flight home or another plan than ours.
+  bool leaves_its_plan(Drone& d, const station::VehicleStatus& v, Standing s, TimePoint now, Actions& out);
+  /// Landed: the next sortie of its assignment dispatched, or done.
+  void next_sortie(Drone& d, Actions& out);
   void release(Drone& d, DroneStage stage, const std::string& why, TimePoint now, Actions& out);
   void rejoin(Drone& d, const station::VehicleStatus& v, Actions& out);
   /// A flight home around the zones from `at` (m), as d's next assignment.
   void send_home(Drone& d, const Eigen::Vector3d& at, int issue, Actions& out);
+  /// `sorties` as d's next assignment (the next version of its plan), dispatched.
+  void dispatch_next(Drone& d, std::vector<planner::Sortie> sorties, int issue, Actions& out);
+  /// Lines nobody holds, not covered, past their settle time after being flown: those to
+  /// re-plan (orphans) and those flown max_attempts times, given up now (noted in `out`).
+  struct Unowned {
+    std::vector<std::size_t> orphans;
+    std::vector<std::size_t> given_up;
+  };
+  /// The orphan lines, and the lines of available drones, planned again over the available
+  /// drones. The steps of replan():
   void replan(std::span<const station::VehicleStatus> fleet, TimePoint now, Actions& out);
+  Unowned unowned_lines(TimePoint now, Actions& out);
+  /// Nothing to re-plan: drones back from a lost link are done, or sent home from the air.
+  void settle_rejoined(std::span<const station::VehicleStatus> fleet, Actions& out);
+  /// Whether a dispatch to a drone that is heard is still out: its answer comes first.
+  bool dispatch_pending(std::span<const station::VehicleStatus> fleet) const;
+  /// The drones that can take work now, with their charge and, in the air, their position.
+  std::vector<planner::DroneSpec> available_drones(std::span<const station::VehicleStatus> fleet) const;
+  /// The orphans and every line an available drone holds, in line order.
+  std::vector<std::size_t> lines_to_plan(const std::vector<std::size_t>& orphans,
+                                         std::span<const planner::DroneSpec> specs) const;
+  /// A drone's new plan as its next assignment; with no sortie, home from the air or done.
+  void hand_out(planner::DronePlan& p, int issue, Actions& out);
   void assign(Drone& d, Assignment a);
   bool covered(std::size_t line) const;
   /// Whether the drone can take work now: online, charged, on the ground or flying its plan.

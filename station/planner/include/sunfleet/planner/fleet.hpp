@@ -74,6 +74,9 @@ struct DronePlan {
   DroneSpec drone;
   std::vector<Sortie> sorties;
   double end_s = 0.0;  ///< last touchdown; 0 without work
+  /// Why a drone without sorties has none, for the operator ("2 lines for 3 drones: ...");
+  /// empty when it has work.
+  std::string idle_reason{};
 };
 
 struct FleetPlan {
@@ -99,7 +102,9 @@ std::vector<DronePlan> allocate(const Sweep& sweep, std::span<const std::size_t>
                                 std::span<const DroneSpec> drones, const VehicleModel& model,
                                 const route::Router& router);
 
-/// The sweep of `field` and its allocation over `drones`, with the lower bound.
+/// The sweep of `field` and its allocation over `drones`, with the lower bound. With more
+/// drones than sweep lines the lines are also cut into shorter ones (split_lines) so that the
+/// others get work, and the cut sweep is kept when its last drone lands sooner.
 FleetPlan plan_fleet(const field::Field& field, const SweepRequest& request,
                      std::span<const DroneSpec> drones, const VehicleModel& model);
 

@@ -82,6 +82,13 @@ struct Sweep {
 /// or the altitude a line needs lies outside the field's altitude limits.
 Sweep plan_sweep(const field::Field& field, const SweepRequest& request);
 
+/// `sweep` with each line cut, at panel boundaries along its rows, into pieces of at most
+/// `max_panels_along` panels along the rows (as equal as the panels allow), flown one after the
+/// other in the line's direction: every panel stays on exactly one line. Each piece runs from
+/// over its first panel's centre to over its last one's, which the line's frames showed, so the
+/// pieces show what the line did. Throws std::invalid_argument for 0.
+Sweep split_lines(const Sweep& sweep, std::size_t max_panels_along);
+
 /// Whether a camera at `pose` shows `panel` whole (every corner at least margin_x / margin_y px
 /// inside the image) with every corner's resolution at or under `gsd` (m/px).
 bool shows(const camera::Intrinsics& camera, const camera::Pose& pose, const field::Panel& panel, double gsd,
