@@ -9,6 +9,7 @@
 // for this vehicle arrives; only vehicles publish on neither topic.
 
 #include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -25,6 +26,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sunfleet/cli/cli.hpp>
 #include <sunfleet/dds/contract.hpp>
 #include <sunfleet/dds/participant.hpp>
 #include <thread>
@@ -469,7 +471,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--gains", o.gains, "controller gains JSON (default: shipped NTSMC)")
       ->check(CLI::ExistingFile);
-  app.add_option("--speed", o.speed, "sim time per wall time")->check(CLI::PositiveNumber);
+  app.add_option("--speed", o.speed, "sim time per wall time")->check(sunfleet::cli::positive());
   app.add_option("--home", o.home, "home x,y in metres (default: the field's, else 0,0)")
       ->delimiter(',')
       ->expected(2);
@@ -477,22 +479,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-3, 1000.0));
   app.add_option("--link-timeout", o.link_timeout_s,
                  "seconds without a station before the failsafe hold")
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   app.add_option("--battery-swap", o.battery_swap_s,
                  "sim seconds landed on the home pad before the pack is swapped for a full one")
-      ->check(CLI::NonNegativeNumber);
+      ->check(sunfleet::cli::non_negative());
   app.add_option("--battery-capacity", o.battery_capacity_wh, "usable energy of a full pack, Wh (default: shipped)")
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   app.add_option("--profile", o.profile, "participant profile of the QoS file");
   app.add_option("--secure", o.secure,
                  "DDS-Security with this fleet PKI (scripts/fleet-pki), as identity --id")
       ->check(CLI::ExistingDirectory);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  app.footer(sunfleet::cli::exit_codes_help());
+  if (const auto code = sunfleet::cli::parse(app, argc, argv)) return *code;
 
   std::optional<vh::VehicleSim> sim;
   std::optional<CameraSetup> camera_setup;

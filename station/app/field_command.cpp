@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "sunfleet/cli/cli.hpp"
 #include "sunfleet/field/generate.hpp"
 #include "sunfleet/field/io.hpp"
 #include "sunfleet/field/truth.hpp"
@@ -17,7 +18,7 @@ void add_field_commands(CLI::App& cli, FieldCommands& f) {
   f.generate->add_option("--panels", f.panels, "panels per row")->capture_default_str()->check(CLI::Range(1, 10000));
   f.generate->add_option("--anomalies", f.anomalies, "ground-truth anomalies")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(sunfleet::cli::non_negative());
   f.generate->add_option("--seed", f.seed, "seed of the anomalies")->capture_default_str();
   f.generate->add_option("--family", f.family,
                          "anomalies of every shape, at edges, across panels and on top of each other, from the "

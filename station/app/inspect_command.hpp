@@ -6,6 +6,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
+#include <sunfleet/cli/cli.hpp>
 #include <sunfleet/dds/participant.hpp>
 
 #include "sunfleet/inspection/coverage.hpp"
@@ -47,12 +49,12 @@ void add_inspect_commands(CLI::App& cli, InspectCommands& c, AddCommon add_commo
   c.inspect->add_option("--store", c.store_file, "station database (SQLite), created when missing")->required();
   c.inspect->add_option("--mission", c.mission, "mission id the reports belong to (recorded when new)")->required();
   c.inspect->add_option("--duration", c.duration_s, "seconds to listen (default: until interrupted)")
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   c.inspect
       ->add_option("--required-gsd", c.required_gsd_m,
                    "coarsest ground resolution at which a panel counts as seen, m/px")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   c.inspect
       ->add_option("--min-observations", c.min_observations, "frames that must see an anomaly before it is reported")
       ->capture_default_str()
@@ -76,7 +78,7 @@ void add_inspect_commands(CLI::App& cli, InspectCommands& c, AddCommon add_commo
       ->add_option("--tolerance", c.tolerance_m,
                    "how far beyond an anomaly's rectangle a report of its class on its panel still matches it, m")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(sunfleet::cli::non_negative());
 }
 
 }  // namespace sunfleet::station_app

@@ -26,6 +26,7 @@
 #include <sunfleet/session/session.hpp>
 #include <sunfleet/station/station_node.hpp>
 #include <sunfleet/process/stop_signal.hpp>
+#include <sunfleet/cli/cli.hpp>
 #include "cli.hpp"
 
 namespace sunfleet::station_app {
@@ -89,7 +90,7 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
   m.command->add_option("--profile", m.profile, "the station's participant profile (sunfleet_lan, sunfleet_discovery_client, ...)");
   m.command->add_option("--gsd", m.gsd_m, "coarsest ground resolution a panel must be seen at, m/px")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   m.command->add_option("--overlap", m.forward_overlap, "forward overlap of consecutive frames, 0..1")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.95));
@@ -98,7 +99,7 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
       ->check(CLI::Range(0.0, 0.9));
   m.command->add_option("--line-speed", m.line_speed_mps, "speed along the sweep lines, m/s")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   m.command->add_flag_function("--no-record", [&m](std::int64_t) { m.record = false; },
                       "do not record the domain's topics into DIR/mission.sfrec (recorded by default)");
   m.command->add_option("--mission-id", m.mission_id, "the mission's id in the station database")->capture_default_str();
@@ -107,7 +108,7 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
                       "reports; the drones keep flying their plans");
   m.command->add_option("--timeout", m.timeout_s, "wall seconds for the whole mission")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   m.command->add_option("--link-loss", m.link_loss_s,
                         "wall seconds a drone is not heard before it is lost and its lines go to others; late "
                         "telemetry before that only shows it degraded")
@@ -115,7 +116,7 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
       ->check(CLI::Range(1.5, 3600.0));
   m.command->add_option("--wait-fleet", m.wait_fleet_s, "wall seconds to wait for the drones to be seen")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
 }
 
 int MissionCommand::run() const {

@@ -14,13 +14,14 @@
 #include <sunfleet/log/log.hpp>
 #include <sunfleet/install/paths.hpp>
 #include <sunfleet/process/stop_signal.hpp>
+#include <sunfleet/cli/cli.hpp>
 
 namespace sunfleet::station_app {
 
 void add_vehicle_options(CLI::App& command, VehicleOptions& v) {
   v.domain = dds_io::domain_from_env_or(0);
   command.add_option("--field", v.field, "field file (default: the shipped default field)")->check(CLI::ExistingFile);
-  command.add_option("--speed", v.speed, "sim time per wall time of the spawned drones")->check(CLI::PositiveNumber);
+  command.add_option("--speed", v.speed, "sim time per wall time of the spawned drones")->check(sunfleet::cli::positive());
   command
       .add_option("--truth", v.truth,
                   "ground truth the spawned drones' cameras render (default: the shipped one with the default field, "
@@ -36,13 +37,13 @@ void add_vehicle_options(CLI::App& command, VehicleOptions& v) {
       .add_option("--battery-capacity", v.battery_capacity_wh,
                   "usable energy of the drones' full pack, Wh: the planner's sorties (and the spawned drones')")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   command
       .add_option("--battery-swap", v.battery_swap_s,
                   "sim seconds a drone stays on its home pad between sorties for a fresh pack (the spawned drones' "
                   "--battery-swap)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(sunfleet::cli::non_negative());
 }
 
 void add_spawn_command(CLI::App& cli, SpawnCommand& s) {

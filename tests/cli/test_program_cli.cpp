@@ -1,8 +1,9 @@
-// sunfleet-tune and sunfleet-gui as the operator starts them: help exits 0 and lists the exit
-// codes, a mistake on the command line exits 2 (usage) like every other sunfleet program.
+// The programs as the operator starts them: help exits 0 and lists the exit codes, a mistake on
+// the command line exits 2 (usage) and a bound is said in words.
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -69,4 +70,27 @@ TEST(GuiCli, BadArgumentsExitWithUsage) {
   EXPECT_EQ(spawn.code, cli::exit_code::usage) << spawn.output;
   const ProgramRun missing = run("sunfleet-gui", {"--field", "/nonexistent/field.json"}, "gui_field", kNoDisplay);
   EXPECT_EQ(missing.code, cli::exit_code::usage) << missing.output;
+}
+
+TEST(ProgramCli, EveryProgramsHelpListsTheExitCodes) {
+  for (const char* program : {"sunfleet-station", "sunfleet-vehicle", "sunfleet-replay"}) {
+    const ProgramRun help = run(program, {"--help"}, std::string(program) + "_help");
+    EXPECT_EQ(help.code, cli::exit_code::ok) << program << "\n" << help.output;
+    EXPECT_NE(help.output.find("11  two live vehicles publish under one id"), std::string::npos)
+        << program << "\n" << help.output;
+  }
+}
+
+TEST(ProgramCli, ABoundIsSaidInWordsNotAsTheLimitsOfADouble) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> runs{
+      {"sunfleet-vehicle", {"--id", "u", "--speed", "0"}},
+      {"sunfleet-station", {"mission", "--drones", "1", "--out", "unused", "--speed", "-1"}},
+      {"sunfleet-station", {"spawn", "--battery-swap", "-5"}},
+      {"sunfleet-replay", {"record", "--duration", "0"}}};
+  for (const auto& [program, args] : runs) {
+    const ProgramRun r = run(program, args, program + "_" + args[args.size() - 2].substr(2));
+    EXPECT_EQ(r.code, cli::exit_code::usage) << program << "\n" << r.output;
+    EXPECT_NE(r.output.find("must be >"), std::string::npos) << program << "\n" << r.output;
+    EXPECT_EQ(r.output.find("179769"), std::string::npos) << program << "\n" << r.output;
+  }
 }

@@ -305,7 +305,7 @@ int run(int argc, char** argv) {
   record_cmd->add_option("--out", rec.out, "recording file to create (it must not exist)")->required();
   record_cmd->add_option("--topics", rec.topics, "topics to record (default: all), e.g. sunfleet/telemetry")
       ->delimiter(',');
-  record_cmd->add_option("--duration", rec.duration_s, "seconds to record")->check(CLI::PositiveNumber);
+  record_cmd->add_option("--duration", rec.duration_s, "seconds to record")->check(sunfleet::cli::positive());
   record_cmd->add_option("--mission", rec.mission, "mission id stored in the recording");
   record_cmd->add_option("--field", rec.field, "field file embedded in the recording")->check(CLI::ExistingFile);
   record_cmd->add_option("--fleet", rec.fleet, "vehicle ids of the fleet, stored in the recording")
@@ -334,9 +334,9 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(0, sunfleet::dds_io::max_domain));
   play_cmd->add_option("--speed", pa.speed, "time factor 0.1 to 100, or max (default 1)");
   play_cmd->add_option("--from", pa.from_s, "start, seconds after the recording's first sample")
-      ->check(CLI::NonNegativeNumber);
+      ->check(sunfleet::cli::non_negative());
   play_cmd->add_option("--to", pa.to_s, "end, seconds after the recording's first sample")
-      ->check(CLI::NonNegativeNumber);
+      ->check(sunfleet::cli::non_negative());
   play_cmd->add_option("--topics", pa.topics, "topics to play (default: all)")->delimiter(',');
   play_cmd->add_option("--vehicles", pa.vehicles, "vehicles to play (default: all; reports are kept)")
       ->delimiter(',');

@@ -12,6 +12,7 @@
 #include <sunfleet/inspection/score.hpp>
 #include <sunfleet/report_store/export.hpp>
 #include <sunfleet/reprocess/reprocess.hpp>
+#include <sunfleet/cli/cli.hpp>
 
 #include "cli.hpp"
 #include "open_recording.hpp"
@@ -39,7 +40,7 @@ void add_reprocess_command(CLI::App& cli, ReprocessCommand& c) {
       ->check(CLI::ExistingFile);
   c.command->add_option("--mission", c.mission, "mission id (default: the recorded one)");
   c.command->add_option("--required-gsd", c.required_gsd_m, "ground resolution a panel counts as seen at, m/px (default: the recorded mission's, else 0.03)")
-      ->check(CLI::PositiveNumber);
+      ->check(sunfleet::cli::positive());
   c.command->add_flag("--json", c.json, "the outcome as one JSON object");
 }
 
