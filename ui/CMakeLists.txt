@@ -21,7 +21,7 @@ sunfleet_library(gui
     include/sunfleet/gui/vehicles_panel.hpp src/vehicles_panel.cpp
     include/sunfleet/gui/main_window.hpp src/main_window.cpp
     include/sunfleet/gui/style.hpp src/style.cpp
-  DEPS sunfleet::station sunfleet::report_store sunfleet::field sunfleet::camera sunfleet::process
+  DEPS sunfleet::station_node sunfleet::report_store sunfleet::field sunfleet::camera sunfleet::process
     sunfleet::launcher sunfleet::planner sunfleet::mission sunfleet::session sunfleet::inspection sunfleet::detector
     sunfleet::recording sunfleet::replay sunfleet::reprocess
     opencv::opencv Qt6::Core Qt6::Gui Qt6::Widgets Qt6::Charts Eigen3::Eigen

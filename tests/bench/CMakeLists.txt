@@ -26,7 +26,7 @@ sunfleet_benchmark(bench_field SOURCES bench_field.cpp DEPS sunfleet::field)
 
 # DDS latency, station ingest and camera frames; compares the DDS layer with raw Fast DDS, the
 # one program besides common/dds allowed to use Fast DDS directly (as the baseline).
-sunfleet_benchmark(bench_dds SOURCES bench_dds.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process sunfleet::install)
+sunfleet_benchmark(bench_dds SOURCES bench_dds.cpp DEPS sunfleet::dds sunfleet::station_node sunfleet::process sunfleet::install)
 
 # Report store inserts: batched transactions against a plain SQLite autocommit loop (the
 # baseline, on raw sqlite3).
@@ -75,6 +75,6 @@ sunfleet_benchmark(bench_faults SOURCES bench_faults.cpp DEPS sunfleet::bounded_
 
 # DDS-Security against plain DDS in the same run: telemetry latency and station ingest.
 # The smoke run flies the 10-drone ingest only: secure handshakes are the slow part.
-sunfleet_benchmark(bench_security SOURCES bench_security.cpp DEPS sunfleet::dds sunfleet::station sunfleet::process sunfleet::install
+sunfleet_benchmark(bench_security SOURCES bench_security.cpp DEPS sunfleet::dds sunfleet::station_node sunfleet::process sunfleet::install
   SMOKE_ARGS --benchmark_filter=StationIngest/drones:10/)
 target_compile_definitions(bench_security PRIVATE SUNFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -58,7 +58,7 @@ sunfleet_fuzz(fuzz_params DEPS sunfleet::flight sunfleet::bounded_json SEEDS com
 sunfleet_fuzz(fuzz_gains DEPS sunfleet::flight sunfleet::bounded_json SEEDS common/flight/data/gains_*.json)
 sunfleet_fuzz(fuzz_camera DEPS sunfleet::vehicle sunfleet::bounded_json SEEDS common/camera/data/default_camera.json)
 sunfleet_fuzz(fuzz_plan_file DEPS sunfleet::station SEEDS tests/harness/data/plan_cli_*.json)
-sunfleet_fuzz(fuzz_telemetry DEPS sunfleet::station)
+sunfleet_fuzz(fuzz_telemetry DEPS sunfleet::station_node)
 sunfleet_fuzz(fuzz_mission_plan DEPS sunfleet::dds sunfleet::vehicle)
 sunfleet_fuzz(fuzz_camera_frame DEPS sunfleet::inspection)
 sunfleet_fuzz(fuzz_recording DEPS sunfleet::recording sunfleet::dds)

@@ -3,27 +3,27 @@
 sunfleet_test(test_process SOURCES test_process.cpp DEPS sunfleet::process TIMEOUT 60 LABELS process)
 
 sunfleet_test(test_harness SOURCES fleet_fixture.cpp test_fleet.cpp
-  DEPS sunfleet::process sunfleet::station nlohmann_json::nlohmann_json
+  DEPS sunfleet::process sunfleet::station_node nlohmann_json::nlohmann_json
   TIMEOUT 300 LABELS harness threads)
 # The programs it runs, found next to it in build/bin.
 add_dependencies(test_harness sunfleet-station sunfleet-vehicle)
 
 # sunfleet-station spawn as a process supervising vehicle processes.
 sunfleet_test(test_spawn SOURCES fleet_fixture.cpp test_spawn.cpp
-  DEPS sunfleet::process sunfleet::station nlohmann_json::nlohmann_json
+  DEPS sunfleet::process sunfleet::station_node nlohmann_json::nlohmann_json
   TIMEOUT 120 LABELS harness)
 add_dependencies(test_spawn sunfleet-station sunfleet-vehicle)
 
 # One drone with its camera, `sunfleet-station inspect` and `score`, as processes.
 sunfleet_test(test_inspection_e2e SOURCES fleet_fixture.cpp test_inspection_e2e.cpp
-  DEPS sunfleet::process sunfleet::station sunfleet::dds sunfleet::field sunfleet::report_store
+  DEPS sunfleet::process sunfleet::station_node sunfleet::dds sunfleet::field sunfleet::report_store
     nlohmann_json::nlohmann_json
   TIMEOUT 120 LABELS harness)
 add_dependencies(test_inspection_e2e sunfleet-station sunfleet-vehicle)
 
 # sunfleet-station mission with vehicle processes: coverage, a drone killed, the station restarted.
 sunfleet_test(test_mission_e2e SOURCES fleet_fixture.cpp test_mission.cpp
-  DEPS sunfleet::process sunfleet::station sunfleet::planner sunfleet::field sunfleet::report_store sunfleet::inspection
+  DEPS sunfleet::process sunfleet::station_node sunfleet::planner sunfleet::field sunfleet::report_store sunfleet::inspection
     sunfleet::recording nlohmann_json::nlohmann_json
   TIMEOUT 300 LABELS harness SERIAL)
 add_dependencies(test_mission_e2e sunfleet-station sunfleet-vehicle)
@@ -45,7 +45,7 @@ if(SUNFLEET_NPM)
 endif()
 
 sunfleet_test(test_replay_e2e SOURCES fleet_fixture.cpp test_replay_e2e.cpp
-  DEPS sunfleet::replay sunfleet::recording sunfleet::dds sunfleet::station sunfleet::process
+  DEPS sunfleet::replay sunfleet::recording sunfleet::dds sunfleet::station_node sunfleet::process
     nlohmann_json::nlohmann_json
   TIMEOUT 400 LABELS harness SERIAL)
 target_compile_definitions(test_replay_e2e PRIVATE SUNFLEET_NPM_DIR="${SUNFLEET_NPM_DIR}"

@@ -5,7 +5,7 @@ sunfleet_test(test_station
   TIMEOUT 60 LABELS station threads)
 
 sunfleet_test(test_station_node SOURCES test_station_node.cpp
-  DEPS sunfleet::station sunfleet::dds
+  DEPS sunfleet::station_node sunfleet::dds
   TIMEOUT 120 LABELS station threads)
 
 sunfleet_test(test_field_cli SOURCES test_field_cli.cpp
