@@ -35,6 +35,6 @@ sunfleet_program(sunfleet-station
     app/inspect_command.cpp
     app/spawn_command.cpp
     app/mission_command.cpp
-  DEPS sunfleet::station_node sunfleet::field sunfleet::dds sunfleet::log sunfleet::install sunfleet::inspection sunfleet::launcher
+  DEPS sunfleet::station_node sunfleet::field sunfleet::dds sunfleet::log sunfleet::install sunfleet::inspection_node sunfleet::launcher
     sunfleet::mission sunfleet::session sunfleet::planner sunfleet::report_store sunfleet::process sunfleet::cli CLI11::CLI11
     nlohmann_json::nlohmann_json)

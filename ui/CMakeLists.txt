@@ -22,7 +22,7 @@ sunfleet_library(gui
     include/sunfleet/gui/main_window.hpp src/main_window.cpp
     include/sunfleet/gui/style.hpp src/style.cpp
   DEPS sunfleet::station_node sunfleet::report_store sunfleet::field sunfleet::camera sunfleet::process
-    sunfleet::launcher sunfleet::planner sunfleet::mission sunfleet::session sunfleet::inspection sunfleet::detector
+    sunfleet::launcher sunfleet::planner sunfleet::mission sunfleet::session sunfleet::inspection_node sunfleet::detector
     sunfleet::recording sunfleet::replay sunfleet::reprocess
     opencv::opencv Qt6::Core Qt6::Gui Qt6::Widgets Qt6::Charts Eigen3::Eigen
   PRIVATE_DEPS sunfleet::log sunfleet::install sunfleet::dds sunfleet::plot nlohmann_json::nlohmann_json)

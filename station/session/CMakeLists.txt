@@ -3,6 +3,6 @@
 # recording and the exports. No Qt.
 sunfleet_library(session
   SOURCES src/setup.cpp src/session.cpp
-  DEPS sunfleet::mission sunfleet::inspection sunfleet::planner sunfleet::station_node sunfleet::report_store
+  DEPS sunfleet::mission sunfleet::inspection_node sunfleet::planner sunfleet::station_node sunfleet::report_store
     sunfleet::field nlohmann_json::nlohmann_json
   PRIVATE_DEPS sunfleet::replay sunfleet::camera sunfleet::log)

@@ -58,7 +58,7 @@ target_include_directories(bench_vision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../d
 # The station's ingest of camera frames (decode, detect, geolocate, merge, store) against
 # decoding alone (the baseline), frames per second on one core.
 sunfleet_benchmark(bench_inspection SOURCES bench_inspection.cpp
-  DEPS sunfleet::inspection sunfleet::renderer sunfleet::detector sunfleet::field)
+  DEPS sunfleet::inspection_node sunfleet::renderer sunfleet::detector sunfleet::field)
 
 # Recording and replay: the recording Writer against a plain SQLite insert loop, a live 100-drone
 # fleet into a sunfleet-replay record process, play --speed max against reading the file, seeks
