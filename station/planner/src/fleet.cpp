@@ -5,7 +5,6 @@
 #include <limits>
 #include <map>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 #include <tuple>
 
@@ -14,6 +13,7 @@
 #include "sunfleet/field/polygon.hpp"
 #include "sunfleet/flight/trajectory.hpp"
 #include "sunfleet/planner/energy.hpp"
+#include "num.hpp"
 
 namespace sunfleet::planner {
 
@@ -23,11 +23,7 @@ namespace {
 /// rest, m.
 constexpr double kLeadIn = 1.0;
 
-std::string num(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using detail::num;
 
 void check(const VehicleModel& m) {
   const auto positive = [](double v, const char* name) {

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <tuple>
 
 #include "sunfleet/flight/params.hpp"
+#include "num.hpp"
 
 namespace sunfleet::planner {
 
@@ -17,11 +17,7 @@ namespace {
 /// Step of the searches over camera offsets, m: a few pixels at inspection heights.
 constexpr double kSearchStep = 0.02;
 
-std::string num(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using detail::num;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("sweep request: " + what);
