@@ -304,6 +304,57 @@ CameraSetup configure_camera(const Options& o, const std::optional<field::Field>
   return {.config = std::move(config), .renderer = std::move(scene)};
 }
 
+/// Answers plan `m` with its verdict on the ack topic.
+void answer_plan(vh::VehicleSim& sim, const msg::MissionPlan& m, sd::Writer<msg::MissionAck>& acks,
+                 const std::string& id, spdlog::logger& log) {
+  const vh::Verdict v = sim.submit_plan(sd::from_msg(m));
+  msg::MissionAck ack;
+  ack.vehicle_id(id);
+  ack.plan_id(m.plan_id());
+  ack.stamp_s(sim.time());
+  ack.accepted(v.accepted);
+  ack.reason(v.reason);
+  acks.write(ack);
+  if (v) {
+    log.info("{}: plan '{}' accepted ({} waypoints)", id, m.plan_id(), m.waypoints().size());
+  } else {
+    log.warn("{}: plan '{}' rejected: {}", id, m.plan_id(), v.reason);
+  }
+}
+
+/// Applies command `c` once: a repeat of one already seen (`seen`) is ignored.
+void apply_command(vh::VehicleSim& sim, const msg::Command& c, vh::CommandFilter& seen, const std::string& id,
+                   spdlog::logger& log) {
+  sim.heard_station();
+  if (!seen.fresh(c.command_seq())) {
+    log.debug("{}: command {} repeated, ignored", id, c.command_seq());
+    return;
+  }
+  const auto kind = sd::from_msg(c.kind());
+  if (!kind) {
+    log.warn("{}: command {} has unknown kind {}, ignored", id, c.command_seq(), static_cast<int>(c.kind()));
+    return;
+  }
+  if (const vh::Verdict v = sim.command(*kind); v) {
+    log.info("{}: command {} ({})", id, sunfleet::fleet::words(*kind), c.command_seq());
+  } else {
+    log.warn("{}: command {} ({}) refused: {}", id, sunfleet::fleet::words(*kind), c.command_seq(), v.reason);
+  }
+}
+
+/// The capture at `now`: the camera's true pose, the pose the navigation estimate stamps the
+/// frame with, and the motion that blurs it (a gimbal leaves only the yaw rate).
+Capture capture_of(const vh::VehicleStatus& now, vh::NavigationError& navigation, camera::MountKind mount) {
+  const vh::NavigationError::Estimate estimate = navigation.estimate(now.stamp_s, now.position_m, now.attitude_rad);
+  const bool gimbal = mount == camera::MountKind::gimbal;
+  return {.stamp_s = now.stamp_s,
+          .true_pose = camera::mount_pose(mount, now.position_m, now.attitude_rad),
+          .estimated_pose = camera::mount_pose(mount, estimate.position, estimate.attitude),
+          .motion = {.velocity_mps = now.velocity_mps,
+                     .angular_rate_radps = gimbal ? Eigen::Vector3d(0.0, 0.0, now.body_rates_radps.z())
+                                                  : now.body_rates_radps}};
+}
+
 /// Runs the vehicle until SIGINT / SIGTERM.
 void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog::logger& log) {
   Inbox inbox;
@@ -339,39 +390,9 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
   vh::CommandFilter commands_seen;
   const auto handle = [&](const Inbox::Item& item) {
     if (const auto* m = std::get_if<msg::MissionPlan>(&item)) {
-      const vh::Verdict v = sim.submit_plan(sd::from_msg(*m));
-      msg::MissionAck ack;
-      ack.vehicle_id(o.id);
-      ack.plan_id(m->plan_id());
-      ack.stamp_s(sim.time());
-      ack.accepted(v.accepted);
-      ack.reason(v.reason);
-      acks.write(ack);
-      if (v) {
-        log.info("{}: plan '{}' accepted ({} waypoints)", o.id, m->plan_id(),
-                 m->waypoints().size());
-      } else {
-        log.warn("{}: plan '{}' rejected: {}", o.id, m->plan_id(), v.reason);
-      }
-      return;
-    }
-    const auto& c = std::get<msg::Command>(item);
-    sim.heard_station();
-    if (!commands_seen.fresh(c.command_seq())) {
-      log.debug("{}: command {} repeated, ignored", o.id, c.command_seq());
-      return;
-    }
-    const auto kind = sd::from_msg(c.kind());
-    if (!kind) {
-      log.warn("{}: command {} has unknown kind {}, ignored", o.id, c.command_seq(),
-               static_cast<int>(c.kind()));
-      return;
-    }
-    if (const vh::Verdict v = sim.command(*kind); v) {
-      log.info("{}: command {} ({})", o.id, sunfleet::fleet::words(*kind), c.command_seq());
+      answer_plan(sim, *m, acks, o.id, log);
     } else {
-      log.warn("{}: command {} ({}) refused: {}", o.id, sunfleet::fleet::words(*kind), c.command_seq(),
-               v.reason);
+      apply_command(sim, std::get<msg::Command>(item), commands_seen, o.id, log);
     }
   };
 
@@ -411,17 +432,7 @@ void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog:
       const Eigen::Vector3d position(sim.state()[ix::x], sim.state()[ix::y], sim.state()[ix::z]);
       if (trigger.update(sim.time(), position, mission.plan() ? &*mission.plan() : nullptr, mission.waypoint_index(),
                          mission.state() == vh::FlightState::flying_plan)) {
-        const vh::VehicleStatus now = sim.status();
-        const vh::NavigationError::Estimate estimate =
-            navigation.estimate(now.stamp_s, now.position_m, now.attitude_rad);
-        const bool gimbal = camera_config.spec.mount == camera::MountKind::gimbal;
-        camera_thread.push(
-            {.stamp_s = now.stamp_s,
-             .true_pose = camera::mount_pose(camera_config.spec.mount, now.position_m, now.attitude_rad),
-             .estimated_pose = camera::mount_pose(camera_config.spec.mount, estimate.position, estimate.attitude),
-             .motion = {.velocity_mps = now.velocity_mps,
-                        .angular_rate_radps = gimbal ? Eigen::Vector3d(0.0, 0.0, now.body_rates_radps.z())
-                                                     : now.body_rates_radps}});
+        camera_thread.push(capture_of(sim.status(), navigation, camera_config.spec.mount));
       }
       if (const auto now = sim.mission().state(); now != state) {
         log.info("{}: {} -> {} ({})", o.id, sunfleet::fleet::words(state), sunfleet::fleet::words(now),
