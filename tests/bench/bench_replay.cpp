@@ -32,6 +32,7 @@
 #include <sunfleet/replay/player.hpp>
 #include <sunfleet/test_messages.hpp>
 #include <sunfleet/test_support.hpp>
+#include <sunfleet/test_files.hpp>
 
 namespace {
 
@@ -52,7 +53,7 @@ fs::path temp_dir() {
 
 fs::path fresh(const std::string& name) {
   const fs::path f = temp_dir() / name;
-  for (const char* s : {"", "-wal", "-shm"}) fs::remove(f.string() + s);
+  sunfleet::test::remove_database(f);
   return f;
 }
 

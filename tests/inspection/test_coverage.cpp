@@ -7,6 +7,7 @@
 
 #include "sunfleet/field/generate.hpp"
 #include "sunfleet/inspection/coverage.hpp"
+#include "sunfleet/test_files.hpp"
 
 namespace {
 
@@ -41,7 +42,7 @@ TEST(Coverage, TheMissionCoverageIsWhatTheStoreHasAgainstEveryPanelOfTheField) {
   const auto dir = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "inspection";
   std::filesystem::create_directories(dir);
   const auto file = dir / "coverage.db";
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(file.string() + suffix);
+  sunfleet::test::remove_database(file);
   rs::ReportStore store(file);
   store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
   const sc::Pose pose{.position = {5.1, 0.9, 5.0}, .attitude = {0, 0, M_PI / 2}};

@@ -19,6 +19,7 @@
 #include "sunfleet/inspection/inspector.hpp"
 #include "sunfleet/inspection/score.hpp"
 #include "sunfleet/renderer/renderer.hpp"
+#include "sunfleet/test_files.hpp"
 
 namespace {
 
@@ -31,7 +32,7 @@ std::filesystem::path fresh_store(const std::string& name) {
   const auto dir = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "inspection";
   std::filesystem::create_directories(dir);
   const auto file = dir / (name + ".db");
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(file.string() + suffix);
+  sunfleet::test::remove_database(file);
   return file;
 }
 

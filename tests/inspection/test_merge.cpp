@@ -8,6 +8,7 @@
 #include "sunfleet/field/generate.hpp"
 #include "sunfleet/inspection/merge.hpp"
 #include "sunfleet/report_store/report_store.hpp"
+#include "sunfleet/test_files.hpp"
 
 namespace {
 
@@ -37,7 +38,7 @@ std::filesystem::path fresh_store(const std::string& name) {
   const auto dir = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "inspection";
   std::filesystem::create_directories(dir);
   const auto file = dir / (name + ".db");
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(file.string() + suffix);
+  sunfleet::test::remove_database(file);
   return file;
 }
 

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <sunfleet/mission/runner.hpp>
+#include <sunfleet/test_files.hpp>
 
 #include "mission_fixture.hpp"
 
@@ -83,7 +84,7 @@ struct RunnerTest : ::testing::Test {
     for (const sp::DroneSpec& d : f.drones) link.heard(d.id, st::FlightState::idle, "");
   }
   void TearDown() override {
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(store.string() + suffix);
+    sunfleet::test::remove_database(store);
   }
   sm::RunnerConfig config() {
     return {.coverage_period = 200ms, .on_event = [this](const sm::RunnerEvent& e) { events.push_back(e); }};

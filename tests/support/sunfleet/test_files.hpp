@@ -1,5 +1,5 @@
 #pragma once
-// Files the tests read back: a process's log, an export.
+// Files the tests read back (a process's log, an export) or start afresh (a station database).
 
 #include <filesystem>
 #include <fstream>
@@ -9,6 +9,13 @@
 #include <vector>
 
 namespace sunfleet::test {
+
+/// Removes the station database `file` with everything the store keeps beside it (its
+/// write-ahead log, shared memory and commit count), so a test starts from no database even
+/// after a run that left one.
+inline void remove_database(const std::filesystem::path& file) {
+  for (const char* suffix : {"", "-wal", "-shm", ".commits"}) std::filesystem::remove(file.string() + suffix);
+}
 
 /// The whole file's bytes; empty when it cannot be read (a log a process never wrote).
 inline std::string read_all(const std::filesystem::path& file) {
