@@ -20,8 +20,14 @@ endfunction()
 find_package(SQLite3 REQUIRED)
 
 # The closed-loop step against the plain RK4 model step; the paper's PSO protocol's wall time.
+# Under a sanitizer the smoke run keeps only the 2-thread protocol and Monte-Carlo: the 1-thread
+# ones run the same code without the threads, and took 660 s of the ASan suite's 1400.
+set(flight_smoke_skip "BM_PaperProtocol/iterations:100|BM_MonteCarlo/threads:1")
+if(SUNFLEET_SANITIZE)
+  string(APPEND flight_smoke_skip "|BM_PaperProtocol/iterations:10/threads:1")
+endif()
 sunfleet_benchmark(bench_flight SOURCES bench_flight.cpp DEPS sunfleet::flight sunfleet::tune
-  SMOKE_ARGS "--benchmark_filter=-(BM_PaperProtocol/iterations:100|BM_MonteCarlo/threads:1)")
+  SMOKE_ARGS "--benchmark_filter=-(${flight_smoke_skip})")
 sunfleet_benchmark(bench_field SOURCES bench_field.cpp DEPS sunfleet::field)
 
 # DDS latency, station ingest and camera frames; compares the DDS layer with raw Fast DDS, the
