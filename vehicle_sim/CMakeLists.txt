@@ -22,4 +22,4 @@ sunfleet_library(vehicle
 
 # One drone as one process: VehicleSim behind the DDS topics.
 sunfleet_program(sunfleet-vehicle SOURCES vehicle_main.cpp
-  DEPS sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log sunfleet::install sunfleet::process CLI11::CLI11)
+  DEPS sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log sunfleet::install sunfleet::process sunfleet::cli CLI11::CLI11)

@@ -25,6 +25,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sunfleet/cli/cli.hpp>
 #include <sunfleet/dds/contract.hpp>
 #include <sunfleet/dds/participant.hpp>
 #include <thread>
@@ -451,10 +452,7 @@ int main(int argc, char** argv) {
   CLI::App app{"sunfleet-vehicle: one simulated quadrotor flying the NTSMC on DDS"};
   app.add_option("--id", o.id, "vehicle id, the key of its samples")
       ->required()
-      ->check([](const std::string& id) {
-        return id.empty() || id.size() > 255 ? std::string("must have 1 to 255 characters")
-                                             : std::string();
-      });
+      ->check(sunfleet::cli::vehicle_id());
   app.add_option("--domain", o.domain, "DDS domain id (default: $SUNFLEET_DOMAIN, else 0)")
       ->check(CLI::Range(0, sd::max_domain));
   app.add_option("--field", o.field,

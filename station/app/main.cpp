@@ -236,7 +236,7 @@ int run(int argc, char** argv) {
   fly_cmd->add_option("--plan", fly_options.plan_file, "waypoint file (JSON)")
       ->required()
       ->check(CLI::ExistingFile);
-  fly_cmd->add_option("--vehicle", fly_options.vehicle, "vehicle id")->required();
+  fly_cmd->add_option("--vehicle", fly_options.vehicle, "vehicle id")->required()->check(sunfleet::cli::vehicle_id());
   fly_cmd->add_flag("--takeoff", fly_options.takeoff, "command takeoff once the plan is accepted");
   fly_cmd
       ->add_option("--then", fly_options.then,
@@ -260,7 +260,8 @@ int run(int argc, char** argv) {
       ->add_option("kind", command_options.kind,
                    "takeoff, land, return_home, pause, resume or abort")
       ->required();
-  auto* vehicle_opt = command_cmd->add_option("--vehicle", command_options.vehicle, "vehicle id");
+  auto* vehicle_opt =
+      command_cmd->add_option("--vehicle", command_options.vehicle, "vehicle id")->check(sunfleet::cli::vehicle_id());
   auto* all_opt = command_cmd->add_flag("--all", command_options.all, "every vehicle seen");
   vehicle_opt->excludes(all_opt);
   command_cmd

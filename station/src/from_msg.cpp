@@ -18,7 +18,7 @@ Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]};
 }  // namespace
 
 Telemetry from_msg(const msg::Telemetry& t) {
-  return {.vehicle_id = t.vehicle_id(),
+  return {.vehicle_id = t.vehicle_id().to_string(),
           .stamp_s = t.stamp_s(),
           .state = state_of(t.state()),
           .position_m = vec(t.position_m()),

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "sunfleet/fleet/contract.hpp"
+
 namespace sunfleet::station {
 
 namespace {
@@ -11,13 +13,12 @@ namespace {
 /// Far beyond any field (a 100 MW plant is 1.5 km across) and any quadrotor's speed, m and m/s.
 constexpr double kMaxDistanceM = 1e6;
 constexpr double kMaxSpeedMps = 1e3;
-constexpr std::size_t kMaxIdLength = 255;
 
 }  // namespace
 
 std::optional<std::string> telemetry_problem(const Telemetry& t) {
-  if (t.vehicle_id.empty() || t.vehicle_id.size() > kMaxIdLength) {
-    return fmt::format("vehicle_id of {} characters (1 to {} allowed)", t.vehicle_id.size(), kMaxIdLength);
+  if (t.vehicle_id.empty() || t.vehicle_id.size() > fleet::kMaxVehicleIdLength) {
+    return fmt::format("vehicle_id of {} characters (1 to {} allowed)", t.vehicle_id.size(), fleet::kMaxVehicleIdLength);
   }
   if (t.plan_id.size() > 1024) return fmt::format("plan_id of {} characters", t.plan_id.size());
   if (!std::isfinite(t.stamp_s) || t.stamp_s < 0.0) return fmt::format("stamp_s {} is not a sim time", t.stamp_s);

@@ -66,7 +66,7 @@ struct StationNode::Impl {
         housekeeping([this](std::stop_token stop) { expire_until(stop); }) {}
 
   void on_ack(const msg::MissionAck& a) {
-    const PlanAck ack{.vehicle_id = a.vehicle_id(),
+    const PlanAck ack{.vehicle_id = a.vehicle_id().to_string(),
                       .plan_id = a.plan_id(),
                       .accepted = a.accepted(),
                       .reason = a.reason()};
@@ -125,12 +125,12 @@ struct StationNode::Impl {
     {
       const std::lock_guard lock(refused_mutex);
       count = ++refused.count;
-      refused.last_vehicle = m.vehicle_id().substr(0, 64);
+      refused.last_vehicle = m.vehicle_id().to_string();
       refused.last_reason = *problem;
     }
     // Logged the first time and then every 100th, so a flood cannot flood the log too.
     if (count == 1 || count % 100 == 0) {
-      log->warn("telemetry sample of '{}' refused ({} so far): {}", m.vehicle_id().substr(0, 64), count, *problem);
+      log->warn("telemetry sample of '{}' refused ({} so far): {}", m.vehicle_id().to_string(), count, *problem);
     }
   }
 

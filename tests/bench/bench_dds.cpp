@@ -299,7 +299,7 @@ void StationIngestReliable(benchmark::State& state) {
         reliable_topic, reliable_reader_profile,
         {.on_sample = [&](const msg::Telemetry& t, const sd::SampleInfo&) {
           const auto& p = t.position_m();
-          registry.ingest({.vehicle_id = t.vehicle_id(),
+          registry.ingest({.vehicle_id = t.vehicle_id().to_string(),
                            .stamp_s = t.stamp_s(),
                            .position_m = {p[0], p[1], p[2]},
                            .battery_percent = t.battery_percent(),
@@ -332,7 +332,7 @@ void CameraFrames(benchmark::State& state) {
                               .count();
         const std::lock_guard lock(mutex);
         latencies_ms.push_back(ms);
-        ++frames[f.vehicle_id()];
+        ++frames[f.vehicle_id().to_string()];
       }});
   std::vector<sd::Participant> vehicles;
   std::vector<sd::Writer<msg::CameraFrame>> writers;

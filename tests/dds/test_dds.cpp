@@ -164,7 +164,7 @@ TEST(Dds, TelemetryReaderTracksMoreThanTenVehicles) {
           writer.write(sample_telemetry("uav" + std::to_string(i)));
         reader.wait(50ms);
         for (const auto& s : reader.take()) {
-          if (s.info.valid_data) seen.insert(s.data.vehicle_id());
+          if (s.info.valid_data) seen.insert(s.data.vehicle_id().to_string());
         }
         return seen.size() == vehicles;
       },
@@ -323,7 +323,7 @@ TEST(Dds, LateReaderGetsNewestPlanPerVehicle) {
       [&] {
         reader.wait(50ms);
         for (const auto& s : reader.take()) {
-          if (s.info.valid_data) plans[s.data.vehicle_id()] = s.data;
+          if (s.info.valid_data) plans[s.data.vehicle_id().to_string()] = s.data;
         }
         return plans.size() == 2;
       },
@@ -656,8 +656,12 @@ TEST(DdsErrors, EndpointMistakesAreNamed) {
       [&] { p.reader<msg::Command>("sunfleet/telemetry", "command_reader"); });
   EXPECT_NE(what.find("sunfleet::msg::Telemetry"), std::string::npos) << what;
 
-  what = error_of<std::invalid_argument>(
-      [&] { telemetry.write(sample_telemetry(std::string(300, 'x'))); });
+  // A vehicle id cannot be too long for its type (string<11>, checked where ids come in); a
+  // report id can.
+  auto reports = p.writer<msg::AnomalyReport>();
+  msg::AnomalyReport long_id;
+  long_id.report_id(std::string(300, 'x'));
+  what = error_of<std::invalid_argument>([&] { reports.write(long_id); });
   EXPECT_NE(what.find("key"), std::string::npos) << what;
 
   auto callback_reader =

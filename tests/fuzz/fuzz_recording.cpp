@@ -33,7 +33,7 @@ const std::vector<std::uint8_t>& original() {
         t.vehicle_id(i % 2 ? "uav2" : "uav1");
         t.stamp_s(0.02 * i);
         t.position_m({0.1 * i, 2.0, 5.0});
-        w.write({.topic = telemetry, .key = t.vehicle_id(), .sequence = i / 2 + 1,
+        w.write({.topic = telemetry, .key = t.vehicle_id().to_string(), .sequence = i / 2 + 1,
                  .receive_ns = 1'000'000'000 + 20'000'000LL * i, .payload = sd::to_cdr(t)});
       }
       msg::CameraFrame c;

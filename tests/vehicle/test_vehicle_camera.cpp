@@ -21,7 +21,7 @@ namespace sd = sunfleet::dds_io;
 namespace msg = sunfleet::msg;
 using namespace std::chrono_literals;
 
-constexpr const char* kVehicle = "uav-camera-test";
+constexpr const char* kVehicle = "uav-camera";
 
 msg::Waypoint waypoint(double x, double y, double z, bool capture) {
   msg::Waypoint w;

@@ -31,7 +31,7 @@ namespace msg = sunfleet::msg;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kVehicle = "uav-process-test";
+constexpr const char* kVehicle = "uav-process";
 constexpr double kSpeed = 5.0;
 
 /// Samples handed over from listener threads to the test thread.
@@ -154,7 +154,7 @@ TEST_F(VehicleProcess, PublishesTelemetryAnswersPlansAndStopsOnSigterm) {
 
   // Another vehicle's plan on the same topic is none of its business.
   msg::MissionPlan other = plan("other", 1.0);
-  other.vehicle_id("uav-someone-else");
+  other.vehicle_id("uav-other");
   plans.write(other);
 
   auto commands = station.writer<msg::Command>();

@@ -8,6 +8,8 @@
 #include <vector>
 #include <sstream>
 
+#include "sunfleet/fleet/contract.hpp"
+
 namespace sunfleet::cli {
 
 namespace {
@@ -118,6 +120,10 @@ CLI::Validator non_negative() {
 CLI::Validator between(double low, double high) {
   return bound("must be between " + plain(low) + " and " + plain(high),
                [low, high](double v) { return v >= low && v <= high; });
+}
+
+CLI::Validator vehicle_id() {
+  return CLI::Validator([](const std::string& id) { return fleet::vehicle_id_problem(id); }, "ID");
 }
 
 }  // namespace sunfleet::cli

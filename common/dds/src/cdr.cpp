@@ -6,11 +6,32 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include <sunfleet/fleet/contract.hpp>
+
 #include "core.hpp"
 
 namespace sunfleet::dds_io::detail {
 
 namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+/// The generated types keep the first fleet::kMaxVehicleIdLength characters of a longer vehicle
+/// id and drop the rest without a word; such an id (a recording from before the bound, a peer
+/// with other types) is refused here instead. Every per-vehicle type has its key first, so its
+/// CDR string length (NUL included) follows the 4-byte encapsulation header.
+void check_vehicle_id(std::span<const std::uint8_t> bytes) {
+  if (bytes.size() < 8) return;  // the deserializer names the truncated payload
+  const bool little = bytes[1] == 1;
+  std::uint32_t length = 0;
+  for (int i = 0; i < 4; ++i) length |= std::uint32_t{bytes[4 + (little ? i : 3 - i)]} << (8 * i);
+  if (length > fleet::kMaxVehicleIdLength + 1) {
+    throw std::invalid_argument("its vehicle_id has " + std::to_string(length - 1) + " characters, at most " +
+                                std::to_string(fleet::kMaxVehicleIdLength) + " fit the key");
+  }
+}
+
+}  // namespace
 
 std::string type_name(const TypeSupport& type) { return type.name(); }
 
@@ -35,6 +56,7 @@ void from_cdr(const TypeSupport& type, std::span<const std::uint8_t> bytes, void
     throw std::invalid_argument("unknown CDR encapsulation 0x" + std::to_string(bytes[0]) + "/" +
                                 std::to_string(bytes[1]) + " (not plain CDR)");
   }
+  if (type.per_vehicle()) check_vehicle_id(bytes);
   rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
   std::copy(bytes.begin(), bytes.end(), payload.data);
   payload.length = static_cast<std::uint32_t>(bytes.size());

@@ -283,7 +283,7 @@ struct UntypedWriter::Impl final : fdds::DataWriterListener {
   void check_key(const void* sample) const {
     if (!type->key_fits(sample)) {
       fail<std::invalid_argument>(topic + ": the key of the sample is too long for " +
-                                  type->name() + " (ids are at most 255 characters)");
+                                  type->name() + " (report ids have at most 255 characters)");
     }
   }
 };

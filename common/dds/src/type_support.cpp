@@ -1,4 +1,5 @@
 #include <functional>
+#include <utility>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -7,6 +8,7 @@
 #include <fastcdr/FastBuffer.h>
 #include <fastcdr/exceptions/NotEnoughMemoryException.h>
 
+#include <sunfleet/fleet/contract.hpp>
 #include <sunfleet/msg/sunfleetPubSubTypes.h>
 
 #include "core.hpp"
@@ -33,8 +35,18 @@ bool key_fits(const void* sample) {
 /// Every topic type is keyed by its vehicle, except the reports, keyed by their own id.
 template <class T>
 std::string key_of(const void* sample) {
-  return static_cast<const T*>(sample)->vehicle_id();
+  return std::string(static_cast<const T*>(sample)->vehicle_id());
 }
+
+/// The IDL's bound of the vehicle id (fastddsgen makes string<N> a fixed_string<N>) is the one
+/// the programs check ids against.
+template <class T>
+constexpr bool bound_is_the_contracts =
+    std::remove_cvref_t<decltype(std::declval<const T&>().vehicle_id())>::max_size == fleet::kMaxVehicleIdLength;
+static_assert(bound_is_the_contracts<msg::Telemetry> && bound_is_the_contracts<msg::CameraFrame> &&
+                  bound_is_the_contracts<msg::MissionPlan> && bound_is_the_contracts<msg::MissionAck> &&
+                  bound_is_the_contracts<msg::Command>,
+              "the vehicle_id bound of idl/sunfleet.idl differs from fleet::kMaxVehicleIdLength");
 template <>
 std::string key_of<msg::AnomalyReport>(const void* sample) {
   return static_cast<const msg::AnomalyReport*>(sample)->report_id();

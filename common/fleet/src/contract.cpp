@@ -18,6 +18,13 @@ std::string spaced(std::string_view name) {
 
 }  // namespace
 
+std::string vehicle_id_problem(std::string_view id) {
+  if (id.empty()) return "the vehicle id is empty";
+  if (id.size() <= kMaxVehicleIdLength) return {};
+  return "vehicle id '" + std::string(id) + "' has " + std::to_string(id.size()) + " characters, at most " +
+         std::to_string(kMaxVehicleIdLength) + " fit the key";
+}
+
 std::string_view to_string(FlightState state) {
   switch (state) {
     case FlightState::idle: return "idle";

@@ -37,7 +37,7 @@ msg::AnomalyClass to_msg(field::AnomalyClass c) {
 
 Frame from_msg(const msg::CameraFrame& m) {
   const msg::CameraIntrinsics& in = m.intrinsics();
-  return {.vehicle_id = m.vehicle_id(),
+  return {.vehicle_id = m.vehicle_id().to_string(),
           .frame_seq = m.frame_seq(),
           .stamp_s = m.stamp_s(),
           .pose = {.position = vec(m.position_m()), .attitude = vec(m.attitude_rad())},
@@ -129,7 +129,7 @@ struct InspectionNode::Impl {
     }
     if (dropped) {
       log->warn("{}: inspection is behind, dropped its oldest waiting frame to queue frame {} ({} dropped so far)",
-                sample.vehicle_id(), sample.frame_seq(), drops);
+                sample.vehicle_id().to_string(), sample.frame_seq(), drops);
     }
   }
 

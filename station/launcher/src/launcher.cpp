@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sunfleet/fleet/contract.hpp"
 #include "sunfleet/log/log.hpp"
 #include "sunfleet/planner/fleet.hpp"
 
@@ -27,6 +28,11 @@ Fleet::Fleet(const FleetSpec& spec, const field::Field& field) {
   }
   if (spec.first_index == 0) throw std::invalid_argument("fleet: first_index counts from 1");
   const std::size_t before = spec.first_index - 1;
+  // The last id is the longest: refused up front, before any vehicle starts.
+  if (const std::string problem = fleet::vehicle_id_problem(spec.id_prefix + std::to_string(before + spec.drones));
+      !problem.empty()) {
+    throw std::invalid_argument("fleet: " + problem);
+  }
   const std::vector<Eigen::Vector2d> homes = planner::spread_homes(field, before + spec.drones, spec.home_spacing_m);
   const std::filesystem::path program =
       spec.program.empty() ? process::sibling_program("sunfleet-vehicle") : spec.program;

@@ -92,7 +92,7 @@ ReprocessResult reprocess(const recording::Reader& recording, const field::Field
     } else {
       ++result.skipped;
       result.problems.push_back(fmt::format("{}: frame {} of {} (sample {}): {}", recording.path().string(),
-                                            frame->frame_seq(), frame->vehicle_id(), s->id, outcome.problem));
+                                            frame->frame_seq(), frame->vehicle_id().to_string(), s->id, outcome.problem));
     }
     if (++since_flush >= config.flush_every) {
       inspector.flush();

@@ -48,5 +48,7 @@ std::optional<int> parse(CLI::App& app, int argc, const char* const* argv);
 CLI::Validator positive();
 CLI::Validator non_negative();
 CLI::Validator between(double low, double high);
+/// A vehicle id that fits the key of the topics (fleet::vehicle_id_problem()).
+CLI::Validator vehicle_id();
 
 }  // namespace sunfleet::cli

@@ -48,9 +48,10 @@ class UntypedWriter {
 template <Message T>
 class Writer {
  public:
-  /// Sends a sample. Throws std::invalid_argument for a key too long for the type (ids are at
-  /// most 255 characters) and std::runtime_error when Fast DDS refuses it (e.g. a reliable
-  /// history that stays full).
+  /// Sends a sample. Throws std::invalid_argument for a report id too long for the type (at
+  /// most 255 characters; a vehicle id cannot be: its type keeps fleet::kMaxVehicleIdLength
+  /// characters, so ids are checked where they come in) and std::runtime_error when Fast DDS
+  /// refuses it (e.g. a reliable history that stays full).
   void write(const T& sample) { writer_.write(&sample); }
 
   /// Marks the instance of `sample`'s key as disposed for every reader (e.g. a vehicle leaving

@@ -3,6 +3,7 @@
 // Field names, order and units are those of idl/sunfleet.idl; common/dds converts to and from
 // the topic samples.
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,6 +11,15 @@
 #include <Eigen/Core>
 
 namespace sunfleet::fleet {
+
+/// The longest vehicle id, in bytes: the bound of the key `string<11> vehicle_id` of
+/// idl/sunfleet.idl (common/dds checks at compile time that the two agree). The generated types
+/// would silently truncate a longer id, so every place an id comes in refuses it.
+inline constexpr std::size_t kMaxVehicleIdLength = 11;
+
+/// Why `id` cannot be a vehicle id ("vehicle id 'uav-process-test' has 16 characters, at most 11
+/// fit the key"), or empty when it can (1 to kMaxVehicleIdLength bytes).
+std::string vehicle_id_problem(std::string_view id);
 
 /// One waypoint of a plan (the MissionPlan topic's Waypoint).
 struct Waypoint {
