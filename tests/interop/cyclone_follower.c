@@ -4,6 +4,7 @@
  * one line per instance event, each with the key Cyclone maps the event to:
  *   matched: 1 writer(s)
  *   uav1: ALIVE (first sample, stamp_s 0.020)
+ *   uav1: 50 sample(s), stamp_s 1.000
  *   uav1: NOT_ALIVE_DISPOSED after 150 sample(s)
  *   uav1: NOT_ALIVE_NO_WRITERS after 150 sample(s)
  * and ends with exit 0 once every instance it saw has left (disposed or without writers) and no
@@ -104,6 +105,7 @@ static void on_sample(struct follower* f, const sunfleet_msg_Telemetry* t, const
       printf("%s: ALIVE (%s, stamp_s %.3f)\n", in->key, in->announced ? "back" : "first sample", t->stamp_s);
       in->announced = true;
     }
+    if (in->samples % 50 == 0) printf("%s: %lu sample(s), stamp_s %.3f\n", in->key, in->samples, t->stamp_s);
   } else {
     printf("%s: invalid sample (no data), instance state %s\n", in->key, state_name(info->instance_state));
   }

@@ -31,9 +31,10 @@ TEST(CycloneInterop, FollowerSeesTelemetryThenTheVehicleDisposingItsInstance) {
   sp::Child vehicle(sp::sibling_program("sunfleet-vehicle"),
                     {.args = {"--id", "uav1", "--domain", domain}, .log_file = logs / "cyclone_vehicle.log"});
 
-  // Discovery across vendors goes by unicast announcements once a second: a few seconds.
-  ASSERT_TRUE(eventually([&] { return contains(read_all(follower_log), "uav1: ALIVE (first sample"); }, 20s))
-      << "Cyclone saw no telemetry of uav1:\n"
+  // Discovery across vendors goes by unicast announcements once a second, then 50 samples take
+  // a second at 50 Hz.
+  ASSERT_TRUE(eventually([&] { return contains(read_all(follower_log), "uav1: 50 sample(s)"); }, 20s))
+      << "Cyclone did not see 50 telemetry samples of uav1:\n"
       << read_all(follower_log);
 
   const sp::ExitStatus stopped = vehicle.terminate(sunfleet::test::scaled(10s));
@@ -45,6 +46,7 @@ TEST(CycloneInterop, FollowerSeesTelemetryThenTheVehicleDisposingItsInstance) {
   EXPECT_TRUE(ended->success()) << "follower: " << ended->describe() << "\n" << seen;
   EXPECT_TRUE(contains(seen, "uav1: NOT_ALIVE_DISPOSED after")) << "no dispose of uav1 seen:\n" << seen;
   EXPECT_FALSE(contains(seen, "<no key for instance")) << "an event Cyclone could not map to a key:\n" << seen;
+  EXPECT_FALSE(contains(seen, "on this instance")) << "a sample whose vehicle_id is not its instance's key:\n" << seen;
   EXPECT_TRUE(contains(seen, "uav1: NOT_ALIVE_DISPOSED at the end")) << seen;
 }
 
