@@ -59,6 +59,31 @@ TEST(Cdr, RoundTripsAndNamesWhatIsWrong) {
                std::invalid_argument);
 }
 
+// A recording made before vehicle ids were bounded (string<11>) may hold a longer id, which the
+// generated type would silently cut to 11 characters: refused instead, naming the length.
+TEST(Cdr, AVehicleIdLongerThanTheKeyIsRefusedNotTruncated) {
+  const auto short_id = sd::to_cdr(sample_telemetry("uav7"));
+  // Header, length 5, "uav7\0", padding to the 8-byte alignment of stamp_s (body offset 16).
+  ASSERT_EQ(short_id[4 + (short_id[1] == 1 ? 0 : 3)], 5);
+  const std::string long_id = "uav-long-name-1";  // 15 characters
+  std::vector<std::uint8_t> bytes(short_id.begin(), short_id.begin() + 4);
+  const std::uint32_t length = static_cast<std::uint32_t>(long_id.size() + 1);
+  for (int i = 0; i < 4; ++i) {
+    bytes.push_back(static_cast<std::uint8_t>(length >> (8 * (short_id[1] == 1 ? i : 3 - i))));
+  }
+  bytes.insert(bytes.end(), long_id.begin(), long_id.end());
+  bytes.resize(bytes.size() + 1 + 4);  // NUL, then padding to body offset 24
+  bytes.insert(bytes.end(), short_id.begin() + 20, short_id.end());
+  try {
+    sd::from_cdr<msg::Telemetry>(bytes);
+    ADD_FAILURE() << "a 15-character vehicle id deserialized";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle_id has 15 characters, at most 11 fit the key"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(sd::key_of(*sd::find_topic("sunfleet/telemetry"), bytes), std::invalid_argument);
+}
+
 TEST(RawDds, ARawReaderGetsTheTypedWritersBytesInstanceAndWriter) {
   const int domain = random_domain();
   sd::Participant typed({.domain = domain});

@@ -127,6 +127,14 @@ TEST(Launcher, AFleetAddedLaterNumbersOnTakesTheNextHomesAndStopsOneVehicle) {
   EXPECT_THROW(second.request_stop("uav2"), std::invalid_argument);
   spec.first_index = 0;
   EXPECT_THROW(launcher::Fleet(spec, f), std::invalid_argument);
+  // uav100000000 has 12 characters, more than the key holds: refused before any vehicle starts.
+  spec.first_index = 100000000;
+  try {
+    launcher::Fleet too_long(spec, f);
+    ADD_FAILURE() << "a fleet with a 12-character id started";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "fleet: vehicle id 'uav100000001' has 12 characters, at most 11 fit the key");
+  }
 }
 
 }  // namespace

@@ -43,4 +43,12 @@ TEST(Commands, NamesRoundTripAndUnknownNamesListTheValidOnes) {
   }
 }
 
+TEST(VehicleIds, AnIdFitsTheKeyOrIsRefusedWithItsLength) {
+  EXPECT_EQ(sunfleet::fleet::vehicle_id_problem("uav1"), "");
+  EXPECT_EQ(sunfleet::fleet::vehicle_id_problem(std::string(sunfleet::fleet::kMaxVehicleIdLength, 'u')), "");
+  EXPECT_EQ(sunfleet::fleet::vehicle_id_problem(""), "the vehicle id is empty");
+  EXPECT_EQ(sunfleet::fleet::vehicle_id_problem("uav-process-test"),
+            "vehicle id 'uav-process-test' has 16 characters, at most 11 fit the key");
+}
+
 }  // namespace

@@ -309,7 +309,8 @@ int run(int argc, char** argv) {
   record_cmd->add_option("--mission", rec.mission, "mission id stored in the recording");
   record_cmd->add_option("--field", rec.field, "field file embedded in the recording")->check(CLI::ExistingFile);
   record_cmd->add_option("--fleet", rec.fleet, "vehicle ids of the fleet, stored in the recording")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(sunfleet::cli::vehicle_id());
   record_cmd->add_option("--secure", rec.secure, "DDS-Security with this fleet PKI (scripts/fleet-pki)")
       ->check(CLI::ExistingDirectory);
   record_cmd->add_option("--identity", rec.identity,
