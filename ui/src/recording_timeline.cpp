@@ -66,7 +66,7 @@ RecordingTimeline::RecordingTimeline(const std::filesystem::path& file, Timeline
     if (s->kind != recording::SampleKind::data || sighted_.contains(s->key)) continue;
     try {
       const auto m = replay::decode_or_throw<msg::AnomalyReport>(reader_, *s);
-      const auto it = captured.find({m.vehicle_id().to_string(), m.stamp_s()});
+      const auto it = captured.find({m.vehicle_id(), m.stamp_s()});
       sighted_[m.report_id()] = it != captured.end() ? it->second : s->receive_ns;
     } catch (const std::exception& e) {
       if (problems_.size() < kMaxProblems) problems_.push_back(e.what());
