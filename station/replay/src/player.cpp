@@ -154,7 +154,16 @@ void Player::Impl::publish(const recording::Sample& s) {
     }
     writer_for(s.topic, s.writer, *d).write(s.payload, s.instance);
   } else if (s.kind == recording::SampleKind::disposed) {
-    writer_for(s.topic, s.writer, *d).dispose(s.instance);
+    // Fast DDS refuses to dispose an instance this replay never wrote (every data sample of it
+    // was skipped, e.g. a vehicle id longer than the key holds).
+    try {
+      writer_for(s.topic, s.writer, *d).dispose(s.instance);
+    } catch (const std::runtime_error& e) {
+      ++stats.skipped;
+      problem(fmt::format("{}: sample {} of topic '{}' (a dispose) skipped: {}", file.path().string(), s.id, d->name,
+                          e.what()));
+      return;
+    }
   } else {
     // An instance left without writers: in the replay, its writer's silence says the same.
     return;
