@@ -234,7 +234,7 @@ TEST(VehicleArguments, BadArgumentsAndFilesExitWithTwo) {
                        "15,15"}),
             2);
   EXPECT_EQ(exit_code({"--id", "u", "--profile", "no_such_profile", "--domain", domain}), 2);
-  EXPECT_EQ(exit_code({"--id", "uav-123456789", "--domain", domain}), 2) << "12 characters do not fit the key";
+  EXPECT_EQ(exit_code({"--id", "uav-123456789", "--domain", domain}), 2) << "13 characters do not fit the key";
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #include <functional>
-#include <utility>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <fastcdr/Cdr.h>
