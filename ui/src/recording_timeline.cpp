@@ -50,7 +50,7 @@ RecordingTimeline::RecordingTimeline(const std::filesystem::path& file, Timeline
     try {
       const auto m = replay::decode_or_throw<msg::CameraFrame>(reader_, *s);
       ++frames_;
-      captured.emplace(std::pair(m.vehicle_id(), m.stamp_s()), s->receive_ns);
+      captured.emplace(std::pair(m.vehicle_id().to_string(), m.stamp_s()), s->receive_ns);
       if (!field_) continue;
       const inspection::Frame f = inspection::from_msg(m);
       for (const report_store::PanelSighting& p :
