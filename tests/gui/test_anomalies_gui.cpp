@@ -146,6 +146,33 @@ TEST_F(GuiAnomalies, MarkersListDetailsAndExportsFollowTheStationDatabase) {
   screenshot(window, "anomalies_refreshed");
 }
 
+/// A station database that holds only another field's mission shows none of its findings over
+/// the field on the map, until the operator chooses that mission.
+TEST_F(GuiAnomalies, AnotherFieldsMissionIsShownOnlyWhenChosen) {
+  const field::Field flown = field::load_field(small_field(dir() / "flown", 3, 8));
+  const auto shown_file = small_field(dir() / "shown", 2, 5);
+  ASSERT_NE(flown.name, field::load_field(shown_file).name);
+  const auto db = dir() / "station.db";
+  {
+    rs::ReportStore store(db);
+    store.record_mission({.id = "m1", .name = "morning", .field_name = flown.name,
+                          .started = std::chrono::time_point_cast<std::chrono::milliseconds>(std::chrono::system_clock::now()),
+                          .ended = std::nullopt, .state = rs::MissionState::completed});
+    store.upsert_report(report(flown, "r1", AnomalyClass::hot_spot, {1, 2}, 0.95));
+  }
+  MainWindowOptions o = options();
+  o.field = shown_file;
+  o.store = db;
+  MainWindow window(o);
+  window.show();
+  ASSERT_TRUE(wait_for([&] { return window.reports().missions().size() == 1; }, 5s)) << window.reports().problem().toStdString();
+  EXPECT_EQ(window.reports().mission_id(), "");
+  EXPECT_TRUE(window.reports().reports().empty()) << "another field's findings over this map";
+  window.reports().set_mission("m1");
+  EXPECT_EQ(window.reports().mission_id(), "m1");
+  EXPECT_EQ(window.reports().reports().size(), 1u);
+}
+
 TEST_F(GuiAnomalies, AMissingDatabaseIsNamedAndOpenedOnceItExists) {
   MainWindowOptions o = options();
   o.field = small_field(dir(), 2, 4);

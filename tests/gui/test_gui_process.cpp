@@ -1,6 +1,6 @@
 // sunfleet-gui as the process an operator runs: SIGTERM or SIGINT while it watches the drones it
 // spawned ends it with exit 0 and its drones with it, and leaves none of the shared-memory files
-// of Fast DDS that it and its drones held behind in /dev/shm.
+// of Fast DDS that it and its drones made behind in /dev/shm.
 #include <csignal>
 #include <fstream>
 #include <set>
@@ -21,8 +21,17 @@ namespace fs = std::filesystem;
 
 class GuiProcess : public GuiTest {};
 
-/// The /dev/shm files that the processes `pids` have mapped or open. Only these are checked after
-/// the exit: other test programs running beside this one make and remove files there too.
+/// The files in /dev/shm now.
+std::set<fs::path> shm_files() {
+  std::set<fs::path> out;
+  for (const auto& e : fs::directory_iterator("/dev/shm")) out.insert(e.path());
+  return out;
+}
+
+/// The /dev/shm files that the processes `pids` have mapped or open. Only those of them that did
+/// not exist before are checked after the exit: other test programs running beside this one make
+/// and remove files there too, and a port file left by a killed process is opened again by
+/// whoever takes its port next.
 std::set<fs::path> shm_files_of(const std::vector<int>& pids) {
   const std::string shm = "/dev/shm/";
   std::set<fs::path> out;
@@ -62,6 +71,7 @@ std::vector<int> vehicles_on(int domain) {
 TEST_F(GuiProcess, EndsCleanlyOnSigtermAndSigintWithItsDronesAndNoSharedMemoryLeft) {
   for (const int signal : {SIGTERM, SIGINT}) {
     SCOPED_TRACE(signal == SIGTERM ? "SIGTERM" : "SIGINT");
+    const std::set<fs::path> before = shm_files();
     const int domain = sunfleet::test::random_domain();
     const fs::path log = dir() / ("gui-" + std::to_string(signal) + ".log");
     process::Child gui(process::sibling_program("sunfleet-gui"),
@@ -75,8 +85,10 @@ TEST_F(GuiProcess, EndsCleanlyOnSigtermAndSigintWithItsDronesAndNoSharedMemoryLe
     std::this_thread::sleep_for(3s);
     std::vector<int> pids = vehicles_on(domain);
     pids.push_back(gui.pid());
-    const std::set<fs::path> held = shm_files_of(pids);
-    ASSERT_FALSE(held.empty()) << "the GUI and its drones hold no shared-memory file: the check would test nothing";
+    std::set<fs::path> held;
+    for (const fs::path& f : shm_files_of(pids))
+      if (!before.contains(f)) held.insert(f);
+    ASSERT_FALSE(held.empty()) << "the GUI and its drones made no shared-memory file: the check would test nothing";
     ASSERT_EQ(::kill(gui.pid(), signal), 0);
     const auto status = gui.wait_for(30s);
     ASSERT_TRUE(status) << "the GUI did not end:\n" << sunfleet::test::read_all(log);
@@ -86,7 +98,7 @@ TEST_F(GuiProcess, EndsCleanlyOnSigtermAndSigintWithItsDronesAndNoSharedMemoryLe
     std::vector<fs::path> left;
     for (const fs::path& f : held)
       if (fs::exists(f)) left.push_back(f);
-    EXPECT_TRUE(left.empty()) << left.size() << " of the " << held.size() << " shared-memory files held are left, the first "
+    EXPECT_TRUE(left.empty()) << left.size() << " of the " << held.size() << " shared-memory files they made are left, the first "
                               << left.front();
   }
 }

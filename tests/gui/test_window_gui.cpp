@@ -1,4 +1,4 @@
-// The window itself: settings that outlive it, and a real X11 window under Xvfb (the xcb
+// The window itself: settings that outlive it (layout and preferences, not the last run's data), and a real X11 window under Xvfb (the xcb
 // platform, not only offscreen), grabbed from the X server.
 #include <cstdlib>
 #include <fstream>
@@ -25,11 +25,15 @@ using namespace std::chrono_literals;
 
 class GuiWindow : public GuiTest {};
 
-TEST_F(GuiWindow, FieldDomainAndLayoutPersist) {
+/// Settings keep the layout and the preferences (the domain); the field and the station database
+/// of the last run come back only as File > Open recent, not by themselves.
+TEST_F(GuiWindow, LayoutAndDomainPersistTheLastFieldAndDatabaseOnlyAsRecentFiles) {
   const auto field_file = small_field(dir(), 2, 5);
+  const auto db = dir() / "station.db";
   {
     MainWindowOptions o = options();
     o.field = field_file;
+    o.store = db;
     MainWindow window(o);
     window.show();
     ASSERT_TRUE(window.field());
@@ -43,7 +47,12 @@ TEST_F(GuiWindow, FieldDomainAndLayoutPersist) {
   MainWindow again(o);
   again.show();
   ASSERT_TRUE(again.field());
-  EXPECT_EQ(field::panel_count(*again.field()), 10u) << "not the field of the last run";
+  EXPECT_NE(field::panel_count(*again.field()), 10u) << "the last run's field was reopened by itself";
+  EXPECT_NE(again.store_file(), db) << "the last run's station database was reopened by itself";
+  EXPECT_TRUE(again.recent(MainWindow::kRecentFields).contains(QString::fromStdString(std::filesystem::absolute(field_file).string())))
+      << again.recent(MainWindow::kRecentFields).join(", ").toStdString();
+  EXPECT_TRUE(again.recent(MainWindow::kRecentStores).contains(QString::fromStdString(std::filesystem::absolute(db).string())))
+      << again.recent(MainWindow::kRecentStores).join(", ").toStdString();
   ASSERT_NE(again.node(), nullptr);
   EXPECT_EQ(again.node()->domain(), domain_);
   EXPECT_TRUE(again.findChild<QDockWidget*>("Events")->isHidden());

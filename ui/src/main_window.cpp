@@ -10,6 +10,7 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QLabel>
+#include <QMenu>
 #include <QMenuBar>
 #include <QPalette>
 #include <QPlainTextEdit>
@@ -143,6 +144,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     if (!f.isEmpty()) status(open_recording(f.toStdString()));
   });
   file->addAction("&Close recording (back to live)", this, [this] { close_recording(); });
+  auto* recent = file->addMenu("Open rece&nt");
+  connect(recent, &QMenu::aboutToShow, this, [this, recent] { fill_recent(recent); });
   file->addSeparator();
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
   auto* view = menuBar()->addMenu("&View");
@@ -237,9 +240,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   domain_box_->setValue(domain);
   status(set_domain(domain));
 
+  // The last run's field and database are not reopened by themselves: another mission's
+  // findings over this run's map would pass for this run's. File > Open recent has them.
   std::filesystem::path field_file = options_.field;
-  if (field_file.empty()) field_file = settings_->value("field").toString().toStdString();
-  if (field_file.empty() || !std::filesystem::exists(field_file)) {
+  if (field_file.empty()) {
     const auto shipped = install::share_dir() / "default_field.json";
     if (std::filesystem::exists(shipped)) field_file = shipped;
   }
@@ -260,8 +264,6 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
 std::filesystem::path MainWindow::store_file() const {
   if (!options_.store.empty()) return options_.store;
   if (!reports_->file().empty()) return reports_->file();
-  const std::filesystem::path last = settings_->value("store").toString().toStdString();
-  if (!last.empty()) return last;
   const std::filesystem::path data = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString();
   std::error_code error;
   std::filesystem::create_directories(data, error);
@@ -316,7 +318,7 @@ void MainWindow::raise_dock(const QString& title) {
 QString MainWindow::open_field(const std::filesystem::path& file) {
   try {
     show_field(field::load_field(file), std::filesystem::absolute(file));
-    settings_->setValue("field", QString::fromStdString(field_file_.string()));
+    remember_recent(kRecentFields, field_file_);
     return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(*field_));
   } catch (const std::exception& e) {
     return "cannot open the field: " + QString::fromUtf8(e.what());
@@ -327,6 +329,7 @@ void MainWindow::show_field(const field::Field& f, const std::filesystem::path& 
   field_ = f;
   field_file_ = file;
   map_->set_field(f);
+  reports_->set_field(f.name);
   mission_->set_field(f, QString::fromStdString(field_file_.string()));
   anomalies_->set_field(f);
   vehicles_->set_field(f, field_file_, truth_for(field_file_));
@@ -433,9 +436,32 @@ bool MainWindow::jump_to_report(const std::string& report_id) {
   return true;
 }
 
+void MainWindow::remember_recent(const QString& key, const std::filesystem::path& file) {
+  QStringList files = settings_->value(key).toStringList();
+  const QString name = QString::fromStdString(file.string());
+  files.removeAll(name);
+  files.prepend(name);
+  while (files.size() > kRecentKept) files.removeLast();
+  settings_->setValue(key, files);
+}
+
+QStringList MainWindow::recent(const QString& key) const { return settings_->value(key).toStringList(); }
+
+void MainWindow::fill_recent(QMenu* menu) {
+  menu->clear();
+  for (const QString& f : recent(kRecentFields)) {
+    menu->addAction("Field " + f, this, [this, f] { status(open_field(f.toStdString())); });
+  }
+  menu->addSeparator();
+  for (const QString& f : recent(kRecentStores)) {
+    menu->addAction("Station database " + f, this, [this, f] { open_store(f.toStdString()); });
+  }
+  if (menu->actions().size() == 1) menu->addAction("(nothing opened yet)")->setEnabled(false);
+}
+
 void MainWindow::open_store(const std::filesystem::path& file) {
   reports_->open(file);
-  settings_->setValue("store", QString::fromStdString(file.string()));
+  remember_recent(kRecentStores, std::filesystem::absolute(file));
 }
 
 QString MainWindow::set_domain(int domain) {
@@ -496,7 +522,6 @@ void MainWindow::save_settings() {
   settings_->setValue("window/state", saveState());
   settings_->setValue("domain", domain_box_->value());
   settings_->setValue("mission/record", mission_->record_box()->isChecked());
-  if (!field_file_.empty()) settings_->setValue("field", QString::fromStdString(field_file_.string()));
   settings_->sync();
 }
 

@@ -52,6 +52,11 @@ void ReportSource::set_mission(const std::string& mission_id) {
   refresh();
 }
 
+void ReportSource::set_field(const std::string& field_name) {
+  field_name_ = field_name;
+  refresh();
+}
+
 void ReportSource::set_problem(const QString& problem) {
   if (problem == problem_) return;
   problem_ = problem;
@@ -90,7 +95,7 @@ void ReportSource::refresh() {
     if (mission.empty()) {
       // missions() lists started ones by start time, unstarted ones last: the latest started.
       for (const auto& m : missions) {
-        if (m.started || mission.empty()) mission = m.id;
+        if (m.field_name == field_name_ && (m.started || mission.empty())) mission = m.id;
       }
     }
     auto reports = mission.empty() ? std::vector<report_store::Report>{} : store_->reports(mission);

@@ -12,12 +12,14 @@
 #include <optional>
 
 #include <QMainWindow>
+#include <QStringList>
 
 #include <sunfleet/field/field.hpp>
 #include <sunfleet/station/station_node.hpp>
 
 class QApplication;
 class QLabel;
+class QMenu;
 class QPlainTextEdit;
 class QSettings;
 class QSpinBox;
@@ -73,6 +75,10 @@ class MainWindow : public QMainWindow {
   /// Loads a field file; returns why it could not, empty on success.
   QString open_field(const std::filesystem::path& file);
   void open_store(const std::filesystem::path& file);
+  /// The fields and station databases opened last, newest first (File > Open recent).
+  QStringList recent(const QString& key) const;
+  static inline const QString kRecentFields = "recent/fields";
+  static inline const QString kRecentStores = "recent/stores";
   /// Moves the station to another DDS domain; returns why it could not, empty on success.
   QString set_domain(int domain);
   /// Saves the settings now (also done on close).
@@ -96,7 +102,7 @@ class MainWindow : public QMainWindow {
   VehiclesPanel& vehicles() const { return *vehicles_; }
   CameraView& camera() const { return *camera_; }
   ReplayBar& replay() const { return *replay_; }
-  /// The station database missions write: --store, the last one, or the data folder's.
+  /// The station database missions write: --store, the one opened, or the data folder's.
   std::filesystem::path store_file() const;
   ReportSource& reports() const { return *reports_; }
   const std::optional<field::Field>& field() const { return field_; }
@@ -119,6 +125,9 @@ class MainWindow : public QMainWindow {
   /// The replay's frame of the selected vehicle at the moment shown, with the detector's boxes.
   void show_replay_frame();
   QDockWidget* dock(const QString& title, QWidget* content, Qt::DockWidgetArea area);
+  void remember_recent(const QString& key, const std::filesystem::path& file);
+  void fill_recent(QMenu* menu);
+  static constexpr int kRecentKept = 8;
 
   MainWindowOptions options_;
   std::unique_ptr<QSettings> settings_;

@@ -26,8 +26,11 @@ class ReportSource : public QObject {
   /// Reads `file` from now on (it may not exist yet: it is opened once it does).
   void open(const std::filesystem::path& file);
   const std::filesystem::path& file() const { return file_; }
-  /// The mission shown; empty: the latest started one.
+  /// The mission shown; empty: the latest started one over the field set_field() names.
   void set_mission(const std::string& mission_id);
+  /// The field on the map. Unless set_mission() chose one, only a mission flown over this field
+  /// is shown: a store holding other fields' missions shows none of their findings by itself.
+  void set_field(const std::string& field_name);
   /// Re-reads the store now (also what the timer does).
   void refresh();
   /// Shows findings that do not come from the store (a recording's moment) until open() is
@@ -59,6 +62,7 @@ class ReportSource : public QObject {
   std::filesystem::path file_;
   std::optional<report_store::ReportStore> store_;
   std::string wanted_mission_;
+  std::string field_name_;
   std::string mission_;
   std::vector<report_store::Mission> missions_;
   std::vector<report_store::Report> reports_;
