@@ -18,7 +18,14 @@ function(sunfleet_test name)
   math(EXPR timeout "${ARG_TIMEOUT} * ${SUNFLEET_TEST_TIME_SCALE}")
   math(EXPR discovery_timeout "30 * ${SUNFLEET_TEST_TIME_SCALE}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT ${discovery_timeout}
-    PROPERTIES TIMEOUT ${timeout} LABELS "${ARG_LABELS}" RUN_SERIAL ${ARG_SERIAL})
+    PROPERTIES TIMEOUT ${timeout} RUN_SERIAL ${ARG_SERIAL})
+  # The labels are set by a file ctest reads after the discovered cases: gtest_discover_tests
+  # (CMake 3.25) writes its PROPERTIES as one flat list, so a second label became a property
+  # name and every case kept only its first label (`ctest -L threads` found none).
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${labels_file}
+    "foreach(test IN LISTS ${name}_TESTS)\n  set_tests_properties(\"\${test}\" PROPERTIES LABELS \"${ARG_LABELS}\")\nendforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
   if("threads" IN_LIST ARG_LABELS)
     set_property(GLOBAL APPEND PROPERTY SUNFLEET_THREADED_TESTS ${name})
   endif()
