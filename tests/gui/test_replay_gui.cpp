@@ -141,6 +141,8 @@ TEST_F(GuiReplay, ARecordedMissionReplaysFromItsFileWithEveryDroneWhereTheRecord
   // A finding clicked: the timeline goes to its first sighting, the camera dock shows that frame.
   window.replay().seek(timeline.end_ns());
   const report_store::Report first = window.reports().reports().front();
+  // The other drone selected first, so that the jump has to select the one that saw it.
+  window.fleet_table().select(first.first_vehicle == "uav1" ? "uav2" : "uav1");
   ASSERT_TRUE(window.jump_to_report(first.id));
   const std::optional<Nanoseconds> sighted = timeline.first_sighting(first.id);
   ASSERT_TRUE(sighted);

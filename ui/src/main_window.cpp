@@ -424,12 +424,15 @@ bool MainWindow::jump_to_report(const std::string& report_id) {
   if (timeline == nullptr) return false;
   const std::optional<Nanoseconds> t = timeline->first_sighting(report_id);
   if (!t) return false;
+  // Looked up before the seek: at the moment of its first sighting (the capture of the frame)
+  // the report is not published yet, so the findings of that moment do not hold it.
+  const report_store::Report* report = reports_->find(report_id);
+  const std::string first_vehicle = report != nullptr ? report->first_vehicle : std::string();
   replay_->pause();
   replay_->seek(*t);
   // The drone that saw it first, with that frame in the camera dock.
-  for (const report_store::Report& r : reports_->reports()) {
-    if (r.id != report_id) continue;
-    fleet_table_->select(r.first_vehicle);
+  if (!first_vehicle.empty()) {
+    fleet_table_->select(first_vehicle);
     replay_frame_ = 0;
     show_replay_frame();
   }
