@@ -330,6 +330,11 @@ TEST_F(Files, TruthProblemsAreNamedByAnomaly) {
                           "(1 x 2 m) past the ends of its row or its low or high edge"));
   EXPECT_THAT(truth_problems(with("/anomalies/0/position", {0.5, 1.99})),
               ElementsAre(HasSubstr("reaches beyond panel R01-P02")));
+  // Far beyond the row, past what an int holds (fuzz_truth found the overflow): named the same.
+  EXPECT_THAT(truth_problems(with("/anomalies/0/position", {1e104, 1.0})),
+              ElementsAre(HasSubstr("reaches beyond panel R01-P02")));
+  EXPECT_THAT(truth_problems(with("/anomalies/0/position", {-1e104, 1.0})),
+              ElementsAre(HasSubstr("reaches beyond panel R01-P02")));
   EXPECT_THAT(truth_problems(with("/anomalies/0/severity", 2)),
               ElementsAre("anomaly a01 severity must be in [0, 1], got 2"));
   EXPECT_THAT(truth_problems(with("/anomalies/1/id", "a01")),

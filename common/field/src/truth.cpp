@@ -227,9 +227,13 @@ std::vector<AnomalyOnPanel> panels_touched(const Field& field, const Anomaly& a)
   const Row& row = field.rows[static_cast<std::size_t>(a.panel.row - 1)];
   const double pitch = panel_pitch(row);
   const double lo = a.position.x() - 0.5 * a.size.x(), hi = a.position.x() + 0.5 * a.size.x();
+  // An extent not checked yet may be far beyond any panel, or beyond int: bounded to the row's
+  // panels in double before the cast.
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return out;
+  const double k_min = 1 - a.panel.index, k_max = row.panels - a.panel.index;
   // Panel index + k spans u in [k pitch, k pitch + width] of the anomaly's own panel.
-  const int first = std::max(1 - a.panel.index, static_cast<int>(std::floor(lo / pitch)));
-  const int last = std::min(row.panels - a.panel.index, static_cast<int>(std::floor(hi / pitch)));
+  const int first = static_cast<int>(std::clamp(std::floor(lo / pitch), k_min, k_max + 1));
+  const int last = static_cast<int>(std::clamp(std::floor(hi / pitch), k_min - 1, k_max));
   for (int k = first; k <= last; ++k) {
     if (k == 0) continue;
     const double start = k * pitch;
