@@ -76,7 +76,7 @@ TEST(VehicleCamera, PublishesOneFramePerCapture) {
         const std::lock_guard lock(mutex);
         return done;
       },
-      60s))
+      sunfleet::test::scaled(60s)))
       << "the plan was not flown";
   std::this_thread::sleep_for(500ms);  // the last frame is rendered after the arrival
 

@@ -349,7 +349,9 @@ std::size_t captures_of(const std::vector<Waypoint>& waypoints, const Eigen::Vec
   Eigen::Vector3d p = start;
   for (const Waypoint& w : waypoints) {
     const double len = (w.position - p).norm();
-    if (w.capture) captures += 1 + (spacing > 0.0 ? static_cast<std::size_t>(std::floor(len / spacing - 1e-9)) : 0);
+    // A capture waypoint where the last one was (len 0, as where a cut line resumes) is its
+    // one frame: the floor is -1 there, and a negative double cast to size_t is undefined.
+    if (w.capture) captures += 1 + (spacing > 0.0 ? static_cast<std::size_t>(std::max(0.0, std::floor(len / spacing - 1e-9))) : 0);
     p = w.position;
   }
   return captures;
