@@ -34,9 +34,12 @@ msg::Waypoint waypoint(double x, double y, double z, bool capture) {
 TEST(VehicleCamera, PublishesOneFramePerCapture) {
   const int domain = sunfleet::test::random_domain();
   const std::string share = SUNFLEET_SHARE_DIR;
+  // 8 times real time, slowed by the time scale of an instrumented build: a camera that cannot
+  // render and encode a capture in time drops it (and counts it), and this test wants every one.
+  const std::string speed = std::to_string(8.0 / sunfleet::test::time_scale());
   sunfleet::process::Child vehicle(
       SUNFLEET_VEHICLE_BIN,
-      {.args = {"--id", kVehicle, "--domain", std::to_string(domain), "--speed", "8", "--field",
+      {.args = {"--id", kVehicle, "--domain", std::to_string(domain), "--speed", speed, "--field",
                 share + "/default_field.json", "--truth", share + "/default_truth.json"},
        .env = {},
        .log_file = std::string(SUNFLEET_ARTIFACT_DIR) + "/vehicle_camera_test.log"});
