@@ -84,3 +84,13 @@ sunfleet_benchmark(bench_faults SOURCES bench_faults.cpp DEPS sunfleet::bounded_
 sunfleet_benchmark(bench_security SOURCES bench_security.cpp DEPS sunfleet::dds sunfleet::station_node sunfleet::process sunfleet::install
   SMOKE_ARGS --benchmark_filter=StationIngest/drones:10/)
 target_compile_definitions(bench_security PRIVATE SUNFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# How many vehicle processes fly at real time with the station and the GUI attached: CPU per
+# vehicle against a lone vehicle's, telemetry lost, silences and the sim-to-wall rate per fleet
+# size. The smoke run measures the lone vehicle for 2 s.
+if(SUNFLEET_GUI)
+  sunfleet_benchmark(bench_fleet_scale SOURCES bench_fleet_scale.cpp
+    DEPS sunfleet::dds sunfleet::recording sunfleet::process nlohmann_json::nlohmann_json
+    SMOKE_ARGS "--benchmark_filter=BM_FleetAtRealTime/drones:1/" --window=2)
+  add_dependencies(bench_fleet_scale sunfleet-station sunfleet-vehicle sunfleet-gui)
+endif()
