@@ -313,44 +313,6 @@ CameraSetup configure_camera(const Options& o, const std::optional<field::Field>
   return {.config = std::move(config), .renderer = std::move(scene)};
 }
 
-/// Answers plan `m` with its verdict on the ack topic.
-void answer_plan(vh::VehicleSim& sim, const msg::MissionPlan& m, sd::Writer<msg::MissionAck>& acks,
-                 const std::string& id, spdlog::logger& log) {
-  const vh::Verdict v = sim.submit_plan(sd::from_msg(m));
-  msg::MissionAck ack;
-  ack.vehicle_id(id);
-  ack.plan_id(m.plan_id());
-  ack.stamp_s(sim.time());
-  ack.accepted(v.accepted);
-  ack.reason(v.reason);
-  acks.write(ack);
-  if (v) {
-    log.info("{}: plan '{}' accepted ({} waypoints)", id, m.plan_id(), m.waypoints().size());
-  } else {
-    log.warn("{}: plan '{}' rejected: {}", id, m.plan_id(), v.reason);
-  }
-}
-
-/// Applies command `c` once: a repeat of one already seen (`seen`) is ignored.
-void apply_command(vh::VehicleSim& sim, const msg::Command& c, vh::CommandFilter& seen, const std::string& id,
-                   spdlog::logger& log) {
-  sim.heard_station();
-  if (!seen.fresh(c.command_seq())) {
-    log.debug("{}: command {} repeated, ignored", id, c.command_seq());
-    return;
-  }
-  const auto kind = sd::from_msg(c.kind());
-  if (!kind) {
-    log.warn("{}: command {} has unknown kind {}, ignored", id, c.command_seq(), static_cast<int>(c.kind()));
-    return;
-  }
-  if (const vh::Verdict v = sim.command(*kind); v) {
-    log.info("{}: command {} ({})", id, sunfleet::fleet::words(*kind), c.command_seq());
-  } else {
-    log.warn("{}: command {} ({}) refused: {}", id, sunfleet::fleet::words(*kind), c.command_seq(), v.reason);
-  }
-}
-
 /// The capture at `now`: the camera's true pose, the pose the navigation estimate stamps the
 /// frame with, and the motion that blurs it (a gimbal leaves only the yaw rate).
 Capture capture_of(const vh::VehicleStatus& now, vh::NavigationError& navigation, camera::MountKind mount) {
@@ -364,108 +326,187 @@ Capture capture_of(const vh::VehicleStatus& now, vh::NavigationError& navigation
                                                   : now.body_rates_radps}};
 }
 
-/// Runs the vehicle until SIGINT / SIGTERM.
-void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog::logger& log) {
-  Inbox inbox;
-  std::atomic<int> plan_writers{0}, command_writers{0};
+/// The vehicle's DDS shell around its VehicleSim: the participant, the writers it publishes on
+/// and the readers, whose callbacks only queue this vehicle's plans and commands for the sim
+/// loop's thread (PX4's module shape: subscriptions as members, the algorithm in a pure class).
+/// Telemetry goes out on the sim's own clock, one sample every 1 / --telemetry-rate sim seconds.
+class VehicleNode {
+ public:
+  VehicleNode(const Options& o, vh::VehicleSim sim, CameraSetup camera, spdlog::logger& log)
+      : id_(o.id),
+        log_(log),
+        sim_(std::move(sim)),
+        participant_({.domain = *o.domain,
+                      .profile = o.profile,
+                      .qos_file = {},
+                      .name = o.id,
+                      .on_peer = {},
+                      .security = sd::security_from(o.secure, o.id)}),
+        telemetry_(participant_.writer<msg::Telemetry>()),
+        acks_(participant_.writer<msg::MissionAck>()),
+        mount_(camera.config.spec.mount),
+        trigger_(camera.config.spec.max_frame_rate_hz),
+        navigation_(camera.config.navigation, camera.config.render.seed),
+        camera_thread_(o.id, camera.config, std::move(camera.renderer), participant_.writer<msg::CameraFrame>(), log),
+        telemetry_period_(1.0 / o.telemetry_rate_hz),
+        state_(sim_.status().state),
+        swaps_(sim_.battery_swaps()),
+        plans_(participant_.reader<msg::MissionPlan>(queued<msg::MissionPlan>(plan_writers_))),
+        commands_(participant_.reader<msg::Command>(queued<msg::Command>(command_writers_))) {}
+  VehicleNode(const VehicleNode&) = delete;
+  VehicleNode& operator=(const VehicleNode&) = delete;
+  /// Disposes the vehicle's telemetry instance: the station sees it leave rather than fall silent.
+  ~VehicleNode() {
+    msg::Telemetry gone;
+    gone.vehicle_id(id_);
+    telemetry_.dispose(gone);
+  }
 
-  const sd::Participant participant(
-      {.domain = *o.domain,
-       .profile = o.profile,
-       .qos_file = {},
-       .name = o.id,
-       .on_peer = {},
-       .security = sd::security_from(o.secure, o.id)});
-  auto telemetry = participant.writer<msg::Telemetry>();
-  auto acks = participant.writer<msg::MissionAck>();
-  const vh::CameraConfig camera_config = camera_setup.config;
-  vh::CaptureTrigger trigger(camera_config.spec.max_frame_rate_hz);
-  vh::NavigationError navigation(camera_config.navigation, camera_config.render.seed);
-  CameraThread camera_thread(o.id, camera_config, std::move(camera_setup.renderer),
-                             participant.writer<msg::CameraFrame>(), log);
-  sd::ReaderCallbacks<msg::MissionPlan> on_plan;
-  on_plan.on_sample = [&](const msg::MissionPlan& p, const sd::SampleInfo&) {
-    if (p.vehicle_id() == o.id) inbox.push(p);
-  };
-  on_plan.on_matched = [&](const sd::MatchEvent& e) { plan_writers = e.current; };
-  sd::ReaderCallbacks<msg::Command> on_command;
-  on_command.on_sample = [&](const msg::Command& c, const sd::SampleInfo&) {
-    if (c.vehicle_id() == o.id) inbox.push(c);
-  };
-  on_command.on_matched = [&](const sd::MatchEvent& e) { command_writers = e.current; };
-  const auto plans = participant.reader<msg::MissionPlan>(std::move(on_plan));
-  const auto commands = participant.reader<msg::Command>(std::move(on_command));
+  const vh::VehicleSim& sim() const { return sim_; }
+  const std::string& profile() const { return participant_.profile(); }
 
-  vh::CommandFilter commands_seen;
-  const auto handle = [&](const Inbox::Item& item) {
-    if (const auto* m = std::get_if<msg::MissionPlan>(&item)) {
-      answer_plan(sim, *m, acks, o.id, log);
-    } else {
-      apply_command(sim, std::get<msg::Command>(item), commands_seen, o.id, log);
+  /// Applies the plans and commands that arrived since the last call.
+  void serve() {
+    for (const auto& item : inbox_.take()) {
+      if (const auto* m = std::get_if<msg::MissionPlan>(&item)) {
+        answer_plan(*m);
+      } else {
+        apply_command(std::get<msg::Command>(item));
+      }
     }
-  };
+    if (plan_writers_.load() + command_writers_.load() > 0) sim_.heard_station();
+  }
 
-  log.info("{}: on domain {} (profile {}), home {}, {}, speed x{}, telemetry {} Hz", o.id,
-           *o.domain, participant.profile(), text(sim.status().position_m.head<2>()),
-           sim.validator().geofence().bounded()
-               ? std::to_string(sim.validator().geofence().vertices().size()) + "-vertex geofence"
+  /// One sim step, with the telemetry sample due before it and the capture its trigger asks for
+  /// after it.
+  void step() {
+    // Half a step of slack: sim time and the schedule are sums of rounded steps, and without it
+    // a sample due at 0.06 s could wait for the step after 0.0599999, one step late.
+    if (sim_.time() >= next_telemetry_ - 0.5 * sim_.dt()) {
+      telemetry_.write(to_msg(id_, sim_.status()));
+      next_telemetry_ += telemetry_period_;
+    }
+    sim_.step();
+    const vh::MissionExecutor& mission = sim_.mission();
+    namespace ix = sunfleet::flight::idx;
+    const Eigen::Vector3d position(sim_.state()[ix::x], sim_.state()[ix::y], sim_.state()[ix::z]);
+    if (trigger_.update(sim_.time(), position, mission.plan() ? &*mission.plan() : nullptr, mission.waypoint_index(),
+                        mission.state() == vh::FlightState::flying_plan)) {
+      camera_thread_.push(capture_of(sim_.status(), navigation_, mount_));
+    }
+    log_changes();
+  }
+
+ private:
+  /// Callbacks that queue the samples addressed to this vehicle and count the matched writers.
+  template <typename T>
+  sd::ReaderCallbacks<T> queued(std::atomic<int>& writers) {
+    sd::ReaderCallbacks<T> callbacks;
+    callbacks.on_sample = [this](const T& sample, const sd::SampleInfo&) {
+      if (sample.vehicle_id() == id_) inbox_.push(sample);
+    };
+    callbacks.on_matched = [&writers](const sd::MatchEvent& e) { writers = e.current; };
+    return callbacks;
+  }
+
+  void answer_plan(const msg::MissionPlan& m) {
+    const vh::Verdict v = sim_.submit_plan(sd::from_msg(m));
+    msg::MissionAck ack;
+    ack.vehicle_id(id_);
+    ack.plan_id(m.plan_id());
+    ack.stamp_s(sim_.time());
+    ack.accepted(v.accepted);
+    ack.reason(v.reason);
+    acks_.write(ack);
+    if (v) {
+      log_.info("{}: plan '{}' accepted ({} waypoints)", id_, m.plan_id(), m.waypoints().size());
+    } else {
+      log_.warn("{}: plan '{}' rejected: {}", id_, m.plan_id(), v.reason);
+    }
+  }
+
+  /// Applies a command once: a repeat of one already seen is ignored.
+  void apply_command(const msg::Command& c) {
+    sim_.heard_station();
+    if (!commands_seen_.fresh(c.command_seq())) {
+      log_.debug("{}: command {} repeated, ignored", id_, c.command_seq());
+      return;
+    }
+    const auto kind = sd::from_msg(c.kind());
+    if (!kind) {
+      log_.warn("{}: command {} has unknown kind {}, ignored", id_, c.command_seq(), static_cast<int>(c.kind()));
+      return;
+    }
+    if (const vh::Verdict v = sim_.command(*kind); v) {
+      log_.info("{}: command {} ({})", id_, sunfleet::fleet::words(*kind), c.command_seq());
+    } else {
+      log_.warn("{}: command {} ({}) refused: {}", id_, sunfleet::fleet::words(*kind), c.command_seq(), v.reason);
+    }
+  }
+
+  void log_changes() {
+    if (const auto now = sim_.mission().state(); now != state_) {
+      log_.info("{}: {} -> {} ({})", id_, sunfleet::fleet::words(state_), sunfleet::fleet::words(now),
+                sim_.mission().reason());
+      state_ = now;
+    }
+    if (sim_.battery_swaps() != swaps_) {
+      swaps_ = sim_.battery_swaps();
+      log_.info("{}: battery swapped on the home pad (swap {})", id_, swaps_);
+    }
+  }
+
+  std::string id_;
+  spdlog::logger& log_;
+  vh::VehicleSim sim_;
+  Inbox inbox_;
+  std::atomic<int> plan_writers_{0}, command_writers_{0};
+  sd::Participant participant_;
+  sd::Writer<msg::Telemetry> telemetry_;
+  sd::Writer<msg::MissionAck> acks_;
+  camera::MountKind mount_;
+  vh::CaptureTrigger trigger_;
+  vh::NavigationError navigation_;
+  CameraThread camera_thread_;
+  vh::CommandFilter commands_seen_;
+  double telemetry_period_;
+  double next_telemetry_ = 0.0;
+  vh::FlightState state_;
+  int swaps_;
+  /// Last: their callbacks use everything above, so they go first.
+  sd::Reader<msg::MissionPlan> plans_;
+  sd::Reader<msg::Command> commands_;
+};
+
+/// Runs the vehicle until SIGINT / SIGTERM, pacing its sim steps to the wall clock.
+void run(const Options& o, vh::VehicleSim sim, CameraSetup camera_setup, spdlog::logger& log) {
+  VehicleNode node(o, std::move(sim), std::move(camera_setup), log);
+  const vh::VehicleSim& s = node.sim();
+  log.info("{}: on domain {} (profile {}), home {}, {}, speed x{}, telemetry {} Hz", o.id, *o.domain, node.profile(),
+           text(s.status().position_m.head<2>()),
+           s.validator().geofence().bounded()
+               ? std::to_string(s.validator().geofence().vertices().size()) + "-vertex geofence"
                : std::string("no geofence"),
            o.speed, o.telemetry_rate_hz);
 
-  const double telemetry_period = 1.0 / o.telemetry_rate_hz;
   const auto wall_start = Clock::now();
-  vh::Pacer pacer(sim.dt(), o.speed, wall_start, kMaxBatch);
+  vh::Pacer pacer(s.dt(), o.speed, wall_start, kMaxBatch);
   const Clock::duration tick = wake_tick(o.telemetry_rate_hz, o.speed);
-  double next_telemetry = 0.0;
   bool warned_behind = false;
-  vh::FlightState state = sim.status().state;
-  int swaps = sim.battery_swaps();
-
   while (!sunfleet::process::stop_requested()) {
     const auto wake = Clock::now();
-    for (const auto& item : inbox.take()) handle(item);
-    if (plan_writers.load() + command_writers.load() > 0) sim.heard_station();
-
+    node.serve();
     const long steps = pacer.due(wake);
     if (pacer.behind() && !warned_behind) {
       log.warn("{}: cannot keep up with --speed {}: running as fast as it can", o.id, o.speed);
       warned_behind = true;
     }
-    for (long k = 0; k < steps; ++k) {
-      // Half a step of slack: sim time and the schedule are sums of rounded steps, and without it
-      // a sample due at 0.06 s could wait for the step after 0.0599999, one step late.
-      if (sim.time() >= next_telemetry - 0.5 * sim.dt()) {
-        telemetry.write(to_msg(o.id, sim.status()));
-        next_telemetry += telemetry_period;
-      }
-      sim.step();
-      const vh::MissionExecutor& mission = sim.mission();
-      namespace ix = sunfleet::flight::idx;
-      const Eigen::Vector3d position(sim.state()[ix::x], sim.state()[ix::y], sim.state()[ix::z]);
-      if (trigger.update(sim.time(), position, mission.plan() ? &*mission.plan() : nullptr, mission.waypoint_index(),
-                         mission.state() == vh::FlightState::flying_plan)) {
-        camera_thread.push(capture_of(sim.status(), navigation, camera_config.spec.mount));
-      }
-      if (const auto now = sim.mission().state(); now != state) {
-        log.info("{}: {} -> {} ({})", o.id, sunfleet::fleet::words(state), sunfleet::fleet::words(now),
-                 sim.mission().reason());
-        state = now;
-      }
-      if (sim.battery_swaps() != swaps) {
-        swaps = sim.battery_swaps();
-        log.info("{}: battery swapped on the home pad (swap {})", o.id, swaps);
-      }
-    }
-    if (pacer.behind()) continue;
-    std::this_thread::sleep_until(pacer.next_wake(wake, tick));
+    for (long k = 0; k < steps; ++k) node.step();
+    if (!pacer.behind()) std::this_thread::sleep_until(pacer.next_wake(wake, tick));
   }
-
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  log.info("{}: stopping after {:.3f} s of sim time in {:.3f} s (x{:.2f} real time)", o.id,
-           sim.time(), wall, wall > 0.0 ? sim.time() / wall : 0.0);
-  msg::Telemetry gone;
-  gone.vehicle_id(o.id);
-  telemetry.dispose(gone);
+  log.info("{}: stopping after {:.3f} s of sim time in {:.3f} s (x{:.2f} real time)", o.id, s.time(), wall,
+           wall > 0.0 ? s.time() / wall : 0.0);
 }
 
 }  // namespace

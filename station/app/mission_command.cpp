@@ -18,6 +18,7 @@
 
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/field/io.hpp>
+#include <sunfleet/fleet/contract.hpp>
 #include <sunfleet/launcher/launcher.hpp>
 #include <sunfleet/log/log.hpp>
 #include <sunfleet/log/progress.hpp>
@@ -81,7 +82,7 @@ void add_mission_command(CLI::App& cli, MissionCommand& m) {
       "mission", "plan the sweep of a field for N drones, fly it with recovery, inspect the frames and write the "
                  "reports, the coverage and the summary page into --out");
   m.command->footer(mission_exit_codes);
-  m.command->add_option("--drones", m.drones, "drones flying the mission")->required()->check(CLI::Range(1, 100));
+  m.command->add_option("--drones", m.drones, "drones flying the mission")->required()->check(CLI::Range(1, sunfleet::fleet::kMaxFleetSize));
   m.command->add_option("--out", m.out, "folder of the station database and the exports")->required();
   m.command->add_flag("--spawn", m.spawn, "start the drones (sunfleet-vehicle uav1..uavN) at spread homes");
   add_vehicle_options(*m.command, m);

@@ -8,6 +8,7 @@
 
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/field/io.hpp>
+#include <sunfleet/fleet/contract.hpp>
 #include <sunfleet/field/truth.hpp>
 #include <fmt/format.h>
 #include <sunfleet/launcher/launcher.hpp>
@@ -49,7 +50,7 @@ void add_vehicle_options(CLI::App& command, VehicleOptions& v) {
 void add_spawn_command(CLI::App& cli, SpawnCommand& s) {
   s.command = cli.add_subcommand(
       "spawn", "start N simulated vehicles (sunfleet-vehicle) and supervise them until interrupted");
-  s.command->add_option("--drones", s.drones, "vehicles to start, ids uav1..uavN")->check(CLI::Range(1, 100));
+  s.command->add_option("--drones", s.drones, "vehicles to start, ids uav1..uavN")->check(CLI::Range(1, sunfleet::fleet::kMaxFleetSize));
   add_vehicle_options(*s.command, s);
   s.command->add_option("--log-dir", s.log_dir, "write each vehicle's output to DIR/<id>.log");
 }

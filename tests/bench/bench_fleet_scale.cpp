@@ -154,7 +154,7 @@ void BM_FleetAtRealTime(benchmark::State& state) {
     process::Child mission(
         station, {.args = {"mission", "--drones", std::to_string(drones), "--spawn", "--speed", "1", "--field", field,
                            "--truth", (dir / "field" / "truth.json").string(), "--domain", std::to_string(domain),
-                           "--out", (dir / "out").string(), "--json", "--wait-fleet", "120", "--timeout", "600"},
+                           "--out", (dir / "out").string(), "--json", "--wait-fleet", "120", "--timeout", "900"},
                   .env = {},
                   .log_file = log});
     // Its own settings folder: a benchmark run must not change the user's recent files or layout.
@@ -162,7 +162,8 @@ void BM_FleetAtRealTime(benchmark::State& state) {
                        {.args = {"--domain", std::to_string(domain), "--field", field},
                         .env = {{"QT_QPA_PLATFORM", "offscreen"}, {"XDG_CONFIG_HOME", (dir / "config").string()}},
                         .log_file = dir / "gui.log"});
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+    // The launcher starts the drones one after another, slower the more already run.
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120 + 3 * drones);
     while (!has_line(log, "dispatch") && std::chrono::steady_clock::now() < give_up && mission.running()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }

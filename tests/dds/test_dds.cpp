@@ -29,6 +29,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <sunfleet/dds/participant.hpp>
+#include <sunfleet/fleet/contract.hpp>
 #include <sunfleet/dds/raw.hpp>
 #include <sunfleet/test_messages.hpp>
 #include <sunfleet/test_support.hpp>
@@ -144,6 +145,23 @@ TEST(Dds, EveryReliableWriterHeartbeatsAtLeastEveryHundredMilliseconds) {
     EXPECT_LE(writer.times.heartbeatPeriod.to_ns(), 100'000'000) << topic.writer_profile;
   }
   EXPECT_GE(reliable, 4) << "plans, acks, commands and reports are reliable";
+}
+
+// Without multicast a participant finds the others only through the ports its initial peer
+// expands to: the participant ids 0..maxInitialPeersRange-1. Two participants beyond that range
+// never discover each other, so it must hold the largest fleet with its station (its node, its
+// inspection and its recorder), a GUI and a replay; and the highest of those ports (RTPS's
+// user-traffic unicast port, 7400 + 250 d + 11 + 2 id) must fit in 16 bits on the largest domain.
+TEST(Dds, InitialPeersReachTheLargestFleetWithItsStationOnEveryDomain) {
+  namespace xml = eprosima::fastrtps::xmlparser;
+  ASSERT_EQ(xml::XMLProfileManager::loadXMLFile(sd::default_qos_file().string()), xml::XMLP_ret::XML_OK);
+  const auto udp = xml::XMLProfileManager::getTransportById("sunfleet_udp_loopback");
+  ASSERT_NE(udp, nullptr);
+  const long range = udp->maxInitialPeersRange;
+  EXPECT_GE(range, sunfleet::fleet::kMaxFleetSize + 5);
+  const auto highest_port = [&](int domain) { return 7400L + 250L * domain + 11L + 2L * (range - 1); };
+  EXPECT_LE(highest_port(sd::max_domain), 65535L);
+  EXPECT_GT(highest_port(sd::max_domain + 1), 65535L) << "max_domain is the largest domain that fits";
 }
 
 // Fast DDS's default resource limits would stop a reader at 10 instances, i.e. 10 vehicles.

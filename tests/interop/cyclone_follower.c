@@ -23,8 +23,8 @@
 
 /*
  * Loopback only, like the project's default Fast DDS profile: no packet leaves 127.0.0.0/8.
- * Discovery by unicast to 127.0.0.1 without multicast; the participant indices 0..59 that the
- * peer expands to are the ports of Fast DDS's participant ids 0..59 (its maxInitialPeersRange),
+ * Discovery by unicast to 127.0.0.1 without multicast; the participant indices 0..119 that the
+ * peer expands to are the ports of Fast DDS's participant ids 0..119 (its maxInitialPeersRange),
  * so both vendors send their announcements to each other's ports. No shared memory (iceoryx).
  */
 static const char config_head[] =
@@ -32,7 +32,7 @@ static const char config_head[] =
     "<General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
     "<AllowMulticast>false</AllowMulticast></General>"
     "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
-    "<MaxAutoParticipantIndex>59</MaxAutoParticipantIndex>"
+    "<MaxAutoParticipantIndex>119</MaxAutoParticipantIndex>"
     "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
     "<SharedMemory><Enable>false</Enable></SharedMemory>";
 static const char config_tail[] = "</Domain></CycloneDDS>";
@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
     if (i + 1 == argc) return usage("an option without its value");
     const char* value = argv[++i];
     if (strcmp(argv[i - 1], "--domain") == 0) {
-      if (!parse_long(value, 0, 232, &domain)) return usage("--domain must be an integer in 0..232");
+      if (!parse_long(value, 0, 231, &domain)) return usage("--domain must be an integer in 0..231");
     } else if (strcmp(argv[i - 1], "--seconds") == 0) {
       if (!parse_long(value, 1, 3600, &seconds)) return usage("--seconds must be an integer in 1..3600");
     } else if (strcmp(argv[i - 1], "--trace") == 0) {

@@ -21,16 +21,20 @@
         kernel's default 208 KiB socket buffers best-effort frames lose fragments and are dropped
         (3 frames of 20 arrived in test_dds without the 4 MiB buffers).
         maxInitialPeersRange: the initial peer 127.0.0.1 expands to the discovery ports of the
-        participant ids 0..59 of the domain, the most whose ports still fit in 16 bits on domain
-        232, so up to 60 participants per host find each other without multicast (with the
-        default of 4, participants from the fifth on never discover each other).
+        participant ids 0..119 of the domain, whose ports still fit in 16 bits up to domain 231
+        (dds_io::max_domain), so up to 120 participants per host find each other without
+        multicast: a mission of 100 drones with the station's participants, a GUI and a
+        recorder. A participant beyond the range still reaches those within it, but two beyond
+        it never discover each other: with 60, the 100-drone mission's station started after its
+        drones saw none of the last 40 (bench_fleet_scale), and with Fast DDS's default of 4,
+        participants from the fifth on never discover each other.
       -->
       <transport_descriptor>
         <transport_id>sunfleet_udp_loopback</transport_id>
         <type>UDPv4</type>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
-        <maxInitialPeersRange>60</maxInitialPeersRange>
+        <maxInitialPeersRange>120</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

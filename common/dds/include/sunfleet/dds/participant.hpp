@@ -22,8 +22,10 @@ inline constexpr std::string_view default_profile = "sunfleet_localhost";
 /// the builtin authentication, access control and cryptography plugins.
 inline constexpr std::string_view secure_profile = "sunfleet_secure";
 
-/// Largest DDS domain id whose well-known UDP ports still fit in 16 bits.
-inline constexpr int max_domain = 232;
+/// Largest DDS domain id whose well-known UDP ports still fit in 16 bits for every participant id
+/// the default profile's initial peers reach (0..119, sunfleet_qos.xml): 232 would leave room
+/// for 62 participants per host only.
+inline constexpr int max_domain = 231;
 
 /// The QoS profiles file: $SUNFLEET_QOS_FILE when set and not empty, else
 /// <directory of the running executable>/../share/sunfleet/sunfleet_qos.xml, where the build and

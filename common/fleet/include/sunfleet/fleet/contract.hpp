@@ -17,6 +17,11 @@ namespace sunfleet::fleet {
 /// would silently truncate a longer id, so every place an id comes in refuses it.
 inline constexpr std::size_t kMaxVehicleIdLength = 11;
 
+/// The most vehicles one station spawns and flies: with the station's own participants, a GUI
+/// and a recorder they stay within the 120 participants per host that the default localhost
+/// profile's discovery reaches (common/dds/profiles/sunfleet_qos.xml, checked in test_dds).
+inline constexpr int kMaxFleetSize = 100;
+
 /// Why `id` cannot be a vehicle id ("vehicle id 'uav-process-test' has 16 characters, at most 11
 /// fit the key"), or empty when it can (1 to kMaxVehicleIdLength bytes).
 std::string vehicle_id_problem(std::string_view id);
