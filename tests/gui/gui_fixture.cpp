@@ -1,9 +1,12 @@
 #include "gui_fixture.hpp"
 
 #include <QApplication>
+#include <QDockWidget>
+#include <QScrollArea>
 #include <QTest>
 
 #include <sunfleet/field/generate.hpp>
+#include <sunfleet/gui/map_widget.hpp>
 #include <sunfleet/test_support.hpp>
 
 namespace sunfleet::gui::test {
@@ -60,6 +63,27 @@ QImage GuiTest::screenshot(QWidget& widget, const std::string& name) const {
 
 bool GuiTest::wait_for(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
   return QTest::qWaitFor(done, static_cast<int>(timeout.count()));
+}
+
+ViewLayout::ViewLayout(MainWindow& window)
+    : pixels_per_metre(window.map().pixels_per_metre()),
+      centre(window.map().to_world(QRectF(window.map().rect()).center())),
+      mission_dock_width(window.findChild<QDockWidget*>("Mission")->width()) {}
+
+void expect_right_docks_whole(MainWindow& window, const std::string& moment) {
+  const auto* mission = window.findChild<QDockWidget*>("Mission");
+  ASSERT_NE(mission, nullptr);
+  EXPECT_LE(mission->geometry().right(), window.rect().right()) << "the Mission dock leaves the window " << moment;
+  const auto* scroll = qobject_cast<const QScrollArea*>(mission->widget());
+  ASSERT_NE(scroll, nullptr);
+  EXPECT_LE(scroll->widget()->minimumSizeHint().width(), scroll->viewport()->width())
+      << "the mission panel is cut off " << moment;
+  // Tabbed with it, they get its width when shown.
+  for (const char* title : {"Anomalies", "Plots", "Events", "Camera"}) {
+    const auto* dock = window.findChild<QDockWidget*>(title);
+    ASSERT_NE(dock, nullptr) << title;
+    EXPECT_LE(dock->widget()->minimumSizeHint().width(), mission->widget()->width()) << title << " is cut off " << moment;
+  }
 }
 
 std::filesystem::path small_field(const std::filesystem::path& dir, int rows, int panels) {

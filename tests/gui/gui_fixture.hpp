@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 
+#include <Eigen/Core>
 #include <QImage>
 #include <QString>
 #include <QWidget>
@@ -36,6 +37,18 @@ class GuiTest : public ::testing::Test {
  private:
   std::filesystem::path dir_;
 };
+
+/// The map's view and the right docks' width: what only the user changes.
+struct ViewLayout {
+  explicit ViewLayout(MainWindow& window);
+  double pixels_per_metre = 0.0;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< world point at the map's centre, m
+  int mission_dock_width = 0;                        ///< px
+};
+
+/// The right docks show their panels whole: the Mission dock lies within the window, the mission
+/// panel needs no horizontal scroll bar, and no panel tabbed with it needs more width than it has.
+void expect_right_docks_whole(MainWindow& window, const std::string& moment);
 
 /// A generated field of rows × panels (no anomalies) written under `dir`; returns its file.
 std::filesystem::path small_field(const std::filesystem::path& dir, int rows, int panels);

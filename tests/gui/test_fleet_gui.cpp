@@ -120,6 +120,11 @@ TEST_F(GuiFleet, MissionFromThePanelIsInspectedLiveWithCoverageFindingsAndTheCam
   o.store = dir() / "station.db";
   MainWindow window(o);
   window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window, 5000));
+  QTest::qWait(200);
+  // The view and the docks as the window opened: the mission must not change them.
+  const ViewLayout opened(window);
+  expect_right_docks_whole(window, "when the window opened");
   EXPECT_EQ(window.vehicles().truth_box()->text().toStdString(), o.truth.string());
   window.vehicles().speed_box()->setValue(8.0);
   ASSERT_EQ(window.vehicles().spawn(2), QString());
@@ -182,6 +187,14 @@ TEST_F(GuiFleet, MissionFromThePanelIsInspectedLiveWithCoverageFindingsAndTheCam
   const QPointF at = window.map().to_screen(first.position.head<2>());
   EXPECT_EQ(window.map().report_at(at), first.id);
   screenshot(window, "mission_inspected_live");
+  // Telemetry, plans, progress and findings came: the map and the docks stayed as they were.
+  window.raise_dock("Mission");
+  QTest::qWait(200);
+  const ViewLayout flying(window);
+  EXPECT_DOUBLE_EQ(flying.pixels_per_metre, opened.pixels_per_metre) << "the map zoomed by itself";
+  EXPECT_LT((flying.centre - opened.centre).norm(), 1e-9) << "the map moved by itself";
+  EXPECT_EQ(flying.mission_dock_width, opened.mission_dock_width) << "the dock changed its width";
+  expect_right_docks_whole(window, "mid-mission");
 
   // Abort through the runner: every drone is sent home.
   window.raise_dock("Mission");

@@ -6,14 +6,20 @@
 #include <sstream>
 #include <thread>
 
+#include <QComboBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QGuiApplication>
 #include <QScreen>
 #include <QTest>
 #include <QWindow>
 
+#include <sunfleet/gui/anomaly_panel.hpp>
+#include <sunfleet/gui/fleet_poller.hpp>
+#include <sunfleet/gui/fleet_table.hpp>
 #include <sunfleet/gui/map_widget.hpp>
 #include <sunfleet/gui/mission_panel.hpp>
+#include <sunfleet/gui/report_source.hpp>
 #include <sunfleet/process/child.hpp>
 
 #include "gui_fixture.hpp"
@@ -26,10 +32,23 @@ using namespace std::chrono_literals;
 class GuiWindow : public GuiTest {};
 
 /// Settings keep the layout and the preferences (the domain); the field and the station database
-/// of the last run come back only as File > Open recent, not by themselves.
+/// of the last run come back only as File > Open recent, not by themselves. The defaults a window
+/// starts with (the shipped field, the data folder's station.db) were never the user's choice and
+/// are not recent files.
 TEST_F(GuiWindow, LayoutAndDomainPersistTheLastFieldAndDatabaseOnlyAsRecentFiles) {
   const auto field_file = small_field(dir(), 2, 5);
   const auto db = dir() / "station.db";
+  {
+    MainWindow defaults(options());
+    defaults.show();
+    ASSERT_TRUE(defaults.field()) << "the shipped field";
+    EXPECT_FALSE(defaults.reports().file().empty()) << "the data folder's station.db";
+    defaults.close();
+    EXPECT_TRUE(defaults.recent(MainWindow::kRecentFields).isEmpty())
+        << defaults.recent(MainWindow::kRecentFields).join(", ").toStdString();
+    EXPECT_TRUE(defaults.recent(MainWindow::kRecentStores).isEmpty())
+        << defaults.recent(MainWindow::kRecentStores).join(", ").toStdString();
+  }
   {
     MainWindowOptions o = options();
     o.field = field_file;
@@ -53,6 +72,9 @@ TEST_F(GuiWindow, LayoutAndDomainPersistTheLastFieldAndDatabaseOnlyAsRecentFiles
       << again.recent(MainWindow::kRecentFields).join(", ").toStdString();
   EXPECT_TRUE(again.recent(MainWindow::kRecentStores).contains(QString::fromStdString(std::filesystem::absolute(db).string())))
       << again.recent(MainWindow::kRecentStores).join(", ").toStdString();
+  // The defaults this run started with did not join them.
+  EXPECT_EQ(again.recent(MainWindow::kRecentFields).size(), 1) << again.recent(MainWindow::kRecentFields).join(", ").toStdString();
+  EXPECT_EQ(again.recent(MainWindow::kRecentStores).size(), 1) << again.recent(MainWindow::kRecentStores).join(", ").toStdString();
   ASSERT_NE(again.node(), nullptr);
   EXPECT_EQ(again.node()->domain(), domain_);
   EXPECT_TRUE(again.findChild<QDockWidget*>("Events")->isHidden());
@@ -69,6 +91,141 @@ TEST_F(GuiWindow, BadFieldFileIsNamedAndTheWindowKeepsItsField) {
   const QString problem = window.open_field(dir() / "broken.json");
   EXPECT_TRUE(problem.contains("broken.json")) << problem.toStdString();
   EXPECT_EQ(field::panel_count(*window.field()), 10u);
+}
+
+/// The altitude box reads the altitude the plan flies: by ground resolution the planner's (shown
+/// before any preview), by altitude the operator's, which the plan then flies.
+TEST_F(GuiWindow, TheAltitudeShownIsTheOneThePlanFlies) {
+  MainWindow window(options());
+  window.show();
+  ASSERT_TRUE(window.field()) << "the shipped field";
+  MissionPanel& mission = window.mission();
+  QDoubleSpinBox& altitude = *mission.altitude_box();
+  const field::Row& row = window.field()->rows.front();
+  const field::Panel panel = field::make_panel(row, 1, 1);
+  const double panel_centre_z = panel.point({panel.width / 2.0, panel.length / 2.0}).z();
+  // The plan's altitude above the panels: its first line's height over the panels' centres.
+  const auto planned = [&] {
+    EXPECT_TRUE(mission.preview()) << mission.estimate_text().toStdString();
+    const planner::Sweep& sweep = mission.previewed()->sweep;
+    EXPECT_NEAR(sweep.lines.front().start.z() - panel_centre_z, sweep.height_m, 1e-9);
+    return sweep.height_m;
+  };
+
+  ASSERT_EQ(mission.height_mode_box()->currentIndex(), 0) << "by ground resolution";
+  EXPECT_FALSE(altitude.isEnabled());
+  const double shown = altitude.value();
+  const double flown = planned();
+  EXPECT_NEAR(shown, flown, 0.005);
+  EXPECT_EQ(altitude.text(), QString("%1 m").arg(flown, 0, 'f', 2));
+  EXPECT_TRUE(mission.estimate_text().contains(QString("at %1 m above the panels").arg(flown, 0, 'f', 2)))
+      << mission.estimate_text().toStdString();
+
+  // A finer resolution flies lower, and the box follows before any preview.
+  mission.resolution_box()->setValue(2.0);
+  EXPECT_LT(altitude.value(), shown - 1.0);
+  EXPECT_NEAR(altitude.value(), planned(), 0.005);
+
+  // A resolution the field's altitude limits cannot fly: no altitude, and the planner's reason,
+  // the one the preview gives.
+  mission.resolution_box()->setValue(mission.resolution_box()->maximum());
+  EXPECT_EQ(altitude.text(), "—");
+  EXPECT_FALSE(mission.preview());
+  const QString prefix = "No plan for these settings: ";
+  ASSERT_TRUE(altitude.toolTip().startsWith(prefix)) << altitude.toolTip().toStdString();
+  EXPECT_TRUE(mission.estimate_text().contains(altitude.toolTip().mid(prefix.size()).toHtmlEscaped()))
+      << altitude.toolTip().toStdString() << " | " << mission.estimate_text().toStdString();
+  mission.resolution_box()->setValue(3.0);
+
+  // By altitude: the box starts at the plan's and is the operator's; the plan flies it.
+  mission.height_mode_box()->setCurrentIndex(1);
+  EXPECT_TRUE(altitude.isEnabled());
+  EXPECT_NEAR(altitude.value(), flown, 0.005) << "switching the mode changed the altitude";
+  altitude.setValue(9.5);
+  EXPECT_DOUBLE_EQ(planned(), 9.5);
+  EXPECT_DOUBLE_EQ(mission.settings().altitude_m, 9.5);
+  mission.resolution_box()->setValue(2.5);
+  EXPECT_DOUBLE_EQ(altitude.value(), 9.5) << "the operator's altitude was replaced";
+}
+
+/// The map keeps its zoom and centre and the docks their width while plans, telemetry and
+/// findings arrive, and the right panel is whole at the default window size; only the user's
+/// fit changes the view.
+TEST_F(GuiWindow, ZoomAndDockWidthStayAsPlansTelemetryAndFindingsArrive) {
+  MainWindow window(options());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window, 5000));
+  QTest::qWait(200);
+  ASSERT_TRUE(window.field()) << "the shipped field";
+  const field::Field f = *window.field();
+  screenshot(window, "layout_start");
+  const ViewLayout start(window);
+  expect_right_docks_whole(window, "at the start");
+  // Fitted at the size it is shown with, not before.
+  window.map().fit();
+  EXPECT_DOUBLE_EQ(window.map().pixels_per_metre(), start.pixels_per_metre);
+
+  // A preview, the plans in force, three drones' telemetry, the selected drone, and findings of
+  // every class in a mission with a long name.
+  MissionPanel& mission = window.mission();
+  mission.drones_box()->setValue(3);
+  ASSERT_TRUE(mission.preview()) << mission.estimate_text().toStdString();
+  std::map<std::string, station::Plan> plans;
+  std::vector<station::VehicleStatus> fleet;
+  const std::vector<station::Plan> sorties = sortie_plans(*mission.previewed());
+  for (std::size_t k = 0; k < sorties.size(); ++k) {
+    station::VehicleStatus v;
+    v.telemetry.vehicle_id = "uav" + std::to_string(k + 1);
+    v.telemetry.stamp_s = 1.0;
+    v.telemetry.state = station::FlightState::flying_plan;
+    v.telemetry.position_m = sorties[k].waypoints.front().position_m;
+    v.telemetry.plan_id = sorties[k].plan_id;
+    v.telemetry.battery_percent = 87.5;
+    v.link = station::Link::online;
+    plans[v.telemetry.vehicle_id] = sorties[k];
+    fleet.push_back(v);
+  }
+  emit mission.plansChanged(plans);
+  window.poller().stop();
+  window.poller().show(fleet, {});
+  window.fleet_table().select("uav1");
+  std::vector<report_store::Report> reports;
+  std::vector<report_store::PanelSeen> seen;
+  for (const auto c : report_store::kAnomalyClasses) {
+    const field::PanelId id{1, 1 + static_cast<int>(reports.size())};
+    report_store::Report r;
+    r.id = "finding-" + std::to_string(reports.size());
+    r.mission_id = "gui-20261225-001931 over the shipped field, afternoon sortie";
+    r.anomaly_class = c;
+    r.panel = id;
+    r.position = field::panel(f, id).point({0.5, 1.0});
+    r.confidence = 0.9;
+    reports.push_back(r);
+    seen.push_back({.panel = id, .times_seen = 2});
+  }
+  window.reports().show(reports.front().mission_id, reports, seen);
+  window.anomalies().show_report(reports.front().id);
+  for (int poll = 0; poll < 10; ++poll) window.poller().show(fleet, {});
+  QTest::qWait(300);
+  screenshot(window, "layout_after_arrivals");
+
+  const ViewLayout after(window);
+  EXPECT_DOUBLE_EQ(after.pixels_per_metre, start.pixels_per_metre) << "the map zoomed by itself";
+  EXPECT_LT((after.centre - start.centre).norm(), 1e-9) << "the map moved by itself";
+  EXPECT_EQ(after.mission_dock_width, start.mission_dock_width) << "the dock changed its width";
+  expect_right_docks_whole(window, "after the arrivals");
+  for (const char* title : {"Anomalies", "Plots", "Camera"}) {
+    window.raise_dock(title);
+    QTest::qWait(50);
+    EXPECT_EQ(window.findChild<QDockWidget*>("Mission")->width(), start.mission_dock_width) << "showing " << title;
+  }
+
+  // A smaller window keeps the map's zoom; the user's fit changes it.
+  window.resize(1300, 850);
+  QTest::qWait(200);
+  EXPECT_DOUBLE_EQ(window.map().pixels_per_metre(), start.pixels_per_metre) << "a resize zoomed the map";
+  window.map().fit();
+  EXPECT_NE(window.map().pixels_per_metre(), start.pixels_per_metre);
 }
 
 std::string read(const std::filesystem::path& file) {

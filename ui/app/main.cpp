@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   sunfleet::gui::MainWindowOptions options;
   CLI::App app{"sunfleet-gui: the ground station of the sunfleet drones", "sunfleet-gui"};
   std::optional<int> domain;
-  app.add_option("-f,--field", options.field, "field JSON file (default: the last one, else the shipped field)")
+  app.add_option("-f,--field", options.field, "field JSON file (default: the shipped field)")
       ->check(CLI::ExistingFile);
   app.add_option("-d,--domain", domain, "DDS domain id (default: $SUNFLEET_DOMAIN, else the last one)")
       ->check(cli::between(0, sunfleet::dds_io::max_domain));

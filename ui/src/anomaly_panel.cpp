@@ -64,7 +64,9 @@ AnomalyPanel::AnomalyPanel(ReportSource& source, QWidget* parent)
   row_box_->setRange(0, 100000);
   row_box_->setSpecialValueText("All rows");
   row_box_->setPrefix("Row ");
+  // As wide as the layout gives, not as the longest mission name: the dock keeps its width.
   mission_box_->setMinimumContentsLength(12);
+  mission_box_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
 
   connect(class_box_, &QComboBox::currentIndexChanged, this, [this](int i) {
     filter_->set_class(i <= 0 ? std::nullopt
@@ -121,6 +123,9 @@ AnomalyPanel::AnomalyPanel(ReportSource& source, QWidget* parent)
   thumbnail_->setStyleSheet("background: #111; border: 1px solid #444");
   details_->setTextFormat(Qt::RichText);
   details_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  // Wrapped: the findings' texts grow with the mission and must not widen the dock.
+  details_->setWordWrap(true);
+  counts_->setWordWrap(true);
   details_->setText("<i>Click a marker on the map or a row to see a finding.</i>");
   auto* detail_row = new QHBoxLayout;
   detail_row->addWidget(thumbnail_);

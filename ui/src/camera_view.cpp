@@ -27,6 +27,8 @@ std::optional<CameraFeed::Frame> CameraFeed::newest(const std::string& vehicle_i
 CameraView::CameraView(const CameraFeed& feed, int period_ms, QWidget* parent)
     : QWidget(parent), feed_(feed), caption_(new QLabel(this)), timer_(new QTimer(this)) {
   caption_->setText("<i>Select a drone: its camera frames show here while a mission is inspected.</i>");
+  // Wrapped: the caption must not set the dock's width.
+  caption_->setWordWrap(true);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addWidget(caption_);

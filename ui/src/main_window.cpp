@@ -241,14 +241,18 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   status(set_domain(domain));
 
   // The last run's field and database are not reopened by themselves: another mission's
-  // findings over this run's map would pass for this run's. File > Open recent has them.
-  std::filesystem::path field_file = options_.field;
-  if (field_file.empty()) {
-    const auto shipped = install::share_dir() / "default_field.json";
-    if (std::filesystem::exists(shipped)) field_file = shipped;
+  // findings over this run's map would pass for this run's. File > Open recent has them. The
+  // command line's are the user's choice and become recent files; the defaults are not.
+  if (!options_.field.empty()) {
+    status(open_field(options_.field));
+  } else if (const auto shipped = install::share_dir() / "default_field.json"; std::filesystem::exists(shipped)) {
+    status(load_field(shipped, false));
   }
-  if (!field_file.empty()) status(open_field(field_file));
-  open_store(store_file());
+  if (!options_.store.empty()) {
+    open_store(options_.store);
+  } else {
+    reports_->open(store_file());
+  }
 
   poller_->start();
   vehicles_->speed_box()->setValue(options_.spawn_speed);
@@ -315,10 +319,12 @@ void MainWindow::raise_dock(const QString& title) {
   }
 }
 
-QString MainWindow::open_field(const std::filesystem::path& file) {
+QString MainWindow::open_field(const std::filesystem::path& file) { return load_field(file, true); }
+
+QString MainWindow::load_field(const std::filesystem::path& file, bool remember) {
   try {
     show_field(field::load_field(file), std::filesystem::absolute(file));
-    remember_recent(kRecentFields, field_file_);
+    if (remember) remember_recent(kRecentFields, field_file_);
     return QString("field %1: %2 panels").arg(QString::fromStdString(file.filename().string())).arg(field::panel_count(*field_));
   } catch (const std::exception& e) {
     return "cannot open the field: " + QString::fromUtf8(e.what());
@@ -382,8 +388,9 @@ void MainWindow::close_recording() {
   mission_->set_live(true);
   map_->set_plans(mission_->snapshot().plans);
   plots_->set_plans(mission_->snapshot().plans);
-  if (!field_file_.empty()) status(open_field(field_file_));
-  open_store(store_file());
+  // The live field and database again, which the user chose before or were the defaults.
+  if (!field_file_.empty()) status(load_field(field_file_, false));
+  reports_->open(store_file());
   poller_->start();
   status("back to the live station");
 }

@@ -75,7 +75,8 @@ void MapWidget::set_field(const field::Field& field) {
   reports_.clear();
   seen_.clear();
   panel_colour_.clear();
-  fitted_ = isVisible();
+  // Before the widget is on screen its size is not yet the one it shows: fitted again then.
+  fit_on_show_ = !isVisible();
   fit();
 }
 
@@ -193,14 +194,13 @@ std::optional<std::string> MapWidget::vehicle_at(const QPointF& screen) const {
   return std::nullopt;
 }
 
-void MapWidget::resizeEvent(QResizeEvent*) {
-  static_valid_ = false;
-  // The first real size: fit the field the widget was given before it had one.
-  if (!fitted_ && field_ && isVisible()) {
-    fitted_ = true;
-    fit();
-  }
+void MapWidget::showEvent(QShowEvent*) {
+  if (!fit_on_show_) return;
+  fit_on_show_ = false;
+  fit();
 }
+
+void MapWidget::resizeEvent(QResizeEvent*) { static_valid_ = false; }
 
 void MapWidget::paintEvent(QPaintEvent*) {
   const qreal dpr = devicePixelRatioF();

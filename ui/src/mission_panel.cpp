@@ -21,6 +21,7 @@
 
 #include <sunfleet/install/paths.hpp>
 #include <sunfleet/planner/estimate.hpp>
+#include <sunfleet/planner/sweep.hpp>
 
 namespace sunfleet::gui {
 namespace {
@@ -34,6 +35,9 @@ QString duration(double s) {
 QString error_html(const QString& text) {
   return "<span style='color:#ff8080'>" + text.toHtmlEscaped() + "</span>";
 }
+
+/// The camera of the drones the GUI spawns, which every plan is made for.
+std::filesystem::path drones_camera() { return sunfleet::install::share_file("default_camera.json"); }
 
 }  // namespace
 
@@ -104,9 +108,12 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
   gsd_->setRange(0.1, 50.0);
   gsd_->setDecimals(1);
   gsd_->setSuffix(" cm/px");
-  altitude_->setRange(0.5, 200.0);
-  altitude_->setDecimals(1);
+  // To the centimetre, as the estimate gives the plan's height. Its minimum reads "—": by
+  // resolution, no altitude the planner can fly.
+  altitude_->setRange(0.0, 200.0);
+  altitude_->setDecimals(2);
   altitude_->setSuffix(" m");
+  altitude_->setSpecialValueText("—");
   forward_->setRange(0, 95);
   forward_->setSuffix(" %");
   side_->setRange(0, 90);
@@ -122,8 +129,9 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
   turnaround_->setDecimals(0);
   turnaround_->setSuffix(" s");
   set_settings({});
-  connect(height_mode_, &QComboBox::currentIndexChanged, this, [this](int i) { altitude_->setEnabled(i == 1); });
-  altitude_->setEnabled(false);
+  connect(height_mode_, &QComboBox::currentIndexChanged, this, [this] { show_planned_altitude(); });
+  for (QDoubleSpinBox* box : {gsd_, speed_}) connect(box, &QDoubleSpinBox::valueChanged, this, [this] { show_planned_altitude(); });
+  for (QSpinBox* box : {forward_, side_}) connect(box, &QSpinBox::valueChanged, this, [this] { show_planned_altitude(); });
 
   auto* open = new QPushButton("Open field…", this);
   connect(open, &QPushButton::clicked, this, &MissionPanel::openFieldRequested);
@@ -164,6 +172,9 @@ MissionPanel::MissionPanel(std::function<station::StationNode*()> node, const Fl
   progress_->setValue(0);
   progress_->setFormat("panels seen: %p%");
   eta_->setTextFormat(Qt::RichText);
+  // Wrapped, like every text of the docks that grows with the mission: it must not widen the dock.
+  eta_->setWordWrap(true);
+  field_label_->setWordWrap(true);
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(1000);
   log_->setMinimumHeight(60);
@@ -191,6 +202,7 @@ void MissionPanel::set_field(const field::Field& field, const QString& file) {
                             .arg(field.rows.size()));
   field_label_->setToolTip(file);
   preview_.reset();
+  show_planned_altitude();
   enable_controls();
   emit previewChanged({});
 }
@@ -209,9 +221,9 @@ MissionSettings MissionPanel::settings() const {
 }
 
 void MissionPanel::set_settings(const MissionSettings& s) {
+  altitude_->setValue(s.altitude_m);
   height_mode_->setCurrentIndex(s.by_altitude ? 1 : 0);
   gsd_->setValue(s.gsd_m_per_px * 100.0);
-  altitude_->setValue(s.altitude_m);
   forward_->setValue(static_cast<int>(std::lround(s.forward_overlap * 100.0)));
   side_->setValue(static_cast<int>(std::lround(s.side_overlap * 100.0)));
   speed_->setValue(s.speed_mps);
@@ -219,6 +231,26 @@ void MissionPanel::set_settings(const MissionSettings& s) {
   capacity_->setValue(s.battery_capacity_wh);
   turnaround_->setValue(s.turnaround_s);
   record_->setChecked(s.record);
+  show_planned_altitude();
+}
+
+void MissionPanel::show_planned_altitude() {
+  const bool by_altitude = height_mode_->currentIndex() == 1;
+  altitude_->setEnabled(by_altitude);
+  // Typed by the operator, the altitude is what the planner flies; set by the resolution, it is
+  // the planner's choice, shown so that the panel never reads another altitude than the plan's.
+  if (by_altitude || !field_) {
+    altitude_->setToolTip(by_altitude ? "The camera flies this high above the panels' centres."
+                                      : "Set by the ground resolution once a field is open.");
+    return;
+  }
+  try {
+    altitude_->setValue(planner::plan_sweep(*field_, sweep_request(settings(), drones_camera())).height_m);
+    altitude_->setToolTip("The altitude the plan flies for this ground resolution; height by altitude to choose another.");
+  } catch (const std::exception& e) {
+    altitude_->setValue(altitude_->minimum());
+    altitude_->setToolTip("No plan for these settings: " + QString::fromUtf8(e.what()));
+  }
 }
 
 void MissionPanel::log(const QString& line) {
@@ -246,8 +278,7 @@ std::vector<planner::DroneSpec> MissionPanel::drones(bool& online) const {
 std::optional<planner::FleetPlan> MissionPanel::plan(const std::vector<planner::DroneSpec>& drones,
                                                       QString& problem) const {
   try {
-    return session::plan(*field_, session_setup(settings(), field_file_, sunfleet::install::share_file("default_camera.json")),
-                         drones);
+    return session::plan(*field_, session_setup(settings(), field_file_, drones_camera()), drones);
   } catch (const std::exception& e) {
     problem = QString::fromUtf8(e.what());
     return std::nullopt;
@@ -334,7 +365,7 @@ bool MissionPanel::dispatch() {
   if (!online) return refuse(QString("%1 drone(s) asked for, fewer online").arg(drones_->value()));
   const std::string id = "gui-" + QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss").toStdString();
   const MissionSettings s = settings();
-  session::Setup setup = session_setup(s, field_file_, sunfleet::install::share_file("default_camera.json"));
+  session::Setup setup = session_setup(s, field_file_, drones_camera());
   for (const planner::DroneSpec& d : specs) setup.drones.push_back({.id = d.id, .home = d.home});
   const std::filesystem::path store = store_();
   run_.reset();

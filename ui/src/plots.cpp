@@ -127,6 +127,8 @@ PlotsWidget::PlotsWidget(QWidget* parent) : QWidget(parent), title_(new QLabel(t
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   title_->setText("<i>Select a drone in the fleet table or on the map.</i>");
+  // Wrapped: the selected drone's state must not widen the dock.
+  title_->setWordWrap(true);
   layout->addWidget(title_);
   layout->addLayout(grid, 1);
 }

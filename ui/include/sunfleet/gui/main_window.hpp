@@ -41,9 +41,8 @@ class VehiclesPanel;
 
 struct MainWindowOptions {
   std::optional<int> domain;                ///< none: the last one (settings), else 0
-  std::filesystem::path field;              ///< none: the last one, else the shipped default
-  /// The station database missions are inspected into; none: the last one, else station.db in
-  /// the GUI's data folder.
+  std::filesystem::path field;              ///< none: the shipped default
+  /// The station database missions are inspected into; none: station.db in the GUI's data folder.
   std::filesystem::path store;
   int spawn = 0;                            ///< simulated drones to start at once
   double spawn_speed = 1.0;                 ///< their sim time per wall time
@@ -72,8 +71,10 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(MainWindowOptions options = {}, QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  /// Loads a field file; returns why it could not, empty on success.
+  /// Loads a field file as the user's choice (File > Open recent lists it); returns what the
+  /// status bar says: its panels, or why it could not be opened.
   QString open_field(const std::filesystem::path& file);
+  /// Shows the findings of a station database as the user's choice (File > Open recent lists it).
   void open_store(const std::filesystem::path& file);
   /// The fields and station databases opened last, newest first (File > Open recent).
   QStringList recent(const QString& key) const;
@@ -119,6 +120,9 @@ class MainWindow : public QMainWindow {
   /// The --start mission: dispatched once the drones are online.
   void start_when_online();
   std::filesystem::path truth_for(const std::filesystem::path& field_file) const;
+  /// open_field(), listed in File > Open recent only when `remember`: not the defaults the
+  /// window starts with, which the user never chose.
+  QString load_field(const std::filesystem::path& file, bool remember);
   void show_field(const field::Field& field, const std::filesystem::path& file);
   /// The replay's moment `t` in every view.
   void show_moment(qint64 t_ns);

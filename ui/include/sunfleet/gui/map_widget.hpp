@@ -1,7 +1,9 @@
 #pragma once
 // The map of the field, top view: panels coloured by coverage and findings, geofence, no-fly
 // zones, home, each drone's planned path with its progress, the drones with heading and trail,
-// and the anomaly markers. Drag pans, the wheel zooms about the cursor.
+// and the anomaly markers. Drag pans, the wheel zooms about the cursor. Only these, fit() and a new
+// field move the view: a resize (a dock, the window) keeps the zoom and the centre, and nothing
+// that arrives (telemetry, plans, findings) refits it.
 //
 // Fast for large fields: the static layer (ground, geofence, zones, panels) is painted into a
 // cached pixmap a quarter of the view larger on every side, with rows outside it skipped and far
@@ -33,7 +35,7 @@ class MapWidget : public QWidget {
  public:
   explicit MapWidget(QWidget* parent = nullptr);
 
-  /// The field to draw; fits the view to its geofence.
+  /// The field to draw; fits the view to its geofence (again when first shown, at its real size).
   void set_field(const field::Field& field);
   /// Panels seen in the mission (shaded as covered).
   void set_coverage(const std::vector<report_store::PanelSeen>& seen);
@@ -74,6 +76,7 @@ class MapWidget : public QWidget {
 
  protected:
   void paintEvent(QPaintEvent* event) override;
+  void showEvent(QShowEvent* event) override;
   void resizeEvent(QResizeEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
@@ -112,7 +115,7 @@ class MapWidget : public QWidget {
   bool static_valid_ = false;
   Eigen::Vector2d static_centre_ = Eigen::Vector2d::Zero();  ///< centre_ the layer was drawn at
   double static_scale_ = 0.0;                                ///< scale_ it was drawn at
-  bool fitted_ = false;  ///< fitted once the widget had its real size
+  bool fit_on_show_ = false;  ///< the field came before the widget was on screen
   std::optional<QPointF> drag_from_;
   QPointF press_at_;
   QPointF cursor_;

@@ -35,7 +35,9 @@ struct MissionSettings {
   /// true: fly at altitude_m above the panels; false: as high as gsd_m_per_px allows.
   bool by_altitude = false;
   double gsd_m_per_px = 0.03;     ///< coarsest ground resolution on the panels, m/px
-  double altitude_m = 8.0;        ///< camera above the panels' centres, m
+  /// Camera above the panels' centres, m: the operator's with by_altitude, else the one the
+  /// planner chose for gsd_m_per_px (what the panel shows).
+  double altitude_m = 8.0;
   double forward_overlap = 0.5;   ///< of consecutive frames along a line, 0..0.95
   double side_overlap = 0.2;      ///< image width kept as side margin, 0..0.9
   double speed_mps = 3.0;         ///< along the sweep lines, m/s
@@ -99,6 +101,10 @@ class MissionPanel : public QWidget {
   QPushButton* preview_button() const { return preview_button_; }
   QPushButton* dispatch_button() const { return dispatch_button_; }
   QSpinBox* drones_box() const { return drones_; }
+  QComboBox* height_mode_box() const { return height_mode_; }
+  QDoubleSpinBox* resolution_box() const { return gsd_; }
+  /// The altitude above the panels: typed with the height by altitude, else the plan's.
+  QDoubleSpinBox* altitude_box() const { return altitude_; }
   QCheckBox* record_box() const { return record_; }
   QString estimate_text() const;
   QString log_text() const;
@@ -115,6 +121,9 @@ class MissionPanel : public QWidget {
 
  private:
   void log(const QString& line);
+  /// The altitude box for the height mode: editable by altitude; by resolution, disabled and
+  /// showing the height the planner flies for the settings over the field.
+  void show_planned_altitude();
   /// The drones a plan is made for now; `online` tells whether they are real.
   std::vector<planner::DroneSpec> drones(bool& online) const;
   std::optional<planner::FleetPlan> plan(const std::vector<planner::DroneSpec>& drones, QString& problem) const;
