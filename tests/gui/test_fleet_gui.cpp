@@ -190,10 +190,10 @@ TEST_F(GuiFleet, MissionFromThePanelIsInspectedLiveWithCoverageFindingsAndTheCam
   // Telemetry, plans, progress and findings came: the map and the docks stayed as they were.
   window.raise_dock("Mission");
   QTest::qWait(200);
-  const ViewLayout flying(window);
-  EXPECT_DOUBLE_EQ(flying.pixels_per_metre, opened.pixels_per_metre) << "the map zoomed by itself";
-  EXPECT_LT((flying.centre - opened.centre).norm(), 1e-9) << "the map moved by itself";
-  EXPECT_EQ(flying.mission_dock_width, opened.mission_dock_width) << "the dock changed its width";
+  const ViewLayout mid_mission(window);
+  EXPECT_DOUBLE_EQ(mid_mission.pixels_per_metre, opened.pixels_per_metre) << "the map zoomed by itself";
+  EXPECT_LT((mid_mission.centre - opened.centre).norm(), 1e-9) << "the map moved by itself";
+  EXPECT_EQ(mid_mission.mission_dock_width, opened.mission_dock_width) << "the dock changed its width";
   expect_right_docks_whole(window, "mid-mission");
 
   // Abort through the runner: every drone is sent home.
