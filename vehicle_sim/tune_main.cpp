@@ -235,7 +235,7 @@ int run_tune(const Common& common, const TuneOptions& o) {
     csv << '\n';
   }
   plot::save_png({plot::Chart{"PSO convergence, " + o.controller + " (cf. the paper's Fig. 3)", "iteration",
-                              "best J above the hover floor (1-α)(mg)²", curves, true}},
+                              "best J − (1−α)(mg)² (s m², s rad², N², N² m²)", curves, true}},
                  common.out("convergence_" + o.controller + ".png"), 1, 1000, 600);
 
   std::printf("%s", table1(tuned).c_str());

@@ -86,6 +86,11 @@ class Report {
   std::vector<std::string> pngs_;
 };
 
+// Axis titles of the Pareto plots: e sums position (m) and attitude (rad) errors; u sums thrust
+// (N), torques (N m) and the dimensionless virtual inputs ux, uy.
+const char* const kJeLabel = "J(e) = Σ∫e²dt (m² s, rad² s)";
+const char* const kJuLabel = "J(u) = Σ∫u²dt (N² s, N² m² s, s)";
+
 const std::vector<std::string> kScenarios{"sweep", "offset", "helix", "robust_ideal", "robust"};
 
 std::string layer_tables(const std::vector<tune::Candidate>& sliding, const flight::Params& p) {
@@ -130,9 +135,11 @@ std::string phi_tables(Report& report, const std::vector<tune::Candidate>& slidi
   const std::vector<double> phis{0.0, 0.001, 0.003, 0.01, 0.03, 0.05, 0.1, 0.3, 1.0};
   std::string md = "## The boundary layer Φ as a design variable\n\nEach controller's shipped gains with Φ varied; "
                    "chattering is the total variation of u1..u4 per second.\n\n";
-  std::vector<plot::Chart> charts{{"RMS position error against Φ", "boundary layer Φ", "RMS error (m)", {}, true, true},
-                                  {"chattering against Φ", "boundary layer Φ", "chattering (N/s, N m/s)", {}, true, true},
-                                  {"time inside the layer against Φ", "boundary layer Φ", "share inside (%)", {}, false, true}};
+  // Φ is in the units of S: those of e for NTSMC's S = e + λ sign(ė)|ė|^γ, of ė for SMC's S = ė + c e.
+  const std::string phi = "boundary layer Φ (NTSMC: m, rad; SMC: m/s, rad/s)";
+  std::vector<plot::Chart> charts{{"RMS position error against Φ", phi, "RMS error (m)", {}, true, true},
+                                  {"chattering against Φ", phi, "chattering (N/s, N m/s)", {}, true, true},
+                                  {"time inside the layer against Φ", phi, "share inside (%)", {}, false, true}};
   for (const char* scenario : {"robust_ideal", "robust"}) {
     Table t({"controller", "Φ", "inside the layer", "RMS error", "max error", "chattering", "J(e)", "J(u)"});
     for (const auto& c : sliding) {
@@ -190,7 +197,7 @@ std::string monte_carlo(Report& report, const std::vector<tune::Candidate>& all,
   Table t({"controller", "median RMS", "p95 RMS", "within 5 cm", "diverged", "median J(e)", "median J(u)",
            "median chattering"});
   std::vector<plot::Chart> cdf{{"Monte-Carlo: RMS error of every draw, sorted", "share of draws (%)", "RMS position error (m)", {}, true}};
-  plot::Chart pareto{"Pareto: J(e) against J(u), one point per draw that flew", "J(e) = Σ∫e²dt", "J(u) = Σ∫u²dt", {}, false, true};
+  plot::Chart pareto{"Pareto: J(e) against J(u), one point per draw that flew", kJeLabel, kJuLabel, {}, false, true};
   std::ofstream csv(report.path("monte_carlo.csv"));
   csv << "controller,draw,wind_x,wind_y,gust_sigma,mass_scale,inertia_scale,motor_tau,position_sigma,attitude_sigma,latency,"
          "rms,je,ju,chattering,diverged\n"
@@ -226,7 +233,7 @@ std::string monte_carlo(Report& report, const std::vector<tune::Candidate>& all,
   }
   // The medians on a panel of their own, in the same series order so each controller
   // keeps its colour.
-  plot::Chart medians{"Pareto: median J(e) against median J(u)", "J(e) = Σ∫e²dt", "J(u) = Σ∫u²dt", {}, false, true};
+  plot::Chart medians{"Pareto: median J(e) against median J(u)", kJeLabel, kJuLabel, {}, false, true};
   for (std::size_t i = 0; i < all.size(); ++i) {
     const tune::MonteCarloSummary s = tune::summarise(runs[i]);
     plot::Series point{all[i].label, {}, {}, false, true};

@@ -10,9 +10,16 @@
 #include <thread>
 #include <vector>
 
+#include <QFontMetricsF>
+#include <QGraphicsLayout>
+#include <QGraphicsScene>
 #include <QGuiApplication>
 #include <QImage>
+#include <QPainter>
 #include <QString>
+#include <QtCharts/QChart>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
 
 #include "sunfleet/plot/plot.hpp"
 
@@ -283,9 +290,58 @@ TEST(Ticks, LabelsCarryNoFloatNoise) {
   EXPECT_EQ(tick_label(6.93889e-18, 0.1), "0");
   EXPECT_EQ(tick_label(-3.47e-18, 0.05), "0");
   EXPECT_EQ(tick_label(0.1 + 0.2, 0.1), "0.3");
-  EXPECT_EQ(tick_label(3 * 1e-5, 1e-5), "3e-05");
+  EXPECT_EQ(tick_label(3 * 1e-5, 1e-5), "0.00003");
   EXPECT_EQ(tick_label(-2.5, 0.5), "-2.5");
+  EXPECT_EQ(tick_label(1.0, 0.5), "1.0");
   EXPECT_EQ(tick_label(1500.0, 500.0), "1500");
+  EXPECT_EQ(tick_label(7.5, 2.5), "7.5");
+  EXPECT_EQ(tick_label(2.00001, 5e-6), "2.000010");
+  EXPECT_THROW(tick_label(1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(tick_label(1.0, std::nan("")), std::invalid_argument);
+}
+
+/// The labels save_png puts on a linear axis over [lo, hi].
+std::vector<std::string> axis_labels(double lo, double hi) {
+  const std::vector<double> t = sunfleet::plot::ticks(lo, hi);
+  std::vector<std::string> out;
+  for (const double v : t) out.push_back(sunfleet::plot::tick_label(v, t.at(1) - t.at(0)));
+  return out;
+}
+
+using Labels = std::vector<std::string>;
+
+TEST(Ticks, RangesCrossingZero) {
+  EXPECT_EQ(axis_labels(-0.3, 0.3), (Labels{"-0.3", "-0.2", "-0.1", "0", "0.1", "0.2", "0.3"}));
+  EXPECT_EQ(axis_labels(-1.05, 1.05), (Labels{"-1.0", "-0.5", "0", "0.5", "1.0"}));
+  // errors.png's e_x: the padded range of a ±8 mm error.
+  EXPECT_EQ(axis_labels(-0.0093, 0.0093), (Labels{"-0.005", "0", "0.005"}));
+  EXPECT_EQ(axis_labels(-12.0, 31.0), (Labels{"-10", "0", "10", "20", "30"}));
+}
+
+TEST(Ticks, TinyRanges) {
+  // e_z of the sweep, ±24 µm: the fixed form still, one form on the whole axis.
+  EXPECT_EQ(axis_labels(-2.6e-5, 2.6e-5), (Labels{"-0.00002", "-0.00001", "0", "0.00001", "0.00002"}));
+  EXPECT_EQ(axis_labels(-1.1e-4, 1.6e-4),
+            (Labels{"-0.00010", "-0.00005", "0", "0.00005", "0.00010", "0.00015"}));
+  // Below 1e-5 a step is written n·10^p with the step's exponent p.
+  EXPECT_EQ(axis_labels(-2.2e-7, 2.2e-7), (Labels{"-2e-7", "-1e-7", "0", "1e-7", "2e-7"}));
+  EXPECT_EQ(axis_labels(1e-7, 3e-7), (Labels{"10e-8", "15e-8", "20e-8", "25e-8", "30e-8"}));
+  // A tiny span far from zero keeps its digits.
+  EXPECT_EQ(axis_labels(2.000009, 2.000031), (Labels{"2.000010", "2.000015", "2.000020", "2.000025", "2.000030"}));
+}
+
+TEST(Ticks, HugeRanges) {
+  EXPECT_EQ(axis_labels(0.0, 5e6), (Labels{"0", "1e6", "2e6", "3e6", "4e6", "5e6"}));
+  EXPECT_EQ(axis_labels(-2e9, 3e9), (Labels{"-2e9", "-1e9", "0", "1e9", "2e9", "3e9"}));
+  EXPECT_EQ(axis_labels(1.2e5, 5.1e5), (Labels{"200000", "300000", "400000", "500000"}));
+  EXPECT_EQ(axis_labels(1e300, 5e300).size(), 5U);
+}
+
+TEST(Ticks, NegativeRanges) {
+  EXPECT_EQ(axis_labels(-7.3, -2.1), (Labels{"-7", "-6", "-5", "-4", "-3"}));
+  EXPECT_EQ(axis_labels(-0.0042, -0.0011),
+            (Labels{"-0.0040", "-0.0035", "-0.0030", "-0.0025", "-0.0020", "-0.0015"}));
+  EXPECT_EQ(axis_labels(-5e6, -1e6), (Labels{"-5e6", "-4e6", "-3e6", "-2e6", "-1e6"}));
 }
 
 // A channel whose error is rounding noise around zero (e_ψ of a yaw-hold) still gets a
@@ -315,4 +371,72 @@ TEST(SavePng, RoundingNoiseAroundZeroIsDrawnFlatWithLabels) {
   const int zero_labels = count_pixels(image, QRect(500, 30, 60, 300), dark);
   EXPECT_GT(noise_labels, 50);
   EXPECT_NEAR(noise_labels, zero_labels, 0.2 * zero_labels);
+}
+
+// The GUI's dock plots are about 220 × 110 px: Qt Charts alone elides titles there ("positi…").
+TEST(Titles, StayWholeInsideASmallChartAndFollowItsSize) {
+  save_png({altitude_chart()}, artifact("application.png"), 1, 200, 120);  // makes the QApplication
+  const QString title = "Position (dashed: reference) of the selected drone";
+  const QString y_title = "position of the selected drone (m)";
+  QGraphicsScene scene;
+  auto* chart = new QChart;
+  chart->setTitle(title);
+  const double nominal = chart->titleFont().pointSizeF();
+  auto* x = new QValueAxis;
+  auto* y = new QValueAxis;
+  x->setTitleText("simulation time since the start of the flight (s)");
+  y->setTitleText(y_title);
+  chart->addAxis(x, Qt::AlignBottom);
+  chart->addAxis(y, Qt::AlignLeft);
+  auto* line = new QLineSeries;
+  line->append(0.0, 0.0);
+  line->append(10.0, 2.0);
+  chart->addSeries(line);
+  line->attachAxis(x);
+  line->attachAxis(y);
+  sunfleet::plot::keep_titles_whole(*chart);
+  scene.addItem(chart);
+  const auto resize = [&](QRectF rect) {
+    chart->setGeometry(rect);
+    chart->layout()->activate();
+  };
+  const auto left_title = [&]() -> QGraphicsObject* {
+    for (QGraphicsItem* item : chart->childItems())
+      if (QGraphicsObject* o = item->toGraphicsObject(); o && o->objectName() == sunfleet::plot::kLeftTitleName) return o;
+    return nullptr;
+  };
+
+  const QRectF small(0, 0, 220, 110);
+  resize(small);
+  QGraphicsObject* item = left_title();
+  ASSERT_NE(item, nullptr);
+  const QRectF box = item->sceneBoundingRect();
+  std::cout << "left title box " << box.x() << "," << box.y() << " " << box.width() << "x" << box.height()
+            << ", plot area from x = " << chart->plotArea().left() << "\n";
+  EXPECT_TRUE(small.contains(box));
+  EXPECT_GT(box.height(), 20.0);
+  EXPECT_LE(box.right(), chart->plotArea().left());
+  EXPECT_EQ(item->toolTip(), y_title);
+  EXPECT_FALSE(y->isTitleVisible());  // Qt's own, elided title is not drawn
+  const QMargins m = chart->margins();
+  EXPECT_LE(QFontMetricsF(chart->titleFont()).horizontalAdvance(title), small.width() - m.left() - m.right());
+  EXPECT_LE(QFontMetricsF(x->titleFont()).horizontalAdvance(x->titleText()), chart->plotArea().width());
+
+  QImage image(small.size().toSize(), QImage::Format_RGB32);
+  image.fill(Qt::white);
+  {
+    QPainter painter(&image);
+    scene.render(&painter, small, small);
+  }
+  image.save(QString::fromStdString(artifact("small_titles.png").string()));
+  const int ink = count_pixels(image, box.toAlignedRect().intersected(image.rect()), [](QRgb p) { return qGray(p) < 160; });
+  std::cout << "dark pixels in the left title's box: " << ink << "\n";
+  EXPECT_GT(ink, 50);
+
+  // Given room, the title is on one line again, and the chart's title at its own size.
+  resize(QRectF(0, 0, 900, 500));
+  const QRectF wide = left_title()->sceneBoundingRect();
+  EXPECT_LT(wide.width(), box.width());
+  EXPECT_GT(wide.height(), box.height());
+  EXPECT_DOUBLE_EQ(chart->titleFont().pointSizeF(), nominal);
 }

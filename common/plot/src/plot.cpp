@@ -239,6 +239,7 @@ QChart* make_chart(const Chart& spec) {
     pen.setStyle(drawn.dashed ? Qt::DashLine : Qt::SolidLine);
     series->setPen(pen);
   }
+  keep_titles_whole(*chart);
   return chart;
 }
 
@@ -249,15 +250,42 @@ std::vector<double> ticks(double lo, double hi) {
     throw std::invalid_argument("sunfleet::plot::ticks: needs finite lo < hi, got [" + std::to_string(lo) + ", " +
                                 std::to_string(hi) + "]");
   const double step = nice_step(hi - lo);
+  // The tolerance keeps the end ticks of [-0.3, 0.3]: -0.3 / 0.1 is -2.9999999999999996.
+  const double tolerance = 1e-9;
   std::vector<double> out;
-  for (auto k = static_cast<long long>(std::ceil(lo / step)); k * step <= hi; ++k)
+  for (auto k = static_cast<long long>(std::ceil(lo / step - tolerance)); k * step <= hi + tolerance * step; ++k)
     out.push_back(static_cast<double>(k) * step);
   return out;
 }
 
 std::string tick_label(double value, double step) {
-  if (std::abs(value) < 1e-9 * std::abs(step)) return "0";
-  return QString::number(value, 'g', 6).toStdString();
+  if (!(step > 0.0) || !std::isfinite(step))
+    throw std::invalid_argument("sunfleet::plot::tick_label: step " + std::to_string(step) +
+                                " must be finite and positive");
+  // p: the exponent of the largest power of ten dividing the step (−1 for 0.5 and 2.5, 2 for 500).
+  // The nudge keeps a step of 1e-5 that subtraction made 9.999999999999999e-06 at p = -5.
+  int p = static_cast<int>(std::floor(std::log10(step) + 1e-6));
+  const auto multiple_of = [&](int e) {
+    const double q = step / std::pow(10.0, e);
+    return std::abs(q - std::round(q)) < 1e-6 * q;
+  };
+  for (int tries = 0; tries < 15 && !multiple_of(p); ++tries) --p;
+  const double digits = std::round(value / std::pow(10.0, p));
+  // Beyond 2^53 the integer is not exact; such a value is not a tick of an axis this fine.
+  if (!(std::abs(digits) < 9e15)) return QString::number(value, 'g', 6).toStdString();
+  const auto n = static_cast<long long>(digits);
+  if (n == 0) return "0";
+  // Far from zero in units of a fine step (2.00001 m, step 5e-6) the fixed form reads better.
+  if ((p < -5 && std::abs(n) < 10000) || p > 5) return std::to_string(n) + "e" + std::to_string(p);
+  std::string magnitude = std::to_string(n < 0 ? -n : n);
+  if (p >= 0) {
+    magnitude.append(static_cast<std::size_t>(p), '0');
+  } else {
+    const auto decimals = static_cast<std::size_t>(-p);
+    if (magnitude.size() <= decimals) magnitude.insert(0, decimals + 1 - magnitude.size(), '0');
+    magnitude.insert(magnitude.size() - decimals, ".");
+  }
+  return (n < 0 ? "-" : "") + magnitude;
 }
 
 Series decimate(const Series& series, std::size_t max_points) {
