@@ -280,8 +280,9 @@ TEST(Ticks, AreExactMultiplesSoZeroIsZero) {
   ASSERT_FALSE(t.empty());
   EXPECT_NE(std::find(t.begin(), t.end(), 0.0), t.end());
   for (std::size_t i = 1; i < t.size(); ++i) EXPECT_GT(t[i], t[i - 1]);
-  EXPECT_GE(t.front(), -0.3);
-  EXPECT_LE(t.back(), 0.3);
+  EXPECT_GE(t.front(), -0.3 - 1e-10);
+  EXPECT_LE(t.back(), 0.3 + 1e-10);
+  EXPECT_EQ(t.size(), 7U);  // both ends, although -0.3 / 0.1 is -2.9999999999999996
   EXPECT_THROW(sunfleet::plot::ticks(1.0, 1.0), std::invalid_argument);
 }
 
@@ -373,13 +374,15 @@ TEST(SavePng, RoundingNoiseAroundZeroIsDrawnFlatWithLabels) {
   EXPECT_NEAR(noise_labels, zero_labels, 0.2 * zero_labels);
 }
 
-// The GUI's dock plots are about 220 × 110 px: Qt Charts alone elides titles there ("positi…").
+// The GUI's dock plots are about 220 × 130 px: Qt Charts alone elides titles there ("positi…").
 TEST(Titles, StayWholeInsideASmallChartAndFollowItsSize) {
   save_png({altitude_chart()}, artifact("application.png"), 1, 200, 120);  // makes the QApplication
   const QString title = "Position (dashed: reference) of the selected drone";
   const QString y_title = "position of the selected drone (m)";
   QGraphicsScene scene;
   auto* chart = new QChart;
+  chart->setMargins(QMargins(2, 2, 2, 2));  // as the GUI's
+  chart->legend()->setAlignment(Qt::AlignBottom);
   chart->setTitle(title);
   const double nominal = chart->titleFont().pointSizeF();
   auto* x = new QValueAxis;
@@ -389,6 +392,7 @@ TEST(Titles, StayWholeInsideASmallChartAndFollowItsSize) {
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
   auto* line = new QLineSeries;
+  line->setName("z");
   line->append(0.0, 0.0);
   line->append(10.0, 2.0);
   chart->addSeries(line);
@@ -398,7 +402,7 @@ TEST(Titles, StayWholeInsideASmallChartAndFollowItsSize) {
   scene.addItem(chart);
   const auto resize = [&](QRectF rect) {
     chart->setGeometry(rect);
-    chart->layout()->activate();
+    for (int pass = 0; pass < 4 && !chart->layout()->isActivated(); ++pass) chart->layout()->activate();
   };
   const auto left_title = [&]() -> QGraphicsObject* {
     for (QGraphicsItem* item : chart->childItems())
@@ -406,13 +410,16 @@ TEST(Titles, StayWholeInsideASmallChartAndFollowItsSize) {
     return nullptr;
   };
 
-  const QRectF small(0, 0, 220, 110);
+  // Qt Charts holds a chart with a title, a legend and two titled axes at least 125 px high.
+  const QRectF small(0, 0, 220, 130);
   resize(small);
   QGraphicsObject* item = left_title();
   ASSERT_NE(item, nullptr);
   const QRectF box = item->sceneBoundingRect();
   std::cout << "left title box " << box.x() << "," << box.y() << " " << box.width() << "x" << box.height()
-            << ", plot area from x = " << chart->plotArea().left() << "\n";
+            << ", plot area from x = " << chart->plotArea().left() << ", chart " << chart->size().width() << "x"
+            << chart->size().height() << " margins " << chart->margins().left() << "," << chart->margins().top() << "\n";
+  ASSERT_EQ(chart->size(), small.size());  // not held larger by its minimum size
   EXPECT_TRUE(small.contains(box));
   EXPECT_GT(box.height(), 20.0);
   EXPECT_LE(box.right(), chart->plotArea().left());
@@ -439,4 +446,17 @@ TEST(Titles, StayWholeInsideASmallChartAndFollowItsSize) {
   EXPECT_LT(wide.width(), box.width());
   EXPECT_GT(wide.height(), box.height());
   EXPECT_DOUBLE_EQ(chart->titleFont().pointSizeF(), nominal);
+}
+
+// A figure smaller than Qt's minimum chart layout draws each chart scaled into its cell, not
+// spilling over the next one: the right cell's curve colour is only the right chart's.
+TEST(SavePng, ChartsTooBigForTheirCellsAreScaledIntoThem) {
+  Series left = sampled("left", 200, 10.0, [](double t) { return t; });
+  const auto file = artifact("tiny_cells.png");
+  save_png({Chart{"Left chart with a long title", "time since the start (s)", "position of the drone (m)", {left}},
+            Chart{"Right", "t (s)", "y (m)", {}}},
+           file, 2, 300, 90);
+  const QImage image = load(file);
+  EXPECT_GT(count_pixels(image, QRect(0, 0, 150, 90), coloured), 30);
+  EXPECT_EQ(count_pixels(image, QRect(150, 0, 150, 90), coloured), 0);
 }

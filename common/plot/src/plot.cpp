@@ -342,11 +342,17 @@ void save_png(const std::vector<Chart>& charts, const std::filesystem::path& fil
   for (int i = 0; i < count; ++i) {
     QChart* chart = make_chart(charts[static_cast<std::size_t>(i)]);
     scene.addItem(chart);
-    chart->setGeometry(
-        QRectF((i % cols) * cell_width, (i / cols) * cell_height, cell_width, cell_height));
+    // A cell smaller than Qt's minimum layout of the chart would let it spill into the next
+    // cell or off the image: it is laid out at that minimum and drawn scaled down instead.
+    const QSizeF minimum = chart->effectiveSizeHint(Qt::MinimumSize);
+    const double scale = std::min({1.0, cell_width / minimum.width(), cell_height / minimum.height()});
+    chart->setScale(scale);
+    chart->setGeometry(QRectF((i % cols) * cell_width, (i / cols) * cell_height, cell_width / scale,
+                              cell_height / scale));
     // Lay out axes and legend now instead of on a posted event: no event loop is needed, and a
     // GUI calling this does not get its other events dispatched from inside it.
-    chart->layout()->activate();
+    // keep_titles_whole() changes margins and fonts as the layout settles: a few passes.
+    for (int pass = 0; pass < 4 && !chart->layout()->isActivated(); ++pass) chart->layout()->activate();
   }
 
   QImage image(width, height, QImage::Format_RGB32);

@@ -3,6 +3,7 @@
 
 #include <QAbstractAxis>
 #include <QFontMetricsF>
+#include <QGraphicsLayout>
 #include <QGraphicsObject>
 #include <QPainter>
 #include <QPointer>
@@ -21,13 +22,20 @@ constexpr double kGap = 4.0;
 
 /// `font` shrunk so that `text` is at most `length` px wide (unchanged if it already is).
 QFont fitted(QFont font, const QString& text, double length) {
-  const double advance = QFontMetricsF(font).horizontalAdvance(text);
-  if (!(advance > length) || !(length > 0.0)) return font;
-  const double scale = length / advance;
-  if (font.pointSizeF() > 0.0)
-    font.setPointSizeF(std::max(1.0, font.pointSizeF() * scale));
-  else
-    font.setPixelSize(std::max(1, static_cast<int>(std::floor(font.pixelSize() * scale))));
+  if (!(length > 0.0)) return font;
+  // Glyphs snap to whole pixels, so an advance does not scale with the point size exactly.
+  for (int tries = 0; tries < 20; ++tries) {
+    const double advance = QFontMetricsF(font).horizontalAdvance(text);
+    if (advance <= length) break;
+    const double scale = std::max(0.5, 0.98 * length / advance);
+    if (font.pointSizeF() > 0.0) {
+      if (font.pointSizeF() <= 1.0) break;
+      font.setPointSizeF(std::max(1.0, font.pointSizeF() * scale));
+    } else {
+      if (font.pixelSize() <= 1) break;
+      font.setPixelSize(std::max(1, static_cast<int>(std::floor(font.pixelSize() * scale))));
+    }
+  }
   return font;
 }
 
@@ -128,12 +136,16 @@ void shrink_to_fit(QChart& chart, QString text, QFont nominal, Length length, Ap
 void keep_titles_whole(QChart& chart) {
   QChart* c = &chart;
   if (!chart.title().isEmpty())
-    // Qt lays the title out between the chart's margins, which the left title widens.
+    // Qt lays the title out between the chart's margins, which the left title widens, and
+    // truncates it a little short of them.
     shrink_to_fit(
         chart, chart.title(), chart.titleFont(),
-        [c] { return c->size().width() - c->margins().left() - c->margins().right(); },
+        [c] { return c->size().width() - c->margins().left() - c->margins().right() - kSlack; },
         [c](const QFont& f) {
-          if (c->titleFont() != f) c->setTitleFont(f);
+          if (c->titleFont() == f) return;
+          // Qt truncated the title to the old font and does not lay it out again by itself.
+          c->setTitleFont(f);
+          c->layout()->invalidate();
         });
   bool left_done = false;
   for (QAbstractAxis* axis : chart.axes()) {
