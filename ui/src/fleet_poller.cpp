@@ -5,11 +5,11 @@ namespace {
 
 QString describe(const station::FleetEvent& e) {
   const QString id = QString::fromStdString(e.vehicle_id);
-  const QString state = QString::fromUtf8(station::to_string(e.state));
+  const QString state = QString::fromStdString(fleet::words(e.state));
   switch (e.kind) {
     case station::FleetEventKind::discovered: return id + " discovered (" + state + ")";
     case station::FleetEventKind::state_changed:
-      return id + ": " + (e.previous ? QString::fromUtf8(station::to_string(*e.previous)) : QString("?")) + " -> " +
+      return id + ": " + (e.previous ? QString::fromStdString(fleet::words(*e.previous)) : QString("?")) + " -> " +
              state;
     case station::FleetEventKind::progress:
       return id + ": plan '" + QString::fromStdString(e.progress.plan_id) + "' waypoint " +

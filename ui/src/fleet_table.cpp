@@ -80,7 +80,7 @@ QVariant FleetTableModel::data(const QModelIndex& index, int role) const {
   if (role == Qt::DisplayRole) {
     switch (index.column()) {
       case id: return QString::fromStdString(t.vehicle_id);
-      case state: return QString::fromUtf8(station::to_string(t.state));
+      case state: return QString::fromStdString(fleet::words(t.state));
       case battery: return QString("%1 %").arg(t.battery_percent, 0, 'f', 1);
       case position:
         return QString("%1, %2, %3")

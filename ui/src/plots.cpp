@@ -83,18 +83,17 @@ PlotsWidget::Plot PlotsWidget::make_plot(const QString& title, const QString& x_
   p.y = value_axis(y_title);
   p.chart->addAxis(p.x, Qt::AlignBottom);
   p.chart->addAxis(p.y, Qt::AlignLeft);
+  sunfleet::plot::keep_titles_whole(*p.chart);
   return p;
 }
 
 PlotsWidget::PlotsWidget(QWidget* parent) : QWidget(parent), title_(new QLabel(this)) {
-  // The y titles are units, the quantity is in the chart's title: a rotated title longer
-  // than the plot's height is elided ("positi…"), and the plots are small in the dock.
   track_ = make_plot("Ground track", "x (m)", "y (m)");
-  position_ = make_plot("Position (dashed: reference)", "sim time (s)", "m");
-  error_ = make_plot("Tracking error", "sim time (s)", "cm");
-  battery_ = make_plot("Battery charge", "sim time (s)", "%");
-  thrust_ = make_plot("Thrust u1", "sim time (s)", "N");
-  torques_ = make_plot("Torques u2..u4", "sim time (s)", "N m");
+  position_ = make_plot("Position (dashed: ref)", "sim time (s)", "position (m)");
+  error_ = make_plot("Tracking error", "sim time (s)", "error (cm)");
+  battery_ = make_plot("Battery charge", "sim time (s)", "charge (%)");
+  thrust_ = make_plot("Thrust u1", "sim time (s)", "thrust (N)");
+  torques_ = make_plot("Torques u2..u4", "sim time (s)", "torque (N m)");
   track_planned_ = series(track_.chart, "planned path", QColor(255, 255, 255, 160), 1.5, Qt::DashLine);
   track_flown_ = series(track_.chart, "flown", QColor(0, 200, 255), 2.0);
   const std::array<QColor, 3> axes{QColor(255, 110, 110), QColor(120, 230, 120), QColor(90, 170, 255)};
@@ -211,7 +210,7 @@ void PlotsWidget::refresh(const FleetHistory& history) {
   set_axis(error_.y, 0.0, std::max(1.0, e_hi * 1.15));
   if (status != nullptr) {
     title_->setText(QString("<b>%1</b> — %2, battery %3 %, tracking error %4 cm")
-                        .arg(QString::fromStdString(vehicle_), QString::fromUtf8(station::to_string(status->telemetry.state)))
+                        .arg(QString::fromStdString(vehicle_), QString::fromStdString(fleet::words(status->telemetry.state)))
                         .arg(status->telemetry.battery_percent, 0, 'f', 1)
                         .arg(status->telemetry.tracking_error_m * 100.0, 0, 'f', 1));
   }
