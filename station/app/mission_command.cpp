@@ -182,7 +182,8 @@ int MissionCommand::run() const {
                                                          : fs::path();
 
   fs::create_directories(dir);
-  session::check_store(store_file, mission_id, resume);
+  // Checked here, before any drone is started, and not again by the session.
+  const session::CheckedStore checked_store = session::check_store(store_file, mission_id, resume);
   process::catch_stop_signals();
 
   std::optional<launcher::Fleet> fleet;
@@ -233,7 +234,7 @@ int MissionCommand::run() const {
     }
   }
 
-  session::MissionSession mission(node, f, setup, specs, session_config);
+  session::MissionSession mission(node, f, setup, specs, session_config, checked_store);
   if (json_lines) {
     std::cout << json{{"type", "estimate"}, {"estimate", planner::estimate_json(mission.plan())}}.dump() << std::endl;
   } else {

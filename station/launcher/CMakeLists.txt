@@ -3,4 +3,4 @@
 sunfleet_library(launcher
   SOURCES src/launcher.cpp
   DEPS sunfleet::field sunfleet::process Eigen3::Eigen
-  PRIVATE_DEPS sunfleet::fleet sunfleet::planner sunfleet::log)
+  PRIVATE_DEPS sunfleet::fleet sunfleet::planner sunfleet::log sunfleet::bounded_json)

@@ -3,4 +3,4 @@
 sunfleet_library(planner
   SOURCES src/sweep.cpp src/energy.cpp src/fleet.cpp src/estimate.cpp
   DEPS sunfleet::field sunfleet::route sunfleet::camera sunfleet::flight Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS fmt::fmt)
+  PRIVATE_DEPS sunfleet::bounded_json fmt::fmt)

@@ -17,9 +17,7 @@ constexpr double kMaxSpeedMps = 1e3;
 }  // namespace
 
 std::optional<std::string> telemetry_problem(const Telemetry& t) {
-  if (t.vehicle_id.empty() || t.vehicle_id.size() > fleet::kMaxVehicleIdLength) {
-    return fmt::format("vehicle_id of {} characters (1 to {} allowed)", t.vehicle_id.size(), fleet::kMaxVehicleIdLength);
-  }
+  if (std::string problem = fleet::vehicle_id_problem(t.vehicle_id); !problem.empty()) return problem;
   if (t.plan_id.size() > 1024) return fmt::format("plan_id of {} characters", t.plan_id.size());
   if (!std::isfinite(t.stamp_s) || t.stamp_s < 0.0) return fmt::format("stamp_s {} is not a sim time", t.stamp_s);
   const auto vector = [](const char* name, const auto& v, double bound) -> std::optional<std::string> {

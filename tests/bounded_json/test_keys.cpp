@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <sunfleet/bounded_json/keys.hpp>
+#include <sunfleet/bounded_json/message.hpp>
 
 namespace {
 
@@ -88,6 +89,34 @@ TEST(Check, ValuesBuiltInCodeReadTheSameAsAFilesKeys) {
             "config: key \"gains.k.x\" must be in [0, 1e+06], got 2e+06");
   EXPECT_EQ(message_of([] { bj::check("config", "t", std::numeric_limits<double>::quiet_NaN(), bj::Range::any()); }),
             "config: key \"t\" must be finite, got nan");
+}
+
+TEST(Message, NumbersReadAsAStreamWritesThemAndLongValuesAreCut) {
+  EXPECT_EQ(bj::num(3.0), "3");
+  EXPECT_EQ(bj::num(0.25), "0.25");
+  EXPECT_EQ(bj::num(1e12), "1e+12");
+  EXPECT_EQ(bj::num(1.23456789), "1.23457");
+  EXPECT_EQ(bj::num(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(bj::shown(json::parse(R"({"a": [1, 2]})")), R"({"a":[1,2]})");
+  json many = json::array();
+  for (int i = 0; i < 100; ++i) many.push_back(i);
+  const std::string cut = bj::shown(many);
+  EXPECT_EQ(cut, many.dump().substr(0, 60) + "...");
+}
+
+TEST(Message, AReaderListingEveryMistakeSaysEachInTheWordsOfKeys) {
+  // What Keys throws after "<source>: ", built from the same pieces.
+  const json j = json::parse(R"({"a": "x"})");
+  const bj::Keys k(j, "f.json", "", "the file");
+  EXPECT_EQ(message_of([&] { (void)k.number("a", 0, bj::Range::any()); }),
+            "f.json: " + bj::key_problem("a", bj::must_be("a number", j["a"])));
+  EXPECT_EQ(bj::problem("the field file", "", bj::must_be("an object", json::array({1, 2}))),
+            "the field file must be an object, got [1,2]");
+  EXPECT_EQ(bj::problem("the field file", "rows[1].tilt", bj::out_of(bj::Range::between(0, 1.2), bj::num(3), "rad")),
+            "key \"rows[1].tilt\" must be in [0, 1.2] rad, got 3");
+  EXPECT_EQ(bj::out_of(bj::Range::any(), "nan"), "must be finite, got nan");
+  const std::vector<std::string_view> known{"x", "y"};
+  EXPECT_EQ(bj::not_known(known), "is not a known key (x, y)");
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ namespace sunfleet::field {
 namespace {
 
 using nlohmann::json;
+using ::testing::AllOf;
 using ::testing::Contains;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
@@ -195,22 +196,22 @@ TEST_F(Files, BadNumbersAreNamedWithTheirKeyAndAllowedRange) {
     return j;
   };
   EXPECT_THAT(field_problems(with("/rows/1/tilt", 3)),
-              ElementsAre("rows[1].tilt (row R02) must be in [0, 1.2] rad, got 3"));
+              ElementsAre("key \"rows[1].tilt\" (row R02) must be in [0, 1.2] rad, got 3"));
   EXPECT_THAT(field_problems(with("/rows/0/panel_width", -1)),
-              ElementsAre("rows[0].panel_width (row R01) must be in (0, 10] m, got -1"));
+              ElementsAre("key \"rows[0].panel_width\" (row R01) must be in (0, 10] m, got -1"));
   EXPECT_THAT(field_problems(with("/rows/0/panels", 0)),
-              ElementsAre("rows[0].panels (row R01) must be in [1, 100000], got 0"));
+              ElementsAre("key \"rows[0].panels\" (row R01) must be in [1, 100000], got 0"));
   EXPECT_THAT(field_problems(with("/rows/0/panels", 2.5)),
-              ElementsAre("rows[0].panels must be a whole number, got 2.5"));
+              ElementsAre("key \"rows[0].panels\" must be a whole number, got 2.5"));
   EXPECT_THAT(field_problems(with("/rows/0/tilt", "steep")),
-              ElementsAre("rows[0].tilt must be a number, got \"steep\""));
+              ElementsAre("key \"rows[0].tilt\" must be a number, got \"steep\""));
   EXPECT_THAT(field_problems(with("/rows/0/origin", json::parse("[1]"))),
-              ElementsAre("rows[0].origin must be a pair [a, b] of numbers, got [1]"));
+              ElementsAre("key \"rows[0].origin\" must be a pair [a, b] of numbers, got [1]"));
   EXPECT_THAT(field_problems(with("/wgs84_origin/lat", 95)),
-              ElementsAre("wgs84_origin.lat must be in [-90, 90] deg, got 95"));
+              ElementsAre("key \"wgs84_origin.lat\" must be in [-90, 90] deg, got 95"));
   EXPECT_THAT(field_problems(with("/altitude_limits/max", 0.5)),
-              ElementsAre("altitude_limits.max (0.5 m) must be above altitude_limits.min (1 m)",
-                          HasSubstr("altitude_limits.max (0.5 m) must be above the highest panel "
+              ElementsAre("key \"altitude_limits.max\" must be above altitude_limits.min (1 m), got 0.5",
+                          HasSubstr("key \"altitude_limits.max\" must be above the highest panel "
                                     "edge (1.45885 m")));
   EXPECT_THAT(field_problems(with("/geofence", json::parse("[[0, 0], [9, 9], [9, 0], [0, 9]]"))),
               Contains("geofence is not simple: its edges from vertex 0 and from vertex 2 meet"));
@@ -227,18 +228,18 @@ TEST_F(Files, UnknownAndMissingKeysAreNamed) {
   json j = base_field();
   j["rows"][0]["tlit"] = 0.5;
   EXPECT_THAT(field_problems(j),
-              ElementsAre("unknown key \"tlit\" in rows[0] (known keys: origin, direction, panels, "
+              ElementsAre("key \"rows[0].tlit\" is not a known key (origin, direction, panels, "
                           "panel_width, panel_length, tilt, gap, height)"));
   j = base_field();
   j["geofense"] = j["geofence"];
   j.erase("geofence");
-  EXPECT_THAT(field_problems(j), ElementsAre(HasSubstr("unknown key \"geofense\" in the top level"),
-                                             "the top level is missing the key \"geofence\""));
+  EXPECT_THAT(field_problems(j), ElementsAre(HasSubstr("key \"geofense\" is not a known key"),
+                                             "key \"geofence\" is missing"));
   j = base_field();
   j["rows"][1].erase("tilt");
-  EXPECT_THAT(field_problems(j), ElementsAre("rows[1] is missing the key \"tilt\""));
+  EXPECT_THAT(field_problems(j), ElementsAre("key \"rows[1].tilt\" is missing"));
   EXPECT_THAT(field_problems(json::parse("[1, 2]")),
-              ElementsAre("the top level must be an object {...}, got [1,2]"));
+              ElementsAre("the field file must be an object, got [1,2]"));
 }
 
 TEST_F(Files, ATruncatedOrMissingFileIsNamed) {
@@ -264,8 +265,8 @@ TEST_F(Files, AFileWithSeveralProblemsReportsEachOfThem) {
   j["rows"][1]["origin"] = {7, 10};
   j["colour"] = "blue";
   const auto problems = field_problems(j);
-  EXPECT_THAT(problems, ElementsAre(HasSubstr("unknown key \"colour\""),
-                                    "rows[0].tilt (row R01) must be in [0, 1.2] rad, got 3",
+  EXPECT_THAT(problems, ElementsAre(HasSubstr("key \"colour\" is not a known key"),
+                                    "key \"rows[0].tilt\" (row R01) must be in [0, 1.2] rad, got 3",
                                     "panels R02-P05 to R02-P06 lie outside the geofence"));
   // load_field throws them all, one a line, each naming the file.
   const auto file = write("field.json", j);
@@ -275,7 +276,7 @@ TEST_F(Files, AFileWithSeveralProblemsReportsEachOfThem) {
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
     EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 2);
-    EXPECT_THAT(what, HasSubstr(file.string() + ": rows[0].tilt"));
+    EXPECT_THAT(what, HasSubstr(file.string() + ": key \"rows[0].tilt\""));
     EXPECT_THAT(what, HasSubstr("\n" + file.string() + ": panels R02-P05"));
   }
 }
@@ -310,16 +311,16 @@ TEST_F(Files, TruthProblemsAreNamedByAnomaly) {
   json j = with("/anomalies/0/panel", "R09-P02");
   j["anomalies"][0]["id"] = "a12";
   EXPECT_THAT(truth_problems(j),
-              ElementsAre("anomaly a12 refers to panel R09-P02 which does not exist (the field "
-                          "has 2 rows)"));
+              ElementsAre("key \"anomalies[0].panel\" (anomaly a12) refers to panel R09-P02 which does not "
+                          "exist (the field has 2 rows)"));
   EXPECT_THAT(truth_problems(with("/anomalies/0/panel", "R01-P40")),
-              ElementsAre("anomaly a01 refers to panel R01-P40 which does not exist (row R01 has "
-                          "6 panels)"));
+              ElementsAre("key \"anomalies[0].panel\" (anomaly a01) refers to panel R01-P40 which does not "
+                          "exist (row R01 has 6 panels)"));
   EXPECT_THAT(truth_problems(with("/anomalies/0/class", "SAND")),
-              ElementsAre("anomalies[0].class \"SAND\" is not an anomaly class (SOILING, CRACK, "
-                          "BIRD, HOT_SPOT, OTHER)"));
+              ElementsAre("key \"anomalies[0].class\" must be an anomaly class (SOILING, CRACK, "
+                          "BIRD, HOT_SPOT, OTHER), got \"SAND\""));
   EXPECT_THAT(truth_problems(with("/anomalies/0/panel", "R1-P2")),
-              ElementsAre("anomalies[0].panel \"R1-P2\" is not a panel id like R03-P17"));
+              ElementsAre("key \"anomalies[0].panel\" must be a panel id like R03-P17, got \"R1-P2\""));
   // Onto the next panel of the row is fine (sand over two panels); past the row's end or a
   // panel's low or high edge is not.
   EXPECT_THAT(truth_problems(with("/anomalies/0/position", {0.95, 1.0})), IsEmpty());
@@ -336,21 +337,24 @@ TEST_F(Files, TruthProblemsAreNamedByAnomaly) {
   EXPECT_THAT(truth_problems(with("/anomalies/0/position", {-1e104, 1.0})),
               ElementsAre(HasSubstr("reaches beyond panel R01-P02")));
   EXPECT_THAT(truth_problems(with("/anomalies/0/severity", 2)),
-              ElementsAre("anomaly a01 severity must be in [0, 1], got 2"));
+              ElementsAre("key \"anomalies[0].severity\" (anomaly a01) must be in [0, 1], got 2"));
   EXPECT_THAT(truth_problems(with("/anomalies/1/id", "a01")),
-              ElementsAre("anomaly id \"a01\" is used twice (anomalies[0] and anomalies[1])"));
+              ElementsAre("key \"anomalies[1].id\" must differ from the id of anomalies[0], got \"a01\""));
   EXPECT_THAT(truth_problems(with("/field", "elsewhere")),
-              ElementsAre("the truth is for field \"elsewhere\", not for field \"test\""));
+              ElementsAre("key \"field\" must be the field's name \"test\", got \"elsewhere\""));
   EXPECT_THAT(truth_problems(with("/anomalies/0/shape", "round")),
-              ElementsAre(HasSubstr("anomalies[0].shape \"round\" is not a shape")));
+              ElementsAre(AllOf(HasSubstr("key \"anomalies[0].shape\" must be a shape (line, "),
+                                HasSubstr("got \"round\""))));
   EXPECT_THAT(truth_problems(with("/anomalies/0/shape", "nest")),
-              ElementsAre("anomaly a01 shape \"nest\" is not a shape of class CRACK"));
+              ElementsAre("key \"anomalies[0].shape\" (anomaly a01) must be a shape of class CRACK (line, "
+                          "branching, star, shattered), got \"nest\""));
   EXPECT_THAT(truth_problems(with("/anomalies/1/rise_c", 90)),
-              ElementsAre("anomaly a02 rise_c must be in (0, 80] °C, got 90"));
+              ElementsAre("key \"anomalies[1].rise_c\" (anomaly a02) must be in (0, 80] °C, got 90"));
   EXPECT_THAT(truth_problems(with("/anomalies/0/look", {{"colour", {300, 0, 0}}})),
-              ElementsAre("anomaly a01 look.colour must be 3 numbers in [0, 255]"));
+              ElementsAre("key \"anomalies[0].look.colour\" (anomaly a01) must be 3 numbers in [0, 255], "
+                          "got [300, 0, 0]"));
   EXPECT_THAT(truth_problems(with("/anomalies/0/look", {{"shine", 1}})),
-              ElementsAre(HasSubstr("unknown key \"shine\" in anomalies[0].look")));
+              ElementsAre(HasSubstr("key \"anomalies[0].look.shine\" is not a known key")));
 
   // A hot spot under a crack is two findings, not a mistake.
   j = base_truth();
@@ -371,8 +375,8 @@ TEST_F(Files, TruthProblemsAreNamedByAnomaly) {
                             {"size", {0.1, 0.1}},
                             {"severity", 0.3}});
   EXPECT_THAT(truth_problems(j),
-              ElementsAre("anomaly a03 refers to panel R03-P01 which does not exist (the field "
-                          "has 2 rows)",
+              ElementsAre("key \"anomalies[2].panel\" (anomaly a03) refers to panel R03-P01 which does not "
+                          "exist (the field has 2 rows)",
                           "anomalies a01 and a02 overlap on panel R01-P02"));
 }
 

@@ -119,7 +119,7 @@ TEST(FieldIndex, RefusesRowsWithBadNumbers) {
     FAIL() << "nothing thrown";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "field index: rows[1].panel_width (row R02) must be in (0, 10] m, got -1");
+                 "field index: key \"rows[1].panel_width\" (row R02) must be in (0, 10] m, got -1");
   }
 }
 

@@ -334,6 +334,6 @@ TEST(TelemetryChecks, OutOfRangeSamplesAreNamedAndSaneOnesPass) {
   EXPECT_EQ(problem([&](Telemetry& t) { t.stamp_s = -1.0; }), "stamp_s -1 is not a sim time");
   EXPECT_EQ(problem([&](Telemetry& t) { t.waypoint_index = -7; }), "waypoint_index -7 is below -1");
   EXPECT_EQ(problem([&](Telemetry& t) { t.vehicle_id = std::string(300, 'u'); }),
-            "vehicle_id of 300 characters (1 to 11 allowed)");
+            "vehicle id '" + std::string(300, 'u') + "' has 300 characters, at most 11 fit the key");
   EXPECT_EQ(problem([&](Telemetry& t) { t.inputs[2] = nan; }), "inputs are not finite");
 }

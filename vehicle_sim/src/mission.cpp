@@ -2,14 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
+#include <sunfleet/bounded_json/message.hpp>
+
 namespace sunfleet::vehicle {
 
 namespace {
+
+using bounded_json::num;
 
 /// A shorter climb or descent would divide by ~0, s.
 constexpr double kMinVerticalTime = 0.1;
@@ -22,12 +25,6 @@ bool moving(const flight::Reference& r) {
 
 std::string battery_text(BatteryLevel level) {
   return level == BatteryLevel::critical ? "battery critical" : "battery low";
-}
-
-std::string str(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
 }
 
 }  // namespace
@@ -48,7 +45,7 @@ void validate(const MissionConfig& c) {
   for (const auto& [name, value] : positive) {
     if (!std::isfinite(value) || value <= 0.0) {
       throw std::invalid_argument(std::string("mission config: ") + name +
-                                  " must be positive and finite, got " + str(value));
+                                  " must be positive and finite, got " + num(value));
     }
   }
   if (!c.home.allFinite()) throw std::invalid_argument("mission config: home must be finite");
@@ -62,7 +59,7 @@ MissionExecutor::MissionExecutor(MissionConfig config, const Eigen::Vector3d& gr
   }
   if (config_.cruise_altitude_m <= ground_z_ + config_.touchdown_height_m) {
     throw std::invalid_argument("mission executor: cruise altitude " +
-                                str(config_.cruise_altitude_m) + " m is not above the ground");
+                                num(config_.cruise_altitude_m) + " m is not above the ground");
   }
   segment_ = hover(ground, yaw);
   reference_ = segment_->at(0.0);
@@ -192,7 +189,7 @@ void MissionExecutor::check_safety(double t) {
     // A hold that a pause started keeps what the pause interrupted.
     if (state_ != FlightState::holding) resume_ = state_;
     failsafe_since_ = t;
-    go(FlightState::failsafe, t, "no station heard for " + str(config_.link_timeout_s) + " s");
+    go(FlightState::failsafe, t, "no station heard for " + num(config_.link_timeout_s) + " s");
   }
 }
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include <sunfleet/bounded_json/message.hpp>
+
 namespace sunfleet::vehicle {
 
 namespace {
@@ -13,9 +15,7 @@ namespace {
 std::string str(double v) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "+infinity" : "-infinity";
-  std::ostringstream out;
-  out << v;
-  return out.str();
+  return bounded_json::num(v);
 }
 
 std::string str(const Eigen::Vector2d& v) {

@@ -1,9 +1,10 @@
 #include "sunfleet/vehicle/vehicle_sim.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include <sunfleet/bounded_json/message.hpp>
 
 #include "sunfleet/install/paths.hpp"
 
@@ -11,6 +12,7 @@ namespace sunfleet::vehicle {
 
 namespace {
 
+using bounded_json::num;
 using flight::idx::dphi;
 using flight::idx::dpsi;
 using flight::idx::dtheta;
@@ -18,39 +20,33 @@ using flight::idx::phi;
 using flight::idx::psi;
 using flight::idx::theta;
 
-std::string str(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 /// Checks what the parts cannot check alone, before any of them is built.
 const VehicleConfig& checked(const VehicleConfig& c) {
   if (!std::isfinite(c.dt_s) || c.dt_s <= 0.0) {
-    throw std::invalid_argument("vehicle config: dt_s must be positive, got " + str(c.dt_s));
+    throw std::invalid_argument("vehicle config: dt_s must be positive, got " + num(c.dt_s));
   }
   flight::validate(c.controller, "vehicle config controller");
   const Eigen::Vector2d& home = c.mission.home;
   if (!c.geofence.contains(home)) {
-    throw std::invalid_argument("vehicle config: home (" + str(home.x()) + ", " + str(home.y()) +
+    throw std::invalid_argument("vehicle config: home (" + num(home.x()) + ", " + num(home.y()) +
                                 ") is outside the geofence");
   }
   if (!c.geofence.altitude_ok(c.mission.cruise_altitude_m)) {
     throw std::invalid_argument(
-        "vehicle config: cruise altitude " + str(c.mission.cruise_altitude_m) +
-        " m is outside the altitude limits [" + str(c.geofence.altitude().min_m) + ", " +
-        str(c.geofence.altitude().max_m) + "] m");
+        "vehicle config: cruise altitude " + num(c.mission.cruise_altitude_m) +
+        " m is outside the altitude limits [" + num(c.geofence.altitude().min_m) + ", " +
+        num(c.geofence.altitude().max_m) + "] m");
   }
   if (!(c.battery_swap_s >= 0.0) || !std::isfinite(c.battery_swap_s)) {
-    throw std::invalid_argument("vehicle config: battery_swap_s must be 0 s or more, got " + str(c.battery_swap_s));
+    throw std::invalid_argument("vehicle config: battery_swap_s must be 0 s or more, got " + num(c.battery_swap_s));
   }
   if (!(c.swap_radius_m > 0.0) || !std::isfinite(c.swap_radius_m)) {
-    throw std::invalid_argument("vehicle config: swap_radius_m must be positive, got " + str(c.swap_radius_m));
+    throw std::invalid_argument("vehicle config: swap_radius_m must be positive, got " + num(c.swap_radius_m));
   }
   if (c.plan_limits.max_speed_mps > c.mission.limits.max_speed) {
     throw std::invalid_argument("vehicle config: plans may ask for " +
-                                str(c.plan_limits.max_speed_mps) + " m/s but legs are capped at " +
-                                str(c.mission.limits.max_speed) + " m/s");
+                                num(c.plan_limits.max_speed_mps) + " m/s but legs are capped at " +
+                                num(c.mission.limits.max_speed) + " m/s");
   }
   return c;
 }
@@ -113,7 +109,7 @@ void VehicleSim::step() {
     battery_.draw(loop_.rotor_speeds(), dt_);
     x_ = loop_.state();
     if (!x_.allFinite()) {
-      throw std::runtime_error("vehicle state diverged at t = " + str(t) + " s");
+      throw std::runtime_error("vehicle state diverged at t = " + num(t) + " s");
     }
   } else if (loop_running_) {
     loop_running_ = false;

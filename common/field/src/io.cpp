@@ -88,7 +88,7 @@ json polygon(const Polygon& polygon) {
 
 /// The structural problems, and when there are none to stop it, those of validate().
 std::vector<std::string> problems_of(const json& j, Field& field) {
-  Reader r;
+  Reader r("the field file");
   field = read_field(j, r);
   std::vector<std::string> problems = r.problems();
   if (!r.incomplete()) {

@@ -1,5 +1,6 @@
 #include "reader.hpp"
 
+#include <sunfleet/bounded_json/message.hpp>
 #include <sunfleet/bounded_json/parse.hpp>
 
 #include <algorithm>
@@ -14,21 +15,8 @@
 
 namespace sunfleet::field {
 
-namespace {
-
 using nlohmann::json;
-
-std::string shown(const json& v) {
-  std::string s = v.dump();
-  // A whole array pasted into a message hides the message.
-  constexpr std::size_t kLongest = 60;
-  if (s.size() > kLongest) s = s.substr(0, kLongest) + "...";
-  return s;
-}
-
-std::string where(const std::string& path) { return path.empty() ? "the top level" : path; }
-
-}  // namespace
+using bounded_json::must_be;
 
 std::string Reader::join(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
@@ -38,8 +26,8 @@ std::string Reader::element(const std::string& path, std::size_t i) {
   return path + "[" + std::to_string(i) + "]";
 }
 
-void Reader::invalid(const std::string& problem) {
-  problems_.push_back(problem);
+void Reader::invalid(const std::string& path, const std::string& what) {
+  problems_.push_back(bounded_json::problem(document_, path, what));
   incomplete_ = true;
 }
 
@@ -47,18 +35,15 @@ void Reader::unknown_keys(const json& object, const std::string& path,
                           std::initializer_list<std::string_view> known) {
   for (const auto& [key, value] : object.items()) {
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    std::string list;
-    for (const std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
     // An unknown key leaves the rest readable: the document stays complete.
-    problems_.push_back("unknown key \"" + key + "\" in " + where(path) + " (known keys: " + list +
-                        ")");
+    problems_.push_back(bounded_json::key_problem(join(path, key), bounded_json::not_known({known.begin(), known.size()})));
   }
 }
 
 const json* Reader::required(const json& object, const std::string& path, std::string_view key) {
   const auto it = object.find(key);
   if (it == object.end()) {
-    invalid(where(path) + " is missing the key \"" + std::string(key) + "\"");
+    invalid(join(path, key), "is missing");
     return nullptr;
   }
   return &*it;
@@ -66,19 +51,19 @@ const json* Reader::required(const json& object, const std::string& path, std::s
 
 bool Reader::object(const json& v, const std::string& path) {
   if (v.is_object()) return true;
-  invalid(where(path) + " must be an object {...}, got " + shown(v));
+  invalid(path, must_be("an object", v));
   return false;
 }
 
 bool Reader::array(const json& v, const std::string& path, std::string_view of) {
   if (v.is_array()) return true;
-  invalid(path + " must be an array of " + std::string(of) + ", got " + shown(v));
+  invalid(path, must_be("an array of " + std::string(of), v));
   return false;
 }
 
 std::optional<double> Reader::number(const json& v, const std::string& path) {
   if (!v.is_number()) {
-    invalid(path + " must be a number, got " + shown(v));
+    invalid(path, must_be("a number", v));
     return std::nullopt;
   }
   return v.get<double>();
@@ -94,13 +79,13 @@ std::optional<int> Reader::integer(const json& v, const std::string& path) {
       v.get<std::int64_t>() <= hi) {
     return static_cast<int>(v.get<std::int64_t>());
   }
-  invalid(path + " must be a whole number, got " + shown(v));
+  invalid(path, must_be("a whole number", v));
   return std::nullopt;
 }
 
 std::optional<std::string> Reader::string(const json& v, const std::string& path) {
   if (!v.is_string()) {
-    invalid(path + " must be a string, got " + shown(v));
+    invalid(path, must_be("a string", v));
     return std::nullopt;
   }
   return v.get<std::string>();
@@ -110,8 +95,7 @@ std::optional<std::vector<double>> Reader::numbers(const json& v, const std::str
                                                    bool allow_three) {
   const bool size_ok = v.is_array() && (v.size() == 2 || (allow_three && v.size() == 3));
   if (!size_ok || !std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number(); })) {
-    invalid(path + " must be " + (allow_three ? "[x, y] or [x, y, z]" : "a pair [a, b]") +
-            " of numbers, got " + shown(v));
+    invalid(path, must_be(allow_three ? "[x, y] or [x, y, z] of numbers" : "a pair [a, b] of numbers", v));
     return std::nullopt;
   }
   return v.get<std::vector<double>>();

@@ -1,5 +1,6 @@
 #pragma once
-// Reading a JSON document while collecting every problem instead of stopping at the first.
+// Reading a JSON document while collecting every problem instead of stopping at the first, each
+// in the words of bounded_json::Keys, which stops at the first (bounded_json/message.hpp).
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -8,15 +9,20 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "sunfleet/field/polygon.hpp"
 
 namespace sunfleet::field {
 
-/// Paths in messages name values as they sit in the file: "rows[2].tilt", "geofence[0]".
+/// Paths in messages name values as they sit in the file: "rows[2].tilt", "geofence[0]"; the
+/// empty path is the document itself.
 class Reader {
  public:
+  /// `document` names the document in a problem of its own ("the field file must be an object").
+  explicit Reader(std::string document) : document_(std::move(document)) {}
+
   /// Records every key of `object` (at `path`, "" for the top level) not in `known`.
   void unknown_keys(const nlohmann::json& object, const std::string& path,
                     std::initializer_list<std::string_view> known);
@@ -57,14 +63,16 @@ class Reader {
   /// checking its meaning would only add noise.
   bool incomplete() const { return incomplete_; }
 
-  /// Records a value that is present but unusable; the document becomes incomplete.
-  void invalid(const std::string& problem);
+  /// Records that the value at `path` is present but unusable (`what`: "must be a number, got
+  /// \"x\""); the document becomes incomplete.
+  void invalid(const std::string& path, const std::string& what);
 
  private:
   /// An array of 2 numbers or, when `allow_three`, of 2 or 3.
   std::optional<std::vector<double>> numbers(const nlohmann::json& v, const std::string& path,
                                              bool allow_three);
 
+  std::string document_;
   std::vector<std::string> problems_;
   bool incomplete_ = false;
 };

@@ -6,15 +6,21 @@
 #include <sstream>
 #include <string>
 
+#include <sunfleet/bounded_json/message.hpp>
+
 #include "sunfleet/field/field.hpp"
 
 namespace sunfleet::field::text {
 
-/// Shortest readable form: 3, 0.25, 1e+12, nan.
-inline std::string num(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
+using bounded_json::num;
+
+/// "[12, 30.5]": a pair of numbers as a file writes it.
+inline std::string pair(const Eigen::Vector2d& p) { return "[" + num(p.x()) + ", " + num(p.y()) + "]"; }
+
+/// What is wrong with `key`, `which` naming the row or anomaly it belongs to when not empty:
+/// "key \"rows[1].tilt\" (row R02) must be in [0, 1.2] rad, got 3".
+inline std::string about(const std::string& key, const std::string& which, const std::string& what) {
+  return bounded_json::key_problem(key, which.empty() ? what : which + " " + what);
 }
 
 /// "(12.00, 30.50)": a position, to the centimetre.

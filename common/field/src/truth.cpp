@@ -70,7 +70,7 @@ Anomaly read_anomaly(const json& j, const std::string& path, Reader& r) {
           for (int k = 0; k < 3; ++k) rgb[k] = r.number((*c)[static_cast<std::size_t>(k)], Reader::element(cp, static_cast<std::size_t>(k))).value_or(-1.0);
           a.look.colour = rgb;
         } else {
-          r.invalid(cp + " must be an array of 3 numbers [r, g, b]");
+          r.invalid(cp, bounded_json::must_be("an array of 3 numbers [r, g, b]", *c));
         }
       }
       if (look->contains("opacity")) a.look.opacity = r.number(look->at("opacity"), Reader::join(at, "opacity")).value_or(0.0);
@@ -86,7 +86,7 @@ Anomaly read_anomaly(const json& j, const std::string& path, Reader& r) {
     const auto name = r.string(v, p);
     if (!name) return decltype(parse(*name)){};
     auto parsed = parse(*name);
-    if (!parsed) r.invalid(p + " \"" + *name + "\" is not " + std::string(what));
+    if (!parsed) r.invalid(p, bounded_json::must_be(what, v));
     return parsed;
   };
   if (const json* c = r.required(j, path, "class")) {
@@ -121,7 +121,7 @@ Truth read_truth(const json& j, Reader& r) {
 }
 
 std::vector<std::string> problems_of(const json& j, const Field& field, Truth& truth) {
-  Reader r;
+  Reader r("the truth file");
   truth = read_truth(j, r);
   std::vector<std::string> problems = r.problems();
   if (!r.incomplete()) {
@@ -136,41 +136,53 @@ Eigen::AlignedBox2d extent(const Anomaly& a) {
   return {a.position - 0.5 * a.size, a.position + 0.5 * a.size};
 }
 
-void check_anomaly(std::vector<std::string>& out, const Anomaly& a, const std::string& name,
-                   const Field& field) {
-  if (!a.position.allFinite()) out.push_back(name + " has a non-finite position");
+/// The shapes of class `c`, "line, branching, ...".
+std::string shape_list(AnomalyClass c) {
+  std::string list;
+  for (const Shape s : shapes_of(c)) list += (list.empty() ? "" : ", ") + std::string(to_string(s));
+  return list;
+}
+
+/// The problems of anomaly `a`, at `key` ("anomalies[3]") in the file.
+void check_anomaly(std::vector<std::string>& out, const Anomaly& a, const std::string& key, const Field& field) {
+  // Named by its id where it has one: the file's reader finds "anomaly a07" faster than its index.
+  const std::string which = a.id.empty() ? "" : "(anomaly " + a.id + ")";
+  const auto problem = [&](std::string_view member, const std::string& what) {
+    out.push_back(text::about(key + "." + std::string(member), which, what));
+  };
+  const auto in = [&](std::string_view member, double x, const bounded_json::Range& range, std::string_view unit) {
+    if (!range.contains(x)) problem(member, bounded_json::out_of(range, text::num(x), unit));
+  };
+  if (!a.position.allFinite()) problem("position", "must be finite, got " + text::pair(a.position));
   if (!(a.size.x() > 0.0 && a.size.y() > 0.0 && a.size.allFinite())) {
-    out.push_back(name + " size must be positive and finite, got [" + text::num(a.size.x()) + ", " +
-                  text::num(a.size.y()) + "] m");
+    problem("size", "must be positive and finite, got " + text::pair(a.size) + " m");
   }
-  if (!(a.severity >= 0.0 && a.severity <= 1.0)) {
-    out.push_back(name + " severity must be in [0, 1], got " + text::num(a.severity));
-  }
+  in("severity", a.severity, bounded_json::Range::between(0.0, 1.0), "");
   if (!has_panel(field, a.panel)) {
-    out.push_back(name + " refers to panel " + to_string(a.panel) + " which does not exist (" +
-                  text::why_missing(field, a.panel) + ")");
+    problem("panel", "refers to panel " + to_string(a.panel) + " which does not exist (" +
+                         text::why_missing(field, a.panel) + ")");
     return;
   }
   if (a.shape != Shape::unspecified) {
     const auto allowed = shapes_of(a.anomaly_class);
     if (std::find(allowed.begin(), allowed.end(), a.shape) == allowed.end()) {
-      out.push_back(name + " shape \"" + std::string(to_string(a.shape)) + "\" is not a shape of class " +
-                    std::string(to_string(a.anomaly_class)));
+      const std::string of_class = "class " + std::string(to_string(a.anomaly_class));
+      problem("shape", (allowed.empty() ? "must be left out for " + of_class + ", which has no shapes"
+                                        : "must be a shape of " + of_class + " (" + shape_list(a.anomaly_class) + ")") +
+                           ", got \"" + std::string(to_string(a.shape)) + "\"");
     }
   }
-  if (!std::isfinite(a.angle)) out.push_back(name + " angle must be finite");
-  if (!(a.rise_c == 0.0 || (a.rise_c > 0.0 && a.rise_c <= kMaxRise))) {
-    out.push_back(name + " rise_c must be in (0, " + text::num(kMaxRise) + "] °C, got " + text::num(a.rise_c));
-  }
+  in("angle", a.angle, bounded_json::Range::any(), "");
+  // 0 is no rise at all: an anomaly that is not a hot spot.
+  if (a.rise_c != 0.0) in("rise_c", a.rise_c, {.lo = 0.0, .hi = kMaxRise, .lo_open = true}, "°C");
   if (a.look.colour && !(a.look.colour->array() >= 0.0 && a.look.colour->array() <= 255.0).all()) {
-    out.push_back(name + " look.colour must be 3 numbers in [0, 255]");
+    const Eigen::Vector3d& c = *a.look.colour;
+    problem("look.colour", "must be 3 numbers in [0, 255], got [" + text::num(c.x()) + ", " + text::num(c.y()) + ", " +
+                               text::num(c.z()) + "]");
   }
-  if (!(a.look.opacity >= 0.0 && a.look.opacity <= 1.0)) {
-    out.push_back(name + " look.opacity must be in [0, 1], got " + text::num(a.look.opacity));
-  }
-  if (!(a.look.line_width_m >= 0.0 && a.look.line_width_m <= 0.1)) {
-    out.push_back(name + " look.line_width_m must be in [0, 0.1] m, got " + text::num(a.look.line_width_m));
-  }
+  in("look.opacity", a.look.opacity, bounded_json::Range::between(0.0, 1.0), "");
+  in("look.line_width_m", a.look.line_width_m, bounded_json::Range::between(0.0, 0.1), "m");
+  const std::string name = a.id.empty() ? key : "anomaly " + a.id;
   const Panel p = panel(field, a.panel);
   const Row& row = field.rows[static_cast<std::size_t>(a.panel.row - 1)];
   const double pitch = panel_pitch(row);
@@ -262,8 +274,7 @@ constexpr std::size_t kMaxAnomaliesPerPanel = 1000;
 std::vector<std::string> validate(const Truth& truth, const Field& field) {
   std::vector<std::string> out;
   if (!truth.field.empty() && truth.field != field.name) {
-    out.push_back("the truth is for field \"" + truth.field + "\", not for field \"" + field.name +
-                  "\"");
+    out.push_back(text::about("field", "", "must be the field's name \"" + field.name + "\", got \"" + truth.field + "\""));
   }
   std::map<std::string, std::size_t> first_of_id;
   std::map<PanelId, std::vector<std::pair<std::size_t, Eigen::Vector2d>>> on_panel;
@@ -271,12 +282,12 @@ std::vector<std::string> validate(const Truth& truth, const Field& field) {
     const Anomaly& a = truth.anomalies[i];
     const std::string index = "anomalies[" + std::to_string(i) + "]";
     if (a.id.empty()) {
-      out.push_back(index + " has an empty id");
+      out.push_back(text::about(index + ".id", "", "must not be empty"));
     } else if (const auto [it, fresh] = first_of_id.emplace(a.id, i); !fresh) {
-      out.push_back("anomaly id \"" + a.id + "\" is used twice (anomalies[" +
-                    std::to_string(it->second) + "] and " + index + ")");
+      out.push_back(text::about(index + ".id", "", "must differ from the id of anomalies[" + std::to_string(it->second) +
+                                                       "], got \"" + a.id + "\""));
     }
-    check_anomaly(out, a, a.id.empty() ? index : "anomaly " + a.id, field);
+    check_anomaly(out, a, index, field);
     if (has_panel(field, a.panel)) {
       for (const AnomalyOnPanel& part : panels_touched(field, a)) on_panel[part.panel].emplace_back(i, part.position);
     }

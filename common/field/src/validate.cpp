@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -26,34 +25,17 @@ constexpr std::size_t kMaxRows = 100000;
 /// Smallest common area (m²) that counts as rows overlapping: less is rounding of touching rows.
 constexpr double kMinOverlapArea = 1e-6;
 
-struct Interval {
-  double lo;
-  bool lo_closed;
-  double hi;
-  bool hi_closed;
-  std::string_view unit;
+using bounded_json::Range;
 
-  bool holds(double x) const {
-    return (lo_closed ? x >= lo : x > lo) && (hi_closed ? x <= hi : x < hi);
-  }
-  std::string describe() const {
-    std::ostringstream out;
-    out << (lo_closed ? '[' : '(') << lo << ", " << hi << (hi_closed ? ']' : ')') << ' ' << unit;
-    return out.str();
-  }
-};
+/// (0, hi]: a length that must not be zero.
+Range up_to(double hi) { return {.lo = 0.0, .hi = hi, .lo_open = true}; }
 
-void check(std::vector<std::string>& out, const std::string& key, double value,
-           const Interval& allowed) {
-  if (!allowed.holds(value)) {
-    out.push_back(key + " must be in " + allowed.describe() + ", got " + text::num(value));
+/// Records `key` (of `which`, when not empty) when `value` lies outside `allowed`, in `unit`.
+void check(std::vector<std::string>& out, const std::string& key, double value, const Range& allowed,
+           std::string_view unit, const std::string& which = {}) {
+  if (!allowed.contains(value)) {
+    out.push_back(text::about(key, which, bounded_json::out_of(allowed, text::num(value), unit)));
   }
-}
-
-std::string pair(const Eigen::Vector2d& p) {
-  std::ostringstream out;
-  out << '[' << p.x() << ", " << p.y() << ']';
-  return out.str();
 }
 
 void append(std::vector<std::string>& out, std::vector<std::string> more) {
@@ -111,11 +93,11 @@ void check_home(std::vector<std::string>& out, const Field& field, bool fence_ok
                 const std::vector<bool>& zone_ok, const std::vector<std::size_t>& rows) {
   const Eigen::Vector3d& home = field.home;
   if (!home.allFinite()) {
-    out.push_back("home must be finite, got [" + text::num(home.x()) + ", " + text::num(home.y()) +
-                  ", " + text::num(home.z()) + "]");
+    out.push_back(text::about("home", "", "must be finite, got [" + text::num(home.x()) + ", " + text::num(home.y()) +
+                                              ", " + text::num(home.z()) + "]"));
     return;
   }
-  check(out, "home z", home.z(), {0.0, true, 100.0, true, "m"});
+  check(out, "home[2]", home.z(), Range::between(0.0, 100.0), "m");
   const Eigen::Vector2d xy = home.head<2>();
   const std::string where = "home " + text::point(xy);
   if (fence_ok && !contains(field.geofence, xy))
@@ -159,13 +141,13 @@ void check_altitudes(std::vector<std::string>& out, const Field& field,
                      const std::vector<std::size_t>& rows) {
   const AltitudeLimits& limits = field.altitude_limits;
   const std::size_t before = out.size();
-  check(out, "altitude_limits.min", limits.min, {0.0, true, 1000.0, true, "m"});
-  check(out, "altitude_limits.max", limits.max, {0.0, false, 1000.0, true, "m"});
+  check(out, "altitude_limits.min", limits.min, Range::between(0.0, 1000.0), "m");
+  check(out, "altitude_limits.max", limits.max, up_to(1000.0), "m");
   if (out.size() != before) return;
-  if (limits.max <= limits.min) {
-    out.push_back("altitude_limits.max (" + text::num(limits.max) +
-                  " m) must be above altitude_limits.min (" + text::num(limits.min) + " m)");
-  }
+  const auto above = [&](const std::string& what) {
+    out.push_back(text::about("altitude_limits.max", "", "must be above " + what + ", got " + text::num(limits.max)));
+  };
+  if (limits.max <= limits.min) above("altitude_limits.min (" + text::num(limits.min) + " m)");
   double top = -std::numeric_limits<double>::infinity();
   std::size_t highest = 0;
   for (const std::size_t i : rows) {
@@ -175,9 +157,7 @@ void check_altitudes(std::vector<std::string>& out, const Field& field,
     }
   }
   if (top >= limits.max) {
-    out.push_back("altitude_limits.max (" + text::num(limits.max) +
-                  " m) must be above the highest panel edge (" + text::num(top) + " m, row " +
-                  row_name(static_cast<int>(highest) + 1) + ")");
+    above("the highest panel edge (" + text::num(top) + " m, row " + row_name(static_cast<int>(highest) + 1) + ")");
   }
 }
 
@@ -188,24 +168,22 @@ namespace checks {
 std::vector<std::string> row_numbers(const Row& row, std::size_t i) {
   std::vector<std::string> out;
   const std::string row_key = "rows[" + std::to_string(i) + "].";
-  const std::string which = " (row " + row_name(static_cast<int>(i) + 1) + ")";
-  const auto key = [&](std::string_view name) { return row_key + std::string(name) + which; };
+  const std::string which = "(row " + row_name(static_cast<int>(i) + 1) + ")";
+  const auto key = [&](std::string_view name) { return row_key + std::string(name); };
   if (!row.origin.allFinite()) {
-    out.push_back(key("origin") + " must be finite, got " + pair(row.origin));
+    out.push_back(text::about(key("origin"), which, "must be finite, got " + text::pair(row.origin)));
   }
-  if (!std::isfinite(row.direction)) {
-    out.push_back(key("direction") + " must be finite, got " + text::num(row.direction));
+  check(out, key("direction"), row.direction, Range::any(), "", which);
+  const Range panels = Range::between(1, kMaxPanels);
+  if (!panels.contains(row.panels)) {
+    out.push_back(text::about(key("panels"), which, bounded_json::out_of(panels, std::to_string(row.panels))));
   }
-  if (row.panels < 1 || row.panels > kMaxPanels) {
-    out.push_back(key("panels") + " must be in [1, " + std::to_string(kMaxPanels) + "], got " +
-                  std::to_string(row.panels));
-  }
-  check(out, key("panel_width"), row.panel_width, {0.0, false, 10.0, true, "m"});
-  check(out, key("panel_length"), row.panel_length, {0.0, false, 10.0, true, "m"});
+  check(out, key("panel_width"), row.panel_width, up_to(10.0), "m", which);
+  check(out, key("panel_length"), row.panel_length, up_to(10.0), "m", which);
   // Steeper than 1.2 rad (69°) the footprint thins to nothing and no camera above sees the face.
-  check(out, key("tilt"), row.tilt, {0.0, true, 1.2, true, "rad"});
-  check(out, key("gap"), row.gap, {0.0, true, 10.0, true, "m"});
-  check(out, key("height"), row.height, {0.0, true, 20.0, true, "m"});
+  check(out, key("tilt"), row.tilt, Range::between(0.0, 1.2), "rad", which);
+  check(out, key("gap"), row.gap, Range::between(0.0, 10.0), "m", which);
+  check(out, key("height"), row.height, Range::between(0.0, 20.0), "m", which);
   return out;
 }
 
@@ -214,9 +192,9 @@ std::vector<std::string> row_numbers(const Row& row, std::size_t i) {
 std::vector<std::string> validate(const Field& field) {
   std::vector<std::string> out;
   if (field.wgs84_origin) {
-    check(out, "wgs84_origin.lat", field.wgs84_origin->lat, {-90.0, true, 90.0, true, "deg"});
-    check(out, "wgs84_origin.lon", field.wgs84_origin->lon, {-180.0, true, 180.0, true, "deg"});
-    check(out, "wgs84_origin.alt", field.wgs84_origin->alt, {-500.0, true, 10000.0, true, "m"});
+    check(out, "wgs84_origin.lat", field.wgs84_origin->lat, Range::between(-90.0, 90.0), "deg");
+    check(out, "wgs84_origin.lon", field.wgs84_origin->lon, Range::between(-180.0, 180.0), "deg");
+    check(out, "wgs84_origin.alt", field.wgs84_origin->alt, Range::between(-500.0, 10000.0), "m");
   }
 
   auto fence_problems = shape_problems(field.geofence, "geofence");

@@ -4,7 +4,6 @@
 #include <cerrno>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
@@ -20,6 +19,7 @@ namespace sunfleet::flight {
 namespace {
 
 using nlohmann::json;
+using bounded_json::num;
 using bounded_json::Range;
 
 struct ScalarKey {
@@ -53,12 +53,6 @@ constexpr std::array<VectorKey, 3> kVectorKeys{{
 
 Range bound(bool positive) { return positive ? Range::positive() : Range::non_negative(); }
 
-std::string str(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
-
 std::vector<std::string_view> known_keys() {
   std::vector<std::string_view> keys;
   for (const auto& k : kScalarKeys) keys.emplace_back(k.name);
@@ -71,7 +65,7 @@ void check_hover(const Params& p, const bounded_json::Keys& file) {
   const double weight = p.mass * p.gravity;
   if (!(max_thrust > weight)) {
     file.fail("", "describes a vehicle that cannot hover: the maximum thrust 4·thrust_factor·rotor_speed_max² = " +
-                      str(max_thrust) + " N must exceed the weight mass·gravity = " + str(weight) + " N");
+                      num(max_thrust) + " N must exceed the weight mass·gravity = " + num(weight) + " N");
   }
 }
 

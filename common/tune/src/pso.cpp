@@ -7,21 +7,18 @@
 #include <exception>
 #include <mutex>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <stop_token>
 #include <thread>
 
+#include <sunfleet/bounded_json/message.hpp>
+
 namespace sunfleet::tune {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using bounded_json::num;
 
-std::string str(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
@@ -36,9 +33,9 @@ void validate(const Bounds& b) {
     const std::string where = "PSO bounds: coordinate " + std::to_string(j) + ": ";
     require(
         std::isfinite(b.lower(j)) && std::isfinite(b.upper(j)),
-        where + "lower = " + str(b.lower(j)) + ", upper = " + str(b.upper(j)) + " must be finite");
+        where + "lower = " + num(b.lower(j)) + ", upper = " + num(b.upper(j)) + " must be finite");
     require(b.lower(j) < b.upper(j),
-            where + "lower = " + str(b.lower(j)) + " must be < upper = " + str(b.upper(j)));
+            where + "lower = " + num(b.lower(j)) + " must be < upper = " + num(b.upper(j)));
   }
 }
 
@@ -48,13 +45,13 @@ void validate(const PsoConfig& c, const Bounds& b) {
   require(c.iterations >= 0,
           "PsoConfig.iterations = " + std::to_string(c.iterations) + " must be >= 0");
   require(std::isfinite(c.c1) && c.c1 >= 0,
-          "PsoConfig.c1 = " + str(c.c1) + " must be finite and >= 0");
+          "PsoConfig.c1 = " + num(c.c1) + " must be finite and >= 0");
   require(std::isfinite(c.c2) && c.c2 >= 0,
-          "PsoConfig.c2 = " + str(c.c2) + " must be finite and >= 0");
-  require(std::isfinite(c.w_start), "PsoConfig.w_start = " + str(c.w_start) + " must be finite");
-  require(std::isfinite(c.w_end), "PsoConfig.w_end = " + str(c.w_end) + " must be finite");
+          "PsoConfig.c2 = " + num(c.c2) + " must be finite and >= 0");
+  require(std::isfinite(c.w_start), "PsoConfig.w_start = " + num(c.w_start) + " must be finite");
+  require(std::isfinite(c.w_end), "PsoConfig.w_end = " + num(c.w_end) + " must be finite");
   require(std::isfinite(c.velocity_clamp) && c.velocity_clamp >= 0,
-          "PsoConfig.velocity_clamp = " + str(c.velocity_clamp) + " must be finite and >= 0");
+          "PsoConfig.velocity_clamp = " + num(c.velocity_clamp) + " must be finite and >= 0");
   require(c.threads >= 0, "PsoConfig.threads = " + std::to_string(c.threads) + " must be >= 0");
   require(c.seeds.size() <= static_cast<std::size_t>(c.particles),
           "PsoConfig.seeds: " + std::to_string(c.seeds.size()) + " seeds but only " +
@@ -68,8 +65,8 @@ void validate(const PsoConfig& c, const Bounds& b) {
     for (Eigen::Index j = 0; j < s.size(); ++j) {
       // Written so that NaN fails too.
       require(s(j) >= b.lower(j) && s(j) <= b.upper(j),
-              name + "[" + std::to_string(j) + "] = " + str(s(j)) + " is outside the bounds [" +
-                  str(b.lower(j)) + ", " + str(b.upper(j)) + "]");
+              name + "[" + std::to_string(j) + "] = " + num(s(j)) + " is outside the bounds [" +
+                  num(b.lower(j)) + ", " + num(b.upper(j)) + "]");
     }
   }
 }
@@ -94,7 +91,7 @@ Evaluation evaluate_one(const Objective& objective, const Eigen::VectorXd& x) {
   try {
     const double cost = objective(x);
     if (std::isfinite(cost)) return {cost, {}};
-    return {kInf, "objective returned " + str(cost)};
+    return {kInf, "objective returned " + num(cost)};
   } catch (const std::exception& e) {
     return {kInf, std::string("objective threw: ") + e.what()};
   } catch (...) {

@@ -2,8 +2,9 @@
 
 #include <csignal>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include <sunfleet/bounded_json/message.hpp>
 
 #include "sunfleet/fleet/contract.hpp"
 #include "sunfleet/log/log.hpp"
@@ -11,15 +12,7 @@
 
 namespace sunfleet::launcher {
 
-namespace {
-
-std::string num(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
-}  // namespace
+using bounded_json::num;
 
 Fleet::Fleet(const FleetSpec& spec, const field::Field& field) {
   if (spec.drones == 0) throw std::invalid_argument("fleet: at least one drone is needed");

@@ -10,10 +10,11 @@
 
 #include <fmt/format.h>
 
+#include <sunfleet/bounded_json/message.hpp>
+
 #include "sunfleet/field/polygon.hpp"
 #include "sunfleet/flight/trajectory.hpp"
 #include "sunfleet/planner/energy.hpp"
-#include "num.hpp"
 
 namespace sunfleet::planner {
 
@@ -23,7 +24,7 @@ namespace {
 /// rest, m.
 constexpr double kLeadIn = 1.0;
 
-using detail::num;
+using bounded_json::num;
 
 void check(const VehicleModel& m) {
   const auto positive = [](double v, const char* name) {

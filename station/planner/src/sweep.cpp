@@ -7,8 +7,9 @@
 #include <stdexcept>
 #include <tuple>
 
+#include <sunfleet/bounded_json/message.hpp>
+
 #include "sunfleet/flight/params.hpp"
-#include "num.hpp"
 
 namespace sunfleet::planner {
 
@@ -17,7 +18,7 @@ namespace {
 /// Step of the searches over camera offsets, m: a few pixels at inspection heights.
 constexpr double kSearchStep = 0.02;
 
-using detail::num;
+using bounded_json::num;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("sweep request: " + what);

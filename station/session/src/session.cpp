@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -26,7 +27,14 @@ fs::path recording_file(const SessionConfig& config) {
   return file;
 }
 
-void check_store(const fs::path& store, const std::string& mission_id, bool resume) {
+CheckedStore::CheckedStore(fs::path store, std::string mission_id, bool resume)
+    : store_(std::move(store)), mission_id_(std::move(mission_id)), resume_(resume) {}
+
+bool CheckedStore::covers(const fs::path& store, const std::string& mission_id, bool resume) const {
+  return store == store_ && mission_id == mission_id_ && resume == resume_;
+}
+
+CheckedStore check_store(const fs::path& store, const std::string& mission_id, bool resume) {
   std::optional<rs::Mission> stored;
   try {
     const rs::ReportStore s(store);
@@ -49,10 +57,21 @@ void check_store(const fs::path& store, const std::string& mission_id, bool resu
     throw std::invalid_argument(store.string() + " already holds mission '" + mission_id +
                                 "': --resume to carry it on, or another --mission-id or --out");
   }
+  return {store, mission_id, resume};
 }
 
 MissionSession::MissionSession(station::StationNode& node, field::Field field, Setup setup,
                                std::span<const planner::DroneSpec> drones, SessionConfig config)
+    : MissionSession(node, std::move(field), std::move(setup), drones, std::move(config), nullptr) {}
+
+MissionSession::MissionSession(station::StationNode& node, field::Field field, Setup setup,
+                               std::span<const planner::DroneSpec> drones, SessionConfig config,
+                               const CheckedStore& checked)
+    : MissionSession(node, std::move(field), std::move(setup), drones, std::move(config), &checked) {}
+
+MissionSession::MissionSession(station::StationNode& node, field::Field field, Setup setup,
+                               std::span<const planner::DroneSpec> drones, SessionConfig config,
+                               const CheckedStore* checked)
     : field_(std::move(field)),
       setup_(std::move(setup)),
       config_(std::move(config)),
@@ -61,7 +80,12 @@ MissionSession::MissionSession(station::StationNode& node, field::Field field, S
   const fs::path store = store_file(config_);
   fs::create_directories(config_.out);
   if (!store.parent_path().empty()) fs::create_directories(store.parent_path());
-  check_store(store, config_.mission_id, config_.resume);
+  if (!checked) {
+    check_store(store, config_.mission_id, config_.resume);
+  } else if (!checked->covers(store, config_.mission_id, config_.resume)) {
+    throw std::logic_error("mission " + config_.mission_id + ": " + store.string() +
+                           " was not the store checked for it, new or resumed");
+  }
   if (!config_.resume) inspection::write_file(config_.out / "mission.json", setup_.to_json().dump(2) + "\n");
   {
     rs::ReportStore s(store);

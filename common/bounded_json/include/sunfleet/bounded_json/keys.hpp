@@ -4,32 +4,15 @@
 
 #include <cstddef>
 #include <initializer_list>
-#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "sunfleet/bounded_json/message.hpp"
+
 namespace sunfleet::bounded_json {
-
-/// Where a finite number must lie, and how a message says so: "> 0", ">= 0", "in [5, 150]",
-/// "in (0, 1.5708)"; an unbounded range only asks for a finite number.
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false;
-  bool hi_open = false;
-
-  static Range any() { return {}; }
-  static Range positive() { return {.lo = 0.0, .lo_open = true}; }
-  static Range non_negative() { return {.lo = 0.0}; }
-  static Range between(double lo, double hi) { return {.lo = lo, .hi = hi}; }
-
-  bool contains(double x) const;
-  /// "> 0", "in [0, 1e+06]", ... ; empty for any().
-  std::string text() const;
-};
 
 /// The one message of a key that is wrong: "`source`: key \"`key`\" `what`".
 [[noreturn]] void fail_key(const std::string& source, const std::string& key, const std::string& what);

@@ -24,7 +24,8 @@
 namespace sunfleet::field {
 
 /// Reads a field object. Throws std::invalid_argument listing every problem found, one a line,
-/// each starting with `source` ("field.json: unknown key \"tlit\" in rows[1] ..."): those of
+/// each starting with `source` in the words of every sunfleet file ("field.json: key
+/// \"rows[1].tlit\" is not a known key (...)", bounded_json/message.hpp): those of
 /// the file's structure (missing or unknown keys, wrong types) and, when the structure is
 /// complete, those of validate().
 Field field_from_json(const nlohmann::json& j, const std::string& source);

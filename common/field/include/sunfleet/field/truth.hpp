@@ -93,8 +93,8 @@ struct Truth {
   std::vector<Anomaly> anomalies;
 };
 
-/// Every problem of the truth against its field ("anomaly a12 refers to panel R09-P02 which
-/// does not exist (the field has 8 rows)"): empty or duplicate ids, bad numbers, missing
+/// Every problem of the truth against its field ("key \"anomalies[11].panel\" (anomaly a12)
+/// refers to panel R09-P02 which does not exist (the field has 8 rows)"): empty or duplicate ids, bad numbers, missing
 /// panels, anomalies reaching beyond their panel or overlapping another on the same panel, a
 /// field name that is not the field's.
 std::vector<std::string> validate(const Truth& truth, const Field& field);

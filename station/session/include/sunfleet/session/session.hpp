@@ -59,10 +59,28 @@ std::filesystem::path store_file(const SessionConfig& config);
 /// not taken (a resumed mission).
 std::filesystem::path recording_file(const SessionConfig& config);
 
+class CheckedStore;
+
 /// Throws std::invalid_argument when `store` already holds `mission_id` (a new mission) or does
 /// not (a resumed one), or cannot be opened, or (resumed) holds a damaged row in what the mission
-/// reads back; the message names the file and what to do.
-void check_store(const std::filesystem::path& store, const std::string& mission_id, bool resume);
+/// reads back; the message names the file and what to do. Returns what it passed, for a
+/// MissionSession that then does not read the whole store again.
+CheckedStore check_store(const std::filesystem::path& store, const std::string& mission_id, bool resume);
+
+/// A store check_store() passed for one mission, new or resumed; made by check_store() only.
+class CheckedStore {
+ public:
+  /// Whether it was made for `store` and that mission, new or resumed.
+  bool covers(const std::filesystem::path& store, const std::string& mission_id, bool resume) const;
+
+ private:
+  friend CheckedStore check_store(const std::filesystem::path&, const std::string&, bool);
+  CheckedStore(std::filesystem::path store, std::string mission_id, bool resume);
+
+  std::filesystem::path store_;
+  std::string mission_id_;
+  bool resume_;
+};
 
 /// What a finished session wrote.
 struct SessionResult {
@@ -83,6 +101,10 @@ class MissionSession {
   /// ReportStore, InspectionNode and Mission throw otherwise.
   MissionSession(station::StationNode& node, field::Field field, Setup setup,
                  std::span<const planner::DroneSpec> drones, SessionConfig config);
+  /// The same over a store the front end checked before it started any drone (`checked`, of
+  /// store_file(config) and config's mission); std::logic_error when it was checked for another.
+  MissionSession(station::StationNode& node, field::Field field, Setup setup,
+                 std::span<const planner::DroneSpec> drones, SessionConfig config, const CheckedStore& checked);
   /// finish() when it was not called (errors logged).
   ~MissionSession();
   MissionSession(const MissionSession&) = delete;
@@ -122,6 +144,10 @@ class MissionSession {
   const SessionResult& finish();
 
  private:
+  /// Checks the store itself when `checked` is null.
+  MissionSession(station::StationNode& node, field::Field field, Setup setup,
+                 std::span<const planner::DroneSpec> drones, SessionConfig config, const CheckedStore* checked);
+
   field::Field field_;
   Setup setup_;
   SessionConfig config_;
