@@ -22,6 +22,7 @@
 #include <sunfleet/process/child.hpp>
 #include <sunfleet/report_store/export.hpp>
 #include <sunfleet/report_store/report_store.hpp>
+#include <sunfleet/session/session.hpp>
 #include <sunfleet/session/setup.hpp>
 #include <sqlite3.h>
 #include <sunfleet/test_support.hpp>
@@ -175,6 +176,30 @@ TEST(ScoreCli, BadInputExitsTwoWithAMessageNamingIt) {
              "no --field given and no");
   expect_bad({"score", "--truth", (dir / "missing.json").string(), "--reports", (dir / "station.db").string()},
              "missing.json");
+}
+
+TEST(CheckStore, PassesAStoreForOneMissionNewOrResumedAndRefusesTheWrongOne) {
+  namespace se = sunfleet::session;
+  const fs::path db = fresh_dir("check_store") / "station.db";
+  const se::CheckedStore fresh = se::check_store(db, "m1", false);
+  // What MissionSession is handed instead of reading the store again covers that mission only.
+  EXPECT_TRUE(fresh.covers(db, "m1", false));
+  EXPECT_FALSE(fresh.covers(db, "m1", true));
+  EXPECT_FALSE(fresh.covers(db, "m2", false));
+  EXPECT_FALSE(fresh.covers(db.parent_path() / "other.db", "m1", false));
+  rs::ReportStore(db).record_mission({.id = "m1", .name = "m1", .field_name = "f"});
+  EXPECT_TRUE(se::check_store(db, "m1", true).covers(db, "m1", true));
+  const auto refusal = [&](const std::string& mission, bool resume) {
+    try {
+      (void)se::check_store(db, mission, resume);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("<passed>");
+  };
+  EXPECT_EQ(refusal("m1", false),
+            db.string() + " already holds mission 'm1': --resume to carry it on, or another --mission-id or --out");
+  EXPECT_EQ(refusal("m2", true), "--resume: " + db.string() + " has no mission 'm2'");
 }
 
 TEST(MissionCli, AResumeOfAStoreHoldingAValueNoStationWritesExitsTwoNamingTheFileAndTheReport) {

@@ -34,8 +34,11 @@ std::string Range::text() const {
 
 std::string out_of(const Range& range, const std::string& got, std::string_view unit) {
   const std::string text = range.text();
-  return "must be " + (text.empty() ? std::string("finite") : text) + (unit.empty() ? "" : " " + std::string(unit)) +
-         ", got " + got;
+  // Appended: GCC 12 at -O3 warns falsely (-Wrestrict) on a literal + a temporary string.
+  std::string out = "must be ";
+  out.append(text.empty() ? "finite" : text);
+  if (!unit.empty()) out.append(" ").append(unit);
+  return out.append(", got ").append(got);
 }
 
 std::string must_be(std::string_view what, const nlohmann::json& v) {

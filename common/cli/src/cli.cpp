@@ -6,7 +6,8 @@
 #include <filesystem>
 #include <iostream>
 #include <vector>
-#include <sstream>
+
+#include <sunfleet/bounded_json/message.hpp>
 
 #include "sunfleet/fleet/contract.hpp"
 
@@ -28,13 +29,6 @@ constexpr std::array<ExitCode, 12> kExitCodes{{
     {exit_code::diverged, "a simulated flight diverged"},
     {exit_code::duplicate, "two live vehicles publish under one id: neither was commanded"},
 }};
-
-/// The number as a person writes it: 0.5, 1e-06, 100.
-std::string plain(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 std::optional<double> number(const std::string& text) {
   double v = 0.0;
@@ -118,7 +112,7 @@ CLI::Validator non_negative() {
 }
 
 CLI::Validator between(double low, double high) {
-  return bound("must be between " + plain(low) + " and " + plain(high),
+  return bound("must be between " + bounded_json::num(low) + " and " + bounded_json::num(high),
                [low, high](double v) { return v >= low && v <= high; });
 }
 

@@ -15,7 +15,11 @@ namespace sunfleet::field::text {
 using bounded_json::num;
 
 /// "[12, 30.5]": a pair of numbers as a file writes it.
-inline std::string pair(const Eigen::Vector2d& p) { return "[" + num(p.x()) + ", " + num(p.y()) + "]"; }
+inline std::string pair(const Eigen::Vector2d& p) {
+  // Appended: GCC 12 at -O3 warns falsely (-Wrestrict) on a literal + a temporary string.
+  std::string out = "[";
+  return out.append(num(p.x())).append(", ").append(num(p.y())).append("]");
+}
 
 /// What is wrong with `key`, `which` naming the row or anomaly it belongs to when not empty:
 /// "key \"rows[1].tilt\" (row R02) must be in [0, 1.2] rad, got 3".
