@@ -94,9 +94,9 @@ struct Truth {
 };
 
 /// Every problem of the truth against its field ("key \"anomalies[11].panel\" (anomaly a12)
-/// refers to panel R09-P02 which does not exist (the field has 8 rows)"): empty or duplicate ids, bad numbers, missing
-/// panels, anomalies reaching beyond their panel or overlapping another on the same panel, a
-/// field name that is not the field's.
+/// refers to panel R09-P02 which does not exist (the field has 8 rows)"): empty or duplicate
+/// ids, bad numbers, missing panels, anomalies reaching beyond their panel or overlapping
+/// another on the same panel, a field name that is not the field's.
 std::vector<std::string> validate(const Truth& truth, const Field& field);
 
 /// Reads a truth object; throws std::invalid_argument listing every problem, each starting
