@@ -17,7 +17,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -27,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include <sunfleet/bench_flag.hpp>
 #include <sunfleet/dds/cdr.hpp>
 #include <sunfleet/msg/sunfleet.h>
 #include <sunfleet/process/child.hpp>
@@ -230,22 +230,7 @@ BENCHMARK(BM_FleetAtRealTime)
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--window=", 0) == 0) {
-      window_s = std::stod(a.substr(9));
-      if (!(window_s > 0.0 && window_s <= 600.0)) {
-        std::fprintf(stderr, "bench_fleet_scale: --window must be in (0, 600] seconds, got %s\n", a.c_str());
-        return 2;
-      }
-    } else {
-      args.push_back(argv[i]);
-    }
-  }
-  argc = static_cast<int>(args.size());
-  args.push_back(nullptr);
-  argv = args.data();
+  if (!sunfleet::test::take_flag(argc, argv, "window", 0.0, 600.0, window_s)) return 2;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -15,7 +15,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cstring>
 #include <cmath>
 #include <filesystem>
@@ -33,6 +32,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sunfleet/bench_flag.hpp>
 #include <sunfleet/dds/cdr.hpp>
 #include <sunfleet/dds/topics.hpp>
 #include <sunfleet/field/generate.hpp>
@@ -283,22 +283,7 @@ BENCHMARK(BM_ReplaySeek)->DenseRange(0, 2)->UseRealTime()->Unit(benchmark::kMill
 
 int main(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--hours=", 0) == 0) {
-      hours = std::stod(a.substr(8));
-      if (!(hours > 0.0 && hours <= 10.0)) {
-        std::fprintf(stderr, "bench_replay_gui: --hours must be in (0, 10], got %s\n", a.c_str());
-        return 2;
-      }
-    } else {
-      args.push_back(argv[i]);
-    }
-  }
-  argc = static_cast<int>(args.size());
-  args.push_back(nullptr);
-  argv = args.data();
+  if (!sunfleet::test::take_flag(argc, argv, "hours", 0.0, 10.0, hours)) return 2;
   QApplication app(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
