@@ -20,7 +20,14 @@ sunfleet_library(vehicle
   DEPS sunfleet::fleet sunfleet::flight sunfleet::field sunfleet::route sunfleet::camera sunfleet::renderer Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS sunfleet::log sunfleet::install sunfleet::bounded_json)
 
-# One drone as one process: VehicleSim behind the DDS topics.
+# The vehicle's DDS shell: VehicleSim behind the topics, the camera thread that renders and
+# publishes its frames.
+sunfleet_library(vehicle_node
+  SOURCES src/vehicle_node.cpp
+  DEPS sunfleet::vehicle sunfleet::renderer sunfleet::dds
+  PRIVATE_DEPS sunfleet::log)
+
+# One drone as one process: the command line and the wall clock around the node.
 sunfleet_program(sunfleet-vehicle SOURCES vehicle_main.cpp
-  DEPS sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log sunfleet::install sunfleet::process
-    sunfleet::cli CLI11::CLI11)
+  DEPS sunfleet::vehicle_node sunfleet::vehicle sunfleet::renderer sunfleet::field sunfleet::dds sunfleet::log
+    sunfleet::install sunfleet::process sunfleet::cli CLI11::CLI11)

@@ -16,3 +16,7 @@ sunfleet_test(test_vehicle_camera SOURCES test_vehicle_camera.cpp
 target_compile_definitions(test_vehicle_camera PRIVATE
   SUNFLEET_VEHICLE_BIN="$<TARGET_FILE:sunfleet-vehicle>")
 add_dependencies(test_vehicle_camera sunfleet-vehicle)
+
+# The vehicle's DDS shell in this process, against a station's readers and writers.
+sunfleet_test(test_vehicle_node SOURCES test_vehicle_node.cpp
+  DEPS sunfleet::vehicle_node sunfleet::log TIMEOUT 60 LABELS dds)
