@@ -46,7 +46,7 @@ constexpr long kMaxBatch = 100;
 /// Wall time between two iterations: the steps due in it run in one batch. Nothing outside sees
 /// the sim between two telemetry samples, so waking once per sample (but at least every
 /// kMaxTick, which bounds how late a plan, a command or a capture is handled, and at most every
-/// kMinTick, which the timer resolves) costs a third of the CPU of waking every 1 ms step: this
+/// kMinTick, which the timer resolves) costs a quarter of the CPU of waking every 1 ms step: this
 /// is what lets 50 vehicles run at real time on two cores.
 constexpr auto kMinTick = std::chrono::milliseconds(1);
 constexpr auto kMaxTick = std::chrono::milliseconds(10);

@@ -14,6 +14,7 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
@@ -221,6 +222,8 @@ MissionSettings MissionPanel::settings() const {
 }
 
 void MissionPanel::set_settings(const MissionSettings& s) {
+  // One plan for the shown altitude once every box is set, not one per box.
+  const QSignalBlocker mode(height_mode_), gsd(gsd_), forward(forward_), side(side_), speed(speed_);
   altitude_->setValue(s.altitude_m);
   height_mode_->setCurrentIndex(s.by_altitude ? 1 : 0);
   gsd_->setValue(s.gsd_m_per_px * 100.0);

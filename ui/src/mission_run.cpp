@@ -27,22 +27,23 @@ std::string prefix(mission::RunnerEvent::Kind kind) {
 }  // namespace
 
 MissionRun::MissionRun(station::StationNode& node, MissionRunSetup setup) : setup_(std::move(setup)) {
-  session_ = std::make_unique<session::MissionSession>(
-      node, setup_.field, setup_.setup, setup_.drones,
-      session::SessionConfig{.mission_id = setup_.mission_id,
-                             .out = setup_.out,
-                             .store = setup_.store,
-                             .resume = false,
-                             .record = setup_.record,
-                             .on_reports = {},
-                             .on_frame = setup_.on_frame,
-                             .on_event = [this](const mission::RunnerEvent& e) {
-                               std::string line = prefix(e.kind);
-                               if (!e.vehicle_id.empty()) line.append(e.vehicle_id).append(": ");
-                               line.append(e.text);
-                               const std::lock_guard lock(mutex_);
-                               snapshot_.events.push_back(std::move(line));
-                             }});
+  session::SessionConfig config{.mission_id = setup_.mission_id,
+                                .out = setup_.out,
+                                .store = setup_.store,
+                                .resume = false,
+                                .record = setup_.record,
+                                .on_reports = {},
+                                .on_frame = setup_.on_frame,
+                                .on_event = [this](const mission::RunnerEvent& e) {
+                                  std::string line = prefix(e.kind);
+                                  if (!e.vehicle_id.empty()) line.append(e.vehicle_id).append(": ");
+                                  line.append(e.text);
+                                  const std::lock_guard lock(mutex_);
+                                  snapshot_.events.push_back(std::move(line));
+                                }};
+  const session::CheckedStore checked = session::check_store(session::store_file(config), config.mission_id, config.resume);
+  session_ = std::make_unique<session::MissionSession>(node, setup_.field, setup_.setup, setup_.drones, std::move(config),
+                                                       checked);
   thread_ = std::jthread([this](const std::stop_token& stop) { run(stop); });
 }
 

@@ -35,6 +35,7 @@ bool CheckedStore::covers(const fs::path& store, const std::string& mission_id, 
 }
 
 CheckedStore check_store(const fs::path& store, const std::string& mission_id, bool resume) {
+  if (!store.parent_path().empty()) fs::create_directories(store.parent_path());
   std::optional<rs::Mission> stored;
   try {
     const rs::ReportStore s(store);
@@ -61,17 +62,8 @@ CheckedStore check_store(const fs::path& store, const std::string& mission_id, b
 }
 
 MissionSession::MissionSession(station::StationNode& node, field::Field field, Setup setup,
-                               std::span<const planner::DroneSpec> drones, SessionConfig config)
-    : MissionSession(node, std::move(field), std::move(setup), drones, std::move(config), nullptr) {}
-
-MissionSession::MissionSession(station::StationNode& node, field::Field field, Setup setup,
                                std::span<const planner::DroneSpec> drones, SessionConfig config,
                                const CheckedStore& checked)
-    : MissionSession(node, std::move(field), std::move(setup), drones, std::move(config), &checked) {}
-
-MissionSession::MissionSession(station::StationNode& node, field::Field field, Setup setup,
-                               std::span<const planner::DroneSpec> drones, SessionConfig config,
-                               const CheckedStore* checked)
     : field_(std::move(field)),
       setup_(std::move(setup)),
       config_(std::move(config)),
@@ -79,10 +71,7 @@ MissionSession::MissionSession(station::StationNode& node, field::Field field, S
       node_(node) {
   const fs::path store = store_file(config_);
   fs::create_directories(config_.out);
-  if (!store.parent_path().empty()) fs::create_directories(store.parent_path());
-  if (!checked) {
-    check_store(store, config_.mission_id, config_.resume);
-  } else if (!checked->covers(store, config_.mission_id, config_.resume)) {
+  if (!checked.covers(store, config_.mission_id, config_.resume)) {
     throw std::logic_error("mission " + config_.mission_id + ": " + store.string() +
                            " was not the store checked for it, new or resumed");
   }

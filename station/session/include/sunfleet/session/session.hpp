@@ -63,8 +63,8 @@ class CheckedStore;
 
 /// Throws std::invalid_argument when `store` already holds `mission_id` (a new mission) or does
 /// not (a resumed one), or cannot be opened, or (resumed) holds a damaged row in what the mission
-/// reads back; the message names the file and what to do. Returns what it passed, for a
-/// MissionSession that then does not read the whole store again.
+/// reads back; the message names the file and what to do. Makes the store's folder. Returns what
+/// it passed, which a MissionSession takes instead of reading the whole store again.
 CheckedStore check_store(const std::filesystem::path& store, const std::string& mission_id, bool resume);
 
 /// A store check_store() passed for one mission, new or resumed; made by check_store() only.
@@ -99,10 +99,9 @@ class MissionSession {
   /// recording and the inspection. Nothing is sent to a drone before start(). Throws
   /// std::invalid_argument for a store check_store() refuses, a bad setup or camera file, what
   /// ReportStore, InspectionNode and Mission throw otherwise.
-  MissionSession(station::StationNode& node, field::Field field, Setup setup,
-                 std::span<const planner::DroneSpec> drones, SessionConfig config);
-  /// The same over a store the front end checked before it started any drone (`checked`, of
-  /// store_file(config) and config's mission); std::logic_error when it was checked for another.
+  /// `checked`: what check_store() said of store_file(config) for config's mission, which the
+  /// front end asks before it starts any drone; std::logic_error when it was for another store or
+  /// mission.
   MissionSession(station::StationNode& node, field::Field field, Setup setup,
                  std::span<const planner::DroneSpec> drones, SessionConfig config, const CheckedStore& checked);
   /// finish() when it was not called (errors logged).
@@ -144,10 +143,6 @@ class MissionSession {
   const SessionResult& finish();
 
  private:
-  /// Checks the store itself when `checked` is null.
-  MissionSession(station::StationNode& node, field::Field field, Setup setup,
-                 std::span<const planner::DroneSpec> drones, SessionConfig config, const CheckedStore* checked);
-
   field::Field field_;
   Setup setup_;
   SessionConfig config_;
