@@ -175,7 +175,7 @@ int run_tune(const Common& common, const TuneOptions& o) {
   const std::size_t steps = static_cast<std::size_t>(o.runs) * (pso.iterations + 1);
   log::ProgressBar bar("PSO " + o.controller, steps);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto objective = [&cost](const Eigen::VectorXd& g) { return tune::evaluate(cost, g).cost; };
+  const auto objective = [&cost](const Eigen::VectorXd& g, double bound) { return tune::bounded_cost(cost, g, bound); };
   const tune::MultiRunResult result =
       tune::minimize_runs(objective, bounds, pso, o.runs, [&](const tune::Progress& pr) {
         std::ostringstream status;

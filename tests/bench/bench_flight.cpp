@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <utility>
 
 #include "sunfleet/flight/gains.hpp"
 #include "sunfleet/flight/model.hpp"
@@ -79,45 +80,57 @@ static void BM_NtsmcUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_NtsmcUpdate);
 
-// One step of the closed loop as the PSO flies it (reference, controller, mixer,
-// metrics, RK4): a whole 20 s sweep, reported per step. Compare with BM_PlainModelStep,
-// the textbook RK4 alone, in the same run.
+// One step of the closed loop (reference, controller, mixer, metrics, RK4): a whole 20 s
+// sweep from the offset start, reported per step. Arg 0 gathers every figure of Metrics
+// (simulate, what the study and the tools fly), arg 1 only the cost's J1 and J2
+// (simulate_cost with no bound, what the PSO flies). Compare with BM_PlainModelStep, the
+// textbook RK4 alone, in the same run.
 static void BM_ClosedLoopStep(benchmark::State& state) {
   const auto c = flight::make_controller(ntsmc(), kParams);
   const flight::Scenario s = flight::make_scenario("offset");
   const auto steps = static_cast<long>(s.duration / s.dt);
+  const bool cost_only = state.range(0) == 1;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(flight::simulate(kParams, *c, s));
+    benchmark::DoNotOptimize(cost_only ? flight::simulate_cost(kParams, *c, s, 0.99) : flight::simulate(kParams, *c, s));
   }
   state.SetItemsProcessed(state.iterations() * steps);
   // An inverted rate of steps·1e-9 reads as nanoseconds per step.
   state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(state.iterations() * steps) * 1e-9,
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_ClosedLoopStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopStep)->ArgName("cost_only")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The paper's protocol: 6 runs x 20 particles x 100 iterations of a 20 s sweep at
-// 1 kHz. Args: iterations (100 = the full protocol), evaluation threads; the result is
-// the same for any thread count, so 1 against 2 threads is the scaling alone. CPU time is
-// the whole process's: against the wall time it says how many cores the run really got,
-// which on a shared machine is what bounds the speed-up.
+// 1 kHz. Args: iterations (100 = the full protocol), evaluation threads, bounded (1: as
+// sunfleet-tune flies it, each particle's flight stopped once it cannot beat its own best;
+// 0: every flight to its end with every metric, the baseline). The result is the same
+// for any thread count and either way, so 1 against 2 threads is the scaling alone and
+// bounded against not the stopping alone. CPU time is the whole process's: against the
+// wall time it says how many cores the run really got, which on a shared machine is what
+// bounds the speed-up.
 static void BM_PaperProtocol(benchmark::State& state) {
   tune::CostConfig cost = tune::default_cost(ntsmc());
   tune::PsoConfig pso;
   pso.iterations = static_cast<int>(state.range(0));
   pso.threads = static_cast<int>(state.range(1));
+  const auto bounds = tune::search_bounds(flight::ControllerType::ntsmc);
   for (auto _ : state) {
-    const auto result = tune::minimize_runs([&](const Eigen::VectorXd& g) { return tune::evaluate(cost, g).cost; },
-                                            tune::search_bounds(flight::ControllerType::ntsmc), pso, 6);
+    const auto result =
+        state.range(2) == 1
+            ? tune::minimize_runs([&](const Eigen::VectorXd& g, double bound) { return tune::bounded_cost(cost, g, bound); },
+                                  bounds, pso, 6)
+            : tune::minimize_runs([&](const Eigen::VectorXd& g) { return tune::evaluate(cost, g).cost; }, bounds, pso, 6);
     state.counters["best_J"] = result.best().best_cost;
   }
 }
 BENCHMARK(BM_PaperProtocol)
-    ->ArgNames({"iterations", "threads"})
-    ->Args({10, 1})
-    ->Args({10, 2})
-    ->Args({100, 1})
-    ->Args({100, 2})
+    ->ArgNames({"iterations", "threads", "bounded"})
+    ->Args({10, 1, 0})
+    ->Args({10, 1, 1})
+    ->Args({10, 2, 1})
+    ->Args({100, 1, 1})
+    ->Args({100, 2, 1})
+    ->Args({100, 2, 0})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->MeasureProcessCPUTime()
@@ -180,12 +193,23 @@ class Recorder : public benchmark::ConsoleReporter {
 /// Wall time at 1 and 2 threads of one workload, and the cores the 2-thread run got (its
 /// process CPU time over its wall time): a speed-up short of 2 with fewer than 2 cores
 /// busy is the machine's load, not the code.
-void print_scaling(const Recorder& rec, const std::string& what, const std::string& name) {
-  const auto* a = rec.find(name + "/threads:1/iterations:1/process_time/real_time");
-  const auto* b = rec.find(name + "/threads:2/iterations:1/process_time/real_time");
+void print_scaling(const Recorder& rec, const std::string& what, const std::string& name, const std::string& tail = "") {
+  const auto* a = rec.find(name + "/threads:1" + tail + "/iterations:1/process_time/real_time");
+  const auto* b = rec.find(name + "/threads:2" + tail + "/iterations:1/process_time/real_time");
   if (!a || !b) return;
   std::printf("%-34s %8.2f s at 1 thread, %8.2f s at 2 threads: speed-up %.2f, %.2f cores busy at 2 threads\n",
               what.c_str(), a->seconds, b->seconds, a->seconds / b->seconds, b->cpu_seconds / b->seconds);
+}
+
+/// The protocol with every flight to its end against the same with bounded flights, at
+/// the same iterations and threads: CPU time, as the two may not get the same cores.
+void print_bounding(const Recorder& rec, const std::string& what, const std::string& name) {
+  const auto* exact = rec.find(name + "/bounded:0/iterations:1/process_time/real_time");
+  const auto* bounded = rec.find(name + "/bounded:1/iterations:1/process_time/real_time");
+  if (!exact || !bounded) return;
+  std::printf("%-34s %8.2f s CPU with every flight whole, %8.2f s bounded: ratio %.2f; best J %.9g and %.9g\n",
+              what.c_str(), exact->cpu_seconds, bounded->cpu_seconds, exact->cpu_seconds / bounded->cpu_seconds,
+              exact->counters.at("best_J"), bounded->counters.at("best_J"));
 }
 
 }  // namespace
@@ -197,14 +221,17 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&rec);
   std::printf("\n");
   const auto* plain = rec.find("BM_PlainModelStep");
-  const auto* loop = rec.find("BM_ClosedLoopStep");
-  if (plain && loop) {
+  for (const auto& [arg, what] : {std::pair{"0", "closed-loop step, all metrics"}, std::pair{"1", "closed-loop step, cost only"}}) {
+    const auto* loop = rec.find(std::string("BM_ClosedLoopStep/cost_only:") + arg);
+    if (!plain || !loop) continue;
     const double step_ns = loop->counters.at("ns_per_step");
-    std::printf("%-34s %8.1f ns (CPU) per step against %.1f ns for the plain RK4 step alone: ratio %.2f\n",
-                "closed-loop step (NTSMC)", step_ns, plain->seconds * 1e9, step_ns / (plain->seconds * 1e9));
+    std::printf("%-34s %8.1f ns (CPU) per step against %.1f ns for the plain RK4 step alone: ratio %.2f\n", what,
+                step_ns, plain->seconds * 1e9, step_ns / (plain->seconds * 1e9));
   }
-  print_scaling(rec, "paper protocol, 10 iterations", "BM_PaperProtocol/iterations:10");
-  print_scaling(rec, "paper protocol, 100 iterations", "BM_PaperProtocol/iterations:100");
+  print_scaling(rec, "paper protocol, 10 iterations", "BM_PaperProtocol/iterations:10", "/bounded:1");
+  print_scaling(rec, "paper protocol, 100 iterations", "BM_PaperProtocol/iterations:100", "/bounded:1");
+  print_bounding(rec, "paper protocol, 10 its, 1 thread", "BM_PaperProtocol/iterations:10/threads:1");
+  print_bounding(rec, "paper protocol, 100 its, 2 threads", "BM_PaperProtocol/iterations:100/threads:2");
   print_scaling(rec, "Monte-Carlo, 200 draws x 3", "BM_MonteCarlo");
   benchmark::Shutdown();
   return 0;

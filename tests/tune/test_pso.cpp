@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <iostream>
 #include <mutex>
 #include <numbers>
@@ -151,6 +153,41 @@ TEST(Pso, SameSeedIsBitwiseIdenticalForAnyThreadCount) {
   }
   config.seed = 43;
   EXPECT_NE(minimize(rastrigin, bounds, config).history, one.history);
+}
+
+// A bounded objective may answer "at least the bound" for any particle that cannot beat its
+// own best; the swarm must move exactly as with the exact costs, and be told each
+// particle's own best (+inf before its first evaluation).
+TEST(Pso, ABoundedObjectiveMovesTheSwarmAsTheExactOne) {
+  PsoConfig config;
+  config.seed = 9;
+  config.particles = 12;
+  config.iterations = 30;
+  const Bounds bounds = box(3, -5.12, 5.12);
+  for (int threads : {1, 2}) {
+    config.threads = threads;
+    std::mutex mutex;
+    std::vector<double> told;
+    long lazy = 0;
+    const BoundedObjective bounded = [&](const Eigen::VectorXd& x, double bound) {
+      const double cost = rastrigin(x);
+      std::lock_guard lock(mutex);
+      told.push_back(bound);
+      if (cost < bound) return cost;
+      ++lazy;
+      return bound + 1.0;  // any value at or above the bound
+    };
+    const PsoResult exact = minimize(rastrigin, bounds, config);
+    const PsoResult lazily = minimize(bounded, bounds, config);
+    EXPECT_EQ(lazily.history, exact.history) << threads << " threads";
+    EXPECT_TRUE((lazily.best.array() == exact.best.array()).all()) << threads << " threads";
+    EXPECT_EQ(lazily.best_cost, exact.best_cost);
+    EXPECT_EQ(lazily.evaluations, exact.evaluations);
+    EXPECT_GT(lazy, 0) << "no evaluation was above its particle's best";
+    ASSERT_EQ(told.size(), static_cast<std::size_t>(config.particles * (config.iterations + 1)));
+    EXPECT_EQ(std::count(told.begin(), told.end(), std::numeric_limits<double>::infinity()), config.particles)
+        << "only the initial swarm has no best yet";
+  }
 }
 
 TEST(Pso, SeedNearOptimumConvergesSoonerAndNeverWorse) {

@@ -1,7 +1,9 @@
 // PSO on the real objective: the paper's cost flown by the closed loop, at a size a
 // test can afford.
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -72,6 +74,50 @@ TEST(Tuning, SameSeedSameGainsWithOneAndTwoThreads) {
   const auto two = tune::minimize(objective(c), bounds(ControllerType::ntsmc), p);
   EXPECT_EQ(one.best, two.best);
   EXPECT_EQ(one.history, two.history);
+}
+
+// bounded_cost is what sunfleet-tune hands the swarm: a particle's flight stops once it
+// cannot beat the particle's best. That must change nothing the swarm does, only its cost.
+TEST(Tuning, BoundedFlightsMoveTheSwarmExactlyAsWholeOnes) {
+  tune::CostConfig c = short_cost(ControllerType::ntsmc);
+  // Two scenarios, so that a bound carries over from one to the next.
+  c.scenarios.push_back(c.scenarios.front());
+  c.scenarios.back().initial_offset *= -1.0;
+  const tune::Bounds b = bounds(ControllerType::ntsmc);
+  tune::PsoConfig p;
+  p.particles = 8;
+  p.iterations = 4;
+  p.seed = 5;
+  for (int threads : {1, 2}) {
+    p.threads = threads;
+    const auto whole = tune::minimize(objective(c), b, p);
+    const auto bounded = tune::minimize(
+        [&c](const Eigen::VectorXd& g, double bound) { return tune::bounded_cost(c, g, bound); }, b, p);
+    EXPECT_EQ(whole.best, bounded.best) << threads << " threads";
+    EXPECT_EQ(whole.history, bounded.history) << threads << " threads";
+    EXPECT_EQ(whole.best_cost, bounded.best_cost) << threads << " threads";
+    EXPECT_EQ(whole.failed_evaluations, bounded.failed_evaluations) << threads << " threads";
+  }
+}
+
+TEST(Tuning, ABoundedCostIsExactUnderItsBoundAndAtLeastTheBoundAbove) {
+  tune::CostConfig c = short_cost(ControllerType::ntsmc);
+  c.scenarios.push_back(c.scenarios.front());
+  const Eigen::VectorXd g = shipped(ControllerType::ntsmc);
+  const double exact = tune::evaluate(c, g).cost;
+  EXPECT_EQ(tune::bounded_cost(c, g, std::numeric_limits<double>::infinity()), exact);
+  EXPECT_EQ(tune::bounded_cost(c, g, std::nextafter(exact, 1e300)), exact);
+  // Bounds the first scenario alone passes, and bounds it passes only with the second.
+  for (const double share : {0.1, 0.4, 0.6, 0.99}) {
+    const double bound = share * exact;
+    const double got = tune::bounded_cost(c, g, bound);
+    EXPECT_GE(got, bound) << "bound " << share << " of the cost";
+    EXPECT_LE(got, exact) << "bound " << share << " of the cost";
+  }
+  // A diverging flight is never mistaken for a good one, with or without a bound.
+  c.scenarios.front().mismatch.mass_scale = 3.0;
+  EXPECT_GE(tune::bounded_cost(c, g, std::numeric_limits<double>::infinity()), tune::kDivergedCost);
+  EXPECT_GE(tune::bounded_cost(c, g, 1.0), 1.0);
 }
 
 // Swarms started purely at random can stall far from the optimum on this problem;

@@ -25,17 +25,9 @@ void MetricsAccumulator::add(double t, double dt, const State& x, const Referenc
 
 void MetricsAccumulator::add(double t, double dt, const State& x, const Reference& r,
                              const Command& c, const RotorSpeeds& achieved, const Inputs& achieved_inputs) {
-  // wrap_angle's ceil is a libm call on baseline x86-64; a yaw error inside (−π, π) is
-  // its own wrapped value.
-  const double yaw_error = x[idx::psi] - c.attitude_ref.z();
-  Eigen::Matrix<double, kChannels, 1> e;
-  e << x[idx::x] - r.position.x(), x[idx::y] - r.position.y(), x[idx::z] - r.position.z(),
-      x[idx::phi] - c.attitude_ref.x(), x[idx::theta] - c.attitude_ref.y(),
-      std::abs(yaw_error) < M_PI ? yaw_error : wrap_angle(yaw_error);
+  const Eigen::Matrix<double, kChannels, 1> e = tracking_error(x, r, c);
   const double e2 = e.squaredNorm();
-  // The inputs the rotors delivered, not those asked for: a command the motors cannot
-  // follow saturates them, and the energy it costs is what J(u) is meant to count.
-  const double u2 = achieved_inputs.squaredNorm() + c.virtual_xy.squaredNorm();
+  const double u2 = input_square(c, achieved_inputs);
   // Squared, so the step needs no square root: the largest error is the root of the largest
   // square, taken in finish().
   const double sq_position_error = e.head<3>().squaredNorm();

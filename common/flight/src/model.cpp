@@ -21,14 +21,6 @@ Mixer::Mixer(const Params& p) : omega_max_sq_(p.rotor_speed_max * p.rotor_speed_
   unmix_ = mix_.inverse();
 }
 
-RotorSpeeds Mixer::rotor_speeds(const Inputs& u) const {
-  // Clamping ωi² rather than ωi keeps a rotor asked to spin "negatively" at rest instead
-  // of producing NaN; the caller sees what was achieved through inputs().
-  return (unmix_ * u).cwiseMax(0.0).cwiseMin(omega_max_sq_).cwiseSqrt();
-}
-
-Inputs Mixer::inputs(const RotorSpeeds& omega) const { return mix_ * omega.cwiseAbs2(); }
-
 namespace {
 
 Eigen::Array3d angles(const State& x) { return {x[idx::phi], x[idx::theta], x[idx::psi]}; }

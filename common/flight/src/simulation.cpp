@@ -101,7 +101,6 @@ const State& ClosedLoop::measure(const State& x, double dt) {
 }
 
 Sample ClosedLoop::step(double t, const Reference& r, double dt) {
-  r_ = r;
   // The attitude's sines and cosines follow the state by angle addition from one step to
   // the next, re-anchored on libm every kTrigAnchor steps so rounding cannot drift.
   constexpr long kTrigAnchor = 256;
@@ -111,17 +110,21 @@ Sample ClosedLoop::step(double t, const Reference& r, double dt) {
   const double omega_r = gyro_speed(omega_);
   if (sensor_errors_) {
     const State& seen = measure(x_, dt);
-    c_ = controller_.update(seen, r_, omega_r, dt);
+    c_ = controller_.update(seen, r, omega_r, dt);
   } else {
     measured_ = x_;
     // The controller and the model both need the attitude's sines and cosines of x_.
-    c_ = controller_.update(x_, trig, r_, omega_r, dt);
+    c_ = controller_.update(x_, trig, r, omega_r, dt);
   }
   const RotorSpeeds command = plant_.mixer().rotor_speeds(c_.u);
   if (realism_.motor_time_constant > 0.0) {
     // The exact step of ω̇ = (ω_cmd − ω)/τ with the command held; the model holds the
     // reached speed over the step.
-    omega_ += -std::expm1(-dt / realism_.motor_time_constant) * (command - omega_);
+    if (dt != motor_dt_) {
+      motor_gain_ = -std::expm1(-dt / realism_.motor_time_constant);
+      motor_dt_ = dt;
+    }
+    omega_ += motor_gain_ * (command - omega_);
   } else {
     omega_ = command;
   }
@@ -131,34 +134,81 @@ Sample ClosedLoop::step(double t, const Reference& r, double dt) {
   x_prev_ = x_;
   x_ = plant_.step(x_, trig, achieved_, gyro_speed(omega_), dt, air);
   trig_ = attitude_trig_after(trig_, x_prev_, x_);
-  return Sample{t, x_prev_, r_, c_, omega_, achieved_};
+  return Sample{t, x_prev_, r, c_, omega_, achieved_};
 }
 
-Metrics simulate(const Params& nominal, Controller& controller, const Scenario& s, const Observer& observer) {
+namespace {
+
+void check_scenario(const Scenario& s) {
   if (!s.trajectory) throw std::invalid_argument("scenario \"" + s.name + "\" has no trajectory");
   if (!(s.dt > 0) || !(s.duration > 0))
     throw std::invalid_argument("scenario \"" + s.name + "\": dt and duration must be positive");
-  ClosedLoop loop(nominal, controller, s.mismatch, s.wind, s.realism);
-  MetricsAccumulator metrics(loop.plant());
+}
+
+enum class End { flown, diverged, stopped };
+
+/// Flies the scenario's steps, handing each sample and its index to `take`, which stops the
+/// run by returning false. A run also stops when the state runs away (see simulate).
+template <class Take>
+End fly(ClosedLoop& loop, const Scenario& s, long steps, Take&& take) {
   loop.reset(start_state(s.trajectory->at(0.0), s.initial_offset));
-  const auto steps = static_cast<long>(std::llround(s.duration / s.dt));
   const auto* sampled = dynamic_cast<const SampledTrajectory*>(s.trajectory.get());
   if (sampled && sampled->step() != s.dt) sampled = nullptr;
+  Reference computed;
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * s.dt;
     const Reference* tabulated = sampled ? sampled->at_step(k) : nullptr;
-    const Sample smp = tabulated ? loop.step(t, *tabulated, s.dt) : loop.step(t, s.trajectory->at(t), s.dt);
-    metrics.add(t, s.dt, smp.x, smp.r, smp.command, smp.omega, smp.achieved);
-    if (observer) observer(smp);
+    const Reference& r = tabulated ? *tabulated : (computed = s.trajectory->at(t));
+    const Sample smp = loop.step(t, r, s.dt);
+    if (!take(smp, k)) return End::stopped;
     const State& x = loop.state();
     const Eigen::Vector3d p(x[idx::x], x[idx::y], x[idx::z]);
-    if (!x.allFinite() || (p - smp.r.position).squaredNorm() > kDivergedPositionError * kDivergedPositionError ||
-        std::abs(x[idx::phi]) > kDivergedTilt || std::abs(x[idx::theta]) > kDivergedTilt) {
-      metrics.mark_diverged();
-      break;
-    }
+    if (!x.allFinite() || (p - r.position).squaredNorm() > kDivergedPositionError * kDivergedPositionError ||
+        std::abs(x[idx::phi]) > kDivergedTilt || std::abs(x[idx::theta]) > kDivergedTilt)
+      return End::diverged;
   }
+  return End::flown;
+}
+
+long step_count(const Scenario& s) { return static_cast<long>(std::llround(s.duration / s.dt)); }
+
+}  // namespace
+
+Metrics simulate(const Params& nominal, Controller& controller, const Scenario& s, const Observer& observer) {
+  check_scenario(s);
+  ClosedLoop loop(nominal, controller, s.mismatch, s.wind, s.realism);
+  MetricsAccumulator metrics(loop.plant());
+  const End end = fly(loop, s, step_count(s), [&](const Sample& smp, long) {
+    metrics.add(smp.t, s.dt, smp.x, smp.r, smp.command, smp.omega, smp.achieved);
+    if (observer) observer(smp);
+    return true;
+  });
+  if (end == End::diverged) metrics.mark_diverged();
   return metrics.finish();
+}
+
+Metrics simulate_cost(const Params& nominal, Controller& controller, const Scenario& s, double alpha,
+                      double abandon_at) {
+  check_scenario(s);
+  ClosedLoop loop(nominal, controller, s.mismatch, s.wind, s.realism);
+  CostAccumulator cost;
+  const long steps = step_count(s);
+  // Often enough that an abandoned run stops within a few per cent of where it could have,
+  // rarely enough that the test costs nothing.
+  constexpr long kCheckEvery = 128;
+  long samples = 0;
+  const End end = fly(loop, s, steps, [&](const Sample& smp, long k) {
+    cost.add(smp.t, s.dt, smp.x, smp.r, smp.command, smp.achieved);
+    samples = k + 1;
+    return k % kCheckEvery != kCheckEvery - 1 || cost.cost_so_far(alpha, steps) < abandon_at;
+  });
+  Metrics m;
+  m.diverged = end == End::diverged;
+  m.abandoned = end == End::stopped;
+  // A run that stopped early is averaged over the steps it would have flown: the lower bound
+  // of its J. A diverged one over those it flew, as simulate() does.
+  cost.finish(m, m.abandoned ? steps : samples);
+  return m;
 }
 
 const std::vector<std::string>& scenario_names() {

@@ -1,5 +1,8 @@
 #include "sunfleet/tune/cost.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -54,20 +57,41 @@ Bounds search_bounds(ControllerType type) {
 
 Evaluation evaluate(const CostConfig& c, const GainVector& g) { return evaluate(c, Eigen::VectorXd(g)); }
 
+namespace {
+
+double scenario_cost(const flight::Metrics& m, const flight::Scenario& s, double alpha) {
+  return m.diverged ? kDivergedCost * (2.0 - m.duration / s.duration) : m.cost(alpha);
+}
+
+}  // namespace
+
 Evaluation evaluate(const CostConfig& c, const Eigen::VectorXd& parameters) {
   const flight::ControllerConfig cfg = with_parameters(c.base, parameters);
   Evaluation out;
   for (const auto& s : c.scenarios) {
     const auto controller = flight::make_controller(cfg, c.nominal);
     const flight::Metrics m = flight::simulate(c.nominal, *controller, s);
-    if (m.diverged) {
-      out.cost += kDivergedCost * (2.0 - m.duration / s.duration);
-    } else {
-      out.cost += m.cost(c.alpha);
-    }
+    out.cost += scenario_cost(m, s, c.alpha);
     out.metrics.push_back(m);
   }
   return out;
+}
+
+double bounded_cost(const CostConfig& c, const Eigen::VectorXd& parameters, double bound) {
+  const flight::ControllerConfig cfg = with_parameters(c.base, parameters);
+  double total = 0.0;
+  for (const auto& s : c.scenarios) {
+    if (total >= bound) return total;
+    // What this scenario must cost at least for the sum to reach the bound. The difference
+    // may round below its exact value; one ulp up, total + abandon_at cannot fall short of
+    // the bound, and a scenario stopped there leaves the exact sum at or above it.
+    const double abandon_at = std::nextafter(bound - total, std::numeric_limits<double>::infinity());
+    const auto controller = flight::make_controller(cfg, c.nominal);
+    const flight::Metrics m = flight::simulate_cost(c.nominal, *controller, s, c.alpha, abandon_at);
+    total += scenario_cost(m, s, c.alpha);
+    if (m.abandoned) return std::max(total, bound);
+  }
+  return total;
 }
 
 GainBounds default_bounds(ControllerType type) {

@@ -87,9 +87,9 @@ struct Evaluation {
   std::string failure;  ///< empty when the cost is finite
 };
 
-Evaluation evaluate_one(const Objective& objective, const Eigen::VectorXd& x) {
+Evaluation evaluate_one(const BoundedObjective& objective, const Eigen::VectorXd& x, double bound) {
   try {
-    const double cost = objective(x);
+    const double cost = objective(x, bound);
     if (std::isfinite(cost)) return {cost, {}};
     return {kInf, "objective returned " + num(cost)};
   } catch (const std::exception& e) {
@@ -107,14 +107,14 @@ Evaluation evaluate_one(const Objective& objective, const Eigen::VectorXd& x) {
 /// thread, so the long ones must not come last.
 class EvaluationPool {
  public:
-  EvaluationPool(const Objective& objective, int threads) : objective_(objective) {
+  EvaluationPool(const BoundedObjective& objective, int threads) : objective_(objective) {
     workers_.reserve(static_cast<std::size_t>(threads - 1));
     for (int i = 1; i < threads; ++i)
       workers_.emplace_back([this](std::stop_token stop) { serve(stop); });
   }
 
-  /// out[i] = cost of column i of `positions`.
-  void evaluate(const Eigen::MatrixXd& positions, std::vector<Evaluation>& out) {
+  /// out[i] = cost of column i of `positions`, told bounds[i] (see BoundedObjective).
+  void evaluate(const Eigen::MatrixXd& positions, const Eigen::VectorXd& bounds, std::vector<Evaluation>& out) {
     const auto n = static_cast<std::size_t>(positions.cols());
     if (order_.size() != n) {
       order_.resize(n);
@@ -129,6 +129,7 @@ class EvaluationPool {
     {
       std::lock_guard lock(mutex_);
       positions_ = &positions;
+      bounds_ = &bounds;
       out_ = &out;
       next_.store(0, std::memory_order_relaxed);
       busy_ = workers_.size();
@@ -161,18 +162,19 @@ class EvaluationPool {
          k = next_.fetch_add(1, std::memory_order_relaxed)) {
       const auto i = static_cast<std::size_t>(order_[k]);
       const auto start = std::chrono::steady_clock::now();
-      (*out_)[i] = evaluate_one(objective_, positions_->col(order_[k]));
+      (*out_)[i] = evaluate_one(objective_, positions_->col(order_[k]), (*bounds_)(order_[k]));
       seconds_[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
   }
 
-  const Objective& objective_;
+  const BoundedObjective& objective_;
   std::mutex mutex_;
   std::condition_variable_any wake_;
   std::condition_variable done_;
   std::uint64_t generation_ = 0;
   std::size_t busy_ = 0;
   const Eigen::MatrixXd* positions_ = nullptr;
+  const Eigen::VectorXd* bounds_ = nullptr;
   std::vector<Evaluation>* out_ = nullptr;
   std::vector<Eigen::Index> order_;  ///< handout order of this generation
   std::vector<double> seconds_;      ///< each particle's last evaluation, s; written by whoever ran it
@@ -189,7 +191,7 @@ int thread_count(const PsoConfig& c) {
 }
 
 /// One run on validated input.
-PsoResult run(const Objective& objective, const Bounds& b, const PsoConfig& c, int run_index,
+PsoResult run(const BoundedObjective& objective, const Bounds& b, const PsoConfig& c, int run_index,
               int runs, const ProgressCallback& progress) {
   const Eigen::Index dim = b.lower.size();
   const Eigen::Index n = c.particles;
@@ -222,7 +224,7 @@ PsoResult run(const Objective& objective, const Bounds& b, const PsoConfig& c, i
   EvaluationPool pool(objective, thread_count(c));
 
   const auto evaluate_swarm = [&](int iteration) {
-    pool.evaluate(x, evaluations);
+    pool.evaluate(x, pbest_cost, evaluations);
     for (Eigen::Index i = 0; i < n; ++i) {
       const Evaluation& e = evaluations[static_cast<std::size_t>(i)];
       ++result.evaluations;
@@ -270,16 +272,30 @@ PsoResult run(const Objective& objective, const Bounds& b, const PsoConfig& c, i
   return result;
 }
 
+BoundedObjective ignoring_bound(const Objective& objective) {
+  return [&objective](const Eigen::VectorXd& x, double) { return objective(x); };
+}
+
 }  // namespace
 
 PsoResult minimize(const Objective& objective, const Bounds& bounds, const PsoConfig& config,
+                   const ProgressCallback& progress) {
+  return minimize(ignoring_bound(objective), bounds, config, progress);
+}
+
+MultiRunResult minimize_runs(const Objective& objective, const Bounds& bounds, const PsoConfig& config, int runs,
+                             const ProgressCallback& progress) {
+  return minimize_runs(ignoring_bound(objective), bounds, config, runs, progress);
+}
+
+PsoResult minimize(const BoundedObjective& objective, const Bounds& bounds, const PsoConfig& config,
                    const ProgressCallback& progress) {
   validate(bounds);
   validate(config, bounds);
   return run(objective, bounds, config, 0, 1, progress);
 }
 
-MultiRunResult minimize_runs(const Objective& objective, const Bounds& bounds,
+MultiRunResult minimize_runs(const BoundedObjective& objective, const Bounds& bounds,
                              const PsoConfig& config, int runs, const ProgressCallback& progress) {
   require(runs >= 1, "minimize_runs: runs = " + std::to_string(runs) + " must be >= 1");
   validate(bounds);

@@ -2,9 +2,13 @@
 // Figures of merit over a closed-loop run: the paper's Table 2 and cost (12), plus the
 // figures an engineer tuning a controller looks at.
 
+#include <algorithm>
+#include <cmath>
+
 #include "sunfleet/flight/controller.hpp"
 #include "sunfleet/flight/model.hpp"
 #include "sunfleet/flight/params.hpp"
+#include "sunfleet/flight/trajectory.hpp"
 
 namespace sunfleet::flight {
 
@@ -25,8 +29,58 @@ struct Metrics {
   double chattering = 0;     ///< total variation of u1..u4 per second of flight (N/s, N m/s)
   double duration = 0;       ///< s of flight actually simulated
   bool diverged = false;     ///< the run was stopped because the state ran away
+  /// The run was stopped because its J had reached the bound it was flown against
+  /// (simulate_cost): j1 and j2 are then what it had gathered, over the whole run's steps.
+  bool abandoned = false;
   /// J = α J1 + (1 − α) J2 of equation (12).
   double cost(double alpha) const { return alpha * j1 + (1.0 - alpha) * j2; }
+};
+
+/// The tracking error of one sample, per channel x, y, z (m) and φ, θ, ψ (rad): position
+/// against the reference, attitude against what the inner loop was asked to track.
+inline Eigen::Matrix<double, kChannels, 1> tracking_error(const State& x, const Reference& r, const Command& c) {
+  // wrap_angle's ceil is a libm call on baseline x86-64; a yaw error inside (−π, π) is
+  // its own wrapped value.
+  const double yaw_error = x[idx::psi] - c.attitude_ref.z();
+  Eigen::Matrix<double, kChannels, 1> e;
+  e << x[idx::x] - r.position.x(), x[idx::y] - r.position.y(), x[idx::z] - r.position.z(),
+      x[idx::phi] - c.attitude_ref.x(), x[idx::theta] - c.attitude_ref.y(),
+      std::abs(yaw_error) < M_PI ? yaw_error : wrap_angle(yaw_error);
+  return e;
+}
+
+/// Σ u² of one sample as J(u) and J2 count it. The inputs the rotors delivered, not those
+/// asked for: a command the motors cannot follow saturates them, and the energy it costs is
+/// what J(u) is meant to count.
+inline double input_square(const Command& c, const Inputs& achieved_inputs) {
+  return achieved_inputs.squaredNorm() + c.virtual_xy.squaredNorm();
+}
+
+/// Only the sums of cost (12), J1 and J2, one sample at a time: what the PSO needs of a run,
+/// at a fraction of MetricsAccumulator's work. The sums are MetricsAccumulator's to the bit.
+class CostAccumulator {
+ public:
+  void add(double t, double dt, const State& x, const Reference& r, const Command& c, const Inputs& achieved_inputs) {
+    j1_ += t * tracking_error(x, r, c).squaredNorm();
+    j2_ += input_square(c, achieved_inputs);
+    duration_ += dt;
+  }
+  /// α J1 + (1 − α) J2 as it would be if the run ended now after `steps` samples in all;
+  /// it only grows as samples are added.
+  double cost_so_far(double alpha, long steps) const {
+    const double k = static_cast<double>(steps);
+    return alpha * (j1_ / k) + (1.0 - alpha) * (j2_ / k);
+  }
+  /// j1 and j2 averaged over `steps` samples (at least 1), and the duration flown.
+  void finish(Metrics& m, long steps) const {
+    const double k = static_cast<double>(std::max(steps, 1L));
+    m.j1 = j1_ / k;
+    m.j2 = j2_ / k;
+    m.duration = duration_;
+  }
+
+ private:
+  double j1_ = 0, j2_ = 0, duration_ = 0;
 };
 
 /// Accumulates Metrics one sample at a time without storing the run.

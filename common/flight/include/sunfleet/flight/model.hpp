@@ -12,10 +12,15 @@ class Mixer {
  public:
   explicit Mixer(const Params& p);
   /// Rotor speeds that realise `u` as closely as the motors allow: ωi² from the inverse
-  /// mixing matrix, each clamped to [0, ω_max²]. rad/s.
-  RotorSpeeds rotor_speeds(const Inputs& u) const;
+  /// mixing matrix, each clamped to [0, ω_max²]. rad/s. Inline, as inputs(): both run at
+  /// every closed-loop step.
+  RotorSpeeds rotor_speeds(const Inputs& u) const {
+    // Clamping ωi² rather than ωi keeps a rotor asked to spin "negatively" at rest instead
+    // of producing NaN; the caller sees what was achieved through inputs().
+    return (unmix_ * u).cwiseMax(0.0).cwiseMin(omega_max_sq_).cwiseSqrt();
+  }
   /// Inputs that the given rotor speeds actually produce.
-  Inputs inputs(const RotorSpeeds& omega) const;
+  Inputs inputs(const RotorSpeeds& omega) const { return mix_ * omega.cwiseAbs2(); }
 
  private:
   Eigen::Matrix4d mix_;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -81,7 +82,8 @@ class ClosedLoop {
   /// Places the vehicle at `x` with its rotors at hover speed and resets the controller.
   void reset(const State& x);
   /// One control and integration step of dt seconds towards reference r at time t; the
-  /// returned sample describes the state at the start of the step and what was applied.
+  /// returned sample describes the state at the start of the step and what was applied, and
+  /// refers to `r` and to the loop, so it is valid while both are.
   Sample step(double t, const Reference& r, double dt);
   const State& state() const { return x_; }
   /// The state the controller saw at the last step (the true one without sensor errors).
@@ -105,8 +107,9 @@ class ClosedLoop {
   Inputs achieved_ = Inputs::Zero();
   AttitudeTrig trig_;  ///< attitude_trig(x_)
   long steps_since_anchor_ = 0;
-  Reference r_;
   Command c_;
+  double motor_dt_ = -1.0;   ///< the step motor_gain_ is for
+  double motor_gain_ = 0.0;  ///< 1 − e^(−dt/τ) of the motor lag
   // Sensor model state.
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
@@ -124,6 +127,16 @@ class ClosedLoop {
 /// error passes 20 m or the tilt passes 80°.
 Metrics simulate(const Params& nominal, Controller& controller, const Scenario& s,
                  const Observer& observer = {});
+
+/// The same run as simulate() for what the tuning cost needs and nothing more: the Metrics
+/// it returns carry j1, j2 (so cost(alpha)), duration, diverged and abandoned, exactly as
+/// simulate() would compute them; the other figures stay zero and cost nothing. J = α J1 +
+/// (1 − α) J2 only grows along a run, so once it has reached `abandon_at` the run stops,
+/// marked abandoned, with j1 and j2 averaged over the whole run's steps: a lower bound of
+/// the J it would have finished with, and at least `abandon_at`. A tuner passes the best
+/// cost it already has and needs no figure above it.
+Metrics simulate_cost(const Params& nominal, Controller& controller, const Scenario& s, double alpha,
+                      double abandon_at = std::numeric_limits<double>::infinity());
 
 /// The named scenarios the tools and tests share.
 /// `sweep`: the inspection sweep from rest on its start; `offset`: the same sweep from

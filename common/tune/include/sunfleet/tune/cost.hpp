@@ -40,6 +40,10 @@ struct Evaluation {
 /// diverges costs kDivergedCost scaled up by the share of the run it did not fly, so
 /// the swarm still tells a late failure from an early one. Thread-safe.
 Evaluation evaluate(const CostConfig& c, const Eigen::VectorXd& parameters);
+/// evaluate(c, parameters).cost for a tuner (a BoundedObjective): the same number to the bit
+/// when it is under `bound`; otherwise some value ≥ bound, found by stopping the flights as
+/// soon as that is certain, and with none of the figures evaluate() also gathers.
+double bounded_cost(const CostConfig& c, const Eigen::VectorXd& parameters, double bound);
 /// The sliding-mode gains of a NTSMC or SMC cost.
 Evaluation evaluate(const CostConfig& c, const flight::GainVector& g);
 inline constexpr double kDivergedCost = 1e6;

@@ -49,6 +49,11 @@ struct PsoConfig {
 /// Cost to minimise. Called concurrently from several threads, so it must be thread-safe.
 /// NaN, ±inf or an exception counts as +inf for that particle.
 using Objective = std::function<double(const Eigen::VectorXd&)>;
+/// An objective that may stop early. It is told `bound`, the cost the particle has to beat
+/// to change anything (its own best so far; +inf at first), and may return any value ≥ bound
+/// as soon as it knows that its exact cost would not come in under it. The swarm then moves
+/// exactly as it would with every cost exact. Thread-safe, as Objective.
+using BoundedObjective = std::function<double(const Eigen::VectorXd&, double bound)>;
 
 struct PsoResult {
   Eigen::VectorXd best;  ///< gbest position
@@ -80,6 +85,8 @@ using ProgressCallback = std::function<void(const Progress&)>;
 /// the bounds or the config are invalid. Never throws because of the objective.
 PsoResult minimize(const Objective& objective, const Bounds& bounds, const PsoConfig& config,
                    const ProgressCallback& progress = {});
+PsoResult minimize(const BoundedObjective& objective, const Bounds& bounds, const PsoConfig& config,
+                   const ProgressCallback& progress = {});
 
 /// The paper's protocol: `runs` independent runs seeded config.seed, config.seed + 1, ...
 /// Every run is kept; best_run is the one with the lowest cost (the earliest on a tie).
@@ -91,6 +98,9 @@ struct MultiRunResult {
 
 /// Throws std::invalid_argument for runs < 1 and for everything minimize() rejects.
 MultiRunResult minimize_runs(const Objective& objective, const Bounds& bounds,
+                             const PsoConfig& config, int runs,
+                             const ProgressCallback& progress = {});
+MultiRunResult minimize_runs(const BoundedObjective& objective, const Bounds& bounds,
                              const PsoConfig& config, int runs,
                              const ProgressCallback& progress = {});
 
