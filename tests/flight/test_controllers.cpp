@@ -39,6 +39,23 @@ void print_row(const char* label, const Metrics& m) {
 
 }  // namespace
 
+// Within three ulp of the long-double root, over the whole exponent range and across every
+// piece of the mantissa's table.
+TEST(Root, IsWithinThreeUlpOfTheLongDoubleRoot) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> exponent(-700, 700);
+  for (int q : {3, 5, 7, 9}) {
+    const OddRoot root(q);
+    long double worst = 0;
+    for (int i = 0; i < 200000; ++i) {
+      const double a = std::exp(exponent(rng));
+      const long double exact = std::pow(static_cast<long double>(a), 1.0L / q);
+      worst = std::max(worst, std::abs(static_cast<long double>(root(a)) / exact - 1.0L));
+    }
+    EXPECT_LT(worst, 7e-16L) << "q = " << q;
+  }
+}
+
 TEST(Root, MatchesLibmToFourteenDigits) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> exponent(-30, 10);

@@ -50,20 +50,24 @@ class Cascade final : public Controller {
 
     // Outer loop: z → u1, then x, y → ux, uy (which carry m / u1).
     const double az = r.acceleration.z() + law_.accel(2, s[z] - r.position.z(), s[vz] - r.velocity.z(), dt, S[2]);
-    const double u1 = std::clamp(m_ * (az + g_ + drag_per_mass_.z() * s[vz]) / std::max(cphi * ctheta, min_cos_tilt_),
-                                 0.0, max_thrust_);
+    const double thrust = m_ * (az + g_ + drag_per_mass_.z() * s[vz]);
+    const double tilt = std::max(cphi * ctheta, min_cos_tilt_);
+    const double u1_free = thrust / tilt;
+    const double u1 = std::clamp(u1_free, 0.0, max_thrust_);
     const double ax = r.acceleration.x() + law_.accel(0, s[x] - r.position.x(), s[vx] - r.velocity.x(), dt, S[0]);
     const double ay = r.acceleration.y() + law_.accel(1, s[y] - r.position.y(), s[vy] - r.velocity.y(), dt, S[1]);
-    const double inv_u1 = u1 > 1e-6 ? 1.0 / u1 : 0.0;
+    // Where the clamp did not act, 1/u1 as tilt/thrust: the two divisions run side by side
+    // instead of one after the other on the step's longest chain.
+    const double inv_u1 = u1 <= 1e-6 ? 0.0 : (u1 == u1_free ? tilt / thrust : 1.0 / u1);
     const double ux = m_ * (ax + drag_per_mass_.x() * s[vx]) * inv_u1;
     const double uy = m_ * (ay + drag_per_mass_.y() * s[vy]) * inv_u1;
 
     // ux = cφ sθ cψ + sφ sψ and uy = cφ sθ sψ − sφ cψ solved for the desired φ, θ.
     const double sphi_d = std::clamp(ux * spsi - uy * cpsi, -sin_max_tilt_, sin_max_tilt_);
-    const double phi_d = std::asin(sphi_d);
+    const double phi_d = asin_of_tilt(sphi_d);
     const double stheta_d =
         std::clamp((ux * cpsi + uy * spsi) / std::sqrt(1.0 - sphi_d * sphi_d), -sin_max_tilt_, sin_max_tilt_);
-    const double theta_d = std::asin(stheta_d);
+    const double theta_d = asin_of_tilt(stheta_d);
     const Filtered fphi = phi_filter_.update(phi_d, dt);
     const Filtered ftheta = theta_filter_.update(theta_d, dt);
 
@@ -93,6 +97,18 @@ class Cascade final : public Controller {
   std::string_view name() const override { return name_; }
 
  private:
+  /// asin of the sine of a desired tilt. Those are mostly under 3.6°, where the odd series
+  /// through x¹³ is exact to 2e-19 relative (the next term is 0.014 x¹⁵) and, evaluated by
+  /// Estrin's scheme, waits on fewer operations than libm's asin; the rest go to libm.
+  static double asin_of_tilt(double x) {
+    if (!(std::abs(x) <= 0.0625)) return std::asin(x);
+    const double y = x * x, y2 = y * y;
+    // (2n)! / (4ⁿ (n!)² (2n + 1)) for n = 1..6
+    const double p = (1.0 / 6.0 + 3.0 / 40.0 * y) +
+                     y2 * ((5.0 / 112.0 + 35.0 / 1152.0 * y) + y2 * (63.0 / 2816.0 + 231.0 / 13312.0 * y));
+    return x + x * y * p;
+  }
+
   /// Yaw error onto (−π, π]; the common case needs no libm call.
   static double wrap(double a) { return std::abs(a) <= M_PI ? a : std::remainder(a, 2.0 * M_PI); }
 

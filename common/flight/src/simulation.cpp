@@ -116,7 +116,6 @@ Sample ClosedLoop::step(double t, const Reference& r, double dt) {
     // The controller and the model both need the attitude's sines and cosines of x_.
     c_ = controller_.update(x_, trig, r, omega_r, dt);
   }
-  const RotorSpeeds command = plant_.mixer().rotor_speeds(c_.u);
   if (realism_.motor_time_constant > 0.0) {
     // The exact step of ω̇ = (ω_cmd − ω)/τ with the command held; the model holds the
     // reached speed over the step.
@@ -124,11 +123,13 @@ Sample ClosedLoop::step(double t, const Reference& r, double dt) {
       motor_gain_ = -std::expm1(-dt / realism_.motor_time_constant);
       motor_dt_ = dt;
     }
-    omega_ += motor_gain_ * (command - omega_);
+    omega_ += motor_gain_ * (plant_.mixer().rotor_speeds(c_.u) - omega_);
+    achieved_ = plant_.mixer().inputs(omega_);
   } else {
-    omega_ = command;
+    const Mixer::Realised realised = plant_.mixer().realise(c_.u);
+    omega_ = realised.omega;
+    achieved_ = realised.achieved;
   }
-  achieved_ = plant_.mixer().inputs(omega_);
   Air air = wind_ ? wind_->advance(dt) : Air{};
   if (!wind_) air.drag_coefficient = realism_.still_air_drag;
   x_prev_ = x_;
@@ -163,7 +164,9 @@ End fly(ClosedLoop& loop, const Scenario& s, long steps, Take&& take) {
     if (!take(smp, k)) return End::stopped;
     const State& x = loop.state();
     const Eigen::Vector3d p(x[idx::x], x[idx::y], x[idx::z]);
-    if (!x.allFinite() || (p - r.position).squaredNorm() > kDivergedPositionError * kDivergedPositionError ||
+    // One sum instead of twelve tests: a NaN or an infinity anywhere makes it NaN or
+    // infinite, and so does a state so large that it overflows, which has run away too.
+    if (!std::isfinite(x.sum()) || (p - r.position).squaredNorm() > kDivergedPositionError * kDivergedPositionError ||
         std::abs(x[idx::phi]) > kDivergedTilt || std::abs(x[idx::theta]) > kDivergedTilt)
       return End::diverged;
   }

@@ -3,6 +3,10 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -18,30 +22,48 @@ double sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
 
 }  // namespace
 
-OddRoot::OddRoot(int q) : q_(q), inv_q_(1.0 / q) {
-  // Each quadratic interpolates m^(1/q) at the three Chebyshev nodes of its piece, which
-  // keeps the error within a few times its minimax value: |f'''| w³/24 ≤ 6e-8 for the
-  // half-width w = 1/64, so that the one Halley step lands below 1e-21.
-  constexpr double half_width = 0.5 / kPieces;
-  for (int j = 0; j < kPieces; ++j) {
-    const double centre = 1.0 + (j + 0.5) / kPieces;
-    Eigen::Matrix3d v;
-    Eigen::Vector3d f;
-    for (int i = 0; i < 3; ++i) {
-      const double t = half_width * std::cos((2 * i + 1) * M_PI / 6.0);
-      v.row(i) << 1.0, t, t * t;
-      f[i] = std::pow(centre + t, inv_q_);
+namespace {
+
+std::unique_ptr<const OddRoot::Table> build_table(int q) {
+  auto table = std::make_unique<OddRoot::Table>();
+  // Each quartic interpolates m^(1/q) at the five Chebyshev nodes of its piece, solved in
+  // long double: within a few times its minimax error, |f⁽⁵⁾| w⁵/(2⁴ 5!) ≈ 5e-17 for the
+  // half-width w = 1/512, a quarter of an ulp.
+  constexpr long double half_width = 0.5L / OddRoot::kPieces;
+  const long double inv_q = 1.0L / q;
+  for (int j = 0; j < OddRoot::kPieces; ++j) {
+    const long double centre = 1.0L + (j + 0.5L) / OddRoot::kPieces;
+    Eigen::Matrix<long double, 5, 5> v;
+    Eigen::Matrix<long double, 5, 1> f;
+    for (int i = 0; i < 5; ++i) {
+      const long double t = half_width * std::cos((2 * i + 1) * std::numbers::pi_v<long double> / 10.0L);
+      for (int k = 0; k < 5; ++k) v(i, k) = std::pow(t, k);
+      f[i] = std::pow(centre + t, inv_q);
     }
-    const Eigen::Vector3d c = v.partialPivLu().solve(f);
-    pieces_[static_cast<std::size_t>(j)] = {centre, c[0], c[1], c[2]};
+    const Eigen::Matrix<long double, 5, 1> c = v.partialPivLu().solve(f);
+    OddRoot::Piece& piece = table->pieces[static_cast<std::size_t>(j)];
+    piece.centre = static_cast<double>(centre);
+    for (int k = 0; k < 5; ++k) piece.c[static_cast<std::size_t>(k)] = static_cast<double>(c[k]);
   }
-  // By repeated multiplication rather than 2048 exp2 calls: the thousand roundings leave
-  // the guess within 1e-13, which the Halley step does not notice.
-  exponent_scale_.assign(2048, 1.0);
-  const double step = std::exp2(inv_q_), inv_step = std::exp2(-inv_q_);
-  for (std::size_t e = 1024; e < exponent_scale_.size(); ++e) exponent_scale_[e] = exponent_scale_[e - 1] * step;
-  for (std::size_t e = 1023; e-- > 0;) exponent_scale_[e] = exponent_scale_[e + 1] * inv_step;
+  for (std::size_t e = 0; e < table->exponent_scale.size(); ++e)
+    table->exponent_scale[e] = static_cast<double>(std::exp2((static_cast<long double>(e) - 1023.0L) * inv_q));
+  return table;
 }
+
+/// The table of each q, built once per process: building one costs about a millisecond, and
+/// the tuner makes a controller for every evaluation.
+const OddRoot::Table& table_for(int q) {
+  static std::mutex mutex;
+  static std::map<int, std::unique_ptr<const OddRoot::Table>> tables;
+  const std::lock_guard lock(mutex);
+  auto& table = tables[q];
+  if (!table) table = build_table(q);
+  return *table;
+}
+
+}  // namespace
+
+OddRoot::OddRoot(int q) : q_(q), inv_q_(1.0 / q), table_(&table_for(q)) {}
 
 double root_nonnegative(double a, int q) { return OddRoot(q)(a); }
 
@@ -60,7 +82,7 @@ NtsmcLaw<P, Q>::NtsmcLaw(const SlidingModeGains& g, const ChannelVector& rate_ga
 
 template <int P, int Q>
 double NtsmcLaw<P, Q>::surface(int i, double e, double de) const {
-  return e + lambda_[i] * sign(de) * ipow(root_.of(std::abs(de), q()), p());
+  return e + lambda_[i] * sign(de) * ipow(root_(std::abs(de)), p());
 }
 
 template <int P, int Q>
@@ -82,7 +104,7 @@ double NtsmcLaw<P, Q>::accel(int i, double e, double de, double dt, double& s) {
   // |ė|^(1/q) once, then integer powers: |ė|^γ = r^p and |ė|^(2−γ) = r^(2q−p). The sign of
   // ė goes on by copysign, exact like a multiplication by ±1, and at ė = 0 the powers are 0.
   const double a = std::abs(de);
-  const double r = root_.of(a, q());
+  const double r = root_(a);
   s = e + std::copysign(lambda_[i] * ipow(r, p()), de);
   const double equivalent =
       a < band_[i] ? de * band_slope_[i] : std::copysign(ipow(r, 2 * q() - p()) * inv_lambda_gamma_[i], de);

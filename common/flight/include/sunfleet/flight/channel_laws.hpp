@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <vector>
 
 #include "sunfleet/flight/gains.hpp"
 
@@ -26,32 +25,31 @@ struct Switching {
   }
 };
 
-/// b^n for n ≥ 0: b² multiplied in up to four times, then b for the rest, always in that
-/// order so that every caller rounds alike. Inline, so that where n is a constant (a law
-/// with a compile-time γ) the loops unroll into a few multiplications and no branch.
+/// b^n for n ≥ 0 by repeated squaring, in an order fixed by n alone so that every caller
+/// rounds alike. Inline, so that where n is a constant (a law with a compile-time γ) it
+/// unrolls into a few multiplications and no branch, the squarings beside the products:
+/// b⁷ waits on three multiplications, not six.
 inline double ipow(double b, int n) {
-  if (n == 0) return 1.0;
-  if (n == 1) return b;
-  const double b2 = b * b;
-  const int even = std::min(n, 8) / 2 * 2;
-  double r = b2;
-  for (int i = 4; i <= even; i += 2) r *= b2;
-  for (int i = even; i < n; ++i) r *= b;
-  return r;
+  double r = 1.0;
+  for (;;) {
+    if (n & 1) r *= b;
+    n >>= 1;
+    if (n == 0) return r;
+    b *= b;
+  }
 }
 
-/// a ↦ a^(1/q) for a ≥ 0 and a fixed odd q, to ~1e-15 relative, several times cheaper
-/// than libm's pow: a = m·2^E is split into its mantissa m ∈ [1, 2) and exponent; m^(1/q)
-/// is guessed by a quadratic on the 1/32 of [1, 2) that holds m (≈6e-8 relative), 2^(E/q)
-/// comes from a table indexed by the exponent's bits, and one Halley step on y^q = a, which
-/// cubes the relative error, finishes it.
+/// a ↦ a^(1/q) for a ≥ 0 and a fixed odd q, within 3 ulp (test: < 7e-16 relative against
+/// long-double powl), several times cheaper than libm's pow and with no division: a = m·2^E
+/// is split into its mantissa m ∈ [1, 2) and exponent; m^(1/q) is a quartic on the 1/256 of
+/// [1, 2) that holds m, and 2^(E/q) comes from a table indexed by the exponent's bits.
+/// NTSMC evaluates it on both ends of the step's longest chain of dependent operations
+/// (the z channel before the thrust, the attitude channels after the desired angles), where
+/// a Newton or Halley refinement would wait on a division.
 class OddRoot {
  public:
   explicit OddRoot(int q);
-  double operator()(double a) const { return of(a, q_); }
-  /// The same for the caller's `q`, which must be q(): a law whose γ is a compile-time
-  /// constant passes it as one, and the Halley step's powers unroll.
-  double of(double a, int q) const {
+  double operator()(double a) const {
     // Zero, subnormals, infinity and NaN all fail the one test of the common case; the
     // exponent split needs a normal number, so those go to libm.
     if (!(a >= std::numeric_limits<double>::min() && a <= std::numeric_limits<double>::max())) [[unlikely]]
@@ -60,25 +58,29 @@ class OddRoot {
     constexpr std::uint64_t one = 0x3FF0000000000000ull;  // the bits of 1.0
     constexpr int piece_shift = 52 - std::countr_zero(static_cast<unsigned>(kPieces));
     const auto bits = std::bit_cast<std::uint64_t>(a);
-    const Piece& c = pieces_[(bits >> piece_shift) & (kPieces - 1)];
+    const Piece& c = table_->pieces[(bits >> piece_shift) & (kPieces - 1)];
     const double t = std::bit_cast<double>((bits & mantissa_bits) | one) - c.centre;
-    double y = (c.c0 + t * (c.c1 + t * c.c2)) * exponent_scale_[bits >> 52];
-    const double yq = ipow(y, q);
-    const double q_minus_1 = q - 1, q_plus_1 = q + 1;
-    y *= (q_minus_1 * yq + q_plus_1 * a) / (q_plus_1 * yq + q_minus_1 * a);
-    return y;
+    // Estrin's scheme: half the dependent steps of Horner's for the same terms.
+    const double t2 = t * t;
+    const double m_root = (c.c[0] + c.c[1] * t) + t2 * ((c.c[2] + c.c[3] * t) + c.c[4] * t2);
+    return m_root * table_->exponent_scale[bits >> 52];
   }
   int q() const { return q_; }
 
- private:
-  static constexpr int kPieces = 32;
+  static constexpr int kPieces = 256;
   struct Piece {
-    double centre, c0, c1, c2;  ///< m^(1/q) ≈ c0 + c1 t + c2 t², t = m − centre
+    double centre;
+    std::array<double, 5> c;  ///< m^(1/q) ≈ Σ c_i tⁱ, t = m − centre
   };
+  struct Table {
+    std::array<Piece, kPieces> pieces;
+    std::array<double, 2048> exponent_scale;  ///< 2^((e − 1023)/q), correctly rounded, for each biased exponent e
+  };
+
+ private:
   int q_;
   double inv_q_;
-  std::array<Piece, kPieces> pieces_{};
-  std::vector<double> exponent_scale_;  ///< ≈ 2^((e − 1023)/q) for each biased exponent e
+  const Table* table_;  ///< one per q for the whole process, built on first use
 };
 
 /// Nonsingular terminal sliding mode: S = e + λ sign(ė)|ė|^γ,

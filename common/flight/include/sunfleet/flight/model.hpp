@@ -21,6 +21,20 @@ class Mixer {
   }
   /// Inputs that the given rotor speeds actually produce.
   Inputs inputs(const RotorSpeeds& omega) const { return mix_ * omega.cwiseAbs2(); }
+  /// rotor_speeds(u) and the inputs they achieve. With no rotor at a limit those are `u`
+  /// itself, which inputs() of the speeds would return only to rounding, after a square
+  /// root, a square and two matrix products.
+  struct Realised {
+    RotorSpeeds omega;  ///< rad/s
+    Inputs achieved;    ///< u1 N, u2..u4 N m
+  };
+  Realised realise(const Inputs& u) const {
+    const RotorSpeeds squared = unmix_ * u;
+    const RotorSpeeds clamped = squared.cwiseMax(0.0).cwiseMin(omega_max_sq_);
+    const RotorSpeeds omega = clamped.cwiseSqrt();
+    if ((clamped.array() == squared.array()).all()) return {omega, u};
+    return {omega, inputs(omega)};
+  }
 
  private:
   Eigen::Matrix4d mix_;
