@@ -96,32 +96,39 @@ State Quadrotor::derivative(const State& x, const Inputs& u, double omega_r, con
 
 Quadrotor::Motion Quadrotor::accelerations(const Motion& motion, const AttitudeTrig& trig, const Inputs& u,
                                            double omega_r, const Air& air) const {
+  // Component by component rather than as Eigen 3-vectors: SSE2 holds two doubles, so a
+  // 3-vector built from scalars is written to memory a double at a time and read back a
+  // pair at a time, and the CPU cannot forward such stores to the load. The operations and
+  // their order per component are those of equation (1) as before.
   const double sphi = trig.sin[0], cphi = trig.cos[0];
   const double sth = trig.sin[1], cth = trig.cos[1];
   const double spsi = trig.sin[2], cpsi = trig.cos[2];
-  const auto v = motion.head<3>();
-  const auto rate = motion.tail<3>();
+  const double vx = motion[0], vy = motion[1], vz = motion[2];
+  const double p = motion[3], q = motion[4], r = motion[5];
 
   // Thrust direction of equation (1): (ux, uy, cosφ cosθ) is the body z axis in the world.
-  const Eigen::Vector3d thrust_axis(cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi,
-                                    cphi * cth);
-  Motion d;
-  auto accel = d.head<3>();
-  accel = (u[0] * inv_mass_) * thrust_axis - translational_drag_.cwiseProduct(v);
-  accel.z() -= p_.gravity;
+  const double thrust = u[0] * inv_mass_;
+  double ax = thrust * (cphi * sth * cpsi + sphi * spsi) - translational_drag_.x() * vx;
+  double ay = thrust * (cphi * sth * spsi - sphi * cpsi) - translational_drag_.y() * vy;
+  double az = thrust * (cphi * cth) - translational_drag_.z() * vz;
+  az -= p_.gravity;
   // Still air, the tuning case, skips the square root.
   if (air.drag_coefficient != 0.0) {
-    const Eigen::Vector3d relative_air = air.wind - v;
-    accel += (inv_mass_ * air.drag_coefficient * relative_air.norm()) * relative_air;
+    const double wx = air.wind.x() - vx, wy = air.wind.y() - vy, wz = air.wind.z() - vz;
+    const double k = inv_mass_ * air.drag_coefficient * std::sqrt(wx * wx + wy * wy + wz * wz);
+    ax += k * wx;
+    ay += k * wy;
+    az += k * wz;
   }
 
   // Rate-squared drag written as ω|ω| so that it always opposes the rotation.
-  const Eigen::Vector3d cross(rate.y() * rate.z(), rate.x() * rate.z(), rate.x() * rate.y());
-  auto angular = d.tail<3>();
-  angular = coupling_.cwiseProduct(cross) - rotational_drag_.cwiseProduct(rate.cwiseProduct(rate.cwiseAbs())) +
-            inv_inertia_.cwiseProduct(u.tail<3>());
-  angular.x() -= gyro_.x() * omega_r * rate.y();
-  angular.y() += gyro_.y() * omega_r * rate.x();
+  double dp = coupling_.x() * (q * r) - rotational_drag_.x() * (p * std::abs(p)) + inv_inertia_.x() * u[1];
+  double dq = coupling_.y() * (p * r) - rotational_drag_.y() * (q * std::abs(q)) + inv_inertia_.y() * u[2];
+  const double dr = coupling_.z() * (p * q) - rotational_drag_.z() * (r * std::abs(r)) + inv_inertia_.z() * u[3];
+  dp -= gyro_.x() * omega_r * q;
+  dq += gyro_.y() * omega_r * p;
+  Motion d;
+  d << ax, ay, az, dp, dq, dr;
   return d;
 }
 
