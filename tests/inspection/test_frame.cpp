@@ -120,13 +120,35 @@ TEST(Frame, AJpegThatDeclaresAnotherSizeIsRefusedBeforeItIsDecoded) {
 TEST(Frame, AThumbnailIsASmallJpegAroundTheBoxClippedToTheImage) {
   const si::Frame f = jpeg_frame();
   const auto image = si::decode(f);
-  const auto t = si::thumbnail(image.visible, cv::Rect(300, 220, 40, 40), 0.9);
+  const auto t = si::thumbnail(image, cv::Rect(300, 220, 40, 40), 0.9);
   EXPECT_EQ(t.width_px, 80);
   EXPECT_EQ(t.height_px, 80);
   EXPECT_TRUE(si::complete_jpeg(t.jpeg));
   EXPECT_EQ(cv::imdecode(t.jpeg, cv::IMREAD_COLOR).size(), cv::Size(80, 80));
-  const auto corner = si::thumbnail(image.visible, cv::Rect(0, 0, 10, 10), 0.5);
+  EXPECT_EQ(t.box, (sunfleet::report_store::PixelBox{20, 20, 40, 40})) << "the box in the crop";
+  EXPECT_FALSE(t.thermal) << "the frame has no thermal channel";
+  const auto corner = si::thumbnail(image, cv::Rect(0, 0, 10, 10), 0.5);
   EXPECT_EQ(corner.width_px, 37);  // a 64 px square centred on (5, 5), clipped at 0
+  EXPECT_EQ(corner.box, (sunfleet::report_store::PixelBox{0, 0, 10, 10}));
+  EXPECT_THROW(si::thumbnail(image, cv::Rect(700, 10, 10, 10), 0.5), std::invalid_argument);
+}
+
+TEST(Frame, AThumbnailKeepsTheThermalCropLosslessWithItsScale) {
+  si::Frame f = jpeg_frame();
+  f.thermal_encoding = "mono8";
+  f.thermal_min_c = -20.0;
+  f.thermal_max_c = 80.0;
+  cv::Mat thermal(480, 640, CV_8UC1);
+  cv::randu(thermal, 0, 256);  // every level, which JPEG would not keep
+  f.thermal_data.assign(thermal.datastart, thermal.dataend);
+  const auto t = si::thumbnail(si::decode(f), cv::Rect(300, 220, 40, 40), 0.9);
+  ASSERT_TRUE(t.thermal);
+  EXPECT_EQ(t.thermal->min_c, -20.0);
+  EXPECT_EQ(t.thermal->max_c, 80.0);
+  const cv::Mat back = cv::imdecode(t.thermal->png, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(back.type(), CV_8UC1);
+  ASSERT_EQ(back.size(), cv::Size(80, 80));
+  EXPECT_EQ(cv::countNonZero(back != thermal(cv::Rect(280, 200, 80, 80))), 0) << "the same crop, level for level";
 }
 
 TEST(FrameQueue, KeepsTheNewestFramesOfEachVehicleAndCountsWhatItDrops) {

@@ -6,6 +6,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -18,6 +20,7 @@
 #include "sunfleet/inspection/exports.hpp"
 #include "sunfleet/inspection/inspector.hpp"
 #include "sunfleet/inspection/score.hpp"
+#include "sunfleet/report_store/export.hpp"
 #include "sunfleet/renderer/renderer.hpp"
 #include "sunfleet/test_files.hpp"
 
@@ -99,6 +102,60 @@ TEST(Inspector, RenderedFramesOfASweepBecomeReportsThatFindTheTruth) {
   EXPECT_GE(s.overall.precision(), 0.95);
   EXPECT_LE(s.median_error_m(), 0.05);
   EXPECT_EQ(si::mission_coverage(store, "m1", g.field).missing.size(), 0u) << "every panel seen whole at 1.75 cm/px";
+}
+
+TEST(Inspector, AHotSpotsReportCarriesItsDeltaTAndBothCropsWithTheBoxIntoTheStoreAndTheExports) {
+  sf::GeneratedField g = sf::generate(1, 6, 0, 4);
+  // A hot cell 25 °C above its panel (IEC: major) and a crack elsewhere, which has no ΔT.
+  g.truth.anomalies = {{.id = "h", .anomaly_class = sf::AnomalyClass::hot_spot, .panel = {1, 3},
+                        .position = {0.5, 1.0}, .size = {0.155, 0.16}, .severity = 0.5, .shape = sf::Shape::cell,
+                        .angle = 0.0, .rise_c = 25.0, .look = {}},
+                       {.id = "c", .anomaly_class = sf::AnomalyClass::crack, .panel = {1, 5},
+                        .position = {0.5, 1.0}, .size = {0.35, 0.25}, .severity = 0.5, .shape = sf::Shape::line,
+                        .angle = 0.6, .rise_c = 0.0, .look = {}}};
+  const auto frames = sweep(g, 0.02, 1.0);
+  rs::ReportStore store(fresh_store("inspector_delta_t"));
+  si::Inspector inspector(g.field, "m1", store);
+  for (const si::Frame& f : frames) ASSERT_TRUE(inspector.ingest(f).used);
+  inspector.flush();
+  const auto reports = store.reports("m1");
+  int hot_spots = 0;
+  for (const rs::Report& r : reports) {
+    ASSERT_TRUE(r.thumbnail) << r.id;
+    const rs::Thumbnail& t = *r.thumbnail;
+    ASSERT_TRUE(t.box) << r.id;
+    EXPECT_GT(t.box->width, 0);
+    EXPECT_LE(t.box->x + t.box->width, t.width_px);
+    ASSERT_TRUE(t.thermal) << r.id << ": the frames have a thermal channel";
+    const cv::Mat thermal = cv::imdecode(t.thermal->png, cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(thermal.type(), CV_8UC1);
+    EXPECT_EQ(thermal.size(), cv::Size(t.width_px, t.height_px)) << "the same crop as the visible one";
+    EXPECT_EQ(cv::imdecode(t.jpeg, cv::IMREAD_UNCHANGED).channels(), 3) << "the visible crop, for every class";
+    if (r.anomaly_class == sf::AnomalyClass::hot_spot) {
+      ++hot_spots;
+      ASSERT_TRUE(r.delta_t_c) << r.id;
+      EXPECT_NEAR(*r.delta_t_c, 25.0, 1.5) << r.id;
+      EXPECT_EQ(rs::severity(r), rs::Severity::major);
+      std::cout << r.id << ": ΔT " << *r.delta_t_c << " °C over " << r.observations << " sightings\n";
+    } else {
+      EXPECT_FALSE(r.delta_t_c) << r.id;
+    }
+  }
+  EXPECT_EQ(hot_spots, 1);
+
+  const auto dir = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "inspection" / "delta_t";
+  std::filesystem::create_directories(dir);
+  si::write_exports(dir, store, "m1", g.field);
+  std::ifstream csv(dir / "reports.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find(",severity,delta_t_c"), std::string::npos) << header;
+  std::ifstream html_file(dir / "summary.html");
+  const std::string html((std::istreambuf_iterator<char>(html_file)), std::istreambuf_iterator<char>());
+  std::size_t thermal_images = 0;
+  for (auto at = html.find("data:image/png;base64,"); at != std::string::npos; at = html.find("data:image/png", at + 1))
+    ++thermal_images;
+  EXPECT_EQ(thermal_images, reports.size()) << "a false-colour crop beside every visible one";
 }
 
 /// Debian's chromium on the PATH, looked up when the test runs so that installing it later needs

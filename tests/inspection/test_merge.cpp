@@ -282,4 +282,50 @@ TEST(Merge, SightingsTooFewToReportAreHandedOutAndARestartedStationGoesOnCountin
   EXPECT_THROW(other.restore_pending(pending), std::invalid_argument);
 }
 
+TEST(Merge, AHotSpotsDeltaTIsTheLargestItsSightingsMeasuredThroughARestartAndTheStore) {
+  sf::GeneratedField g = sf::generate(2, 6, 0, 3);
+  g.truth.anomalies = {{.id = "h", .anomaly_class = sf::AnomalyClass::hot_spot, .panel = {1, 2},
+                        .position = {0.5, 1.0}, .size = {0.155, 0.16}, .severity = 0.5}};
+  const sf::Anomaly& h = g.truth.anomalies[0];
+  const auto hot = [&](std::uint64_t seq, double delta_t_c) {
+    Sighting s = seen(g.field, h, "uav1", seq, Eigen::Vector2d::Zero());
+    s.delta_t_c = delta_t_c;
+    return s;
+  };
+  const auto file = fresh_store("merge_delta_t");
+  {
+    rs::ReportStore store(file);
+    store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
+    ReportMerger merger("m1");
+    merger.add(hot(1, 11.5));
+    merger.add(hot(2, 12.25));
+    const Changes c = merger.take_changes();
+    ASSERT_EQ(c.unconfirmed.size(), 2u) << "seen twice: not reported yet";
+    EXPECT_EQ(c.unconfirmed[1].delta_t_c, 12.25);
+    store.add_pending_sightings(c.unconfirmed);
+  }
+  rs::ReportStore store(file);
+  ReportMerger merger("m1");
+  merger.restore_pending(store.pending_sightings("m1"));
+  merger.add(hot(3, 10.75));  // seen from further off, blurred: measures less
+  Changes c = merger.take_changes();
+  ASSERT_EQ(c.summaries.size(), 1u);
+  EXPECT_EQ(c.summaries[0].delta_t_c, 12.25) << "the largest, one of them taken up after the restart";
+  write(store, c);
+  merger.add(hot(4, 21.0));
+  c = merger.take_changes();
+  ASSERT_EQ(c.summaries.size(), 1u);
+  EXPECT_EQ(c.summaries[0].delta_t_c, 21.0);
+  write(store, c);
+  const auto stored = store.reports("m1");
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored[0].delta_t_c, 21.0);
+  EXPECT_EQ(stored[0].observations, 4);
+
+  ReportMerger restarted("m1");
+  restarted.restore(stored[0], store.observations(stored[0].id));
+  ASSERT_EQ(restarted.reports().size(), 1u);
+  EXPECT_EQ(restarted.reports()[0].delta_t_c, 21.0);
+}
+
 }  // namespace

@@ -42,6 +42,14 @@ inline std::vector<std::uint8_t> fake_jpeg(unsigned seed, std::size_t size = 300
   return bytes;
 }
 
+/// Bytes shaped like a PNG (its signature, then chunks' worth of bytes), different for each seed.
+inline std::vector<std::uint8_t> fake_png(unsigned seed, std::size_t size = 300) {
+  std::mt19937 rng(seed);
+  std::vector<std::uint8_t> bytes{0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  while (bytes.size() < size) bytes.push_back(static_cast<std::uint8_t>(rng()));
+  return bytes;
+}
+
 inline Mission mission(std::string id, MissionState state = MissionState::running) {
   return {.id = id,
           .name = "sweep " + id,
@@ -84,7 +92,15 @@ inline void expect_same(const Report& a, const Report& b) {
     EXPECT_EQ(a.thumbnail->width_px, b.thumbnail->width_px);
     EXPECT_EQ(a.thumbnail->height_px, b.thumbnail->height_px);
     EXPECT_EQ(a.thumbnail->confidence, b.thumbnail->confidence);
+    EXPECT_EQ(a.thumbnail->box, b.thumbnail->box);
+    ASSERT_EQ(a.thumbnail->thermal.has_value(), b.thumbnail->thermal.has_value()) << a.id;
+    if (a.thumbnail->thermal) {
+      EXPECT_EQ(a.thumbnail->thermal->png, b.thumbnail->thermal->png);
+      EXPECT_EQ(a.thumbnail->thermal->min_c, b.thumbnail->thermal->min_c);
+      EXPECT_EQ(a.thumbnail->thermal->max_c, b.thumbnail->thermal->max_c);
+    }
   }
+  EXPECT_EQ(a.delta_t_c, b.delta_t_c) << a.id;
 }
 
 }  // namespace sunfleet::report_store

@@ -204,6 +204,67 @@ INSERT INTO plans VALUES ('m2', 'uav1', 1, '{"lines": [0]}');
   EXPECT_EQ(ReportStore(db(), OpenMode::read_only).schema_version(), kSchemaVersion);
 }
 
+TEST_F(StoreTest, AVersion4FileOpensWithItsHotSpotsUnmeasuredAndTakesDeltaTFromThenOn) {
+  // The file a version-4 sunfleet left: a hot spot whose thumbnail is the thermal crop, without
+  // its scale, its box or a ΔT, and a sighting not yet reported.
+  std::string sql;
+  for (const Migration& m : migrations()) {
+    if (m.version <= 4) sql += m.sql;
+  }
+  raw_sql(db(), sql + R"sql(
+INSERT INTO schema_version VALUES (1, 'v1', 0), (2, 'v2', 0), (3, 'v3', 0), (4, 'v4', 0);
+INSERT INTO missions (mission_id, name, field_name, state) VALUES ('m4', 'old', 'demo', 'running');
+INSERT INTO reports (report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, u_m, v_m, confidence,
+                     observations, first_seen_s, last_seen_s, first_vehicle, thumbnail, thumbnail_width_px,
+                     thumbnail_height_px, thumbnail_confidence, extent_m)
+  VALUES ('m4/R01-P01/HOT_SPOT/1', 'm4', 'HOT_SPOT', 1, 1, 1, 2, 3, 0.5, 1, 0.9, 3, 10, 12, 'uav1',
+          X'FFD8FFE000FFD9', 64, 64, 0.9, 0.2);
+INSERT INTO pending_sightings VALUES ('m4/R01-P02/HOT_SPOT/1', 'm4', 'HOT_SPOT', 1, 2, 'uav1', 9, 11, 2, 2, 3,
+                                      0.4, 1.2, 0.1, 0.7);
+)sql");
+  EXPECT_THAT([&] { ReportStore store(db(), OpenMode::read_only); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("schema version 4 needs migrating to " + std::to_string(kSchemaVersion))));
+
+  ReportStore store(db());
+  EXPECT_EQ(store.schema_version(), kSchemaVersion);
+  const auto old = store.reports("m4");
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_FALSE(old[0].delta_t_c) << "not measured before version 5";
+  ASSERT_TRUE(old[0].thumbnail);
+  EXPECT_EQ(old[0].thumbnail->jpeg.size(), 7u);
+  EXPECT_FALSE(old[0].thumbnail->box);
+  EXPECT_FALSE(old[0].thumbnail->thermal);
+  EXPECT_EQ(old[0].extent_m, 0.2);
+  ASSERT_EQ(store.pending_sightings("m4").size(), 1u);
+  EXPECT_FALSE(store.pending_sightings("m4")[0].delta_t_c);
+
+  auto update = old[0];
+  update.observations = 1;
+  update.delta_t_c = 14.5;
+  update.thumbnail.reset();
+  store.upsert_report(update);
+  EXPECT_EQ(store.report(update.id)->delta_t_c, 14.5);
+  EXPECT_EQ(store.report(update.id)->observations, 4);
+  const PendingSighting pending{.report_id = "m4/R01-P03/HOT_SPOT/1",
+                                .mission_id = "m4",
+                                .anomaly_class = AnomalyClass::hot_spot,
+                                .panel = {1, 3},
+                                .vehicle_id = "uav1",
+                                .frame_seq = 10,
+                                .stamp_s = 12.0,
+                                .position = {3.0, 2.0, 3.0},
+                                .panel_uv = {0.4, 1.2},
+                                .extent_m = 0.1,
+                                .confidence = 0.7,
+                                .delta_t_c = 8.75};
+  store.add_pending_sightings(std::span(&pending, 1));
+  const auto back = store.pending_sightings("m4");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].report_id, pending.report_id);
+  EXPECT_EQ(back[1].delta_t_c, 8.75);
+  EXPECT_EQ(ReportStore(db(), OpenMode::read_only).schema_version(), kSchemaVersion);
+}
+
 TEST_F(StoreTest, APendingSightingWithAnUnknownMissionOrABadValueIsRefused) {
   ReportStore store(db());
   PendingSighting s{.report_id = "nowhere/R01-P01/CRACK/1",

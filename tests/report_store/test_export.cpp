@@ -20,6 +20,9 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+
 #include "store_fixture.hpp"
 #include "sunfleet/field/generate.hpp"
 #include "sunfleet/report_store/export.hpp"
@@ -102,6 +105,7 @@ TEST(Csv, ParsesBackWithQuotesCommasAndLineBreaks) {
   awkward.thumbnail = Thumbnail{fake_jpeg(1), 10, 10, 0.875};
   auto plain = report("r2", "m1", AnomalyClass::hot_spot, {104, 7});
   plain.observations = 12;
+  plain.delta_t_c = 23.5;
   const std::vector<Report> reports{awkward, plain};
 
   const auto records = parse_csv(to_csv(reports, field.wgs84_origin));
@@ -110,7 +114,7 @@ TEST(Csv, ParsesBackWithQuotesCommasAndLineBreaks) {
       "report_id",    "mission_id",   "class",       "panel_id",      "x_m",
       "y_m",          "z_m",          "u_m",         "v_m",           "confidence",
       "observations", "first_seen_s", "last_seen_s", "first_vehicle", "thumbnail_confidence",
-      "latitude_deg", "longitude_deg", "severity"};
+      "latitude_deg", "longitude_deg", "severity",    "delta_t_c"};
   EXPECT_EQ(records[0], header);
   for (std::size_t i = 0; i < reports.size(); ++i) {
     const Report& r = reports[i];
@@ -141,11 +145,40 @@ TEST(Csv, ParsesBackWithQuotesCommasAndLineBreaks) {
   EXPECT_EQ(records[2][14], "");
   EXPECT_EQ(records[2][3], "R104-P07");
   EXPECT_EQ(records[1][17], "major") << "a crack";
-  EXPECT_EQ(records[2][17], "moderate") << "a hot spot";
+  EXPECT_EQ(records[2][17], "major") << "a hot spot 23.5 °C above its panel";
+  EXPECT_EQ(records[1][18], "") << "no ΔT for a crack";
+  EXPECT_EQ(records[2][18], "23.5");
+  const nlohmann::json geo = to_geojson(reports, field);
+  EXPECT_TRUE(geo["features"][0]["properties"]["delta_t_c"].is_null());
+  EXPECT_EQ(geo["features"][1]["properties"]["delta_t_c"], 23.5);
+  EXPECT_EQ(geo["features"][1]["properties"]["severity"], "major");
   EXPECT_EQ(parse_csv(to_csv({}, field.wgs84_origin)).size(), 1u);
 }
 
-TEST(Severity, FollowsTheClassForLackOfTemperatures) {
+TEST(Severity, OfAHotSpotFollowsItsDeltaTAgainstThePanelInIecTs62446_3Classes) {
+  // Below 10 K, 10 to 20 K, above 20 K; the issue's hot spots span 3 to 40 °C.
+  const std::vector<std::pair<double, Severity>> expected{
+      {3.0, Severity::minor},     {9.99, Severity::minor},    {10.0, Severity::moderate},
+      {15.0, Severity::moderate}, {20.0, Severity::moderate}, {20.01, Severity::major},
+      {40.0, Severity::major}};
+  std::set<std::string_view> actions;
+  for (const auto& [delta_t_c, severity_expected] : expected) {
+    auto r = report("h", "m1", AnomalyClass::hot_spot, {1, 1});
+    r.delta_t_c = delta_t_c;
+    EXPECT_EQ(severity(r), severity_expected) << delta_t_c << " °C";
+    EXPECT_EQ(severity(delta_t_c), severity_expected) << delta_t_c << " °C";
+    actions.insert(recommended_action(r));
+  }
+  EXPECT_EQ(actions.size(), 3u) << "one action per severity";
+  auto unmeasured = report("h", "m1", AnomalyClass::hot_spot, {1, 1});
+  EXPECT_EQ(severity(unmeasured), Severity::moderate) << "no ΔT: as before it was measured";
+  EXPECT_THAT(std::string(recommended_action(unmeasured)), HasSubstr("Measure the hot spot's ΔT"));
+  auto crack = report("c", "m1", AnomalyClass::crack, {1, 1});
+  crack.delta_t_c = 2.0;
+  EXPECT_EQ(severity(crack), Severity::major) << "the other classes by class";
+}
+
+TEST(Severity, OfTheOtherClassesFollowsTheClass) {
   const std::map<AnomalyClass, std::string> expected{{AnomalyClass::crack, "major"},
                                                      {AnomalyClass::hot_spot, "moderate"},
                                                      {AnomalyClass::bird, "moderate"},
@@ -182,6 +215,7 @@ TEST(GeoJson, MapsTheFieldFrameToWgs84) {
     EXPECT_EQ(f["properties"]["class"], "SOILING");
     EXPECT_EQ(f["properties"]["panel_id"], "R01-P01");
     EXPECT_EQ(f["properties"]["severity"], "minor");
+    EXPECT_TRUE(f["properties"]["delta_t_c"].is_null()) << "soiling has no ΔT";
     const auto& c = f["geometry"]["coordinates"];
     EXPECT_EQ(f["properties"]["latitude_deg"], c[1]);
     EXPECT_EQ(f["properties"]["longitude_deg"], c[0]);
@@ -269,6 +303,23 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
       r.thumbnail = Thumbnail{fake_jpeg(static_cast<unsigned>(i), 200 + 37 * i), 64, 48, 0.8};
       thumbnails[r.id] = r.thumbnail->jpeg;
     }
+    if (r.anomaly_class == AnomalyClass::hot_spot) {
+      // Grey levels 51 to 204 over a 0 to 100 °C scale: 20 to 80 °C, hot in the middle.
+      cv::Mat grey(48, 64, CV_8UC1);
+      for (int y = 0; y < grey.rows; ++y)
+        for (int x = 0; x < grey.cols; ++x)
+          grey.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(204 - std::abs(x - 32) * 153 / 32);
+      ThermalCrop thermal{.png = {}, .min_c = 0.0, .max_c = 100.0};
+      cv::imencode(".png", grey, thermal.png);
+      r.delta_t_c = 23.5;
+      r.thumbnail = Thumbnail{.jpeg = fake_jpeg(9, 400),
+                              .width_px = 64,
+                              .height_px = 48,
+                              .confidence = 0.9,
+                              .box = PixelBox{.x = 16, .y = 16, .width = 32, .height = 16},
+                              .thermal = std::move(thermal)};
+      thumbnails[r.id] = r.thumbnail->jpeg;
+    }
     store.upsert_report(r);
   }
   const std::vector<PanelSighting> seen{{{1, 1}, 1.0, 0.03}, {{1, 2}, 2.0, 0.03}, {{2, 2}, 3.0, 0.03}};
@@ -298,6 +349,10 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
   const Eigen::Vector2d ll = lat_lon(reports[2], *field.wgs84_origin);
   EXPECT_THAT(html, HasSubstr(fmt::format("{:.7f}, {:.7f}", ll.x(), ll.y())));
   EXPECT_THAT(html, HasSubstr("Clean the panel at the next scheduled cleaning round."));
+  // The hot spot's ΔT, and its severity by it.
+  EXPECT_THAT(html, HasSubstr("<td class=\"sev major\">major</td><td>R02</td><td>R02-P04</td>"));
+  EXPECT_THAT(html, HasSubstr("<td>23.5 °C</td>"));
+  EXPECT_EQ(occurrences(html, "<td>—</td><td>1</td>"), reports.size() - 1) << "no ΔT for the other classes";
   // Coverage per row: R01-P01, P02 and R02-P02 were seen.
   EXPECT_THAT(html, HasSubstr("<td>R01</td><td>4</td><td>2 (50 %)</td>"));
   EXPECT_THAT(html, HasSubstr("R01-P03, R01-P04</td>"));
@@ -307,9 +362,24 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
   EXPECT_THAT(html, HasSubstr("taken as 400 W"));
   EXPECT_THAT(html, HasSubstr("<ul class=\"legend\">"));
 
-  // Every image is inline, one per thumbnail, with the stored bytes.
-  EXPECT_EQ(occurrences(html, "<img "), thumbnails.size());
-  EXPECT_EQ(occurrences(html, "src="), thumbnails.size());
+  // Every image is inline: one visible crop per thumbnail with the stored bytes, and the hot
+  // spot's thermal crop beside it in false colour, with its scale and the box on both.
+  EXPECT_EQ(occurrences(html, "<img "), thumbnails.size() + 1);
+  EXPECT_EQ(occurrences(html, "src="), thumbnails.size() + 1);
+  const std::regex png(R"re(<img src="data:image/png;base64,([A-Za-z0-9+/=]+)" width="200" height="150" alt="h1 thermal")re");
+  std::smatch thermal;
+  ASSERT_TRUE(std::regex_search(html, thermal, png));
+  const cv::Mat coloured = cv::imdecode(decode_base64(thermal[1].str()), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(coloured.type(), CV_8UC3);
+  EXPECT_EQ(coloured.size(), cv::Size(64, 48));
+  const cv::Vec3b hot = coloured.at<cv::Vec3b>(24, 32), cold = coloured.at<cv::Vec3b>(24, 0);
+  EXPECT_GT(hot[2] + hot[1] + hot[0], cold[2] + cold[1] + cold[0] + 300) << "the hot middle is bright";
+  EXPECT_GT(hot[2], hot[0] + 30) << "in false colour, not grey";
+  EXPECT_THAT(html, HasSubstr("<span>80.0 °C</span><div class=\"bar\""));
+  EXPECT_THAT(html, HasSubstr("</div><span>20.0 °C</span>"));
+  EXPECT_EQ(occurrences(html, "<span class=\"box\" style=\"left: 50px; top: 50px; width: 100px; height: 50px\">"), 2u)
+      << "the 32 x 16 px box at (16, 16), scaled by 200 / 64, on both crops";
+  EXPECT_THAT(html, HasSubstr("h1 — HOT_SPOT on R02-P04, major, ΔT 23.5 °C"));
   const std::regex image(R"re(<img src="data:image/jpeg;base64,([A-Za-z0-9+/=]+)"[^>]*alt="([^"]*)")re");
   std::size_t decoded = 0;
   for (std::sregex_iterator it(html.begin(), html.end(), image), end; it != end; ++it, ++decoded) {
@@ -318,7 +388,7 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
     EXPECT_EQ(decode_base64((*it)[1].str()), thumbnails[alt]) << alt;
   }
   EXPECT_EQ(decoded, thumbnails.size());
-  EXPECT_EQ(occurrences(html, "width=\"200\" height=\"150\""), thumbnails.size()) << "64 x 48 crops shown 200 px wide";
+  EXPECT_EQ(occurrences(html, "width=\"200\" height=\"150\""), thumbnails.size() + 1) << "64 x 48 crops shown 200 px wide";
 
   // Each marker lies on the drawing of its report's panel.
   std::map<std::string, Eigen::AlignedBox2d> drawn_panels;

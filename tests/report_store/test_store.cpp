@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -112,6 +113,74 @@ TEST_F(StoreTest, ReportRoundTrip) {
   ASSERT_TRUE(got);
   expect_same(*got, r);
   EXPECT_FALSE(store.report("other"));
+}
+
+TEST_F(StoreTest, AHotSpotsDeltaTAndAThumbnailsBoxAndThermalCropRoundTrip) {
+  ReportStore store(db());
+  store.record_mission(mission("m1"));
+  auto r = report("m1/R02-P03/HOT_SPOT/1", "m1", AnomalyClass::hot_spot, {2, 3});
+  r.delta_t_c = 17.25;
+  r.thumbnail = Thumbnail{.jpeg = fake_jpeg(4, 900),
+                          .width_px = 96,
+                          .height_px = 80,
+                          .confidence = 0.93,
+                          .box = PixelBox{.x = 24, .y = 20, .width = 48, .height = 40},
+                          .thermal = ThermalCrop{.png = fake_png(5, 700), .min_c = -10.0, .max_c = 90.0}};
+  store.upsert_report(r);
+  expect_same(*store.report(r.id), r);
+  expect_same(ReportStore(db(), OpenMode::read_only).reports("m1").at(0), r);
+
+  // Later sightings: ΔT keeps the largest, none keeps what is stored; a more confident thumbnail
+  // brings its own box and thermal crop, or none.
+  auto later = r;
+  later.delta_t_c = 12.0;
+  later.thumbnail = std::nullopt;
+  store.upsert_report(later);
+  EXPECT_EQ(store.report(r.id)->delta_t_c, 17.25);
+  later.delta_t_c = std::nullopt;
+  store.upsert_report(later);
+  EXPECT_EQ(store.report(r.id)->delta_t_c, 17.25);
+  later.delta_t_c = 31.5;
+  later.thumbnail = Thumbnail{fake_jpeg(6), 64, 64, 0.97};
+  store.upsert_report(later);
+  const Report got = *store.report(r.id);
+  EXPECT_EQ(got.delta_t_c, 31.5);
+  ASSERT_TRUE(got.thumbnail);
+  EXPECT_EQ(got.thumbnail->jpeg, fake_jpeg(6));
+  EXPECT_FALSE(got.thumbnail->box);
+  EXPECT_FALSE(got.thumbnail->thermal);
+
+  auto first = report("m1/R01-P01/HOT_SPOT/1", "m1", AnomalyClass::hot_spot, {1, 1});
+  store.upsert_report(first);
+  EXPECT_FALSE(store.report(first.id)->delta_t_c) << "not measured";
+  first.delta_t_c = 4.0;
+  store.upsert_report(first);
+  EXPECT_EQ(store.report(first.id)->delta_t_c, 4.0) << "a measurement after none";
+}
+
+TEST_F(StoreTest, ABadDeltaTBoxOrThermalCropIsRefusedNamingTheReport) {
+  ReportStore store(db());
+  store.record_mission(mission("m1"));
+  const auto refused = [&](const Report& r, const std::string& what) {
+    EXPECT_THAT([&] { store.upsert_report(r); },
+                ::testing::ThrowsMessage<std::invalid_argument>(
+                    ::testing::AllOf(::testing::HasSubstr("report 'h1'"), ::testing::HasSubstr(what))));
+  };
+  auto r = report("h1", "m1", AnomalyClass::hot_spot, {1, 1});
+  r.delta_t_c = -2.0;
+  refused(r, "ΔT -2 °C must be finite and ≥ 0");
+  r.delta_t_c = std::numeric_limits<double>::quiet_NaN();
+  refused(r, "must be finite and ≥ 0");
+  r.delta_t_c = 5.0;
+  r.thumbnail = Thumbnail{fake_jpeg(1), 64, 48, 0.7};
+  r.thumbnail->box = PixelBox{.x = 40, .y = 10, .width = 30, .height = 10};
+  refused(r, "thumbnail box 30×10 px at (40, 10) must lie inside the 64×48 px thumbnail");
+  r.thumbnail->box.reset();
+  r.thumbnail->thermal = ThermalCrop{.png = fake_jpeg(2), .min_c = 0.0, .max_c = 100.0};
+  refused(r, "thermal thumbnail of 300 bytes is not a PNG");
+  r.thumbnail->thermal = ThermalCrop{.png = fake_png(2), .min_c = 50.0, .max_c = 50.0};
+  refused(r, "thermal thumbnail scale [50, 50] °C must be finite with min < max");
+  EXPECT_FALSE(store.report("h1")) << "nothing stored";
 }
 
 TEST_F(StoreTest, UpsertMergesSightings) {

@@ -209,6 +209,7 @@ std::vector<Detection> merge(std::vector<Detection> in, int gap) {
         a.area_px = area;
         a.box |= b.box;
         a.confidence = std::max(a.confidence, b.confidence);
+        a.delta_t_c = std::max(a.delta_t_c, b.delta_t_c);
         in.erase(in.begin() + static_cast<std::ptrdiff_t>(j));
         merged = true;
         break;
@@ -356,8 +357,10 @@ std::vector<Detection> Detector::detect(const Image& image) const {
     }
     for (const Region& region : regions(hot, rise_levels, c.min_hot_area_px)) {
       const double rise_c = region.peak / per_c;
-        out.push_back(detection(AnomalyClass::hot_spot, region,
-                              calibrated(AnomalyClass::hot_spot, (rise_c - c.hot_rise_c) / c.hot_rise_c, region.area)));
+      Detection d = detection(AnomalyClass::hot_spot, region,
+                              calibrated(AnomalyClass::hot_spot, (rise_c - c.hot_rise_c) / c.hot_rise_c, region.area));
+      d.delta_t_c = rise_c;
+      out.push_back(d);
     }
   }
 

@@ -116,14 +116,27 @@ detector::Image decode(const Frame& f) {
   return image;
 }
 
-report_store::Thumbnail thumbnail(const cv::Mat& image, const cv::Rect& box, double confidence, int min_side_px) {
+report_store::Thumbnail thumbnail(const detector::Image& image, const cv::Rect& box, double confidence,
+                                  int min_side_px) {
   const int side = std::max(min_side_px, 2 * std::max(box.width, box.height));
   const cv::Point centre(box.x + box.width / 2, box.y + box.height / 2);
   const cv::Rect crop = cv::Rect(centre.x - side / 2, centre.y - side / 2, side, side) &
-                        cv::Rect(0, 0, image.cols, image.rows);
-  report_store::Thumbnail t{.jpeg = {}, .width_px = crop.width, .height_px = crop.height, .confidence = confidence};
-  if (crop.empty()) throw std::invalid_argument("thumbnail: the box lies outside the image");
-  cv::imencode(".jpg", image(crop), t.jpeg, {cv::IMWRITE_JPEG_QUALITY, 85});
+                        cv::Rect(0, 0, image.visible.cols, image.visible.rows);
+  const cv::Rect inside = (box & crop) - crop.tl();
+  if (crop.empty() || inside.empty()) throw std::invalid_argument("thumbnail: the box lies outside the image");
+  report_store::Thumbnail t{.jpeg = {},
+                            .width_px = crop.width,
+                            .height_px = crop.height,
+                            .confidence = confidence,
+                            .box = report_store::PixelBox{inside.x, inside.y, inside.width, inside.height},
+                            .thermal = std::nullopt};
+  cv::imencode(".jpg", image.visible(crop), t.jpeg, {cv::IMWRITE_JPEG_QUALITY, 85});
+  if (!image.thermal.empty()) {
+    report_store::ThermalCrop thermal{.png = {}, .min_c = image.thermal_min_c, .max_c = image.thermal_max_c};
+    // Fast deflate: the crop is stored once per better sighting, on the ingest thread.
+    cv::imencode(".png", image.thermal(crop), thermal.png, {cv::IMWRITE_PNG_COMPRESSION, 1});
+    t.thermal = std::move(thermal);
+  }
   return t;
 }
 

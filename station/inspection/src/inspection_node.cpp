@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <climits>
+#include <cmath>
 #include <mutex>
 #include <optional>
 #include <stop_token>
@@ -77,7 +78,10 @@ report_store::Report from_msg(const msg::AnomalyReport& m, const std::string& mi
           .first_seen_s = m.stamp_s(),
           .last_seen_s = m.stamp_s(),
           .first_vehicle = m.vehicle_id(),
-          .thumbnail = std::nullopt};
+          .thumbnail = std::nullopt,
+          .extent_m = 0.0,
+          .delta_t_c = std::isfinite(m.delta_t_c()) && m.delta_t_c() > 0.0 ? std::optional(m.delta_t_c())
+                                                                            : std::nullopt};
 }
 
 msg::AnomalyReport to_msg(const report_store::Report& r) {
@@ -90,6 +94,7 @@ msg::AnomalyReport to_msg(const report_store::Report& r) {
   m.observations(static_cast<std::uint32_t>(std::max(r.observations, 0)));
   m.vehicle_id(r.first_vehicle);
   m.stamp_s(r.first_seen_s);
+  m.delta_t_c(r.delta_t_c.value_or(0.0));
   return m;
 }
 

@@ -50,7 +50,10 @@ std::vector<Located> locate(const field::Field& field, const field::FieldIndex& 
                                 .uv = hit->uv,
                                 .position = hit->point,
                                 .extent_m = extent_on_panel(field::panel(field, hit->id), frame, d.box),
-                                .confidence = std::clamp(d.confidence, 0.0, 1.0)},
+                                .confidence = std::clamp(d.confidence, 0.0, 1.0),
+                                .delta_t_c = d.anomaly_class == field::AnomalyClass::hot_spot
+                                                 ? std::optional(d.delta_t_c)
+                                                 : std::nullopt},
                    .detection = i});
   }
   return out;
@@ -99,9 +102,7 @@ FrameOutcome Inspector::ingest(const Frame& frame, const FrameSeen& seen) {
     const Merged m = merger_.add(l.sighting);
     if (!m.best) continue;
     const detector::Detection& d = detections[l.detection];
-    const bool thermal = d.anomaly_class == field::AnomalyClass::hot_spot && !image.thermal.empty();
-    merger_.set_thumbnail(m.report_id, thumbnail(thermal ? image.thermal : image.visible, d.box, d.confidence,
-                                                 config_.thumbnail_min_px));
+    merger_.set_thumbnail(m.report_id, thumbnail(image, d.box, d.confidence, config_.thumbnail_min_px));
   }
   auto covered = covered_panels(field_, frame.intrinsics, frame.pose, frame.stamp_s, config_.coverage);
   const std::size_t panels = covered.size();

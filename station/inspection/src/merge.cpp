@@ -95,7 +95,8 @@ void ReportMerger::restore_pending(std::span<const report_store::PendingSighting
                      .uv = p.panel_uv,
                      .position = p.position,
                      .extent_m = p.extent_m,
-                     .confidence = p.confidence};
+                     .confidence = p.confidence,
+                     .delta_t_c = p.delta_t_c};
     const auto it = entries_.find(p.report_id);
     Entry* e = it == entries_.end() ? nullptr : &it->second;
     if (!e) {
@@ -192,6 +193,7 @@ bool ReportMerger::accumulate(Entry& e, const Sighting& s) {
   }
   r.last_seen_s = std::max(r.last_seen_s, s.stamp_s);
   e.extent_m = std::max(e.extent_m, s.extent_m);
+  if (s.delta_t_c) r.delta_t_c = std::max(r.delta_t_c.value_or(*s.delta_t_c), *s.delta_t_c);
 
   Pending& p = e.pending;
   if (p.count == 0 || s.stamp_s < p.first_s) {
@@ -219,7 +221,8 @@ bool ReportMerger::accumulate(Entry& e, const Sighting& s) {
                          .position = s.position,
                          .panel_uv = s.uv,
                          .extent_m = s.extent_m,
-                         .confidence = s.confidence});
+                         .confidence = s.confidence,
+                         .delta_t_c = s.delta_t_c});
   }
 
   const bool best = s.confidence > e.best_confidence;

@@ -34,11 +34,17 @@ std::string_view to_string(Severity severity) {
   throw std::invalid_argument(fmt::format("severity {} is none of minor, moderate, major", static_cast<int>(severity)));
 }
 
+Severity severity(double delta_t_c) {
+  if (delta_t_c > kMajorDeltaTC) return Severity::major;
+  if (delta_t_c >= kModerateDeltaTC) return Severity::moderate;
+  return Severity::minor;
+}
+
 Severity severity(const Report& report) {
   switch (report.anomaly_class) {
     case AnomalyClass::crack: return Severity::major;
     case AnomalyClass::soiling: return Severity::minor;
-    case AnomalyClass::hot_spot:
+    case AnomalyClass::hot_spot: return report.delta_t_c ? severity(*report.delta_t_c) : Severity::moderate;
     case AnomalyClass::bird:
     case AnomalyClass::other: return Severity::moderate;
   }
@@ -51,8 +57,17 @@ std::string_view recommended_action(const Report& report) {
     case AnomalyClass::crack:
       return "Isolate the string and replace the panel; do not touch the glass while it is live.";
     case AnomalyClass::hot_spot:
-      return "Measure the hot spot's ΔT under load (IEC TS 62446-3) and check the bypass diodes; replace the panel "
-             "if it persists.";
+      if (!report.delta_t_c)
+        return "Measure the hot spot's ΔT under load (IEC TS 62446-3) and check the bypass diodes; replace the panel "
+               "if it persists.";
+      switch (severity(*report.delta_t_c)) {
+        case Severity::minor: return "Watch it: re-inspect at the next flight and act if ΔT grows.";
+        case Severity::moderate:
+          return "Check the cells and bypass diodes under load within weeks; replace the panel if the hot spot persists.";
+        case Severity::major:
+          return "Safety relevant: isolate the string and replace the panel; check the bypass diodes and connectors.";
+      }
+      break;
     case AnomalyClass::bird: return "Clean the panel; fit bird deterrents if droppings come back.";
     case AnomalyClass::soiling: return "Clean the panel at the next scheduled cleaning round.";
     case AnomalyClass::other: return "Inspect on site to classify the finding.";
@@ -88,18 +103,19 @@ MissionSummary summarize(const ReportStore& store, std::string_view mission_id) 
 std::string to_csv(std::span<const Report> reports, const std::optional<field::Wgs84Origin>& origin) {
   std::string out =
       "report_id,mission_id,class,panel_id,x_m,y_m,z_m,u_m,v_m,confidence,observations,first_seen_s,last_seen_s,"
-      "first_vehicle,thumbnail_confidence,latitude_deg,longitude_deg,severity\r\n";
+      "first_vehicle,thumbnail_confidence,latitude_deg,longitude_deg,severity,delta_t_c\r\n";
   for (const Report& r : reports) {
     const std::optional<Eigen::Vector2d> wgs84 =
         origin ? std::optional<Eigen::Vector2d>(lat_lon(r, *origin)) : std::nullopt;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\r\n", csv_field(r.id),
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\r\n", csv_field(r.id),
                        csv_field(r.mission_id),
                        field::to_string(r.anomaly_class), field::to_string(r.panel), r.position.x(), r.position.y(),
                        r.position.z(), r.panel_uv.x(), r.panel_uv.y(), r.confidence, r.observations, r.first_seen_s,
                        r.last_seen_s, csv_field(r.first_vehicle),
                        r.thumbnail ? fmt::format("{}", r.thumbnail->confidence) : std::string(),
                        number_or_empty(wgs84 ? std::optional(wgs84->x()) : std::nullopt),
-                       number_or_empty(wgs84 ? std::optional(wgs84->y()) : std::nullopt), to_string(severity(r)));
+                       number_or_empty(wgs84 ? std::optional(wgs84->y()) : std::nullopt), to_string(severity(r)),
+                       number_or_empty(r.delta_t_c));
   }
   return out;
 }
@@ -128,6 +144,7 @@ nlohmann::json to_geojson(std::span<const Report> reports, const field::Field& f
         {"latitude_deg", lat},
         {"longitude_deg", lon},
         {"severity", to_string(severity(r))},
+        {"delta_t_c", r.delta_t_c ? nlohmann::json(*r.delta_t_c) : nlohmann::json(nullptr)},
     };
     features.push_back({{"type", "Feature"},
                         {"id", r.id},

@@ -1,12 +1,16 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <ctime>
 #include <map>
 #include <optional>
 #include <set>
+#include <span>
 #include <string>
 
 #include "sunfleet/report_store/export.hpp"
@@ -20,6 +24,12 @@ constexpr double kMapMarginPx = 12.0;
 constexpr double kMarkerRadiusPx = 4.5;
 /// Thumbnails are cut 64 px and up; shown smaller than this a defect cannot be made out.
 constexpr int kThumbnailMinWidthPx = 200;
+
+/// The thermal false colour, cold to hot, RGB: an "iron" palette as thermography reports use, whose
+/// brightness rises steadily so that it also reads in grey print. Pixels and the scale bar both
+/// come from it.
+constexpr std::array<std::array<int, 3>, 6> kIron{
+    {{0, 0, 16}, {60, 0, 120}, {160, 20, 130}, {230, 80, 30}, {255, 180, 0}, {255, 250, 210}}};
 
 /// CSS names and marker colours, by class in kAnomalyClasses order.
 constexpr std::array<std::string_view, 5> kClassCss{"soiling", "crack", "bird", "hot_spot", "other"};
@@ -66,6 +76,100 @@ std::string base64(std::span<const std::uint8_t> bytes) {
     for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kAlphabet[(chunk >> (18 - 6 * k)) & 0x3F] : '=';
   }
   return out;
+}
+
+/// The palette's colour at t in [0, 1], RGB.
+std::array<int, 3> iron(double t) {
+  const double at = std::clamp(t, 0.0, 1.0) * (kIron.size() - 1);
+  const std::size_t i = std::min(static_cast<std::size_t>(at), kIron.size() - 2);
+  const double f = at - static_cast<double>(i);
+  std::array<int, 3> rgb{};
+  for (std::size_t k = 0; k < 3; ++k)
+    rgb[k] = static_cast<int>(std::lround(kIron[i][k] + f * (kIron[i + 1][k] - kIron[i][k])));
+  return rgb;
+}
+
+/// A thermal crop in false colour, stretched over the temperatures it holds, as a PNG.
+struct FalseColour {
+  std::vector<std::uint8_t> png;
+  double low_c = 0.0;   ///< temperature of the palette's cold end
+  double high_c = 0.0;  ///< and of its hot end
+};
+
+/// Empty when the stored crop does not decode: the page says so instead of showing it.
+std::optional<FalseColour> false_colour(const ThermalCrop& crop) {
+  const cv::Mat raw(1, static_cast<int>(crop.png.size()), CV_8UC1, const_cast<std::uint8_t*>(crop.png.data()));
+  const cv::Mat grey = cv::imdecode(raw, cv::IMREAD_GRAYSCALE);
+  if (grey.empty()) return std::nullopt;
+  double lo = 0.0, hi = 0.0;
+  cv::minMaxLoc(grey, &lo, &hi);
+  hi = std::max(hi, lo + 1.0);
+  cv::Mat lut(1, 256, CV_8UC3);
+  for (int v = 0; v < 256; ++v) {
+    const auto rgb = iron((v - lo) / (hi - lo));
+    lut.at<cv::Vec3b>(v) = cv::Vec3b(static_cast<std::uint8_t>(rgb[2]), static_cast<std::uint8_t>(rgb[1]),
+                                     static_cast<std::uint8_t>(rgb[0]));
+  }
+  cv::Mat grey3, coloured;
+  cv::cvtColor(grey, grey3, cv::COLOR_GRAY2BGR);
+  cv::LUT(grey3, lut, coloured);
+  FalseColour out;
+  cv::imencode(".png", coloured, out.png);
+  const double per_level = (crop.max_c - crop.min_c) / 255.0;
+  out.low_c = crop.min_c + lo * per_level;
+  out.high_c = crop.min_c + hi * per_level;
+  return out;
+}
+
+/// The palette as a CSS gradient, cold at the bottom.
+std::string iron_gradient() {
+  std::string stops;
+  for (std::size_t i = 0; i < kIron.size(); ++i)
+    stops += fmt::format(", rgb({}, {}, {}) {:.0f}%", kIron[i][0], kIron[i][1], kIron[i][2],
+                         100.0 * static_cast<double>(i) / static_cast<double>(kIron.size() - 1));
+  return "linear-gradient(to top" + stops + ")";
+}
+
+/// An image shown `scale` times its size with the detector's box drawn over it.
+std::string crop_html(std::string_view mime, std::span<const std::uint8_t> bytes, const Thumbnail& t, double scale,
+                      std::string_view alt) {
+  const int width = static_cast<int>(std::lround(t.width_px * scale));
+  const int height = static_cast<int>(std::lround(t.height_px * scale));
+  std::string out = fmt::format(
+      "<div class=\"crop\" style=\"width: {0}px; height: {1}px\"><img src=\"data:{2};base64,{3}\" width=\"{0}\" "
+      "height=\"{1}\" alt=\"{4}\">",
+      width, height, mime, base64(bytes), escape(alt));
+  if (const auto& b = t.box)
+    out += fmt::format("<span class=\"box\" style=\"left: {:.0f}px; top: {:.0f}px; width: {:.0f}px; height: {:.0f}px\"></span>",
+                       b->x * scale, b->y * scale, b->width * scale, b->height * scale);
+  return out + "</div>";
+}
+
+/// A report's thumbnails: the visible crop, and beside it the thermal crop in false colour with its
+/// scale in °C, both at least kThumbnailMinWidthPx wide with the detector's box on them.
+std::string thumbnail_html(const Report& r) {
+  const Thumbnail& t = *r.thumbnail;
+  const double scale = t.width_px > 0 ? std::max(1.0, static_cast<double>(kThumbnailMinWidthPx) / t.width_px) : 1.0;
+  std::string out = "<figure><div class=\"pair\">" + crop_html("image/jpeg", t.jpeg, t, scale, r.id + " visible");
+  std::string note;
+  if (t.thermal) {
+    if (const auto fc = false_colour(*t.thermal)) {
+      const int height = static_cast<int>(std::lround(t.height_px * scale));
+      out += crop_html("image/png", fc->png, t, scale, r.id + " thermal");
+      out += fmt::format(
+          "<div class=\"scale\"><span>{:.1f} °C</span><div class=\"bar\" style=\"height: {}px; background: {}\">"
+          "</div><span>{:.1f} °C</span></div>",
+          fc->high_c, std::max(40, height - 40), iron_gradient(), fc->low_c);
+    } else {
+      note = "; the stored thermal crop does not decode";
+    }
+  } else {
+    note = t.box ? "; the frame had no thermal channel" : "; stored before thermal crops were kept";
+  }
+  const std::string delta = r.delta_t_c ? fmt::format(", ΔT {:.1f} °C", *r.delta_t_c) : std::string();
+  return out + fmt::format("</div><figcaption>{} — {} on {}, {}{}, confidence {:.2f}{}</figcaption></figure>\n",
+                           escape(r.id), field::to_string(r.anomaly_class), field::to_string(r.panel),
+                           to_string(severity(r)), delta, t.confidence, note);
 }
 
 std::string time_text(const std::optional<WallTime>& t) {
@@ -178,7 +282,8 @@ std::string findings_table(const MissionSummary& summary, const field::Field& fi
   std::string out =
       "<table class=\"findings\">\n<tr><th>id</th><th>class</th><th>severity</th><th>row</th><th>panel</th>"
       "<th>on the panel (u along the row, v up the slope)</th><th>latitude, longitude</th><th>first seen</th>"
-      "<th>observations</th><th>confidence</th><th>recommended action</th></tr>\n";
+      "<th>ΔT against the panel's median</th><th>observations</th><th>confidence</th><th>recommended action</th>"
+      "</tr>\n";
   for (const Report& r : summary.reports) {
     const auto size = panel_size(field, r.panel);
     const std::string on_panel =
@@ -191,12 +296,15 @@ std::string findings_table(const MissionSummary& summary, const field::Field& fi
       where = fmt::format("{:.7f}, {:.7f}", ll.x(), ll.y());
     }
     const Severity sev = severity(r);
+    const std::string delta = r.delta_t_c ? fmt::format("{:.1f} °C", *r.delta_t_c)
+                              : r.anomaly_class == AnomalyClass::hot_spot ? std::string("not measured")
+                                                                          : std::string("—");
     out += fmt::format(
         "<tr><td>{}</td><td><span class=\"swatch {}\"></span>{}</td><td class=\"sev {}\">{}</td><td>{}</td>"
-        "<td>{}</td><td>{}</td><td>{}</td><td>{:.1f} s</td><td>{}</td><td>{:.2f}</td><td>{}</td></tr>\n",
+        "<td>{}</td><td>{}</td><td>{}</td><td>{:.1f} s</td><td>{}</td><td>{}</td><td>{:.2f}</td><td>{}</td></tr>\n",
         escape(r.id), css(r.anomaly_class), field::to_string(r.anomaly_class), to_string(sev), to_string(sev),
-        field::row_name(r.panel.row), field::to_string(r.panel), on_panel, where, r.first_seen_s, r.observations,
-        r.confidence, escape(recommended_action(r)));
+        field::row_name(r.panel.row), field::to_string(r.panel), on_panel, where, r.first_seen_s, delta,
+        r.observations, r.confidence, escape(recommended_action(r)));
   }
   return out + "</table>\n";
 }
@@ -269,10 +377,15 @@ svg.map { border: 1px solid #bbb; background: #f4f1e8; }
 .panel { fill: #cfd6de; stroke: #7f8c99; stroke-width: 0.5; }
 .panel.seen { fill: #5b8fc7; }
 .finding { stroke: #fff; stroke-width: 1.2; }
-.thumbs { display: flex; flex-wrap: wrap; gap: 1em; }
+.thumbs { display: flex; flex-wrap: wrap; gap: 1.5em; }
 figure { margin: 0; }
-figure img { border: 1px solid #888; }
-figcaption { font-size: 0.85em; max-width: 260px; }
+.pair { display: flex; gap: 0.5em; align-items: center; }
+.crop { position: relative; border: 1px solid #888; }
+.crop img { display: block; }
+.crop .box { position: absolute; box-sizing: border-box; border: 2px solid #00e5ff; box-shadow: 0 0 0 1px #000; }
+.scale { display: flex; flex-direction: column; align-items: center; font-size: 0.75em; gap: 0.2em; }
+.scale .bar { width: 1em; border: 1px solid #888; }
+figcaption { font-size: 0.85em; max-width: 480px; }
 )";
   for (AnomalyClass c : kAnomalyClasses) {
     const auto colour = kClassColour.at(static_cast<std::size_t>(c));
@@ -317,9 +430,9 @@ std::string to_html(const MissionSummary& summary, const field::Field& field) {
 
   html +=
       "<h2>Findings</h2>\n<p>Severity after IEC TS 62446-3's classes of abnormality: major is safety relevant (CoA 3), "
-      "moderate an abnormality that costs output (CoA 2), minor a maintenance item. It is set by the class: the "
-      "station does not keep temperatures, so a hot spot's ΔT against its panel is not known here and its severity "
-      "wants a measurement on site.</p>\n";
+      "moderate an abnormality that costs output (CoA 2), minor a maintenance item. A hot spot's is set by its ΔT, "
+      "its hottest point above the median of its panel's glass in the thermal frames (the largest of its sightings): "
+      "below 10 °C minor, 10 to 20 °C moderate, above 20 °C major; the other classes' by the class.</p>\n";
   html += summary.reports.empty()
               ? fmt::format("<p class=\"none\">No findings: nothing was found on the {} panels seen.</p>\n", seen)
               : findings_table(summary, field);
@@ -328,20 +441,12 @@ std::string to_html(const MissionSummary& summary, const field::Field& field) {
   html += "<h2>Coverage per row</h2>\n" + row_coverage(summary, field);
 
   html +=
-      "<h2>Thumbnails</h2>\n<p>Each thumbnail is the camera frame cut around the detector's box, centred on it, "
-      "twice its longest side or larger (thermal frame for hot spots). The box itself is not stored, so the crop is "
-      "the evidence; images are shown at least 200 px wide.</p>\n<div class=\"thumbs\">\n";
-  for (const auto& r : summary.reports) {
-    if (!r.thumbnail) continue;
-    const Thumbnail& t = *r.thumbnail;
-    const int width = std::max(kThumbnailMinWidthPx, t.width_px);
-    const int height = t.width_px > 0 ? t.height_px * width / t.width_px : width;
-    html += fmt::format(
-        "<figure><img src=\"data:image/jpeg;base64,{}\" width=\"{}\" height=\"{}\" alt=\"{}\">"
-        "<figcaption>{} — {} on {}, {}, confidence {:.2f}</figcaption></figure>\n",
-        base64(t.jpeg), width, height, escape(r.id), escape(r.id), field::to_string(r.anomaly_class),
-        field::to_string(r.panel), to_string(severity(r)), t.confidence);
-  }
+      "<h2>Thumbnails</h2>\n<p>Each finding's best frame cut around the detector's box (drawn in cyan), centred on "
+      "it, twice its longest side or larger: the visible image, and beside it the thermal image over the same "
+      "crop in false colour, its scale in °C stretched over the temperatures the crop holds. Shown at least 200 px "
+      "wide.</p>\n<div class=\"thumbs\">\n";
+  for (const auto& r : summary.reports)
+    if (r.thumbnail) html += thumbnail_html(r);
   return html + "</div>\n</body>\n</html>\n";
 }
 

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -31,6 +33,9 @@ std::optional<std::int64_t> to_ms(const std::optional<WallTime>& t) {
 std::optional<WallTime> optional_time(const Query& q, int column) {
   return q.is_null(column) ? std::nullopt : std::optional(from_ms(q.integer(column)));
 }
+std::optional<double> optional_real(const Query& q, int column) {
+  return q.is_null(column) ? std::nullopt : std::optional(q.real(column));
+}
 
 /// Throws std::invalid_argument "<what>: <problem>" unless `ok`.
 void require(bool ok, std::string_view what, std::string_view problem) {
@@ -48,6 +53,11 @@ void require_panel(PanelId panel, std::string_view what) {
 
 void require_finite(const Eigen::Vector3d& p, std::string_view what) {
   require(p.allFinite(), what, fmt::format("position ({}, {}, {}) m is not finite", p.x(), p.y(), p.z()));
+}
+
+void require_delta_t(const std::optional<double>& delta_t_c, std::string_view what) {
+  require(!delta_t_c || (std::isfinite(*delta_t_c) && *delta_t_c >= 0.0), what,
+          fmt::format("ΔT {} °C must be finite and ≥ 0", delta_t_c.value_or(0.0)));
 }
 
 void check(const Report& r) {
@@ -70,7 +80,23 @@ void check(const Report& r) {
     require(t->width_px > 0 && t->height_px > 0, what,
             fmt::format("thumbnail size {}×{} px must be positive", t->width_px, t->height_px));
     require_unit(t->confidence, what, "thumbnail confidence");
+    if (const auto& b = t->box) {
+      require(b->x >= 0 && b->y >= 0 && b->width > 0 && b->height > 0 && b->x + b->width <= t->width_px &&
+                  b->y + b->height <= t->height_px,
+              what,
+              fmt::format("thumbnail box {}×{} px at ({}, {}) must lie inside the {}×{} px thumbnail", b->width,
+                          b->height, b->x, b->y, t->width_px, t->height_px));
+    }
+    if (const auto& th = t->thermal) {
+      // Every PNG starts with its 8-byte signature.
+      constexpr std::array<std::uint8_t, 8> kPng{0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+      require(th->png.size() > kPng.size() && std::equal(kPng.begin(), kPng.end(), th->png.begin()), what,
+              fmt::format("thermal thumbnail of {} bytes is not a PNG", th->png.size()));
+      require(std::isfinite(th->min_c) && std::isfinite(th->max_c) && th->min_c < th->max_c, what,
+              fmt::format("thermal thumbnail scale [{}, {}] °C must be finite with min < max", th->min_c, th->max_c));
+    }
   }
+  require_delta_t(r.delta_t_c, what);
 }
 
 void check(const Observation& o) {
@@ -93,6 +119,7 @@ void check(const PendingSighting& s) {
   require(s.panel_uv.allFinite(), what, "panel position is not finite");
   require(s.extent_m >= 0.0 && std::isfinite(s.extent_m), what, fmt::format("extent {} m must be ≥ 0", s.extent_m));
   require_unit(s.confidence, what, "confidence");
+  require_delta_t(s.delta_t_c, what);
 }
 
 void check(const PanelSighting& s, std::string_view mission_id) {
@@ -178,7 +205,8 @@ std::string select_reports(std::string_view where) {
   return fmt::format(
       "SELECT report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, u_m, v_m, confidence, observations, "
       "first_seen_s, last_seen_s, first_vehicle, thumbnail, thumbnail_width_px, thumbnail_height_px, "
-      "thumbnail_confidence, extent_m FROM reports WHERE {}",
+      "thumbnail_confidence, extent_m, delta_t_c, thumbnail_box_x, thumbnail_box_y, thumbnail_box_width, "
+      "thumbnail_box_height, thermal_thumbnail, thermal_min_c, thermal_max_c FROM reports WHERE {}",
       where);
 }
 
@@ -201,12 +229,20 @@ Report read_report(const Query& q, const std::filesystem::path& file) {
   r.first_seen_s = q.real(12);
   r.last_seen_s = q.real(13);
   r.first_vehicle = q.text(14);
-  if (!q.is_null(15))
+  if (!q.is_null(15)) {
     r.thumbnail = Thumbnail{.jpeg = q.blob(15),
                             .width_px = static_cast<int>(q.integer(16)),
                             .height_px = static_cast<int>(q.integer(17)),
                             .confidence = q.real(18)};
+    if (!q.is_null(21))
+      r.thumbnail->box = PixelBox{.x = static_cast<int>(q.integer(21)),
+                                  .y = static_cast<int>(q.integer(22)),
+                                  .width = static_cast<int>(q.integer(23)),
+                                  .height = static_cast<int>(q.integer(24))};
+    if (!q.is_null(25)) r.thumbnail->thermal = ThermalCrop{.png = q.blob(25), .min_c = q.real(26), .max_c = q.real(27)};
+  }
   r.extent_m = q.real(19);
+  r.delta_t_c = optional_real(q, 20);
   return stored(std::move(r), file);
 }
 
@@ -215,15 +251,19 @@ std::string describe(const Report& r) {
                      field::to_string(r.panel));
 }
 
-// Positions merge as observation-weighted means; the thumbnail goes only to a strictly more
-// confident one (a NULL new confidence compares as not greater). SET expressions all see
+// Positions merge as observation-weighted means; the thumbnail, with its box and thermal crop, goes
+// only to a strictly more confident one (a NULL new confidence compares as not greater). ΔT is the
+// larger one, a NULL being none (SQL's max() of a NULL is NULL). SET expressions all see
 // the stored row's old values, so order does not matter. The WHERE keeps a report id from
 // moving to another mission, class or panel: such an upsert changes no row.
 constexpr std::string_view kUpsertReport = R"sql(
 INSERT INTO reports (report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, u_m, v_m,
                      confidence, observations, first_seen_s, last_seen_s, first_vehicle,
-                     thumbnail, thumbnail_width_px, thumbnail_height_px, thumbnail_confidence, extent_m)
-VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20)
+                     thumbnail, thumbnail_width_px, thumbnail_height_px, thumbnail_confidence, extent_m,
+                     delta_t_c, thumbnail_box_x, thumbnail_box_y, thumbnail_box_width, thumbnail_box_height,
+                     thermal_thumbnail, thermal_min_c, thermal_max_c)
+VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20,
+        ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28)
 ON CONFLICT (report_id) DO UPDATE SET
   x_m = (x_m * observations + excluded.x_m * excluded.observations) / (observations + excluded.observations),
   y_m = (y_m * observations + excluded.y_m * excluded.observations) / (observations + excluded.observations),
@@ -236,11 +276,26 @@ ON CONFLICT (report_id) DO UPDATE SET
   first_seen_s = min(first_seen_s, excluded.first_seen_s),
   last_seen_s = max(last_seen_s, excluded.last_seen_s),
   extent_m = max(extent_m, excluded.extent_m),
+  delta_t_c = max(coalesce(delta_t_c, excluded.delta_t_c), coalesce(excluded.delta_t_c, delta_t_c)),
   thumbnail = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1), excluded.thumbnail, thumbnail),
   thumbnail_width_px = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
                            excluded.thumbnail_width_px, thumbnail_width_px),
   thumbnail_height_px = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
                             excluded.thumbnail_height_px, thumbnail_height_px),
+  thumbnail_box_x = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
+                        excluded.thumbnail_box_x, thumbnail_box_x),
+  thumbnail_box_y = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
+                        excluded.thumbnail_box_y, thumbnail_box_y),
+  thumbnail_box_width = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
+                            excluded.thumbnail_box_width, thumbnail_box_width),
+  thumbnail_box_height = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
+                             excluded.thumbnail_box_height, thumbnail_box_height),
+  thermal_thumbnail = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
+                          excluded.thermal_thumbnail, thermal_thumbnail),
+  thermal_min_c = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
+                      excluded.thermal_min_c, thermal_min_c),
+  thermal_max_c = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
+                      excluded.thermal_max_c, thermal_max_c),
   thumbnail_confidence = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
                              excluded.thumbnail_confidence, thumbnail_confidence)
 WHERE mission_id = excluded.mission_id AND class = excluded.class
@@ -431,7 +486,17 @@ void ReportStore::upsert_report(const Report& r) {
   } else {
     q.bind_null(16).bind_null(17).bind_null(18).bind_null(19);
   }
-  q.bind(20, r.extent_m);
+  q.bind(20, r.extent_m).bind(21, r.delta_t_c);
+  const std::optional<PixelBox> box = t ? t->box : std::nullopt;
+  q.bind(22, box ? std::optional(box->x) : std::nullopt)
+      .bind(23, box ? std::optional(box->y) : std::nullopt)
+      .bind(24, box ? std::optional(box->width) : std::nullopt)
+      .bind(25, box ? std::optional(box->height) : std::nullopt);
+  if (t && t->thermal) {
+    q.bind(26, std::span<const std::uint8_t>(t->thermal->png)).bind(27, t->thermal->min_c).bind(28, t->thermal->max_c);
+  } else {
+    q.bind_null(26).bind_null(27).bind_null(28);
+  }
   q.run();
   if (connection_->changes() == 0) {
     const auto stored = report(r.id);
@@ -522,8 +587,8 @@ void ReportStore::add_pending_sightings(std::span<const PendingSighting> sightin
     connection_
         ->query(R"sql(
 INSERT INTO pending_sightings (report_id, mission_id, class, panel_row, panel_index, vehicle_id, frame_seq,
-                               stamp_s, x_m, y_m, z_m, u_m, v_m, extent_m, confidence)
-VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)
+                               stamp_s, x_m, y_m, z_m, u_m, v_m, extent_m, confidence, delta_t_c)
+VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)
 )sql",
                 fmt::format("add the pending sighting of report '{}' by '{}' in frame {}", s.report_id, s.vehicle_id,
                             s.frame_seq))
@@ -542,6 +607,7 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)
         .bind(13, s.panel_uv.y())
         .bind(14, s.extent_m)
         .bind(15, s.confidence)
+        .bind(16, s.delta_t_c)
         .run();
   }
   write.commit();
@@ -562,7 +628,7 @@ void ReportStore::remove_pending_sightings(std::span<const std::string> report_i
 std::vector<PendingSighting> ReportStore::pending_sightings(std::string_view mission_id) const {
   auto q = connection_->query(R"sql(
 SELECT report_id, class, panel_row, panel_index, vehicle_id, frame_seq, stamp_s, x_m, y_m, z_m, u_m, v_m,
-       extent_m, confidence
+       extent_m, confidence, delta_t_c
 FROM pending_sightings WHERE mission_id = ?1 ORDER BY report_id, stamp_s, vehicle_id, frame_seq
 )sql",
                               fmt::format("read the pending sightings of mission '{}'", mission_id));
@@ -579,7 +645,8 @@ FROM pending_sightings WHERE mission_id = ?1 ORDER BY report_id, stamp_s, vehicl
                                          .position = {q.real(7), q.real(8), q.real(9)},
                                          .panel_uv = {q.real(10), q.real(11)},
                                          .extent_m = q.real(12),
-                                         .confidence = q.real(13)},
+                                         .confidence = q.real(13),
+                                         .delta_t_c = optional_real(q, 14)},
                          path()));
   return out;
 }

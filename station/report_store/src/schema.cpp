@@ -119,11 +119,28 @@ CREATE TABLE commit_count (
 INSERT INTO commit_count VALUES (1, 0);
 )sql";
 
+// A hot spot's ΔT against its panel's median, so that its severity follows IEC TS 62446-3; the
+// detector's box inside the thumbnail, and the thumbnail's thermal crop (lossless grey levels) with
+// the scale of its frame, so that the summary shows the visible and the thermal evidence side by
+// side. Rows from before stay as they were: no ΔT, box or thermal crop.
+constexpr std::string_view kThermal = R"sql(
+ALTER TABLE reports ADD COLUMN delta_t_c REAL CHECK (delta_t_c IS NULL OR delta_t_c >= 0);
+ALTER TABLE reports ADD COLUMN thumbnail_box_x INTEGER;
+ALTER TABLE reports ADD COLUMN thumbnail_box_y INTEGER;
+ALTER TABLE reports ADD COLUMN thumbnail_box_width INTEGER;
+ALTER TABLE reports ADD COLUMN thumbnail_box_height INTEGER;
+ALTER TABLE reports ADD COLUMN thermal_thumbnail BLOB;
+ALTER TABLE reports ADD COLUMN thermal_min_c REAL;
+ALTER TABLE reports ADD COLUMN thermal_max_c REAL;
+ALTER TABLE pending_sightings ADD COLUMN delta_t_c REAL CHECK (delta_t_c IS NULL OR delta_t_c >= 0);
+)sql";
+
 constexpr std::array kMigrations{
     Migration{1, "missions, vehicles, reports, observations, panels seen", kReports},
     Migration{2, "mission plans per vehicle, for a station restart", kPlans},
     Migration{3, "sightings of anomalies not yet reported, for a station restart", kPendingSightings},
     Migration{4, "the extent of each report on its panel; the count of write transactions", kReportExtent},
+    Migration{5, "hot spots' ΔT; the detector's box and the thermal crop of each thumbnail", kThermal},
 };
 static_assert(kMigrations.back().version == kSchemaVersion);
 

@@ -48,6 +48,9 @@ struct Detection {
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
   double area_px = 0.0;     ///< pixels in the region
   double confidence = 0.0;  ///< 0..1
+  /// Hot spots: the region's hottest pixel above its panel's median over the glass, °C (IEC TS
+  /// 62446-3 classifies by the maximum temperature difference); 0 for the other classes.
+  double delta_t_c = 0.0;
 };
 
 /// Thresholds of the detector; grey levels are those of the 8-bit visible image.

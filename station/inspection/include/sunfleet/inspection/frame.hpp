@@ -46,9 +46,11 @@ bool complete_jpeg(std::span<const std::uint8_t> bytes);
 /// Throws BadFrame otherwise.
 detector::Image decode(const Frame& frame);
 
-/// A square JPEG crop of `image` centred on `box`, side twice the box's longer side and at least
-/// `min_side_px`, clipped to the image; `confidence` is the sighting's.
-report_store::Thumbnail thumbnail(const cv::Mat& image, const cv::Rect& box, double confidence,
+/// A square crop of `image` centred on `box`, side twice the box's longer side and at least
+/// `min_side_px`, clipped to the image: the visible image as a JPEG, the thermal channel (when the
+/// frame has one) as a lossless PNG with its scale, and the box in the crop's pixels;
+/// `confidence` is the sighting's. Throws std::invalid_argument when the box lies outside the image.
+report_store::Thumbnail thumbnail(const detector::Image& image, const cv::Rect& box, double confidence,
                                   int min_side_px = 64);
 
 }  // namespace sunfleet::inspection

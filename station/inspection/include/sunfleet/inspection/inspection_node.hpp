@@ -31,7 +31,7 @@ Frame from_msg(const msg::CameraFrame& sample);
 /// A report as the AnomalyReport topic carries it.
 msg::AnomalyReport to_msg(const report_store::Report& report);
 /// What an AnomalyReport sample tells of the report (of mission `mission_id`): no uv on the
-/// panel, last sighting or thumbnail. Throws std::invalid_argument naming the report for a panel
+/// panel, last sighting, extent or thumbnail; its ΔT when the sample's is a positive number. Throws std::invalid_argument naming the report for a panel
 /// id that is not one.
 report_store::Report from_msg(const msg::AnomalyReport& sample, const std::string& mission_id);
 

@@ -15,6 +15,9 @@
 // frames of one batch vote together. A confirmed report stays confirmed.
 //
 // Report ids are "<mission>/<panel>/<CLASS>/<n>", n counting from 1 per mission, panel and class.
+// A report's ΔT (hot spots) is the largest its sightings measured: IEC TS 62446-3 classifies a hot
+// spot by its hottest point, and a frame that saw it blurred or from far measures it lower.
+//
 // Reports restored from a store keep their ids and their sightings' frames, so a station restarted
 // mid-mission merges into them, numbers new ones after them and never counts a frame twice.
 // Sightings of reports not confirmed yet are handed out too (Changes::unconfirmed), to be stored
@@ -49,6 +52,7 @@ struct Sighting {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< field frame, m
   double extent_m = 0.0;                               ///< longest side of the detection on the panel, m
   double confidence = 0.0;                             ///< 0..1
+  std::optional<double> delta_t_c = std::nullopt;      ///< hot spots: the detection's ΔT, °C
 };
 
 struct MergeConfig {

@@ -34,12 +34,23 @@ enum class Severity { minor, moderate, major };
 /// "minor", "moderate", "major".
 std::string_view to_string(Severity severity);
 
-/// The store keeps neither the anomaly's temperature nor its panel's (a hot spot's thumbnail is
-/// an 8-bit crop without its frame's scale), so IEC's split of hot spots by ΔT against the
-/// panel cannot be made: severity is the class's. Cracked glass is major (IEC counts broken
-/// front glass as safety relevant: the cells' voltage is exposed to water); hot spots, bird
-/// droppings (shading a cell, which then heats) and unclassified findings are moderate; soiling
-/// is minor.
+/// A hot spot's ΔT against its panel's median, °C, from which it is moderate, and above which
+/// major. IEC TS 62446-3 (2017, annex on the classes of abnormality) leaves the limits to the
+/// inspection's contract; these are the ones common in its practice for a hot cell under at least
+/// 600 W/m²: below 10 K no thermal abnormality to act on (minor), 10 to 20 K a thermal abnormality
+/// (CoA 2, moderate), above 20 K safety relevant (CoA 3, major). The hot spots, 3 to
+/// 40 °C, span all three.
+inline constexpr double kModerateDeltaTC = 10.0;
+inline constexpr double kMajorDeltaTC = 20.0;
+
+/// A hot spot's severity by its ΔT, °C (see kModerateDeltaTC).
+Severity severity(double delta_t_c);
+
+/// Hot spots by their ΔT (severity(double)); one whose ΔT was not measured (a store from before
+/// schema 5, a report from the AnomalyReport topic without it) is moderate. The other classes by
+/// class: cracked glass is major (IEC counts broken front glass as safety relevant: the cells'
+/// voltage is exposed to water); bird droppings (shading a cell, which then heats) and
+/// unclassified findings are moderate; soiling is minor.
 Severity severity(const Report& report);
 
 /// What the asset owner should do about the finding, one sentence.
@@ -59,13 +70,15 @@ Eigen::Vector2d lat_lon(const Report& report, const field::Wgs84Origin& origin);
 /// panel_id, x_m, y_m, z_m (field frame), u_m, v_m (on the panel), confidence, observations,
 /// first_seen_s, last_seen_s (sim time), first_vehicle, thumbnail_confidence (empty without a
 /// thumbnail), latitude_deg, longitude_deg (WGS84, empty without an origin), severity (see
-/// severity()). Numbers in the shortest form that reads back to the same double.
+/// severity()), delta_t_c (°C, hot spots; empty when not measured). Numbers in the shortest form
+/// that reads back to the same double.
 std::string to_csv(std::span<const Report> reports, const std::optional<field::Wgs84Origin>& origin);
 
 /// A GeoJSON (RFC 7946) FeatureCollection with one Point per report at [lon, lat, height]
 /// (deg, deg, ellipsoidal m), mapped from the field frame (local ENU at the field's WGS84
 /// origin) by GeographicLib's LocalCartesian; the report's other columns, the CSV's
-/// latitude_deg, longitude_deg and severity included, are its properties.
+/// latitude_deg, longitude_deg, severity and delta_t_c (null when not measured) included, are its
+/// properties.
 /// Throws std::invalid_argument when the field has no WGS84 origin.
 nlohmann::json to_geojson(std::span<const Report> reports, const field::Field& field);
 
@@ -78,7 +91,8 @@ inline constexpr double kDefaultPanelRatingW = 400.0;
 /// panel), a table of findings (severity, place on the panel, WGS84, recommended action), an
 /// inline SVG map of the field with a legend (geofence, no-fly zones, every panel with the ones
 /// seen shaded, one marker per report coloured by class), coverage per row, and every report's
-/// thumbnail as an inline base64 JPEG, at least 200 px wide.
+/// thumbnail at least 200 px wide with the detector's box drawn on it: the visible crop (inline
+/// base64 JPEG) and beside it the thermal crop in false colour (PNG) with its scale in °C.
 std::string to_html(const MissionSummary& summary, const field::Field& field);
 
 }  // namespace sunfleet::report_store

@@ -66,12 +66,36 @@ struct Vehicle {
   WallTime last_seen;
 };
 
+/// A rectangle in a thumbnail's pixels: (x, y) its top-left corner, y down.
+struct PixelBox {
+  int x = 0;
+  int y = 0;
+  int width = 0;
+  int height = 0;
+  bool operator==(const PixelBox&) const = default;
+};
+
+/// The thermal channel of the frame a thumbnail was cut from, over the same crop.
+struct ThermalCrop {
+  /// A complete PNG file, one grey level a pixel: lossless, so every level reads back as the
+  /// temperature the camera measured.
+  std::vector<std::uint8_t> png;
+  double min_c = 0.0;  ///< temperature of grey level 0, °C
+  double max_c = 0.0;  ///< temperature of grey level 255, °C
+};
+
 /// An image of the anomaly cut from a camera frame.
 struct Thumbnail {
-  std::vector<std::uint8_t> jpeg;  ///< a complete JPEG file
+  std::vector<std::uint8_t> jpeg;  ///< a complete JPEG file: the visible crop
   int width_px = 0;
   int height_px = 0;
   double confidence = 0.0;  ///< of the sighting it was cut from, 0..1
+  /// The detector's box inside the crop; unknown in schema 4 stores, whose hot spots' crops are
+  /// of the thermal channel, without its scale.
+  std::optional<PixelBox> box = std::nullopt;
+  /// The same crop of the thermal channel; none when the frame had no thermal channel (and in
+  /// schema 4 stores).
+  std::optional<ThermalCrop> thermal = std::nullopt;
 };
 
 /// One anomaly on one panel, merged from its sightings.
@@ -90,6 +114,9 @@ struct Report {
   std::optional<Thumbnail> thumbnail = std::nullopt;   ///< the best one
   /// Longest side on the panel of its largest sighting, m; 0 when unknown (schema 3 stores).
   double extent_m = 0.0;
+  /// Hot spots: the largest of its sightings' ΔT (detector::Detection::delta_t_c), °C; none for
+  /// the other classes and in stores from before schema 5.
+  std::optional<double> delta_t_c = std::nullopt;
 };
 
 /// One sighting of a report's anomaly in one camera frame.
@@ -116,6 +143,7 @@ struct PendingSighting {
   Eigen::Vector2d panel_uv = Eigen::Vector2d::Zero();  ///< on the panel, m
   double extent_m = 0.0;                               ///< longest side on the panel, m
   double confidence = 0.0;                             ///< 0..1
+  std::optional<double> delta_t_c = std::nullopt;      ///< hot spots: its ΔT, °C
 };
 
 /// A camera frame covered a panel.
@@ -226,8 +254,9 @@ class ReportStore {
   /// Inserts the report, or merges it into the stored one of its id as a summary of further
   /// sightings: observation counts add up; position, panel uv are the observation-weighted
   /// mean (each summary being the mean of its sightings); confidence is the higher one;
-  /// first/last seen widen; the first vehicle is the one of the earlier first sighting; the
-  /// thumbnail is replaced only by one of strictly higher confidence. Its mission must be
+  /// first/last seen widen; the first vehicle is the one of the earlier first sighting; ΔT is
+  /// the larger one; the thumbnail (its box and thermal crop with it) is replaced only by one of
+  /// strictly higher confidence. Its mission must be
   /// recorded; a stored report of that id with another mission, class or panel is refused
   /// (std::invalid_argument).
   void upsert_report(const Report& report);
