@@ -35,8 +35,9 @@ sunfleet_benchmark(bench_field SOURCES bench_field.cpp DEPS sunfleet::field)
 sunfleet_benchmark(bench_dds SOURCES bench_dds.cpp DEPS sunfleet::dds sunfleet::station_node sunfleet::process sunfleet::install)
 
 # Report store inserts: batched transactions against a plain SQLite autocommit loop (the
-# baseline, on raw sqlite3).
-sunfleet_benchmark(bench_report_store SOURCES bench_report_store.cpp DEPS sunfleet::report_store SQLite::SQLite3)
+# baseline, on raw sqlite3); inserts and the summary page with thermal crops against without.
+sunfleet_benchmark(bench_report_store SOURCES bench_report_store.cpp
+  DEPS sunfleet::report_store SQLite::SQLite3 opencv::opencv)
 
 # Planning a 100 MW field for 10 drones against the sweep alone; default-field mission times.
 sunfleet_benchmark(bench_planner SOURCES bench_planner.cpp DEPS sunfleet::planner sunfleet::field)

@@ -4,6 +4,12 @@
 // argument is the thumbnail size, bytes: 0 shows what a commit costs, 2048 (a 64×48 JPEG) the
 // rows the station really writes, where moving the bytes and WAL checkpoints weigh in too.
 // Prints both rates and their ratio for each size at the end.
+//
+// Thermal crops: the rows the station writes since schema 5 (a 2048 B visible JPEG, the detector's
+// box and a lossless thermal PNG of the same crop) against the same rows without box and thermal
+// crop (what it wrote before, the baseline), batched; and the summary page of a 200-finding mission
+// with them (each thermal crop decoded and coloured, both crops inline) against the page without.
+// Prints both ratios.
 
 #include <benchmark/benchmark.h>
 #include <sqlite3.h>
@@ -20,6 +26,11 @@
 #include <utility>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sunfleet/field/generate.hpp"
+#include "sunfleet/report_store/export.hpp"
 #include "sunfleet/report_store/report_store.hpp"
 
 namespace {
@@ -164,6 +175,87 @@ void BM_RawSqliteAutocommit(benchmark::State& state) {
 }
 BENCHMARK(BM_RawSqliteAutocommit)->Arg(0)->Arg(2048)->UseRealTime();
 
+/// A thermal crop as the station cuts one: 96 px square of a panel at 45 °C on a 0 to 100 °C
+/// scale with the renderer's 0.3 °C of noise and a hot cell 15 °C above it, as a fast-deflate PNG
+/// (inspection::thumbnail's).
+rs::ThermalCrop thermal_crop() {
+  cv::Mat crop(96, 96, CV_8UC1);
+  cv::randn(crop, 45.0 * 2.55, 0.3 * 2.55);
+  cv::circle(crop, {48, 48}, 12, cv::Scalar(60.0 * 2.55), cv::FILLED);
+  cv::GaussianBlur(crop, crop, cv::Size(3, 3), 0.8);
+  rs::ThermalCrop t{.png = {}, .min_c = 0.0, .max_c = 100.0};
+  cv::imencode(".png", crop, t.png, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  return t;
+}
+
+/// bench_report with a 96 px thumbnail `jpeg`, and with `thermal` (when not null) its box and
+/// thermal crop too.
+rs::Report thermal_report(std::int64_t i, const std::vector<std::uint8_t>& jpeg, const rs::ThermalCrop* thermal) {
+  rs::Report r = bench_report(i, jpeg);
+  r.thumbnail->width_px = r.thumbnail->height_px = 96;
+  if (thermal) {
+    r.thumbnail->box = rs::PixelBox{.x = 24, .y = 24, .width = 48, .height = 48};
+    r.thumbnail->thermal = *thermal;
+    if (r.anomaly_class == rs::AnomalyClass::hot_spot) r.delta_t_c = 15.0;
+  }
+  return r;
+}
+
+void BM_StoreThermalCrops(benchmark::State& state) {
+  const TempStore temp;
+  rs::ReportStore store(temp.file());
+  const auto jpeg = *thumbnail_jpeg(2048);
+  const rs::ThermalCrop crop = thermal_crop();
+  const rs::ThermalCrop* thermal = state.range(0) ? &crop : nullptr;
+  std::int64_t i = 0;
+  std::optional<rs::Transaction> batch(store.transaction());
+  for (auto _ : state) {
+    store.upsert_report(thermal_report(i++, jpeg, thermal));
+    if (i % kBatch == 0) {
+      batch->commit();
+      batch.reset();
+      batch.emplace(store.transaction());
+    }
+  }
+  batch->commit();
+  state.SetItemsProcessed(state.iterations());
+  if (thermal) state.counters["thermal_png_bytes"] = static_cast<double>(thermal->png.size());
+}
+BENCHMARK(BM_StoreThermalCrops)->Arg(0)->Arg(1)->UseRealTime();
+
+/// summary.html of a mission with one finding on each of a 10 × 20 field's panels.
+void BM_SummaryExport(benchmark::State& state) {
+  constexpr int kRows = 10, kPanels = 20;
+  const TempStore temp;
+  rs::ReportStore store(temp.file());
+  const auto field = sunfleet::field::generate(kRows, kPanels, 0, 1).field;
+  // A real JPEG: the page does not decode it, but its size is what the page carries.
+  cv::Mat visible(96, 96, CV_8UC3);
+  cv::randu(visible, 0, 256);
+  std::vector<std::uint8_t> jpeg;
+  cv::imencode(".jpg", visible, jpeg, {cv::IMWRITE_JPEG_QUALITY, 85});
+  const rs::ThermalCrop crop = thermal_crop();
+  const rs::ThermalCrop* thermal = state.range(0) ? &crop : nullptr;
+  {
+    rs::Transaction tx = store.transaction();
+    for (int i = 0; i < kRows * kPanels; ++i) {
+      rs::Report r = thermal_report(i, jpeg, thermal);
+      r.panel = {i / kPanels + 1, i % kPanels + 1};
+      store.upsert_report(r);
+    }
+    tx.commit();
+  }
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string html = rs::to_html(rs::summarize(store, "bench"), field);
+    bytes = html.size();
+    benchmark::DoNotOptimize(html.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["page_bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_SummaryExport)->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 /// The console output, remembering each benchmark's rate by function and thumbnail size.
 class RateReporter : public benchmark::ConsoleReporter {
  public:
@@ -193,5 +285,14 @@ int main(int argc, char** argv) {
               << " per transaction), " << raw->second << " reports/s plain SQLite autocommit loop: ratio "
               << batched->second / raw->second << "\n";
   }
+  const auto ratio = [&](const std::string& name, const char* what, const char* unit) {
+    const auto before = reporter.rates.find({name, "0"});
+    const auto after = reporter.rates.find({name, "1"});
+    if (before == reporter.rates.end() || after == reporter.rates.end()) return;
+    std::cout << what << ": " << after->second << " " << unit << " with thermal crops, " << before->second << " "
+              << unit << " without (the baseline): ratio " << after->second / before->second << "\n";
+  };
+  ratio("BM_StoreThermalCrops", "report inserts, batched", "reports/s");
+  ratio("BM_SummaryExport", "summary.html of 200 findings", "pages/s");
   return 0;
 }

@@ -66,7 +66,9 @@ TEST(DetectorDeltaT, AHotSpotsMeasuredDeltaTIsItsRenderedRiseWithinOneAndAHalfDe
       EXPECT_NEAR(hot->delta_t_c, h.rise_c, kToleranceC) << what;
       std::cout << "rise " << h.rise_c << " °C at " << 100 * gsd << " cm/px: measured ΔT " << hot->delta_t_c << " °C\n";
       for (const Detection& d : found) {
-        if (d.anomaly_class != field::AnomalyClass::hot_spot) EXPECT_EQ(d.delta_t_c, 0.0) << what << ": not a hot spot";
+        if (d.anomaly_class != field::AnomalyClass::hot_spot) {
+          EXPECT_EQ(d.delta_t_c, 0.0) << what << ": not a hot spot";
+        }
       }
     }
   }

@@ -285,7 +285,8 @@ TEST(Merge, SightingsTooFewToReportAreHandedOutAndARestartedStationGoesOnCountin
 TEST(Merge, AHotSpotsDeltaTIsTheLargestItsSightingsMeasuredThroughARestartAndTheStore) {
   sf::GeneratedField g = sf::generate(2, 6, 0, 3);
   g.truth.anomalies = {{.id = "h", .anomaly_class = sf::AnomalyClass::hot_spot, .panel = {1, 2},
-                        .position = {0.5, 1.0}, .size = {0.155, 0.16}, .severity = 0.5}};
+                        .position = {0.5, 1.0}, .size = {0.155, 0.16}, .severity = 0.5, .shape = sf::Shape::cell,
+                        .angle = 0.0, .rise_c = 12.0, .look = {}}};
   const sf::Anomaly& h = g.truth.anomalies[0];
   const auto hot = [&](std::uint64_t seq, double delta_t_c) {
     Sighting s = seen(g.field, h, "uav1", seq, Eigen::Vector2d::Zero());

@@ -344,7 +344,7 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
 
   // The findings table: one row per report, with its severity and WGS84 position.
   EXPECT_EQ(occurrences(html, "<td class=\"sev "), reports.size());
-  EXPECT_EQ(occurrences(html, "<td class=\"sev major\">major</td>"), 2u);
+  EXPECT_EQ(occurrences(html, "<td class=\"sev major\">major</td>"), 3u) << "the cracks and the hot spot";
   EXPECT_EQ(occurrences(html, "<td class=\"sev minor\">minor</td>"), 1u);
   const Eigen::Vector2d ll = lat_lon(reports[2], *field.wgs84_origin);
   EXPECT_THAT(html, HasSubstr(fmt::format("{:.7f}, {:.7f}", ll.x(), ll.y())));
@@ -380,7 +380,7 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
   EXPECT_EQ(occurrences(html, "<span class=\"box\" style=\"left: 50px; top: 50px; width: 100px; height: 50px\">"), 2u)
       << "the 32 x 16 px box at (16, 16), scaled by 200 / 64, on both crops";
   EXPECT_THAT(html, HasSubstr("h1 — HOT_SPOT on R02-P04, major, ΔT 23.5 °C"));
-  const std::regex image(R"re(<img src="data:image/jpeg;base64,([A-Za-z0-9+/=]+)"[^>]*alt="([^"]*)")re");
+  const std::regex image(R"re(<img src="data:image/jpeg;base64,([A-Za-z0-9+/=]+)"[^>]*alt="([^"]*) visible")re");
   std::size_t decoded = 0;
   for (std::sregex_iterator it(html.begin(), html.end(), image), end; it != end; ++it, ++decoded) {
     const std::string alt = std::regex_replace((*it)[2].str(), std::regex("&lt;b&gt;&amp;"), "<b>&");
