@@ -215,8 +215,19 @@ TEST(Inspector, TheSummaryOfARealSweepRendersInHeadlessChromium) {
   for (int i = 0; i < labels.rows; ++i)
     colours.insert((labels.at<int>(i, 0) << 16) | (labels.at<int>(i, 1) << 8) | labels.at<int>(i, 2));
   EXPECT_GT(colours.size(), 10000u) << "a blank page, or one whose thumbnails are not shown";
+  // The thermal crops and their scales are in false colour: the iron palette's magenta (red
+  // above blue, hardly any green), which nothing else on the page has (the visible crops' glass is
+  // blue, the ground brown, the bird swatch bluer and greener).
+  int iron = 0;
+  for (int y = 0; y < shot.rows; ++y) {
+    for (int x = 0; x < shot.cols; ++x) {
+      const cv::Vec3b p = shot.at<cv::Vec3b>(y, x);
+      iron += p[2] > 120 && p[1] < 60 && p[0] > 80 && p[2] > p[0] ? 1 : 0;
+    }
+  }
+  EXPECT_GT(iron, 10000) << "no false-colour thermal crops on the page";
   std::cout << exports.summary.reports.size() << " reports; screenshot " << png << ": " << seen_panels
-            << " px of seen panels, " << colours.size() << " colours\n";
+            << " px of seen panels, " << colours.size() << " colours, " << iron << " px of false-colour magenta\n";
 }
 
 TEST(Inspector, AStationRestartedMidSweepTakesUpItsReportsAndDuplicatesNone) {
