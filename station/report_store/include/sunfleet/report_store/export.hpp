@@ -88,9 +88,9 @@ inline constexpr double kDefaultPanelRatingW = 400.0;
 
 /// One self-contained HTML page: the mission, counts per class and severity, the power the
 /// findings are estimated to take (kDefaultPanelRatingW × the largest affected_share() on each
-/// panel), a table of findings (severity, place on the panel, WGS84, recommended action), an
-/// inline SVG map of the field with a legend (geofence, no-fly zones, every panel with the ones
-/// seen shaded, one marker per report coloured by class), coverage per row, and every report's
+/// panel), a table of findings (severity, a hot spot's ΔT, place on the panel, WGS84, recommended
+/// action), an inline SVG map of the field with a legend (geofence, no-fly zones, every panel with
+/// the ones seen shaded, one marker per report coloured by class), coverage per row, and every report's
 /// thumbnail at least 200 px wide with the detector's box drawn on it: the visible crop (inline
 /// base64 JPEG) and beside it the thermal crop in false colour (PNG) with its scale in °C.
 std::string to_html(const MissionSummary& summary, const field::Field& field);
