@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include <fmt/format.h>
@@ -48,7 +49,9 @@ constexpr const char* mission_exit_codes =
     "  3  the drones were not all seen within --wait-fleet\n"
     "  7  --timeout passed before the mission ended\n"
     "  8  the mission ended with panels not seen (drones lost, lines given up)\n"
-    "  9  interrupted (SIGINT/SIGTERM): every drone was sent home\n";
+    "  9  interrupted (SIGINT/SIGTERM): every drone was sent home\n"
+    " 12  every panel the drones can reach was seen; the others (under or beside a no-fly zone, in no\n"
+    "     view from outside it) were listed as unreachable in the estimate, the result and the summary\n";
 
 
 /// Waits until the vehicles `ids` (or, without ids, any `count`) are online; their statuses by id.
@@ -67,6 +70,14 @@ std::optional<std::vector<st::VehicleStatus>> wait_fleet(st::StationNode& node, 
     if (process::stop_requested() || st::Clock::now() >= deadline) return std::nullopt;
     std::this_thread::sleep_for(50ms);
   }
+}
+
+json unreachable_json(const std::vector<planner::Unreachable>& unreachable) {
+  json out = json::array();
+  for (const planner::Unreachable& u : unreachable) {
+    out.push_back({{"panel_id", field::to_string(u.panel)}, {"zone", u.zone}, {"reason", planner::reason(u)}});
+  }
+  return out;
 }
 
 double max_stamp(const std::vector<st::VehicleStatus>& fleet) {
@@ -294,7 +305,14 @@ int MissionCommand::run() const {
   const inspection::Coverage& coverage = result.coverage;
   // The store's coverage counts every panel a frame showed; the mission also holds back panels
   // whose sightings lost frames left undecided, so a mission is complete only when both agree.
-  if (code == exit_code::ok && (!coverage.complete() || !mission.complete())) code = exit_code::incomplete;
+  // The planner's unreachable panels are never seen; every other missing panel is a failure.
+  const std::vector<planner::Unreachable>& unreachable = mission.plan().sweep.unreachable;
+  std::set<field::PanelId> out_of_reach;
+  for (const planner::Unreachable& u : unreachable) out_of_reach.insert(u.panel);
+  const bool reachable_seen = std::all_of(coverage.missing.begin(), coverage.missing.end(),
+                                          [&](const field::PanelId& p) { return out_of_reach.contains(p); });
+  if (code == exit_code::ok && (!reachable_seen || !mission.complete())) code = exit_code::incomplete;
+  if (code == exit_code::ok && !unreachable.empty()) code = exit_code::unreachable;
   if (const std::vector<field::PanelId> doubtful = mission.unconfirmed(); !doubtful.empty()) {
     std::string panels;
     for (const field::PanelId& p : doubtful) panels += (panels.empty() ? "" : ", ") + field::to_string(p);
@@ -304,7 +322,8 @@ int MissionCommand::run() const {
 
   std::string latencies;
   for (const double l : mission.replan_latencies_s()) latencies += (latencies.empty() ? "" : ", ") + fmt::format("{:.0f} ms", 1000.0 * l);
-  const std::string outcome = code == exit_code::ok      ? "complete"
+  const std::string outcome = code == exit_code::ok            ? "complete"
+                              : code == exit_code::unreachable ? "complete but for the unreachable panels"
                               : code == exit_code::timed_out   ? "timed out"
                               : code == exit_code::interrupted ? "interrupted"
                                                                : "incomplete";
@@ -314,6 +333,7 @@ int MissionCommand::run() const {
                       {"mission", mission_id},
                       {"panels_seen", coverage.seen.size()},
                       {"panels", coverage.panels},
+                      {"unreachable", unreachable_json(unreachable)},
                       {"reports", result.reports},
                       {"recording", result.recording.string()},
                       {"sim_s", sim_s},
@@ -324,9 +344,11 @@ int MissionCommand::run() const {
                      .dump()
               << std::endl;
   } else {
-    std::cout << fmt::format("{}: mission {}: {} of {} panels seen, {} reports; {:.1f} s sim, {:.1f} s wall{}; "
+    const std::string summary = planner::unreachable_summary(unreachable);
+    std::cout << fmt::format("{}: mission {}: {} of {} panels seen{}, {} reports; {:.1f} s sim, {:.1f} s wall{}; "
                              "reports, coverage and summary in {}{}",
-                             outcome, mission_id, coverage.seen.size(), coverage.panels, result.reports, sim_s,
+                             outcome, mission_id, coverage.seen.size(), coverage.panels,
+                             summary.empty() ? "" : ", " + summary, result.reports, sim_s,
                              wall_s, latencies.empty() ? "" : "; re-plans dispatched in " + latencies, dir.string(),
                              result.recording.empty() ? std::string()
                                                       : "; recording " + result.recording.string() + " (" +

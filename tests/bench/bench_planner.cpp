@@ -1,6 +1,7 @@
 // Planning a 100 MW field (250 000 panels in 5 000 rows) for 10 drones, against the sweep
 // lines alone (the baseline: what planning costs before any allocation) in the same run; and
-// the mission time the estimate gives for the default field with 1, 3 and 6 drones.
+// the mission time the estimate gives for the default field with 1, 3 and 6 drones; and a field
+// with no-fly zones over its panels against the same field without them, in the same run.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -80,6 +81,37 @@ void BM_PlanFleet100MW(benchmark::State& state) {
   state.counters["x_sweep_only"] = total_s / sweep_s;
 }
 BENCHMARK(BM_PlanFleet100MW)->Unit(benchmark::kMillisecond);
+
+/// 40 rows of 30 panels for 3 drones with, over the panels, a power line's corridor across every
+/// row and a substation over a corner, against the same field without them, planned alternately
+/// in the same iterations.
+void BM_PlanFleetZonesOverPanels(benchmark::State& state) {
+  const sf::Field plain = sf::generate(40, 30, 0, 1).field;
+  sf::Field zoned = plain;
+  zoned.no_fly_zones.push_back({{12.4, -5.0}, {13.2, -5.0}, {13.2, 200.0}, {12.4, 200.0}});
+  zoned.no_fly_zones.push_back({{-1.0, -1.0}, {9.0, -1.0}, {9.0, 24.0}, {-1.0, 24.0}});
+  const auto drones = fleet(plain, 3);
+  sp::FleetPlan with, without;
+  double plain_s = 0.0, zoned_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    without = sp::plan_fleet(plain, request(), drones, {});
+    const auto t1 = std::chrono::steady_clock::now();
+    with = sp::plan_fleet(zoned, request(), drones, {});
+    const auto t2 = std::chrono::steady_clock::now();
+    plain_s += std::chrono::duration<double>(t1 - t0).count();
+    zoned_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["panels"] = static_cast<double>(with.panels);
+  state.counters["unreachable"] = static_cast<double>(with.sweep.unreachable.size());
+  state.counters["lines"] = static_cast<double>(with.sweep.lines.size());
+  state.counters["lines_no_zone"] = static_cast<double>(without.sweep.lines.size());
+  state.counters["mission_s"] = with.end_s;
+  state.counters["mission_s_no_zone"] = without.end_s;
+  // Planning with the zones over the panels against the same field without them.
+  state.counters["x_no_zone"] = zoned_s / plain_s;
+}
+BENCHMARK(BM_PlanFleetZonesOverPanels)->Unit(benchmark::kMillisecond);
 
 /// Mission time of the shipped field by fleet size: sim time of the last touchdown.
 void BM_DefaultFieldMission(benchmark::State& state) {

@@ -175,12 +175,29 @@ TEST_F(Files, PanelsOutsideTheConcaveFenceAreNamedAsARun) {
   EXPECT_THAT(field_problems(j), ElementsAre("panel R02-P06 lies outside the geofence"));
 }
 
-TEST_F(Files, PanelsInANoFlyZoneAndAMisplacedHomeAreNamed) {
+TEST_F(Files, PanelsUnderOrBesideANoFlyZoneAreAccepted) {
+  json j = base_field();
+  // A power line's corridor over the end of panel 2 (1.1..2.1) and the start of panel 3 (2.2..3.2).
+  j["no_fly_zones"][0] = json::parse("[[2, 0.5], [2.5, 0.5], [2.5, 1], [2, 1]]");
+  EXPECT_THAT(field_problems(j), IsEmpty());
+  // A substation over the whole of row R02, and one beside row R01's end.
+  j["no_fly_zones"] = json::parse("[[[-1, 4.5], [8, 4.5], [8, 8], [-1, 8]], [[6.6, 0], [8, 0], [8, 2], [6.6, 2]]]");
+  EXPECT_THAT(field_problems(j), IsEmpty());
+}
+
+TEST_F(Files, AZoneStillRefusesAHomeInItAndABadShape) {
   json j = base_field();
   j["no_fly_zones"][0] = json::parse("[[2, 0.5], [2.5, 0.5], [2.5, 1], [2, 1]]");
-  // x 2..2.5 takes the end of panel 2 (1.1..2.1) and the start of panel 3 (2.2..3.2).
-  EXPECT_THAT(field_problems(j), ElementsAre("panels R01-P02 to R01-P03 lie in no_fly_zones[0]"));
+  j["home"] = {2.25, 0.75};
+  EXPECT_THAT(field_problems(j), ElementsAre("home (2.25, 0.75) lies in no_fly_zones[0]",
+                                             "home (2.25, 0.75) lies under row R01"));
   j = base_field();
+  j["no_fly_zones"][0] = json::parse("[[2, 0], [4, 2], [4, 0], [2, 2]]");
+  EXPECT_THAT(field_problems(j), Contains(HasSubstr("no_fly_zones[0] is not simple")));
+}
+
+TEST_F(Files, AMisplacedHomeIsNamed) {
+  json j = base_field();
   j["home"] = {40, 40};
   EXPECT_THAT(field_problems(j), ElementsAre("home (40.00, 40.00) lies outside the geofence"));
   j["home"] = {2, 1};

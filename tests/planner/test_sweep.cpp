@@ -161,3 +161,103 @@ TEST(Sweep, NamesWhatCannotBePlanned) {
     EXPECT_NE(std::string(e.what()).find("altitude limits"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+
+/// The panels a zone lies over.
+std::set<sf::PanelId> under(const sf::Field& f, const sf::Polygon& zone) {
+  std::set<sf::PanelId> out;
+  for (std::size_t r = 0; r < f.rows.size(); ++r) {
+    for (int i = 1; i <= f.rows[r].panels; ++i) {
+      const sf::Panel p = sf::make_panel(f.rows[r], static_cast<int>(r) + 1, i);
+      if (sf::interiors_meet(p.footprint(), zone)) out.insert(p.id);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Sweep, PanelsUnderANarrowZoneAreSeenFromOutsideIt) {
+  // A power line's corridor crossing every row over panel 6 (x 5.10..6.10): no line may pass over
+  // panels 4 to 8, and the camera sees them obliquely from beside the corridor.
+  sf::Field f = sf::generate(4, 12, 0, 1).field;
+  f.no_fly_zones.push_back({{5.3, -8.0}, {6.0, -8.0}, {6.0, 24.0}, {5.3, 24.0}});
+  ASSERT_TRUE(sf::validate(f).empty()) << sf::validate(f).front();
+  ASSERT_EQ(under(f, f.no_fly_zones[1]).size(), 4u);
+  const sp::VehicleModel model;
+  for (const sc::MountKind mount : {sc::MountKind::fixed, sc::MountKind::gimbal}) {
+    const sp::FleetPlan plan = sp::plan_fleet(f, request(mount), drones(f, 2), model);
+    EXPECT_TRUE(plan.sweep.unreachable.empty()) << sp::unreachable_summary(plan.sweep.unreachable);
+    EXPECT_EQ(plan.panels, 48u);
+    expect_legal(f, plan, model);
+    EXPECT_EQ(missing(f, seen(f, plan, model, mount, 0.03)), 0u);
+    // Every line keeps its clearance from the corridor.
+    for (const sp::SweepLine& l : plan.sweep.lines) {
+      EXPECT_FALSE(sunfleet::route::segment_enters(f.no_fly_zones[1], l.start.head<2>(), l.end.head<2>()));
+      EXPECT_TRUE(l.start.x() <= 5.3 - sp::kZoneClearance + 1e-9 || l.start.x() >= 6.0 + sp::kZoneClearance - 1e-9)
+          << l.start.transpose();
+    }
+  }
+}
+
+TEST(Sweep, PanelsUnderAWideZoneAreListedWithTheZoneAndTheRestSeen) {
+  // A substation (the second zone) over panels 3 to 10 of rows R02 and R03: the camera sees its
+  // outer panels from beside it; those deep under it are listed, each with zone 1.
+  sf::Field f = sf::generate(4, 12, 0, 1).field;
+  f.no_fly_zones.push_back({{2.2, 4.2}, {10.0, 4.2}, {10.0, 12.2}, {2.2, 12.2}});
+  ASSERT_TRUE(sf::validate(f).empty()) << sf::validate(f).front();
+  const std::set<sf::PanelId> covered = under(f, f.no_fly_zones[1]);
+  ASSERT_EQ(covered.size(), 16u);
+  const sp::VehicleModel model;
+  const sp::FleetPlan plan = sp::plan_fleet(f, request(), drones(f, 2), model);
+  const auto& unreachable = plan.sweep.unreachable;
+  ASSERT_FALSE(unreachable.empty());
+  EXPECT_LT(unreachable.size(), covered.size()) << "the zone's outer panels are seen from beside it";
+  std::set<sf::PanelId> listed;
+  for (const sp::Unreachable& u : unreachable) {
+    EXPECT_TRUE(covered.contains(u.panel)) << sf::to_string(u.panel) << " is not under the zone";
+    EXPECT_EQ(u.zone, 1u);
+    EXPECT_TRUE(u.under);
+    EXPECT_EQ(sp::reason(u), "under no-fly zone 1");
+    listed.insert(u.panel);
+  }
+  EXPECT_EQ(listed.size(), unreachable.size()) << "a panel listed twice";
+  EXPECT_EQ(sp::unreachable_summary(unreachable), std::to_string(unreachable.size()) + " unreachable: under no-fly zone 1");
+  EXPECT_EQ(plan.panels + unreachable.size(), 48u);
+  expect_legal(f, plan, model);
+  // Every panel not listed is seen, at the resolution, by the frames the drones take.
+  const std::set<sf::PanelId> shown = seen(f, plan, model, sc::MountKind::fixed, 0.03);
+  for (std::size_t r = 0; r < f.rows.size(); ++r) {
+    for (int i = 1; i <= f.rows[r].panels; ++i) {
+      const sf::PanelId id{static_cast<int>(r) + 1, i};
+      if (!listed.contains(id)) EXPECT_TRUE(shown.contains(id)) << sf::to_string(id) << " is not seen";
+    }
+  }
+}
+
+TEST(Sweep, PanelsBesideZonesTheCameraCannotSeePastAreListedAsBesideThem) {
+  // Four panels (x 0..4.08, y 0..1.81) boxed in by zones 0.3 m from them on every side: a line
+  // must keep 1 m from each, so only the middle two panels are flown over, and no place outside
+  // the zones is long enough for the end panels' own line.
+  sf::Field f = sf::generate(1, 4, 0, 1).field;
+  f.geofence = {{-10.0, -10.0}, {15.0, -10.0}, {15.0, 12.0}, {-10.0, 12.0}};
+  f.no_fly_zones = {{{-12.0, -12.0}, {17.0, -12.0}, {17.0, -0.3}, {-12.0, -0.3}},
+                    {{-12.0, 2.11}, {17.0, 2.11}, {17.0, 14.0}, {-12.0, 14.0}},
+                    {{-12.0, -12.0}, {-0.3, -12.0}, {-0.3, 14.0}, {-12.0, 14.0}},
+                    {{4.38, -12.0}, {17.0, -12.0}, {17.0, 14.0}, {4.38, 14.0}}};
+  f.home = {-0.15, -0.15, 0.0};
+  ASSERT_TRUE(sf::validate(f).empty()) << sf::validate(f).front();
+  const sp::Sweep sweep = sp::plan_sweep(f, request());
+  ASSERT_EQ(sweep.lines.size(), 1u);
+  ASSERT_EQ(sweep.lines[0].rows.size(), 1u);
+  EXPECT_EQ(sweep.lines[0].rows[0].first, 2);
+  EXPECT_EQ(sweep.lines[0].rows[0].last, 3);
+  ASSERT_EQ(sweep.unreachable.size(), 2u);
+  EXPECT_EQ(sf::to_string(sweep.unreachable[0].panel), "R01-P01");
+  EXPECT_EQ(sp::reason(sweep.unreachable[0]), "beside no-fly zone 2");
+  EXPECT_EQ(sf::to_string(sweep.unreachable[1].panel), "R01-P04");
+  EXPECT_EQ(sp::reason(sweep.unreachable[1]), "beside no-fly zone 3");
+  EXPECT_EQ(sp::unreachable_summary(sweep.unreachable),
+            "2 unreachable: 1 beside no-fly zone 2, 1 beside no-fly zone 3");
+}

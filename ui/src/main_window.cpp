@@ -216,6 +216,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     if (!problem.isEmpty()) store_status_->setText(" database: " + problem + " ");
   });
   connect(mission_, &MissionPanel::previewChanged, this, [this](const std::vector<station::Plan>& plans) { map_->set_preview(plans); });
+  connect(mission_, &MissionPanel::unreachableChanged, map_, &MapWidget::set_unreachable);
   connect(mission_, &MissionPanel::plansChanged, this, [this](const std::map<std::string, station::Plan>& plans) {
     map_->set_plans(plans);
     plots_->set_plans(plans);

@@ -59,6 +59,7 @@ MapWidget::MapWidget(QWidget* parent) : QWidget(parent) {
 
 void MapWidget::set_field(const field::Field& field) {
   field_ = field;
+  unreachable_.clear();
   rows_.clear();
   for (std::size_t r = 0; r < field.rows.size(); ++r) {
     const field::Row& row = field.rows[r];
@@ -85,6 +86,14 @@ void MapWidget::set_coverage(const std::vector<report_store::PanelSeen>& seen) {
   for (const auto& s : seen) ids.insert(s.panel);
   if (ids == seen_) return;
   seen_ = std::move(ids);
+  static_valid_ = false;
+  update();
+}
+
+void MapWidget::set_unreachable(const std::vector<field::PanelId>& panels) {
+  std::set<field::PanelId> ids(panels.begin(), panels.end());
+  if (ids == unreachable_) return;
+  unreachable_ = std::move(ids);
   static_valid_ = false;
   update();
 }
@@ -262,6 +271,7 @@ void MapWidget::paint_static(QPainter& p, const QRect& area) {
   // so a 10 000-panel field costs a few hundred fills; close up, each panel with its outline.
   const auto colour = [this](const field::PanelId& id) {
     if (const auto it = panel_colour_.find(id); it != panel_colour_.end()) return it->second;
+    if (unreachable_.contains(id)) return style::kPanelUnreachable;
     return seen_.contains(id) ? style::kPanelSeen : style::kPanel;
   };
   const bool close_up = scale_ >= 6.0;

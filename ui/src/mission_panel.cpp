@@ -331,6 +331,22 @@ void MissionPanel::show_estimate(const planner::FleetPlan& plan, bool online) {
                      .arg(e.at("energy_wh").get<double>(), 0, 'f', 1)
                      .arg(duration(plan.end_s))
                      .arg(duration(plan.lower_bound_s));
+  std::vector<field::PanelId> unreachable;
+  if (!plan.sweep.unreachable.empty()) {
+    QString panels;
+    for (const planner::Unreachable& u : plan.sweep.unreachable) {
+      unreachable.push_back(u.panel);
+      panels += QString("%1%2 (%3)")
+                    .arg(panels.isEmpty() ? "" : ", ")
+                    .arg(QString::fromStdString(field::to_string(u.panel)))
+                    .arg(QString::fromStdString(planner::reason(u)));
+    }
+    text += QString("<br><b style=\"color:#e06060\">%1</b>: no view from outside the zone shows them at the "
+                    "resolution; marked on the map: %2")
+                .arg(QString::fromStdString(planner::unreachable_summary(plan.sweep.unreachable)).toHtmlEscaped())
+                .arg(panels.toHtmlEscaped());
+  }
+  emit unreachableChanged(unreachable);
   text += "<table cellspacing=3><tr><th align=left>drone</th><th>sortie</th><th>start</th><th>duration</th>"
           "<th>energy</th><th>panels</th><th>captures</th></tr>";
   for (const planner::DronePlan& d : plan.drones) {

@@ -15,7 +15,7 @@ namespace sunfleet::cli {
 
 namespace {
 
-constexpr std::array<ExitCode, 12> kExitCodes{{
+constexpr std::array<ExitCode, 13> kExitCodes{{
     {exit_code::ok, "done"},
     {exit_code::failure, "the program could not run (DDS failure, a file it could not write)"},
     {exit_code::usage, "bad arguments or a bad file (the message names it)"},
@@ -28,6 +28,7 @@ constexpr std::array<ExitCode, 12> kExitCodes{{
     {exit_code::interrupted, "stopped by SIGINT or SIGTERM"},
     {exit_code::diverged, "a simulated flight diverged"},
     {exit_code::duplicate, "two live vehicles publish under one id: neither was commanded"},
+    {exit_code::unreachable, "a mission saw every panel it could reach; the others were reported unreachable"},
 }};
 
 std::optional<double> number(const std::string& text) {

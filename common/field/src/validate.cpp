@@ -114,8 +114,11 @@ void check_home(std::vector<std::string>& out, const Field& field, bool fence_ok
   }
 }
 
+/// Panels must lie inside the geofence. Panels under a no-fly zone are allowed: real sites have
+/// power lines and substations over their rows, and the planner inspects such panels from
+/// outside the zone or names them unreachable.
 void check_panel_areas(std::vector<std::string>& out, const Field& field, bool fence_ok,
-                       const std::vector<bool>& zone_ok, const std::vector<std::size_t>& rows) {
+                       const std::vector<std::size_t>& rows) {
   for (const std::size_t i : rows) {
     const Row& row = field.rows[i];
     const int number = static_cast<int>(i) + 1;
@@ -126,13 +129,6 @@ void check_panel_areas(std::vector<std::string>& out, const Field& field, bool f
       report_runs(
           out, row, number, [&](int k) { return !lies_within(footprint(k), field.geofence); },
           "outside the geofence");
-    }
-    for (std::size_t z = 0; z < field.no_fly_zones.size(); ++z) {
-      const Polygon& zone = field.no_fly_zones[z];
-      if (!zone_ok[z] || !interiors_meet(whole, zone)) continue;
-      report_runs(
-          out, row, number, [&](int k) { return interiors_meet(footprint(k), zone); },
-          "in no_fly_zones[" + std::to_string(z) + "]");
     }
   }
 }
@@ -225,7 +221,7 @@ std::vector<std::string> validate(const Field& field) {
   check_home(out, field, fence_ok, zone_ok, rows);
   check_altitudes(out, field, rows);
   check_overlaps(out, field, rows);
-  check_panel_areas(out, field, fence_ok, zone_ok, rows);
+  check_panel_areas(out, field, fence_ok, rows);
   return out;
 }
 

@@ -39,9 +39,11 @@ std::string coverage_csv(const field::Field& field, const Coverage& coverage) {
 }
 
 MissionExports write_exports(const fs::path& dir, const report_store::ReportStore& store,
-                             std::string_view mission_id, const field::Field& field) {
+                             std::string_view mission_id, const field::Field& field,
+                             std::vector<report_store::UnreachablePanel> unreachable) {
   MissionExports e{.summary = report_store::summarize(store, mission_id),
                    .coverage = mission_coverage(store, mission_id, field)};
+  e.summary.unreachable = std::move(unreachable);
   write_file(dir / "reports.csv", report_store::to_csv(e.summary.reports, field.wgs84_origin));
   if (field.wgs84_origin) {
     write_file(dir / "reports.geojson", report_store::to_geojson(e.summary.reports, field).dump(2) + "\n");

@@ -60,7 +60,12 @@ nlohmann::json estimate_json(const FleetPlan& plan) {
     drones.push_back(std::move(drone));
   }
   const Sweep& s = plan.sweep;
+  nlohmann::json unreachable = nlohmann::json::array();
+  for (const Unreachable& u : s.unreachable) {
+    unreachable.push_back({{"panel_id", field::to_string(u.panel)}, {"zone", u.zone}, {"reason", reason(u)}});
+  }
   return {{"panels", plan.panels},
+          {"unreachable", std::move(unreachable)},
           {"lines", s.lines.size()},
           {"blocks", s.blocks},
           {"height_m", s.height_m},
@@ -87,6 +92,15 @@ std::string estimate_table(const FleetPlan& plan) {
       plan.panels, s.lines.size(), s.blocks, s.height_m, s.capture_spacing_m, s.speed_mps,
       100.0 * s.gsd_centre_m_per_px, 100.0 * s.gsd_worst_m_per_px, clock(plan.end_s),
       clock(plan.lower_bound_s), plan.hover_power_w);
+  if (!s.unreachable.empty()) {
+    // Right under the sweep's figures: the operator must know before dispatch what will not be seen.
+    std::string panels;
+    for (const Unreachable& u : s.unreachable) {
+      panels += fmt::format("{}{} ({})", panels.empty() ? "" : ", ", field::to_string(u.panel), reason(u));
+    }
+    out.insert(out.size() - 1, fmt::format("{}, no view from outside the zone shows them at the resolution: {}\n",
+                                           unreachable_summary(s.unreachable), panels));
+  }
   out += fmt::format("{:<12} {:>6} {:>9} {:>9} {:>8} {:>7} {:>9} {:>9} {:>6}\n", "drone", "sortie", "start",
                      "duration", "energy", "panels", "captures", "distance", "wps");
   for (const DronePlan& d : plan.drones) {

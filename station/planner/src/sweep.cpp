@@ -7,9 +7,13 @@
 #include <stdexcept>
 #include <tuple>
 
+#include <fmt/format.h>
+
 #include <sunfleet/bounded_json/message.hpp>
 
+#include "sunfleet/field/polygon.hpp"
 #include "sunfleet/flight/params.hpp"
+#include "sunfleet/route/route.hpp"
 
 namespace sunfleet::planner {
 
@@ -262,7 +266,7 @@ void block_lines(Block& block, std::size_t index, const BlockView& view, const F
     const double first_offset = block.rows[first].first, last_offset = block.rows[last].first;
     const double lo = last_offset + fit.across.first, hi = first_offset + fit.across.second;
     // Over the rows themselves where the interval allows: a line over panels stays inside the
-    // fence and out of the zones as the panels do.
+    // fence as the panels do (no-fly zones are kept clear of afterwards, avoid_zones).
     const double over_lo = std::max(lo, first_offset), over_hi = std::min(hi, last_offset + depth);
     const double across = over_lo <= over_hi ? 0.5 * (over_lo + over_hi) : 0.5 * (lo + hi);
     SweepLine line;
@@ -321,7 +325,230 @@ std::vector<SweepLine> chain_blocks(const std::vector<Block>& blocks, const std:
   return chained;
 }
 
+/// The panels along a line whose rows span the same panels (as every line plan_sweep makes and
+/// every piece of one): where the camera is over each, and pieces of it.
+class Along {
+ public:
+  explicit Along(const SweepLine& line)
+      : line_(line), first_(line.rows.front().first), last_(line.rows.front().last) {
+    // Panel `first` lies at the line's start when the line is flown along the rows' direction.
+    const Eigen::Vector2d axis(std::cos(line.yaw), std::sin(line.yaw));
+    forward_ = (line.end - line.start).head<2>().dot(axis) >= 0.0;
+  }
+  int count() const { return last_ - first_ + 1; }
+  /// The panel index `k` panels from the line's start, in flying order.
+  int panel(int k) const { return forward_ ? first_ + k : last_ - k; }
+  /// The camera over panel `panel`'s centre, m.
+  Eigen::Vector3d at(int panel) const {
+    if (count() == 1) return line_.start;
+    const double from_start = forward_ ? panel - first_ : last_ - panel;
+    return line_.start + from_start / (count() - 1) * (line_.end - line_.start);
+  }
+  /// The line over panels a..b (flown from a to b).
+  SweepLine piece(int a, int b) const {
+    SweepLine piece = line_;
+    for (RowSpan& r : piece.rows) {
+      r.first = std::min(a, b);
+      r.last = std::max(a, b);
+    }
+    piece.start = at(a);
+    piece.end = at(b);
+    return piece;
+  }
+
+ private:
+  const SweepLine& line_;
+  int first_, last_;
+  bool forward_ = true;
+};
+
+/// Shortest distance from the segment a–b to the polygon's boundary, m.
+double boundary_distance(const field::Polygon& poly, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const auto to_segment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& s0, const Eigen::Vector2d& s1) {
+    const Eigen::Vector2d d = s1 - s0;
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((p - s0).dot(d) / len2, 0.0, 1.0) : 0.0;
+    return (s0 + t * d - p).norm();
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& c = poly[i];
+    const Eigen::Vector2d& d = poly[(i + 1) % poly.size()];
+    const double o1 = cross(b - a, c - a), o2 = cross(b - a, d - a);
+    const double o3 = cross(d - c, a - c), o4 = cross(d - c, b - c);
+    const bool collinear = o1 == 0.0 && o2 == 0.0;
+    if (!collinear && o1 * o2 <= 0.0 && o3 * o4 <= 0.0) return 0.0;
+    best = std::min({best, to_segment(a, c, d), to_segment(b, c, d), to_segment(c, a, b), to_segment(d, a, b)});
+  }
+  return best;
+}
+
+/// The first no-fly zone the segment a–b enters or passes within kZoneClearance of.
+std::optional<std::size_t> zone_near(const field::Field& f, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  for (std::size_t z = 0; z < f.no_fly_zones.size(); ++z) {
+    const field::Polygon& zone = f.no_fly_zones[z];
+    if (route::segment_enters(zone, a, b) || boundary_distance(zone, a, b) < kZoneClearance) return z;
+  }
+  return std::nullopt;
+}
+
+/// Whether a camera may fly the segment a–b: inside the fence and clear of every zone, both by
+/// kZoneClearance.
+bool may_fly(const field::Field& f, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  if (!f.geofence.empty() &&
+      (!route::segment_within(f.geofence, a, b) || boundary_distance(f.geofence, a, b) < kZoneClearance)) {
+    return false;
+  }
+  return !zone_near(f, a, b);
+}
+
+/// Step of the search for a standoff, m: fine next to the zone's clearance and the footprint.
+constexpr double kStandoffStep = 0.25;
+
+/// Finds, for panels a line cannot show, the nearest place outside the zones that does.
+class Standoffs {
+ public:
+  Standoffs(const field::Field& f, const SweepRequest& request, const std::vector<double>& pitches,
+            double spacing)
+      : field_(f), request_(request), pitches_(pitches), half_(spacing) {}
+
+  /// A line of its own for `panel` (row `row`, 0-based) at the height `z` of the line that gave it
+  /// up, heading `yaw`: 2 × capture spacing long, along the rows or across them (the drone flies
+  /// it sideways), so that its start, middle and end frames (the confirmations a report needs)
+  /// all show the panel whole at the resolution, for every tilt the leg's acceleration gives a
+  /// fixed camera. Nearest the panel first; nullopt when there is none.
+  std::optional<SweepLine> find(std::size_t row, int index, double z, double yaw, std::size_t block) const {
+    const field::Panel panel = field::make_panel(field_.rows[row], static_cast<int>(row) + 1, index);
+    const Eigen::Vector3d centre = panel.point({0.5 * panel.width, 0.5 * panel.length});
+    const Eigen::Vector2d axis(std::cos(yaw), std::sin(yaw)), left(-axis.y(), axis.x());
+    // Farther than the image's half-diagonal on the ground the panel cannot be in the image.
+    const double half_diagonal =
+        std::hypot(request_.camera.width / request_.camera.fx, request_.camera.height / request_.camera.fy) / 2.0;
+    const int steps = static_cast<int>(std::ceil((z - centre.z()) * half_diagonal / kStandoffStep));
+    std::vector<std::pair<int, int>> offsets;
+    for (int i = -steps; i <= steps; ++i) {
+      for (int j = -steps; j <= steps; ++j) offsets.emplace_back(i, j);
+    }
+    std::stable_sort(offsets.begin(), offsets.end(), [](const auto& p, const auto& q) {
+      return p.first * p.first + p.second * p.second < q.first * q.first + q.second * q.second;
+    });
+    for (const auto& [i, j] : offsets) {
+      const Eigen::Vector2d c = centre.head<2>() + kStandoffStep * (i * axis + j * left);
+      for (const bool sideways : {false, true}) {
+        const Eigen::Vector2d dir = sideways ? left : axis;
+        const Eigen::Vector2d a = c - half_ * dir, b = c + half_ * dir;
+        if (!may_fly(field_, a, b) || !shown_from(panel, c, dir, sideways, z, yaw)) continue;
+        SweepLine line;
+        line.block = block;
+        line.rows = {{row, index, index}};
+        line.start = {a.x(), a.y(), z};
+        line.end = {b.x(), b.y(), z};
+        line.yaw = yaw;
+        return line;
+      }
+    }
+    return std::nullopt;
+  }
+
+ private:
+  /// Whether the camera shows `panel` from c − half, c and c + half along `dir`, tilted forward
+  /// (or, flown sideways, rolled) by each of the legs' pitches.
+  bool shown_from(const field::Panel& panel, const Eigen::Vector2d& c, const Eigen::Vector2d& dir, bool sideways,
+                  double z, double yaw) const {
+    for (const double along : {-half_, 0.0, half_}) {
+      const Eigen::Vector2d xy = c + along * dir;
+      for (const double tilt : pitches_) {
+        const Eigen::Vector3d attitude = sideways ? Eigen::Vector3d(tilt, 0.0, yaw) : Eigen::Vector3d(0.0, tilt, yaw);
+        const camera::Pose pose = camera::mount_pose(request_.mount, {xy.x(), xy.y(), z}, attitude);
+        if (!shows(request_.camera, pose, panel, request_.gsd_m_per_px, request_.margin_px, request_.margin_px)) {
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  const field::Field& field_;
+  const SweepRequest& request_;
+  const std::vector<double>& pitches_;
+  double half_;
+};
+
+/// The zone that keeps `panel` from view: the first that lies over it, else `near` (the one its
+/// line came too close to).
+Unreachable unreachable(const field::Field& f, std::size_t row, int index, std::size_t near) {
+  const field::PanelId id{static_cast<int>(row) + 1, index};
+  const field::Polygon footprint = field::make_panel(f.rows[row], id.row, index).footprint();
+  for (std::size_t z = 0; z < f.no_fly_zones.size(); ++z) {
+    if (field::interiors_meet(footprint, f.no_fly_zones[z])) return {.panel = id, .zone = z, .under = true};
+  }
+  return {.panel = id, .zone = near, .under = false};
+}
+
+/// The sweep's lines kept kZoneClearance from every no-fly zone: each line cut into the runs of
+/// panels over which it is clear, in its flying order, followed by the standoff lines of the
+/// panels it gave up; panels without one go to sweep.unreachable.
+void avoid_zones(const field::Field& f, const SweepRequest& request, const std::vector<double>& pitches,
+                 Sweep& sweep) {
+  if (f.no_fly_zones.empty()) return;
+  const Standoffs standoffs(f, request, pitches, sweep.capture_spacing_m);
+  std::vector<SweepLine> kept;
+  for (const SweepLine& line : sweep.lines) {
+    const Along along(line);
+    const Eigen::Vector2d axis(std::cos(line.yaw), std::sin(line.yaw));
+    const double half_pitch = 0.5 * field::panel_pitch(f.rows[line.rows.front().row]);
+    // Each panel's stretch of the line: the frames that show it are taken over it.
+    std::vector<std::optional<std::size_t>> blocked(static_cast<std::size_t>(along.count()));
+    for (int k = 0; k < along.count(); ++k) {
+      const Eigen::Vector2d p = along.at(along.panel(k)).head<2>();
+      blocked[static_cast<std::size_t>(k)] = zone_near(f, p - half_pitch * axis, p + half_pitch * axis);
+    }
+    std::vector<SweepLine> aside;
+    for (int k = 0; k < along.count();) {
+      int end = k;
+      const bool clear = !blocked[static_cast<std::size_t>(k)];
+      while (end + 1 < along.count() && !blocked[static_cast<std::size_t>(end + 1)] == clear) ++end;
+      if (clear) {
+        kept.push_back(along.piece(along.panel(k), along.panel(end)));
+      } else {
+        for (int n = k; n <= end; ++n) {
+          const int index = along.panel(n);
+          for (const RowSpan& r : line.rows) {
+            if (auto standoff = standoffs.find(r.row, index, line.start.z(), line.yaw, line.block)) {
+              aside.push_back(std::move(*standoff));
+            } else {
+              sweep.unreachable.push_back(unreachable(f, r.row, index, *blocked[static_cast<std::size_t>(n)]));
+            }
+          }
+        }
+      }
+      k = end + 1;
+    }
+    kept.insert(kept.end(), std::make_move_iterator(aside.begin()), std::make_move_iterator(aside.end()));
+  }
+  sweep.lines = std::move(kept);
+  std::sort(sweep.unreachable.begin(), sweep.unreachable.end(),
+            [](const Unreachable& a, const Unreachable& b) { return a.panel < b.panel; });
+}
+
 }  // namespace
+
+std::string reason(const Unreachable& u) {
+  return fmt::format("{} no-fly zone {}", u.under ? "under" : "beside", u.zone);
+}
+
+std::string unreachable_summary(const std::vector<Unreachable>& unreachable) {
+  if (unreachable.empty()) return {};
+  std::map<std::pair<std::size_t, bool>, std::size_t> counts;  // (zone, beside) → panels
+  for (const Unreachable& u : unreachable) ++counts[{u.zone, !u.under}];
+  std::string parts;
+  for (const auto& [key, n] : counts) {
+    const std::string what = reason({.panel = {}, .zone = key.first, .under = !key.second});
+    parts += (parts.empty() ? "" : ", ") + (counts.size() == 1 ? what : fmt::format("{} {}", n, what));
+  }
+  return fmt::format("{} unreachable: {}", unreachable.size(), parts);
+}
 
 std::size_t SweepLine::panels() const {
   std::size_t n = 0;
@@ -378,37 +605,21 @@ Sweep plan_sweep(const field::Field& field, const SweepRequest& request) {
     block_lines(block, bi, view, fit, z, unordered);
   }
   sweep.lines = chain_blocks(blocks, unordered, field.home.head<2>());
+  avoid_zones(field, request, pitches, sweep);
   return sweep;
 }
 
 namespace {
 
 /// Line `line` cut into `pieces` consecutive pieces along its rows, in its flying direction.
-/// Its rows span the same panels (as every line plan_sweep makes and every piece of one).
 std::vector<SweepLine> cut(const SweepLine& line, std::size_t pieces) {
-  const int first = line.rows.front().first, last = line.rows.front().last;
-  const int along = last - first + 1;
-  // Panel `first` lies at the line's start when the line is flown along the rows' direction.
-  const Eigen::Vector2d axis(std::cos(line.yaw), std::sin(line.yaw));
-  const bool forward = (line.end - line.start).head<2>().dot(axis) >= 0.0;
-  const auto at = [&](int panel) {
-    const double from_start = forward ? panel - first : last - panel;
-    return Eigen::Vector3d(line.start + from_start / (along - 1) * (line.end - line.start));
-  };
+  const Along along(line);
   std::vector<SweepLine> out;
   const int count = static_cast<int>(pieces);
   for (int k = 0; k < count; ++k) {
     // Pieces k of `count` in flying order, as panel offsets from the start end.
-    const int lo = along * k / count, hi = along * (k + 1) / count - 1;
-    const int a = forward ? first + lo : last - lo, b = forward ? first + hi : last - hi;
-    SweepLine piece = line;
-    for (RowSpan& r : piece.rows) {
-      r.first = std::min(a, b);
-      r.last = std::max(a, b);
-    }
-    piece.start = at(a);
-    piece.end = at(b);
-    out.push_back(std::move(piece));
+    const int lo = along.count() * k / count, hi = along.count() * (k + 1) / count - 1;
+    out.push_back(along.piece(along.panel(lo), along.panel(hi)));
   }
   return out;
 }

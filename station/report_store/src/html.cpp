@@ -128,19 +128,30 @@ std::string svg_map(const MissionSummary& summary, const field::Field& field) {
 
   std::set<PanelId> seen;
   for (const auto& s : summary.panels_seen) seen.insert(s.panel);
+  std::map<PanelId, std::string> unreachable;
+  for (const auto& u : summary.unreachable) unreachable.emplace(u.panel, u.reason);
 
   std::string svg = fmt::format(R"(<svg class="map" width="{:.0f}" height="{:.0f}" viewBox="0 0 {:.0f} {:.0f}">)",
                                 map.size().x(), map.size().y(), map.size().x(), map.size().y());
   svg += '\n';
+  svg +=
+      "<defs><pattern id=\"unreachable\" width=\"5\" height=\"5\" patternUnits=\"userSpaceOnUse\" "
+      "patternTransform=\"rotate(45)\"><rect width=\"5\" height=\"5\" fill=\"#cfd6de\"/>"
+      "<rect width=\"2\" height=\"5\" fill=\"#b03030\"/></pattern></defs>\n";
   if (!field.geofence.empty())
     svg += fmt::format(R"(<polygon class="geofence" points="{}"/>)", map.points(field.geofence)) + '\n';
   for (const auto& zone : field.no_fly_zones)
     svg += fmt::format(R"(<polygon class="no-fly" points="{}"/>)", map.points(zone)) + '\n';
-  for (const auto& panel : panels)
-    svg +=
-        fmt::format(R"(<polygon class="panel{}" points="{}"><title>{}</title></polygon>)",
-                    seen.contains(panel.id) ? " seen" : "", map.points(panel.footprint()), field::to_string(panel.id)) +
-        '\n';
+  for (const auto& panel : panels) {
+    const auto out_of_reach = unreachable.find(panel.id);
+    const std::string title = out_of_reach == unreachable.end()
+                                  ? field::to_string(panel.id)
+                                  : field::to_string(panel.id) + ": unreachable, " + escape(out_of_reach->second);
+    svg += fmt::format(R"(<polygon class="panel{}{}" points="{}"><title>{}</title></polygon>)",
+                       seen.contains(panel.id) ? " seen" : "", out_of_reach == unreachable.end() ? "" : " unreachable",
+                       map.points(panel.footprint()), title) +
+           '\n';
+  }
   for (const auto& r : summary.reports) {
     const Eigen::Vector2d q = map(r.position.head<2>());
     svg += fmt::format(
@@ -160,6 +171,7 @@ std::string legend() {
   out +=
       "<li><span class=\"key panel seen\"></span>panel seen</li>\n"
       "<li><span class=\"key panel\"></span>panel not seen</li>\n"
+      "<li><span class=\"key panel unreachable\"></span>panel unreachable (no-fly zone)</li>\n"
       "<li><span class=\"key no-fly\"></span>no-fly zone</li>\n"
       "<li><span class=\"key geofence\"></span>geofence</li>\n";
   return out + "</ul>\n";
@@ -244,6 +256,18 @@ std::string power_affected(const MissionSummary& summary, const field::Field& fi
       kDefaultPanelRatingW);
 }
 
+/// ", 2 unreachable: under no-fly zone 0" (counts per reason when they differ); empty for none.
+std::string unreachable_text(const std::vector<UnreachablePanel>& unreachable) {
+  if (unreachable.empty()) return {};
+  std::map<std::string, std::size_t> reasons;
+  for (const auto& u : unreachable) ++reasons[u.reason];
+  std::string parts;
+  for (const auto& [reason, n] : reasons) {
+    parts += (parts.empty() ? "" : ", ") + (reasons.size() == 1 ? reason : fmt::format("{} {}", n, reason));
+  }
+  return fmt::format(", {} unreachable: {}", unreachable.size(), parts);
+}
+
 std::string style() {
   std::string css_text = R"(body { font-family: sans-serif; margin: 1.5em; color: #222; }
 table { border-collapse: collapse; margin: 1em 0; }
@@ -261,6 +285,7 @@ span.key.geofence { border: 2px dashed #2a7f2a; background: none; }
 span.key.no-fly { background: #e8b0b0; border: 1px solid #b03030; }
 span.key.panel { background: #cfd6de; border: 1px solid #7f8c99; }
 span.key.panel.seen { background: #5b8fc7; }
+span.key.panel.unreachable { background: repeating-linear-gradient(45deg, #b03030 0 2px, #cfd6de 2px 5px); }
 .bar { display: inline-block; width: 10em; height: 0.8em; background: #ddd; }
 .bar span { display: block; height: 100%; background: #5b8fc7; }
 svg.map { border: 1px solid #bbb; background: #f4f1e8; }
@@ -268,6 +293,7 @@ svg.map { border: 1px solid #bbb; background: #f4f1e8; }
 .no-fly { fill: #e8b0b0; fill-opacity: 0.6; stroke: #b03030; }
 .panel { fill: #cfd6de; stroke: #7f8c99; stroke-width: 0.5; }
 .panel.seen { fill: #5b8fc7; }
+.panel.unreachable { fill: url(#unreachable); stroke: #b03030; stroke-width: 1; }
 .finding { stroke: #fff; stroke-width: 1.2; }
 .thumbs { display: flex; flex-wrap: wrap; gap: 1em; }
 figure { margin: 0; }
@@ -296,9 +322,9 @@ std::string to_html(const MissionSummary& summary, const field::Field& field) {
       escape(m.name), style(), escape(m.name));
   html += fmt::format(
       "<p>Mission <code>{}</code> over field <b>{}</b>, {}. Started {}, ended {}.</p>\n"
-      "<p>{} reports; {} of {} panels seen ({:.1f} %).</p>\n",
+      "<p>{} reports; {} of {} panels seen ({:.1f} %){}.</p>\n",
       escape(m.id), escape(m.field_name), to_string(m.state), time_text(m.started), time_text(m.ended),
-      summary.reports.size(), seen, panels, coverage);
+      summary.reports.size(), seen, panels, coverage, escape(unreachable_text(summary.unreachable)));
 
   std::map<AnomalyClass, int> counts;
   std::map<Severity, int> by_severity;

@@ -61,6 +61,12 @@ CheckedStore check_store(const fs::path& store, const std::string& mission_id, b
   return {store, mission_id, resume};
 }
 
+std::vector<rs::UnreachablePanel> unreachable_panels(const planner::FleetPlan& plan) {
+  std::vector<rs::UnreachablePanel> out;
+  for (const planner::Unreachable& u : plan.sweep.unreachable) out.push_back({.panel = u.panel, .reason = planner::reason(u)});
+  return out;
+}
+
 MissionSession::MissionSession(station::StationNode& node, field::Field field, Setup setup,
                                std::span<const planner::DroneSpec> drones, SessionConfig config,
                                const CheckedStore& checked)
@@ -167,7 +173,8 @@ const SessionResult& MissionSession::finish() {
                               result.recording_stats);
   }
   const rs::ReportStore store(store_file(config_), rs::OpenMode::read_only);
-  inspection::MissionExports exports = inspection::write_exports(config_.out, store, config_.mission_id, field_);
+  inspection::MissionExports exports =
+      inspection::write_exports(config_.out, store, config_.mission_id, field_, unreachable_panels(plan_));
   result.reports = exports.summary.reports.size();
   result.coverage = std::move(exports.coverage);
   result_ = std::move(result);

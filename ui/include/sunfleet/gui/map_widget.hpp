@@ -39,6 +39,9 @@ class MapWidget : public QWidget {
   void set_field(const field::Field& field);
   /// Panels seen in the mission (shaded as covered).
   void set_coverage(const std::vector<report_store::PanelSeen>& seen);
+  /// The panels the plan cannot inspect (under or beside a no-fly zone): drawn apart from the
+  /// panels merely not seen yet.
+  void set_unreachable(const std::vector<field::PanelId>& panels);
   /// The findings: one marker each, and their panels tinted by class.
   void set_reports(const std::vector<report_store::Report>& reports);
   /// The plans the vehicles fly, by vehicle id.
@@ -100,6 +103,7 @@ class MapWidget : public QWidget {
   std::vector<RowShape> rows_;
   std::map<field::PanelId, QColor> panel_colour_;  ///< panels not in it: unseen
   std::set<field::PanelId> seen_;
+  std::set<field::PanelId> unreachable_;
   std::vector<report_store::Report> reports_;
   std::map<std::string, station::Plan> plans_;
   std::vector<station::Plan> preview_;

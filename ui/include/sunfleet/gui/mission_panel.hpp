@@ -113,6 +113,8 @@ class MissionPanel : public QWidget {
  signals:
   void openFieldRequested();
   void previewChanged(const std::vector<station::Plan>& plans);
+  /// The panels the plan shown cannot inspect (planner::Sweep::unreachable), for the map.
+  void unreachableChanged(const std::vector<field::PanelId>& panels);
   /// The sorties in force changed: by vehicle.
   void plansChanged(const std::map<std::string, station::Plan>& plans);
   /// A mission run started: its id in the station database.

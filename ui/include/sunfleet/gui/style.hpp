@@ -22,6 +22,8 @@ QString anomaly_name(field::AnomalyClass c);
 /// Panels on the map.
 inline const QColor kPanel{46, 72, 110};
 inline const QColor kPanelSeen{52, 150, 110};
+/// A panel no camera position outside the no-fly zones can inspect: the zone's red, dimmed.
+inline const QColor kPanelUnreachable{120, 48, 58};
 inline const QColor kGround{30, 33, 38};
 inline const QColor kGeofence{240, 190, 60};
 inline const QColor kNoFly{220, 60, 60};

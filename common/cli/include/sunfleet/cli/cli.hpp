@@ -25,6 +25,9 @@ constexpr int incomplete = 8;   ///< a mission ended with panels not seen
 constexpr int interrupted = 9;  ///< SIGINT / SIGTERM
 constexpr int diverged = 10;    ///< a simulated flight diverged
 constexpr int duplicate = 11;   ///< two live vehicles share the id: neither was commanded
+/// A mission saw every panel it could reach; the rest (under or beside a no-fly zone, out of any
+/// view from outside it) were reported unreachable before and after the flight.
+constexpr int unreachable = 12;
 }  // namespace exit_code
 
 struct ExitCode {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "sunfleet/field/field.hpp"
 #include "sunfleet/inspection/coverage.hpp"
@@ -27,10 +28,12 @@ void write_file(const std::filesystem::path& file, const std::string& text);
 /// panel_id, seen (0/1), first_seen_s, best_gsd_m_per_px, times_seen; CRLF line ends.
 std::string coverage_csv(const field::Field& field, const Coverage& coverage);
 
-/// Writes the exports of `mission_id` into `dir` (which must exist). Each file goes through
+/// Writes the exports of `mission_id` into `dir` (which must exist), the summary marking the
+/// `unreachable` panels (the plan's; the store does not keep them). Each file goes through
 /// write_file. Throws std::runtime_error naming
 /// the file that cannot be written, std::invalid_argument when the store has no such mission.
 MissionExports write_exports(const std::filesystem::path& dir, const report_store::ReportStore& store,
-                             std::string_view mission_id, const field::Field& field);
+                             std::string_view mission_id, const field::Field& field,
+                             std::vector<report_store::UnreachablePanel> unreachable = {});
 
 }  // namespace sunfleet::inspection

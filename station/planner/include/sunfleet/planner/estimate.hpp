@@ -9,7 +9,7 @@
 
 namespace sunfleet::planner {
 
-/// {"panels", "lines", "blocks", "height_m", "capture_spacing_m", "speed_mps",
+/// {"panels", "unreachable": [{"panel_id", "zone", "reason"}], "lines", "blocks", "height_m", "capture_spacing_m", "speed_mps",
 ///  "gsd_centre_m_per_px", "gsd_worst_m_per_px", "hover_power_w", "captures", "flight_time_s",
 ///  "energy_wh", "end_s", "lower_bound_s", "drones": [{"id", "home", "end_s", "captures",
 ///  "flight_time_s", "energy_wh", "panels", "sorties": [{"start_s", "duration_s", "energy_wh",
@@ -17,7 +17,7 @@ namespace sunfleet::planner {
 ///  sorties "idle_reason"}]}; seconds of sim time.
 nlohmann::json estimate_json(const FleetPlan& plan);
 
-/// The same as a text table: the sweep's figures, then one line per drone and sortie (a drone
+/// The same as a text table: the sweep's figures (with the unreachable panels and why), then one line per drone and sortie (a drone
 /// without sorties: "-" and why it is idle).
 std::string estimate_table(const FleetPlan& plan);
 

@@ -7,6 +7,12 @@
 // neighbouring rows as one image takes in. Along a line the camera fires every
 // capture_spacing_m and on arrival at each end, heading along the rows all the time (the drone
 // flies the return lines backwards, so the image never turns and no yaw turn is flown).
+//
+// No-fly zones may lie over or beside the rows. A line is cut, at panel boundaries, where it
+// would come within kZoneClearance of a zone; each panel it no longer shows gets a short line of
+// its own from outside every zone (a standoff, seen obliquely by the level camera from the side
+// or from along the row: the camera model has no gimbal pitch), or, when no such place shows it
+// whole at the resolution, is listed as unreachable with the zone that keeps it from view.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -62,6 +68,23 @@ struct SweepLine {
   std::size_t panels() const;
 };
 
+/// How close to a no-fly zone (and to the geofence) a camera line may pass, m: the tracking and
+/// navigation errors, and the room the vehicle's rest-to-rest legs overshoot by, with margin.
+inline constexpr double kZoneClearance = 1.0;
+
+/// A panel no camera position outside the no-fly zones shows whole at the required resolution.
+struct Unreachable {
+  field::PanelId panel;
+  std::size_t zone = 0;  ///< index into Field::no_fly_zones
+  bool under = false;    ///< the zone lies over the panel (else beside it, too near for a line)
+};
+
+/// "under no-fly zone 0" or "beside no-fly zone 0".
+std::string reason(const Unreachable& u);
+/// "2 unreachable: under no-fly zone 0" or "3 unreachable: 2 under no-fly zone 0, 1 beside no-fly
+/// zone 1", the reasons in zone order; empty for none.
+std::string unreachable_summary(const std::vector<Unreachable>& unreachable);
+
 struct Sweep {
   /// In flying order: lines of one block are consecutive, alternate in direction and are joined
   /// by a short leg across the rows; blocks are chained nearest first.
@@ -74,12 +97,15 @@ struct Sweep {
   /// the guaranteed one, ≤ SweepRequest::gsd_m_per_px.
   double gsd_worst_m_per_px = 0.0;
   std::size_t blocks = 0;
+  /// Panels of the field no line shows, by panel; every other panel is on exactly one line.
+  std::vector<Unreachable> unreachable;
 };
 
 /// Plans the sweep lines of `field` (valid per field::validate). Throws std::invalid_argument
 /// naming the option for bad request values, and naming the row when no line can show its
 /// panels whole at the required resolution (camera too narrow, or height_m too high or too low),
-/// or the altitude a line needs lies outside the field's altitude limits.
+/// or the altitude a line needs lies outside the field's altitude limits. No line comes within
+/// kZoneClearance of a no-fly zone.
 Sweep plan_sweep(const field::Field& field, const SweepRequest& request);
 
 /// `sweep` with each line cut, at panel boundaries along its rows, into pieces of at most

@@ -15,10 +15,18 @@
 
 namespace sunfleet::report_store {
 
+/// A panel the mission could not inspect, and why ("under no-fly zone 0"): the planner's word,
+/// which the store does not keep.
+struct UnreachablePanel {
+  PanelId panel;
+  std::string reason;
+};
+
 struct MissionSummary {
   Mission mission;
   std::vector<Report> reports;
   std::vector<PanelSeen> panels_seen;
+  std::vector<UnreachablePanel> unreachable{};
 };
 
 /// The mission's record, reports and coverage; throws std::invalid_argument naming the
@@ -77,7 +85,9 @@ inline constexpr double kDefaultPanelRatingW = 400.0;
 /// findings are estimated to take (kDefaultPanelRatingW × the largest affected_share() on each
 /// panel), a table of findings (severity, place on the panel, WGS84, recommended action), an
 /// inline SVG map of the field with a legend (geofence, no-fly zones, every panel with the ones
-/// seen shaded, one marker per report coloured by class), coverage per row, and every report's
+/// seen shaded and the unreachable ones hatched with their reason, one marker per report coloured
+/// by class), the coverage ("87 of 89 panels seen, 2 unreachable: under no-fly zone 0") and
+/// coverage per row, and every report's
 /// thumbnail as an inline base64 JPEG, at least 200 px wide.
 std::string to_html(const MissionSummary& summary, const field::Field& field);
 

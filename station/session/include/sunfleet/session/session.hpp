@@ -24,6 +24,7 @@
 #include <sunfleet/mission/mission.hpp>
 #include <sunfleet/mission/runner.hpp>
 #include <sunfleet/planner/fleet.hpp>
+#include <sunfleet/report_store/export.hpp>
 #include <sunfleet/report_store/report_store.hpp>
 #include <sunfleet/session/setup.hpp>
 #include <sunfleet/station/station_node.hpp>
@@ -60,6 +61,9 @@ std::filesystem::path store_file(const SessionConfig& config);
 std::filesystem::path recording_file(const SessionConfig& config);
 
 class CheckedStore;
+
+/// The plan's unreachable panels with their reasons, as the summary marks them.
+std::vector<report_store::UnreachablePanel> unreachable_panels(const planner::FleetPlan& plan);
 
 /// Throws std::invalid_argument when `store` already holds `mission_id` (a new mission) or does
 /// not (a resumed one), or cannot be opened, or (resumed) holds a damaged row in what the mission
@@ -123,7 +127,8 @@ class MissionSession {
 
   bool finished() const { return mission_->finished(); }
   mission::MissionPhase phase() const { return mission_->phase(); }
-  /// Every panel seen, none holding a sighting left unconfirmed (mission::Mission::complete).
+  /// Every panel of the plan's lines seen, none holding a sighting left unconfirmed
+  /// (mission::Mission::complete); the plan's unreachable panels are not on its lines.
   bool complete() const { return mission_->complete(); }
   /// Panels holding a sighting too few frames confirmed: frames were lost (Mission::unconfirmed).
   std::vector<field::PanelId> unconfirmed() const { return mission_->unconfirmed(); }
