@@ -20,6 +20,9 @@
 #include <sunfleet/gui/map_widget.hpp>
 #include <sunfleet/gui/mission_panel.hpp>
 #include <sunfleet/gui/report_source.hpp>
+#include <sunfleet/gui/style.hpp>
+#include <sunfleet/field/generate.hpp>
+#include <sunfleet/planner/sweep.hpp>
 #include <sunfleet/process/child.hpp>
 
 #include "gui_fixture.hpp"
@@ -146,6 +149,59 @@ TEST_F(GuiWindow, TheAltitudeShownIsTheOneThePlanFlies) {
   EXPECT_DOUBLE_EQ(mission.settings().altitude_m, 9.5);
   mission.resolution_box()->setValue(2.5);
   EXPECT_DOUBLE_EQ(altitude.value(), 9.5) << "the operator's altitude was replaced";
+}
+
+TEST_F(GuiWindow, PanelsUnderANoFlyZoneThePlanCannotReachAreMarkedOnTheMapAndNamedInTheMissionTab) {
+  // A substation reaching 6 m round the middle of row R02 of a 3 × 20 field.
+  field::GeneratedField g = field::generate(3, 20, 0, 1);
+  Eigen::AlignedBox2d box;
+  for (int i = 9; i <= 12; ++i) {
+    for (const Eigen::Vector2d& p : field::make_panel(g.field.rows[1], 2, i).footprint()) box.extend(p);
+  }
+  const Eigen::Vector2d lo = box.min() - Eigen::Vector2d(6.0, 6.0), hi = box.max() + Eigen::Vector2d(6.0, 6.0);
+  g.field.no_fly_zones.push_back({lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}});
+  field::write_generated(dir() / "zoned", g);
+  MainWindowOptions o = options();
+  o.field = dir() / "zoned" / "field.json";
+  MainWindow window(o);
+  window.resize(1400, 900);
+  window.show();
+  ASSERT_TRUE(window.field());
+  MissionPanel& mission = window.mission();
+  ASSERT_TRUE(mission.preview()) << mission.estimate_text().toStdString();
+  const std::vector<planner::Unreachable>& unreachable = mission.previewed()->sweep.unreachable;
+  ASSERT_FALSE(unreachable.empty());
+  EXPECT_TRUE(mission.estimate_text().contains(
+      QString::fromStdString(planner::unreachable_summary(unreachable)).toHtmlEscaped()))
+      << mission.estimate_text().toStdString();
+  EXPECT_TRUE(mission.estimate_text().contains(QString::fromStdString(field::to_string(unreachable.front().panel))));
+
+  // Close enough that each panel is drawn on its own: an unreachable panel in the zone's colour,
+  // a reachable one far from the zone in the colour of a panel not seen yet.
+  MapWidget& map = window.map();
+  const auto centre = [&](field::PanelId id) {
+    const field::Panel p = field::make_panel(g.field.rows[static_cast<std::size_t>(id.row - 1)], id.row, id.index);
+    return Eigen::Vector2d(p.point({p.width / 2.0, p.length / 2.0}).head<2>());
+  };
+  const Eigen::Vector2d at = centre(unreachable.front().panel);
+  map.zoom(20.0 / map.pixels_per_metre(), map.to_screen(at));
+  map.pan(QPointF(map.width() / 2.0, map.height() / 2.0) - map.to_screen(at));
+  const QImage image = screenshot(map, "unreachable_panels");
+  const auto pixels_of = [&](field::PanelId id, const QColor& colour) {
+    const QPointF q = map.to_screen(centre(id)) * image.devicePixelRatio();
+    int n = 0;
+    for (int dx = -4; dx <= 4; ++dx) {
+      for (int dy = -4; dy <= 4; ++dy) n += image.pixelColor(static_cast<int>(q.x()) + dx, static_cast<int>(q.y()) + dy) == colour;
+    }
+    return n;
+  };
+  EXPECT_GT(pixels_of(unreachable.front().panel, style::kPanelUnreachable), 0);
+  EXPECT_EQ(pixels_of(unreachable.front().panel, style::kPanel), 0);
+  // Row R01's first panel lies west of the zone, about 8 m from the first unreachable one.
+  const field::PanelId far{1, 1};
+  ASSERT_TRUE(std::none_of(unreachable.begin(), unreachable.end(), [&](const planner::Unreachable& u) { return u.panel == far; }));
+  ASSERT_TRUE(map.rect().contains(map.to_screen(centre(far)).toPoint()));
+  EXPECT_GT(pixels_of(far, style::kPanel), 0);
 }
 
 /// The map keeps its zoom and centre and the docks their width while plans, telemetry and

@@ -24,7 +24,7 @@ add_dependencies(test_inspection_e2e sunfleet-station sunfleet-vehicle)
 # sunfleet-station mission with vehicle processes: coverage, a drone killed, the station restarted.
 sunfleet_test(test_mission_e2e SOURCES fleet_fixture.cpp test_mission.cpp
   DEPS sunfleet::process sunfleet::station_node sunfleet::planner sunfleet::field sunfleet::report_store sunfleet::inspection
-    sunfleet::recording nlohmann_json::nlohmann_json
+    sunfleet::recording sunfleet::cli fmt::fmt nlohmann_json::nlohmann_json
   TIMEOUT 300 LABELS harness SERIAL)
 add_dependencies(test_mission_e2e sunfleet-station sunfleet-vehicle)
 

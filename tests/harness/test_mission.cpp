@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <random>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -17,7 +18,10 @@
 #include <atomic>
 #include <csignal>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include <sunfleet/cli/cli.hpp>
 
 #include <sunfleet/field/generate.hpp>
 #include <sunfleet/field/io.hpp>
@@ -191,6 +195,51 @@ TEST_F(Mission, ThreeSpawnedDronesCoverEveryPanelAndTheExportsAreWritten) {
   EXPECT_GE(samples["sunfleet/plan"], 3) << "every plan dispatched";
   EXPECT_GT(samples["sunfleet/camera"], 0);
   EXPECT_EQ(summary.vehicles, (std::vector<std::string>{"uav1", "uav2", "uav3"}));
+}
+
+TEST_F(Mission, AZoneOverPanelsIsFlownAroundAndItsUnreachablePanelsAreReportedWithTheirOwnExitCode) {
+  // A substation over the middle of row R03 and reaching 6 m round it: too far in for any view
+  // from outside it at 3 cm/px for some of the panels under it.
+  sf::GeneratedField zoned = generated_;
+  Eigen::AlignedBox2d box;
+  for (int i = 2; i <= 5; ++i) {
+    for (const Eigen::Vector2d& p : sf::make_panel(zoned.field.rows[2], 3, i).footprint()) box.extend(p);
+  }
+  const Eigen::Vector2d lo = box.min() - Eigen::Vector2d(6.0, 6.0), hi = box.max() + Eigen::Vector2d(6.0, 6.0);
+  zoned.field.no_fly_zones.push_back({lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}});
+  ASSERT_TRUE(sf::validate(zoned.field).empty()) << sf::validate(zoned.field).front();
+  sf::write_generated(dir() / "zoned", zoned);
+  const CliRun run = run_station_cli({"mission", "--field", (dir() / "zoned" / "field.json").string(), "--truth",
+                                      (dir() / "zoned" / "truth.json").string(), "--drones", "3", "--spawn", "--speed",
+                                      std::to_string(kSpeed), "--out", out().string(), "--timeout", "90"},
+                                     120s);
+  ASSERT_EQ(run.status.kind, sunfleet::process::ExitStatus::Kind::exited) << run.output;
+  EXPECT_EQ(run.status.value, sunfleet::cli::exit_code::unreachable) << run.output;
+  // The estimate names the panels before the flight; the result line counts them.
+  const std::regex listed(R"((\d+) unreachable: under no-fly zone 1, no view from outside the zone shows them at the resolution: (.*))");
+  std::smatch estimate;
+  ASSERT_TRUE(std::regex_search(run.output, estimate, listed)) << run.output;
+  const int unreachable = std::stoi(estimate[1]);
+  EXPECT_GT(unreachable, 0);
+  EXPECT_LT(unreachable, 36);
+  const std::string panels = estimate[2];
+  EXPECT_EQ(static_cast<int>(std::count(panels.begin(), panels.end(), '(')), unreachable) << panels;
+  const std::regex result(R"(complete but for the unreachable panels: mission mission: (\d+) of 36 panels seen, (\d+) unreachable: under no-fly zone 1, )");
+  std::smatch line;
+  ASSERT_TRUE(std::regex_search(run.output, line, result)) << run.output;
+  EXPECT_EQ(std::stoi(line[2]), unreachable);
+  EXPECT_GE(std::stoi(line[1]), 36 - unreachable) << "every panel the drones can reach was seen";
+  EXPECT_EQ(run.output.find("rejected"), std::string::npos) << "a drone refused a plan: " << run.output;
+  // The summary marks each of them on the map and says why.
+  const std::string html = read_all(out() / "summary.html");
+  std::size_t marked = 0;
+  for (std::size_t at = html.find(" unreachable\" points="); at != std::string::npos;
+       at = html.find(" unreachable\" points=", at + 1)) {
+    ++marked;
+  }
+  EXPECT_EQ(marked, static_cast<std::size_t>(unreachable)) << "one mark per unreachable panel";
+  EXPECT_NE(html.find(": unreachable, under no-fly zone 1</title>"), std::string::npos);
+  EXPECT_NE(html.find(fmt::format("{} unreachable: under no-fly zone 1", unreachable)), std::string::npos);
 }
 
 TEST_F(Mission, ADroneKilledMidMissionLeavesItsLinesToTheOthersAndEveryPanelIsStillSeen) {

@@ -202,18 +202,19 @@ TEST(Sweep, PanelsUnderANarrowZoneAreSeenFromOutsideIt) {
 }
 
 TEST(Sweep, PanelsUnderAWideZoneAreListedWithTheZoneAndTheRestSeen) {
-  // A substation (the second zone) over panels 3 to 10 of rows R02 and R03: the camera sees its
-  // outer panels from beside it; those deep under it are listed, each with zone 1.
+  // A plant's neighbour (the second zone) over rows R02 to R04 (y 5 to 16.81) and well beyond:
+  // the camera sees row R02 from south of it; rows R03 and R04 lie too deep under it, and are
+  // listed, each with zone 1.
   sf::Field f = sf::generate(4, 12, 0, 1).field;
-  f.no_fly_zones.push_back({{2.2, 4.2}, {10.0, 4.2}, {10.0, 12.2}, {2.2, 12.2}});
+  f.no_fly_zones.push_back({{-9.0, 3.0}, {16.5, 3.0}, {16.5, 28.0}, {-9.0, 28.0}});
   ASSERT_TRUE(sf::validate(f).empty()) << sf::validate(f).front();
   const std::set<sf::PanelId> covered = under(f, f.no_fly_zones[1]);
-  ASSERT_EQ(covered.size(), 16u);
+  ASSERT_EQ(covered.size(), 36u);
   const sp::VehicleModel model;
   const sp::FleetPlan plan = sp::plan_fleet(f, request(), drones(f, 2), model);
   const auto& unreachable = plan.sweep.unreachable;
   ASSERT_FALSE(unreachable.empty());
-  EXPECT_LT(unreachable.size(), covered.size()) << "the zone's outer panels are seen from beside it";
+  for (const sp::Unreachable& u : unreachable) EXPECT_NE(u.panel.row, 2) << "row R02 is seen from beside the zone";
   std::set<sf::PanelId> listed;
   for (const sp::Unreachable& u : unreachable) {
     EXPECT_TRUE(covered.contains(u.panel)) << sf::to_string(u.panel) << " is not under the zone";
@@ -231,7 +232,9 @@ TEST(Sweep, PanelsUnderAWideZoneAreListedWithTheZoneAndTheRestSeen) {
   for (std::size_t r = 0; r < f.rows.size(); ++r) {
     for (int i = 1; i <= f.rows[r].panels; ++i) {
       const sf::PanelId id{static_cast<int>(r) + 1, i};
-      if (!listed.contains(id)) EXPECT_TRUE(shown.contains(id)) << sf::to_string(id) << " is not seen";
+      if (!listed.contains(id)) {
+        EXPECT_TRUE(shown.contains(id)) << sf::to_string(id) << " is not seen";
+      }
     }
   }
 }

@@ -103,8 +103,10 @@ void MissionRun::run(const std::stop_token& stop) {
       if (session_->finished() && !ended) {
         ended = true;
         const session::SessionResult& result = session_->finish();
+        const std::string unreachable = planner::unreachable_summary(session_->plan().sweep.unreachable);
         now.events.push_back("mission ended: " + std::to_string(result.coverage.seen.size()) + " of " +
                              std::to_string(result.coverage.panels) + " panels seen, " +
+                             (unreachable.empty() ? std::string() : unreachable + ", ") +
                              std::to_string(result.reports) + " reports; exports in " + setup_.out.string() +
                              (result.recording.empty() ? std::string()
                                                        : "; recording " + result.recording.string() + " (" +
