@@ -348,5 +348,23 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no mission 'm9'")));
 }
 
+TEST_F(StoreTest, HtmlSummaryMarksTheUnreachablePanelsOnTheMapAndInTheCoverageLine) {
+  const auto field = small_field();
+  ReportStore store(db());
+  store.record_mission(mission("m1", MissionState::completed));
+  store.mark_panels_seen("m1", std::vector<PanelSighting>{{{1, 1}, 1.0, 0.03}, {{1, 2}, 2.0, 0.03}});
+  MissionSummary summary = summarize(store, "m1");
+  summary.unreachable = {{{2, 3}, "under no-fly zone 0"}, {{2, 4}, "beside no-fly zone 0"}};
+  const std::string html = to_html(summary, field);
+  EXPECT_EQ(occurrences(html, " unreachable\" points="), 2u);
+  EXPECT_EQ(occurrences(html, "<polygon class=\"panel"), field::panel_count(field));
+  EXPECT_THAT(html, HasSubstr("<title>R02-P03: unreachable, under no-fly zone 0</title>"));
+  EXPECT_THAT(html, HasSubstr("<title>R02-P04: unreachable, beside no-fly zone 0</title>"));
+  EXPECT_THAT(html, HasSubstr("2 of 8 panels seen (25.0 %), 2 unreachable: 1 beside no-fly zone 0, 1 under no-fly zone 0."));
+  EXPECT_THAT(html, HasSubstr("panel unreachable (no-fly zone)"));
+  summary.unreachable.pop_back();
+  EXPECT_THAT(to_html(summary, field), HasSubstr("2 of 8 panels seen (25.0 %), 1 unreachable: under no-fly zone 0."));
+}
+
 }  // namespace
 }  // namespace sunfleet::report_store
