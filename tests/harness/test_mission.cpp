@@ -2,7 +2,8 @@
 // three drones cover every panel; one SIGKILLed mid-mission and the others take its lines; the
 // station SIGKILLed mid-mission and restarted with --resume, the drones flying on meanwhile, and
 // no report lost or counted twice and every anomaly found; two drones whose pack holds half their
-// share flying two sorties each with a battery swap in between; SIGINT sending every drone home.
+// share flying two sorties each with a battery swap in between; SIGINT sending every drone home;
+// no-fly zones over panels: those seen from beside a zone, the rest reported unreachable (exit 12).
 #include <sunfleet/test_files.hpp>
 #include <gtest/gtest.h>
 
@@ -199,14 +200,18 @@ TEST_F(Mission, ThreeSpawnedDronesCoverEveryPanelAndTheExportsAreWritten) {
 
 TEST_F(Mission, AZoneOverPanelsIsFlownAroundAndItsUnreachablePanelsAreReportedWithTheirOwnExitCode) {
   // A substation over the middle of row R03 and reaching 6 m round it: too far in for any view
-  // from outside it at 3 cm/px for some of the panels under it.
+  // from outside it at 3 cm/px for some of the panels under it. And a power line's corridor
+  // across the eastern column of rows (x 12.1 to 18.2) over panels 3 and 4: the drones see them
+  // obliquely from beside it.
   sf::GeneratedField zoned = generated_;
+  ASSERT_DOUBLE_EQ(zoned.field.rows[3].origin.x(), 12.1) << "the layout changed";
   Eigen::AlignedBox2d box;
   for (int i = 2; i <= 5; ++i) {
     for (const Eigen::Vector2d& p : sf::make_panel(zoned.field.rows[2], 3, i).footprint()) box.extend(p);
   }
   const Eigen::Vector2d lo = box.min() - Eigen::Vector2d(6.0, 6.0), hi = box.max() + Eigen::Vector2d(6.0, 6.0);
   zoned.field.no_fly_zones.push_back({lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}});
+  zoned.field.no_fly_zones.push_back({{14.6, -3.0}, {15.3, -3.0}, {15.3, 14.0}, {14.6, 14.0}});
   ASSERT_TRUE(sf::validate(zoned.field).empty()) << sf::validate(zoned.field).front();
   sf::write_generated(dir() / "zoned", zoned);
   const CliRun run = run_station_cli({"mission", "--field", (dir() / "zoned" / "field.json").string(), "--truth",
@@ -229,6 +234,12 @@ TEST_F(Mission, AZoneOverPanelsIsFlownAroundAndItsUnreachablePanelsAreReportedWi
   ASSERT_TRUE(std::regex_search(run.output, line, result)) << run.output;
   EXPECT_EQ(std::stoi(line[2]), unreachable);
   EXPECT_GE(std::stoi(line[1]), 36 - unreachable) << "every panel the drones can reach was seen";
+  for (int row = 4; row <= 6; ++row) {
+    for (int index = 3; index <= 4; ++index) {
+      const std::string id = sf::to_string({row, index});
+      EXPECT_EQ(panels.find(id), std::string::npos) << id << " under the corridor is seen from beside it";
+    }
+  }
   EXPECT_EQ(run.output.find("rejected"), std::string::npos) << "a drone refused a plan: " << run.output;
   // The summary marks each of them on the map and says why.
   const std::string html = read_all(out() / "summary.html");
