@@ -406,6 +406,15 @@ bool may_fly(const field::Field& f, const Eigen::Vector2d& a, const Eigen::Vecto
 /// Step of the search for a standoff, m: fine next to the zone's clearance and the footprint.
 constexpr double kStandoffStep = 0.25;
 
+/// A panel a line gave up (row 0-based), and the zone it came too near to over it.
+struct Given {
+  std::size_t row;
+  int index;
+  std::size_t zone;
+};
+
+Unreachable unreachable(const field::Field& f, std::size_t row, int index, std::size_t near);
+
 /// Finds, for panels a line cannot show, the nearest place outside the zones that does.
 class Standoffs {
  public:
@@ -451,7 +460,65 @@ class Standoffs {
     return std::nullopt;
   }
 
+  /// Standoff lines for the panels `line` gave up, in their order: each takes every one of them
+  /// it shows (neighbours along the row and on the rows beside are often in view). Panels none
+  /// shows are appended to `unreachable`.
+  std::vector<SweepLine> cover(const std::vector<Given>& given, const SweepLine& line, const field::Field& f,
+                               std::vector<Unreachable>& unreachable_out) const {
+    std::vector<SweepLine> out;
+    std::vector<bool> done(given.size(), false);
+    std::vector<std::size_t> failed;
+    for (std::size_t i = 0; i < given.size(); ++i) {
+      if (done[i]) continue;
+      std::optional<SweepLine> standoff = find(given[i].row, given[i].index, line.start.z(), line.yaw, line.block);
+      if (!standoff) {
+        failed.push_back(i);
+        continue;
+      }
+      standoff->rows.clear();
+      for (std::size_t j = i; j < given.size(); ++j) {
+        if (!done[j] && (j == i || shows_from(*standoff, given[j]))) {
+          standoff->rows.push_back({given[j].row, given[j].index, given[j].index});
+          done[j] = true;
+        }
+      }
+      out.push_back(std::move(*standoff));
+    }
+    // A panel whose own search found nothing may still be in a standoff found for another.
+    for (const std::size_t i : failed) {
+      const auto by = std::find_if(out.begin(), out.end(), [&](const SweepLine& l) { return shows_from(l, given[i]); });
+      if (by == out.end()) {
+        unreachable_out.push_back(unreachable(f, given[i].row, given[i].index, given[i].zone));
+      } else {
+        by->rows.push_back({given[i].row, given[i].index, given[i].index});
+      }
+    }
+    for (SweepLine& l : out) merge_spans(l.rows);
+    return out;
+  }
+
  private:
+  /// Whether the standoff line `l` shows the panel from its start, middle and end.
+  bool shows_from(const SweepLine& l, const Given& g) const {
+    const field::Panel panel = field::make_panel(field_.rows[g.row], static_cast<int>(g.row) + 1, g.index);
+    const Eigen::Vector2d dir = (l.end - l.start).head<2>().normalized();
+    const bool sideways = std::abs(dir.dot(Eigen::Vector2d(std::cos(l.yaw), std::sin(l.yaw)))) < 0.5;
+    return shown_from(panel, 0.5 * (l.start + l.end).head<2>(), dir, sideways, l.start.z(), l.yaw);
+  }
+  /// The panels of one row next to each other as one span, rows in order.
+  static void merge_spans(std::vector<RowSpan>& rows) {
+    std::sort(rows.begin(), rows.end(),
+              [](const RowSpan& a, const RowSpan& b) { return std::pair(a.row, a.first) < std::pair(b.row, b.first); });
+    std::vector<RowSpan> merged;
+    for (const RowSpan& r : rows) {
+      if (!merged.empty() && merged.back().row == r.row && merged.back().last + 1 == r.first) {
+        merged.back().last = r.last;
+      } else {
+        merged.push_back(r);
+      }
+    }
+    rows = std::move(merged);
+  }
   /// Whether the camera shows `panel` from c − half, c and c + half along `dir`, tilted forward
   /// (or, flown sideways, rolled) by each of the legs' pitches.
   bool shown_from(const field::Panel& panel, const Eigen::Vector2d& c, const Eigen::Vector2d& dir, bool sideways,
@@ -487,8 +554,8 @@ Unreachable unreachable(const field::Field& f, std::size_t row, int index, std::
 }
 
 /// The sweep's lines kept kZoneClearance from every no-fly zone: each line cut into the runs of
-/// panels over which it is clear, in its flying order, followed by the standoff lines of the
-/// panels it gave up; panels without one go to sweep.unreachable.
+/// panels over which it is clear, in its flying order, with the standoff lines of the panels it
+/// gave up between them; panels without one go to sweep.unreachable.
 void avoid_zones(const field::Field& f, const SweepRequest& request, const std::vector<double>& pitches,
                  Sweep& sweep) {
   if (f.no_fly_zones.empty()) return;
@@ -504,7 +571,8 @@ void avoid_zones(const field::Field& f, const SweepRequest& request, const std::
       const Eigen::Vector2d p = along.at(along.panel(k)).head<2>();
       blocked[static_cast<std::size_t>(k)] = zone_near(f, p - half_pitch * axis, p + half_pitch * axis);
     }
-    std::vector<SweepLine> aside;
+    // Each run's standoffs are flown where the run lies along the line, between the pieces
+    // around it, so that no drone comes back for them.
     for (int k = 0; k < along.count();) {
       int end = k;
       const bool clear = !blocked[static_cast<std::size_t>(k)];
@@ -512,20 +580,15 @@ void avoid_zones(const field::Field& f, const SweepRequest& request, const std::
       if (clear) {
         kept.push_back(along.piece(along.panel(k), along.panel(end)));
       } else {
+        std::vector<Given> given;
         for (int n = k; n <= end; ++n) {
-          const int index = along.panel(n);
-          for (const RowSpan& r : line.rows) {
-            if (auto standoff = standoffs.find(r.row, index, line.start.z(), line.yaw, line.block)) {
-              aside.push_back(std::move(*standoff));
-            } else {
-              sweep.unreachable.push_back(unreachable(f, r.row, index, *blocked[static_cast<std::size_t>(n)]));
-            }
-          }
+          for (const RowSpan& r : line.rows) given.push_back({r.row, along.panel(n), *blocked[static_cast<std::size_t>(n)]});
         }
+        std::vector<SweepLine> aside = standoffs.cover(given, line, f, sweep.unreachable);
+        kept.insert(kept.end(), std::make_move_iterator(aside.begin()), std::make_move_iterator(aside.end()));
       }
       k = end + 1;
     }
-    kept.insert(kept.end(), std::make_move_iterator(aside.begin()), std::make_move_iterator(aside.end()));
   }
   sweep.lines = std::move(kept);
   std::sort(sweep.unreachable.begin(), sweep.unreachable.end(),
