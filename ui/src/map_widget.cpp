@@ -479,6 +479,7 @@ void MapWidget::paint_overlay(QPainter& p) {
     QString text;
   };
   std::vector<Entry> legend{{style::kPanel, "panel, not seen"}, {style::kPanelSeen, "panel seen"}};
+  if (!unreachable_.empty()) legend.push_back({style::kPanelUnreachable, "panel unreachable"});
   for (const auto c : report_store::kAnomalyClasses) {
     if (c != field::AnomalyClass::other) legend.push_back({style::anomaly(c), style::anomaly_name(c)});
   }
