@@ -199,6 +199,13 @@ TEST(Sweep, PanelsUnderANarrowZoneAreSeenFromOutsideIt) {
           << l.start.transpose();
     }
   }
+  // Cut for a fleet larger than its lines, a standoff stays whole: its three frames show its panels.
+  const sp::Sweep sweep = sp::plan_sweep(f, request());
+  std::size_t standoffs = 0, whole = 0;
+  for (const sp::SweepLine& l : sweep.lines) standoffs += l.standoff ? 1 : 0;
+  for (const sp::SweepLine& l : sp::split_lines(sweep, 1).lines) whole += l.standoff && l.start != l.end ? 1 : 0;
+  EXPECT_GT(standoffs, 0u);
+  EXPECT_EQ(whole, standoffs);
 }
 
 TEST(Sweep, PanelsUnderAWideZoneAreListedWithTheZoneAndTheRestSeen) {

@@ -454,6 +454,7 @@ class Standoffs {
         line.start = {a.x(), a.y(), z};
         line.end = {b.x(), b.y(), z};
         line.yaw = yaw;
+        line.standoff = true;
         return line;
       }
     }
@@ -694,7 +695,7 @@ Sweep split_lines(const Sweep& sweep, std::size_t max_panels_along) {
   Sweep out = sweep;
   out.lines.clear();
   for (const SweepLine& line : sweep.lines) {
-    const bool even = !line.rows.empty() && std::all_of(line.rows.begin(), line.rows.end(), [&](const RowSpan& r) {
+    const bool even = !line.standoff && !line.rows.empty() && std::all_of(line.rows.begin(), line.rows.end(), [&](const RowSpan& r) {
       return r.first == line.rows.front().first && r.last == line.rows.front().last;
     });
     const std::size_t along = even ? static_cast<std::size_t>(line.rows.front().last - line.rows.front().first + 1) : 1;

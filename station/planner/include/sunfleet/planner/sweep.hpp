@@ -65,6 +65,9 @@ struct SweepLine {
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   Eigen::Vector3d end = Eigen::Vector3d::Zero();
   double yaw = 0.0;  ///< heading, rad: the rows' direction, whichever way the line is flown
+  /// A standoff: short, outside the no-fly zones, showing its panels from the side in each of its
+  /// frames rather than passing over them; never cut.
+  bool standoff = false;
   std::size_t panels() const;
 };
 
@@ -112,7 +115,7 @@ Sweep plan_sweep(const field::Field& field, const SweepRequest& request);
 /// `max_panels_along` panels along the rows (as equal as the panels allow), flown one after the
 /// other in the line's direction: every panel stays on exactly one line. Each piece runs from
 /// over its first panel's centre to over its last one's, which the line's frames showed, so the
-/// pieces show what the line did. Throws std::invalid_argument for 0.
+/// pieces show what the line did. Standoff lines stay whole. Throws std::invalid_argument for 0.
 Sweep split_lines(const Sweep& sweep, std::size_t max_panels_along);
 
 /// Whether a camera at `pose` shows `panel` whole (every corner at least margin_x / margin_y px
