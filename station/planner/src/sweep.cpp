@@ -435,6 +435,12 @@ class Standoffs {
     const double half_diagonal =
         std::hypot(request_.camera.width / request_.camera.fx, request_.camera.height / request_.camera.fy) / 2.0;
     const int steps = static_cast<int>(std::ceil((z - centre.z()) * half_diagonal / kStandoffStep));
+    // Deep under a zone every place searched lies in it: said at once, not found out from each.
+    const double farthest = std::sqrt(2.0) * steps * kStandoffStep + half_ + kZoneClearance;
+    for (const field::Polygon& zone : field_.no_fly_zones) {
+      const Eigen::Vector2d c = centre.head<2>();
+      if (field::contains_strictly(zone, c) && boundary_distance(zone, c, c) > farthest) return std::nullopt;
+    }
     std::vector<std::pair<int, int>> offsets;
     for (int i = -steps; i <= steps; ++i) {
       for (int j = -steps; j <= steps; ++j) offsets.emplace_back(i, j);
