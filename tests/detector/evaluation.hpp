@@ -114,6 +114,7 @@ struct Evaluation {
   std::map<double, std::map<field::AnomalyClass, Tally>> by_gsd;
   std::map<field::AnomalyClass, Tally> all;
   std::vector<std::pair<double, bool>> confidences;  ///< every counted detection: confidence, right
+  std::map<field::AnomalyClass, std::vector<std::pair<double, bool>>> confidences_by_class;  ///< the same by class
   int frames = 0;
   /// Per shape of the truth: parts in view, parts found.
   std::map<std::string, std::pair<int, int>> by_shape;
@@ -185,17 +186,25 @@ inline void score_frame(const field::Field& field, const field::Truth& truth, co
     const bool right = std::any_of(parts.begin(), parts.end(), [&](const Projected& t) { return names(d, t); });
     c.correct += right;
     e.confidences.emplace_back(d.confidence, right);
+    e.confidences_by_class[d.anomaly_class].emplace_back(d.confidence, right);
   }
   ++e.frames;
 }
 
-/// Frames of `fields` fields of `variety` (seeds first_seed, first_seed + 1, ...), each anomaly
-/// seen once at every GSD of `gsds`.
-inline Evaluation evaluate(const detector::Detector& detector, const field::Variety& variety, std::uint64_t first_seed,
-                           int fields, const std::vector<double>& gsds, int anomalies_per_field = 40,
-                           const std::function<void(const detector::Image&, const std::vector<detector::Detection>&,
-                                                    const std::vector<Projected>&)>& look = {}) {
-  Evaluation e;
+/// One evaluation frame: the field it shows, where from, and the frame as the station gets it.
+struct Sample {
+  const field::GeneratedField& generated;
+  const camera::Intrinsics& intrinsics;
+  const Shot& shot;
+  double gsd;
+  const detector::Image& image;
+};
+
+/// Calls `see` with frames of `fields` fields of `variety` (seeds first_seed, first_seed + 1,
+/// ...), each anomaly seen once at every GSD of `gsds`.
+inline void for_each_frame(const field::Variety& variety, std::uint64_t first_seed, int fields,
+                           const std::vector<double>& gsds, int anomalies_per_field,
+                           const std::function<void(const Sample&)>& see) {
   for (int f = 0; f < fields; ++f) {
     const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(f);
     const field::GeneratedField g = field::generate_varied(3, 8, anomalies_per_field, seed, variety);
@@ -208,16 +217,38 @@ inline Evaluation evaluate(const detector::Detector& detector, const field::Vari
       for (const field::Anomaly& a : g.truth.anomalies) {
         const Shot s = shot_of(g.field, a, in, gsd, ++k);
         const detector::Image image = as_received(renderer.render(s.pose, s.motion, k));
-        const auto found = detector.detect(image);
-        score_frame(g.field, g.truth, in, s.pose, gsd, found, e);
-        if (look) look(image, found, project_truth(g.field, g.truth, in, s.pose));
+        see({g, in, s, gsd, image});
       }
     }
   }
+}
+
+using Detect = std::function<std::vector<detector::Detection>(const detector::Image&)>;
+
+/// The detections of `detect` scored on frames as for_each_frame() draws them.
+inline Evaluation evaluate(const Detect& detect, const field::Variety& variety, std::uint64_t first_seed, int fields,
+                           const std::vector<double>& gsds, int anomalies_per_field = 40,
+                           const std::function<void(const detector::Image&, const std::vector<detector::Detection>&,
+                                                    const std::vector<Projected>&)>& look = {}) {
+  Evaluation e;
+  for_each_frame(variety, first_seed, fields, gsds, anomalies_per_field, [&](const Sample& s) {
+    const auto found = detect(s.image);
+    const field::GeneratedField& g = s.generated;
+    score_frame(g.field, g.truth, s.intrinsics, s.shot.pose, s.gsd, found, e);
+    if (look) look(s.image, found, project_truth(g.field, g.truth, s.intrinsics, s.shot.pose));
+  });
   for (const auto& [gsd, tallies] : e.by_gsd) {
     for (const auto& [c, t] : tallies) e.all[c].add(t);
   }
   return e;
+}
+
+inline Evaluation evaluate(const detector::Detector& detector, const field::Variety& variety, std::uint64_t first_seed,
+                           int fields, const std::vector<double>& gsds, int anomalies_per_field = 40,
+                           const std::function<void(const detector::Image&, const std::vector<detector::Detection>&,
+                                                    const std::vector<Projected>&)>& look = {}) {
+  return evaluate([&](const detector::Image& image) { return detector.detect(image); }, variety, first_seed, fields, gsds,
+                  anomalies_per_field, look);
 }
 
 /// Reliability of the confidences: for each bin [lo, hi) the detections in it and the share right.

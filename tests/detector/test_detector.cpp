@@ -315,7 +315,7 @@ TEST(Detector, RejectsImagesItCannotRead) {
                             .thermal_min_c = 0,
                             .thermal_max_c = 100};
   EXPECT_THROW(detector.detect(small_thermal), std::invalid_argument);
-  EXPECT_THROW(Detector({.crack_elongation = 0.5}), std::invalid_argument);
+  EXPECT_THROW(Detector({.bright_rise = -1.0}), std::invalid_argument);
 }
 
 }  // namespace

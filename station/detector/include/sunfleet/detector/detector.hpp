@@ -4,24 +4,22 @@
 // hot spots in the co-registered thermal channel. Pure: images in, detections out; no DDS, no
 // files, no state between frames.
 //
-// How: the panels' glass is the bluish, dark part of the image. Each glass region is a panel (or a
-// row of them) as it appears: its convex hull, or the rectangle around it when the hull is nearly
-// one, so that a corner the glass does not show (sand in it) still belongs to the panel. Inside,
-// pixels that differ from the glass are candidates: much brighter and not warm in hue (white:
-// cracks, droppings) or much warmer in hue (sand, nests). Hue is the weak cue at small sizes
-// (JPEG keeps it at half resolution), so white regions are found by brightness first and what
-// is warm but not white is sand or nest.
+// How (stages.hpp): the panels' glass is the bluish, dark part of the image. Each glass region
+// is a panel as it appears: its convex hull, completed to the quadrilateral it is when sand on a
+// corner or along an edge hides some glass. Inside, pixels that differ from the glass are
+// candidates: much brighter and not warm in hue (white: cracks, droppings, crazed glass) or much
+// warmer in hue (sand, nests); in the thermal channel, pixels warmer than their own panel's
+// median temperature by a margin in °C. Thresholds are relative to the frame's own glass, so
+// exposure changes do not move them.
 //
-// A region is classified by what it is, from its shape, texture and colour together, not by one
-// threshold: a crack is thin lines (long and narrow, or a net or star whose pixels fill little of
-// its hull, or a lighter crazed area around white lines); a dropping is a solid, compact white
-// splash; sand is bright and smooth, a nest dark and twiggy. In the thermal channel a hot spot is
-// a region warmer than its own panel's median temperature by a margin in °C, so a whole warm
-// substring and a small hot cell are both found and a warmer neighbour panel is not one.
-// Thresholds are relative to the frame's own glass, so exposure changes do not move them.
+// A candidate is named by what it is, from its shape (area, elongation, solidity, holes, width,
+// where on the panel), texture and colour together, or its shape and heat: by random forests
+// trained at build time on frames the project's renderer draws of the development family of
+// fields (train/), never the held-out one. The forest may also say "nothing" (a glint, a frame).
 //
-// Confidence is the probability that the detection is right, from how clearly the region clears
-// the thresholds of its class, calibrated on the development fields (see tests/bench).
+// Confidence is the probability that the detection is right: the forest's vote share mapped by
+// an increasing step function fitted, per class, on development frames the forest was not
+// trained on.
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -58,12 +56,6 @@ struct DetectorConfig {
   double bright_rise = 55.0;      ///< brightness above the glass's of white regions, grey levels
   double warm_rise = 45.0;        ///< (red − blue) above the glass's of sand and nests, grey levels
   double white_warmth = 110.0;    ///< (red − blue) above the glass's up to which a bright region is white
-  double white_peak = 105.0;      ///< peak brightness above the glass's of a white region, grey levels
-  double sand_brightness = -2.0;  ///< mean brightness above the glass's that tells sand from a nest
-  double sand_peak = 35.0;        ///< peak brightness above the glass's that tells sand from a nest
-  double crack_elongation = 2.5;  ///< major / minor axis ratio from which a white region is a crack
-  double crack_solidity = 0.88;   ///< region / hull pixels below which a white region is a crack net
-  double crack_fill = 0.8;        ///< mean / peak brightness rise below which a white region is lines
   double min_area_px = 3.0;       ///< smallest region reported, px
   double hot_rise_c = 2.0;        ///< °C above its panel's median of a hot spot
   double min_hot_area_px = 5.0;   ///< smallest hot region reported, px
