@@ -25,6 +25,9 @@ constexpr double kMostCompleted = 1.3;
 /// Pixels this close to a panel's outline are at its border (sand drifts lie there), px.
 constexpr int kBorderPx = 3;
 
+/// Other candidates this close to a visible one are its neighbourhood, px.
+constexpr int kNearPx = 8;
+
 /// Where the lines through a0–a1 and b0–b1 meet; nothing when they are nearly parallel.
 std::optional<cv::Point2d> meet(cv::Point2d a0, cv::Point2d a1, cv::Point2d b0, cv::Point2d b1) {
   const cv::Point2d da = a1 - a0, db = b1 - b0;
@@ -262,6 +265,18 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
   std::vector<Candidate> out;
   regions(white, {Kind::white, brightness, glass_brightness, 1.0, &warmth, glass_warmth, border}, c.min_area_px, out);
   regions(warm, {Kind::warm, brightness, glass_brightness, 1.0, &warmth, glass_warmth, border}, c.min_area_px, out);
+  // What lies around a region tells a piece of a crack net from a lone dot of a dropping.
+  for (Candidate& a : out) {
+    const cv::Rect near(a.box.x - kNearPx, a.box.y - kNearPx, a.box.width + 2 * kNearPx, a.box.height + 2 * kNearPx);
+    double count = 0.0, area = 0.0;
+    for (const Candidate& b : out) {
+      if (&a == &b || (near & b.box).empty()) continue;
+      count += 1.0;
+      area += b.area;
+    }
+    a.features[f_near_count] = static_cast<float>(count);
+    a.features[f_near_area] = static_cast<float>(std::log1p(area));
+  }
 
   if (thermal) {
     const double per_c = 255.0 / (image.thermal_max_c - image.thermal_min_c);

@@ -30,9 +30,10 @@ double Calibration::operator()(double share) const {
 
 namespace {
 
-/// Joins detections of one class whose boxes come within `gap` px: pieces of one anomaly
+/// Joins detections of one visible class whose boxes come within `gap` px: pieces of one anomaly
 /// (droppings with their splashes, a crack broken by blur). The joined one is as sure as its
-/// surest piece.
+/// surest piece. Hot spots are not joined: a hot region is whole already, and the boxes of two
+/// hot substrings on neighbouring panels, seen askew, overlap.
 std::vector<Detection> merge(std::vector<Detection> in, int gap) {
   bool merged = true;
   while (merged) {
@@ -40,7 +41,10 @@ std::vector<Detection> merge(std::vector<Detection> in, int gap) {
     for (std::size_t i = 0; i < in.size() && !merged; ++i) {
       const cv::Rect grown(in[i].box.x - gap, in[i].box.y - gap, in[i].box.width + 2 * gap, in[i].box.height + 2 * gap);
       for (std::size_t j = i + 1; j < in.size(); ++j) {
-        if (in[j].anomaly_class != in[i].anomaly_class || (grown & in[j].box).empty()) continue;
+        if (in[j].anomaly_class != in[i].anomaly_class || in[i].anomaly_class == field::AnomalyClass::hot_spot ||
+            (grown & in[j].box).empty()) {
+          continue;
+        }
         Detection& a = in[i];
         const Detection& b = in[j];
         const double area = a.area_px + b.area_px;
