@@ -178,6 +178,8 @@ void regions(const cv::Mat& mask, const Channels& ch, double min_area, std::vect
     f[f_level_fill] = static_cast<float>(level_mean / std::max(level_peak, 1e-3));
     f[f_texture] = static_cast<float>(ch.level_scale * texture / (2.0 * n));
     if (ch.warmth) {
+      f[f_relative_texture] = static_cast<float>(texture / (2.0 * n) / std::max(mean, 1.0));
+      f[f_relative_std] = static_cast<float>(std::sqrt(std::max(0.0, sum2 / n - mean * mean)) / std::max(mean, 1.0));
       const double wm = wsum / n;
       f[f_warmth_mean] = static_cast<float>(wm - ch.warmth_offset);
       f[f_warmth_std] = static_cast<float>(std::sqrt(std::max(0.0, wsum2 / n - wm * wm)));

@@ -35,6 +35,8 @@ enum Feature : std::size_t {
   f_warmth_mean,     ///< visible: (red − blue) rise
   f_warmth_std,      ///< visible: its standard deviation
   f_texture,         ///< visible: mean absolute difference of brightness between neighbours
+  f_relative_texture,  ///< visible: f_texture / the region's mean brightness (a nest's twigs, whatever its colour)
+  f_relative_std,      ///< visible: brightness std / its mean
   f_near_count,      ///< visible: other visible candidates within kNearPx of its box
   f_near_area,       ///< visible: log of 1 + their pixels (a splash among splashes, a piece of a net)
   kFeatures
