@@ -320,3 +320,31 @@ TEST(Detector, RejectsImagesItCannotRead) {
 
 }  // namespace
 }  // namespace sunfleet::detector
+
+namespace sunfleet::detector {
+namespace {
+TEST(Detector, DISABLED_DiagMisses) {
+  const Detector detector;
+  std::map<std::string, int> saved;
+  test::for_each_frame(field::development_variety(), 101, 2, {0.02, 0.03}, 40, [&](const test::Sample& s) {
+    const auto found = detector.detect(s.image);
+    const auto parts = project_truth(s.generated.field, s.generated.truth, s.intrinsics, s.shot.pose);
+    for (const auto& t : parts) {
+      if (!t.whole) continue;
+      if (std::any_of(found.begin(), found.end(), [&](const Detection& d) { return names(d, t); })) continue;
+      const std::string key = std::string(field::to_string(t.anomaly->anomaly_class)) + "_" + std::string(field::to_string(t.anomaly->shape));
+      if (saved[key] >= 6) continue;
+      cv::Mat o = overlay(s.image, found, parts);
+      cv::rectangle(o, cv::Rect(t.box.x - 3, t.box.y - 3, t.box.width + 6, t.box.height + 6), cv::Scalar(0, 255, 255), 2);
+      const cv::Rect around = cv::Rect(t.box.x - 25, t.box.y - 25, t.box.width + 50, t.box.height + 50) & cv::Rect(0, 0, 640, 480);
+      cv::Mat raw, marked, heat, both;
+      cv::resize(s.image.visible(around), raw, {}, 4.0, 4.0, cv::INTER_NEAREST);
+      cv::resize(o(around), marked, {}, 4.0, 4.0, cv::INTER_NEAREST);
+      cv::resize(o(around + cv::Point(640, 0)), heat, {}, 4.0, 4.0, cv::INTER_NEAREST);
+      cv::hconcat(std::vector<cv::Mat>{raw, marked, heat}, both);
+      test::save_artifact("diag_" + key + "_" + std::to_string(saved[key]++), both);
+    }
+  });
+}
+}  // namespace
+}  // namespace sunfleet::detector

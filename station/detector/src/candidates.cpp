@@ -266,6 +266,8 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
 
   std::vector<Candidate> out;
   regions(white, {Kind::white, brightness, glass_brightness, 1.0, &warmth, glass_warmth, border}, c.min_area_px, out);
+  // Panel frames and glints are light grey; cracks and droppings are white.
+  std::erase_if(out, [&](const Candidate& k) { return k.features[f_level_peak] < c.white_peak; });
   regions(warm, {Kind::warm, brightness, glass_brightness, 1.0, &warmth, glass_warmth, border}, c.min_area_px, out);
   // What lies around a region tells a piece of a crack net from a lone dot of a dropping.
   for (Candidate& a : out) {

@@ -24,6 +24,7 @@ Detector::Detector(DetectorConfig config) : config_(config) {
   check(c.bright_rise > 0.0 && c.bright_rise < 255.0, "bright_rise must be in (0, 255)");
   check(c.warm_rise > 0.0 && c.warm_rise < 510.0, "warm_rise must be in (0, 510)");
   check(c.white_warmth > 0.0 && c.white_warmth < 510.0, "white_warmth must be in (0, 510)");
+  check(c.white_peak >= c.bright_rise, "white_peak must be at least bright_rise");
   check(c.min_confidence >= 0.0 && c.min_confidence < 1.0, "min_confidence must be in [0, 1)");
   check(c.min_hot_area_px >= 1.0, "min_hot_area_px must be at least 1");
   check(c.min_area_px >= 1.0, "min_area_px must be at least 1");
