@@ -28,52 +28,34 @@ constexpr int kBorderPx = 3;
 /// Other candidates this close to a visible one are its neighbourhood, px.
 constexpr int kNearPx = 8;
 
-/// Where the lines through a0–a1 and b0–b1 meet; nothing when they are nearly parallel.
-std::optional<cv::Point2d> meet(cv::Point2d a0, cv::Point2d a1, cv::Point2d b0, cv::Point2d b1) {
-  const cv::Point2d da = a1 - a0, db = b1 - b0;
-  const double cross = da.x * db.y - da.y * db.x;
-  if (std::abs(cross) < 1e-3 * cv::norm(da) * cv::norm(db)) return std::nullopt;
-  const double t = ((b0 - a0).x * db.y - (b0 - a0).y * db.x) / cross;
-  return a0 + t * da;
-}
-
-/// The panel whose glass has hull `hull`: a panel is a quadrilateral in the image, so when
-/// something on it (sand on a corner, a drift along part of an edge) hides some glass, the
-/// smallest quadrilateral on four of the hull's sides that holds the whole hull gives it back.
-/// The hull itself when no such quadrilateral is at most kMostCompleted times its area.
+/// The panel whose glass has hull `hull`: a panel is a quadrilateral in the image, so the hull's
+/// four longest sides, extended to meet, give it whole when something on a corner hides the
+/// glass there. The hull itself when it does not look like a cut quadrilateral.
 std::vector<cv::Point> completed(const std::vector<cv::Point>& hull) {
   std::vector<cv::Point> approx;
   cv::approxPolyDP(hull, approx, 1.5, true);
   const std::size_t n = approx.size();
-  if (n <= 4 || n > 12) return hull;
-  const double hull_area = cv::contourArea(hull);
-  std::vector<cv::Point> best;
-  double best_area = kMostCompleted * hull_area;
-  std::array<std::size_t, 4> s{};
-  std::vector<cv::Point> quad(4);
-  for (s[0] = 0; s[0] < n; ++s[0]) {
-    for (s[1] = s[0] + 1; s[1] < n; ++s[1]) {
-      for (s[2] = s[1] + 1; s[2] < n; ++s[2]) {
-        for (s[3] = s[2] + 1; s[3] < n; ++s[3]) {
-          bool ok = true;
-          for (std::size_t k = 0; k < 4 && ok; ++k) {
-            const std::size_t i = s[k], j = s[(k + 1) % 4];
-            const auto p = meet(approx[i], approx[(i + 1) % n], approx[j], approx[(j + 1) % n]);
-            ok = p.has_value();
-            if (ok) quad[k] = {static_cast<int>(std::lround(p->x)), static_cast<int>(std::lround(p->y))};
-          }
-          if (!ok || !cv::isContourConvex(quad)) continue;
-          const double area = cv::contourArea(quad);
-          if (area < hull_area || area >= best_area) continue;
-          if (std::all_of(approx.begin(), approx.end(), [&](const cv::Point& p) { return cv::pointPolygonTest(quad, p, true) >= -1.5; })) {
-            best = quad;
-            best_area = area;
-          }
-        }
-      }
-    }
+  if (n <= 4) return hull;
+  std::vector<std::pair<double, std::size_t>> sides;
+  for (std::size_t i = 0; i < n; ++i) sides.emplace_back(cv::norm(approx[(i + 1) % n] - approx[i]), i);
+  std::partial_sort(sides.begin(), sides.begin() + 4, sides.end(), std::greater<>());
+  std::vector<std::size_t> longest;
+  for (int k = 0; k < 4; ++k) longest.push_back(sides[static_cast<std::size_t>(k)].second);
+  std::sort(longest.begin(), longest.end());
+  std::vector<cv::Point> quad;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::size_t i = longest[k], j = longest[(k + 1) % 4];
+    const cv::Point2d a0 = approx[i], a1 = approx[(i + 1) % n], b0 = approx[j], b1 = approx[(j + 1) % n];
+    const cv::Point2d da = a1 - a0, db = b1 - b0;
+    const double cross = da.x * db.y - da.y * db.x;
+    if (std::abs(cross) < 1e-6 * cv::norm(da) * cv::norm(db)) return hull;
+    const double t = ((b0 - a0).x * db.y - (b0 - a0).y * db.x) / cross;
+    const cv::Point2d p = a0 + t * da;
+    quad.emplace_back(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
   }
-  return best.empty() ? hull : best;
+  const double area = cv::contourArea(quad);
+  if (!cv::isContourConvex(quad) || area < cv::contourArea(hull) || area > kMostCompleted * cv::contourArea(hull)) return hull;
+  return quad;
 }
 
 /// The median grey level of `values` over `mask`; −1 when the mask is empty.
