@@ -4,7 +4,7 @@
 // the station pays for every frame anyway. The ratios are in the counters (frames per second).
 // Detection is timed on a frame of the classic default field and on one of the held-out family
 // with every hard case. Before the timings the program prints the detector's accuracy per class
-// on the development and held-out families and the reliability curve of its confidence.
+// on the development and held-out families and the reliability curve of its confidence on each.
 
 #include <benchmark/benchmark.h>
 
@@ -156,16 +156,14 @@ int main(int argc, char** argv) {
   const test::Evaluation eval = test::evaluate(detector, field::evaluation_variety(), 9001, 2, {0.02, 0.03});
   print_family("development family (tuned on)", dev);
   print_family("held-out evaluation family", eval);
-  std::printf("reliability of the confidence (held-out family)\n| confidence | detections | right |\n|---|---|---|\n");
-  for (const test::Bin& b : test::reliability(eval.confidences)) {
-    std::printf("| [%.2f, %.2f) | %d | %.3f |\n", b.lo, std::min(b.hi, 1.0), b.count, b.accuracy());
+  for (const auto& [name, e] : {std::pair{"development", &dev}, std::pair{"held-out", &eval}}) {
+    std::printf("reliability of the confidence (%s family)\n| confidence | detections | right |\n|---|---|---|\n", name);
+    for (const test::Bin& b : test::reliability(e->confidences)) {
+      std::printf("| [%.2f, %.2f) | %d | %.3f |\n", b.lo, std::min(b.hi, 1.0), b.count, b.accuracy());
+    }
+    const test::Confident c = test::confident(e->confidences, 0.9);
+    std::printf("confidence >= 0.9: %d detections, %.3f right\n\n", c.detections, c.share_right());
   }
-  int confident = 0, right = 0;
-  for (const auto& [c, ok] : eval.confidences) {
-    confident += c >= 0.9;
-    right += c >= 0.9 && ok;
-  }
-  std::printf("confidence >= 0.9: %d detections, %.3f right\n\n", confident, confident ? static_cast<double>(right) / confident : 1.0);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -273,4 +273,19 @@ inline std::vector<Bin> reliability(const std::vector<std::pair<double, bool>>& 
   return bins;
 }
 
+/// The detections at least `threshold` sure, and how many of them were right.
+struct Confident {
+  int detections = 0, right = 0;
+  double share_right() const { return detections ? static_cast<double>(right) / detections : 1.0; }
+};
+
+inline Confident confident(const std::vector<std::pair<double, bool>>& confidences, double threshold) {
+  Confident out;
+  for (const auto& [c, ok] : confidences) {
+    out.detections += c >= threshold;
+    out.right += c >= threshold && ok;
+  }
+  return out;
+}
+
 }  // namespace sunfleet::test

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "evaluation.hpp"
@@ -170,11 +171,13 @@ void print(const char* title, const test::Evaluation& e) {
 /// top of another class), at 2 and 3 cm/px with roll, pitch and motion blur: the development
 /// family (what the detector was tuned on) beside the held-out evaluation family.
 ///
-/// Disabled because it fails, and the failure is the finding: on the held-out family BIRD
-/// precision and recall are about 0.65 and 0.6 (development: 0.88 and 0.90) because the
-/// held-out nests are lighter brown and the detector tells a nest from sand by brightness; the
-/// other classes are within 0.05. Run it with --gtest_also_run_disabled_tests; bench_vision
-/// prints the same tables.
+/// Asserts issue 11's targets: on the held-out family precision and recall ≥ 0.98 per class,
+/// median localisation ≤ 3 cm, at most 0.02 between the families; among detections with
+/// confidence ≥ 0.9 at least 90 % right on both. Disabled because it fails, and the failure is
+/// the finding (bench_vision prints the same tables): with the learned classifier hot spots pass
+/// (1.000 / 1.000 held out) and cracks come close, but held-out BIRD (droppings and nests of
+/// other looks) and SOILING recall (sand drifts at the panels' edges) stay well short. Run it
+/// with --gtest_also_run_disabled_tests.
 TEST(Detector, DISABLED_GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
   const Detector detector;
   int saved = 0;
@@ -199,10 +202,31 @@ TEST(Detector, DISABLED_GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
     std::printf("%-9s dev P %.3f R %.3f loc %.1f cm | eval P %.3f R %.3f loc %.1f cm\n", std::string(field::to_string(c)).c_str(),
                 d.precision(), d.recall(), 100 * d.median_error_m(), v.precision(), v.recall(), 100 * v.median_error_m());
     EXPECT_GE(v.truths, 20) << field::to_string(c);
-    EXPECT_GE(v.precision(), 0.9) << field::to_string(c);
-    EXPECT_GE(v.recall(), 0.9) << field::to_string(c);
-    EXPECT_LE(std::abs(d.recall() - v.recall()), 0.05) << field::to_string(c);
-    EXPECT_LE(std::abs(d.precision() - v.precision()), 0.05) << field::to_string(c);
+    EXPECT_GE(v.precision(), 0.98) << field::to_string(c);
+    EXPECT_GE(v.recall(), 0.98) << field::to_string(c);
+    EXPECT_LE(v.median_error_m(), 0.03) << field::to_string(c);
+    EXPECT_LE(std::abs(d.recall() - v.recall()), 0.02) << field::to_string(c);
+    EXPECT_LE(std::abs(d.precision() - v.precision()), 0.02) << field::to_string(c);
+  }
+  for (const test::Evaluation* e : {&dev, &eval}) {
+    const test::Confident c = test::confident(e->confidences, 0.9);
+    EXPECT_GE(c.detections, 100);
+    EXPECT_GE(c.share_right(), 0.9);
+  }
+}
+
+/// Confidence means something on both families: among detections at least 0.9 sure, at least
+/// 90 % are right (issue 11), though it was calibrated on development frames only.
+TEST(Detector, NineInTenDetectionsAtLeastNinetyPercentSureAreRight) {
+  const Detector detector;
+  for (const auto& [name, variety, seed] : {std::tuple{"development", field::development_variety(), 101},
+                                            std::tuple{"held-out", field::evaluation_variety(), 9001}}) {
+    const test::Evaluation e = test::evaluate(detector, variety, static_cast<std::uint64_t>(seed), 2, {0.02, 0.03});
+    const test::Confident c = test::confident(e.confidences, 0.9);
+    std::printf("%s: %d of %zu detections at least 0.9 sure, %.3f of them right\n", name, c.detections, e.confidences.size(),
+                c.share_right());
+    EXPECT_GE(c.detections, 100) << name;
+    EXPECT_GE(c.share_right(), 0.9) << name;
   }
 }
 
@@ -318,33 +342,5 @@ TEST(Detector, RejectsImagesItCannotRead) {
   EXPECT_THROW(Detector({.bright_rise = -1.0}), std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace sunfleet::detector
-
-namespace sunfleet::detector {
-namespace {
-TEST(Detector, DISABLED_DiagMisses) {
-  const Detector detector;
-  std::map<std::string, int> saved;
-  test::for_each_frame(field::development_variety(), 101, 2, {0.02, 0.03}, 40, [&](const test::Sample& s) {
-    const auto found = detector.detect(s.image);
-    const auto parts = project_truth(s.generated.field, s.generated.truth, s.intrinsics, s.shot.pose);
-    for (const auto& t : parts) {
-      if (!t.whole) continue;
-      if (std::any_of(found.begin(), found.end(), [&](const Detection& d) { return names(d, t); })) continue;
-      const std::string key = std::string(field::to_string(t.anomaly->anomaly_class)) + "_" + std::string(field::to_string(t.anomaly->shape));
-      if (saved[key] >= 6) continue;
-      cv::Mat o = overlay(s.image, found, parts);
-      cv::rectangle(o, cv::Rect(t.box.x - 3, t.box.y - 3, t.box.width + 6, t.box.height + 6), cv::Scalar(0, 255, 255), 2);
-      const cv::Rect around = cv::Rect(t.box.x - 25, t.box.y - 25, t.box.width + 50, t.box.height + 50) & cv::Rect(0, 0, 640, 480);
-      cv::Mat raw, marked, heat, both;
-      cv::resize(s.image.visible(around), raw, {}, 4.0, 4.0, cv::INTER_NEAREST);
-      cv::resize(o(around), marked, {}, 4.0, 4.0, cv::INTER_NEAREST);
-      cv::resize(o(around + cv::Point(640, 0)), heat, {}, 4.0, 4.0, cv::INTER_NEAREST);
-      cv::hconcat(std::vector<cv::Mat>{raw, marked, heat}, both);
-      test::save_artifact("diag_" + key + "_" + std::to_string(saved[key]++), both);
-    }
-  });
-}
 }  // namespace
 }  // namespace sunfleet::detector

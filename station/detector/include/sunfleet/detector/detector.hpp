@@ -6,7 +6,7 @@
 //
 // How (stages.hpp): the panels' glass is the bluish, dark part of the image. Each glass region
 // is a panel as it appears: its convex hull, completed to the quadrilateral it is when sand on a
-// corner or along an edge hides some glass. Inside, pixels that differ from the glass are
+// corner hides the glass there. Inside, pixels that differ from the glass are
 // candidates: much brighter and not warm in hue (white: cracks, droppings, crazed glass) or much
 // warmer in hue (sand, nests); in the thermal channel, pixels warmer than their own panel's
 // median temperature by a margin in °C. Thresholds are relative to the frame's own glass, so
