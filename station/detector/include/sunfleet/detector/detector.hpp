@@ -54,7 +54,7 @@ struct DetectorConfig {
   int min_panel_area_px = 120;    ///< glass regions smaller than this are not panels, px
   int frame_margin_px = 1;        ///< candidates this close to a panel's outline are its frame, px
   double bright_rise = 55.0;      ///< brightness above the glass's of white regions, grey levels
-  double warm_rise = 45.0;        ///< (red − blue) above the glass's of sand and nests, grey levels
+  double warm_rise = 30.0;        ///< (red − blue) above the glass's of sand and nests, grey levels
   double white_warmth = 110.0;    ///< (red − blue) above the glass's up to which a bright region is white
   double white_peak = 105.0;      ///< peak brightness above the glass's of a white region, grey levels
   double min_area_px = 3.0;       ///< smallest region reported, px
