@@ -41,17 +41,21 @@ struct Samples {
   std::vector<int> y;
 };
 
-/// The label of a candidate: the class of the smallest truth part (of a class `labels` has) whose
-/// rectangle, grown as the scoring grows it, holds its centre; 0 (none) when there is none.
+/// The label of a candidate: the class of the truth part (of a class `labels` has) whose
+/// rectangle, grown as the scoring grows it, holds its centre and that overlaps its box the most
+/// (sand around a dropping on it is sand: its box is the sand's, though its centre is under the
+/// dropping); 0 (none) when there is none.
 int label_of(const detector::Candidate& c, const std::vector<test::Projected>& parts, const std::vector<AnomalyClass>& labels) {
   int label = 0;
-  double smallest = std::numeric_limits<double>::infinity();
+  double best = -1.0;
   for (const auto& t : parts) {
     const auto at = std::find(labels.begin(), labels.end(), t.anomaly->anomaly_class);
     if (at == labels.end()) continue;
     const detector::Detection d{.anomaly_class = t.anomaly->anomaly_class, .box = c.box, .centre_px = c.centre, .area_px = c.area, .confidence = 1.0};
-    if (test::names(d, t) && t.box.area() < smallest) {
-      smallest = t.box.area();
+    if (!test::names(d, t)) continue;
+    const double overlap = static_cast<double>((c.box & t.box).area()) / static_cast<double>((c.box | t.box).area());
+    if (overlap > best) {
+      best = overlap;
       label = static_cast<int>(at - labels.begin());
     }
   }
