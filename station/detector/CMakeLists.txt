@@ -14,8 +14,9 @@ target_link_libraries(train_detector PRIVATE sunfleet_warnings sunfleet::detecto
 target_include_directories(train_detector PRIVATE ${PROJECT_SOURCE_DIR}/tests/detector ${PROJECT_SOURCE_DIR}/tests/renderer)
 target_compile_definitions(train_detector PRIVATE SUNFLEET_ARTIFACT_DIR="${SUNFLEET_ARTIFACT_DIR}")
 set(SUNFLEET_DETECTOR_MODEL ${CMAKE_CURRENT_BINARY_DIR}/trained_model.cpp)
+# Leaks at a build tool's exit are no finding of a sanitizer build.
 add_custom_command(OUTPUT ${SUNFLEET_DETECTOR_MODEL}
-  COMMAND train_detector ${SUNFLEET_DETECTOR_MODEL}
+  COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0 $<TARGET_FILE:train_detector> ${SUNFLEET_DETECTOR_MODEL}
   DEPENDS train_detector
   COMMENT "Training the detector's classifier on rendered development-family frames"
   VERBATIM)
