@@ -174,10 +174,12 @@ void print(const char* title, const test::Evaluation& e) {
 /// Asserts issue 11's targets: on the held-out family precision and recall ≥ 0.98 per class,
 /// median localisation ≤ 3 cm, at most 0.02 between the families; among detections with
 /// confidence ≥ 0.9 at least 90 % right on both. Disabled because it fails, and the failure is
-/// the finding (bench_vision prints the same tables): with the learned classifier hot spots pass
-/// (1.000 / 1.000 held out) and cracks come close, but held-out BIRD (droppings and nests of
-/// other looks) and SOILING recall (sand drifts at the panels' edges) stay well short. Run it
-/// with --gtest_also_run_disabled_tests.
+/// the finding (bench_vision prints the same tables). Held out, precision / recall: SOILING
+/// 0.971 / 0.924, CRACK 0.974 / 0.925, BIRD 0.976 / 0.681, HOT_SPOT 1.000 / 1.000 (development:
+/// 0.993 / 0.897, 0.943 / 0.973, 0.983 / 0.936, 1.000 / 0.999). What is missed is mostly never a
+/// candidate: held-out droppings and thin line cracks with nothing detected at them (125 and 45
+/// parts), sand drifts a few pixels wide at a panel's outer edge (91); lighter held-out nests are
+/// taken for sand (42). Run it with --gtest_also_run_disabled_tests.
 TEST(Detector, DISABLED_GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
   const Detector detector;
   int saved = 0;
