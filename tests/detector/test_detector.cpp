@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "evaluation.hpp"
@@ -170,11 +171,15 @@ void print(const char* title, const test::Evaluation& e) {
 /// top of another class), at 2 and 3 cm/px with roll, pitch and motion blur: the development
 /// family (what the detector was tuned on) beside the held-out evaluation family.
 ///
-/// Disabled because it fails, and the failure is the finding: on the held-out family BIRD
-/// precision and recall are about 0.65 and 0.6 (development: 0.88 and 0.90) because the
-/// held-out nests are lighter brown and the detector tells a nest from sand by brightness; the
-/// other classes are within 0.05. Run it with --gtest_also_run_disabled_tests; bench_vision
-/// prints the same tables.
+/// Asserts issue 11's targets: on the held-out family precision and recall ≥ 0.98 per class,
+/// median localisation ≤ 3 cm, at most 0.02 between the families; among detections with
+/// confidence ≥ 0.9 at least 90 % right on both. Disabled because it fails, and the failure is
+/// the finding (bench_vision prints the same tables). Held out, precision / recall: SOILING
+/// 0.971 / 0.924, CRACK 0.974 / 0.925, BIRD 0.976 / 0.681, HOT_SPOT 1.000 / 1.000 (development:
+/// 0.993 / 0.897, 0.943 / 0.973, 0.983 / 0.936, 1.000 / 0.999). What is missed is mostly never a
+/// candidate: held-out droppings and thin line cracks with nothing detected at them (125 and 45
+/// parts), sand drifts a few pixels wide at a panel's outer edge (91); lighter held-out nests are
+/// taken for sand (42). Run it with --gtest_also_run_disabled_tests.
 TEST(Detector, DISABLED_GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
   const Detector detector;
   int saved = 0;
@@ -199,10 +204,31 @@ TEST(Detector, DISABLED_GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
     std::printf("%-9s dev P %.3f R %.3f loc %.1f cm | eval P %.3f R %.3f loc %.1f cm\n", std::string(field::to_string(c)).c_str(),
                 d.precision(), d.recall(), 100 * d.median_error_m(), v.precision(), v.recall(), 100 * v.median_error_m());
     EXPECT_GE(v.truths, 20) << field::to_string(c);
-    EXPECT_GE(v.precision(), 0.9) << field::to_string(c);
-    EXPECT_GE(v.recall(), 0.9) << field::to_string(c);
-    EXPECT_LE(std::abs(d.recall() - v.recall()), 0.05) << field::to_string(c);
-    EXPECT_LE(std::abs(d.precision() - v.precision()), 0.05) << field::to_string(c);
+    EXPECT_GE(v.precision(), 0.98) << field::to_string(c);
+    EXPECT_GE(v.recall(), 0.98) << field::to_string(c);
+    EXPECT_LE(v.median_error_m(), 0.03) << field::to_string(c);
+    EXPECT_LE(std::abs(d.recall() - v.recall()), 0.02) << field::to_string(c);
+    EXPECT_LE(std::abs(d.precision() - v.precision()), 0.02) << field::to_string(c);
+  }
+  for (const test::Evaluation* e : {&dev, &eval}) {
+    const test::Confident c = test::confident(e->confidences, 0.9);
+    EXPECT_GE(c.detections, 100);
+    EXPECT_GE(c.share_right(), 0.9);
+  }
+}
+
+/// Confidence means something on both families: among detections at least 0.9 sure, at least
+/// 90 % are right (issue 11), though it was calibrated on development frames only.
+TEST(Detector, NineInTenDetectionsAtLeastNinetyPercentSureAreRight) {
+  const Detector detector;
+  for (const auto& [name, variety, seed] : {std::tuple{"development", field::development_variety(), 101},
+                                            std::tuple{"held-out", field::evaluation_variety(), 9001}}) {
+    const test::Evaluation e = test::evaluate(detector, variety, static_cast<std::uint64_t>(seed), 2, {0.02, 0.03});
+    const test::Confident c = test::confident(e.confidences, 0.9);
+    std::printf("%s: %d of %zu detections at least 0.9 sure, %.3f of them right\n", name, c.detections, e.confidences.size(),
+                c.share_right());
+    EXPECT_GE(c.detections, 100) << name;
+    EXPECT_GE(c.share_right(), 0.9) << name;
   }
 }
 
@@ -315,7 +341,7 @@ TEST(Detector, RejectsImagesItCannotRead) {
                             .thermal_min_c = 0,
                             .thermal_max_c = 100};
   EXPECT_THROW(detector.detect(small_thermal), std::invalid_argument);
-  EXPECT_THROW(Detector({.crack_elongation = 0.5}), std::invalid_argument);
+  EXPECT_THROW(Detector({.bright_rise = -1.0}), std::invalid_argument);
 }
 
 }  // namespace
