@@ -9,10 +9,7 @@ sunfleet_library(detector_stages
 # ml module and calibrates the confidence, and writes the model as C++. Deterministic: fixed seeds.
 find_library(SUNFLEET_OPENCV_ml opencv_ml REQUIRED)
 add_executable(train_detector train/train_detector.cpp)
-target_link_libraries(train_detector PRIVATE sunfleet_warnings sunfleet::detector_stages sunfleet::renderer sunfleet::camera
-  sunfleet::field ${SUNFLEET_OPENCV_ml})
-target_include_directories(train_detector PRIVATE ${PROJECT_SOURCE_DIR}/tests/detector ${PROJECT_SOURCE_DIR}/tests/renderer)
-target_compile_definitions(train_detector PRIVATE SUNFLEET_ARTIFACT_DIR="${SUNFLEET_ARTIFACT_DIR}")
+target_link_libraries(train_detector PRIVATE sunfleet_warnings sunfleet::detector_evaluation ${SUNFLEET_OPENCV_ml})
 set(SUNFLEET_DETECTOR_MODEL ${CMAKE_CURRENT_BINARY_DIR}/trained_model.cpp)
 # Leaks at a build tool's exit are no finding of a sanitizer build.
 add_custom_command(OUTPUT ${SUNFLEET_DETECTOR_MODEL}
@@ -24,3 +21,11 @@ add_custom_command(OUTPUT ${SUNFLEET_DETECTOR_MODEL}
 sunfleet_library(detector
   SOURCES src/detector.cpp ${SUNFLEET_DETECTOR_MODEL}
   DEPS sunfleet::detector_stages)
+
+# The detector scored on rendered frames of a field family: what the trainer calibrates on and
+# what the detector's tests and bench_vision report. Header-only.
+add_library(sunfleet_detector_evaluation INTERFACE)
+add_library(sunfleet::detector_evaluation ALIAS sunfleet_detector_evaluation)
+target_include_directories(sunfleet_detector_evaluation INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/include)
+target_link_libraries(sunfleet_detector_evaluation INTERFACE sunfleet::detector_stages sunfleet::renderer sunfleet::camera
+  sunfleet::field)

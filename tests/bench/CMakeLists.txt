@@ -57,10 +57,8 @@ endif()
 # The synthetic camera and the detector, frames per second on one core, against a ray-per-pixel
 # renderer and JPEG decoding (the baselines) in the same run. Before the timings: the detector's
 # per class table on the development and held-out families and its reliability curve, from the
-# test's evaluation (tests/detector/evaluation.hpp).
-sunfleet_benchmark(bench_vision SOURCES bench_vision.cpp
-  DEPS sunfleet::renderer sunfleet::detector sunfleet::field sunfleet::camera)
-target_include_directories(bench_vision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../detector ${CMAKE_CURRENT_SOURCE_DIR}/../renderer)
+# detector's evaluation (sunfleet/detector/evaluation.hpp).
+sunfleet_benchmark(bench_vision SOURCES bench_vision.cpp DEPS sunfleet::detector sunfleet::detector_evaluation)
 
 # The station's ingest of camera frames (decode, detect, geolocate, merge, store) against
 # decoding alone (the baseline), frames per second on one core.

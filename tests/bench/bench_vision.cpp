@@ -12,7 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
-#include "evaluation.hpp"
+#include "sunfleet/detector/evaluation.hpp"
 #include "sunfleet/camera/camera.hpp"
 #include "sunfleet/detector/detector.hpp"
 #include "sunfleet/field/generate.hpp"
@@ -22,6 +22,7 @@
 namespace {
 
 using namespace sunfleet;
+namespace evaluation = sunfleet::detector::evaluation;
 
 struct Setup {
   field::GeneratedField generated = field::generate(4, 12, 10, 1);
@@ -118,8 +119,8 @@ const detector::Image& held_out() {
     renderer::Settings settings;
     settings.seed = 9001;
     const renderer::Renderer r(g.field, g.truth, settings);
-    const test::Shot shot = test::shot_of(g.field, g.truth.anomalies.front(), settings.intrinsics, 0.025, 1);
-    return test::as_received(r.render(shot.pose, shot.motion, 1));
+    const evaluation::Shot shot = evaluation::shot_of(g.field, g.truth.anomalies.front(), settings.intrinsics, 0.025, 1);
+    return evaluation::as_received(r.render(shot.pose, shot.motion, 1));
   }();
   return image;
 }
@@ -138,11 +139,11 @@ void BM_DetectHeldOutFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_DetectHeldOutFrame)->Unit(benchmark::kMillisecond);
 
-void print_family(const char* name, const test::Evaluation& e) {
+void print_family(const char* name, const evaluation::Evaluation& e) {
   std::printf("%s: %d frames at 2 and 3 cm/px\n", name, e.frames);
   std::printf("| class | precision | recall | median localisation | detections | truths |\n|---|---|---|---|---|---|\n");
-  for (const auto c : test::kClasses) {
-    const test::Tally& t = e.all.at(c);
+  for (const auto c : evaluation::kClasses) {
+    const evaluation::Tally& t = e.all.at(c);
     std::printf("| %s | %.3f | %.3f | %.1f cm | %d | %d |\n", std::string(field::to_string(c)).c_str(), t.precision(),
                 t.recall(), 100.0 * t.median_error_m(), t.detections, t.truths);
   }
@@ -152,16 +153,16 @@ void print_family(const char* name, const test::Evaluation& e) {
 
 int main(int argc, char** argv) {
   const detector::Detector detector;
-  const test::Evaluation dev = test::evaluate(detector, field::development_variety(), 101, 2, {0.02, 0.03});
-  const test::Evaluation eval = test::evaluate(detector, field::evaluation_variety(), 9001, 2, {0.02, 0.03});
+  const evaluation::Evaluation dev = evaluation::evaluate(detector, field::development_variety(), 101, 2, {0.02, 0.03});
+  const evaluation::Evaluation eval = evaluation::evaluate(detector, field::evaluation_variety(), 9001, 2, {0.02, 0.03});
   print_family("development family (tuned on)", dev);
   print_family("held-out evaluation family", eval);
   for (const auto& [name, e] : {std::pair{"development", &dev}, std::pair{"held-out", &eval}}) {
     std::printf("reliability of the confidence (%s family)\n| confidence | detections | right |\n|---|---|---|\n", name);
-    for (const test::Bin& b : test::reliability(e->confidences)) {
+    for (const evaluation::Bin& b : evaluation::reliability(e->confidences)) {
       std::printf("| [%.2f, %.2f) | %d | %.3f |\n", b.lo, std::min(b.hi, 1.0), b.count, b.accuracy());
     }
-    const test::Confident c = test::confident(e->confidences, 0.9);
+    const evaluation::Confident c = evaluation::confident(e->confidences, 0.9);
     std::printf("confidence >= 0.9: %d detections, %.3f right\n\n", c.detections, c.share_right());
   }
   benchmark::Initialize(&argc, argv);

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "evaluation.hpp"
+#include "sunfleet/detector/evaluation.hpp"
 #include "scenes.hpp"
 #include "sunfleet/detector/detector.hpp"
 #include "sunfleet/field/generate.hpp"
@@ -57,7 +57,7 @@ TEST(DetectorDeltaT, AHotSpotsMeasuredDeltaTIsItsRenderedRiseWithinOneAndAHalfDe
       // Rolled, pitched and moving, as a drone on a sweep line.
       const camera::Pose pose = test::over_panel(g.field, {1, 2}, in, gsd, {3 * kDeg, -4 * kDeg, 0.4}, {0.1, -0.1});
       const renderer::Motion motion{.velocity_mps = {3.0, 0.5, 0.0}, .angular_rate_radps = {0.05, -0.05, 0.02}};
-      const Image image = test::as_received(renderer.render(pose, motion, ++k));
+      const Image image = evaluation::as_received(renderer.render(pose, motion, ++k));
       const std::vector<Detection> found = detector.detect(image);
       const std::string what = std::to_string(h.rise_c) + " °C at " + std::to_string(gsd) + " m/px";
       const auto hot = std::find_if(found.begin(), found.end(),

@@ -10,7 +10,7 @@
 #include <tuple>
 #include <vector>
 
-#include "evaluation.hpp"
+#include "sunfleet/detector/evaluation.hpp"
 #include "scenes.hpp"
 #include "sunfleet/detector/detector.hpp"
 #include "sunfleet/field/generate.hpp"
@@ -23,12 +23,12 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 using field::AnomalyClass;
 
-using test::as_received;
-using test::kClasses;
-using test::names;
-using test::project_truth;
-using test::Projected;
-using test::Tally;
+using evaluation::as_received;
+using evaluation::kClasses;
+using evaluation::names;
+using evaluation::project_truth;
+using evaluation::Projected;
+using evaluation::Tally;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -146,7 +146,7 @@ TEST(Detector, FindsAndClassifiesRenderedAnomaliesAtEveryResolution) {
 }
 
 /// Prints the per class table of an evaluation, by GSD and overall.
-void print(const char* title, const test::Evaluation& e) {
+void print(const char* title, const evaluation::Evaluation& e) {
   std::printf("%s: %d frames; precision / recall / median localisation (detections, truths)\n", title, e.frames);
   for (const auto& [gsd, tallies] : e.by_gsd) {
     std::printf("  %d cm/px", static_cast<int>(std::lround(gsd * 100)));
@@ -162,7 +162,7 @@ void print(const char* title, const test::Evaluation& e) {
     std::printf("  missed %s seen as %s: %d\n", std::string(field::to_string(pair.first)).c_str(),
                 std::string(field::to_string(pair.second)).c_str(), n);
   }
-  for (const test::Bin& b : test::reliability(e.confidences)) {
+  for (const evaluation::Bin& b : evaluation::reliability(e.confidences)) {
     std::printf("  confidence [%.2f, %.2f): %d detections, %.3f right\n", b.lo, std::min(b.hi, 1.0), b.count, b.accuracy());
   }
 }
@@ -183,7 +183,7 @@ void print(const char* title, const test::Evaluation& e) {
 TEST(Detector, DISABLED_GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
   const Detector detector;
   int saved = 0;
-  const test::Evaluation dev = test::evaluate(
+  const evaluation::Evaluation dev = evaluation::evaluate(
       detector, field::development_variety(), 101, 2, {0.02, 0.03}, 40,
       [&](const Image& image, const std::vector<Detection>& found, const std::vector<Projected>& truth) {
         if (saved >= 16) return;
@@ -195,7 +195,7 @@ TEST(Detector, DISABLED_GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
         cv::hconcat(raw, marked, both);
         test::save_artifact("family_dev_" + std::to_string(saved++), both);
       });
-  const test::Evaluation eval = test::evaluate(detector, field::evaluation_variety(), 9001, 2, {0.02, 0.03});
+  const evaluation::Evaluation eval = evaluation::evaluate(detector, field::evaluation_variety(), 9001, 2, {0.02, 0.03});
   print("development family", dev);
   print("evaluation family (held out)", eval);
   for (const AnomalyClass c : kClasses) {
@@ -210,8 +210,8 @@ TEST(Detector, DISABLED_GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
     EXPECT_LE(std::abs(d.recall() - v.recall()), 0.02) << field::to_string(c);
     EXPECT_LE(std::abs(d.precision() - v.precision()), 0.02) << field::to_string(c);
   }
-  for (const test::Evaluation* e : {&dev, &eval}) {
-    const test::Confident c = test::confident(e->confidences, 0.9);
+  for (const evaluation::Evaluation* e : {&dev, &eval}) {
+    const evaluation::Confident c = evaluation::confident(e->confidences, 0.9);
     EXPECT_GE(c.detections, 100);
     EXPECT_GE(c.share_right(), 0.9);
   }
@@ -223,8 +223,8 @@ TEST(Detector, NineInTenDetectionsAtLeastNinetyPercentSureAreRight) {
   const Detector detector;
   for (const auto& [name, variety, seed] : {std::tuple{"development", field::development_variety(), 101},
                                             std::tuple{"held-out", field::evaluation_variety(), 9001}}) {
-    const test::Evaluation e = test::evaluate(detector, variety, static_cast<std::uint64_t>(seed), 2, {0.02, 0.03});
-    const test::Confident c = test::confident(e.confidences, 0.9);
+    const evaluation::Evaluation e = evaluation::evaluate(detector, variety, static_cast<std::uint64_t>(seed), 2, {0.02, 0.03});
+    const evaluation::Confident c = evaluation::confident(e.confidences, 0.9);
     std::printf("%s: %d of %zu detections at least 0.9 sure, %.3f of them right\n", name, c.detections, e.confidences.size(),
                 c.share_right());
     EXPECT_GE(c.detections, 100) << name;

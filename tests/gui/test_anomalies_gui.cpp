@@ -77,7 +77,22 @@ TEST_F(GuiAnomalies, MarkersListDetailsAndExportsFollowTheStationDatabase) {
   store.record_mission({.id = "m1", .name = "morning", .field_name = f.name,
                         .started = std::chrono::time_point_cast<std::chrono::milliseconds>(std::chrono::system_clock::now()),
                         .ended = std::nullopt, .state = rs::MissionState::running});
-  store.upsert_report(report(f, "r1", AnomalyClass::hot_spot, {1, 2}, 0.95));
+  rs::Report hot = report(f, "r1", AnomalyClass::hot_spot, {1, 2}, 0.95);
+  {
+    // The thermal channel's crop: warm glass with a hotter cell, as the station keeps it.
+    QImage grey(64, 48, QImage::Format_Grayscale8);
+    grey.fill(90);
+    QPainter p(&grey);
+    p.fillRect(QRect(26, 18, 12, 12), QColor(220, 220, 220));
+    p.end();
+    QByteArray png;
+    QBuffer buffer(&png);
+    buffer.open(QIODevice::WriteOnly);
+    ASSERT_TRUE(grey.save(&buffer, "PNG"));
+    hot.delta_t_c = 24.5;
+    hot.thumbnail->thermal = rs::ThermalCrop{.png = std::vector<std::uint8_t>(png.begin(), png.end()), .min_c = 0.0, .max_c = 100.0};
+  }
+  store.upsert_report(hot);
   store.upsert_report(report(f, "r2", AnomalyClass::crack, {2, 5}, 0.80));
   store.upsert_report(report(f, "r3", AnomalyClass::soiling, {2, 7}, 0.60));
   store.upsert_report(report(f, "r4", AnomalyClass::bird, {3, 1}, 0.90));
@@ -109,8 +124,16 @@ TEST_F(GuiAnomalies, MarkersListDetailsAndExportsFollowTheStationDatabase) {
   EXPECT_TRUE(panel.details_text().contains("R02-P05")) << panel.details_text().toStdString();
   EXPECT_TRUE(panel.details_text().contains("confidence 0.80")) << panel.details_text().toStdString();
   EXPECT_TRUE(panel.thumbnail_shown());
+  EXPECT_FALSE(panel.thermal_shown()) << "r2 has no thermal crop";
   QTest::qWait(50);
   screenshot(window, "anomalies_marker_clicked");
+  // A hot spot shows its thermal crop beside the visible one.
+  panel.show_report("r1");
+  EXPECT_TRUE(panel.thumbnail_shown());
+  EXPECT_TRUE(panel.thermal_shown());
+  EXPECT_TRUE(panel.details_text().contains("major, ΔT 24.5 °C")) << panel.details_text().toStdString();
+  QTest::qWait(50);
+  screenshot(window, "anomalies_hot_spot_thermal");
 
   // Sorted by confidence, highest first; filtered by class and by row.
   ReportFilter& filter = *panel.filter();

@@ -1,1 +1,1 @@
-sunfleet_test(test_renderer SOURCES test_renderer.cpp DEPS sunfleet::renderer sunfleet::camera sunfleet::field)
+sunfleet_test(test_renderer SOURCES test_renderer.cpp DEPS sunfleet::renderer sunfleet::detector_evaluation)

@@ -2,6 +2,8 @@
 
 #include <fstream>
 #include <map>
+#include <optional>
+#include <vector>
 
 #include <QComboBox>
 #include <QFileDialog>
@@ -43,6 +45,7 @@ AnomalyPanel::AnomalyPanel(ReportSource& source, QWidget* parent)
       row_box_(new QSpinBox(this)),
       mission_box_(new QComboBox(this)),
       thumbnail_(new QLabel(this)),
+      thermal_(new QLabel(this)),
       details_(new QLabel(this)),
       counts_(new QLabel(this)) {
   filter_->setSourceModel(model_);
@@ -118,9 +121,11 @@ AnomalyPanel::AnomalyPanel(ReportSource& source, QWidget* parent)
   add_export("GeoJSON…", ExportKind::geojson);
   add_export("Summary page…", ExportKind::summary);
 
-  thumbnail_->setFixedSize(128, 128);
-  thumbnail_->setAlignment(Qt::AlignCenter);
-  thumbnail_->setStyleSheet("background: #111; border: 1px solid #444");
+  for (QLabel* crop : {thumbnail_, thermal_}) {
+    crop->setFixedSize(128, 128);
+    crop->setAlignment(Qt::AlignCenter);
+    crop->setStyleSheet("background: #111; border: 1px solid #444; color: #aaa");
+  }
   details_->setTextFormat(Qt::RichText);
   details_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
   // Wrapped: the findings' texts grow with the mission and must not widen the dock.
@@ -129,6 +134,7 @@ AnomalyPanel::AnomalyPanel(ReportSource& source, QWidget* parent)
   details_->setText("<i>Click a marker on the map or a row to see a finding.</i>");
   auto* detail_row = new QHBoxLayout;
   detail_row->addWidget(thumbnail_);
+  detail_row->addWidget(thermal_);
   detail_row->addWidget(details_, 1);
 
   auto* layout = new QVBoxLayout(this);
@@ -146,21 +152,36 @@ void AnomalyPanel::show_report(const std::string& report_id) {
   shown_ = r != nullptr ? report_id : std::string();
   if (r == nullptr) {
     thumbnail_->clear();
+    thermal_->clear();
+    thermal_->setToolTip({});
     details_->setText("<i>Click a marker on the map or a row to see a finding.</i>");
     return;
   }
-  QPixmap pixmap;
-  if (r->thumbnail) {
-    const QImage image = QImage::fromData(r->thumbnail->jpeg.data(), static_cast<int>(r->thumbnail->jpeg.size()), "JPEG");
-    if (!image.isNull()) pixmap = QPixmap::fromImage(image).scaled(thumbnail_->size(), Qt::KeepAspectRatio, Qt::SmoothTransformation);
-  }
-  if (pixmap.isNull()) {
-    thumbnail_->setPixmap({});
-    thumbnail_->setText(r->thumbnail ? "unreadable\nthumbnail" : "no thumbnail");
-  } else {
-    thumbnail_->setPixmap(pixmap);
-  }
-  details_->setText(QString("<b style='color:%1'>%2</b> on panel <b>%3</b><br>confidence %4, %5 sighting(s)<br>"
+  // Either crop shows what it can and says why when it cannot: a hot spot is seen in the
+  // thermal one, a crack or sand in the visible one.
+  const auto show = [](QLabel* label, const std::vector<std::uint8_t>& bytes, const char* format, const QString& missing) {
+    const QImage image = QImage::fromData(bytes.data(), static_cast<int>(bytes.size()), format);
+    if (image.isNull()) {
+      label->setPixmap({});
+      label->setText(missing);
+      return;
+    }
+    label->setPixmap(QPixmap::fromImage(image).scaled(label->size(), Qt::KeepAspectRatio, Qt::SmoothTransformation));
+  };
+  const std::optional<report_store::FalseColour> thermal =
+      r->thumbnail && r->thumbnail->thermal ? report_store::false_colour(*r->thumbnail->thermal) : std::nullopt;
+  show(thumbnail_, r->thumbnail ? r->thumbnail->jpeg : std::vector<std::uint8_t>{}, "JPEG",
+       r->thumbnail ? "unreadable\nthumbnail" : "no thumbnail");
+  show(thermal_, thermal ? thermal->png : std::vector<std::uint8_t>{}, "PNG",
+       r->thumbnail && r->thumbnail->thermal ? "unreadable\nthermal crop" : "no thermal\ncrop");
+  thermal_->setToolTip(thermal ? QString("thermal, false colour: %1 °C (dark) to %2 °C (bright)")
+                                     .arg(thermal->low_c, 0, 'f', 1)
+                                     .arg(thermal->high_c, 0, 'f', 1)
+                               : QString());
+  const std::string_view severity_name = report_store::to_string(report_store::severity(*r));
+  QString severity = QString::fromUtf8(severity_name.data(), static_cast<qsizetype>(severity_name.size()));
+  if (r->delta_t_c) severity += QString(", ΔT %1 °C above the panel").arg(*r->delta_t_c, 0, 'f', 1);
+  details_->setText(QString("<b style='color:%1'>%2</b> on panel <b>%3</b>, %14<br>confidence %4, %5 sighting(s)<br>"
                             "at (%6, %7, %8) m, on the panel (%9, %10) m<br>first seen %11 s by %12<br>"
                             "<span style='color:#888'>%13</span>")
                         .arg(style::anomaly(r->anomaly_class).name(), style::anomaly_name(r->anomaly_class),
@@ -173,7 +194,7 @@ void AnomalyPanel::show_report(const std::string& report_id) {
                         .arg(r->panel_uv.x(), 0, 'f', 2)
                         .arg(r->panel_uv.y(), 0, 'f', 2)
                         .arg(r->first_seen_s, 0, 'f', 1)
-                        .arg(QString::fromStdString(r->first_vehicle), QString::fromStdString(r->id)));
+                        .arg(QString::fromStdString(r->first_vehicle), QString::fromStdString(r->id), severity));
   for (int i = 0; i < filter_->rowCount(); ++i) {
     if (filter_->data(filter_->index(i, 0), ReportTableModel::kIdRole).toString().toStdString() == report_id) {
       view_->selectionModel()->setCurrentIndex(filter_->index(i, 0),
@@ -186,6 +207,7 @@ void AnomalyPanel::show_report(const std::string& report_id) {
 
 QString AnomalyPanel::details_text() const { return details_->text(); }
 bool AnomalyPanel::thumbnail_shown() const { return !thumbnail_->pixmap().isNull(); }
+bool AnomalyPanel::thermal_shown() const { return !thermal_->pixmap().isNull(); }
 
 QString AnomalyPanel::export_to(ExportKind kind, const std::filesystem::path& file) const {
   try {

@@ -19,12 +19,13 @@
 #include <string>
 #include <vector>
 
-#include "evaluation.hpp"
+#include "sunfleet/detector/evaluation.hpp"
 #include "sunfleet/detector/stages.hpp"
 
 namespace {
 
 using namespace sunfleet;
+namespace evaluation = sunfleet::detector::evaluation;
 using field::AnomalyClass;
 
 /// Development seeds of the fields trained on, and of those calibrated on; the tests report the
@@ -45,14 +46,14 @@ struct Samples {
 /// rectangle, grown as the scoring grows it, holds its centre and that overlaps its box the most
 /// (sand around a dropping on it is sand: its box is the sand's, though its centre is under the
 /// dropping); 0 (none) when there is none.
-int label_of(const detector::Candidate& c, const std::vector<test::Projected>& parts, const std::vector<AnomalyClass>& labels) {
+int label_of(const detector::Candidate& c, const std::vector<evaluation::Projected>& parts, const std::vector<AnomalyClass>& labels) {
   int label = 0;
   double best = -1.0;
   for (const auto& t : parts) {
     const auto at = std::find(labels.begin(), labels.end(), t.anomaly->anomaly_class);
     if (at == labels.end()) continue;
     const detector::Detection d{.anomaly_class = t.anomaly->anomaly_class, .box = c.box, .centre_px = c.centre, .area_px = c.area, .confidence = 1.0};
-    if (!test::names(d, t)) continue;
+    if (!evaluation::names(d, t)) continue;
     const double overlap = static_cast<double>((c.box & t.box).area()) / static_cast<double>((c.box | t.box).area());
     if (overlap > best) {
       best = overlap;
@@ -203,8 +204,8 @@ int main(int argc, char** argv) {
   try {
     const detector::DetectorConfig config;
     Samples visible, thermal;
-    test::for_each_frame(field::development_variety(), kTrainSeed, kTrainFields, {0.02, 0.025, 0.03}, 40, [&](const test::Sample& s) {
-      const auto parts = test::project_truth(s.generated.field, s.generated.truth, s.intrinsics, s.shot.pose);
+    evaluation::for_each_frame(field::development_variety(), kTrainSeed, kTrainFields, {0.02, 0.025, 0.03}, 40, [&](const evaluation::Sample& s) {
+      const auto parts = evaluation::project_truth(s.generated.field, s.generated.truth, s.intrinsics, s.shot.pose);
       for (const detector::Candidate& c : detector::candidates(s.image, config)) {
         const bool hot = c.kind == detector::Kind::hot;
         Samples& to = hot ? thermal : visible;
@@ -216,11 +217,11 @@ int main(int argc, char** argv) {
 
     detector::DetectorConfig all = config;
     all.min_confidence = 0.0;
-    const test::Evaluation e = test::evaluate([&](const detector::Image& image) { return detector::detect_with(image, all, model); },
+    const evaluation::Evaluation e = evaluation::evaluate([&](const detector::Image& image) { return detector::detect_with(image, all, model); },
                                               field::development_variety(), kCalibrationSeed, kCalibrationFields, {0.02, 0.03});
     for (const auto& [c, seen] : e.confidences_by_class) {
       model.calibration[c] = calibrate(seen);
-      const test::Tally& t = e.all.at(c);
+      const evaluation::Tally& t = e.all.at(c);
       std::printf("train_detector: calibration %s: %zu detections in %zu steps; before it P %.3f R %.3f\n",
                   std::string(field::to_string(c)).c_str(), seen.size(), model.calibration[c].upper.size(), t.precision(), t.recall());
     }

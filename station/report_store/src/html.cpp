@@ -25,9 +25,7 @@ constexpr double kMarkerRadiusPx = 4.5;
 /// Thumbnails are cut 64 px and up; shown smaller than this a defect cannot be made out.
 constexpr int kThumbnailMinWidthPx = 200;
 
-/// The thermal false colour, cold to hot, RGB: an "iron" palette as thermography reports use, whose
-/// brightness rises steadily so that it also reads in grey print. Pixels and the scale bar both
-/// come from it.
+/// false_colour()'s palette, cold to hot, RGB; the pixels and the scale bar both come from it.
 constexpr std::array<std::array<int, 3>, 6> kIron{
     {{0, 0, 16}, {60, 0, 120}, {160, 20, 130}, {230, 80, 30}, {255, 180, 0}, {255, 250, 210}}};
 
@@ -89,14 +87,8 @@ std::array<int, 3> iron(double t) {
   return rgb;
 }
 
-/// A thermal crop in false colour, stretched over the temperatures it holds, as a PNG.
-struct FalseColour {
-  std::vector<std::uint8_t> png;
-  double low_c = 0.0;   ///< temperature of the palette's cold end
-  double high_c = 0.0;  ///< and of its hot end
-};
+}  // namespace
 
-/// Empty when the stored crop does not decode: the page says so instead of showing it.
 std::optional<FalseColour> false_colour(const ThermalCrop& crop) {
   const cv::Mat raw(1, static_cast<int>(crop.png.size()), CV_8UC1, const_cast<std::uint8_t*>(crop.png.data()));
   const cv::Mat grey = cv::imdecode(raw, cv::IMREAD_GRAYSCALE);
@@ -120,6 +112,8 @@ std::optional<FalseColour> false_colour(const ThermalCrop& crop) {
   out.high_c = crop.min_c + hi * per_level;
   return out;
 }
+
+namespace {
 
 /// The palette as a CSS gradient, cold at the bottom.
 std::string iron_gradient() {

@@ -41,6 +41,8 @@ class AnomalyPanel : public QWidget {
   /// The details shown: class, panel and confidence in words, and whether a thumbnail is shown.
   QString details_text() const;
   bool thumbnail_shown() const;
+  /// Whether the thermal crop is shown beside it, in false colour.
+  bool thermal_shown() const;
   const std::string& shown_report() const { return shown_; }
 
  signals:
@@ -59,6 +61,7 @@ class AnomalyPanel : public QWidget {
   QSpinBox* row_box_;
   QComboBox* mission_box_;
   QLabel* thumbnail_;
+  QLabel* thermal_;  ///< the same crop of the thermal channel, in false colour
   QLabel* details_;
   QLabel* counts_;
   std::string shown_;

@@ -94,6 +94,17 @@ nlohmann::json to_geojson(std::span<const Report> reports, const field::Field& f
 /// common crystalline module of today.
 inline constexpr double kDefaultPanelRatingW = 400.0;
 
+/// A thermal crop in false colour (an "iron" palette, as thermography reports use, whose
+/// brightness rises steadily so that it also reads in grey print), stretched over the
+/// temperatures the crop holds: what the summary page and the GUI show beside a visible crop.
+struct FalseColour {
+  std::vector<std::uint8_t> png;  ///< a complete PNG file, RGB
+  double low_c = 0.0;             ///< temperature of the palette's cold end, °C
+  double high_c = 0.0;            ///< and of its hot end
+};
+/// Empty when the stored crop does not decode.
+std::optional<FalseColour> false_colour(const ThermalCrop& crop);
+
 /// One self-contained HTML page: the mission, counts per class and severity, the power the
 /// findings are estimated to take (kDefaultPanelRatingW × the largest affected_share() on each
 /// panel), a table of findings (severity, a hot spot's ΔT, place on the panel, WGS84, recommended

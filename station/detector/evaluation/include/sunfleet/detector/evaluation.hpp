@@ -2,7 +2,8 @@
 // The detector scored frame by frame on fields of a family (field::generate_varied), drawn by the
 // real renderer and passed through the vehicle's JPEG: per class precision, recall and the
 // localisation of the detections on the panel, and every detection's confidence beside whether
-// it was right (the reliability curve). Shared by test_detector and bench_vision.
+// it was right (the reliability curve). What the detector's trainer calibrates on, and what
+// test_detector and bench_vision report.
 //
 // A truth anomaly counts when one of its parts (the piece on one panel it touches) lies whole in
 // the frame; it is found when a detection of its class has its centre within that part's image
@@ -10,6 +11,7 @@
 // of its class in view, whole or not; detections the inspector drops at the image border
 // (inspection::locate) are not counted.
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -22,13 +24,23 @@
 #include <string>
 #include <vector>
 
-#include "scenes.hpp"
 #include "sunfleet/camera/camera.hpp"
 #include "sunfleet/detector/detector.hpp"
 #include "sunfleet/field/generate.hpp"
 #include "sunfleet/renderer/renderer.hpp"
 
-namespace sunfleet::test {
+namespace sunfleet::detector::evaluation {
+
+/// A camera above panel `id`'s centre (moved by `offset`, m, on the ground) at the height that
+/// gives `gsd` (m/px) there for a level camera, turned to `attitude` (roll, pitch, yaw; rad).
+inline camera::Pose over_panel(const field::Field& field, field::PanelId id, const camera::Intrinsics& intrinsics,
+                               double gsd, const Eigen::Vector3d& attitude,
+                               const Eigen::Vector2d& offset = Eigen::Vector2d::Zero()) {
+  const field::Panel panel = field::panel(field, id);
+  const Eigen::Vector3d centre = panel.point({0.5 * panel.width, 0.5 * panel.length});
+  const double height = camera::range_for_gsd(intrinsics, gsd, panel.plane().normal);
+  return {.position = centre + Eigen::Vector3d(offset.x(), offset.y(), height), .attitude = attitude};
+}
 
 inline constexpr std::array<field::AnomalyClass, 4> kClasses{field::AnomalyClass::soiling, field::AnomalyClass::crack,
                                                              field::AnomalyClass::bird, field::AnomalyClass::hot_spot};
@@ -288,4 +300,4 @@ inline Confident confident(const std::vector<std::pair<double, bool>>& confidenc
   return out;
 }
 
-}  // namespace sunfleet::test
+}  // namespace sunfleet::detector::evaluation
