@@ -88,14 +88,13 @@ rs::Report bench_report(std::int64_t i, const std::optional<std::vector<std::uin
           .thumbnail = jpeg ? std::optional(rs::Thumbnail{*jpeg, 64, 48, 0.9}) : std::nullopt};
 }
 
-void BM_StoreBatched(benchmark::State& state) {
-  const TempStore temp;
-  rs::ReportStore store(temp.file());
-  const auto jpeg = thumbnail_jpeg(state.range(0));
+/// One report of `make(i)` per benchmark iteration, committed kBatch at a time.
+template <class Make>
+void insert_batched(benchmark::State& state, rs::ReportStore& store, const Make& make) {
   std::int64_t i = 0;
   std::optional<rs::Transaction> batch(store.transaction());
   for (auto _ : state) {
-    store.upsert_report(bench_report(i++, jpeg));
+    store.upsert_report(make(i++));
     if (i % kBatch == 0) {
       batch->commit();
       batch.reset();
@@ -104,6 +103,13 @@ void BM_StoreBatched(benchmark::State& state) {
   }
   batch->commit();
   state.SetItemsProcessed(state.iterations());
+}
+
+void BM_StoreBatched(benchmark::State& state) {
+  const TempStore temp;
+  rs::ReportStore store(temp.file());
+  const auto jpeg = thumbnail_jpeg(state.range(0));
+  insert_batched(state, store, [&](std::int64_t i) { return bench_report(i, jpeg); });
 }
 BENCHMARK(BM_StoreBatched)->Arg(0)->Arg(2048)->UseRealTime();
 
@@ -207,18 +213,7 @@ void BM_StoreThermalCrops(benchmark::State& state) {
   const auto jpeg = *thumbnail_jpeg(2048);
   const rs::ThermalCrop crop = thermal_crop();
   const rs::ThermalCrop* thermal = state.range(0) ? &crop : nullptr;
-  std::int64_t i = 0;
-  std::optional<rs::Transaction> batch(store.transaction());
-  for (auto _ : state) {
-    store.upsert_report(thermal_report(i++, jpeg, thermal));
-    if (i % kBatch == 0) {
-      batch->commit();
-      batch.reset();
-      batch.emplace(store.transaction());
-    }
-  }
-  batch->commit();
-  state.SetItemsProcessed(state.iterations());
+  insert_batched(state, store, [&](std::int64_t i) { return thermal_report(i, jpeg, thermal); });
   if (thermal) state.counters["thermal_png_bytes"] = static_cast<double>(thermal->png.size());
 }
 BENCHMARK(BM_StoreThermalCrops)->Arg(0)->Arg(1)->UseRealTime();

@@ -8,6 +8,8 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <utility>
 
 #include "sunfleet/sqlite/schema.hpp"
@@ -256,7 +258,7 @@ std::string describe(const Report& r) {
 // larger one, a NULL being none (SQL's max() of a NULL is NULL). SET expressions all see
 // the stored row's old values, so order does not matter. The WHERE keeps a report id from
 // moving to another mission, class or panel: such an upsert changes no row.
-constexpr std::string_view kUpsertReport = R"sql(
+constexpr std::string_view kUpsertInsert = R"sql(
 INSERT INTO reports (report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, u_m, v_m,
                      confidence, observations, first_seen_s, last_seen_s, first_vehicle,
                      thumbnail, thumbnail_width_px, thumbnail_height_px, thumbnail_confidence, extent_m,
@@ -265,42 +267,40 @@ INSERT INTO reports (report_id, mission_id, class, panel_row, panel_index, x_m, 
 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20,
         ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28)
 ON CONFLICT (report_id) DO UPDATE SET
-  x_m = (x_m * observations + excluded.x_m * excluded.observations) / (observations + excluded.observations),
-  y_m = (y_m * observations + excluded.y_m * excluded.observations) / (observations + excluded.observations),
-  z_m = (z_m * observations + excluded.z_m * excluded.observations) / (observations + excluded.observations),
-  u_m = (u_m * observations + excluded.u_m * excluded.observations) / (observations + excluded.observations),
-  v_m = (v_m * observations + excluded.v_m * excluded.observations) / (observations + excluded.observations),
-  confidence = max(confidence, excluded.confidence),
+)sql";
+
+/// Merged as means weighted by the observations on each side.
+constexpr std::array<std::string_view, 5> kMeanColumns{"x_m", "y_m", "z_m", "u_m", "v_m"};
+/// The thumbnail's columns: replaced together, and only by a surer thumbnail.
+constexpr std::array<std::string_view, 11> kThumbnailColumns{
+    "thumbnail",           "thumbnail_width_px", "thumbnail_height_px", "thumbnail_box_x",
+    "thumbnail_box_y",     "thumbnail_box_width", "thumbnail_box_height", "thermal_thumbnail",
+    "thermal_min_c",       "thermal_max_c",       "thumbnail_confidence"};
+
+const std::string& upsert_report_sql() {
+  static const std::string sql = [] {
+    std::string set;
+    for (const std::string_view c : kMeanColumns)
+      set += fmt::format("  {0} = ({0} * observations + excluded.{0} * excluded.observations) / (observations + "
+                         "excluded.observations),\n",
+                         c);
+    set += R"sql(  confidence = max(confidence, excluded.confidence),
   observations = observations + excluded.observations,
   first_vehicle = iif(excluded.first_seen_s < first_seen_s, excluded.first_vehicle, first_vehicle),
   first_seen_s = min(first_seen_s, excluded.first_seen_s),
   last_seen_s = max(last_seen_s, excluded.last_seen_s),
   extent_m = max(extent_m, excluded.extent_m),
-  delta_t_c = max(coalesce(delta_t_c, excluded.delta_t_c), coalesce(excluded.delta_t_c, delta_t_c)),
-  thumbnail = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1), excluded.thumbnail, thumbnail),
-  thumbnail_width_px = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                           excluded.thumbnail_width_px, thumbnail_width_px),
-  thumbnail_height_px = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                            excluded.thumbnail_height_px, thumbnail_height_px),
-  thumbnail_box_x = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                        excluded.thumbnail_box_x, thumbnail_box_x),
-  thumbnail_box_y = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                        excluded.thumbnail_box_y, thumbnail_box_y),
-  thumbnail_box_width = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                            excluded.thumbnail_box_width, thumbnail_box_width),
-  thumbnail_box_height = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                             excluded.thumbnail_box_height, thumbnail_box_height),
-  thermal_thumbnail = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                          excluded.thermal_thumbnail, thermal_thumbnail),
-  thermal_min_c = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                      excluded.thermal_min_c, thermal_min_c),
-  thermal_max_c = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                      excluded.thermal_max_c, thermal_max_c),
-  thumbnail_confidence = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1),
-                             excluded.thumbnail_confidence, thumbnail_confidence)
+  delta_t_c = max(coalesce(delta_t_c, excluded.delta_t_c), coalesce(excluded.delta_t_c, delta_t_c)))sql";
+    for (const std::string_view c : kThumbnailColumns)
+      set += fmt::format(",\n  {0} = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1), excluded.{0}, {0})",
+                         c);
+    return std::string(kUpsertInsert) + set + R"sql(
 WHERE mission_id = excluded.mission_id AND class = excluded.class
   AND panel_row = excluded.panel_row AND panel_index = excluded.panel_index
 )sql";
+  }();
+  return sql;
+}
 
 }  // namespace
 
@@ -462,7 +462,7 @@ void ReportStore::upsert_report(const Report& r) {
   check(r);
   const std::span<const std::uint8_t> no_jpeg;
   const auto& t = r.thumbnail;
-  auto q = connection_->query(kUpsertReport, fmt::format("upsert report '{}' of mission '{}'", r.id, r.mission_id));
+  auto q = connection_->query(upsert_report_sql(), fmt::format("upsert report '{}' of mission '{}'", r.id, r.mission_id));
   q.bind(1, r.id)
       .bind(2, r.mission_id)
       .bind(3, field::to_string(r.anomaly_class))
