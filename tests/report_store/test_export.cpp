@@ -96,6 +96,30 @@ std::size_t occurrences(const std::string& text, const std::string& what) {
 
 field::Field small_field() { return field::generate(2, 4, 0, 1).field; }
 
+/// An image inlined in a page: its base64 payload and its alt text.
+struct InlineImage {
+  std::string base64;
+  std::string alt;
+};
+
+/// The inline images of `html` of one MIME type, in order. Found by search rather than
+/// std::regex, whose matcher recurses once per character and overflows the stack on a long
+/// payload under AddressSanitizer.
+std::vector<InlineImage> inline_images(const std::string& html, std::string_view mime) {
+  std::vector<InlineImage> out;
+  const std::string start = "<img src=\"data:" + std::string(mime) + ";base64,";
+  for (std::size_t at = html.find(start); at != std::string::npos; at = html.find(start, at + 1)) {
+    const std::size_t payload = at + start.size();
+    const std::size_t payload_end = html.find('"', payload);
+    const std::size_t tag_end = html.find('>', payload_end);
+    InlineImage image{html.substr(payload, payload_end - payload), {}};
+    const std::size_t alt = html.find("alt=\"", payload_end);
+    if (alt != std::string::npos && alt < tag_end) image.alt = html.substr(alt + 5, html.find('"', alt + 5) - alt - 5);
+    out.push_back(std::move(image));
+  }
+  return out;
+}
+
 TEST(Csv, ParsesBackWithQuotesCommasAndLineBreaks) {
   const auto field = small_field();
   ASSERT_TRUE(field.wgs84_origin);
@@ -366,10 +390,10 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
   // spot's thermal crop beside it in false colour, with its scale and the box on both.
   EXPECT_EQ(occurrences(html, "<img "), thumbnails.size() + 1);
   EXPECT_EQ(occurrences(html, "src="), thumbnails.size() + 1);
-  const std::regex png(R"re(<img src="data:image/png;base64,([A-Za-z0-9+/=]+)" width="200" height="150" alt="h1 thermal")re");
-  std::smatch thermal;
-  ASSERT_TRUE(std::regex_search(html, thermal, png));
-  const cv::Mat coloured = cv::imdecode(decode_base64(thermal[1].str()), cv::IMREAD_UNCHANGED);
+  const auto pngs = inline_images(html, "image/png");
+  ASSERT_EQ(pngs.size(), 1u);
+  EXPECT_EQ(pngs[0].alt, "h1 thermal");
+  const cv::Mat coloured = cv::imdecode(decode_base64(pngs[0].base64), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(coloured.type(), CV_8UC3);
   EXPECT_EQ(coloured.size(), cv::Size(64, 48));
   const cv::Vec3b hot = coloured.at<cv::Vec3b>(24, 32), cold = coloured.at<cv::Vec3b>(24, 0);
@@ -380,14 +404,14 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
   EXPECT_EQ(occurrences(html, "<span class=\"box\" style=\"left: 50px; top: 50px; width: 100px; height: 50px\">"), 2u)
       << "the 32 x 16 px box at (16, 16), scaled by 200 / 64, on both crops";
   EXPECT_THAT(html, HasSubstr("h1 — HOT_SPOT on R02-P04, major, ΔT 23.5 °C"));
-  const std::regex image(R"re(<img src="data:image/jpeg;base64,([A-Za-z0-9+/=]+)"[^>]*alt="([^"]*) visible")re");
-  std::size_t decoded = 0;
-  for (std::sregex_iterator it(html.begin(), html.end(), image), end; it != end; ++it, ++decoded) {
-    const std::string alt = std::regex_replace((*it)[2].str(), std::regex("&lt;b&gt;&amp;"), "<b>&");
+  const auto jpegs = inline_images(html, "image/jpeg");
+  EXPECT_EQ(jpegs.size(), thumbnails.size());
+  for (const auto& image : jpegs) {
+    ASSERT_TRUE(image.alt.ends_with(" visible")) << image.alt;
+    const std::string alt = std::regex_replace(image.alt.substr(0, image.alt.size() - 8), std::regex("&lt;b&gt;&amp;"), "<b>&");
     ASSERT_TRUE(thumbnails.contains(alt)) << alt;
-    EXPECT_EQ(decode_base64((*it)[1].str()), thumbnails[alt]) << alt;
+    EXPECT_EQ(decode_base64(image.base64), thumbnails[alt]) << alt;
   }
-  EXPECT_EQ(decoded, thumbnails.size());
   EXPECT_EQ(occurrences(html, "width=\"200\" height=\"150\""), thumbnails.size() + 1) << "64 x 48 crops shown 200 px wide";
 
   // Each marker lies on the drawing of its report's panel.
