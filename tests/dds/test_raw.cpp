@@ -96,7 +96,11 @@ TEST(RawDds, ARawReaderGetsTheTypedWritersBytesInstanceAndWriter) {
       {.on_sample = [&](const msg::Telemetry& t, const sd::SampleInfo& i) { typed_got.push({t, i}); }});
   sd::Participant writer_side({.domain = domain});
   auto writer = writer_side.writer<msg::Telemetry>();
+  // Matched on both sides: telemetry is best effort, and a reader drops what a writer it has
+  // not matched yet sends it, though that writer already counts the reader.
   ASSERT_TRUE(writer.wait_for_readers(2, 10s));
+  ASSERT_TRUE(reader.wait_for_writers(1, 10s));
+  ASSERT_TRUE(typed_reader.wait_for_writers(1, 10s));
   for (int i = 0; i < 5; ++i) {
     msg::Telemetry t = sample_telemetry(i % 2 ? "uav1" : "uav2");
     t.stamp_s(i);
