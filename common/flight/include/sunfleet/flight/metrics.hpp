@@ -68,8 +68,9 @@ class CostAccumulator {
   /// α J1 + (1 − α) J2 as it would be if the run ended now after `steps` samples in all;
   /// it only grows as samples are added.
   double cost_so_far(double alpha, long steps) const {
-    const double k = static_cast<double>(steps);
-    return alpha * (j1_ / k) + (1.0 - alpha) * (j2_ / k);
+    Metrics m;
+    finish(m, steps);
+    return m.cost(alpha);
   }
   /// j1 and j2 averaged over `steps` samples (at least 1), and the duration flown.
   void finish(Metrics& m, long steps) const {

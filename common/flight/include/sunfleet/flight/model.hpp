@@ -14,11 +14,7 @@ class Mixer {
   /// Rotor speeds that realise `u` as closely as the motors allow: ωi² from the inverse
   /// mixing matrix, each clamped to [0, ω_max²]. rad/s. Inline, as inputs(): both run at
   /// every closed-loop step.
-  RotorSpeeds rotor_speeds(const Inputs& u) const {
-    // Clamping ωi² rather than ωi keeps a rotor asked to spin "negatively" at rest instead
-    // of producing NaN; the caller sees what was achieved through inputs().
-    return (unmix_ * u).cwiseMax(0.0).cwiseMin(omega_max_sq_).cwiseSqrt();
-  }
+  RotorSpeeds rotor_speeds(const Inputs& u) const { return clamped(unmix_ * u).cwiseSqrt(); }
   /// Inputs that the given rotor speeds actually produce.
   Inputs inputs(const RotorSpeeds& omega) const { return mix_ * omega.cwiseAbs2(); }
   /// rotor_speeds(u) and the inputs they achieve. With no rotor at a limit those are `u`
@@ -30,13 +26,18 @@ class Mixer {
   };
   Realised realise(const Inputs& u) const {
     const RotorSpeeds squared = unmix_ * u;
-    const RotorSpeeds clamped = squared.cwiseMax(0.0).cwiseMin(omega_max_sq_);
-    const RotorSpeeds omega = clamped.cwiseSqrt();
-    if ((clamped.array() == squared.array()).all()) return {omega, u};
+    const RotorSpeeds limited = clamped(squared);
+    const RotorSpeeds omega = limited.cwiseSqrt();
+    if ((limited.array() == squared.array()).all()) return {omega, u};
     return {omega, inputs(omega)};
   }
 
  private:
+  /// ωi² within [0, ω_max²]. Clamping ωi² rather than ωi keeps a rotor asked to spin
+  /// "negatively" at rest instead of producing NaN; the caller sees what was achieved
+  /// through inputs().
+  RotorSpeeds clamped(const RotorSpeeds& squared) const { return squared.cwiseMax(0.0).cwiseMin(omega_max_sq_); }
+
   Eigen::Matrix4d mix_;
   Eigen::Matrix4d unmix_;
   double omega_max_sq_;
