@@ -502,7 +502,9 @@ GeneratedField generate_varied(int rows, int panels_per_row, int anomalies, std:
       if (c == AnomalyClass::soiling && id.index < panels_per_row && rng.uniform() < variety.crossing) {
         // Over the gap to the next panel: half on each, give or take.
         p.shape = rng.uniform() < 0.5 ? Shape::drift : Shape::blob;
-        p.f.size = {rng.even(160, 500), p.shape == Shape::drift ? rng.even(60, 200) : rng.even(100, 400)};
+        // A drift as deep on the glass as one against a single panel: one shallower than 6 cm
+        // past the frame's lip is a pixel or two of tint at 3 cm/px, not a finding.
+        p.f.size = {rng.even(160, 500), p.shape == Shape::drift ? rng.even(kFrameMm + 60, kFrameMm + 250) : rng.even(100, 400)};
         p.f.centre.x() = panel_mm.x() + (pitch_mm - panel_mm.x()) / 2 + rng.between(-p.f.size.x() / 4, p.f.size.x() / 4);
         p.f.centre.y() = p.shape == Shape::drift ? p.f.size.y() / 2
                                                   : rng.between(kFrameMm + p.f.size.y() / 2, panel_mm.y() - kFrameMm - p.f.size.y() / 2);

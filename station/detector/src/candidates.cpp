@@ -268,9 +268,17 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
     cv::Mat hot(image.thermal.size(), CV_8UC1, cv::Scalar(0));
     cv::Mat rise_levels(image.thermal.size(), CV_8UC1, cv::Scalar(0));
     const cv::Rect whole(0, 0, image.thermal.cols, image.thermal.rows);
+    // Each panel against its own temperature: the median over its glass, which a hot spot (even
+    // a whole substring, a third of it) hardly moves. But where most of a panel is hot (two or
+    // three substrings, the whole module) its median is the hot level, so no panel is taken as
+    // warmer than the median panel of the frame (the cooler of two).
+    struct Glass {
+      cv::Rect roi;
+      cv::Mat mask;
+      int median;
+    };
+    std::vector<Glass> glasses;
     for (const auto& outline : outlines) {
-      // Each panel against its own temperature: the median over its glass, which a hot spot
-      // (even a whole substring, a third of it) hardly moves.
       const cv::Rect roi = cv::boundingRect(outline) & whole;
       if (roi.empty()) continue;
       cv::Mat mine(roi.size(), CV_8UC1, cv::Scalar(0));
@@ -281,14 +289,20 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
       cv::Mat its_glass;
       cv::bitwise_and(mine, on_glass(roi), its_glass);
       const int median = median_of(image.thermal(roi), its_glass);
-      if (median < 0) continue;
+      if (median >= 0) glasses.push_back({roi, mine, median});
+    }
+    std::vector<int> medians;
+    for (const Glass& g : glasses) medians.push_back(g.median);
+    const auto middle = medians.begin() + static_cast<std::ptrdiff_t>((medians.size() - 1) / 2);  // the lower of two
+    std::nth_element(medians.begin(), middle, medians.end());
+    for (const Glass& g : glasses) {
       cv::Mat above;
-      cv::subtract(image.thermal(roi), cv::Scalar(median), above);  // saturates at 0
+      cv::subtract(image.thermal(g.roi), cv::Scalar(std::min(g.median, *middle)), above);  // saturates at 0
       cv::Mat hot_here;
       cv::threshold(above, hot_here, c.hot_rise_c * per_c, 255, cv::THRESH_BINARY);
-      cv::bitwise_and(hot_here, mine, hot_here);
-      hot_here.copyTo(hot(roi), hot_here);
-      above.copyTo(rise_levels(roi), mine);
+      cv::bitwise_and(hot_here, g.mask, hot_here);
+      hot_here.copyTo(hot(g.roi), hot_here);
+      above.copyTo(rise_levels(g.roi), g.mask);
     }
     regions(hot, {Kind::hot, rise_levels, 0.0, 1.0 / per_c, nullptr, 0.0, border}, c.min_hot_area_px, out);
   }

@@ -31,7 +31,7 @@ using field::AnomalyClass;
 /// Development seeds of the fields trained on, and of those calibrated on; the tests report the
 /// development family on seeds 101 and 102, apart from both.
 constexpr std::uint64_t kTrainSeed = 1001, kCalibrationSeed = 2001;
-constexpr int kTrainFields = 10, kCalibrationFields = 5;
+constexpr int kTrainFields = 20, kCalibrationFields = 5;
 constexpr int kTrees = 48;
 
 const std::vector<AnomalyClass> kVisibleLabels{AnomalyClass::other, AnomalyClass::soiling, AnomalyClass::crack, AnomalyClass::bird};
@@ -204,15 +204,18 @@ int main(int argc, char** argv) {
   try {
     const detector::DetectorConfig config;
     Samples visible, thermal;
-    evaluation::for_each_frame(field::development_variety(), kTrainSeed, kTrainFields, {0.02, 0.025, 0.03}, 40, [&](const evaluation::Sample& s) {
-      const auto parts = evaluation::project_truth(s.generated.field, s.generated.truth, s.intrinsics, s.shot.pose);
-      for (const detector::Candidate& c : detector::candidates(s.image, config)) {
-        const bool hot = c.kind == detector::Kind::hot;
-        Samples& to = hot ? thermal : visible;
-        to.x.push_back(c.features);
-        to.y.push_back(label_of(c, parts, hot ? kThermalLabels : kVisibleLabels));
-      }
-    });
+    for (int f = 0; f < kTrainFields; ++f) {
+      const std::uint64_t seed = kTrainSeed + static_cast<std::uint64_t>(f);
+      evaluation::for_each_frame(evaluation::strayed(field::development_variety(), seed), seed, 1, {0.02, 0.025, 0.03}, 40, [&](const evaluation::Sample& s) {
+        const auto parts = evaluation::project_truth(s.generated.field, s.generated.truth, s.intrinsics, s.shot.pose);
+        for (const detector::Candidate& c : detector::candidates(s.image, config)) {
+          const bool hot = c.kind == detector::Kind::hot;
+          Samples& to = hot ? thermal : visible;
+          to.x.push_back(c.features);
+          to.y.push_back(label_of(c, parts, hot ? kThermalLabels : kVisibleLabels));
+        }
+      });
+    }
     detector::Model model{train(visible, kVisibleLabels, "visible"), train(thermal, kThermalLabels, "thermal"), {}};
 
     detector::DetectorConfig all = config;

@@ -59,7 +59,7 @@ struct DetectorConfig {
   double bright_rise = 55.0;      ///< brightness above the glass's of white regions, grey levels
   double warm_rise = 30.0;        ///< (red − blue) above the glass's of sand and nests, grey levels
   double white_warmth = 110.0;    ///< (red − blue) above the glass's up to which a bright region is white
-  double white_peak = 105.0;      ///< peak brightness above the glass's of a white region, grey levels
+  double white_peak = 75.0;       ///< peak brightness above the glass's of a white region, grey levels
   double min_area_px = 3.0;       ///< smallest region reported, px
   double hot_rise_c = 2.0;        ///< °C above its panel's median of a hot spot
   double min_hot_area_px = 5.0;   ///< smallest hot region reported, px

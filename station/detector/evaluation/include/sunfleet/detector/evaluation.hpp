@@ -59,6 +59,32 @@ inline detector::Image as_received(const renderer::Frame& f) {
           .thermal_max_c = f.thermal_max_c};
 }
 
+/// How far strayed() takes a field's looks from its family's: every colour end by up to this
+/// many grey levels per channel, opacity and crack width by up to this share. A forest trained on
+/// the family's own looks only learns their exact colours; one trained on them strayed learns what
+/// the classes have in common. The trainer strays the development family, and nothing else.
+inline constexpr double kColourStray = 25.0, kShareStray = 0.3;
+
+/// `family` with the looks of one field strayed from it (kColourStray); the same salt, so the
+/// same layouts.
+inline field::Variety strayed(const field::Variety& family, std::uint64_t seed) {
+  field::Variety v = family;
+  cv::RNG rng(seed ^ family.salt);
+  const auto colour = [&](Eigen::Vector3d& c) {
+    for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] + rng.uniform(-kColourStray, kColourStray), 0.0, 255.0);
+  };
+  for (Eigen::Vector3d* c : {&v.sand_from, &v.sand_to, &v.crack_from, &v.crack_to, &v.dropping_from, &v.dropping_to, &v.nest_from, &v.nest_to}) {
+    colour(*c);
+  }
+  const auto share = [&](field::Range& r, double most) {
+    r.lo = std::clamp(r.lo * (1.0 + rng.uniform(-kShareStray, kShareStray)), 0.0, most);
+    r.hi = std::clamp(r.hi * (1.0 + rng.uniform(-kShareStray, kShareStray)), r.lo, most);
+  };
+  share(v.sand_opacity, 1.0);
+  share(v.crack_width_m, 1.0);
+  return v;
+}
+
 /// One part of a truth anomaly as the frame shows it.
 struct Projected {
   const field::Anomaly* anomaly = nullptr;
@@ -156,38 +182,41 @@ inline Shot shot_of(const field::Field& field, const field::Anomaly& a, const ca
                      .angular_rate_radps = {0.1 * std::sin(t), -0.08, 0.05}}};
 }
 
-/// Scores one frame into `e`.
+/// Scores one frame into `e`. A truth is an anomaly, not a part of one: an anomaly with a part
+/// wholly in view is to be found, and is found when a detection names any of its parts in view
+/// (issue 11: the truth holds an anomaly that crosses a panel's edge once, and the scorer matches
+/// a report on any panel it touches), as sunfleet-station score matches a mission's reports.
 inline void score_frame(const field::Field& field, const field::Truth& truth, const camera::Intrinsics& in,
                         const camera::Pose& pose, double gsd, const std::vector<detector::Detection>& found,
                         Evaluation& e) {
   const std::vector<Projected> parts = project_truth(field, truth, in, pose);
   auto& tally = e.by_gsd[gsd];
   const cv::Rect inner(kBorderPx, kBorderPx, in.width - 2 * kBorderPx, in.height - 2 * kBorderPx);
-  for (const auto& t : parts) {
-    if (!t.whole) continue;
-    auto& c = tally[t.anomaly->anomaly_class];
+  for (const field::Anomaly& a : truth.anomalies) {
+    const auto of_a = [&](const Projected& t) { return t.anomaly == &a; };
+    if (std::none_of(parts.begin(), parts.end(), [&](const Projected& t) { return of_a(t) && t.whole; })) continue;
+    auto& c = tally[a.anomaly_class];
     ++c.truths;
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& d : found) {
-      if (!names(d, t)) continue;
-      if (const auto hit = camera::intersect(in, pose, d.centre_px, t.panel.plane())) {
-        best = std::min(best, (t.panel.uv(*hit) - t.centre_uv).norm());
+    field::AnomalyClass instead = field::AnomalyClass::other;
+    for (const auto& t : parts) {
+      if (!of_a(t)) continue;
+      for (const auto& d : found) {
+        detector::Detection as_truth = d;
+        as_truth.anomaly_class = a.anomaly_class;
+        if (!names(as_truth, t)) continue;
+        if (d.anomaly_class != a.anomaly_class) {
+          instead = d.anomaly_class;
+        } else if (const auto hit = camera::intersect(in, pose, d.centre_px, t.panel.plane())) {
+          best = std::min(best, (t.panel.uv(*hit) - t.centre_uv).norm());
+        }
       }
     }
     const bool hit = std::isfinite(best);
     c.found += hit;
     if (hit) c.errors_m.push_back(best);
-    if (!hit) {
-      field::AnomalyClass instead = field::AnomalyClass::other;
-      for (const auto& d : found) {
-        detector::Detection as_truth = d;
-        as_truth.anomaly_class = t.anomaly->anomaly_class;
-        if (names(as_truth, t)) instead = d.anomaly_class;
-      }
-      ++e.confusion[{t.anomaly->anomaly_class, instead}];
-    }
-    auto& s = e.by_shape[std::string(field::to_string(t.anomaly->anomaly_class)) + "/" +
-                         std::string(field::to_string(t.anomaly->shape))];
+    if (!hit) ++e.confusion[{a.anomaly_class, instead}];
+    auto& s = e.by_shape[std::string(field::to_string(a.anomaly_class)) + "/" + std::string(field::to_string(a.shape))];
     ++s.first;
     s.second += hit;
   }
