@@ -30,23 +30,32 @@ double Calibration::operator()(double share) const {
 
 namespace {
 
-/// Joins detections of one visible class whose boxes come within `gap` px: pieces of one anomaly
-/// (droppings with their splashes, a crack broken by blur). The joined one is as sure as its
-/// surest piece. Hot spots are not joined: a hot region is whole already, and the boxes of two
-/// hot substrings on neighbouring panels, seen askew, overlap.
-std::vector<Detection> merge(std::vector<Detection> in, int gap) {
+/// A detection and the kind of candidate it was.
+struct Named {
+  Detection detection;
+  Kind kind;
+};
+
+/// Joins detections of one visible class whose boxes come within `gap` px: pieces
+/// of one anomaly (droppings with their splashes, a crack broken by blur). The joined one is as
+/// sure as its surest piece. But a nest (a warm candidate) and a dropping (a white one) beside it
+/// are two findings, though both are birds'. Hot spots are not joined: a hot region is whole already, and the
+/// boxes of two hot substrings on neighbouring panels, seen askew, overlap.
+std::vector<Detection> merge(std::vector<Named> in, int gap) {
   bool merged = true;
   while (merged) {
     merged = false;
     for (std::size_t i = 0; i < in.size() && !merged; ++i) {
-      const cv::Rect grown(in[i].box.x - gap, in[i].box.y - gap, in[i].box.width + 2 * gap, in[i].box.height + 2 * gap);
+      const cv::Rect& box = in[i].detection.box;
+      const cv::Rect grown(box.x - gap, box.y - gap, box.width + 2 * gap, box.height + 2 * gap);
       for (std::size_t j = i + 1; j < in.size(); ++j) {
-        if (in[j].anomaly_class != in[i].anomaly_class || in[i].anomaly_class == field::AnomalyClass::hot_spot ||
-            (grown & in[j].box).empty()) {
+        Detection& a = in[i].detection;
+        const Detection& b = in[j].detection;
+        const bool nest_and_dropping = a.anomaly_class == field::AnomalyClass::bird && in[j].kind != in[i].kind;
+        if (b.anomaly_class != a.anomaly_class || nest_and_dropping || a.anomaly_class == field::AnomalyClass::hot_spot ||
+            (grown & b.box).empty()) {
           continue;
         }
-        Detection& a = in[i];
-        const Detection& b = in[j];
         const double area = a.area_px + b.area_px;
         a.centre_px = (a.centre_px * a.area_px + b.centre_px * b.area_px) / area;
         a.area_px = area;
@@ -58,13 +67,15 @@ std::vector<Detection> merge(std::vector<Detection> in, int gap) {
       }
     }
   }
-  return in;
+  std::vector<Detection> out;
+  for (Named& n : in) out.push_back(std::move(n.detection));
+  return out;
 }
 
 }  // namespace
 
 std::vector<Detection> detect_with(const Image& image, const DetectorConfig& config, const Model& model) {
-  std::vector<Detection> out;
+  std::vector<Named> named;
   for (const Candidate& c : candidates(image, config)) {
     const Forest& forest = c.kind == Kind::hot ? model.thermal : model.visible;
     const std::vector<double> votes = forest.votes(c.features);
@@ -72,14 +83,15 @@ std::vector<Detection> detect_with(const Image& image, const DetectorConfig& con
     if (best >= forest.labels.size() || forest.labels[best] == field::AnomalyClass::other) continue;
     // A hot region's peak level is its hottest pixel above its panel's median, in °C.
     const double delta_t_c = c.kind == Kind::hot ? static_cast<double>(c.features[f_level_peak]) : 0.0;
-    out.push_back({.anomaly_class = forest.labels[best],
-                   .box = c.box,
-                   .centre_px = c.centre,
-                   .area_px = c.area,
-                   .confidence = votes[best],
-                   .delta_t_c = delta_t_c});
+    named.push_back({{.anomaly_class = forest.labels[best],
+                      .box = c.box,
+                      .centre_px = c.centre,
+                      .area_px = c.area,
+                      .confidence = votes[best],
+                      .delta_t_c = delta_t_c},
+                     c.kind});
   }
-  out = merge(std::move(out), config.merge_gap_px);
+  std::vector<Detection> out = merge(std::move(named), config.merge_gap_px);
   for (Detection& d : out) {
     const auto k = model.calibration.find(d.anomaly_class);
     if (k != model.calibration.end()) d.confidence = k->second(d.confidence);
