@@ -3,3 +3,8 @@
 sunfleet_test(test_replay SOURCES test_replay.cpp DEPS sunfleet::replay sunfleet::reprocess TIMEOUT 60
   LABELS replay threads)
 
+# Recordings from before AnomalyReport.delta_t_c: decoded, played and reprocessed (real Recorder,
+# Player and DDS readers on random domains; the old layout serialized with Fast CDR).
+sunfleet_test(test_old_recordings SOURCES test_old_recordings.cpp
+  DEPS sunfleet::replay sunfleet::reprocess sunfleet::inspection_node sunfleet::field fastcdr TIMEOUT 60
+  LABELS replay threads)

@@ -212,9 +212,73 @@ TEST(Severity, OfTheOtherClassesFollowsTheClass) {
     const auto r = report("r", "m1", c, {1, 1});
     EXPECT_EQ(to_string(severity(r)), name) << field::to_string(c);
     EXPECT_FALSE(recommended_action(r).empty()) << field::to_string(c);
-    EXPECT_GE(affected_share(c), 0.0);
-    EXPECT_LE(affected_share(c), 1.0);
   }
+}
+
+/// A finding of `c` at `uv` on panel R01-P01 of small_field() (1 m along the row by 2 m up the
+/// slope: cells 1/6 m across by 0.2 m, substrings u in [0, 1/3], [1/3, 2/3], [2/3, 1]), of the
+/// measured extent, whose detector box is `box_w` by `box_h` px.
+Report found(AnomalyClass c, Eigen::Vector2d uv, double extent_m, int box_w, int box_h) {
+  Report r = report("f", "m1", c, {1, 1});
+  r.panel_uv = uv;
+  r.extent_m = extent_m;
+  r.thumbnail = Thumbnail{.jpeg = {}, .width_px = 256, .height_px = 256, .confidence = 0.9,
+                          .box = PixelBox{.x = 10, .y = 10, .width = box_w, .height = box_h}};
+  return r;
+}
+
+TEST(PowerAffected, AHotSpotTakesTheSubstringsItSpans) {
+  const auto field = small_field();
+  // One hot cell (0.2 m up by 1/6 m across, in cell column 1): its substring, one of three.
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::hot_spot, {0.25, 1.1}, 0.2, 5, 6), field), 1.0 / 3.0);
+  // A whole substring hot (2 m by 1/3 m over u 1/3..2/3): one.
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::hot_spot, {0.5, 1.0}, 2.0, 10, 60), field), 1.0 / 3.0);
+  // Two substrings' width (u 0..2/3): two; the panel's whole width: all three.
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::hot_spot, {1.0 / 3.0, 1.0}, 2.0, 20, 60), field), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::hot_spot, {0.5, 1.0}, 2.0, 30, 60), field), 1.0);
+  // Unmeasured (a report from the topic, without extent or box): one cell, so one substring.
+  Report unmeasured = report("u", "m1", AnomalyClass::hot_spot, {1, 1});
+  EXPECT_DOUBLE_EQ(affected_share(unmeasured, field), 1.0 / 3.0);
+}
+
+TEST(PowerAffected, ShadingTakesItsShareOfTheAreaAndACrackItsCells) {
+  const auto field = small_field();
+  // 0.5 m square of soiling mid-panel: 0.25 of the panel's 2 m².
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::soiling, {0.5, 1.0}, 0.5, 40, 40), field), 0.125);
+  // The same in the corner: only its quarter on the panel counts.
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::soiling, {0.0, 0.0}, 0.5, 40, 40), field), 0.0625 / 2.0);
+  // A 0.5 m streak 0.1 m wide (box 5:1): 0.05 m².
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::soiling, {0.5, 1.0}, 0.5, 10, 50), field), 0.025);
+  // A 10 cm dropping.
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::bird, {0.5, 1.0}, 0.1, 20, 20), field), 0.005);
+  // A 0.4 m crack over u 0.3..0.7, v 0.8..1.2: cell columns 2 and 3 (1 and 4 by less than a quarter
+  // cell), cell rows 4 and 5: 4 cells of 60.
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::crack, {0.5, 1.0}, 0.4, 30, 30), field), 4.0 / 60.0);
+  // A crack across the whole panel: every cell.
+  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::crack, {0.5, 1.0}, 2.0, 60, 60), field), 1.0);
+  EXPECT_EQ(affected_share(found(AnomalyClass::other, {0.5, 1.0}, 0.4, 30, 30), field), 0.0);
+}
+
+TEST(PowerAffected, PanelsAreCappedAtTheirWholeAndUnknownPanelsNamed) {
+  const auto field = small_field();
+  std::vector<Report> reports{found(AnomalyClass::hot_spot, {0.5, 1.0}, 2.0, 30, 60),
+                              found(AnomalyClass::crack, {0.5, 1.0}, 0.4, 30, 30),
+                              found(AnomalyClass::soiling, {0.5, 1.0}, 0.5, 40, 40)};
+  reports[2].panel = {2, 3};
+  const auto shares = affected_shares(reports, field);
+  ASSERT_EQ(shares.size(), 2u);
+  EXPECT_DOUBLE_EQ(shares.at({1, 1}), 1.0) << "a hot whole panel and a crack on it: the panel, once";
+  EXPECT_DOUBLE_EQ(shares.at({2, 3}), 0.125);
+  Report elsewhere = report("lost", "m1", AnomalyClass::crack, {9, 1});
+  EXPECT_THAT([&] { (void)affected_share(elsewhere, field); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("report 'lost': panel R09-P01 is not in field")));
+  reports.push_back(elsewhere);
+  EXPECT_EQ(affected_shares(reports, field).size(), 2u);
+  // The page: 1.125 panels of 400 W, the finding off the field named, and the method.
+  const std::string html = to_html({.mission = mission("m1"), .reports = reports, .panels_seen = {}}, field);
+  EXPECT_THAT(html, HasSubstr("Estimated power affected: <b>450 W</b>"));
+  EXPECT_THAT(html, HasSubstr("on 2 panels (1 findings on panels the field does not have are not counted)"));
+  EXPECT_THAT(html, HasSubstr(std::string(kAffectedMethod)));
 }
 
 TEST(GeoJson, MapsTheFieldFrameToWgs84) {

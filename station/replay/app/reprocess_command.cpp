@@ -79,7 +79,8 @@ int ReprocessCommand::run() const {
                                 {"skipped", r.skipped},       {"reports", summary.reports.size()},
                                 {"live_reports", r.live.size()}, {"changes", counts},
                                 {"coverage", {{"seen", exports.coverage.seen.size()}, {"panels", exports.coverage.panels}}}, {"score", scored},
-                                {"problems", r.problems}}
+                                {"problems", r.problems},
+                                {"warnings", r.warnings}}
                      .dump()
               << '\n';
   } else {

@@ -1,10 +1,15 @@
 #include <sunfleet/replay/decode.hpp>
 
+#include <algorithm>
+#include <string_view>
+
 #include <fmt/format.h>
 
 #include <sunfleet/log/log.hpp>
 
-namespace sunfleet::replay::detail {
+namespace sunfleet::replay {
+
+namespace detail {
 
 std::string where(const recording::Reader& file, const recording::Sample& sample) {
   const recording::Topic* topic = file.topic(sample.topic);
@@ -22,4 +27,27 @@ void require_type(const recording::Reader& file, const recording::Sample& sample
 
 void log_undecodable(const std::string& message) { log::get("replay")->warn("{}", message); }
 
-}  // namespace sunfleet::replay::detail
+}  // namespace detail
+
+bool reports_lack_delta_t(const recording::Reader& file) {
+  const std::string_view idl = file.metadata().idl;
+  const std::size_t start = idl.find("struct AnomalyReport");
+  if (start == std::string_view::npos) return false;
+  const std::size_t end = idl.find("};", start);
+  const std::string_view body = idl.substr(start, end == std::string_view::npos ? idl.npos : end - start);
+  return body.find("delta_t_c;") == std::string_view::npos;
+}
+
+std::vector<std::uint8_t> with_unmeasured_delta_t(std::span<const std::uint8_t> old_payload) {
+  std::vector<std::uint8_t> out(old_payload.size() + sizeof(double), 0);
+  std::copy(old_payload.begin(), old_payload.end(), out.begin());
+  return out;
+}
+
+std::string lacking_delta_t_warning(const recording::Reader& file, const std::string& topic) {
+  return fmt::format("{}: topic '{}' was recorded before reports carried a hot spot's delta_t_c; its reports are "
+                     "read without it (ΔT not measured)",
+                     file.path().string(), topic);
+}
+
+}  // namespace sunfleet::replay

@@ -13,6 +13,8 @@
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/dds/raw.hpp>
 #include <sunfleet/log/log.hpp>
+#include <sunfleet/msg/sunfleet.h>
+#include <sunfleet/replay/decode.hpp>
 #include <sunfleet/replay/playback_clock.hpp>
 
 namespace sunfleet::replay {
@@ -40,6 +42,9 @@ struct Player::Impl {
   std::optional<dds_io::Participant> participant;
   /// Per topic id: how to publish it, or nothing for a type this build does not know.
   std::map<int, std::optional<dds_io::TopicDescription>> topics;
+  /// Report topics of a file recorded before delta_t_c: republished in this build's layout, since
+  /// every reader of today would drop the shorter samples.
+  std::set<int> lacking_delta_t;
   std::map<std::pair<int, recording::Handle>, std::unique_ptr<dds_io::RawWriter>> writers;
   std::set<std::string, std::less<>> vehicles;
   Nanoseconds from = 0;
@@ -111,6 +116,11 @@ void Player::Impl::prepare() {
     dds_io::TopicDescription d = *known;
     d.name = t.name;
     topics[t.id] = d;
+    if (t.type == dds_io::type_name<msg::AnomalyReport>() && reports_lack_delta_t(file)) {
+      lacking_delta_t.insert(t.id);
+      stats.warnings.push_back(lacking_delta_t_warning(file, t.name));
+      log::get("replay")->warn("{}", stats.warnings.back());
+    }
   }
   dds_io::ParticipantConfig pc{.domain = options.domain, .qos_file = options.qos_file, .name = "sunfleet-replay play"};
   pc.profile = options.profile.empty() ? kOrderedProfile : options.profile;
@@ -143,16 +153,19 @@ void Player::Impl::publish(const recording::Sample& s) {
   }
   if (!wanted(s, *d)) return;
   if (s.kind == recording::SampleKind::data) {
+    const bool upgrade = lacking_delta_t.contains(s.topic);
+    const std::vector<std::uint8_t> upgraded = upgrade ? with_unmeasured_delta_t(s.payload) : std::vector<std::uint8_t>{};
+    const std::span<const std::uint8_t> payload = upgrade ? std::span<const std::uint8_t>(upgraded) : s.payload;
     // A payload that does not deserialize would only be dropped (or worse) by every reader.
     try {
-      dds_io::key_of(*d, s.payload);
+      dds_io::key_of(*d, payload);
     } catch (const std::invalid_argument& e) {
       ++stats.skipped;
       problem(fmt::format("{}: sample {} of topic '{}' does not deserialize, skipped: {}", file.path().string(),
                           s.id, d->name, e.what()));
       return;
     }
-    writer_for(s.topic, s.writer, *d).write(s.payload, s.instance);
+    writer_for(s.topic, s.writer, *d).write(payload, s.instance);
   } else if (s.kind == recording::SampleKind::disposed) {
     // Fast DDS refuses to dispose an instance this replay never wrote (every data sample of it
     // was skipped, e.g. a vehicle id longer than the key holds).

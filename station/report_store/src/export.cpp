@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <GeographicLib/LocalCartesian.hpp>
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -76,15 +77,73 @@ std::string_view recommended_action(const Report& report) {
       fmt::format("report '{}': unknown class {}", report.id, static_cast<int>(report.anomaly_class)));
 }
 
-double affected_share(AnomalyClass anomaly_class) {
-  switch (anomaly_class) {
-    case AnomalyClass::crack:
+namespace {
+
+/// [low, high] of a footprint centred at `centre` of size `size`, clipped to [0, side].
+std::pair<double, double> span_on(double centre, double size, double side) {
+  return {std::clamp(centre - size / 2.0, 0.0, side), std::clamp(centre + size / 2.0, 0.0, side)};
+}
+
+/// How many of `parts` equal parts of [0, side] the interval reaches more than `slack` into.
+int parts_reached(std::pair<double, double> interval, double side, int parts, double slack) {
+  int n = 0;
+  for (int k = 0; k < parts; ++k) {
+    const double low = side * k / parts;
+    const double high = side * (k + 1) / parts;
+    if (std::min(high, interval.second) - std::max(low, interval.first) > slack) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+double affected_share(const Report& report, const field::Field& field) {
+  if (!field::has_panel(field, report.panel)) {
+    throw std::invalid_argument(fmt::format("report '{}': panel {} is not in field '{}'", report.id,
+                                            field::to_string(report.panel), field.name));
+  }
+  const field::Row& row = field.rows[static_cast<std::size_t>(report.panel.row - 1)];
+  // Cell columns, and so substrings, run along the panel's long side, whichever of u and v it is.
+  const bool long_along_v = row.panel_length >= row.panel_width;
+  const double across = long_along_v ? row.panel_width : row.panel_length;
+  const double along = long_along_v ? row.panel_length : row.panel_width;
+  const double cell_across = across / kCellsAcross;
+  const double cell_along = along / kCellsAlong;
+  double aspect = 1.0;
+  if (report.thumbnail && report.thumbnail->box && report.thumbnail->box->width > 0 &&
+      report.thumbnail->box->height > 0) {
+    const auto [small, large] = std::minmax(report.thumbnail->box->width, report.thumbnail->box->height);
+    aspect = static_cast<double>(small) / large;
+  }
+  const double length = report.extent_m > 0.0 ? report.extent_m : std::max(cell_across, cell_along);
+  const double width = report.extent_m > 0.0 ? length * aspect : std::min(cell_across, cell_along);
+  const double centre_across = long_along_v ? report.panel_uv.x() : report.panel_uv.y();
+  const double centre_along = long_along_v ? report.panel_uv.y() : report.panel_uv.x();
+  const auto on_across = span_on(centre_across, std::min(width, across), across);
+  const auto on_along = span_on(centre_along, std::min(length, along), along);
+  switch (report.anomaly_class) {
     case AnomalyClass::hot_spot:
-    case AnomalyClass::bird: return 1.0 / 3.0;
-    case AnomalyClass::soiling: return 0.05;
+      return std::max(1, parts_reached(on_across, across, kSubstrings, cell_across / 4.0)) /
+             static_cast<double>(kSubstrings);
+    case AnomalyClass::crack:
+      return std::max(1, parts_reached(on_across, across, kCellsAcross, cell_across / 4.0) *
+                             parts_reached(on_along, along, kCellsAlong, cell_along / 4.0)) /
+             static_cast<double>(kCellsAcross * kCellsAlong);
+    case AnomalyClass::bird:
+    case AnomalyClass::soiling:
+      return (on_across.second - on_across.first) * (on_along.second - on_along.first) / (across * along);
     case AnomalyClass::other: return 0.0;
   }
-  throw std::invalid_argument(fmt::format("unknown anomaly class {}", static_cast<int>(anomaly_class)));
+  throw std::invalid_argument(
+      fmt::format("report '{}': unknown class {}", report.id, static_cast<int>(report.anomaly_class)));
+}
+
+std::map<PanelId, double> affected_shares(std::span<const Report> reports, const field::Field& field) {
+  std::map<PanelId, double> share;
+  for (const Report& r : reports) {
+    if (field::has_panel(field, r.panel)) share[r.panel] = std::min(1.0, share[r.panel] + affected_share(r, field));
+  }
+  return share;
 }
 
 Eigen::Vector2d lat_lon(const Report& report, const field::Wgs84Origin& origin) {

@@ -341,21 +341,20 @@ std::string row_coverage(const MissionSummary& summary, const field::Field& fiel
   return out + "</table>\n";
 }
 
-/// The power the findings take: on each panel the largest affected share of its findings
-/// (two findings on one substring do not take it twice), times the rating.
+/// The power the findings take: each panel's affected share times the rating.
 std::string power_affected(const MissionSummary& summary, const field::Field& field) {
-  std::map<PanelId, double> share;
-  for (const auto& r : summary.reports) share[r.panel] = std::max(share[r.panel], affected_share(r.anomaly_class));
+  const std::map<PanelId, double> share = affected_shares(summary.reports, field);
   double affected_w = 0.0;
   for (const auto& [panel, s] : share) affected_w += s * kDefaultPanelRatingW;
   const double installed_w = static_cast<double>(field::panel_count(field)) * kDefaultPanelRatingW;
+  const auto elsewhere = std::count_if(summary.reports.begin(), summary.reports.end(),
+                                       [&](const Report& r) { return !field::has_panel(field, r.panel); });
   return fmt::format(
-      "<p class=\"power\">Estimated power affected: <b>{:.0f} W</b> of {:.1f} kW installed ({:.2f} %), on {} panels. "
-      "The field file gives no panel rating, so every panel is taken as {:.0f} W. A crack, hot spot or bird dropping "
-      "is taken to cost a third of its panel (one of three bypass-diode substrings), soiling 5 %, an unclassified "
-      "finding nothing until it is classified.</p>\n",
+      "<p class=\"power\">Estimated power affected: <b>{:.0f} W</b> of {:.1f} kW installed ({:.2f} %), on {} panels{}. "
+      "The field file gives no panel rating, so every panel is taken as {:.0f} W. {}</p>\n",
       affected_w, installed_w / 1000.0, installed_w > 0 ? 100.0 * affected_w / installed_w : 0.0, share.size(),
-      kDefaultPanelRatingW);
+      elsewhere > 0 ? fmt::format(" ({} findings on panels the field does not have are not counted)", elsewhere) : "",
+      kDefaultPanelRatingW, kAffectedMethod);
 }
 
 /// ", 2 unreachable: under no-fly zone 0" (counts per reason when they differ); empty for none.

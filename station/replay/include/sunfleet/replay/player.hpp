@@ -56,6 +56,9 @@ struct PlayStats {
   double wall_s = 0.0;
   recording::Nanoseconds played_ns = 0;  ///< recording time covered
   std::vector<std::string> problems{};     ///< what was skipped and why, naming the file
+  /// What played but differs from the recording, naming the file and topic (reports of a file
+  /// recorded before delta_t_c, republished in this build's layout without a ΔT).
+  std::vector<std::string> warnings{};
 };
 
 /// Controls are thread-safe (a keyboard thread calls them while run() plays).

@@ -3,6 +3,7 @@
 // summary that needs nothing but itself (no external URL: it opens offline, in the field).
 
 #include <Eigen/Core>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -64,11 +65,37 @@ Severity severity(const Report& report);
 /// What the asset owner should do about the finding, one sentence.
 std::string_view recommended_action(const Report& report);
 
-/// The share of its panel's output the finding is assumed to take, 0..1: a cracked, hot or
-/// shaded cell drives its substring's bypass diode into conduction, which takes one of a
-/// panel's usual three substrings (1/3); soiling dims the panel a few percent (0.05); an
-/// unclassified finding is counted as 0, the page saying so.
-double affected_share(AnomalyClass anomaly_class);
+/// The cells the power estimate takes a panel to have: the common 60-cell module, 6 cells across
+/// its short side and 10 along its long one, wired in 3 substrings of 2 cell columns each, one
+/// bypass diode per substring (the field format has no cell layout).
+inline constexpr int kCellsAcross = 6;
+inline constexpr int kCellsAlong = 10;
+inline constexpr int kSubstrings = 3;
+
+/// How a finding's footprint on its panel is estimated: a Report keeps the longest side of its
+/// largest sighting (extent_m) and the detector's box in the thumbnail, not the outline. The
+/// footprint is a rectangle centred on the finding (panel_uv), extent_m long along the panel's
+/// long side and as wide as the box's aspect makes it (square without a box), clipped to the
+/// panel; a finding of unknown extent (extent_m 0: older stores, the AnomalyReport topic) is
+/// taken to be one cell, the least it can cost.
+inline constexpr std::string_view kAffectedMethod =
+    "Each finding's footprint on its panel is a rectangle of the size measured (its longest side and the "
+    "detector box's aspect; one cell when unmeasured) on a 60-cell panel of 3 bypass-diode substrings: a hot spot "
+    "takes the substrings its footprint spans, a crack the cells it covers, soiling and bird droppings the share "
+    "of the panel's area they shade, an unclassified finding nothing; each panel's shares add up to at most the "
+    "whole panel.";
+
+/// The share of its panel's output the finding is estimated to take, 0..1, by kAffectedMethod:
+/// a hot spot the substrings (of kSubstrings) its footprint reaches more than a quarter cell into,
+/// at least one (a hot cell or a hot substring: one; larger: more); a crack the cells (of
+/// kCellsAcross × kCellsAlong) its footprint reaches more than a quarter cell into in both
+/// directions; soiling and droppings the footprint's area over the panel's; an unclassified
+/// finding 0. Throws std::invalid_argument naming the report when its panel is not in `field`.
+double affected_share(const Report& report, const field::Field& field);
+
+/// The share of each panel of `field` the findings on it take: their affected_share() summed, at
+/// most 1. Findings on panels the field does not have are not counted (the page says how many).
+std::map<PanelId, double> affected_shares(std::span<const Report> reports, const field::Field& field);
 
 /// The report's position in WGS84, deg: (lat, lon).
 Eigen::Vector2d lat_lon(const Report& report, const field::Wgs84Origin& origin);
@@ -106,8 +133,8 @@ struct FalseColour {
 std::optional<FalseColour> false_colour(const ThermalCrop& crop);
 
 /// One self-contained HTML page: the mission, counts per class and severity, the power the
-/// findings are estimated to take (kDefaultPanelRatingW × the largest affected_share() on each
-/// panel), a table of findings (severity, a hot spot's ΔT, place on the panel, WGS84, recommended
+/// findings are estimated to take (kDefaultPanelRatingW × affected_shares() of each panel, the
+/// method in one sentence, kAffectedMethod), a table of findings (severity, a hot spot's ΔT, place on the panel, WGS84, recommended
 /// action), an inline SVG map of the field with a legend (geofence, no-fly zones, every panel with
 /// the ones seen shaded and the unreachable ones hatched with their reason, one marker per report
 /// coloured by class), the coverage ("87 of 89 panels seen, 2 unreachable: under no-fly zone 0")

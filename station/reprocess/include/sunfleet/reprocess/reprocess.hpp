@@ -74,6 +74,9 @@ struct ReprocessResult {
   std::vector<report_store::Report> reports{};  ///< fresh, by id
   std::vector<Finding> live{};      ///< the recorded reports, newest version of each
   std::vector<std::string> problems{};
+  /// What was read but differs from the recording's own layout (reports recorded before
+  /// delta_t_c), naming the file and topic; logged too. Not problems: nothing was lost.
+  std::vector<std::string> warnings{};
 };
 
 /// Runs the inspection over `recording` for `field`. Throws std::invalid_argument when the store

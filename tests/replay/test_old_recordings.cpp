@@ -1,0 +1,212 @@
+// Recordings made before AnomalyReport gained delta_t_c (its last member, a hot spot's ΔT): their
+// report samples are 8 bytes shorter. Such a file is made here as the old recorder made it: real
+// reports recorded live over DDS, then each payload cut to the old layout (checked against the old
+// struct serialized member by member with Fast CDR) and the IDL embedded without the member.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+
+#include <sunfleet/dds/cdr.hpp>
+#include <sunfleet/dds/participant.hpp>
+#include <sunfleet/field/generate.hpp>
+#include <sunfleet/inspection/inspection_node.hpp>
+#include <sunfleet/msg/idl_text.hpp>
+#include <sunfleet/msg/sunfleet.h>
+#include <sunfleet/recording/reader.hpp>
+#include <sunfleet/recording/writer.hpp>
+#include <sunfleet/replay/decode.hpp>
+#include <sunfleet/replay/player.hpp>
+#include <sunfleet/replay/recorder.hpp>
+#include <sunfleet/reprocess/reprocess.hpp>
+#include <sunfleet/test_support.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace sd = sunfleet::dds_io;
+namespace msg = sunfleet::msg;
+namespace rec = sunfleet::recording;
+namespace replay = sunfleet::replay;
+using namespace std::chrono_literals;
+using sunfleet::test::eventually;
+using sunfleet::test::random_domain;
+
+constexpr const char* kTopic = "sunfleet/anomaly";
+constexpr int kReports = 4;
+
+/// The AnomalyReport of before delta_t_c, serialized as its generated code did: plain CDR after
+/// the encapsulation header, its members in order.
+std::vector<std::uint8_t> old_layout(const msg::AnomalyReport& r) {
+  std::vector<char> buffer(4096);
+  eprosima::fastcdr::FastBuffer fast(buffer.data(), buffer.size());
+  eprosima::fastcdr::Cdr cdr(fast, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+  cdr.serialize_encapsulation();
+  cdr << r.report_id().c_str() << static_cast<std::uint32_t>(r.anomaly_class()) << r.panel_id().c_str()
+      << r.position_m() << r.confidence() << r.observations() << r.vehicle_id().c_str() << r.stamp_s();
+  return {buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(cdr.getSerializedDataLength())};
+}
+
+/// This build's IDL without AnomalyReport's delta_t_c: what recordings embedded before it.
+std::string old_idl() {
+  std::string idl(msg::idl_text);
+  const std::size_t member = idl.find("double delta_t_c;");
+  EXPECT_NE(member, std::string::npos) << "the IDL has no AnomalyReport.delta_t_c";
+  const std::size_t line = idl.rfind('\n', member) + 1;
+  idl.erase(line, idl.find("};", member) - line);
+  return idl;
+}
+
+msg::AnomalyReport report(int i) {
+  msg::AnomalyReport r;
+  r.report_id("r" + std::to_string(i));
+  r.anomaly_class(i % 2 == 0 ? msg::ANOMALY_CLASS_HOT_SPOT : msg::ANOMALY_CLASS_CRACK);
+  r.panel_id("R01-P0" + std::to_string(i + 1));
+  r.position_m({1.0 + i, 2.0, 0.5});
+  r.confidence(0.9);
+  r.observations(3);
+  r.vehicle_id("uav" + std::to_string(i));
+  r.stamp_s(10.0 + i);
+  r.delta_t_c(i % 2 == 0 ? 14.5 : 0.0);
+  return r;
+}
+
+class OldRecording : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("sunfleet-old-recording-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    record_live(dir_ / "today.sfrec");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// kReports reports published by a real writer and recorded by the Recorder.
+  void record_live(const fs::path& file) {
+    const int domain = random_domain();
+    replay::Recorder recorder({.domain = domain, .file = file, .topics = {kTopic}, .metadata = {.mission_id = "m1"}});
+    const sd::Participant station({.domain = domain});
+    auto writer = station.writer<msg::AnomalyReport>();
+    ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+    for (int i = 0; i < kReports; ++i) writer.write(report(i));
+    ASSERT_TRUE(eventually([&] { return recorder.stats().topics.at(0).samples == kReports; }, 10s));
+    recorder.stop();
+  }
+
+  /// `today` rewritten as a recorder of before delta_t_c wrote it; `cut` bytes off each report
+  /// (8: the old layout exactly).
+  fs::path as_old(const std::string& idl, std::size_t cut = 8) {
+    const rec::Reader today(dir_ / "today.sfrec");
+    const fs::path file = dir_ / "old.sfrec";
+    rec::Metadata m = today.metadata();
+    m.idl = idl;
+    m.end_ns.reset();
+    rec::Writer out(file, m);
+    const rec::Topic* t = today.topic(kTopic);
+    const int topic = out.topic(t->name, t->type, t->key_name);
+    auto cursor = today.cursor();
+    while (auto s = cursor.next()) {
+      const auto current = sd::from_cdr<msg::AnomalyReport>(s->payload);
+      const std::vector<std::uint8_t> old = old_layout(current);
+      EXPECT_EQ(std::vector<std::uint8_t>(s->payload.begin(), s->payload.end() - 8), old)
+          << "this build's report is not the old layout plus delta_t_c";
+      s->payload.resize(s->payload.size() - cut);
+      s->topic = topic;
+      out.write(std::move(*s));
+    }
+    out.close();
+    return file;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(OldRecording, ReportsDecodeWithTheirDeltaTNotMeasured) {
+  const rec::Reader today(dir_ / "today.sfrec");
+  EXPECT_FALSE(replay::reports_lack_delta_t(today));
+  const rec::Reader old(as_old(old_idl()));
+  ASSERT_TRUE(replay::reports_lack_delta_t(old));
+  auto cursor = old.cursor();
+  int n = 0;
+  while (auto s = cursor.next()) {
+    const auto r = replay::decode_or_throw<msg::AnomalyReport>(old, *s);
+    const msg::AnomalyReport expected = report(n++);
+    EXPECT_EQ(r.report_id(), expected.report_id());
+    EXPECT_EQ(r.panel_id(), expected.panel_id());
+    EXPECT_EQ(r.stamp_s(), expected.stamp_s());
+    EXPECT_EQ(r.delta_t_c(), 0.0);
+    // In the station's terms: a hot spot whose ΔT was not measured, not one of 0 °C.
+    EXPECT_FALSE(sunfleet::inspection::from_msg(r, "m1").delta_t_c.has_value());
+  }
+  EXPECT_EQ(n, kReports);
+}
+
+TEST_F(OldRecording, APayloadNeitherLayoutReadsIsNamedByFileTopicAndSample) {
+  // A report cut short in a recording of today's layout, and one cut further than the old layout.
+  for (const auto& [idl, cut] : {std::pair{std::string(msg::idl_text), std::size_t{8}}, std::pair{old_idl(), std::size_t{12}}}) {
+    const fs::path file = as_old(idl, cut);
+    const rec::Reader r(file);
+    auto cursor = r.cursor();
+    const auto s = cursor.next();
+    ASSERT_TRUE(s);
+    try {
+      (void)replay::decode_or_throw<msg::AnomalyReport>(r, *s);
+      ADD_FAILURE() << "a short payload decoded";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+      EXPECT_NE(what.find("sample " + std::to_string(s->id) + " of topic sunfleet/anomaly"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+    fs::remove(file);
+  }
+}
+
+TEST_F(OldRecording, PlaysEveryReportInTodaysLayoutWithOneWarning) {
+  const fs::path file = as_old(old_idl());
+  const rec::Reader old(file);
+  const int domain = random_domain();
+  const sd::Participant station({.domain = domain});
+  auto reader = station.reader<msg::AnomalyReport>();
+  replay::Player player(old, {.domain = domain, .speed = 0.0});
+  const replay::PlayStats stats = player.run();
+  EXPECT_EQ(stats.published, kReports);
+  EXPECT_EQ(stats.skipped, 0);
+  EXPECT_TRUE(stats.problems.empty()) << stats.problems.front();
+  ASSERT_EQ(stats.warnings.size(), 1U);
+  EXPECT_NE(stats.warnings[0].find(file.string()), std::string::npos) << stats.warnings[0];
+  EXPECT_NE(stats.warnings[0].find(kTopic), std::string::npos) << stats.warnings[0];
+  std::set<std::string> ids;
+  ASSERT_TRUE(eventually(
+      [&] {
+        reader.wait(50ms);
+        for (const auto& s : reader.take()) {
+          EXPECT_EQ(s.data.delta_t_c(), 0.0) << s.data.report_id();
+          ids.insert(s.data.report_id());
+        }
+        return ids.size() == kReports;
+      },
+      10s))
+      << "received " << ids.size() << " of " << kReports << " reports";
+}
+
+TEST_F(OldRecording, ReprocessComparesWithEveryLiveReport) {
+  const fs::path file = as_old(old_idl());
+  const rec::Reader old(file);
+  const auto field = sunfleet::field::generate(1, 6, 0, 1).field;
+  const auto result = sunfleet::reprocess::reprocess(old, field, {.store = dir_ / "station.db"});
+  EXPECT_EQ(result.live.size(), static_cast<std::size_t>(kReports));
+  EXPECT_TRUE(result.problems.empty()) << result.problems.front();
+  ASSERT_EQ(result.warnings.size(), 1U);
+  EXPECT_NE(result.warnings[0].find(file.string()), std::string::npos) << result.warnings[0];
+  EXPECT_NE(result.warnings[0].find(kTopic), std::string::npos) << result.warnings[0];
+}
+
+}  // namespace
