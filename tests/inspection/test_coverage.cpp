@@ -7,6 +7,7 @@
 
 #include "sunfleet/field/generate.hpp"
 #include "sunfleet/inspection/coverage.hpp"
+#include "sunfleet/inspection/exports.hpp"
 #include "sunfleet/test_files.hpp"
 
 namespace {
@@ -56,6 +57,21 @@ TEST(Coverage, TheMissionCoverageIsWhatTheStoreHasAgainstEveryPanelOfTheField) {
   EXPECT_EQ(c.seen.front().times_seen, 2);
   EXPECT_NEAR(c.fraction(), static_cast<double>(covered.size()) / 20.0, 1e-12);
   EXPECT_FALSE(c.complete());
+}
+
+TEST(Coverage, TheCsvSinglesOutThePanelsNoLineCouldReachWithTheirReason) {
+  const sf::GeneratedField g = sf::generate(1, 4, 0, 1);
+  sunfleet::inspection::Coverage c;
+  c.panels = 4;
+  c.seen = {{.panel = {1, 1}, .first_seen_s = 3.5, .best_gsd_m_per_px = 0.02, .times_seen = 2}};
+  const std::vector<rs::UnreachablePanel> unreachable{{.panel = {1, 3}, .reason = "under no-fly zone 1"},
+                                                      {.panel = {1, 4}, .reason = "beside no-fly zone 0, \"a\""}};
+  EXPECT_EQ(sunfleet::inspection::coverage_csv(g.field, c, unreachable),
+            "panel_id,seen,first_seen_s,best_gsd_m_per_px,times_seen,unreachable\r\n"
+            "R01-P01,1,3.5,0.02,2,\r\n"
+            "R01-P02,0,,,0,\r\n"
+            "R01-P03,0,,,0,under no-fly zone 1\r\n"
+            "R01-P04,0,,,0,\"beside no-fly zone 0, \"\"a\"\"\"\r\n");
 }
 
 }  // namespace

@@ -8,3 +8,7 @@ sunfleet_test(test_replay SOURCES test_replay.cpp DEPS sunfleet::replay sunfleet
 sunfleet_test(test_old_recordings SOURCES test_old_recordings.cpp
   DEPS sunfleet::replay sunfleet::reprocess sunfleet::inspection_node sunfleet::field fastcdr TIMEOUT 60
   LABELS replay threads)
+# sunfleet-replay reprocess marks the recorded mission's unreachable panels (the program itself).
+sunfleet_test(test_reprocess_unreachable SOURCES test_reprocess_unreachable.cpp
+  DEPS sunfleet::recording sunfleet::report_store sunfleet::field sunfleet::process TIMEOUT 60 LABELS replay)
+add_dependencies(test_reprocess_unreachable sunfleet-replay)

@@ -63,15 +63,21 @@ std::string old_idl() {
   return idl;
 }
 
+/// `prefix` then `n`; appended rather than prefix + ...: GCC 12 -O3 warns falsely (-Wrestrict).
+std::string numbered(std::string prefix, int n) {
+  prefix += std::to_string(n);
+  return prefix;
+}
+
 msg::AnomalyReport report(int i) {
   msg::AnomalyReport r;
-  r.report_id("r" + std::to_string(i));
+  r.report_id(numbered("r", i));
   r.anomaly_class(i % 2 == 0 ? msg::ANOMALY_CLASS_HOT_SPOT : msg::ANOMALY_CLASS_CRACK);
-  r.panel_id("R01-P0" + std::to_string(i + 1));
+  r.panel_id(numbered("R01-P0", i + 1));
   r.position_m({1.0 + i, 2.0, 0.5});
   r.confidence(0.9);
   r.observations(3);
-  r.vehicle_id("uav" + std::to_string(i));
+  r.vehicle_id(numbered("uav", i));
   r.stamp_s(10.0 + i);
   r.delta_t_c(i % 2 == 0 ? 14.5 : 0.0);
   return r;
@@ -80,13 +86,12 @@ msg::AnomalyReport report(int i) {
 class OldRecording : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("sunfleet-old-recording-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::path(SUNFLEET_ARTIFACT_DIR) / "old_recordings" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     record_live(dir_ / "today.sfrec");
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   /// kReports reports published by a real writer and recorded by the Recorder.
   void record_live(const fs::path& file) {

@@ -22,17 +22,22 @@ void write_file(const fs::path& file, const std::string& text) {
   if (ec) throw std::runtime_error(file.string() + ": cannot be written: " + ec.message());
 }
 
-std::string coverage_csv(const field::Field& field, const Coverage& coverage) {
-  std::string out = "panel_id,seen,first_seen_s,best_gsd_m_per_px,times_seen\r\n";
+std::string coverage_csv(const field::Field& field, const Coverage& coverage,
+                         std::span<const report_store::UnreachablePanel> unreachable) {
+  std::string out = "panel_id,seen,first_seen_s,best_gsd_m_per_px,times_seen,unreachable\r\n";
   std::map<field::PanelId, report_store::PanelSeen> seen;
   for (const auto& p : coverage.seen) seen.emplace(p.panel, p);
+  std::map<field::PanelId, std::string> why;
+  for (const auto& u : unreachable) why.emplace(u.panel, report_store::csv_field(u.reason));
   for (std::size_t r = 0; r < field.rows.size(); ++r) {
     for (int i = 1; i <= field.rows[r].panels; ++i) {
       const field::PanelId id{static_cast<int>(r) + 1, i};
       const auto it = seen.find(id);
-      out += it == seen.end() ? fmt::format("{},0,,,0\r\n", field::to_string(id))
-                              : fmt::format("{},1,{},{},{}\r\n", field::to_string(id), it->second.first_seen_s,
+      const auto reason = why.find(id);
+      out += it == seen.end() ? fmt::format("{},0,,,0,", field::to_string(id))
+                              : fmt::format("{},1,{},{},{},", field::to_string(id), it->second.first_seen_s,
                                             it->second.best_gsd_m_per_px, it->second.times_seen);
+      out += (reason == why.end() ? std::string() : reason->second) + "\r\n";
     }
   }
   return out;
@@ -48,7 +53,7 @@ MissionExports write_exports(const fs::path& dir, const report_store::ReportStor
   if (field.wgs84_origin) {
     write_file(dir / "reports.geojson", report_store::to_geojson(e.summary.reports, field).dump(2) + "\n");
   }
-  write_file(dir / "coverage.csv", coverage_csv(field, e.coverage));
+  write_file(dir / "coverage.csv", coverage_csv(field, e.coverage, e.summary.unreachable));
   write_file(dir / "summary.html", report_store::to_html(e.summary, field));
   return e;
 }

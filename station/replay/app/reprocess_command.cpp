@@ -51,13 +51,17 @@ int ReprocessCommand::run() const {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::invalid_argument(dir.string() + ": cannot be created: " + ec.message());
-  const reprocess::ReprocessResult r = reprocess::reprocess(
+  std::vector<std::string> warnings;
+  std::vector<rs::UnreachablePanel> unreachable = reprocess::recorded_unreachable(reader, f, warnings);
+  reprocess::ReprocessResult r = reprocess::reprocess(
       reader, f,
       {.store = dir / "station.db",
        .mission_id = mission,
        .inspector = {.detector = {}, .merge = {}, .coverage = {.required_gsd_m = required_gsd_m.value_or(reprocess::recorded_gsd_m(reader))}}});
+  r.warnings.insert(r.warnings.begin(), warnings.begin(), warnings.end());
   const rs::ReportStore store(dir / "station.db", rs::OpenMode::read_only);
-  const inspection::MissionExports exports = inspection::write_exports(dir, store, r.mission_id, f);
+  const inspection::MissionExports exports =
+      inspection::write_exports(dir, store, r.mission_id, f, std::move(unreachable));
   const rs::MissionSummary& summary = exports.summary;
   std::vector<reprocess::Finding> fresh;
   for (const rs::Report& report : summary.reports) fresh.push_back(reprocess::finding(report));
@@ -78,7 +82,7 @@ int ReprocessCommand::run() const {
     std::cout << nlohmann::json{{"mission_id", r.mission_id}, {"frames", r.frames},     {"used", r.used},
                                 {"skipped", r.skipped},       {"reports", summary.reports.size()},
                                 {"live_reports", r.live.size()}, {"changes", counts},
-                                {"coverage", {{"seen", exports.coverage.seen.size()}, {"panels", exports.coverage.panels}}}, {"score", scored},
+                                {"coverage", {{"seen", exports.coverage.seen.size()}, {"panels", exports.coverage.panels}, {"unreachable", summary.unreachable.size()}}}, {"score", scored},
                                 {"problems", r.problems},
                                 {"warnings", r.warnings}}
                      .dump()
@@ -86,9 +90,10 @@ int ReprocessCommand::run() const {
   } else {
     std::cout << fmt::format("mission {}: {} camera frames, {} inspected, {} skipped\n", r.mission_id, r.frames,
                              r.used, r.skipped);
-    std::cout << fmt::format("reports: {} now, {} recorded live; coverage {} of {} panels (coverage.csv)\n",
+    std::cout << fmt::format("reports: {} now, {} recorded live; coverage {} of {} panels{} (coverage.csv)\n",
                              summary.reports.size(), r.live.size(), exports.coverage.seen.size(),
-                             exports.coverage.panels);
+                             exports.coverage.panels,
+                             summary.unreachable.empty() ? "" : fmt::format(", {} unreachable", summary.unreachable.size()));
     std::cout << fmt::format("against live: {} same, {} moved, {} reclassified, {} new, {} lost (diff.csv)\n",
                              counts["same"], counts["moved"], counts["reclassified"], counts["new"], counts["lost"]);
     if (!scored.is_null()) {

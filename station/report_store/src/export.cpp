@@ -8,7 +8,6 @@
 #include <utility>
 
 namespace sunfleet::report_store {
-namespace {
 
 std::string csv_field(std::string_view text) {
   if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
@@ -19,6 +18,31 @@ std::string csv_field(std::string_view text) {
   }
   return quoted + '"';
 }
+
+nlohmann::json unreachable_to_json(std::span<const UnreachablePanel> unreachable) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const UnreachablePanel& u : unreachable) out.push_back({{"panel", field::to_string(u.panel)}, {"reason", u.reason}});
+  return out;
+}
+
+std::vector<UnreachablePanel> unreachable_from_json(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_array()) throw std::invalid_argument(source + " must be a list of unreachable panels");
+  std::vector<UnreachablePanel> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const nlohmann::json& e = j[i];
+    const auto panel = e.is_object() && e.contains("panel") && e["panel"].is_string()
+                           ? field::parse_panel_id(e["panel"].get<std::string>())
+                           : std::nullopt;
+    if (!panel || !e.contains("reason") || !e["reason"].is_string()) {
+      throw std::invalid_argument(fmt::format("{}: entry {} must be {{\"panel\": panel id, \"reason\": text}}, got {}",
+                                              source, i, e.dump()));
+    }
+    out.push_back({.panel = *panel, .reason = e["reason"].get<std::string>()});
+  }
+  return out;
+}
+
+namespace {
 
 std::string number_or_empty(const std::optional<double>& value) {
   return value ? fmt::format("{}", *value) : std::string();

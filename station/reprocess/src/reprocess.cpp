@@ -62,6 +62,38 @@ double recorded_gsd_m(const recording::Reader& recording) {
   return inspection::CoverageConfig{}.required_gsd_m;
 }
 
+std::vector<report_store::UnreachablePanel> recorded_unreachable(const recording::Reader& recording,
+                                                                 const field::Field& field,
+                                                                 std::vector<std::string>& warnings) {
+  const auto warn = [&](std::string message) {
+    log::get("reprocess")->warn("{}", message);
+    warnings.push_back(std::move(message));
+  };
+  const auto& extra = recording.metadata().extra;
+  const auto it = extra.find(std::string(report_store::kUnreachableKey));
+  if (it == extra.end()) {
+    if (!field.no_fly_zones.empty()) {
+      warn(fmt::format("{}: recorded without its plan's unreachable panels (metadata '{}'); the field has no-fly "
+                       "zones, but the summary and coverage.csv can mark no panel unreachable",
+                       recording.path().string(), report_store::kUnreachableKey));
+    }
+    return {};
+  }
+  const std::string source = fmt::format("{}: metadata '{}'", recording.path().string(), report_store::kUnreachableKey);
+  const auto j = nlohmann::json::parse(it->second, nullptr, false);
+  if (j.is_discarded()) throw std::invalid_argument(source + ": not JSON");
+  std::vector<report_store::UnreachablePanel> out;
+  for (report_store::UnreachablePanel& u : report_store::unreachable_from_json(j, source)) {
+    if (field::has_panel(field, u.panel)) {
+      out.push_back(std::move(u));
+    } else {
+      warn(fmt::format("{}: unreachable panel {} ({}) is not in field '{}'; left out", source,
+                       field::to_string(u.panel), u.reason, field.name));
+    }
+  }
+  return out;
+}
+
 ReprocessResult reprocess(const recording::Reader& recording, const field::Field& field,
                           const ReprocessConfig& config) {
   if (std::error_code ec; std::filesystem::exists(config.store, ec)) {

@@ -100,7 +100,12 @@ MissionSession::MissionSession(station::StationNode& node, field::Field field, S
     recording::Metadata meta;
     meta.mission_id = config_.mission_id;
     for (const planner::DroneSpec& d : setup_.drones) meta.fleet.push_back(d.id);
-    meta.extra = {{"required_gsd_m", fmt::format("{}", setup_.gsd_m)}, {"store", fs::absolute(store).string()}};
+    // The plan's unreachable panels, which a reprocess of the recording marks as this mission did:
+    // kept rather than planned again, since a later planner may plan differently and the camera
+    // file need not be at hand.
+    meta.extra = {{"required_gsd_m", fmt::format("{}", setup_.gsd_m)},
+                  {"store", fs::absolute(store).string()},
+                  {std::string(rs::kUnreachableKey), rs::unreachable_to_json(unreachable_panels(plan_)).dump()}};
     recorder_ = std::make_unique<replay::Recorder>(replay::RecorderConfig{.domain = node_.domain(),
                                                                           .profile = node_.profile(),
                                                                           .qos_file = {},

@@ -4,6 +4,7 @@
 // (fields with a WGS84 origin), coverage.csv and summary.html.
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,8 +26,11 @@ struct MissionExports {
 void write_file(const std::filesystem::path& file, const std::string& text);
 
 /// Every panel of `field`, in row then index order, with whether and how well it was seen:
-/// panel_id, seen (0/1), first_seen_s, best_gsd_m_per_px, times_seen; CRLF line ends.
-std::string coverage_csv(const field::Field& field, const Coverage& coverage);
+/// panel_id, seen (0/1), first_seen_s, best_gsd_m_per_px, times_seen, unreachable (why no line
+/// could reach it, "under no-fly zone 1", for the plan's `unreachable` panels; empty for the
+/// others); CRLF line ends.
+std::string coverage_csv(const field::Field& field, const Coverage& coverage,
+                         std::span<const report_store::UnreachablePanel> unreachable = {});
 
 /// Writes the exports of `mission_id` into `dir` (which must exist), the summary marking the
 /// `unreachable` panels (the plan's; the store does not keep them). Each file goes through

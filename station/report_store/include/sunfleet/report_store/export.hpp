@@ -23,6 +23,18 @@ struct UnreachablePanel {
   std::string reason;
 };
 
+/// The panels as JSON, [{"panel": "R03-P04", "reason": "under no-fly zone 1"}, ...]: how a
+/// recording keeps its plan's unreachable panels (metadata key kUnreachableKey).
+nlohmann::json unreachable_to_json(std::span<const UnreachablePanel> unreachable);
+/// unreachable_to_json() read back; throws std::invalid_argument starting with `source` and
+/// naming the entry that is not a panel id and a reason.
+std::vector<UnreachablePanel> unreachable_from_json(const nlohmann::json& j, const std::string& source);
+inline constexpr std::string_view kUnreachableKey = "unreachable";
+
+/// `text` as one RFC 4180 field: quoted, quotes doubled, when it holds a comma, a quote or a
+/// line break; as it is otherwise.
+std::string csv_field(std::string_view text);
+
 struct MissionSummary {
   Mission mission;
   std::vector<Report> reports;

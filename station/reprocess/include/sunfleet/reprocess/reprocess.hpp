@@ -14,6 +14,7 @@
 #include <sunfleet/field/field.hpp>
 #include <sunfleet/inspection/inspector.hpp>
 #include <sunfleet/recording/reader.hpp>
+#include <sunfleet/report_store/export.hpp>
 #include <sunfleet/report_store/report_store.hpp>
 
 namespace sunfleet::reprocess {
@@ -92,5 +93,16 @@ field::Field recorded_field(const recording::Reader& recording);
 /// required_gsd_m), m/px; 0.03, the planner's default, when the recording does not say, or (logged)
 /// says something that is not a positive number.
 double recorded_gsd_m(const recording::Reader& recording);
+
+/// The panels the recorded mission's plan could not reach, with why (metadata "unreachable",
+/// which a mission's recording keeps), that `field` has; a recorded panel the field lacks is
+/// left out with a warning naming it. A recording without the key (from before it, or of
+/// `sunfleet-replay record`) has none when the field has no no-fly zone (only zones make panels
+/// unreachable), and otherwise none with a warning saying the summary cannot mark them. Warnings
+/// are logged and appended to `warnings`. Throws std::invalid_argument naming the file and key
+/// when the value is not such a list.
+std::vector<report_store::UnreachablePanel> recorded_unreachable(const recording::Reader& recording,
+                                                                 const field::Field& field,
+                                                                 std::vector<std::string>& warnings);
 
 }  // namespace sunfleet::reprocess
