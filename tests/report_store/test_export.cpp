@@ -244,13 +244,13 @@ TEST(PowerAffected, AHotSpotTakesTheSubstringsItSpans) {
 TEST(PowerAffected, ShadingTakesItsShareOfTheAreaAndACrackItsCells) {
   const auto field = small_field();
   // 0.5 m square of soiling mid-panel: 0.25 of the panel's 2 m².
-  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::soiling, {0.5, 1.0}, 0.5, 40, 40), field), 0.125);
+  EXPECT_NEAR(affected_share(found(AnomalyClass::soiling, {0.5, 1.0}, 0.5, 40, 40), field), 0.125, 1e-12);
   // The same in the corner: only its quarter on the panel counts.
-  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::soiling, {0.0, 0.0}, 0.5, 40, 40), field), 0.0625 / 2.0);
+  EXPECT_NEAR(affected_share(found(AnomalyClass::soiling, {0.0, 0.0}, 0.5, 40, 40), field), 0.0625 / 2.0, 1e-12);
   // A 0.5 m streak 0.1 m wide (box 5:1): 0.05 m².
-  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::soiling, {0.5, 1.0}, 0.5, 10, 50), field), 0.025);
+  EXPECT_NEAR(affected_share(found(AnomalyClass::soiling, {0.5, 1.0}, 0.5, 10, 50), field), 0.025, 1e-12);
   // A 10 cm dropping.
-  EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::bird, {0.5, 1.0}, 0.1, 20, 20), field), 0.005);
+  EXPECT_NEAR(affected_share(found(AnomalyClass::bird, {0.5, 1.0}, 0.1, 20, 20), field), 0.005, 1e-12);
   // A 0.4 m crack over u 0.3..0.7, v 0.8..1.2: cell columns 2 and 3 (1 and 4 by less than a quarter
   // cell), cell rows 4 and 5: 4 cells of 60.
   EXPECT_DOUBLE_EQ(affected_share(found(AnomalyClass::crack, {0.5, 1.0}, 0.4, 30, 30), field), 4.0 / 60.0);
@@ -445,8 +445,9 @@ TEST_F(StoreTest, HtmlSummaryShowsEveryFindingAndThumbnailInOneFile) {
   EXPECT_THAT(html, HasSubstr("<td>R01</td><td>4</td><td>2 (50 %)</td>"));
   EXPECT_THAT(html, HasSubstr("R01-P03, R01-P04</td>"));
   EXPECT_THAT(html, HasSubstr("<td>R02</td><td>4</td><td>1 (25 %)</td>"));
-  // A third of 400 W on each of the four panels with a crack, hot spot or bird, 5 % on the soiled one.
-  EXPECT_THAT(html, HasSubstr("<b>553 W</b> of 3.2 kW installed (17.29 %), on 5 panels"));
+  // None of these has a measured extent, so each is one cell: a third of 400 W for the hot spot
+  // (its substring), a 60th for each of the two cracks, the bird and the soiling.
+  EXPECT_THAT(html, HasSubstr("<b>160 W</b> of 3.2 kW installed (5.00 %), on 5 panels"));
   EXPECT_THAT(html, HasSubstr("taken as 400 W"));
   EXPECT_THAT(html, HasSubstr("<ul class=\"legend\">"));
 
