@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <fastcdr/Cdr.h>
@@ -107,9 +108,9 @@ class OldRecording : public ::testing::Test {
 
   /// `today` rewritten as a recorder of before delta_t_c wrote it; `cut` bytes off each report
   /// (8: the old layout exactly).
-  fs::path as_old(const std::string& idl, std::size_t cut = 8) {
+  fs::path as_old(const std::string& idl, std::size_t cut = 8, const std::string& name = "old.sfrec") {
     const rec::Reader today(dir_ / "today.sfrec");
-    const fs::path file = dir_ / "old.sfrec";
+    const fs::path file = dir_ / name;
     rec::Metadata m = today.metadata();
     m.idl = idl;
     m.end_ns.reset();
@@ -155,8 +156,10 @@ TEST_F(OldRecording, ReportsDecodeWithTheirDeltaTNotMeasured) {
 
 TEST_F(OldRecording, APayloadNeitherLayoutReadsIsNamedByFileTopicAndSample) {
   // A report cut short in a recording of today's layout, and one cut further than the old layout.
-  for (const auto& [idl, cut] : {std::pair{std::string(msg::idl_text), std::size_t{8}}, std::pair{old_idl(), std::size_t{12}}}) {
-    const fs::path file = as_old(idl, cut);
+  for (const auto& [idl, cut, name] :
+       {std::tuple{std::string(msg::idl_text), std::size_t{8}, "today-short.sfrec"},
+        std::tuple{old_idl(), std::size_t{12}, "old-short.sfrec"}}) {
+    const fs::path file = as_old(idl, cut, name);
     const rec::Reader r(file);
     auto cursor = r.cursor();
     const auto s = cursor.next();
@@ -170,7 +173,6 @@ TEST_F(OldRecording, APayloadNeitherLayoutReadsIsNamedByFileTopicAndSample) {
       EXPECT_NE(what.find("sample " + std::to_string(s->id) + " of topic sunfleet/anomaly"), std::string::npos) << what;
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
-    fs::remove(file);
   }
 }
 

@@ -145,9 +145,9 @@ struct FalseColour {
 std::optional<FalseColour> false_colour(const ThermalCrop& crop);
 
 /// One self-contained HTML page: the mission, counts per class and severity, the power the
-/// findings are estimated to take (kDefaultPanelRatingW × affected_shares() of each panel, the
-/// method in one sentence, kAffectedMethod), a table of findings (severity, a hot spot's ΔT, place on the panel, WGS84, recommended
-/// action), an inline SVG map of the field with a legend (geofence, no-fly zones, every panel with
+/// findings are estimated to take (kDefaultPanelRatingW × affected_shares() of each panel, with
+/// kAffectedMethod, the method in one sentence), a table of findings (severity, a hot spot's ΔT,
+/// place on the panel, WGS84, recommended action), an inline SVG map of the field with a legend (geofence, no-fly zones, every panel with
 /// the ones seen shaded and the unreachable ones hatched with their reason, one marker per report
 /// coloured by class), the coverage ("87 of 89 panels seen, 2 unreachable: under no-fly zone 0")
 /// and coverage per row, and every report's thumbnail at least 200 px wide with the detector's box
