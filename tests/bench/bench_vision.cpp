@@ -153,16 +153,14 @@ void print_family(const char* name, const evaluation::Evaluation& e) {
 
 int main(int argc, char** argv) {
   const detector::Detector detector;
-  const evaluation::Evaluation dev = evaluation::evaluate(detector, field::development_variety(), 101, 2, {0.02, 0.03});
-  const evaluation::Evaluation eval = evaluation::evaluate(detector, field::evaluation_variety(), 9001, 2, {0.02, 0.03});
-  print_family("development family (tuned on)", dev);
-  print_family("held-out evaluation family", eval);
-  for (const auto& [name, e] : {std::pair{"development", &dev}, std::pair{"held-out", &eval}}) {
-    std::printf("reliability of the confidence (%s family)\n| confidence | detections | right |\n|---|---|---|\n", name);
-    for (const evaluation::Bin& b : evaluation::reliability(e->confidences)) {
+  for (const evaluation::ReportFamily& f : evaluation::report_families()) {
+    const evaluation::Evaluation e = evaluation::evaluate(detector, f.looks, f.first_seed, evaluation::kReportFields, {0.02, 0.03});
+    print_family(f.name, e);
+    std::printf("reliability of the confidence (%s)\n| confidence | detections | right |\n|---|---|---|\n", f.name);
+    for (const evaluation::Bin& b : evaluation::reliability(e.confidences)) {
       std::printf("| [%.2f, %.2f) | %d | %.3f |\n", b.lo, std::min(b.hi, 1.0), b.count, b.accuracy());
     }
-    const evaluation::Confident c = evaluation::confident(e->confidences, 0.9);
+    const evaluation::Confident c = evaluation::confident(e.confidences, 0.9);
     std::printf("confidence >= 0.9: %d detections, %.3f right\n\n", c.detections, c.share_right());
   }
   benchmark::Initialize(&argc, argv);

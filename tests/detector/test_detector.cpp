@@ -168,36 +168,36 @@ void print(const char* title, const evaluation::Evaluation& e) {
 }
 
 /// Every shape the renderer draws, anywhere on a panel (edges, corners, across two panels, on
-/// top of another class), at 2 and 3 cm/px with roll, pitch and motion blur: the development
-/// family (what the detector was tuned on) beside the held-out evaluation family.
+/// top of another class), at 2 and 3 cm/px with roll, pitch and motion blur, on the families of
+/// evaluation::report_families(): the development family (what the detector was tuned on), the
+/// same with strayed looks (what tuning was judged on), and the held-out evaluation family.
 ///
 /// Asserts issue 11's targets: on the held-out family precision and recall ≥ 0.98 per class,
-/// median localisation ≤ 3 cm, at most 0.02 between the families; among detections with
-/// confidence ≥ 0.9 at least 90 % right on both. Disabled because it fails, and the failure is
-/// the finding (bench_vision prints the same tables). Held out, precision / recall: SOILING
-/// 0.971 / 0.924, CRACK 0.974 / 0.925, BIRD 0.976 / 0.681, HOT_SPOT 1.000 / 1.000 (development:
-/// 0.993 / 0.897, 0.943 / 0.973, 0.983 / 0.936, 1.000 / 0.999). What is missed is mostly never a
-/// candidate: held-out droppings and thin line cracks with nothing detected at them (125 and 45
-/// parts), sand drifts a few pixels wide at a panel's outer edge (91); lighter held-out nests are
-/// taken for sand (42). Run it with --gtest_also_run_disabled_tests.
+/// median localisation ≤ 3 cm, at most 0.02 between it and the development family; among
+/// detections with confidence ≥ 0.9 at least 90 % right on both. Disabled because it fails, and
+/// the failure is the finding (bench_vision prints the same tables; the note of issue 11 gives
+/// the figures). Run it with --gtest_also_run_disabled_tests.
 TEST(Detector, DISABLED_GeneralisesFromTheDevelopmentFamilyToTheHeldOutOne) {
   const Detector detector;
-  int saved = 0;
-  const evaluation::Evaluation dev = evaluation::evaluate(
-      detector, field::development_variety(), 101, 2, {0.02, 0.03}, 40,
-      [&](const Image& image, const std::vector<Detection>& found, const std::vector<Projected>& truth) {
-        if (saved >= 16) return;
-        const cv::Rect middle(160, 120, 320, 240);
-        cv::Mat raw, marked;
-        cv::resize(image.visible(middle), raw, {}, 2.0, 2.0, cv::INTER_NEAREST);
-        cv::resize(overlay(image, found, truth)(middle), marked, {}, 2.0, 2.0, cv::INTER_NEAREST);
-        cv::Mat both;
-        cv::hconcat(raw, marked, both);
-        test::save_artifact("family_dev_" + std::to_string(saved++), both);
-      });
-  const evaluation::Evaluation eval = evaluation::evaluate(detector, field::evaluation_variety(), 9001, 2, {0.02, 0.03});
-  print("development family", dev);
-  print("evaluation family (held out)", eval);
+  std::vector<evaluation::Evaluation> families;
+  for (const evaluation::ReportFamily& f : evaluation::report_families()) {
+    int saved = 0;
+    families.push_back(evaluation::evaluate(
+        detector, f.looks, f.first_seed, evaluation::kReportFields, {0.02, 0.03}, 40,
+        [&](const Image& image, const std::vector<Detection>& found, const std::vector<Projected>& truth) {
+          if (families.empty() && saved < 16) {
+            const cv::Rect middle(160, 120, 320, 240);
+            cv::Mat raw, marked, both;
+            cv::resize(image.visible(middle), raw, {}, 2.0, 2.0, cv::INTER_NEAREST);
+            cv::resize(overlay(image, found, truth)(middle), marked, {}, 2.0, 2.0, cv::INTER_NEAREST);
+            cv::hconcat(raw, marked, both);
+            test::save_artifact("family_dev_" + std::to_string(saved++), both);
+          }
+        }));
+    print(f.name, families.back());
+  }
+  const evaluation::Evaluation& dev = families.front();
+  const evaluation::Evaluation& eval = families.back();
   for (const AnomalyClass c : kClasses) {
     const Tally& d = dev.all.at(c);
     const Tally& v = eval.all.at(c);

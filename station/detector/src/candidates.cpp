@@ -21,9 +21,6 @@ constexpr double kDarkRise = 0.5;
 /// hidden, not half the panel.
 constexpr double kMostCompleted = 1.3;
 
-/// The longest side of a corner corners_restored() restores, and how far from it the corner may lie, px.
-constexpr double kCornerPx = 12.0;
-
 /// Pixels this close to a panel's outline are at its border (sand drifts lie there), px.
 constexpr int kBorderPx = 3;
 
@@ -58,43 +55,6 @@ std::vector<cv::Point> completed(const std::vector<cv::Point>& hull) {
   const double area = cv::contourArea(quad);
   if (!cv::isContourConvex(quad) || area < cv::contourArea(hull) || area > kMostCompleted * cv::contourArea(hull)) return hull;
   return quad;
-}
-
-/// `hull` with each small cut corner restored: a short side between two sides at least twice as
-/// long, whose lines meet within kCornerPx of it, is replaced by the point where they meet. A
-/// dropping or a speck of sand on a corner hides a few pixels of glass, too few for completed()
-/// to see four long sides, and it does so on panels cut by the image's edge too.
-std::vector<cv::Point> corners_restored(const std::vector<cv::Point>& hull) {
-  std::vector<cv::Point> p;
-  cv::approxPolyDP(hull, p, 1.0, true);
-  const std::size_t n = p.size();
-  if (n < 5) return hull;
-  const auto side = [&](std::size_t i) { return cv::norm(p[(i + 1) % n] - p[i]); };
-  std::vector<bool> drop(n, false), restored(n, false);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t before = (i + n - 1) % n, after = (i + 1) % n;
-    const double cut = side(i);
-    if (restored[after] || cut > kCornerPx || side(before) < 2.0 * cut || side(after) < 2.0 * cut) continue;
-    const cv::Point2d a0 = p[before], a1 = p[i], b0 = p[after], b1 = p[(after + 1) % n];
-    const cv::Point2d da = a1 - a0, db = b1 - b0;
-    const double cross = da.x * db.y - da.y * db.x;
-    if (std::abs(cross) < 0.2 * cv::norm(da) * cv::norm(db)) continue;  // nearly parallel: no corner
-    const double t = ((b0 - a0).x * db.y - (b0 - a0).y * db.x) / cross;
-    const cv::Point2d corner = a0 + t * da;
-    if (cv::norm(corner - a1) > kCornerPx || cv::norm(corner - b0) > kCornerPx) continue;
-    // The cut side's first end becomes the corner, its second goes.
-    p[i] = cv::Point(static_cast<int>(std::lround(corner.x)), static_cast<int>(std::lround(corner.y)));
-    restored[i] = true;
-    drop[after] = true;
-    ++i;
-  }
-  std::vector<cv::Point> out;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!drop[i]) out.push_back(p[i]);
-  }
-  std::vector<cv::Point> convex;
-  cv::convexHull(out, convex);
-  return convex;
 }
 
 /// The median grey level of `values` over `mask`; −1 when the mask is empty.
@@ -250,7 +210,6 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
     cv::convexHull(contour, hull);
     // A panel cut by the image's edge is not completed: its missing corner is out of view.
     const cv::Rect reach = cv::boundingRect(hull);
-    hull = corners_restored(hull);
     if (reach.x > 1 && reach.y > 1 && reach.br().x < glass.cols - 1 && reach.br().y < glass.rows - 1) hull = completed(hull);
     cv::fillConvexPoly(panels, hull, cv::Scalar(255));
     outlines.push_back(hull);

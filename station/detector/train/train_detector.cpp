@@ -2,10 +2,11 @@
 // model file to find at run time). Usage: train_detector OUT.cpp
 //
 // Everything comes from the project's own renderer, drawing fields of the development family
-// (field::development_variety) only: the forests learn from the candidates of frames of one set of
-// seeds, labelled by the truth part they lie in (or none); the confidence is calibrated on the
-// detections of frames of another set, scored as the tests score them (tests/detector). The held-out
-// family is never drawn here. Seeds are fixed and cv::ml::RTrees seeds itself, so the same sources
+// (field::development_variety) only, each field with its looks strayed from the family's
+// (evaluation::strayed): the forests learn from the candidates of frames of one set of seeds,
+// labelled by the truth part they lie in (or none); the confidence is calibrated on the
+// detections of frames of another set, scored as the tests score them (tests/detector). The
+// held-out family is never drawn here. Seeds are fixed and cv::ml::RTrees seeds itself, so the same sources
 // always give the same model.
 
 #include <algorithm>
@@ -204,18 +205,15 @@ int main(int argc, char** argv) {
   try {
     const detector::DetectorConfig config;
     Samples visible, thermal;
-    for (int f = 0; f < kTrainFields; ++f) {
-      const std::uint64_t seed = kTrainSeed + static_cast<std::uint64_t>(f);
-      evaluation::for_each_frame(evaluation::strayed(field::development_variety(), seed), seed, 1, {0.02, 0.025, 0.03}, 40, [&](const evaluation::Sample& s) {
-        const auto parts = evaluation::project_truth(s.generated.field, s.generated.truth, s.intrinsics, s.shot.pose);
-        for (const detector::Candidate& c : detector::candidates(s.image, config)) {
-          const bool hot = c.kind == detector::Kind::hot;
-          Samples& to = hot ? thermal : visible;
-          to.x.push_back(c.features);
-          to.y.push_back(label_of(c, parts, hot ? kThermalLabels : kVisibleLabels));
-        }
-      });
-    }
+    evaluation::for_each_frame({field::development_variety(), true}, kTrainSeed, kTrainFields, {0.02, 0.025, 0.03}, 40, [&](const evaluation::Sample& s) {
+      const auto parts = evaluation::project_truth(s.generated.field, s.generated.truth, s.intrinsics, s.shot.pose);
+      for (const detector::Candidate& c : detector::candidates(s.image, config)) {
+        const bool hot = c.kind == detector::Kind::hot;
+        Samples& to = hot ? thermal : visible;
+        to.x.push_back(c.features);
+        to.y.push_back(label_of(c, parts, hot ? kThermalLabels : kVisibleLabels));
+      }
+    });
     detector::Model model{train(visible, kVisibleLabels, "visible"), train(thermal, kThermalLabels, "thermal"), {}};
 
     detector::DetectorConfig all = config;

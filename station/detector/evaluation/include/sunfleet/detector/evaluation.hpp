@@ -85,6 +85,30 @@ inline field::Variety strayed(const field::Variety& family, std::uint64_t seed) 
   return v;
 }
 
+/// The looks of the fields for_each_frame() draws: their family's, or strayed() from them field
+/// by field. Not explicit: where a family is given, its own looks are meant.
+struct Looks {
+  Looks(const field::Variety& family, bool strayed = false) : family(family), strayed(strayed) {}
+  field::Variety family;
+  bool strayed = false;
+  field::Variety of(std::uint64_t seed) const { return strayed ? evaluation::strayed(family, seed) : family; }
+};
+
+/// The families the detector is reported on (bench_vision, tests/detector), each over
+/// kReportFields fields of 24 panels and 40 anomalies, every anomaly seen at 2 and 3 cm/px: a
+/// pair of fields varies too much from seed to seed to tell 0.02 apart.
+struct ReportFamily {
+  const char* name;
+  Looks looks;
+  std::uint64_t first_seed;
+};
+inline constexpr int kReportFields = 6;
+inline std::vector<ReportFamily> report_families() {
+  return {{"development (tuned on)", field::development_variety(), 101},
+          {"development, looks strayed (validation)", {field::development_variety(), true}, 3001},
+          {"held-out evaluation family", field::evaluation_variety(), 9001}};
+}
+
 /// One part of a truth anomaly as the frame shows it.
 struct Projected {
   const field::Anomaly* anomaly = nullptr;
@@ -243,12 +267,12 @@ struct Sample {
 
 /// Calls `see` with frames of `fields` fields of `variety` (seeds first_seed, first_seed + 1,
 /// ...), each anomaly seen once at every GSD of `gsds`.
-inline void for_each_frame(const field::Variety& variety, std::uint64_t first_seed, int fields,
+inline void for_each_frame(const Looks& looks, std::uint64_t first_seed, int fields,
                            const std::vector<double>& gsds, int anomalies_per_field,
                            const std::function<void(const Sample&)>& see) {
   for (int f = 0; f < fields; ++f) {
     const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(f);
-    const field::GeneratedField g = field::generate_varied(3, 8, anomalies_per_field, seed, variety);
+    const field::GeneratedField g = field::generate_varied(3, 8, anomalies_per_field, seed, looks.of(seed));
     renderer::Settings settings;
     settings.seed = seed;
     const renderer::Renderer renderer(g.field, g.truth, settings);
@@ -267,12 +291,12 @@ inline void for_each_frame(const field::Variety& variety, std::uint64_t first_se
 using Detect = std::function<std::vector<detector::Detection>(const detector::Image&)>;
 
 /// The detections of `detect` scored on frames as for_each_frame() draws them.
-inline Evaluation evaluate(const Detect& detect, const field::Variety& variety, std::uint64_t first_seed, int fields,
+inline Evaluation evaluate(const Detect& detect, const Looks& looks, std::uint64_t first_seed, int fields,
                            const std::vector<double>& gsds, int anomalies_per_field = 40,
                            const std::function<void(const detector::Image&, const std::vector<detector::Detection>&,
                                                     const std::vector<Projected>&)>& look = {}) {
   Evaluation e;
-  for_each_frame(variety, first_seed, fields, gsds, anomalies_per_field, [&](const Sample& s) {
+  for_each_frame(looks, first_seed, fields, gsds, anomalies_per_field, [&](const Sample& s) {
     const auto found = detect(s.image);
     const field::GeneratedField& g = s.generated;
     score_frame(g.field, g.truth, s.intrinsics, s.shot.pose, s.gsd, found, e);
@@ -284,11 +308,11 @@ inline Evaluation evaluate(const Detect& detect, const field::Variety& variety, 
   return e;
 }
 
-inline Evaluation evaluate(const detector::Detector& detector, const field::Variety& variety, std::uint64_t first_seed,
+inline Evaluation evaluate(const detector::Detector& detector, const Looks& looks, std::uint64_t first_seed,
                            int fields, const std::vector<double>& gsds, int anomalies_per_field = 40,
                            const std::function<void(const detector::Image&, const std::vector<detector::Detection>&,
                                                     const std::vector<Projected>&)>& look = {}) {
-  return evaluate([&](const detector::Image& image) { return detector.detect(image); }, variety, first_seed, fields, gsds,
+  return evaluate([&](const detector::Image& image) { return detector.detect(image); }, looks, first_seed, fields, gsds,
                   anomalies_per_field, look);
 }
 
