@@ -8,8 +8,9 @@
 // is a panel as it appears: its convex hull, completed to the quadrilateral it is when sand on a
 // corner hides the glass there. Inside, pixels that differ from the glass are
 // candidates: much brighter and not warm in hue (white: cracks, droppings, crazed glass) or much
-// warmer in hue (sand, nests); in the thermal channel, pixels warmer than their own panel's
-// median temperature by a margin in °C. Thresholds are relative to the frame's own glass, so
+// warmer in hue (sand, nests); in the thermal channel, pixels warmer by a margin in °C than their
+// own panel's median temperature, or than the frame's median panel's where that is cooler (a
+// panel mostly hot). Thresholds are relative to the frame's own glass, so
 // exposure changes do not move them.
 //
 // A candidate is named by what it is, from its shape (area, elongation, solidity, holes, width,
@@ -46,8 +47,9 @@ struct Detection {
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
   double area_px = 0.0;     ///< pixels in the region
   double confidence = 0.0;  ///< 0..1
-  /// Hot spots: the region's hottest pixel above its panel's median over the glass, °C (IEC TS
-  /// 62446-3 classifies by the maximum temperature difference); 0 for the other classes.
+  /// Hot spots: the region's hottest pixel above its panel's median over the glass (or the
+  /// frame's median panel's, where that is cooler), °C (IEC TS 62446-3 classifies by the maximum
+  /// temperature difference); 0 for the other classes.
   double delta_t_c = 0.0;
 };
 

@@ -2,8 +2,8 @@
 // The detector's two stages, apart so that the tool which trains its classifier (train/) runs
 // the very code the station does. First, candidates: regions of a frame that differ from the
 // panels' glass, in the visible image (white: cracks, droppings, crazed glass; warm: sand,
-// nests) or in the thermal one (warmer than their own panel), each measured by its shape,
-// texture and colour, or its shape and heat. Second, a model: random forests that name each
+// nests) or in the thermal one (warmer than their own panel, or the frame's median one), each
+// measured by its shape, texture and colour, or its shape and heat. Second, a model: random forests that name each
 // candidate's class (or none) from those measures, and per class a map from the forest's vote
 // share to the probability that a detection is right. Pure: images in, detections out.
 
