@@ -594,8 +594,9 @@ namespace {
 /// sand blobs, streaks and drifts at edges and across panels, hot cells and substrings under
 /// cracks and alone. Scored by the station's own scorer against the issue's targets.
 ///
-/// Disabled: the frame-level evaluation (test_detector) already shows BIRD below the targets on
-/// this family, so this fails until the nest/sand decision generalises.
+/// Disabled: the frame-level evaluation (test_detector, bench_vision) shows every visible class
+/// below the targets on this family (droppings and drifts above all), so this fails; the note of
+/// issue 11 gives its last figures.
 TEST_F(Mission, DISABLED_AHeldOutFieldWithEveryHardCaseIsFoundPerClass) {
   const sf::GeneratedField held_out = sf::generate_varied(3, 8, 40, 9101, sf::evaluation_variety());
   sf::write_generated(dir() / "held_out", held_out);
