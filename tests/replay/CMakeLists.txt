@@ -6,8 +6,9 @@ sunfleet_test(test_replay SOURCES test_replay.cpp DEPS sunfleet::replay sunfleet
 # Recordings from before AnomalyReport.delta_t_c: decoded, played and reprocessed (real Recorder,
 # Player and DDS readers on random domains; the old layout serialized with Fast CDR).
 sunfleet_test(test_old_recordings SOURCES test_old_recordings.cpp
-  DEPS sunfleet::replay sunfleet::reprocess sunfleet::inspection_node sunfleet::field fastcdr TIMEOUT 60
+  DEPS sunfleet::replay sunfleet::reprocess sunfleet::inspection_node sunfleet::field sunfleet::process fastcdr TIMEOUT 60
   LABELS replay threads)
+add_dependencies(test_old_recordings sunfleet-replay)
 # sunfleet-replay reprocess marks the recorded mission's unreachable panels (the program itself).
 sunfleet_test(test_reprocess_unreachable SOURCES test_reprocess_unreachable.cpp
   DEPS sunfleet::recording sunfleet::report_store sunfleet::field sunfleet::process TIMEOUT 60 LABELS replay)

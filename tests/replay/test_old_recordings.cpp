@@ -13,6 +13,7 @@
 
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
+#include <nlohmann/json.hpp>
 
 #include <sunfleet/dds/cdr.hpp>
 #include <sunfleet/dds/participant.hpp>
@@ -26,6 +27,7 @@
 #include <sunfleet/replay/player.hpp>
 #include <sunfleet/replay/recorder.hpp>
 #include <sunfleet/reprocess/reprocess.hpp>
+#include <sunfleet/program_run.hpp>
 #include <sunfleet/test_support.hpp>
 
 namespace {
@@ -214,6 +216,25 @@ TEST_F(OldRecording, ReprocessComparesWithEveryLiveReport) {
   ASSERT_EQ(result.warnings.size(), 1U);
   EXPECT_NE(result.warnings[0].find(file.string()), std::string::npos) << result.warnings[0];
   EXPECT_NE(result.warnings[0].find(kTopic), std::string::npos) << result.warnings[0];
+}
+
+/// `sunfleet-replay info` says which topic of the file holds reports of the old layout, and says
+/// nothing of the kind for a file of today's.
+TEST_F(OldRecording, InfoWarnsOfTheOldReportsAndOnlyOfThem) {
+  const fs::path file = as_old(old_idl());
+  for (const auto& [recording, warned] : {std::pair{file, true}, std::pair{dir_ / "today.sfrec", false}}) {
+    const auto run = sunfleet::test::run_program("sunfleet-replay", {"info", "--json", recording.string()},
+                                                 dir_ / (recording.stem().string() + "_info.log"));
+    ASSERT_EQ(run.code, 0) << run.output;
+    const nlohmann::json info = nlohmann::json::parse(run.output.substr(run.output.rfind('{', run.output.find("\"file\""))));
+    ASSERT_TRUE(info.contains("warnings")) << run.output;
+    ASSERT_EQ(info["warnings"].size(), warned ? 1U : 0U) << run.output;
+    if (warned) {
+      const std::string w = info["warnings"][0].get<std::string>();
+      EXPECT_NE(w.find(recording.string()), std::string::npos) << w;
+      EXPECT_NE(w.find(kTopic), std::string::npos) << w;
+    }
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/process/stop_signal.hpp>
 #include <sunfleet/recording/reader.hpp>
+#include <sunfleet/replay/decode.hpp>
 #include <sunfleet/replay/player.hpp>
 #include <sunfleet/replay/recorder.hpp>
 
@@ -133,6 +135,12 @@ int info(const std::string& file, bool json) {
   const recording::Metadata& m = reader.metadata();
   const double duration = seconds(s.last_ns - s.first_ns);
   const auto problems = reader.problems();
+  std::vector<std::string> warnings;
+  for (const auto& t : s.topics) {
+    if (t.topic.type == sunfleet::dds_io::type_name<sunfleet::msg::AnomalyReport>() && replay::reports_lack_delta_t(reader)) {
+      warnings.push_back(replay::lacking_delta_t_warning(reader, t.topic.name));
+    }
+  }
   if (json) {
     nlohmann::json topics = nlohmann::json::array();
     for (const auto& t : s.topics) {
@@ -158,7 +166,8 @@ int info(const std::string& file, bool json) {
                                 {"software_version", m.software_version},
                                 {"domain", m.domain},
                                 {"topics", topics},
-                                {"problems", problems}}
+                                {"problems", problems},
+                                {"warnings", warnings}}
                      .dump()
               << '\n';
   } else {
@@ -183,6 +192,7 @@ int info(const std::string& file, bool json) {
                                t.keys.size());
     }
     for (const auto& p : problems) std::cout << "problem   " << p << '\n';
+    for (const auto& w : warnings) std::cout << "warning   " << w << '\n';
   }
   return problems.empty() ? exit_code::ok : exit_code::usage;
 }
