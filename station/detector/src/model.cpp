@@ -36,11 +36,11 @@ struct Named {
   Kind kind;
 };
 
-/// Joins detections of one visible class whose boxes come within `gap` px: pieces
-/// of one anomaly (droppings with their splashes, a crack broken by blur). The joined one is as
-/// sure as its surest piece. But a nest (a warm candidate) and a dropping (a white one) beside it
-/// are two findings, though both are birds'. Hot spots are not joined: a hot region is whole already, and the
-/// boxes of two hot substrings on neighbouring panels, seen askew, overlap.
+/// Joins detections of one visible class whose boxes come within `gap` px: pieces of one anomaly
+/// (droppings with their splashes, a crack broken by blur). The joined one is as sure as its
+/// surest piece. But a nest (a warm candidate) and a dropping (a white one) beside it are two
+/// findings, though both are birds'. Hot spots are not joined: a hot region is whole already, and
+/// the boxes of two hot substrings on neighbouring panels, seen askew, overlap.
 std::vector<Detection> merge(std::vector<Named> in, int gap) {
   bool merged = true;
   while (merged) {
@@ -81,7 +81,7 @@ std::vector<Detection> detect_with(const Image& image, const DetectorConfig& con
     const std::vector<double> votes = forest.votes(c.features);
     const auto best = static_cast<std::size_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
     if (best >= forest.labels.size() || forest.labels[best] == field::AnomalyClass::other) continue;
-    // A hot region's peak level is its hottest pixel above its panel's median, in °C.
+    // A hot region's peak level is its hottest pixel above its panel's reference (candidates()), in °C.
     const double delta_t_c = c.kind == Kind::hot ? static_cast<double>(c.features[f_level_peak]) : 0.0;
     named.push_back({{.anomaly_class = forest.labels[best],
                       .box = c.box,

@@ -6,8 +6,8 @@
 // (evaluation::strayed): the forests learn from the candidates of frames of one set of seeds,
 // labelled by the truth part they lie in (or none); the confidence is calibrated on the
 // detections of frames of another set, scored as the tests score them (tests/detector). The
-// held-out family is never drawn here. Seeds are fixed and cv::ml::RTrees seeds itself, so the same sources
-// always give the same model.
+// held-out family is never drawn here. Seeds are fixed and cv::ml::RTrees seeds itself, so the
+// same sources always give the same model.
 
 #include <algorithm>
 #include <cmath>
@@ -29,8 +29,8 @@ using namespace sunfleet;
 namespace evaluation = sunfleet::detector::evaluation;
 using field::AnomalyClass;
 
-/// Development seeds of the fields trained on, and of those calibrated on; the tests report the
-/// development family on seeds 101 and 102, apart from both.
+/// Development seeds of the fields trained on, and of those calibrated on; the reports
+/// (evaluation::report_families) use seeds apart from both.
 constexpr std::uint64_t kTrainSeed = 1001, kCalibrationSeed = 2001;
 constexpr int kTrainFields = 20, kCalibrationFields = 5;
 constexpr int kTrees = 48;

@@ -136,11 +136,7 @@ int info(const std::string& file, bool json) {
   const double duration = seconds(s.last_ns - s.first_ns);
   const auto problems = reader.problems();
   std::vector<std::string> warnings;
-  for (const auto& t : s.topics) {
-    if (t.topic.type == sunfleet::dds_io::type_name<sunfleet::msg::AnomalyReport>() && replay::reports_lack_delta_t(reader)) {
-      warnings.push_back(replay::lacking_delta_t_warning(reader, t.topic.name));
-    }
-  }
+  for (const replay::ReportsLackingDeltaT& old : replay::report_topics_lacking_delta_t(reader)) warnings.push_back(old.warning);
   if (json) {
     nlohmann::json topics = nlohmann::json::array();
     for (const auto& t : s.topics) {

@@ -44,10 +44,16 @@ std::vector<std::uint8_t> with_unmeasured_delta_t(std::span<const std::uint8_t> 
   return out;
 }
 
-std::string lacking_delta_t_warning(const recording::Reader& file, const std::string& topic) {
-  return fmt::format("{}: topic '{}' was recorded before reports carried a hot spot's delta_t_c; its reports are "
-                     "read without it (ΔT not measured)",
-                     file.path().string(), topic);
+std::vector<ReportsLackingDeltaT> report_topics_lacking_delta_t(const recording::Reader& file) {
+  std::vector<ReportsLackingDeltaT> out;
+  if (!reports_lack_delta_t(file)) return out;
+  for (const recording::Topic& t : file.topics()) {
+    if (t.type != dds_io::type_name<msg::AnomalyReport>()) continue;
+    out.push_back({&t, fmt::format("{}: topic '{}' was recorded before reports carried a hot spot's delta_t_c; its "
+                                   "reports are read without it (ΔT not measured)",
+                                   file.path().string(), t.name)});
+  }
+  return out;
 }
 
 }  // namespace sunfleet::replay

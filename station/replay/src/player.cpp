@@ -13,7 +13,6 @@
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/dds/raw.hpp>
 #include <sunfleet/log/log.hpp>
-#include <sunfleet/msg/sunfleet.h>
 #include <sunfleet/replay/decode.hpp>
 #include <sunfleet/replay/playback_clock.hpp>
 
@@ -116,11 +115,11 @@ void Player::Impl::prepare() {
     dds_io::TopicDescription d = *known;
     d.name = t.name;
     topics[t.id] = d;
-    if (t.type == dds_io::type_name<msg::AnomalyReport>() && reports_lack_delta_t(file)) {
-      lacking_delta_t.insert(t.id);
-      stats.warnings.push_back(lacking_delta_t_warning(file, t.name));
-      log::get("replay")->warn("{}", stats.warnings.back());
-    }
+  }
+  for (const ReportsLackingDeltaT& old : report_topics_lacking_delta_t(file)) {
+    lacking_delta_t.insert(old.topic->id);
+    stats.warnings.push_back(old.warning);
+    log::get("replay")->warn("{}", old.warning);
   }
   dds_io::ParticipantConfig pc{.domain = options.domain, .qos_file = options.qos_file, .name = "sunfleet-replay play"};
   pc.profile = options.profile.empty() ? kOrderedProfile : options.profile;

@@ -133,9 +133,10 @@ ReprocessResult reprocess(const recording::Reader& recording, const field::Field
   }
   inspector.flush();
   result.reports = inspector.reports();
-  if (recording.topic(kAnomaly) != nullptr && replay::reports_lack_delta_t(recording)) {
-    result.warnings.push_back(replay::lacking_delta_t_warning(recording, std::string(kAnomaly)));
-    log::get("reprocess")->warn("{}", result.warnings.back());
+  for (const replay::ReportsLackingDeltaT& old : replay::report_topics_lacking_delta_t(recording)) {
+    if (old.topic->name != kAnomaly) continue;
+    result.warnings.push_back(old.warning);
+    log::get("reprocess")->warn("{}", old.warning);
   }
   for (const recording::Sample& s : recording.latest(kAnomaly, recording.last_ns())) {
     if (s.kind != recording::SampleKind::data) continue;

@@ -43,8 +43,14 @@ bool reports_lack_delta_t(const recording::Reader& file);
 /// bytes (0.0 in either byte order) is exactly this build's serialization.
 std::vector<std::uint8_t> with_unmeasured_delta_t(std::span<const std::uint8_t> old_payload);
 
-/// The one warning for a file whose reports lack delta_t_c, naming the file and the topic.
-std::string lacking_delta_t_warning(const recording::Reader& file, const std::string& topic);
+/// A topic of reports without delta_t_c, and the one warning that names it and the file.
+struct ReportsLackingDeltaT {
+  const recording::Topic* topic;
+  std::string warning;
+};
+/// The AnomalyReport topics of `file` when it was recorded before delta_t_c
+/// (reports_lack_delta_t), each with its warning; none otherwise.
+std::vector<ReportsLackingDeltaT> report_topics_lacking_delta_t(const recording::Reader& file);
 
 /// The sample's payload as a T. Throws std::invalid_argument naming the file, the sample id and
 /// the topic when the sample's topic does not carry T or its payload does not deserialize.

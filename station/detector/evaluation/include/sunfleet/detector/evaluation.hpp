@@ -6,8 +6,10 @@
 // test_detector and bench_vision report.
 //
 // A truth anomaly counts when one of its parts (the piece on one panel it touches) lies whole in
-// the frame; it is found when a detection of its class has its centre within that part's image
-// rectangle grown by kMatchMargin px. A detection is right when it names any part of an anomaly
+// the frame; it is found when a detection of its class has its centre within the image rectangle,
+// grown by kMatchMargin px, of any of its parts in view (issue 11: the truth holds an anomaly that
+// crosses a panel's edge once, and the scorer matches a report on any panel it touches, as
+// sunfleet-station score matches a mission's reports). A detection is right when it names any part of an anomaly
 // of its class in view, whole or not; detections the inspector drops at the image border
 // (inspection::locate) are not counted.
 
@@ -206,10 +208,7 @@ inline Shot shot_of(const field::Field& field, const field::Anomaly& a, const ca
                      .angular_rate_radps = {0.1 * std::sin(t), -0.08, 0.05}}};
 }
 
-/// Scores one frame into `e`. A truth is an anomaly, not a part of one: an anomaly with a part
-/// wholly in view is to be found, and is found when a detection names any of its parts in view
-/// (issue 11: the truth holds an anomaly that crosses a panel's edge once, and the scorer matches
-/// a report on any panel it touches), as sunfleet-station score matches a mission's reports.
+/// Scores one frame into `e`, anomaly by anomaly (see the top of this file).
 inline void score_frame(const field::Field& field, const field::Truth& truth, const camera::Intrinsics& in,
                         const camera::Pose& pose, double gsd, const std::vector<detector::Detection>& found,
                         Evaluation& e) {
@@ -265,7 +264,7 @@ struct Sample {
   const detector::Image& image;
 };
 
-/// Calls `see` with frames of `fields` fields of `variety` (seeds first_seed, first_seed + 1,
+/// Calls `see` with frames of `fields` fields with `looks` (seeds first_seed, first_seed + 1,
 /// ...), each anomaly seen once at every GSD of `gsds`.
 inline void for_each_frame(const Looks& looks, std::uint64_t first_seed, int fields,
                            const std::vector<double>& gsds, int anomalies_per_field,
