@@ -7,7 +7,7 @@ sunfleet_test(test_gui
     test_replay_gui.cpp test_gui_process.cpp
   DEPS sunfleet::gui sunfleet::report_store sunfleet::field sunfleet::process sunfleet::log sunfleet::install sunfleet::planner
     sunfleet::mission sunfleet::launcher sunfleet::recording sunfleet::replay Qt6::Test Qt6::Widgets
-    nlohmann_json::nlohmann_json
+    nlohmann_json::nlohmann_json fastcdr
   TIMEOUT 90 LABELS gui SERIAL)
 # The vehicles the GUI spawns are the sunfleet-vehicle next to the test in build/bin; one test runs
 # sunfleet-gui itself.

@@ -91,4 +91,15 @@ std::filesystem::path small_field(const std::filesystem::path& dir, int rows, in
   return dir / "field" / "field.json";
 }
 
+field::GeneratedField zoned_field() {
+  field::GeneratedField g = field::generate(3, 20, 0, 1);
+  Eigen::AlignedBox2d box;
+  for (int i = 9; i <= 12; ++i) {
+    for (const Eigen::Vector2d& p : field::make_panel(g.field.rows[1], 2, i).footprint()) box.extend(p);
+  }
+  const Eigen::Vector2d lo = box.min() - Eigen::Vector2d(6.0, 6.0), hi = box.max() + Eigen::Vector2d(6.0, 6.0);
+  g.field.no_fly_zones.push_back({lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}});
+  return g;
+}
+
 }  // namespace sunfleet::gui::test

@@ -15,6 +15,7 @@
 #include <QString>
 #include <QWidget>
 
+#include <sunfleet/field/generate.hpp>
 #include <sunfleet/gui/main_window.hpp>
 
 namespace sunfleet::gui::test {
@@ -52,5 +53,10 @@ void expect_right_docks_whole(MainWindow& window, const std::string& moment);
 
 /// A generated field of rows × panels (no anomalies) written under `dir`; returns its file.
 std::filesystem::path small_field(const std::filesystem::path& dir, int rows, int panels);
+
+/// A generated 3 × 20 field (no anomalies) with a no-fly zone, a substation, reaching 6 m round
+/// panels 9 to 12 of row R02: the planner can reach some of the panels under it from outside, not
+/// all.
+field::GeneratedField zoned_field();
 
 }  // namespace sunfleet::gui::test

@@ -6,8 +6,11 @@
 // findings appear, and a finding clicked moves the timeline to its first sighting with that
 // frame and its boxes in the camera dock.
 #include <fstream>
+#include <map>
+#include <regex>
 
 #include <QCheckBox>
+#include <QLabel>
 #include <QPushButton>
 #include <QSlider>
 #include <QSpinBox>
@@ -15,6 +18,8 @@
 
 #include <sunfleet/dds/topics.hpp>
 #include <sunfleet/field/generate.hpp>
+#include <sunfleet/field/io.hpp>
+#include <sunfleet/gui/anomaly_panel.hpp>
 #include <sunfleet/gui/camera_view.hpp>
 #include <sunfleet/gui/fleet_poller.hpp>
 #include <sunfleet/gui/fleet_table.hpp>
@@ -26,6 +31,9 @@
 #include <sunfleet/gui/vehicles_panel.hpp>
 #include <sunfleet/recording/reader.hpp>
 #include <sunfleet/dds/cdr.hpp>
+#include <sunfleet/old_recording.hpp>
+#include <sunfleet/planner/sweep.hpp>
+#include <sunfleet/test_files.hpp>
 
 #include "gui_fixture.hpp"
 
@@ -165,6 +173,121 @@ TEST_F(GuiReplay, ARecordedMissionReplaysFromItsFileWithEveryDroneWhereTheRecord
   window.close_recording();
   EXPECT_FALSE(window.replaying());
   EXPECT_TRUE(mission.dispatch_button()->isEnabled());
+}
+
+/// The panels a summary page marks unreachable, with the reason it gives: panel id to reason.
+std::map<std::string, std::string> marked_unreachable(const std::string& html) {
+  static const std::regex title("<title>([^<:]+): unreachable, ([^<]*)</title>");
+  std::map<std::string, std::string> out;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), title); it != std::sregex_iterator(); ++it) {
+    out[(*it)[1].str()] = (*it)[2].str();
+  }
+  return out;
+}
+
+/// A recording made before reports carried a hot spot's ΔT: the replay bar says so for as long as
+/// it is open, its hot spot's ΔT shows as not measured (not 0 °C), and a recording of today's
+/// layout of the same reports shows neither.
+TEST_F(GuiReplay, ARecordingFromBeforeDeltaTSaysSoAndShowsItsHotSpotsDeltaTNotMeasured) {
+  const field::Field f = field::generate(1, 6, 0, 1).field;
+  const auto report = [](const std::string& id, msg::AnomalyClass c, const std::string& panel, double delta_t_c) {
+    msg::AnomalyReport r;
+    r.report_id(id);
+    r.anomaly_class(c);
+    r.panel_id(panel);
+    r.position_m({1.0, 2.0, 0.5});
+    r.confidence(0.9);
+    r.observations(3);
+    r.vehicle_id("uav1");
+    r.stamp_s(10.0);
+    r.delta_t_c(delta_t_c);
+    return r;
+  };
+  const std::filesystem::path today = dir() / "today.sfrec", old = dir() / "old.sfrec";
+  sunfleet::test::record_reports(today,
+                                 {report("hot", msg::ANOMALY_CLASS_HOT_SPOT, "R01-P02", 14.5),
+                                  report("crack", msg::ANOMALY_CLASS_CRACK, "R01-P04", 0.0)},
+                                 {.mission_id = "m-old", .field_json = field::to_json(f).dump()});
+  sunfleet::test::rewrite_as_old(today, old, sunfleet::test::idl_before_delta_t());
+
+  MainWindow window(options());
+  window.show();
+  const QString opened = window.open_recording(old);
+  ASSERT_TRUE(opened.startsWith("replaying")) << opened.toStdString();
+  EXPECT_TRUE(opened.contains("1 warning(s)")) << opened.toStdString();
+  const QLabel& warning = *window.replay().warning_label();
+  EXPECT_TRUE(warning.isVisible());
+  const std::string text = warning.text().toStdString();
+  EXPECT_NE(text.find(old.string()), std::string::npos) << text;
+  EXPECT_NE(text.find("sunfleet/anomaly"), std::string::npos) << text;
+  EXPECT_NE(text.find("ΔT not measured"), std::string::npos) << text;
+
+  window.replay().seek(window.replay().timeline()->end_ns());
+  ASSERT_EQ(window.reports().reports().size(), 2U);
+  const report_store::Report* hot = window.reports().find("hot");
+  ASSERT_NE(hot, nullptr);
+  EXPECT_FALSE(hot->delta_t_c) << "a ΔT the old layout never carried";
+  window.raise_dock("Anomalies");
+  window.anomalies().show_report("hot");
+  EXPECT_TRUE(window.anomalies().details_text().contains("ΔT not measured")) << window.anomalies().details_text().toStdString();
+  QTest::qWait(100);
+  screenshot(window, "replay_old_recording");
+  // The summary exported from the replay says so too.
+  ASSERT_EQ(window.anomalies().export_to(ExportKind::summary, dir() / "old_summary.html"), QString());
+  EXPECT_NE(sunfleet::test::read_all(dir() / "old_summary.html").find("not measured"), std::string::npos);
+
+  window.close_recording();
+  EXPECT_FALSE(warning.isVisible());
+  ASSERT_TRUE(window.open_recording(today).startsWith("replaying"));
+  EXPECT_FALSE(warning.isVisible()) << warning.text().toStdString();
+  window.replay().seek(window.replay().timeline()->end_ns());
+  window.anomalies().show_report("hot");
+  EXPECT_TRUE(window.anomalies().details_text().contains("ΔT 14.5 °C")) << window.anomalies().details_text().toStdString();
+}
+
+/// The summary exported from the GUI marks the panels the plan flown cannot reach, with their
+/// reasons, as the mission's own summary.html (the CLI's) does: live, while the mission flies, and
+/// replayed, from its recording.
+TEST_F(GuiReplay, TheExportedSummaryMarksThePanelsThePlanFlownCannotReachLiveAndReplayed) {
+  field::write_generated(dir() / "zoned", zoned_field());
+  MainWindowOptions o = options();
+  o.field = dir() / "zoned" / "field.json";
+  o.store = dir() / "station.db";
+  MainWindow window(o);
+  window.show();
+  ASSERT_EQ(window.vehicles().spawn(1), QString());
+  ASSERT_TRUE(wait_for([&] { return window.fleet_table().model()->rowCount() == 1; }, 20s));
+  MissionPanel& mission = window.mission();
+  mission.drones_box()->setValue(1);
+  ASSERT_TRUE(mission.dispatch()) << mission.log_text().toStdString();
+  const std::string id = mission.run()->setup().mission_id;
+  const std::filesystem::path recording = mission.run()->recording();
+  std::map<std::string, std::string> planned;
+  for (const planner::Unreachable& u : mission.run()->plan().sweep.unreachable) {
+    planned[field::to_string(u.panel)] = planner::reason(u);
+  }
+  ASSERT_FALSE(planned.empty()) << "the zone keeps no panel from view";
+
+  // Live: once the mission is in the station database.
+  const std::filesystem::path live = dir() / "live_summary.html";
+  ASSERT_TRUE(wait_for([&] { return window.anomalies().export_to(ExportKind::summary, live).isEmpty(); }, 10s))
+      << window.anomalies().export_to(ExportKind::summary, live).toStdString();
+  EXPECT_EQ(marked_unreachable(sunfleet::test::read_all(live)), planned);
+
+  mission.control(MissionRun::Control::abort);
+  ASSERT_TRUE(wait_for([&] { return !mission.busy(); }, 20s)) << mission.log_text().toStdString();
+  window.vehicles().stop_all();
+  const std::filesystem::path cli = o.store.parent_path() / id / "summary.html";
+  ASSERT_TRUE(std::filesystem::exists(cli)) << cli;
+  EXPECT_EQ(marked_unreachable(sunfleet::test::read_all(cli)), planned) << "the mission's own summary";
+
+  // Replayed: from the recording's metadata.
+  ASSERT_TRUE(window.open_recording(recording).startsWith("replaying")) << recording;
+  EXPECT_FALSE(window.replay().warning_label()->isVisible()) << window.replay().warning_label()->text().toStdString();
+  window.replay().seek(window.replay().timeline()->end_ns());
+  const std::filesystem::path replayed = dir() / "replayed_summary.html";
+  ASSERT_EQ(window.anomalies().export_to(ExportKind::summary, replayed), QString());
+  EXPECT_EQ(marked_unreachable(sunfleet::test::read_all(replayed)), planned);
 }
 
 TEST_F(GuiReplay, AFileThatIsNotARecordingIsNamedAndTheWindowStaysLive) {

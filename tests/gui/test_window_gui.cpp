@@ -152,14 +152,7 @@ TEST_F(GuiWindow, TheAltitudeShownIsTheOneThePlanFlies) {
 }
 
 TEST_F(GuiWindow, PanelsUnderANoFlyZoneThePlanCannotReachAreMarkedOnTheMapAndNamedInTheMissionTab) {
-  // A substation reaching 6 m round the middle of row R02 of a 3 × 20 field.
-  field::GeneratedField g = field::generate(3, 20, 0, 1);
-  Eigen::AlignedBox2d box;
-  for (int i = 9; i <= 12; ++i) {
-    for (const Eigen::Vector2d& p : field::make_panel(g.field.rows[1], 2, i).footprint()) box.extend(p);
-  }
-  const Eigen::Vector2d lo = box.min() - Eigen::Vector2d(6.0, 6.0), hi = box.max() + Eigen::Vector2d(6.0, 6.0);
-  g.field.no_fly_zones.push_back({lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}});
+  const field::GeneratedField g = zoned_field();
   field::write_generated(dir() / "zoned", g);
   MainWindowOptions o = options();
   o.field = dir() / "zoned" / "field.json";
@@ -259,7 +252,7 @@ TEST_F(GuiWindow, ZoomAndDockWidthStayAsPlansTelemetryAndFindingsArrive) {
     reports.push_back(r);
     seen.push_back({.panel = id, .times_seen = 2});
   }
-  window.reports().show(reports.front().mission_id, reports, seen);
+  window.reports().show({.id = reports.front().mission_id, .name = reports.front().mission_id, .field_name = {}}, reports, seen);
   window.anomalies().show_report(reports.front().id);
   for (int poll = 0; poll < 10; ++poll) window.poller().show(fleet, {});
   QTest::qWait(300);

@@ -1,7 +1,5 @@
-// Recordings made before AnomalyReport gained delta_t_c (its last member, a hot spot's ΔT): their
-// report samples are 8 bytes shorter. Such a file is made here as the old recorder made it: real
-// reports recorded live over DDS, then each payload cut to the old layout (checked against the old
-// struct serialized member by member with Fast CDR) and the IDL embedded without the member.
+// Recordings made before AnomalyReport gained delta_t_c (its last member, a hot spot's ΔT), made as
+// the old recorder made them (sunfleet/old_recording.hpp): decoded, played, reprocessed and listed.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,22 +9,18 @@
 #include <tuple>
 #include <vector>
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
 #include <nlohmann/json.hpp>
 
-#include <sunfleet/dds/cdr.hpp>
 #include <sunfleet/dds/participant.hpp>
 #include <sunfleet/field/generate.hpp>
 #include <sunfleet/inspection/inspection_node.hpp>
 #include <sunfleet/msg/idl_text.hpp>
 #include <sunfleet/msg/sunfleet.h>
 #include <sunfleet/recording/reader.hpp>
-#include <sunfleet/recording/writer.hpp>
 #include <sunfleet/replay/decode.hpp>
 #include <sunfleet/replay/player.hpp>
-#include <sunfleet/replay/recorder.hpp>
 #include <sunfleet/reprocess/reprocess.hpp>
+#include <sunfleet/old_recording.hpp>
 #include <sunfleet/program_run.hpp>
 #include <sunfleet/test_support.hpp>
 
@@ -43,28 +37,6 @@ using sunfleet::test::random_domain;
 
 constexpr const char* kTopic = "sunfleet/anomaly";
 constexpr int kReports = 4;
-
-/// The AnomalyReport of before delta_t_c, serialized as its generated code did: plain CDR after
-/// the encapsulation header, its members in order.
-std::vector<std::uint8_t> old_layout(const msg::AnomalyReport& r) {
-  std::vector<char> buffer(4096);
-  eprosima::fastcdr::FastBuffer fast(buffer.data(), buffer.size());
-  eprosima::fastcdr::Cdr cdr(fast, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
-  cdr.serialize_encapsulation();
-  cdr << r.report_id().c_str() << static_cast<std::uint32_t>(r.anomaly_class()) << r.panel_id().c_str()
-      << r.position_m() << r.confidence() << r.observations() << r.vehicle_id().c_str() << r.stamp_s();
-  return {buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(cdr.getSerializedDataLength())};
-}
-
-/// This build's IDL without AnomalyReport's delta_t_c: what recordings embedded before it.
-std::string old_idl() {
-  std::string idl(msg::idl_text);
-  const std::size_t member = idl.find("double delta_t_c;");
-  EXPECT_NE(member, std::string::npos) << "the IDL has no AnomalyReport.delta_t_c";
-  const std::size_t line = idl.rfind('\n', member) + 1;
-  idl.erase(line, idl.find("};", member) - line);
-  return idl;
-}
 
 /// `prefix` then `n`; appended rather than prefix + ...: GCC 12 -O3 warns falsely (-Wrestrict).
 std::string numbered(std::string prefix, int n) {
@@ -93,43 +65,16 @@ class OldRecording : public ::testing::Test {
            ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    record_live(dir_ / "today.sfrec");
-  }
-
-  /// kReports reports published by a real writer and recorded by the Recorder.
-  void record_live(const fs::path& file) {
-    const int domain = random_domain();
-    replay::Recorder recorder({.domain = domain, .file = file, .topics = {kTopic}, .metadata = {.mission_id = "m1"}});
-    const sd::Participant station({.domain = domain});
-    auto writer = station.writer<msg::AnomalyReport>();
-    ASSERT_TRUE(writer.wait_for_readers(1, 5s));
-    for (int i = 0; i < kReports; ++i) writer.write(report(i));
-    ASSERT_TRUE(eventually([&] { return recorder.stats().topics.at(0).samples == kReports; }, 10s));
-    recorder.stop();
+    std::vector<msg::AnomalyReport> reports;
+    for (int i = 0; i < kReports; ++i) reports.push_back(report(i));
+    sunfleet::test::record_reports(dir_ / "today.sfrec", reports, {.mission_id = "m1"});
   }
 
   /// `today` rewritten as a recorder of before delta_t_c wrote it; `cut` bytes off each report
   /// (8: the old layout exactly).
   fs::path as_old(const std::string& idl, std::size_t cut = 8, const std::string& name = "old.sfrec") {
-    const rec::Reader today(dir_ / "today.sfrec");
     const fs::path file = dir_ / name;
-    rec::Metadata m = today.metadata();
-    m.idl = idl;
-    m.end_ns.reset();
-    rec::Writer out(file, m);
-    const rec::Topic* t = today.topic(kTopic);
-    const int topic = out.topic(t->name, t->type, t->key_name);
-    auto cursor = today.cursor();
-    while (auto s = cursor.next()) {
-      const auto current = sd::from_cdr<msg::AnomalyReport>(s->payload);
-      const std::vector<std::uint8_t> old = old_layout(current);
-      EXPECT_EQ(std::vector<std::uint8_t>(s->payload.begin(), s->payload.end() - 8), old)
-          << "this build's report is not the old layout plus delta_t_c";
-      s->payload.resize(s->payload.size() - cut);
-      s->topic = topic;
-      out.write(std::move(*s));
-    }
-    out.close();
+    sunfleet::test::rewrite_as_old(dir_ / "today.sfrec", file, idl, cut);
     return file;
   }
 
@@ -139,7 +84,7 @@ class OldRecording : public ::testing::Test {
 TEST_F(OldRecording, ReportsDecodeWithTheirDeltaTNotMeasured) {
   const rec::Reader today(dir_ / "today.sfrec");
   EXPECT_FALSE(replay::reports_lack_delta_t(today));
-  const rec::Reader old(as_old(old_idl()));
+  const rec::Reader old(as_old(sunfleet::test::idl_before_delta_t()));
   ASSERT_TRUE(replay::reports_lack_delta_t(old));
   auto cursor = old.cursor();
   int n = 0;
@@ -160,7 +105,7 @@ TEST_F(OldRecording, APayloadNeitherLayoutReadsIsNamedByFileTopicAndSample) {
   // A report cut short in a recording of today's layout, and one cut further than the old layout.
   for (const auto& [idl, cut, name] :
        {std::tuple{std::string(msg::idl_text), std::size_t{8}, "today-short.sfrec"},
-        std::tuple{old_idl(), std::size_t{12}, "old-short.sfrec"}}) {
+        std::tuple{sunfleet::test::idl_before_delta_t(), std::size_t{12}, "old-short.sfrec"}}) {
     const fs::path file = as_old(idl, cut, name);
     const rec::Reader r(file);
     auto cursor = r.cursor();
@@ -179,7 +124,7 @@ TEST_F(OldRecording, APayloadNeitherLayoutReadsIsNamedByFileTopicAndSample) {
 }
 
 TEST_F(OldRecording, PlaysEveryReportInTodaysLayoutWithOneWarning) {
-  const fs::path file = as_old(old_idl());
+  const fs::path file = as_old(sunfleet::test::idl_before_delta_t());
   const rec::Reader old(file);
   const int domain = random_domain();
   const sd::Participant station({.domain = domain});
@@ -207,7 +152,7 @@ TEST_F(OldRecording, PlaysEveryReportInTodaysLayoutWithOneWarning) {
 }
 
 TEST_F(OldRecording, ReprocessComparesWithEveryLiveReport) {
-  const fs::path file = as_old(old_idl());
+  const fs::path file = as_old(sunfleet::test::idl_before_delta_t());
   const rec::Reader old(file);
   const auto field = sunfleet::field::generate(1, 6, 0, 1).field;
   const auto result = sunfleet::reprocess::reprocess(old, field, {.store = dir_ / "station.db"});
@@ -221,7 +166,7 @@ TEST_F(OldRecording, ReprocessComparesWithEveryLiveReport) {
 /// `sunfleet-replay info` says which topic of the file holds reports of the old layout, and says
 /// nothing of the kind for a file of today's.
 TEST_F(OldRecording, InfoWarnsOfTheOldReportsAndOnlyOfThem) {
-  const fs::path file = as_old(old_idl());
+  const fs::path file = as_old(sunfleet::test::idl_before_delta_t());
   for (const auto& [recording, warned] : {std::pair{file, true}, std::pair{dir_ / "today.sfrec", false}}) {
     const auto run = sunfleet::test::run_program("sunfleet-replay", {"info", "--json", recording.string()},
                                                  dir_ / (recording.stem().string() + "_info.log"));

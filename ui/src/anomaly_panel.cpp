@@ -147,6 +147,10 @@ AnomalyPanel::AnomalyPanel(ReportSource& source, QWidget* parent)
 
 void AnomalyPanel::set_field(const field::Field& field) { field_ = field; }
 
+void AnomalyPanel::set_unreachable(const std::string& mission_id, std::vector<report_store::UnreachablePanel> panels) {
+  unreachable_[mission_id] = std::move(panels);
+}
+
 void AnomalyPanel::show_report(const std::string& report_id) {
   const report_store::Report* r = source_.find(report_id);
   shown_ = r != nullptr ? report_id : std::string();
@@ -180,7 +184,13 @@ void AnomalyPanel::show_report(const std::string& report_id) {
                                : QString());
   const std::string_view severity_name = report_store::to_string(report_store::severity(*r));
   QString severity = QString::fromUtf8(severity_name.data(), static_cast<qsizetype>(severity_name.size()));
-  if (r->delta_t_c) severity += QString(", ΔT %1 °C above the panel").arg(*r->delta_t_c, 0, 'f', 1);
+  // As the summary page has it: a hot spot without a ΔT (one of a recording made before reports
+  // carried it) was not measured, which is not 0 °C.
+  if (r->delta_t_c) {
+    severity += QString(", ΔT %1 °C above the panel").arg(*r->delta_t_c, 0, 'f', 1);
+  } else if (r->anomaly_class == report_store::AnomalyClass::hot_spot) {
+    severity += ", ΔT not measured";
+  }
   details_->setText(QString("<b style='color:%1'>%2</b> on panel <b>%3</b>, %14<br>confidence %4, %5 sighting(s)<br>"
                             "at (%6, %7, %8) m, on the panel (%9, %10) m<br>first seen %11 s by %12<br>"
                             "<span style='color:#888'>%13</span>")
@@ -222,8 +232,13 @@ QString AnomalyPanel::export_to(ExportKind kind, const std::filesystem::path& fi
         break;
       case ExportKind::summary:
         if (!field_) return "the summary page needs the field: open the field file first";
-        if (source_.store() == nullptr || source_.mission_id().empty()) return "no mission in the station database";
-        write_file(file, report_store::to_html(report_store::summarize(*source_.store(), source_.mission_id()), *field_));
+        {
+          report_store::MissionSummary summary = source_.summary();
+          if (const auto it = unreachable_.find(summary.mission.id); it != unreachable_.end()) {
+            summary.unreachable = it->second;
+          }
+          write_file(file, report_store::to_html(summary, *field_));
+        }
         break;
     }
   } catch (const std::exception& e) {

@@ -38,6 +38,7 @@
 #include <sunfleet/gui/report_source.hpp>
 #include <sunfleet/gui/vehicles_panel.hpp>
 #include <sunfleet/install/paths.hpp>
+#include <sunfleet/session/session.hpp>
 
 namespace sunfleet::gui {
 namespace {
@@ -224,6 +225,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(mission_, &MissionPanel::missionStarted, this, [this](const QString& id) {
     if (reports_->file() != store_file()) open_store(store_file());
     reports_->set_mission(id.toStdString());
+    anomalies_->set_unreachable(id.toStdString(), session::unreachable_panels(mission_->run()->plan()));
     status("mission " + id + " flying; findings and coverage from " + QString::fromStdString(store_file().string()));
   });
   connect(mission_, &MissionPanel::openFieldRequested, this, [this] {
@@ -364,16 +366,22 @@ QString MainWindow::open_recording(const std::filesystem::path& file) {
     map_->set_field(*field_);
     anomalies_->set_field(*field_);
   }
+  anomalies_->set_unreachable(timeline->mission_id(), timeline->unreachable());
+  const QString warnings = timeline->warnings().empty()
+                               ? QString()
+                               : QString("; %1 warning(s), the first: %2")
+                                     .arg(timeline->warnings().size())
+                                     .arg(QString::fromStdString(timeline->warnings().front()));
   const QString problems = timeline->problems().empty()
                                ? QString()
                                : QString("; %1 problem(s), the first: %2")
                                      .arg(timeline->problems().size())
                                      .arg(QString::fromStdString(timeline->problems().front()));
-  const QString text = QString("replaying %1: mission %2, %3 s, %4 camera frames%5")
+  const QString text = QString("replaying %1: mission %2, %3 s, %4 camera frames%5%6")
                            .arg(QString::fromStdString(file.string()), QString::fromStdString(timeline->mission_id()))
                            .arg(static_cast<double>(timeline->end_ns() - timeline->begin_ns()) * 1e-9, 0, 'f', 1)
                            .arg(timeline->frames())
-                           .arg(problems);
+                           .arg(warnings, problems);
   replay_frame_ = 0;
   replay_bar_->show();
   replay_->open(std::move(timeline));
@@ -402,7 +410,7 @@ void MainWindow::show_moment(qint64 t_ns) {
   Moment m = timeline->at(t_ns);
   map_->set_plans(m.plans);
   plots_->set_plans(m.plans);
-  reports_->show(timeline->mission_id(), std::move(m.reports), std::move(m.seen));
+  reports_->show(timeline->mission(), std::move(m.reports), std::move(m.seen));
   poller_->show(std::move(m.vehicles), m.samples);
   plots_->refresh(poller_->history());
   show_replay_frame();

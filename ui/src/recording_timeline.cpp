@@ -1,6 +1,7 @@
 #include "sunfleet/gui/recording_timeline.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -40,6 +41,16 @@ RecordingTimeline::RecordingTimeline(const std::filesystem::path& file, Timeline
       throw std::invalid_argument(file.string() + ": the embedded field is not JSON (" + e.what() + ")");
     }
   }
+  for (const replay::ReportsLackingDeltaT& old : replay::report_topics_lacking_delta_t(reader_)) {
+    warnings_.push_back(old.warning);
+  }
+  if (field_) {
+    try {
+      unreachable_ = reprocess::recorded_unreachable(reader_, *field_, warnings_);
+    } catch (const std::invalid_argument& e) {
+      problems_.push_back(e.what());
+    }
+  }
   // A frame covers a panel at the ground resolution the recorded mission asked for.
   const inspection::CoverageConfig coverage{.required_gsd_m = reprocess::recorded_gsd_m(reader_)};
   // The one pass: which panels each frame covered, and when each vehicle's captures arrived.
@@ -72,6 +83,19 @@ RecordingTimeline::RecordingTimeline(const std::filesystem::path& file, Timeline
       if (problems_.size() < kMaxProblems) problems_.push_back(e.what());
     }
   }
+}
+
+report_store::Mission RecordingTimeline::mission() const {
+  const recording::Metadata& meta = reader_.metadata();
+  const auto wall = [](Nanoseconds ns) {
+    return report_store::WallTime(std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::nanoseconds(ns)));
+  };
+  return {.id = meta.mission_id,
+          .name = meta.mission_id,
+          .field_name = field_ ? field_->name : meta.field_name,
+          .started = wall(meta.start_ns),
+          .ended = meta.end_ns ? std::optional(wall(*meta.end_ns)) : std::nullopt,
+          .state = report_store::MissionState::running};
 }
 
 Moment RecordingTimeline::at(Nanoseconds t) const {

@@ -11,6 +11,10 @@
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QSlider>
+#include <QStringList>
+#include <QVBoxLayout>
+
+#include "sunfleet/gui/style.hpp"
 
 namespace sunfleet::gui {
 namespace {
@@ -37,7 +41,8 @@ ReplayBar::ReplayBar(int period_ms, QWidget* parent)
       play_(new QPushButton("Play", this)),
       speed_box_(new QComboBox(this)),
       slider_(new QSlider(Qt::Horizontal, this)),
-      time_(new QLabel(this)) {
+      time_(new QLabel(this)),
+      warning_(new QLabel(this)) {
   timer_.setInterval(period_ms);
   connect(&timer_, &QTimer::timeout, this, &ReplayBar::tick);
   for (const double s : kSpeeds) speed_box_->addItem(QString("%1×").arg(s), s);
@@ -50,12 +55,19 @@ ReplayBar::ReplayBar(int period_ms, QWidget* parent)
     if (timeline_) seek(timeline_->begin_ns() + static_cast<Nanoseconds>(ms) * 1'000'000);
   });
   time_->setMinimumWidth(170);
-  auto* layout = new QHBoxLayout(this);
+  warning_->setWordWrap(true);
+  warning_->setTextFormat(Qt::PlainText);
+  warning_->setStyleSheet(QString("color: %1; font-weight: bold;").arg(style::kWarning.name()));
+  warning_->hide();
+  auto* controls = new QHBoxLayout;
+  controls->addWidget(play_);
+  controls->addWidget(speed_box_);
+  controls->addWidget(slider_, 1);
+  controls->addWidget(time_);
+  auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 2, 4, 2);
-  layout->addWidget(play_);
-  layout->addWidget(speed_box_);
-  layout->addWidget(slider_, 1);
-  layout->addWidget(time_);
+  layout->addLayout(controls);
+  layout->addWidget(warning_);
   setEnabled(false);
 }
 
@@ -69,6 +81,10 @@ void ReplayBar::open(std::unique_ptr<RecordingTimeline> timeline) {
     slider_->setPageStep(10'000);
     slider_->setValue(0);
   }
+  QStringList warnings;
+  for (const std::string& w : timeline_->warnings()) warnings << "⚠ " + QString::fromStdString(w);
+  warning_->setText(warnings.join('\n'));
+  warning_->setVisible(!warnings.isEmpty());
   setEnabled(true);
   seek(timeline_->begin_ns());
 }
@@ -78,6 +94,8 @@ void ReplayBar::close() {
   timeline_.reset();
   setEnabled(false);
   time_->clear();
+  warning_->clear();
+  warning_->hide();
 }
 
 double ReplayBar::elapsed_s() const {

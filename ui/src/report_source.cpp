@@ -1,6 +1,7 @@
 #include "sunfleet/gui/report_source.hpp"
 
 #include <array>
+#include <stdexcept>
 
 #include "sunfleet/gui/style.hpp"
 
@@ -63,17 +64,17 @@ void ReportSource::set_problem(const QString& problem) {
   emit problemChanged(problem_);
 }
 
-void ReportSource::show(const std::string& mission_id, std::vector<report_store::Report> reports,
+void ReportSource::show(const report_store::Mission& mission, std::vector<report_store::Report> reports,
                         std::vector<report_store::PanelSeen> seen) {
   if (!fed_) {
     timer_.stop();
     store_.reset();
     fed_ = true;
-    missions_ = {report_store::Mission{.id = mission_id, .name = mission_id, .field_name = {}}};
     mission_.clear();
   }
-  if (mission_id == mission_ && same(reports, reports_) && same(seen, seen_)) return;
-  mission_ = mission_id;
+  missions_ = {mission};
+  if (mission.id == mission_ && same(reports, reports_) && same(seen, seen_)) return;
+  mission_ = mission.id;
   reports_ = std::move(reports);
   seen_ = std::move(seen);
   set_problem({});
@@ -115,6 +116,13 @@ void ReportSource::refresh() {
     store_.reset();
     set_problem(QString::fromUtf8(e.what()));
   }
+}
+
+report_store::MissionSummary ReportSource::summary() const {
+  if (fed_) return {.mission = missions_.front(), .reports = reports_, .panels_seen = seen_};
+  if (!store_) throw std::invalid_argument(problem_.isEmpty() ? "no station database open" : problem_.toStdString());
+  if (mission_.empty()) throw std::invalid_argument("no mission in " + file_.string());
+  return report_store::summarize(*store_, mission_);
 }
 
 const report_store::Report* ReportSource::find(const std::string& report_id) const {

@@ -4,13 +4,16 @@
 // summary page).
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <QWidget>
 
 #include <sunfleet/field/field.hpp>
 #include <sunfleet/gui/report_source.hpp>
+#include <sunfleet/report_store/export.hpp>
 
 class QComboBox;
 class QLabel;
@@ -28,6 +31,9 @@ class AnomalyPanel : public QWidget {
   AnomalyPanel(ReportSource& source, QWidget* parent = nullptr);
 
   void set_field(const field::Field& field);
+  /// The panels the plan of mission `mission_id` could not reach, with why: its summary page
+  /// marks them (the store does not keep them; the plan flown or the recording does).
+  void set_unreachable(const std::string& mission_id, std::vector<report_store::UnreachablePanel> panels);
   /// Shows a report's details and selects its row; unknown ids clear the details.
   void show_report(const std::string& report_id);
   /// Writes the filtered reports (CSV, GeoJSON) or the mission's summary page to `file`;
@@ -54,6 +60,7 @@ class AnomalyPanel : public QWidget {
 
   ReportSource& source_;
   std::optional<field::Field> field_;
+  std::map<std::string, std::vector<report_store::UnreachablePanel>> unreachable_;  ///< by mission id
   ReportTableModel* model_;
   ReportFilter* filter_;
   QTableView* view_;

@@ -19,6 +19,7 @@
 #include <sunfleet/gui/fleet_history.hpp>
 #include <sunfleet/inspection/frame.hpp>
 #include <sunfleet/recording/reader.hpp>
+#include <sunfleet/report_store/export.hpp>
 #include <sunfleet/report_store/report_store.hpp>
 #include <sunfleet/station/fleet.hpp>
 #include <sunfleet/station/plan.hpp>
@@ -53,7 +54,7 @@ class RecordingTimeline {
   /// Opens `file` and makes the one pass over its camera frames. Throws std::runtime_error naming
   /// the file for one recording::Reader refuses, std::invalid_argument for an embedded field
   /// field::field_from_json refuses. Samples that do not decode are skipped and listed in
-  /// problems().
+  /// problems(), as is a list of unreachable panels that does not parse.
   explicit RecordingTimeline(const std::filesystem::path& file, TimelineConfig config = {});
 
   const std::filesystem::path& path() const { return reader_.path(); }
@@ -61,6 +62,10 @@ class RecordingTimeline {
   /// The field embedded in the recording; none when it was recorded without one.
   const std::optional<field::Field>& field() const { return field_; }
   const std::string& mission_id() const { return reader_.metadata().mission_id; }
+  /// The recorded mission as the station database would hold it: named by its id, over the
+  /// embedded field, started and ended when the recording was; running, since a recording does
+  /// not say how the mission ended.
+  report_store::Mission mission() const;
   Nanoseconds begin_ns() const { return reader_.first_ns(); }
   Nanoseconds end_ns() const { return reader_.last_ns(); }
 
@@ -73,6 +78,13 @@ class RecordingTimeline {
   std::optional<Nanoseconds> first_sighting(const std::string& report_id) const;
   /// Camera frames seen on opening.
   std::size_t frames() const { return frames_; }
+  /// The panels the recorded mission's plan could not reach, with why (reprocess::recorded_unreachable):
+  /// what its summary marks. None without an embedded field.
+  const std::vector<report_store::UnreachablePanel>& unreachable() const { return unreachable_; }
+  /// What the operator must know of the file to read it right, one line each: report topics recorded
+  /// before a hot spot's ΔT (replay::report_topics_lacking_delta_t), a mission over no-fly zones
+  /// recorded without its unreachable panels.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   /// What could not be read: the reader's damaged regions and the samples that did not decode.
   std::vector<std::string> problems() const;
@@ -89,6 +101,8 @@ class RecordingTimeline {
   std::vector<Covered> covered_;                  ///< by time
   std::map<std::string, Nanoseconds> sighted_;    ///< report id: first sighting
   std::size_t frames_ = 0;
+  std::vector<report_store::UnreachablePanel> unreachable_;
+  std::vector<std::string> warnings_;
   mutable std::vector<std::string> problems_;
 };
 

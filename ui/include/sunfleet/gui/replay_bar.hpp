@@ -1,6 +1,7 @@
 #pragma once
 // The timeline of a recording replayed in the window: play / pause, the speed, a scrubber that
-// seeks backwards and forwards, the time. It owns the RecordingTimeline and the replay clock
+// seeks backwards and forwards, the time, and under them the recording's warnings (reports of an
+// old layout, unreachable panels it does not name) for as long as it is open. It owns the RecordingTimeline and the replay clock
 // (replay::PlaybackClock, the one sunfleet-replay play runs on); each move of the clock is
 // announced (momentChanged) for the window to show that moment.
 
@@ -47,6 +48,8 @@ class ReplayBar : public QWidget {
   QPushButton* play_button() const { return play_; }
   QSlider* scrubber() const { return slider_; }
   QComboBox* speed_box() const { return speed_box_; }
+  /// The recording's warnings (RecordingTimeline::warnings), hidden when it has none.
+  QLabel* warning_label() const { return warning_; }
 
  signals:
   void momentChanged(qint64 t_ns);
@@ -63,6 +66,7 @@ class ReplayBar : public QWidget {
   QComboBox* speed_box_;
   QSlider* slider_;
   QLabel* time_;
+  QLabel* warning_;
 };
 
 }  // namespace sunfleet::gui

@@ -13,6 +13,7 @@
 #include <QSortFilterProxyModel>
 #include <QTimer>
 
+#include <sunfleet/report_store/export.hpp>
 #include <sunfleet/report_store/report_store.hpp>
 
 namespace sunfleet::gui {
@@ -35,7 +36,7 @@ class ReportSource : public QObject {
   void refresh();
   /// Shows findings that do not come from the store (a recording's moment) until open() is
   /// called again: the mission, its reports and the panels seen.
-  void show(const std::string& mission_id, std::vector<report_store::Report> reports,
+  void show(const report_store::Mission& mission, std::vector<report_store::Report> reports,
             std::vector<report_store::PanelSeen> seen);
   /// Whether the findings shown come from show() rather than the store.
   bool fed() const { return fed_; }
@@ -48,8 +49,12 @@ class ReportSource : public QObject {
   const report_store::Report* find(const std::string& report_id) const;
   /// Why the store cannot be read now; empty when it can.
   const QString& problem() const { return problem_; }
-  /// The open store (for exports); nullptr before the file could be opened.
+  /// The open store; nullptr before the file could be opened.
   const report_store::ReportStore* store() const { return store_ ? &*store_ : nullptr; }
+  /// The mission shown as its summary page has it: from the store, or what show() was given (a
+  /// replayed mission as of the moment shown); no unreachable panels, which neither knows. Throws
+  /// std::invalid_argument saying why when no mission is shown.
+  report_store::MissionSummary summary() const;
 
  signals:
   /// The reports, the coverage or the missions changed.

@@ -27,5 +27,7 @@ inline const QColor kPanelUnreachable{120, 48, 58};
 inline const QColor kGround{30, 33, 38};
 inline const QColor kGeofence{240, 190, 60};
 inline const QColor kNoFly{220, 60, 60};
+/// What the operator must read before trusting what is shown: amber on the dark palette.
+inline const QColor kWarning{240, 170, 60};
 
 }  // namespace sunfleet::gui::style
