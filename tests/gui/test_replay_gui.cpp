@@ -30,6 +30,7 @@
 #include <sunfleet/gui/report_source.hpp>
 #include <sunfleet/gui/vehicles_panel.hpp>
 #include <sunfleet/recording/reader.hpp>
+#include <sunfleet/report_store/export.hpp>
 #include <sunfleet/dds/cdr.hpp>
 #include <sunfleet/old_recording.hpp>
 #include <sunfleet/planner/sweep.hpp>
@@ -207,7 +208,10 @@ TEST_F(GuiReplay, ARecordingFromBeforeDeltaTSaysSoAndShowsItsHotSpotsDeltaTNotMe
   sunfleet::test::record_reports(today,
                                  {report("hot", msg::ANOMALY_CLASS_HOT_SPOT, "R01-P02", 14.5),
                                   report("crack", msg::ANOMALY_CLASS_CRACK, "R01-P04", 0.0)},
-                                 {.mission_id = "m-old", .field_json = field::to_json(f).dump()});
+                                 {.mission_id = "m-old",
+                                  .field_json = field::to_json(f).dump(),
+                                  // As a mission's recording keeps them: here none, for a warning of its own.
+                                  .extra = {{std::string(report_store::kUnreachableKey), "[]"}}});
   sunfleet::test::rewrite_as_old(today, old, sunfleet::test::idl_before_delta_t());
 
   MainWindow window(options());

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -40,6 +41,30 @@ inline std::vector<std::uint8_t> old_report_layout(const msg::AnomalyReport& r) 
   cdr << r.report_id().c_str() << static_cast<std::uint32_t>(r.anomaly_class()) << r.panel_id().c_str()
       << r.position_m() << r.confidence() << r.observations() << r.vehicle_id().c_str() << r.stamp_s();
   return {buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(cdr.getSerializedDataLength())};
+}
+
+/// A payload read as the AnomalyReport of before delta_t_c, member by member as its generated
+/// code did, and how many of its bytes that took; delta_t_c is left 0.
+inline std::pair<msg::AnomalyReport, std::size_t> read_old_report_layout(const std::vector<std::uint8_t>& payload) {
+  std::vector<char> bytes(payload.begin(), payload.end());
+  eprosima::fastcdr::FastBuffer fast(bytes.data(), bytes.size());
+  eprosima::fastcdr::Cdr cdr(fast, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+  cdr.read_encapsulation();
+  std::string id, panel, vehicle;
+  std::uint32_t anomaly_class = 0, observations = 0;
+  std::array<double, 3> position{};
+  double confidence = 0.0, stamp_s = 0.0;
+  cdr >> id >> anomaly_class >> panel >> position >> confidence >> observations >> vehicle >> stamp_s;
+  msg::AnomalyReport r;
+  r.report_id(id);
+  r.anomaly_class(static_cast<msg::AnomalyClass>(anomaly_class));
+  r.panel_id(panel);
+  r.position_m(position);
+  r.confidence(confidence);
+  r.observations(observations);
+  r.vehicle_id(vehicle);
+  r.stamp_s(stamp_s);
+  return {r, cdr.getSerializedDataLength()};
 }
 
 /// This build's IDL without AnomalyReport's delta_t_c: what recordings embedded before it.
@@ -84,8 +109,12 @@ inline void rewrite_as_old(const std::filesystem::path& today, const std::filesy
   auto cursor = in.cursor();
   while (auto s = cursor.next()) {
     if (in.topic(s->topic)->type == report_type && s->kind == recording::SampleKind::data) {
-      const auto current = dds_io::from_cdr<msg::AnomalyReport>(s->payload);
-      EXPECT_EQ(std::vector<std::uint8_t>(s->payload.begin(), s->payload.end() - 8), old_report_layout(current))
+      // Member by member, not byte by byte: the writer leaves alignment padding as it found it.
+      msg::AnomalyReport current = dds_io::from_cdr<msg::AnomalyReport>(s->payload);
+      current.delta_t_c(0.0);
+      const std::vector<std::uint8_t> old(s->payload.begin(), s->payload.end() - 8);
+      const auto [read, length] = read_old_report_layout(old);
+      EXPECT_TRUE(read == current && length == old.size() && old.size() == old_report_layout(current).size())
           << "this build's report is not the old layout plus delta_t_c";
       s->payload.resize(s->payload.size() - cut);
     }
