@@ -196,6 +196,34 @@ TEST_F(GuiAnomalies, AnotherFieldsMissionIsShownOnlyWhenChosen) {
   EXPECT_EQ(window.reports().reports().size(), 1u);
 }
 
+/// A mission read from the database alone (flown in an earlier run): its plan, and so its
+/// unreachable panels, are not known here, and the export says so rather than pass for a mission
+/// that reached every panel.
+TEST_F(GuiAnomalies, TheSummaryOfAMissionWhosePlanIsNotKnownHereSaysItMarksNoPanelUnreachable) {
+  field::write_generated(dir() / "zoned", zoned_field());
+  MainWindowOptions o = options();
+  o.field = dir() / "zoned" / "field.json";
+  o.store = dir() / "station.db";
+  const field::Field f = field::load_field(o.field);
+  {
+    rs::ReportStore store(o.store);
+    store.record_mission({.id = "m1", .name = "earlier", .field_name = f.name,
+                          .started = std::chrono::time_point_cast<std::chrono::milliseconds>(std::chrono::system_clock::now()),
+                          .ended = std::nullopt, .state = rs::MissionState::completed});
+  }
+  MainWindow window(o);
+  ASSERT_TRUE(wait_for([&] { return window.reports().mission_id() == "m1"; }, 5s)) << window.reports().problem().toStdString();
+  AnomalyPanel& panel = window.anomalies();
+  EXPECT_TRUE(panel.unreachable_unknown().contains("mission m1")) << panel.unreachable_unknown().toStdString();
+  ASSERT_EQ(panel.export_to(ExportKind::summary, dir() / "unknown.html"), QString());
+  EXPECT_EQ(read(dir() / "unknown.html").find(": unreachable, "), std::string::npos);
+
+  panel.set_unreachable("m1", {{.panel = {2, 10}, .reason = "under no-fly zone 1"}});
+  EXPECT_EQ(panel.unreachable_unknown(), QString());
+  ASSERT_EQ(panel.export_to(ExportKind::summary, dir() / "known.html"), QString());
+  EXPECT_NE(read(dir() / "known.html").find("R02-P10: unreachable, under no-fly zone 1</title>"), std::string::npos);
+}
+
 TEST_F(GuiAnomalies, AMissingDatabaseIsNamedAndOpenedOnceItExists) {
   MainWindowOptions o = options();
   o.field = small_field(dir(), 2, 4);

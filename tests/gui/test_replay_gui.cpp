@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <regex>
+#include <set>
 
 #include <QCheckBox>
 #include <QLabel>
@@ -277,6 +278,7 @@ TEST_F(GuiReplay, TheExportedSummaryMarksThePanelsThePlanFlownCannotReachLiveAnd
   ASSERT_TRUE(wait_for([&] { return window.anomalies().export_to(ExportKind::summary, live).isEmpty(); }, 10s))
       << window.anomalies().export_to(ExportKind::summary, live).toStdString();
   EXPECT_EQ(marked_unreachable(sunfleet::test::read_all(live)), planned);
+  EXPECT_EQ(window.anomalies().unreachable_unknown(), QString());
 
   mission.control(MissionRun::Control::abort);
   ASSERT_TRUE(wait_for([&] { return !mission.busy(); }, 20s)) << mission.log_text().toStdString();
@@ -288,7 +290,13 @@ TEST_F(GuiReplay, TheExportedSummaryMarksThePanelsThePlanFlownCannotReachLiveAnd
   // Replayed: from the recording's metadata.
   ASSERT_TRUE(window.open_recording(recording).startsWith("replaying")) << recording;
   EXPECT_FALSE(window.replay().warning_label()->isVisible()) << window.replay().warning_label()->text().toStdString();
+  std::set<std::string> on_map, planned_panels;
+  for (const field::PanelId& p : window.map().unreachable()) on_map.insert(field::to_string(p));
+  for (const auto& [panel, reason] : planned) planned_panels.insert(panel);
+  EXPECT_EQ(on_map, planned_panels) << "the map of the replay marks other panels";
   window.replay().seek(window.replay().timeline()->end_ns());
+  QTest::qWait(100);
+  screenshot(window, "replay_unreachable_panels");
   const std::filesystem::path replayed = dir() / "replayed_summary.html";
   ASSERT_EQ(window.anomalies().export_to(ExportKind::summary, replayed), QString());
   EXPECT_EQ(marked_unreachable(sunfleet::test::read_all(replayed)), planned);

@@ -151,6 +151,16 @@ void AnomalyPanel::set_unreachable(const std::string& mission_id, std::vector<re
   unreachable_[mission_id] = std::move(panels);
 }
 
+QString AnomalyPanel::unreachable_unknown() const {
+  if (!field_ || field_->no_fly_zones.empty() || source_.mission_id().empty() ||
+      unreachable_.contains(source_.mission_id())) {
+    return {};
+  }
+  return QString("no panel is marked unreachable: the plan of mission %1 is not known here (the station database "
+                 "does not keep it); the mission's own summary.html, in its folder, marks them")
+      .arg(QString::fromStdString(source_.mission_id()));
+}
+
 void AnomalyPanel::show_report(const std::string& report_id) {
   const report_store::Report* r = source_.find(report_id);
   shown_ = r != nullptr ? report_id : std::string();
@@ -253,7 +263,10 @@ void AnomalyPanel::choose_export(ExportKind kind) {
   const QString file = QFileDialog::getSaveFileName(this, "Export findings", QString::fromStdString(source_.mission_id()) + suffix, filter);
   if (file.isEmpty()) return;
   const QString problem = export_to(kind, file.toStdString());
-  emit message(problem.isEmpty() ? "exported to " + file : "export failed: " + problem);
+  const QString unknown = kind == ExportKind::summary ? unreachable_unknown() : QString();
+  emit message(!problem.isEmpty() ? "export failed: " + problem
+               : unknown.isEmpty() ? "exported to " + file
+                                   : "exported to " + file + "; " + unknown);
 }
 
 }  // namespace sunfleet::gui

@@ -365,6 +365,9 @@ QString MainWindow::open_recording(const std::filesystem::path& file) {
     field_ = *timeline->field();
     map_->set_field(*field_);
     anomalies_->set_field(*field_);
+    std::vector<field::PanelId> unreachable;
+    for (const report_store::UnreachablePanel& u : timeline->unreachable()) unreachable.push_back(u.panel);
+    map_->set_unreachable(unreachable);
   }
   anomalies_->set_unreachable(timeline->mission_id(), timeline->unreachable());
   const QString warnings = timeline->warnings().empty()

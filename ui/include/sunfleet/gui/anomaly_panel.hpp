@@ -34,6 +34,10 @@ class AnomalyPanel : public QWidget {
   /// The panels the plan of mission `mission_id` could not reach, with why: its summary page
   /// marks them (the store does not keep them; the plan flown or the recording does).
   void set_unreachable(const std::string& mission_id, std::vector<report_store::UnreachablePanel> panels);
+  /// Why the summary page of the mission shown marks no panel unreachable although the field has
+  /// no-fly zones: its plan is not known here (a mission of an earlier run, read from the
+  /// database). Empty when its unreachable panels are known or the field has no zone.
+  QString unreachable_unknown() const;
   /// Shows a report's details and selects its row; unknown ids clear the details.
   void show_report(const std::string& report_id);
   /// Writes the filtered reports (CSV, GeoJSON) or the mission's summary page to `file`;

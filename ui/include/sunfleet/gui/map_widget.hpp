@@ -42,6 +42,8 @@ class MapWidget : public QWidget {
   /// The panels the plan cannot inspect (under or beside a no-fly zone): drawn apart from the
   /// panels merely not seen yet.
   void set_unreachable(const std::vector<field::PanelId>& panels);
+  /// The panels drawn unreachable.
+  const std::set<field::PanelId>& unreachable() const { return unreachable_; }
   /// The findings: one marker each, and their panels tinted by class.
   void set_reports(const std::vector<report_store::Report>& reports);
   /// The plans the vehicles fly, by vehicle id.
