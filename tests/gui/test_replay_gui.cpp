@@ -4,7 +4,8 @@
 // end and back to its start, and at every moment the map shows each drone where the recording
 // says it was (read here straight from the file with recording::Reader), the coverage grows, the
 // findings appear, and a finding clicked moves the timeline to its first sighting with that
-// frame and its boxes in the camera dock.
+// frame and its boxes in the camera dock. Then what a replay must say of its file (reports of
+// before ΔT), and the unreachable panels a summary exported live or from a replay marks.
 #include <fstream>
 #include <map>
 #include <regex>
@@ -206,13 +207,13 @@ TEST_F(GuiReplay, ARecordingFromBeforeDeltaTSaysSoAndShowsItsHotSpotsDeltaTNotMe
     return r;
   };
   const std::filesystem::path today = dir() / "today.sfrec", old = dir() / "old.sfrec";
-  sunfleet::test::record_reports(today,
-                                 {report("hot", msg::ANOMALY_CLASS_HOT_SPOT, "R01-P02", 14.5),
-                                  report("crack", msg::ANOMALY_CLASS_CRACK, "R01-P04", 0.0)},
-                                 {.mission_id = "m-old",
-                                  .field_json = field::to_json(f).dump(),
-                                  // As a mission's recording keeps them: here none, for a warning of its own.
-                                  .extra = {{std::string(report_store::kUnreachableKey), "[]"}}});
+  ASSERT_NO_FATAL_FAILURE(sunfleet::test::record_reports(
+      today, {report("hot", msg::ANOMALY_CLASS_HOT_SPOT, "R01-P02", 14.5), report("crack", msg::ANOMALY_CLASS_CRACK, "R01-P04", 0.0)},
+      {.mission_id = "m-old",
+       .field_json = field::to_json(f).dump(),
+       // A mission's recording keeps its unreachable panels: none here, so that the one warning
+       // is the old reports' (the generated field has a no-fly zone).
+       .extra = {{std::string(report_store::kUnreachableKey), "[]"}}}));
   sunfleet::test::rewrite_as_old(today, old, sunfleet::test::idl_before_delta_t());
 
   MainWindow window(options());
@@ -234,7 +235,8 @@ TEST_F(GuiReplay, ARecordingFromBeforeDeltaTSaysSoAndShowsItsHotSpotsDeltaTNotMe
   EXPECT_FALSE(hot->delta_t_c) << "a ΔT the old layout never carried";
   window.raise_dock("Anomalies");
   window.anomalies().show_report("hot");
-  EXPECT_TRUE(window.anomalies().details_text().contains("ΔT not measured")) << window.anomalies().details_text().toStdString();
+  EXPECT_TRUE(window.anomalies().details_text().contains("ΔT not measured"))
+      << window.anomalies().details_text().toStdString();
   QTest::qWait(100);
   screenshot(window, "replay_old_recording");
   // The summary exported from the replay says so too.
@@ -247,7 +249,8 @@ TEST_F(GuiReplay, ARecordingFromBeforeDeltaTSaysSoAndShowsItsHotSpotsDeltaTNotMe
   EXPECT_FALSE(warning.isVisible()) << warning.text().toStdString();
   window.replay().seek(window.replay().timeline()->end_ns());
   window.anomalies().show_report("hot");
-  EXPECT_TRUE(window.anomalies().details_text().contains("ΔT 14.5 °C")) << window.anomalies().details_text().toStdString();
+  EXPECT_TRUE(window.anomalies().details_text().contains("ΔT 14.5 °C"))
+      << window.anomalies().details_text().toStdString();
 }
 
 /// The summary exported from the GUI marks the panels the plan flown cannot reach, with their

@@ -252,7 +252,8 @@ TEST_F(GuiWindow, ZoomAndDockWidthStayAsPlansTelemetryAndFindingsArrive) {
     reports.push_back(r);
     seen.push_back({.panel = id, .times_seen = 2});
   }
-  window.reports().show({.id = reports.front().mission_id, .name = reports.front().mission_id, .field_name = {}}, reports, seen);
+  const std::string& mission_id = reports.front().mission_id;
+  window.reports().show({.id = mission_id, .name = mission_id, .field_name = {}}, reports, seen);
   window.anomalies().show_report(reports.front().id);
   for (int poll = 0; poll < 10; ++poll) window.poller().show(fleet, {});
   QTest::qWait(300);

@@ -2,8 +2,9 @@
 // Recordings made before AnomalyReport gained delta_t_c (its last member, a hot spot's ΔT): their
 // report samples are 8 bytes shorter. Such a file is made as the old recorder made it: real
 // reports recorded live over DDS (record_reports), then each payload cut to the old layout
-// (checked against the old struct serialized member by member with Fast CDR) and the IDL embedded
-// without the member (rewrite_as_old). For the replay tests and the GUI's.
+// (checked by reading it as the old struct, member by member with Fast CDR, and against the size
+// the old struct serializes to) and the IDL embedded without the member (rewrite_as_old). For the
+// replay tests and the GUI's.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 

@@ -78,12 +78,12 @@ class RecordingTimeline {
   std::optional<Nanoseconds> first_sighting(const std::string& report_id) const;
   /// Camera frames seen on opening.
   std::size_t frames() const { return frames_; }
-  /// The panels the recorded mission's plan could not reach, with why (reprocess::recorded_unreachable):
-  /// what its summary marks. None without an embedded field.
+  /// The panels the recorded mission's plan could not reach, with why
+  /// (reprocess::recorded_unreachable): what its summary marks. None without an embedded field.
   const std::vector<report_store::UnreachablePanel>& unreachable() const { return unreachable_; }
-  /// What the operator must know of the file to read it right, one line each: report topics recorded
-  /// before a hot spot's ΔT (replay::report_topics_lacking_delta_t), a mission over no-fly zones
-  /// recorded without its unreachable panels.
+  /// What the operator must know of the file to read it right, one line each: report topics
+  /// recorded before a hot spot's ΔT (replay::report_topics_lacking_delta_t), a mission over
+  /// no-fly zones recorded without its unreachable panels.
   const std::vector<std::string>& warnings() const { return warnings_; }
 
   /// What could not be read: the reader's damaged regions and the samples that did not decode.

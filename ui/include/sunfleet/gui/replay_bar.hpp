@@ -1,9 +1,9 @@
 #pragma once
 // The timeline of a recording replayed in the window: play / pause, the speed, a scrubber that
 // seeks backwards and forwards, the time, and under them the recording's warnings (reports of an
-// old layout, unreachable panels it does not name) for as long as it is open. It owns the RecordingTimeline and the replay clock
-// (replay::PlaybackClock, the one sunfleet-replay play runs on); each move of the clock is
-// announced (momentChanged) for the window to show that moment.
+// old layout, unreachable panels it does not name) for as long as it is open. It owns the
+// RecordingTimeline and the replay clock (replay::PlaybackClock, the one sunfleet-replay play runs
+// on); each move of the clock is announced (momentChanged) for the window to show that moment.
 
 #include <memory>
 
