@@ -21,6 +21,11 @@ constexpr double kDarkRise = 0.5;
 /// hidden, not half the panel.
 constexpr double kMostCompleted = 1.3;
 
+/// A cut corner of a panel is restored when at least this large, px, and this many times the
+/// median cut of its other corners.
+constexpr int kLeastCut = 3;
+constexpr double kCutRatio = 3.0;
+
 /// Pixels this close to a panel's outline are at its border (sand drifts lie there), px.
 constexpr int kBorderPx = 3;
 
@@ -53,8 +58,41 @@ std::vector<cv::Point> completed(const std::vector<cv::Point>& hull) {
     quad.emplace_back(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
   }
   const double area = cv::contourArea(quad);
-  if (!cv::isContourConvex(quad) || area < cv::contourArea(hull) || area > kMostCompleted * cv::contourArea(hull)) return hull;
+  // Against the polygon it extends, not the hull: its sides are chords of the hull's, so a
+  // quadrilateral that restores a corner may still be a little smaller than the hull.
+  if (!cv::isContourConvex(quad) || area < cv::contourArea(approx) || area > kMostCompleted * cv::contourArea(hull)) return hull;
   return quad;
+}
+
+/// Marks in `restored` the corners of `whole` (completed(hull)) that something hides, not blur:
+/// blur rounds every corner of a panel alike, so a corner's cut counts when it is larger than
+/// the panel's other cuts, by kCutRatio, and at least kLeastCut px.
+void restore_corners(const std::vector<cv::Point>& hull, const std::vector<cv::Point>& whole, cv::Mat& restored) {
+  const cv::Rect roi = cv::boundingRect(whole) & cv::Rect(0, 0, restored.cols, restored.rows);
+  if (roi.empty()) return;
+  cv::Mat added(roi.size(), CV_8UC1, cv::Scalar(0));
+  std::vector<cv::Point> w, h;
+  for (const auto& p : whole) w.push_back(p - roi.tl());
+  for (const auto& p : hull) h.push_back(p - roi.tl());
+  cv::fillConvexPoly(added, w, cv::Scalar(255));
+  cv::fillConvexPoly(added, h, cv::Scalar(0));
+  // Lines through a hull's vertices pass a pixel outside it here and there along a side.
+  cv::morphologyEx(added, added, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2, 2)));
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(added, labels, stats, centroids, 8);
+  std::vector<int> cuts;  // each corner's, 0 for a corner not cut at all
+  for (int k = 1; k < n; ++k) cuts.push_back(stats.at<int>(k, cv::CC_STAT_AREA));
+  while (cuts.size() < whole.size()) cuts.push_back(0);
+  for (int k = 1; k < n; ++k) {
+    const int cut = stats.at<int>(k, cv::CC_STAT_AREA);
+    std::vector<int> others = cuts;
+    others.erase(std::find(others.begin(), others.end(), cut));
+    const auto middle = others.begin() + static_cast<std::ptrdiff_t>(others.size() / 2);
+    std::nth_element(others.begin(), middle, others.end());
+    if (cut < kLeastCut || cut < kCutRatio * *middle) continue;
+    cv::Mat mine = labels == k;
+    restored(roi).setTo(255, mine);
+  }
 }
 
 /// The median grey level of `values` over `mask`; −1 when the mask is empty.
@@ -83,6 +121,7 @@ struct Channels {
   const cv::Mat* warmth;  ///< CV_16SC1 red − blue; null for hot regions
   double warmth_offset;   ///< the glass's
   const cv::Mat& border;  ///< CV_8UC1: next to a panel's outline
+  const cv::Mat& restored;  ///< CV_8UC1: in a corner completed() restored
 };
 
 /// Regions of `mask` (8-connected) of at least `min_area` px, measured on `ch`. Traced as
@@ -102,7 +141,7 @@ void regions(const cv::Mat& mask, const Channels& ch, double min_area, std::vect
     // Moments of the region's pixels, each a unit square (hence the 1/12 below).
     double n = 0.0, filled = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0;
     double sum = 0.0, sum2 = 0.0, peak = -std::numeric_limits<double>::infinity(), wsum = 0.0, wsum2 = 0.0, texture = 0.0,
-           border = 0.0;
+           border = 0.0, restored = 0.0;
     for (int y = 0; y < box.height; ++y) {
       const int iy = box.y + y;
       const std::uint8_t* in = inside.ptr<std::uint8_t>(y);
@@ -110,6 +149,7 @@ void regions(const cv::Mat& mask, const Channels& ch, double min_area, std::vect
       const std::uint8_t* v = ch.level.ptr<std::uint8_t>(iy) + box.x;
       const std::uint8_t* below = ch.level.ptr<std::uint8_t>(std::min(iy + 1, last_y)) + box.x;
       const std::uint8_t* edge = ch.border.ptr<std::uint8_t>(iy) + box.x;
+      const std::uint8_t* corner = ch.restored.ptr<std::uint8_t>(iy) + box.x;
       const std::int16_t* w = ch.warmth ? ch.warmth->ptr<std::int16_t>(iy) + box.x : nullptr;
       for (int x = 0; x < box.width; ++x) {
         if (!in[x]) continue;
@@ -128,6 +168,7 @@ void regions(const cv::Mat& mask, const Channels& ch, double min_area, std::vect
         const int right = box.x + x < last_x ? v[x + 1] : v[x];
         texture += std::abs(right - v[x]) + std::abs(below[x] - v[x]);
         border += edge[x] != 0;
+        restored += corner[x] != 0;
         if (w) {
           wsum += w[x];
           wsum2 += static_cast<double>(w[x]) * w[x];
@@ -153,6 +194,7 @@ void regions(const cv::Mat& mask, const Channels& ch, double min_area, std::vect
     f[f_filled] = static_cast<float>(n / filled);
     f[f_width] = static_cast<float>(2.0 * n / std::max(cv::arcLength(contour, true), 1.0));
     f[f_border] = static_cast<float>(border / n);
+    f[f_restored] = static_cast<float>(restored / n);
     f[f_level_mean] = static_cast<float>(level_mean);
     f[f_level_peak] = static_cast<float>(level_peak);
     f[f_level_std] = static_cast<float>(ch.level_scale * std::sqrt(std::max(0.0, sum2 / n - mean * mean)));
@@ -203,6 +245,10 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(glass, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   cv::Mat panels(glass.size(), CV_8UC1, cv::Scalar(0));
+  // The corners restore_corners() gives back to the panels, apart: a candidate there is measured
+  // by its share in them (f_restored), since blur rounds clean corners too, most where an
+  // inter-panel gap meets a row's side.
+  cv::Mat restored(glass.size(), CV_8UC1, cv::Scalar(0));
   std::vector<std::vector<cv::Point>> outlines;
   std::vector<cv::Point> hull;
   for (const auto& contour : contours) {
@@ -210,10 +256,14 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
     cv::convexHull(contour, hull);
     // A panel cut by the image's edge is not completed: its missing corner is out of view.
     const cv::Rect reach = cv::boundingRect(hull);
-    if (reach.x > 1 && reach.y > 1 && reach.br().x < glass.cols - 1 && reach.br().y < glass.rows - 1) hull = completed(hull);
+    if (reach.x > 1 && reach.y > 1 && reach.br().x < glass.cols - 1 && reach.br().y < glass.rows - 1) {
+      const std::vector<cv::Point> whole = completed(hull);
+      if (whole.size() != hull.size()) restore_corners(hull, whole, restored);
+    }
     cv::fillConvexPoly(panels, hull, cv::Scalar(255));
     outlines.push_back(hull);
   }
+  panels |= restored;
   if (c.frame_margin_px > 0) {
     const int k = 2 * c.frame_margin_px + 1;
     cv::erode(panels, panels, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
@@ -246,10 +296,10 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
   cv::morphologyEx(warm, warm, cv::MORPH_CLOSE, close);
 
   std::vector<Candidate> out;
-  regions(white, {Kind::white, brightness, glass_brightness, 1.0, &warmth, glass_warmth, border}, c.min_area_px, out);
+  regions(white, {Kind::white, brightness, glass_brightness, 1.0, &warmth, glass_warmth, border, restored}, c.min_area_px, out);
   // Panel frames and glints are light grey; cracks and droppings are white.
   std::erase_if(out, [&](const Candidate& k) { return k.features[f_level_peak] < c.white_peak; });
-  regions(warm, {Kind::warm, brightness, glass_brightness, 1.0, &warmth, glass_warmth, border}, c.min_area_px, out);
+  regions(warm, {Kind::warm, brightness, glass_brightness, 1.0, &warmth, glass_warmth, border, restored}, c.min_area_px, out);
   // What lies around a region tells a piece of a crack net from a lone dot of a dropping.
   for (Candidate& a : out) {
     const cv::Rect near(a.box.x - kNearPx, a.box.y - kNearPx, a.box.width + 2 * kNearPx, a.box.height + 2 * kNearPx);
@@ -304,7 +354,7 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
       hot_here.copyTo(hot(g.roi), hot_here);
       above.copyTo(rise_levels(g.roi), g.mask);
     }
-    regions(hot, {Kind::hot, rise_levels, 0.0, 1.0 / per_c, nullptr, 0.0, border}, c.min_hot_area_px, out);
+    regions(hot, {Kind::hot, rise_levels, 0.0, 1.0 / per_c, nullptr, 0.0, border, restored}, c.min_hot_area_px, out);
   }
   return out;
 }

@@ -32,8 +32,10 @@ using field::AnomalyClass;
 /// Development seeds of the fields trained on, and of those calibrated on; the reports
 /// (evaluation::report_families) use seeds apart from both.
 constexpr std::uint64_t kTrainSeed = 1001, kCalibrationSeed = 2001;
-constexpr int kTrainFields = 20, kCalibrationFields = 5;
+constexpr int kTrainFields = 20, kCleanFields = 20, kCalibrationFields = 5;
 constexpr int kTrees = 48;
+/// The weight of a candidate that is nothing, against 1 for an anomaly's, in training.
+constexpr double kNothingWeight = 3.0;
 
 const std::vector<AnomalyClass> kVisibleLabels{AnomalyClass::other, AnomalyClass::soiling, AnomalyClass::crack, AnomalyClass::bird};
 const std::vector<AnomalyClass> kThermalLabels{AnomalyClass::other, AnomalyClass::hot_spot};
@@ -76,6 +78,13 @@ detector::Forest train(const Samples& s, const std::vector<AnomalyClass>& labels
   const cv::Ptr<cv::ml::RTrees> trees = cv::ml::RTrees::create();
   trees->setMaxDepth(12);
   trees->setMinSampleCount(4);
+  if (std::all_of(per_label.begin(), per_label.end(), [](int k) { return k > 0; })) {
+    // Few candidates are nothing (a frame, a glint, ground at a corner): 4 % of the visible
+    // ones. Weighed as they come, the forest names the doubtful ones anomalies.
+    cv::Mat priors(1, static_cast<int>(labels.size()), CV_64F, cv::Scalar(1.0));
+    priors.at<double>(0) = kNothingWeight;
+    trees->setPriors(priors);
+  }
   trees->setUseSurrogates(false);
   trees->setCalculateVarImportance(true);
   trees->setTermCriteria({cv::TermCriteria::MAX_ITER, kTrees, 0.0});
@@ -205,7 +214,7 @@ int main(int argc, char** argv) {
   try {
     const detector::DetectorConfig config;
     Samples visible, thermal;
-    evaluation::for_each_frame({field::development_variety(), true}, kTrainSeed, kTrainFields, {0.02, 0.025, 0.03}, 40, [&](const evaluation::Sample& s) {
+    const auto learn = [&](const evaluation::Sample& s) {
       const auto parts = evaluation::project_truth(s.generated.field, s.generated.truth, s.intrinsics, s.shot.pose);
       for (const detector::Candidate& c : detector::candidates(s.image, config)) {
         const bool hot = c.kind == detector::Kind::hot;
@@ -213,7 +222,12 @@ int main(int argc, char** argv) {
         to.x.push_back(c.features);
         to.y.push_back(label_of(c, parts, hot ? kThermalLabels : kVisibleLabels));
       }
-    });
+    };
+    const evaluation::Looks looks{field::development_variety(), true};
+    evaluation::for_each_frame(looks, kTrainSeed, kTrainFields, {0.02, 0.025, 0.03}, 40, learn);
+    // Frames centred on anomalies show few clean panel corners and edges; the same views of
+    // clean fields teach the forest what those look like.
+    evaluation::for_each_frame(looks, kTrainSeed, kCleanFields, {0.02, 0.025, 0.03}, 40, learn, evaluation::Drawn::nothing);
     detector::Model model{train(visible, kVisibleLabels, "visible"), train(thermal, kThermalLabels, "thermal"), {}};
 
     detector::DetectorConfig all = config;

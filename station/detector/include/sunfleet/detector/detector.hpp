@@ -5,8 +5,9 @@
 // files, no state between frames.
 //
 // How (stages.hpp): the panels' glass is the bluish, dark part of the image. Each glass region
-// is a panel as it appears: its convex hull, completed to the quadrilateral it is when sand on a
-// corner hides the glass there. Inside, pixels that differ from the glass are
+// is a panel as it appears: its convex hull, with a corner restored from the quadrilateral the
+// panel is where something on it hides the glass there (a cut larger than the panel's other
+// corners show, which blur rounds alike). Inside, pixels that differ from the glass are
 // candidates: much brighter and not warm in hue (white: cracks, droppings, crazed glass) or much
 // warmer in hue (sand, nests); in the thermal channel, pixels warmer by a margin in °C than their
 // own panel's median temperature, or than the frame's median panel's where that is cooler (a

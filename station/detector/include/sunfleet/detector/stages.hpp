@@ -28,6 +28,7 @@ enum Feature : std::size_t {
   f_filled,          ///< pixels / pixels inside the outer outline (holes lower it)
   f_width,           ///< mean width, 2 × pixels / perimeter, px
   f_border,          ///< share of the pixels next to the panel's outline
+  f_restored,        ///< share of the pixels in a corner that completing the panel's outline restored
   f_level_mean,      ///< white, warm: brightness rise; hot: heat, °C
   f_level_peak,      ///< its maximum
   f_level_std,       ///< its standard deviation

@@ -264,24 +264,31 @@ struct Sample {
   const detector::Image& image;
 };
 
+/// What the frames of for_each_frame() show: the fields' anomalies, or the same views of the
+/// fields clean (what a detector must not report: frames, gaps, glints, ground at a row's side).
+enum class Drawn { anomalies, nothing };
+
 /// Calls `see` with frames of `fields` fields with `looks` (seeds first_seed, first_seed + 1,
-/// ...), each anomaly seen once at every GSD of `gsds`.
+/// ...), each anomaly seen once at every GSD of `gsds`. With Drawn::nothing the frames show the
+/// fields without their anomalies, and the Sample's truth is empty.
 inline void for_each_frame(const Looks& looks, std::uint64_t first_seed, int fields,
                            const std::vector<double>& gsds, int anomalies_per_field,
-                           const std::function<void(const Sample&)>& see) {
+                           const std::function<void(const Sample&)>& see, Drawn drawn = Drawn::anomalies) {
   for (int f = 0; f < fields; ++f) {
     const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(f);
     const field::GeneratedField g = field::generate_varied(3, 8, anomalies_per_field, seed, looks.of(seed));
+    field::GeneratedField shown = g;
+    if (drawn == Drawn::nothing) shown.truth.anomalies.clear();
     renderer::Settings settings;
     settings.seed = seed;
-    const renderer::Renderer renderer(g.field, g.truth, settings);
+    const renderer::Renderer renderer(shown.field, shown.truth, settings);
     const camera::Intrinsics& in = settings.intrinsics;
     std::uint64_t k = seed * 1000;
     for (const double gsd : gsds) {
       for (const field::Anomaly& a : g.truth.anomalies) {
         const Shot s = shot_of(g.field, a, in, gsd, ++k);
         const detector::Image image = as_received(renderer.render(s.pose, s.motion, k));
-        see({g, in, s, gsd, image});
+        see({shown, in, s, gsd, image});
       }
     }
   }
