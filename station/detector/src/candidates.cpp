@@ -21,10 +21,8 @@ constexpr double kDarkRise = 0.5;
 /// hidden, not half the panel.
 constexpr double kMostCompleted = 1.3;
 
-/// A cut corner of a panel is restored when at least this large, px, and this many times the
-/// median cut of its other corners.
+/// A cut corner of a panel is restored when at least this large, px.
 constexpr int kLeastCut = 3;
-constexpr double kCutRatio = 3.0;
 
 /// Pixels this close to a panel's outline are at its border (sand drifts lie there), px.
 constexpr int kBorderPx = 3;
@@ -64,9 +62,9 @@ std::vector<cv::Point> completed(const std::vector<cv::Point>& hull) {
   return quad;
 }
 
-/// Marks in `restored` the corners of `whole` (completed(hull)) that something hides, not blur:
-/// blur rounds every corner of a panel alike, so a corner's cut counts when it is larger than
-/// the panel's other cuts, by kCutRatio, and at least kLeastCut px.
+/// Marks in `restored` the corners that `whole` (completed(hull)) adds to `hull`: those cut by
+/// at least kLeastCut px, after an opening that takes away the slivers of a pixel's width where
+/// a side through the hull's vertices passes outside it, and a clean corner's rounding by blur.
 void restore_corners(const std::vector<cv::Point>& hull, const std::vector<cv::Point>& whole, cv::Mat& restored) {
   const cv::Rect roi = cv::boundingRect(whole) & cv::Rect(0, 0, restored.cols, restored.rows);
   if (roi.empty()) return;
@@ -76,22 +74,11 @@ void restore_corners(const std::vector<cv::Point>& hull, const std::vector<cv::P
   for (const auto& p : hull) h.push_back(p - roi.tl());
   cv::fillConvexPoly(added, w, cv::Scalar(255));
   cv::fillConvexPoly(added, h, cv::Scalar(0));
-  // Lines through a hull's vertices pass a pixel outside it here and there along a side.
   cv::morphologyEx(added, added, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2, 2)));
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(added, labels, stats, centroids, 8);
-  std::vector<int> cuts;  // each corner's, 0 for a corner not cut at all
-  for (int k = 1; k < n; ++k) cuts.push_back(stats.at<int>(k, cv::CC_STAT_AREA));
-  while (cuts.size() < whole.size()) cuts.push_back(0);
   for (int k = 1; k < n; ++k) {
-    const int cut = stats.at<int>(k, cv::CC_STAT_AREA);
-    std::vector<int> others = cuts;
-    others.erase(std::find(others.begin(), others.end(), cut));
-    const auto middle = others.begin() + static_cast<std::ptrdiff_t>(others.size() / 2);
-    std::nth_element(others.begin(), middle, others.end());
-    if (cut < kLeastCut || cut < kCutRatio * *middle) continue;
-    cv::Mat mine = labels == k;
-    restored(roi).setTo(255, mine);
+    if (stats.at<int>(k, cv::CC_STAT_AREA) >= kLeastCut) restored(roi).setTo(255, labels == k);
   }
 }
 

@@ -6,8 +6,8 @@
 //
 // How (stages.hpp): the panels' glass is the bluish, dark part of the image. Each glass region
 // is a panel as it appears: its convex hull, with a corner restored from the quadrilateral the
-// panel is where something on it hides the glass there (a cut larger than the panel's other
-// corners show, which blur rounds alike). Inside, pixels that differ from the glass are
+// panel is where something on it hides the glass there (a cut more than blur's rounding).
+// Inside, pixels that differ from the glass are
 // candidates: much brighter and not warm in hue (white: cracks, droppings, crazed glass) or much
 // warmer in hue (sand, nests); in the thermal channel, pixels warmer by a margin in °C than their
 // own panel's median temperature, or than the frame's median panel's where that is cooler (a
