@@ -1,8 +1,6 @@
 // Findings from a real station database (SQLite, WAL) the test writes while the GUI reads it:
 // markers on the map, the details of a clicked marker, the list's filters and sorting, the
 // exports, and a report added while the GUI runs.
-#include <fstream>
-#include <sstream>
 
 #include <QBuffer>
 #include <QComboBox>
@@ -18,10 +16,13 @@
 #include <sunfleet/gui/map_widget.hpp>
 #include <sunfleet/gui/report_source.hpp>
 #include <sunfleet/report_store/report_store.hpp>
+#include <sunfleet/test_files.hpp>
 
 #include "gui_fixture.hpp"
 
 namespace sunfleet::gui::test {
+
+using sunfleet::test::read_all;
 namespace {
 
 using namespace std::chrono_literals;
@@ -60,13 +61,6 @@ rs::Report report(const field::Field& f, const std::string& id, AnomalyClass c, 
           .last_seen_s = 12.0,
           .first_vehicle = "uav1",
           .thumbnail = thumbnail(QColor(255, 80, 40), confidence)};
-}
-
-std::string read(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 TEST_F(GuiAnomalies, MarkersListDetailsAndExportsFollowTheStationDatabase) {
@@ -150,15 +144,15 @@ TEST_F(GuiAnomalies, MarkersListDetailsAndExportsFollowTheStationDatabase) {
 
   // Exports: what the list shows, and the mission's page.
   EXPECT_EQ(panel.export_to(ExportKind::csv, dir() / "findings.csv"), QString());
-  const std::string csv = read(dir() / "findings.csv");
+  const std::string csv = read_all(dir() / "findings.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2) << csv;
   EXPECT_NE(csv.find("r3"), std::string::npos);
   panel.class_box()->setCurrentIndex(0);
   panel.row_box()->setValue(0);
   EXPECT_EQ(panel.export_to(ExportKind::geojson, dir() / "findings.geojson"), QString());
-  EXPECT_EQ(nlohmann::json::parse(read(dir() / "findings.geojson"))["features"].size(), 4u);
+  EXPECT_EQ(nlohmann::json::parse(read_all(dir() / "findings.geojson"))["features"].size(), 4u);
   EXPECT_EQ(panel.export_to(ExportKind::summary, dir() / "summary.html"), QString());
-  EXPECT_NE(read(dir() / "summary.html").find("R02-P05"), std::string::npos);
+  EXPECT_NE(read_all(dir() / "summary.html").find("R02-P05"), std::string::npos);
 
   // A finding stored while the GUI runs appears within the refresh period.
   store.upsert_report(report(f, "r5", AnomalyClass::hot_spot, {3, 8}, 0.99));
@@ -216,12 +210,12 @@ TEST_F(GuiAnomalies, TheSummaryOfAMissionWhosePlanIsNotKnownHereSaysItMarksNoPan
   AnomalyPanel& panel = window.anomalies();
   EXPECT_TRUE(panel.unreachable_unknown().contains("mission m1")) << panel.unreachable_unknown().toStdString();
   ASSERT_EQ(panel.export_to(ExportKind::summary, dir() / "unknown.html"), QString());
-  EXPECT_EQ(read(dir() / "unknown.html").find(": unreachable, "), std::string::npos);
+  EXPECT_EQ(read_all(dir() / "unknown.html").find(": unreachable, "), std::string::npos);
 
   panel.set_unreachable("m1", {{.panel = {2, 10}, .reason = "under no-fly zone 1"}});
   EXPECT_EQ(panel.unreachable_unknown(), QString());
   ASSERT_EQ(panel.export_to(ExportKind::summary, dir() / "known.html"), QString());
-  EXPECT_NE(read(dir() / "known.html").find("R02-P10: unreachable, under no-fly zone 1</title>"), std::string::npos);
+  EXPECT_NE(read_all(dir() / "known.html").find("R02-P10: unreachable, under no-fly zone 1</title>"), std::string::npos);
 }
 
 TEST_F(GuiAnomalies, AMissingDatabaseIsNamedAndOpenedOnceItExists) {

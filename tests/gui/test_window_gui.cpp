@@ -3,7 +3,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <regex>
-#include <sstream>
 #include <thread>
 
 #include <QComboBox>
@@ -24,10 +23,13 @@
 #include <sunfleet/field/generate.hpp>
 #include <sunfleet/planner/sweep.hpp>
 #include <sunfleet/process/child.hpp>
+#include <sunfleet/test_files.hpp>
 
 #include "gui_fixture.hpp"
 
 namespace sunfleet::gui::test {
+
+using sunfleet::test::read_all;
 namespace {
 
 using namespace std::chrono_literals;
@@ -278,13 +280,6 @@ TEST_F(GuiWindow, ZoomAndDockWidthStayAsPlansTelemetryAndFindingsArrive) {
   EXPECT_NE(window.map().pixels_per_metre(), start.pixels_per_metre);
 }
 
-std::string read(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// Run by RealWindowUnderXvfb in a child process whose QApplication is on xcb.
 TEST_F(GuiWindow, XcbChild) {
   const char* out = std::getenv("SUNFLEET_GUI_XCB_SHOT");
@@ -314,13 +309,13 @@ TEST_F(GuiWindow, RealWindowUnderXvfb) {
   ASSERT_TRUE(wait_for(
       [&] {
         std::smatch m;
-        const std::string text = read(xvfb_log);
+        const std::string text = read_all(xvfb_log);
         const std::regex number("^(\\d+)\\n");
         if (std::regex_search(text, m, number)) display = std::string(":").append(m[1].str());
         return !display.empty();
       },
       10s))
-      << "Xvfb gave no display: " << read(xvfb_log);
+      << "Xvfb gave no display: " << read_all(xvfb_log);
 
   const auto shot = std::filesystem::path(SUNFLEET_ARTIFACT_DIR) / "gui" / "xvfb_window.png";
   std::filesystem::remove(shot);
@@ -329,9 +324,10 @@ TEST_F(GuiWindow, RealWindowUnderXvfb) {
                         .env = {{"DISPLAY", display}, {"QT_QPA_PLATFORM", "xcb"}, {"SUNFLEET_GUI_XCB_SHOT", shot.string()}},
                         .log_file = dir() / "xcb_child.log"});
   const auto status = child.wait_for(60s);
-  ASSERT_TRUE(status) << "the xcb run did not finish: " << read(dir() / "xcb_child.log");
-  ASSERT_TRUE(status->success()) << status->describe() << "\n" << read(dir() / "xcb_child.log");
-  EXPECT_NE(read(dir() / "xcb_child.log").find("[  PASSED  ] 1 test"), std::string::npos) << read(dir() / "xcb_child.log");
+  const std::string log = read_all(dir() / "xcb_child.log");
+  ASSERT_TRUE(status) << "the xcb run did not finish: " << log;
+  ASSERT_TRUE(status->success()) << status->describe() << "\n" << log;
+  EXPECT_NE(log.find("[  PASSED  ] 1 test"), std::string::npos) << log;
 
   QImage image(QString::fromStdString(shot.string()));
   ASSERT_FALSE(image.isNull()) << shot;

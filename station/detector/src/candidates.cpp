@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
@@ -32,12 +33,12 @@ constexpr int kNearPx = 8;
 
 /// The panel whose glass has hull `hull`: a panel is a quadrilateral in the image, so the hull's
 /// four longest sides, extended to meet, give it whole when something on a corner hides the
-/// glass there. The hull itself when it does not look like a cut quadrilateral.
-std::vector<cv::Point> completed(const std::vector<cv::Point>& hull) {
+/// glass there. None when the hull does not look like a cut quadrilateral.
+std::optional<std::vector<cv::Point>> completed(const std::vector<cv::Point>& hull) {
   std::vector<cv::Point> approx;
   cv::approxPolyDP(hull, approx, 1.5, true);
   const std::size_t n = approx.size();
-  if (n <= 4) return hull;
+  if (n <= 4) return std::nullopt;
   std::vector<std::pair<double, std::size_t>> sides;
   for (std::size_t i = 0; i < n; ++i) sides.emplace_back(cv::norm(approx[(i + 1) % n] - approx[i]), i);
   std::partial_sort(sides.begin(), sides.begin() + 4, sides.end(), std::greater<>());
@@ -50,7 +51,7 @@ std::vector<cv::Point> completed(const std::vector<cv::Point>& hull) {
     const cv::Point2d a0 = approx[i], a1 = approx[(i + 1) % n], b0 = approx[j], b1 = approx[(j + 1) % n];
     const cv::Point2d da = a1 - a0, db = b1 - b0;
     const double cross = da.x * db.y - da.y * db.x;
-    if (std::abs(cross) < 1e-6 * cv::norm(da) * cv::norm(db)) return hull;
+    if (std::abs(cross) < 1e-6 * cv::norm(da) * cv::norm(db)) return std::nullopt;
     const double t = ((b0 - a0).x * db.y - (b0 - a0).y * db.x) / cross;
     const cv::Point2d p = a0 + t * da;
     quad.emplace_back(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
@@ -58,13 +59,16 @@ std::vector<cv::Point> completed(const std::vector<cv::Point>& hull) {
   const double area = cv::contourArea(quad);
   // Against the polygon it extends, not the hull: its sides are chords of the hull's, so a
   // quadrilateral that restores a corner may still be a little smaller than the hull.
-  if (!cv::isContourConvex(quad) || area < cv::contourArea(approx) || area > kMostCompleted * cv::contourArea(hull)) return hull;
+  if (!cv::isContourConvex(quad) || area < cv::contourArea(approx) || area > kMostCompleted * cv::contourArea(hull)) {
+    return std::nullopt;
+  }
   return quad;
 }
 
-/// Marks in `restored` the corners that `whole` (completed(hull)) adds to `hull`: those cut by
-/// at least kLeastCut px, after an opening that takes away the slivers of a pixel's width where
-/// a side through the hull's vertices passes outside it, and a clean corner's rounding by blur.
+/// Marks in `restored` the corners that `whole` (what completed() made of `hull`) adds to it:
+/// those cut by at least kLeastCut px, after an opening that takes away the slivers of a pixel's
+/// width where a side through the hull's vertices passes outside it, and a clean corner's
+/// rounding by blur.
 void restore_corners(const std::vector<cv::Point>& hull, const std::vector<cv::Point>& whole, cv::Mat& restored) {
   const cv::Rect roi = cv::boundingRect(whole) & cv::Rect(0, 0, restored.cols, restored.rows);
   if (roi.empty()) return;
@@ -108,7 +112,7 @@ struct Channels {
   const cv::Mat* warmth;  ///< CV_16SC1 red − blue; null for hot regions
   double warmth_offset;   ///< the glass's
   const cv::Mat& border;  ///< CV_8UC1: next to a panel's outline
-  const cv::Mat& restored;  ///< CV_8UC1: in a corner completed() restored
+  const cv::Mat& restored;  ///< CV_8UC1: in a corner restore_corners() gave back to its panel
 };
 
 /// Regions of `mask` (8-connected) of at least `min_area` px, measured on `ch`. Traced as
@@ -244,8 +248,7 @@ std::vector<Candidate> candidates(const Image& image, const DetectorConfig& c) {
     // A panel cut by the image's edge is not completed: its missing corner is out of view.
     const cv::Rect reach = cv::boundingRect(hull);
     if (reach.x > 1 && reach.y > 1 && reach.br().x < glass.cols - 1 && reach.br().y < glass.rows - 1) {
-      const std::vector<cv::Point> whole = completed(hull);
-      if (whole.size() != hull.size()) restore_corners(hull, whole, restored);
+      if (const auto whole = completed(hull)) restore_corners(hull, *whole, restored);
     }
     cv::fillConvexPoly(panels, hull, cv::Scalar(255));
     outlines.push_back(hull);
