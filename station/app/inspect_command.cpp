@@ -170,6 +170,28 @@ std::string class_line(std::string_view name, const inspection::ClassScore& s) {
                      s.false_positives, s.false_negatives, s.precision(), s.recall(), s.f1());
 }
 
+/// The anomalies no report found and the reports that found none, for the engineer to look at.
+json findings_json(const inspection::Score& s, const field::Truth& truth, const std::vector<rs::Report>& reports) {
+  json missed = json::array(), wrong = json::array();
+  for (const std::size_t a : s.missed) {
+    const field::Anomaly& x = truth.anomalies[a];
+    missed.push_back({{"id", x.id}, {"class", field::to_string(x.anomaly_class)}, {"panel", field::to_string(x.panel)},
+                      {"u_m", x.position.x()}, {"v_m", x.position.y()}});
+  }
+  for (const inspection::Score::FalseReport& f : s.false_reports) {
+    const rs::Report& r = reports[f.report];
+    json nearest = nullptr;
+    if (f.nearest) {
+      const field::Anomaly& x = truth.anomalies[*f.nearest];
+      nearest = {{"id", x.id}, {"class", field::to_string(x.anomaly_class)}, {"distance_m", f.nearest_m}};
+    }
+    wrong.push_back({{"report_id", r.id}, {"class", field::to_string(r.anomaly_class)}, {"panel", field::to_string(r.panel)},
+                     {"u_m", r.panel_uv.x()}, {"v_m", r.panel_uv.y()}, {"confidence", r.confidence},
+                     {"observations", r.observations}, {"nearest", nearest}});
+  }
+  return {{"missed", missed}, {"false_reports", wrong}};
+}
+
 int score(const InspectCommands& c) {
   const fs::path truth_file = c.truth_file;
   // Without --field: field.json beside the truth (a generated field's folder), or the field named
@@ -199,6 +221,7 @@ int score(const InspectCommands& c) {
              {"anomalies", truth.anomalies.size()}, {"report_count", reports.size()},
              {"tolerance_m", c.tolerance_m},       {"classes", classes}, {"overall", class_json(s.overall)},
              {"matches", s.errors_m.size()}};
+    out.update(findings_json(s, truth, reports));
     out["median_error_m"] = s.errors_m.empty() ? json(nullptr) : json(s.median_error_m());
     out["p95_error_m"] = s.errors_m.empty() ? json(nullptr) : json(s.p95_error_m());
     std::cout << out.dump() << std::endl;
@@ -216,6 +239,22 @@ int score(const InspectCommands& c) {
   } else {
     std::cout << fmt::format("localisation error: median {:.3f} m, p95 {:.3f} m over {} matches\n",
                              s.median_error_m(), s.p95_error_m(), s.errors_m.size());
+  }
+  for (const std::size_t a : s.missed) {
+    const field::Anomaly& x = truth.anomalies[a];
+    std::cout << fmt::format("missed {} {} on {} at ({:.2f}, {:.2f}) m\n", x.id, field::to_string(x.anomaly_class),
+                             field::to_string(x.panel), x.position.x(), x.position.y());
+  }
+  for (const inspection::Score::FalseReport& f : s.false_reports) {
+    const rs::Report& r = reports[f.report];
+    std::string nearest = "no anomaly on its panel";
+    if (f.nearest) {
+      const field::Anomaly& x = truth.anomalies[*f.nearest];
+      nearest = fmt::format("nearest {} {} {:.2f} m away", x.id, field::to_string(x.anomaly_class), f.nearest_m);
+    }
+    std::cout << fmt::format("false {} {} on {} at ({:.2f}, {:.2f}) m, confidence {:.2f}, {} observations; {}\n", r.id,
+                             field::to_string(r.anomaly_class), field::to_string(r.panel), r.panel_uv.x(),
+                             r.panel_uv.y(), r.confidence, r.observations, nearest);
   }
   return 0;
 }

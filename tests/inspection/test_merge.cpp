@@ -124,23 +124,105 @@ TEST(Merge, OneStraySightingIsNotAReportAndFarApartAnomaliesStaySeparate) {
   EXPECT_EQ(merger.take_changes().observations.size(), 4u);
 }
 
+/// An anomaly at (0.9, 0.1) on R01-P02 of a 1 × 2 field, `size` m square, of class `c`.
+sf::Anomaly at_edge(sf::AnomalyClass c, double size) {
+  return {.id = "a", .anomaly_class = c, .panel = {1, 2}, .position = {0.9, 0.1}, .size = {size, size},
+          .severity = 0.3, .shape = sf::Shape::unspecified, .angle = 0.0, .rise_c = 0.0, .look = {}};
+}
+
 TEST(Merge, AClassSeenInAFewFramesWhereAnotherIsSeenInManyIsNotReported) {
   // A bird dropping at a panel's edge that looks like a crack in two of eight frames.
   const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
-  const sf::Anomaly bird{.id = "a", .anomaly_class = sf::AnomalyClass::bird, .panel = {1, 2},
-                         .position = {0.9, 0.1}, .size = {0.12, 0.12}, .severity = 0.3,
-                         .shape = sf::Shape::unspecified, .angle = 0.0, .rise_c = 0.0, .look = {}};
-  sf::Anomaly crack = bird;
-  crack.anomaly_class = sf::AnomalyClass::crack;
+  const sf::Anomaly bird = at_edge(sf::AnomalyClass::bird, 0.12), crack = at_edge(sf::AnomalyClass::crack, 0.12);
   ReportMerger merger("m1");
   for (std::uint64_t seq = 1; seq <= 8; ++seq) merger.add(seen(g.field, seq % 4 == 1 ? crack : bird, "uav1", seq, {0.004, 0.0}));
   const auto changes = merger.take_changes();
   ASSERT_EQ(changes.reports.size(), 1u) << "2 crack sightings against 6 of a bird: the crack is not confirmed";
   EXPECT_EQ(changes.reports[0].anomaly_class, sf::AnomalyClass::bird);
-  // Seen as a crack nearly as often as a bird, both are reported: the merger does not guess.
+  // Seen as a crack as often again, it stays one finding: a bird, confirmed first.
   for (std::uint64_t seq = 9; seq <= 12; ++seq) merger.add(seen(g.field, crack, "uav1", seq, Eigen::Vector2d::Zero()));
-  EXPECT_EQ(merger.take_changes().reports.size(), 1u);
+  EXPECT_TRUE(merger.take_changes().reports.empty());
+  ASSERT_EQ(merger.reports().size(), 1u);
+  // Seen as a crack in 12 frames against the bird's 6, the crack is a second finding there.
+  for (std::uint64_t seq = 13; seq <= 18; ++seq) merger.add(seen(g.field, crack, "uav1", seq, Eigen::Vector2d::Zero()));
+  ASSERT_EQ(merger.take_changes().reports.size(), 1u);
   EXPECT_EQ(merger.reports().size(), 2u);
+}
+
+TEST(Merge, OfTwoReadingsOfOneThingInterleavedInABatchTheLikelierIsReported) {
+  // A small shattered patch that the detector calls a crack in five frames and a dropping in five,
+  // more surely a crack: 5 × 0.9 against 5 × 0.7.
+  const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
+  const sf::Anomaly crack = at_edge(sf::AnomalyClass::crack, 0.1), bird = at_edge(sf::AnomalyClass::bird, 0.1);
+  ReportMerger merger("m1");
+  for (std::uint64_t seq = 1; seq <= 10; ++seq) {
+    merger.add(seq % 2 == 0 ? seen(g.field, crack, "uav1", seq, {0.01, 0.0}, 0.9) : seen(g.field, bird, "uav1", seq, {-0.01, 0.02}, 0.7));
+  }
+  const auto changes = merger.take_changes();
+  ASSERT_EQ(changes.reports.size(), 1u);
+  EXPECT_EQ(changes.reports[0].anomaly_class, sf::AnomalyClass::crack);
+  EXPECT_EQ(changes.unconfirmed.size(), 5u) << "the bird's sightings are kept, not reported";
+  ASSERT_EQ(merger.reports().size(), 1u);
+
+  // Equally sure, the outcome does not depend on which reading came first.
+  for (const bool bird_first : {true, false}) {
+    ReportMerger tie("m1");
+    for (std::uint64_t seq = 1; seq <= 6; ++seq) {
+      const bool as_bird = (seq % 2 == 1) == bird_first;
+      tie.add(seen(g.field, as_bird ? bird : crack, "uav1", seq, Eigen::Vector2d::Zero(), 0.8));
+    }
+    ASSERT_EQ(tie.reports().size(), 1u) << bird_first;
+    EXPECT_EQ(tie.reports()[0].anomaly_class, sf::AnomalyClass::crack) << "CRACK is named before BIRD";
+  }
+}
+
+TEST(Merge, ADroppingOnSandAndAHotSpotUnderACrackAreTwoFindingsEachThoughOneIsSeenFarMoreOften) {
+  const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
+  // Sand 0.4 m across, seen in 12 frames; a 0.1 m dropping on it, 0.05 m from its middle, in 4.
+  const sf::Anomaly sand = at_edge(sf::AnomalyClass::soiling, 0.4), dropping = at_edge(sf::AnomalyClass::bird, 0.1);
+  ReportMerger merger("m1");
+  for (std::uint64_t seq = 1; seq <= 12; ++seq) {
+    merger.add(seen(g.field, sand, "uav1", seq, Eigen::Vector2d::Zero(), 0.95));
+    if (seq % 3 == 0) merger.add(seen(g.field, dropping, "uav1", seq, {0.05, 0.0}, 0.7));
+  }
+  EXPECT_EQ(merger.take_changes().reports.size(), 2u) << "sand is no other reading of a dropping";
+  // The thermal camera sees a hot spot in every frame, the crack over it in three.
+  const sf::Anomaly hot = at_edge(sf::AnomalyClass::hot_spot, 0.15), crack = at_edge(sf::AnomalyClass::crack, 0.15);
+  const sf::GeneratedField h = sf::generate(1, 2, 0, 2);
+  ReportMerger thermal("m2");
+  for (std::uint64_t seq = 1; seq <= 12; ++seq) {
+    thermal.add(seen(h.field, hot, "uav1", seq, Eigen::Vector2d::Zero(), 0.99));
+    if (seq % 4 == 0) thermal.add(seen(h.field, crack, "uav1", seq, Eigen::Vector2d::Zero(), 0.8));
+  }
+  EXPECT_EQ(thermal.take_changes().reports.size(), 2u);
+}
+
+TEST(Merge, AHotCellBesideAHotSubstringIsASecondHotSpotButSandBesideALargerDriftIsAPieceOfIt) {
+  // On R01-P02: a substring 1.93 m long at u 0.81 and a cell 0.3 m long at u 0.42, 0.39 m apart,
+  // each seen in four frames; the substring's gate alone (0.10 + 0.25 × 1.93 m) would take the
+  // cell in.
+  const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
+  sf::Anomaly substring = at_edge(sf::AnomalyClass::hot_spot, 0.31);
+  substring.position = {0.81, 1.0};
+  substring.size = {0.31, 1.93};
+  sf::Anomaly cell = substring;
+  cell.position = {0.42, 1.0};
+  cell.size = {0.15, 0.3};
+  ReportMerger hot("m1");
+  for (std::uint64_t seq = 1; seq <= 4; ++seq) {
+    hot.add(seen(g.field, substring, "uav1", seq, Eigen::Vector2d::Zero(), 0.99));
+    hot.add(seen(g.field, cell, "uav1", seq, {0.01, 0.0}, 0.99));
+  }
+  EXPECT_EQ(hot.take_changes().reports.size(), 2u);
+  // The same two places as sand: the smaller is a piece of the drift the detector cut off.
+  substring.anomaly_class = sf::AnomalyClass::soiling;
+  cell.anomaly_class = sf::AnomalyClass::soiling;
+  ReportMerger sand("m1");
+  for (std::uint64_t seq = 1; seq <= 4; ++seq) {
+    sand.add(seen(g.field, substring, "uav1", seq, Eigen::Vector2d::Zero(), 0.99));
+    sand.add(seen(g.field, cell, "uav1", seq, {0.01, 0.0}, 0.99));
+  }
+  EXPECT_EQ(sand.take_changes().reports.size(), 1u);
 }
 
 TEST(Merge, ASecondRegionOfOneAnomalyInTheSameFrameIsNotASecondObservation) {

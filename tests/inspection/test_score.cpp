@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sunfleet/field/generate.hpp"
@@ -58,6 +59,34 @@ TEST(Score, DuplicatesWrongClassesAndMissesCount) {
   EXPECT_DOUBLE_EQ(s.errors_m.at(0), 0.0) << "the closer of the two reports is the match";
   EXPECT_NEAR(s.overall.precision(), 1.0 / 3.0, 1e-12);
   EXPECT_NEAR(s.overall.recall(), 0.1, 1e-12);
+
+  ASSERT_EQ(s.missed.size(), 9u);
+  EXPECT_EQ(s.missed.front(), 1u) << "a[1], reported in the wrong class, is missed; a[0] is not";
+  ASSERT_EQ(s.false_reports.size(), 2u);
+  EXPECT_EQ(s.false_reports[0].report, 1u);
+  EXPECT_EQ(s.false_reports[0].nearest, 0u) << "the duplicate lies beside the anomaly it repeats";
+  EXPECT_NEAR(s.false_reports[0].nearest_m, 0.02, 1e-9);
+  EXPECT_EQ(s.false_reports[1].report, 2u);
+  EXPECT_EQ(s.false_reports[1].nearest, 1u) << "the wrong class lies on the anomaly it misnames";
+  EXPECT_NEAR(s.false_reports[1].nearest_m, 0.0, 1e-9);
+}
+
+TEST(Score, AReportOnAPanelWithoutAnomaliesNamesNoNearestOne) {
+  const sf::GeneratedField g = sf::generate(3, 8, 4, 5);
+  const auto touched = [&](sf::PanelId panel) {
+    return std::any_of(g.truth.anomalies.begin(), g.truth.anomalies.end(), [&](const sf::Anomaly& a) {
+      const auto parts = sf::panels_touched(g.field, a);
+      return std::any_of(parts.begin(), parts.end(), [&](const sf::AnomalyOnPanel& p) { return p.panel == panel; });
+    });
+  };
+  sf::PanelId empty{1, 1};
+  while (touched(empty)) ++empty.index;
+  rs::Report r = report_of(g.field, g.truth.anomalies[0], {0.0, 0.0}, "nowhere");
+  r.panel = empty;
+  const auto s = score(g.field, g.truth, std::vector<rs::Report>{r});
+  ASSERT_EQ(s.false_reports.size(), 1u);
+  EXPECT_FALSE(s.false_reports[0].nearest.has_value()) << sf::to_string(empty);
+  EXPECT_EQ(s.missed.size(), 4u);
 }
 
 TEST(Score, AReportBeyondTheToleranceOfTheAnomalyIsAFalsePositive) {

@@ -1,5 +1,6 @@
 #include "sunfleet/inspection/merge.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -7,6 +8,10 @@
 namespace sunfleet::inspection {
 
 namespace {
+
+/// How many times the extent of one reading of a thing the other's may be: a dropping on a crack
+/// twice its length or more is two findings.
+constexpr double kSameSize = 2.0;
 
 std::string describe(const Sighting& s) {
   return "sighting in frame " + std::to_string(s.frame_seq) + " of " + s.vehicle_id;
@@ -120,8 +125,11 @@ void ReportMerger::restore_pending(std::span<const report_store::PendingSighting
   }
 }
 
-double ReportMerger::gate(double extent_a, double extent_b) const {
-  return config_.tolerance_m + config_.extent_fraction * std::max(extent_a, extent_b);
+double ReportMerger::gate(double extent_a, double extent_b, field::AnomalyClass c) const {
+  // A hot region is seen whole (the detector joins no pieces of it), so a hot spot much smaller
+  // than one beside it is another: a hot cell next to a hot substring.
+  const double extent = c == field::AnomalyClass::hot_spot ? std::min(extent_a, extent_b) : std::max(extent_a, extent_b);
+  return config_.tolerance_m + config_.extent_fraction * extent;
 }
 
 ReportMerger::Entry* ReportMerger::nearest(const Sighting& s) {
@@ -132,7 +140,7 @@ ReportMerger::Entry* ReportMerger::nearest(const Sighting& s) {
   for (const std::string& id : candidates->second) {
     Entry& e = entries_.at(id);
     const double d = (e.report.panel_uv - s.uv).norm();
-    if (d <= gate(s.extent_m, e.extent_m) && d < best_distance) {
+    if (d <= gate(s.extent_m, e.extent_m, s.anomaly_class) && d < best_distance) {
       best = &e;
       best_distance = d;
     }
@@ -237,17 +245,34 @@ void ReportMerger::set_thumbnail(std::string_view report_id, report_store::Thumb
   it->second.pending.new_thumbnail = true;
 }
 
+bool ReportMerger::rivals(const Entry& e, const Entry& other) const {
+  const auto white = [](field::AnomalyClass c) { return c == field::AnomalyClass::crack || c == field::AnomalyClass::bird; };
+  if (e.report.anomaly_class == other.report.anomaly_class || !white(e.report.anomaly_class) ||
+      !white(other.report.anomaly_class)) {
+    return false;
+  }
+  if ((other.report.panel_uv - e.report.panel_uv).norm() > gate(e.extent_m, other.extent_m, e.report.anomaly_class)) return false;
+  const auto [small, large] = std::minmax(e.extent_m, other.extent_m);
+  return large <= kSameSize * small;
+}
+
 bool ReportMerger::confirmable(const Entry& e) const {
   if (e.confirmed) return true;
   if (e.report.observations < config_.min_observations) return false;
+  const auto evidence = [](const Entry& x) { return x.report.confidence * x.report.observations; };
   for (const field::AnomalyClass c : report_store::kAnomalyClasses) {
-    if (c == e.report.anomaly_class) continue;
     const auto others = by_panel_.find({e.report.panel, c});
     if (others == by_panel_.end()) continue;
     for (const std::string& id : others->second) {
       const Entry& other = entries_.at(id);
-      if ((other.report.panel_uv - e.report.panel_uv).norm() > gate(e.extent_m, other.extent_m)) continue;
-      if (other.report.observations >= config_.dominance * e.report.observations) return false;
+      if (!rivals(e, other)) continue;
+      if (other.confirmed) {
+        if (evidence(e) < config_.dominance * evidence(other)) return false;
+        continue;
+      }
+      // Of two readings equally sure, the class named first is taken, so that the outcome does
+      // not depend on the order the reports are looked at in.
+      if (evidence(other) > evidence(e) || (evidence(other) == evidence(e) && c < e.report.anomaly_class)) return false;
     }
   }
   return true;

@@ -132,10 +132,22 @@ Score score(const field::Field& field, const field::Truth& truth, std::span<cons
     s.errors_m.push_back(distance);
   }
   for (std::size_t a = 0; a < truth.anomalies.size(); ++a) {
-    if (!anomaly_matched[a]) ++s.by_class[truth.anomalies[a].anomaly_class].false_negatives;
+    if (anomaly_matched[a]) continue;
+    ++s.by_class[truth.anomalies[a].anomaly_class].false_negatives;
+    s.missed.push_back(a);
   }
   for (std::size_t r = 0; r < reports.size(); ++r) {
-    if (!report_matched[r]) ++s.by_class[reports[r].anomaly_class].false_positives;
+    if (report_matched[r]) continue;
+    ++s.by_class[reports[r].anomaly_class].false_positives;
+    Score::FalseReport wrong{.report = r, .nearest = std::nullopt, .nearest_m = 0.0};
+    for (std::size_t a = 0; a < truth.anomalies.size(); ++a) {
+      for (const field::AnomalyOnPanel& part : field::panels_touched(field, truth.anomalies[a])) {
+        if (part.panel != reports[r].panel) continue;
+        const double d = (reports[r].panel_uv - part.position).norm();
+        if (!wrong.nearest || d < wrong.nearest_m) wrong = {.report = r, .nearest = a, .nearest_m = d};
+      }
+    }
+    s.false_reports.push_back(wrong);
   }
   for (const auto& [c, cs] : s.by_class) {
     s.overall.true_positives += cs.true_positives;

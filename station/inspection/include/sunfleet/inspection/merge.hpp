@@ -5,14 +5,24 @@
 // A sighting joins the nearest report of its mission, panel and class whose position is within
 // tolerance_m + extent_fraction × (the larger extent of the two): the geolocation error plus a
 // share of the anomaly's size, since a large patch's centroid moves more with segmentation than a
-// bird dropping's. Otherwise it starts a new report.
+// bird dropping's. For hot spots the smaller extent of the two is taken: the detector sees a hot
+// region whole, so a hot cell beside a hot substring is a second hot spot, not a piece of it.
+// Otherwise it starts a new report.
 //
 // A report is confirmed, and only then handed out to be stored and published, once
-// min_observations frames have seen it and no report of another class at the same place on the
-// panel has been seen at least dominance times as often: one anomaly sometimes looks like
-// another in a frame or two (a dropping at a panel's edge like a crack), and a stray detection in
-// one or two frames is not a finding. Confirmation is decided when the changes are taken, so the
-// frames of one batch vote together. A confirmed report stays confirmed.
+// min_observations frames have seen it (a stray detection in one or two frames is not a finding)
+// and it is the likeliest reading of what lies at its place. Cracks and droppings are both white
+// marks on the glass; a few pixels across, the detector tells them apart by shape alone, and the
+// frames of one pass interleave the two readings (a small shattered patch like a dropping, a
+// dropping like a crack). Reporting both would send an operator to one spot twice, once for
+// nothing. So a CRACK or BIRD report yields to a report of the other of the two at the same place
+// on the panel and of about its size (the larger extent at most twice the smaller) that has more
+// evidence, the sum of its sightings' confidences; once that other one is confirmed, the report
+// becomes a second finding only with dominance times its evidence. Sand is another colour (a
+// dropping on sand is two findings), and the thermal camera sees a hot spot under whatever lies
+// on the glass.
+// Confirmation is decided when the changes are taken, so the frames of one batch vote together. A
+// confirmed report stays confirmed.
 //
 // Report ids are "<mission>/<panel>/<CLASS>/<n>", n counting from 1 per mission, panel and class.
 // A report's ΔT (hot spots) is the largest its sightings measured: IEC TS 62446-3 classifies a hot
@@ -62,8 +72,8 @@ struct MergeConfig {
   double tolerance_m = 0.10;
   double extent_fraction = 0.25;  ///< share of the sighting's extent added to the tolerance
   int min_observations = 3;       ///< frames that must see an anomaly before it is reported
-  /// How many times more often another class must have been seen at the same place to keep a
-  /// report unconfirmed.
+  /// How many times the evidence of a confirmed report of another class at the same place a
+  /// report needs to be confirmed beside it.
   double dominance = 2.0;
 };
 
@@ -157,9 +167,12 @@ class ReportMerger {
   bool accumulate(Entry& e, const Sighting& s);
   /// Numbers after `id` for new reports of its panel and class, when it is of this scheme.
   void reserve(const std::string& id, field::PanelId panel, field::AnomalyClass c);
-  double gate(double extent_a, double extent_b) const;
-  /// Seen often enough, and not mostly as another class: see the file comment.
+  double gate(double extent_a, double extent_b, field::AnomalyClass c) const;
+  /// Seen often enough, and the likeliest reading of its place: see the file comment.
   bool confirmable(const Entry& e) const;
+  /// `other` is another reading of what `e` saw: a crack for a dropping or the other way round, at
+  /// e's place, of about its size.
+  bool rivals(const Entry& e, const Entry& other) const;
   std::string next_id(field::PanelId panel, field::AnomalyClass c);
   std::string prefix(field::PanelId panel, field::AnomalyClass c) const;
 

@@ -11,6 +11,7 @@
 // and the error is measured to the middle of the piece the report is on.
 
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -42,6 +43,16 @@ struct Score {
   ClassScore overall;                                  ///< summed over the classes
   /// Distance from each matched report to its anomaly's centre, m, ascending.
   std::vector<double> errors_m;
+  /// What an engineer looks at next: the anomalies no report matched (indices of the truth's
+  /// anomalies, ascending) and the reports that matched none, each with the anomaly nearest to
+  /// it on its panel (a wrong class, a duplicate, or nothing there).
+  std::vector<std::size_t> missed;
+  struct FalseReport {
+    std::size_t report = 0;                ///< index of the reports
+    std::optional<std::size_t> nearest;    ///< index of the truth's anomalies; none on its panel
+    double nearest_m = 0.0;                ///< from the report to that anomaly's centre, in the panel's coordinates, m
+  };
+  std::vector<FalseReport> false_reports;  ///< ascending by report
   double median_error_m() const;  ///< NaN without a match
   double p95_error_m() const;     ///< nearest rank; NaN without a match
 };
