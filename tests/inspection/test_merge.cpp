@@ -31,6 +31,7 @@ Sighting seen(const sf::Field& field, const sf::Anomaly& a, const std::string& v
           .uv = uv,
           .position = panel.point(uv),
           .extent_m = a.size.maxCoeff(),
+          .footprint = Eigen::AlignedBox2d(uv - 0.5 * a.size, uv + 0.5 * a.size),
           .confidence = confidence};
 }
 
@@ -316,6 +317,39 @@ TEST(Merge, ARestartedStationGatesALargeAnomalysNextSightingAsALiveOneDoes) {
   // 11 cm off: beyond the bare tolerance, within the extent's share of the gate.
   const auto m = merger.add(seen(g.field, a, "uav2", 1, {0.11, 0.0}));
   EXPECT_EQ(m.report_id, before[0].id) << "the same anomaly, not a second report";
+}
+
+TEST(Merge, APieceOfASandStreakJoinsTheStreaksReportLiveAndAfterARestart) {
+  // A streak 1 m long; a 0.2 m piece of it, cut off where a dropping lies on it, 0.4 m from its
+  // middle: beyond the gate (0.10 m + 0.25 × 1 m), inside the streak's footprint.
+  const sf::GeneratedField g = sf::generate(1, 4, 0, 2);
+  sf::Anomaly streak{.id = "s", .anomaly_class = sf::AnomalyClass::soiling, .panel = {1, 2}, .position = {0.5, 1.0},
+                     .size = {0.2, 1.0}, .severity = 0.5, .shape = sf::Shape::streak, .angle = 0.0, .rise_c = 0.0,
+                     .look = {}};
+  sf::Anomaly piece = streak;
+  piece.position = {0.5, 1.4};
+  piece.size = {0.2, 0.2};
+  sf::Anomaly beside = piece;
+  beside.position = {0.75, 1.4};
+  const auto file = fresh_store("merge_restart_footprint");
+  {
+    rs::ReportStore store(file);
+    store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
+    ReportMerger merger("m1");
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) merger.add(seen(g.field, streak, "uav1", seq, Eigen::Vector2d::Zero()));
+    EXPECT_EQ(merger.add(seen(g.field, piece, "uav1", 4, Eigen::Vector2d::Zero())).report_id, "m1/R01-P02/SOILING/1");
+    EXPECT_NE(merger.add(seen(g.field, beside, "uav1", 4, Eigen::Vector2d::Zero())).report_id, "m1/R01-P02/SOILING/1")
+        << "sand beside the streak's footprint is more sand";
+    write(store, merger.take_changes());
+  }
+  rs::ReportStore store(file);
+  const auto before = store.reports("m1");
+  ASSERT_EQ(before.size(), 1u);
+  const Eigen::AlignedBox2d footprint(Eigen::Vector2d(0.4, 0.5), Eigen::Vector2d(0.6, 1.5));
+  EXPECT_TRUE(before[0].footprint.isApprox(footprint));
+  ReportMerger merger("m1");
+  merger.restore(before[0], store.observations(before[0].id));
+  EXPECT_EQ(merger.add(seen(g.field, piece, "uav2", 1, Eigen::Vector2d::Zero())).report_id, before[0].id);
 }
 
 TEST(Merge, SightingsTooFewToReportAreHandedOutAndARestartedStationGoesOnCountingThem) {

@@ -265,6 +265,55 @@ INSERT INTO pending_sightings VALUES ('m4/R01-P02/HOT_SPOT/1', 'm4', 'HOT_SPOT',
   EXPECT_EQ(ReportStore(db(), OpenMode::read_only).schema_version(), kSchemaVersion);
 }
 
+TEST_F(StoreTest, AVersion5FileOpensWithFootprintsUnknownAndKeepsTheUnionOfThoseUpsertedFromThenOn) {
+  std::string sql;
+  for (const Migration& m : migrations()) {
+    if (m.version <= 5) sql += m.sql;
+  }
+  raw_sql(db(), sql + R"sql(
+INSERT INTO schema_version VALUES (1, 'v1', 0), (2, 'v2', 0), (3, 'v3', 0), (4, 'v4', 0), (5, 'v5', 0);
+INSERT INTO missions (mission_id, name, field_name, state) VALUES ('m5', 'old', 'demo', 'running');
+INSERT INTO reports (report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, u_m, v_m, confidence,
+                     observations, first_seen_s, last_seen_s, first_vehicle, extent_m)
+  VALUES ('m5/R01-P01/SOILING/1', 'm5', 'SOILING', 1, 1, 1, 2, 3, 0.5, 1, 0.9, 3, 10, 12, 'uav1', 0.3);
+INSERT INTO pending_sightings (report_id, mission_id, class, panel_row, panel_index, vehicle_id, frame_seq, stamp_s,
+                               x_m, y_m, z_m, u_m, v_m, extent_m, confidence)
+  VALUES ('m5/R01-P02/SOILING/1', 'm5', 'SOILING', 1, 2, 'uav1', 9, 11, 2, 2, 3, 0.4, 1.2, 0.1, 0.7);
+)sql");
+  ReportStore store(db());
+  EXPECT_EQ(store.schema_version(), kSchemaVersion);
+  const auto old = store.reports("m5");
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_TRUE(old[0].footprint.isEmpty()) << "not kept before version 6";
+  ASSERT_EQ(store.pending_sightings("m5").size(), 1u);
+  EXPECT_TRUE(store.pending_sightings("m5")[0].footprint.isEmpty());
+
+  auto update = old[0];
+  update.observations = 1;
+  update.footprint = Eigen::AlignedBox2d(Eigen::Vector2d(0.4, 0.8), Eigen::Vector2d(0.6, 1.1));
+  store.upsert_report(update);
+  EXPECT_TRUE(store.report(update.id)->footprint.isApprox(update.footprint)) << "an unknown one takes the known";
+  update.footprint = Eigen::AlignedBox2d(Eigen::Vector2d(0.5, 0.7), Eigen::Vector2d(0.55, 1.0));
+  store.upsert_report(update);
+  const Eigen::AlignedBox2d both(Eigen::Vector2d(0.4, 0.7), Eigen::Vector2d(0.6, 1.1));
+  EXPECT_TRUE(store.report(update.id)->footprint.isApprox(both)) << "the union";
+  update.footprint = {};
+  store.upsert_report(update);
+  EXPECT_TRUE(store.report(update.id)->footprint.isApprox(both)) << "an unknown one changes nothing";
+
+  PendingSighting pending = store.pending_sightings("m5")[0];
+  pending.frame_seq = 10;
+  pending.footprint = Eigen::AlignedBox2d(Eigen::Vector2d(0.35, 1.15), Eigen::Vector2d(0.45, 1.25));
+  store.add_pending_sightings(std::span(&pending, 1));
+  const auto back = store.pending_sightings("m5");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_TRUE(back[1].footprint.isApprox(pending.footprint));
+  pending.frame_seq = 11;
+  pending.footprint.min().x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT([&] { store.add_pending_sightings(std::span(&pending, 1)); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("footprint is not finite")));
+}
+
 TEST_F(StoreTest, APendingSightingWithAnUnknownMissionOrABadValueIsRefused) {
   ReportStore store(db());
   PendingSighting s{.report_id = "nowhere/R01-P01/CRACK/1",

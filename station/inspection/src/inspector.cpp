@@ -18,18 +18,16 @@ bool near_border(const cv::Rect& box, const camera::Intrinsics& in, int border_p
          box.y + box.height > in.height - border_px;
 }
 
-/// Longest side (m) of the box's outline on the panel's plane; 0 when a corner's ray misses it.
-double extent_on_panel(const field::Panel& panel, const Frame& f, const cv::Rect& box) {
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector2d hi = -lo;
+/// The bounding box (m) of the box's outline on the panel's plane; empty when a corner's ray misses it.
+Eigen::AlignedBox2d footprint_on_panel(const field::Panel& panel, const Frame& f, const cv::Rect& box) {
+  Eigen::AlignedBox2d out;
   for (const auto& corner : {cv::Point2d(box.x, box.y), cv::Point2d(box.x + box.width, box.y),
                              cv::Point2d(box.x + box.width, box.y + box.height), cv::Point2d(box.x, box.y + box.height)}) {
     const auto uv = on_panel_plane(panel, f.intrinsics, f.pose, {corner.x, corner.y});
-    if (!uv) return 0.0;
-    lo = lo.cwiseMin(*uv);
-    hi = hi.cwiseMax(*uv);
+    if (!uv) return {};
+    out.extend(*uv);
   }
-  return (hi - lo).maxCoeff();
+  return out;
 }
 
 }  // namespace
@@ -42,6 +40,7 @@ std::vector<Located> locate(const field::Field& field, const field::FieldIndex& 
     if (near_border(d.box, frame.intrinsics, border_px)) continue;
     const auto hit = geolocate(index, frame.intrinsics, frame.pose, d.centre_px);
     if (!hit) continue;
+    const Eigen::AlignedBox2d footprint = footprint_on_panel(field::panel(field, hit->id), frame, d.box);
     out.push_back({.sighting = {.vehicle_id = frame.vehicle_id,
                                 .frame_seq = frame.frame_seq,
                                 .stamp_s = frame.stamp_s,
@@ -49,7 +48,8 @@ std::vector<Located> locate(const field::Field& field, const field::FieldIndex& 
                                 .panel = hit->id,
                                 .uv = hit->uv,
                                 .position = hit->point,
-                                .extent_m = extent_on_panel(field::panel(field, hit->id), frame, d.box),
+                                .extent_m = footprint.isEmpty() ? 0.0 : footprint.sizes().maxCoeff(),
+                                .footprint = footprint,
                                 .confidence = std::clamp(d.confidence, 0.0, 1.0),
                                 .delta_t_c = d.anomaly_class == field::AnomalyClass::hot_spot
                                                  ? std::optional(d.delta_t_c)

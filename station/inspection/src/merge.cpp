@@ -100,6 +100,7 @@ void ReportMerger::restore_pending(std::span<const report_store::PendingSighting
                      .uv = p.panel_uv,
                      .position = p.position,
                      .extent_m = p.extent_m,
+                     .footprint = p.footprint,
                      .confidence = p.confidence,
                      .delta_t_c = p.delta_t_c};
     const auto it = entries_.find(p.report_id);
@@ -132,6 +133,12 @@ double ReportMerger::gate(double extent_a, double extent_b, field::AnomalyClass 
   return config_.tolerance_m + config_.extent_fraction * extent;
 }
 
+bool ReportMerger::piece_of(const Sighting& s, const Entry& e) const {
+  const Eigen::AlignedBox2d& whole = e.report.footprint;
+  if (s.footprint.isEmpty() || whole.isEmpty() || s.anomaly_class != field::AnomalyClass::soiling) return false;
+  return s.extent_m <= e.extent_m ? whole.contains(s.uv) : s.footprint.contains(e.report.panel_uv);
+}
+
 ReportMerger::Entry* ReportMerger::nearest(const Sighting& s) {
   const auto candidates = by_panel_.find({s.panel, s.anomaly_class});
   if (candidates == by_panel_.end()) return nullptr;
@@ -140,7 +147,7 @@ ReportMerger::Entry* ReportMerger::nearest(const Sighting& s) {
   for (const std::string& id : candidates->second) {
     Entry& e = entries_.at(id);
     const double d = (e.report.panel_uv - s.uv).norm();
-    if (d <= gate(s.extent_m, e.extent_m, s.anomaly_class) && d < best_distance) {
+    if ((d <= gate(s.extent_m, e.extent_m, s.anomaly_class) || piece_of(s, e)) && d < best_distance) {
       best = &e;
       best_distance = d;
     }
@@ -201,6 +208,7 @@ bool ReportMerger::accumulate(Entry& e, const Sighting& s) {
   }
   r.last_seen_s = std::max(r.last_seen_s, s.stamp_s);
   e.extent_m = std::max(e.extent_m, s.extent_m);
+  r.footprint.extend(s.footprint);
   if (s.delta_t_c) r.delta_t_c = std::max(r.delta_t_c.value_or(*s.delta_t_c), *s.delta_t_c);
 
   Pending& p = e.pending;
@@ -229,6 +237,7 @@ bool ReportMerger::accumulate(Entry& e, const Sighting& s) {
                          .position = s.position,
                          .panel_uv = s.uv,
                          .extent_m = s.extent_m,
+                         .footprint = s.footprint,
                          .confidence = s.confidence,
                          .delta_t_c = s.delta_t_c});
   }

@@ -53,6 +53,24 @@ void require_panel(PanelId panel, std::string_view what) {
           fmt::format("panel row {} and index {} must both be ≥ 1", panel.row, panel.index));
 }
 
+/// Binds a footprint to the four columns from `first` on, NULL when it is empty.
+void bind_footprint(Query& q, int first, const Eigen::AlignedBox2d& box) {
+  const bool known = !box.isEmpty();
+  q.bind(first, known ? std::optional(box.min().x()) : std::nullopt)
+      .bind(first + 1, known ? std::optional(box.min().y()) : std::nullopt)
+      .bind(first + 2, known ? std::optional(box.max().x()) : std::nullopt)
+      .bind(first + 3, known ? std::optional(box.max().y()) : std::nullopt);
+}
+
+Eigen::AlignedBox2d read_footprint(const Query& q, int first) {
+  if (q.is_null(first)) return {};
+  return {Eigen::Vector2d(q.real(first), q.real(first + 1)), Eigen::Vector2d(q.real(first + 2), q.real(first + 3))};
+}
+
+void require_footprint(const Eigen::AlignedBox2d& box, std::string_view what) {
+  require(box.isEmpty() || (box.min().allFinite() && box.max().allFinite()), what, "footprint is not finite");
+}
+
 void require_finite(const Eigen::Vector3d& p, std::string_view what) {
   require(p.allFinite(), what, fmt::format("position ({}, {}, {}) m is not finite", p.x(), p.y(), p.z()));
 }
@@ -75,6 +93,7 @@ void check(const Report& r) {
           fmt::format("first seen {} s and last seen {} s must be finite and in order", r.first_seen_s, r.last_seen_s));
   require(!r.first_vehicle.empty(), what, "empty first vehicle id");
   require(r.extent_m >= 0.0 && std::isfinite(r.extent_m), what, fmt::format("extent {} m must be ≥ 0", r.extent_m));
+  require_footprint(r.footprint, what);
   if (const auto& t = r.thumbnail) {
     // Every JPEG starts with the SOI marker and a marker segment.
     require(t->jpeg.size() >= 3 && t->jpeg[0] == 0xFF && t->jpeg[1] == 0xD8 && t->jpeg[2] == 0xFF, what,
@@ -120,6 +139,7 @@ void check(const PendingSighting& s) {
   require_finite(s.position, what);
   require(s.panel_uv.allFinite(), what, "panel position is not finite");
   require(s.extent_m >= 0.0 && std::isfinite(s.extent_m), what, fmt::format("extent {} m must be ≥ 0", s.extent_m));
+  require_footprint(s.footprint, what);
   require_unit(s.confidence, what, "confidence");
   require_delta_t(s.delta_t_c, what);
 }
@@ -208,7 +228,8 @@ std::string select_reports(std::string_view where) {
       "SELECT report_id, mission_id, class, panel_row, panel_index, x_m, y_m, z_m, u_m, v_m, confidence, observations, "
       "first_seen_s, last_seen_s, first_vehicle, thumbnail, thumbnail_width_px, thumbnail_height_px, "
       "thumbnail_confidence, extent_m, delta_t_c, thumbnail_box_x, thumbnail_box_y, thumbnail_box_width, "
-      "thumbnail_box_height, thermal_thumbnail, thermal_min_c, thermal_max_c FROM reports WHERE {}",
+      "thumbnail_box_height, thermal_thumbnail, thermal_min_c, thermal_max_c, footprint_u_min, footprint_v_min, "
+      "footprint_u_max, footprint_v_max FROM reports WHERE {}",
       where);
 }
 
@@ -245,6 +266,7 @@ Report read_report(const Query& q, const std::filesystem::path& file) {
   }
   r.extent_m = q.real(19);
   r.delta_t_c = optional_real(q, 20);
+  r.footprint = read_footprint(q, 28);
   return stored(std::move(r), file);
 }
 
@@ -263,9 +285,10 @@ INSERT INTO reports (report_id, mission_id, class, panel_row, panel_index, x_m, 
                      confidence, observations, first_seen_s, last_seen_s, first_vehicle,
                      thumbnail, thumbnail_width_px, thumbnail_height_px, thumbnail_confidence, extent_m,
                      delta_t_c, thumbnail_box_x, thumbnail_box_y, thumbnail_box_width, thumbnail_box_height,
-                     thermal_thumbnail, thermal_min_c, thermal_max_c)
+                     thermal_thumbnail, thermal_min_c, thermal_max_c,
+                     footprint_u_min, footprint_v_min, footprint_u_max, footprint_v_max)
 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20,
-        ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28)
+        ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32)
 ON CONFLICT (report_id) DO UPDATE SET
 )sql";
 
@@ -291,6 +314,10 @@ const std::string& upsert_report_sql() {
   last_seen_s = max(last_seen_s, excluded.last_seen_s),
   extent_m = max(extent_m, excluded.extent_m),
   delta_t_c = max(coalesce(delta_t_c, excluded.delta_t_c), coalesce(excluded.delta_t_c, delta_t_c)))sql";
+    // The footprints' union, a NULL (unknown) side taking the other's.
+    for (const auto& [column, merge] : std::array<std::pair<std::string_view, std::string_view>, 4>{
+             {{"footprint_u_min", "min"}, {"footprint_v_min", "min"}, {"footprint_u_max", "max"}, {"footprint_v_max", "max"}}})
+      set += fmt::format(",\n  {0} = {1}(coalesce({0}, excluded.{0}), coalesce(excluded.{0}, {0}))", column, merge);
     for (const std::string_view c : kThumbnailColumns)
       set += fmt::format(",\n  {0} = iif(excluded.thumbnail_confidence > coalesce(thumbnail_confidence, -1), excluded.{0}, {0})",
                          c);
@@ -497,6 +524,7 @@ void ReportStore::upsert_report(const Report& r) {
   } else {
     q.bind_null(26).bind_null(27).bind_null(28);
   }
+  bind_footprint(q, 29, r.footprint);
   q.run();
   if (connection_->changes() == 0) {
     const auto stored = report(r.id);
@@ -584,15 +612,15 @@ void ReportStore::add_pending_sightings(std::span<const PendingSighting> sightin
   for (const auto& s : sightings) check(s);
   auto write = atomic();
   for (const auto& s : sightings) {
-    connection_
-        ->query(R"sql(
+    auto q = connection_->query(R"sql(
 INSERT INTO pending_sightings (report_id, mission_id, class, panel_row, panel_index, vehicle_id, frame_seq,
-                               stamp_s, x_m, y_m, z_m, u_m, v_m, extent_m, confidence, delta_t_c)
-VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)
+                               stamp_s, x_m, y_m, z_m, u_m, v_m, extent_m, confidence, delta_t_c,
+                               footprint_u_min, footprint_v_min, footprint_u_max, footprint_v_max)
+VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20)
 )sql",
                 fmt::format("add the pending sighting of report '{}' by '{}' in frame {}", s.report_id, s.vehicle_id,
-                            s.frame_seq))
-        .bind(1, s.report_id)
+                            s.frame_seq));
+    q.bind(1, s.report_id)
         .bind(2, s.mission_id)
         .bind(3, field::to_string(s.anomaly_class))
         .bind(4, s.panel.row)
@@ -607,8 +635,9 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)
         .bind(13, s.panel_uv.y())
         .bind(14, s.extent_m)
         .bind(15, s.confidence)
-        .bind(16, s.delta_t_c)
-        .run();
+        .bind(16, s.delta_t_c);
+    bind_footprint(q, 17, s.footprint);
+    q.run();
   }
   write.commit();
 }
@@ -628,7 +657,7 @@ void ReportStore::remove_pending_sightings(std::span<const std::string> report_i
 std::vector<PendingSighting> ReportStore::pending_sightings(std::string_view mission_id) const {
   auto q = connection_->query(R"sql(
 SELECT report_id, class, panel_row, panel_index, vehicle_id, frame_seq, stamp_s, x_m, y_m, z_m, u_m, v_m,
-       extent_m, confidence, delta_t_c
+       extent_m, confidence, delta_t_c, footprint_u_min, footprint_v_min, footprint_u_max, footprint_v_max
 FROM pending_sightings WHERE mission_id = ?1 ORDER BY report_id, stamp_s, vehicle_id, frame_seq
 )sql",
                               fmt::format("read the pending sightings of mission '{}'", mission_id));
@@ -645,6 +674,7 @@ FROM pending_sightings WHERE mission_id = ?1 ORDER BY report_id, stamp_s, vehicl
                                          .position = {q.real(7), q.real(8), q.real(9)},
                                          .panel_uv = {q.real(10), q.real(11)},
                                          .extent_m = q.real(12),
+                                         .footprint = read_footprint(q, 15),
                                          .confidence = q.real(13),
                                          .delta_t_c = optional_real(q, 14)},
                          path()));

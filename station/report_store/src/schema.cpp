@@ -135,12 +135,27 @@ ALTER TABLE reports ADD COLUMN thermal_max_c REAL;
 ALTER TABLE pending_sightings ADD COLUMN delta_t_c REAL CHECK (delta_t_c IS NULL OR delta_t_c >= 0);
 )sql";
 
+// Each report's and pending sighting's bounding box on its panel, so that a restarted station
+// takes a piece of a sand drift into the drift's report as a live one does. NULL: unknown (rows
+// from before).
+constexpr std::string_view kFootprint = R"sql(
+ALTER TABLE reports ADD COLUMN footprint_u_min REAL;
+ALTER TABLE reports ADD COLUMN footprint_v_min REAL;
+ALTER TABLE reports ADD COLUMN footprint_u_max REAL;
+ALTER TABLE reports ADD COLUMN footprint_v_max REAL;
+ALTER TABLE pending_sightings ADD COLUMN footprint_u_min REAL;
+ALTER TABLE pending_sightings ADD COLUMN footprint_v_min REAL;
+ALTER TABLE pending_sightings ADD COLUMN footprint_u_max REAL;
+ALTER TABLE pending_sightings ADD COLUMN footprint_v_max REAL;
+)sql";
+
 constexpr std::array kMigrations{
     Migration{1, "missions, vehicles, reports, observations, panels seen", kReports},
     Migration{2, "mission plans per vehicle, for a station restart", kPlans},
     Migration{3, "sightings of anomalies not yet reported, for a station restart", kPendingSightings},
     Migration{4, "the extent of each report on its panel; the count of write transactions", kReportExtent},
     Migration{5, "hot spots' ΔT; the detector's box and the thermal crop of each thumbnail", kThermal},
+    Migration{6, "the bounding box of each report and pending sighting on its panel", kFootprint},
 };
 static_assert(kMigrations.back().version == kSchemaVersion);
 

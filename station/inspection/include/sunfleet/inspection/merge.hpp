@@ -35,6 +35,7 @@
 // (restore_pending), since nothing flies over those panels a second time.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -61,6 +62,7 @@ struct Sighting {
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();        ///< on the panel, m
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< field frame, m
   double extent_m = 0.0;                               ///< longest side of the detection on the panel, m
+  Eigen::AlignedBox2d footprint{};                     ///< the detection's bounding box on the panel, m; empty when unknown
   double confidence = 0.0;                             ///< 0..1
   std::optional<double> delta_t_c = std::nullopt;      ///< hot spots: the detection's ΔT, °C
 };
@@ -147,7 +149,7 @@ class ReportMerger {
     bool new_thumbnail = false;
   };
   struct Entry {
-    report_store::Report report;  ///< position, uv: the mean of every sighting
+    report_store::Report report;  ///< position, uv: the mean of every sighting; footprint: their union
     Eigen::Vector3d position_sum = Eigen::Vector3d::Zero();
     Eigen::Vector2d uv_sum = Eigen::Vector2d::Zero();
     double best_confidence = 0.0;
@@ -161,6 +163,8 @@ class ReportMerger {
   };
 
   Entry* nearest(const Sighting& s);
+  /// The smaller of the two lies in the larger's footprint: a piece of one sand drift or streak.
+  bool piece_of(const Sighting& s, const Entry& e) const;
   /// A new unconfirmed report `id` at the sighting.
   Entry& create(const std::string& id, const Sighting& s);
   /// Merges the sighting into the report; true when it is the most confident so far.

@@ -13,6 +13,7 @@
 // blocked by it. A second writer waits up to 5 s for the first one's write transaction.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -114,6 +115,9 @@ struct Report {
   std::optional<Thumbnail> thumbnail = std::nullopt;   ///< the best one
   /// Longest side on the panel of its largest sighting, m; 0 when unknown (schema 3 stores).
   double extent_m = 0.0;
+  /// The union of its sightings' bounding boxes on the panel, m; empty when unknown (stores
+  /// before schema 6).
+  Eigen::AlignedBox2d footprint{};
   /// Hot spots: the largest of its sightings' ΔT (detector::Detection::delta_t_c), °C; none for
   /// the other classes and in stores from before schema 5.
   std::optional<double> delta_t_c = std::nullopt;
@@ -142,6 +146,7 @@ struct PendingSighting {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< field frame, m
   Eigen::Vector2d panel_uv = Eigen::Vector2d::Zero();  ///< on the panel, m
   double extent_m = 0.0;                               ///< longest side on the panel, m
+  Eigen::AlignedBox2d footprint{};                     ///< bounding box on the panel, m; empty when unknown
   double confidence = 0.0;                             ///< 0..1
   std::optional<double> delta_t_c = std::nullopt;      ///< hot spots: its ΔT, °C
 };

@@ -17,6 +17,6 @@ using Migration = sqlite::Migration;
 std::span<const Migration> migrations();
 
 /// The schema this build reads and writes.
-inline constexpr int kSchemaVersion = 5;
+inline constexpr int kSchemaVersion = 6;
 
 }  // namespace sunfleet::report_store
