@@ -7,7 +7,10 @@
 // share of the anomaly's size, since a large patch's centroid moves more with segmentation than a
 // bird dropping's. For hot spots the smaller extent of the two is taken: the detector sees a hot
 // region whole, so a hot cell beside a hot substring is a second hot spot, not a piece of it.
-// Otherwise it starts a new report.
+// Sand is cut into pieces where something lies on it or the glass ends, and a piece of a long
+// streak has its centre far from the streak's: a sand sighting also joins a report when the
+// smaller of the two has its centre in the larger's footprint (the union of its sightings'
+// bounding boxes on the panel). Otherwise it starts a new report.
 //
 // A report is confirmed, and only then handed out to be stored and published, once
 // min_observations frames have seen it (a stray detection in one or two frames is not a finding)
