@@ -252,9 +252,9 @@ int score(const InspectCommands& c) {
       const field::Anomaly& x = truth.anomalies[*f.nearest];
       nearest = fmt::format("nearest {} {} {:.2f} m away", x.id, field::to_string(x.anomaly_class), f.nearest_m);
     }
-    std::cout << fmt::format("false {} {} on {} at ({:.2f}, {:.2f}) m, confidence {:.2f}, {} observations; {}\n", r.id,
+    std::cout << fmt::format("false {} {} on {} at ({:.2f}, {:.2f}) m, confidence {:.2f}, {} observation{}; {}\n", r.id,
                              field::to_string(r.anomaly_class), field::to_string(r.panel), r.panel_uv.x(),
-                             r.panel_uv.y(), r.confidence, r.observations, nearest);
+                             r.panel_uv.y(), r.confidence, r.observations, r.observations == 1 ? "" : "s", nearest);
   }
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -112,6 +113,17 @@ TEST(ScoreCli, PrintsPrecisionRecallAndTheLocalisationErrorOfAStoreOrItsCsvExpor
   EXPECT_NE(table.output.find("overall"), std::string::npos) << table.output;
   EXPECT_NE(table.output.find("localisation error: median 0.010 m, p95 0.010 m over 7 matches"), std::string::npos)
       << table.output;
+  const sf::Anomaly& last = g.truth.anomalies.back();
+  const rs::Report& stray = reports.back();
+  char missed[160], wrong[200];
+  std::snprintf(missed, sizeof missed, "missed %s %s on %s at (%.2f, %.2f) m", last.id.c_str(),
+                std::string(sf::to_string(last.anomaly_class)).c_str(), sf::to_string(last.panel).c_str(),
+                last.position.x(), last.position.y());
+  std::snprintf(wrong, sizeof wrong,
+                "false m1/stray CRACK on %s at (0.50, 1.00) m, confidence 0.90, 1 observation; no anomaly on its panel",
+                sf::to_string(stray.panel).c_str());
+  EXPECT_NE(table.output.find(missed), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find(wrong), std::string::npos) << table.output;
 
   for (const fs::path& reports_file : {dir / "station.db", dir / "reports.csv"}) {
     const CliRun run = station({"score", "--truth", truth, "--reports", reports_file.string(), "--mission", "m1", "--json"},
@@ -126,6 +138,11 @@ TEST(ScoreCli, PrintsPrecisionRecallAndTheLocalisationErrorOfAStoreOrItsCsvExpor
     EXPECT_NEAR(overall.at("precision").get<double>(), 7.0 / 8.0, 1e-9);
     EXPECT_NEAR(overall.at("recall").get<double>(), 7.0 / 8.0, 1e-9);
     EXPECT_NEAR(s.at("median_error_m").get<double>(), 0.01, 1e-9);
+    ASSERT_EQ(s.at("missed").size(), 1u) << run.output;
+    EXPECT_EQ(s.at("missed")[0].at("id"), last.id);
+    ASSERT_EQ(s.at("false_reports").size(), 1u) << run.output;
+    EXPECT_EQ(s.at("false_reports")[0].at("report_id"), "m1/stray");
+    EXPECT_TRUE(s.at("false_reports")[0].at("nearest").is_null());
   }
 }
 
