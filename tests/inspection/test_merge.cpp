@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <set>
 
 #include "sunfleet/field/generate.hpp"
@@ -48,6 +49,18 @@ void write(rs::ReportStore& store, const Changes& c) {
   for (const auto& s : c.summaries) store.upsert_report(s);
   store.add_observations(c.observations);
   tx.commit();
+}
+
+/// A fresh store `name` holding what a merger of mission m1 confirmed of the sightings `live` gave it.
+std::filesystem::path stored_by(const std::string& name, const sf::Field& field,
+                                const std::function<void(ReportMerger&)>& live) {
+  const auto file = fresh_store(name);
+  rs::ReportStore store(file);
+  store.record_mission({.id = "m1", .name = "m1", .field_name = field.name});
+  ReportMerger merger("m1");
+  live(merger);
+  write(store, merger.take_changes());
+  return file;
 }
 
 TEST(Merge, SightingsFromManyFramesAndDronesBecomeOneReportPerAnomaly) {
@@ -300,14 +313,9 @@ TEST(Merge, ARestartedStationGatesALargeAnomalysNextSightingAsALiveOneDoes) {
   sf::Anomaly a = g.truth.anomalies[0];
   a.size = {0.6, 0.2};  // gate 0.10 m + 0.25 × 0.6 m = 0.25 m
   a.position = {0.5, 1.0};
-  const auto file = fresh_store("merge_restart_extent");
-  {
-    rs::ReportStore store(file);
-    store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
-    ReportMerger merger("m1");
-    for (std::uint64_t seq = 1; seq <= 3; ++seq) merger.add(seen(g.field, a, "uav1", seq, Eigen::Vector2d::Zero()));
-    write(store, merger.take_changes());
-  }
+  const auto file = stored_by("merge_restart_extent", g.field, [&](ReportMerger& live) {
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) live.add(seen(g.field, a, "uav1", seq, Eigen::Vector2d::Zero()));
+  });
   rs::ReportStore store(file);
   const auto before = store.reports("m1");
   ASSERT_EQ(before.size(), 1u);
@@ -331,17 +339,12 @@ TEST(Merge, APieceOfASandStreakJoinsTheStreaksReportLiveAndAfterARestart) {
   piece.size = {0.2, 0.2};
   sf::Anomaly beside = piece;
   beside.position = {0.75, 1.4};
-  const auto file = fresh_store("merge_restart_footprint");
-  {
-    rs::ReportStore store(file);
-    store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
-    ReportMerger merger("m1");
-    for (std::uint64_t seq = 1; seq <= 3; ++seq) merger.add(seen(g.field, streak, "uav1", seq, Eigen::Vector2d::Zero()));
-    EXPECT_EQ(merger.add(seen(g.field, piece, "uav1", 4, Eigen::Vector2d::Zero())).report_id, "m1/R01-P02/SOILING/1");
-    EXPECT_NE(merger.add(seen(g.field, beside, "uav1", 4, Eigen::Vector2d::Zero())).report_id, "m1/R01-P02/SOILING/1")
+  const auto file = stored_by("merge_restart_footprint", g.field, [&](ReportMerger& live) {
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) live.add(seen(g.field, streak, "uav1", seq, Eigen::Vector2d::Zero()));
+    EXPECT_EQ(live.add(seen(g.field, piece, "uav1", 4, Eigen::Vector2d::Zero())).report_id, "m1/R01-P02/SOILING/1");
+    EXPECT_NE(live.add(seen(g.field, beside, "uav1", 4, Eigen::Vector2d::Zero())).report_id, "m1/R01-P02/SOILING/1")
         << "sand beside the streak's footprint is more sand";
-    write(store, merger.take_changes());
-  }
+  });
   rs::ReportStore store(file);
   const auto before = store.reports("m1");
   ASSERT_EQ(before.size(), 1u);
