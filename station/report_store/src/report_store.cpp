@@ -62,8 +62,11 @@ void bind_footprint(Query& q, int first, const Eigen::AlignedBox2d& box) {
       .bind(first + 3, known ? std::optional(box.max().y()) : std::nullopt);
 }
 
+/// The footprint in the four columns from `first` on; unknown (empty) unless all four are set.
 Eigen::AlignedBox2d read_footprint(const Query& q, int first) {
-  if (q.is_null(first)) return {};
+  for (int k = 0; k < 4; ++k) {
+    if (q.is_null(first + k)) return {};
+  }
   return {Eigen::Vector2d(q.real(first), q.real(first + 1)), Eigen::Vector2d(q.real(first + 2), q.real(first + 3))};
 }
 
