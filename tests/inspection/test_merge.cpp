@@ -327,7 +327,7 @@ TEST(Merge, ARestartedStationGatesALargeAnomalysNextSightingAsALiveOneDoes) {
   EXPECT_EQ(m.report_id, before[0].id) << "the same anomaly, not a second report";
 }
 
-TEST(Merge, APieceOfASandStreakJoinsTheStreaksReportLiveAndAfterARestart) {
+TEST(Merge, APieceOfASandStreakOrOfACrackedPatchJoinsTheWholesReportLiveAndAfterARestart) {
   // A streak 1 m long; a 0.2 m piece of it, cut off where a dropping lies on it, 0.4 m from its
   // middle: beyond the gate (0.10 m + 0.25 × 1 m), inside the streak's footprint.
   const sf::GeneratedField g = sf::generate(1, 4, 0, 2);
@@ -353,6 +353,17 @@ TEST(Merge, APieceOfASandStreakJoinsTheStreaksReportLiveAndAfterARestart) {
   ReportMerger merger("m1");
   merger.restore(before[0], store.observations(before[0].id));
   EXPECT_EQ(merger.add(seen(g.field, piece, "uav2", 1, Eigen::Vector2d::Zero())).report_id, before[0].id);
+
+  // Cracked glass breaks up as sand does; a dropping beside a nest stays a dropping of its own.
+  for (const sf::AnomalyClass c : {sf::AnomalyClass::crack, sf::AnomalyClass::bird}) {
+    streak.anomaly_class = piece.anomaly_class = c;
+    ReportMerger live("m2");
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) live.add(seen(g.field, streak, "uav1", seq, Eigen::Vector2d::Zero()));
+    const std::string whole = live.reports().at(0).id;
+    EXPECT_EQ(live.add(seen(g.field, piece, "uav1", 4, Eigen::Vector2d::Zero())).report_id == whole,
+              c == sf::AnomalyClass::crack)
+        << sf::to_string(c);
+  }
 }
 
 TEST(Merge, SightingsTooFewToReportAreHandedOutAndARestartedStationGoesOnCountingThem) {

@@ -135,7 +135,8 @@ double ReportMerger::gate(double extent_a, double extent_b, field::AnomalyClass 
 
 bool ReportMerger::piece_of(const Sighting& s, const Entry& e) const {
   const Eigen::AlignedBox2d& whole = e.report.footprint;
-  if (s.footprint.isEmpty() || whole.isEmpty() || s.anomaly_class != field::AnomalyClass::soiling) return false;
+  const bool breaks_up = s.anomaly_class == field::AnomalyClass::soiling || s.anomaly_class == field::AnomalyClass::crack;
+  if (s.footprint.isEmpty() || whole.isEmpty() || !breaks_up) return false;
   return s.extent_m <= e.extent_m ? whole.contains(s.uv) : s.footprint.contains(e.report.panel_uv);
 }
 

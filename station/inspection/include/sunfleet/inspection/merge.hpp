@@ -7,10 +7,12 @@
 // share of the anomaly's size, since a large patch's centroid moves more with segmentation than a
 // bird dropping's. For hot spots the smaller extent of the two is taken: the detector sees a hot
 // region whole, so a hot cell beside a hot substring is a second hot spot, not a piece of it.
-// Sand is cut into pieces where something lies on it or the glass ends, and a piece of a long
-// streak has its centre far from the streak's: a sand sighting also joins a report when the
-// smaller of the two has its centre in the larger's footprint (the union of its sightings'
-// bounding boxes on the panel). Otherwise it starts a new report.
+// Sand and cracked glass are cut into pieces where something lies on them or the glass ends, and a
+// piece of a long streak or of a panel-wide shattered patch has its centre far from the whole's: a
+// SOILING or CRACK sighting also joins a report when the smaller of the two has its centre in the
+// larger's footprint (the union of its sightings' bounding boxes on the panel). Droppings and
+// nests keep to the gate: a dropping next to a nest is two findings. Otherwise a sighting starts a
+// new report.
 //
 // A report is confirmed, and only then handed out to be stored and published, once
 // min_observations frames have seen it (a stray detection in one or two frames is not a finding)
@@ -166,7 +168,8 @@ class ReportMerger {
   };
 
   Entry* nearest(const Sighting& s);
-  /// The smaller of the two lies in the larger's footprint: a piece of one sand drift or streak.
+  /// The smaller of the two lies in the larger's footprint: a piece of one sand drift or streak, or
+  /// of one cracked patch.
   bool piece_of(const Sighting& s, const Entry& e) const;
   /// A new unconfirmed report `id` at the sighting.
   Entry& create(const std::string& id, const Sighting& s);
