@@ -138,6 +138,25 @@ TEST(Merge, OneStraySightingIsNotAReportAndFarApartAnomaliesStaySeparate) {
   EXPECT_EQ(merger.take_changes().observations.size(), 4u);
 }
 
+/// An anomaly as the frames of a pass see it: in every `every`-th frame, `offset` (m) off.
+struct Seen {
+  sf::Anomaly anomaly;
+  double confidence = 0.6;
+  std::uint64_t every = 1;
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+};
+
+/// How many reports a merger confirms of two anomalies over `frames` frames of one batch.
+std::size_t reported_together(const sf::Field& field, const Seen& a, const Seen& b, std::uint64_t frames) {
+  ReportMerger merger("m1");
+  for (std::uint64_t seq = 1; seq <= frames; ++seq) {
+    for (const Seen* x : {&a, &b}) {
+      if (seq % x->every == 0) merger.add(seen(field, x->anomaly, "uav1", seq, x->offset, x->confidence));
+    }
+  }
+  return merger.take_changes().reports.size();
+}
+
 /// An anomaly at (0.9, 0.1) on R01-P02 of a 1 × 2 field, `size` m square, of class `c`.
 sf::Anomaly at_edge(sf::AnomalyClass c, double size) {
   return {.id = "a", .anomaly_class = c, .panel = {1, 2}, .position = {0.9, 0.1}, .size = {size, size},
@@ -193,22 +212,16 @@ TEST(Merge, OfTwoReadingsOfOneThingInterleavedInABatchTheLikelierIsReported) {
 TEST(Merge, ADroppingOnSandAndAHotSpotUnderACrackAreTwoFindingsEachThoughOneIsSeenFarMoreOften) {
   const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
   // Sand 0.4 m across, seen in 12 frames; a 0.1 m dropping on it, 0.05 m from its middle, in 4.
-  const sf::Anomaly sand = at_edge(sf::AnomalyClass::soiling, 0.4), dropping = at_edge(sf::AnomalyClass::bird, 0.1);
-  ReportMerger merger("m1");
-  for (std::uint64_t seq = 1; seq <= 12; ++seq) {
-    merger.add(seen(g.field, sand, "uav1", seq, Eigen::Vector2d::Zero(), 0.95));
-    if (seq % 3 == 0) merger.add(seen(g.field, dropping, "uav1", seq, {0.05, 0.0}, 0.7));
-  }
-  EXPECT_EQ(merger.take_changes().reports.size(), 2u) << "sand is no other reading of a dropping";
+  EXPECT_EQ(reported_together(g.field, {.anomaly = at_edge(sf::AnomalyClass::soiling, 0.4), .confidence = 0.95},
+                              {.anomaly = at_edge(sf::AnomalyClass::bird, 0.1), .confidence = 0.7, .every = 3,
+                               .offset = {0.05, 0.0}},
+                              12),
+            2u)
+      << "sand is no other reading of a dropping";
   // The thermal camera sees a hot spot in every frame, the crack over it in three.
-  const sf::Anomaly hot = at_edge(sf::AnomalyClass::hot_spot, 0.15), crack = at_edge(sf::AnomalyClass::crack, 0.15);
-  const sf::GeneratedField h = sf::generate(1, 2, 0, 2);
-  ReportMerger thermal("m2");
-  for (std::uint64_t seq = 1; seq <= 12; ++seq) {
-    thermal.add(seen(h.field, hot, "uav1", seq, Eigen::Vector2d::Zero(), 0.99));
-    if (seq % 4 == 0) thermal.add(seen(h.field, crack, "uav1", seq, Eigen::Vector2d::Zero(), 0.8));
-  }
-  EXPECT_EQ(thermal.take_changes().reports.size(), 2u);
+  EXPECT_EQ(reported_together(g.field, {.anomaly = at_edge(sf::AnomalyClass::hot_spot, 0.15), .confidence = 0.99},
+                              {.anomaly = at_edge(sf::AnomalyClass::crack, 0.15), .confidence = 0.8, .every = 4}, 12),
+            2u);
 }
 
 TEST(Merge, AHotCellBesideAHotSubstringIsASecondHotSpotButSandBesideALargerDriftIsAPieceOfIt) {
@@ -222,21 +235,15 @@ TEST(Merge, AHotCellBesideAHotSubstringIsASecondHotSpotButSandBesideALargerDrift
   sf::Anomaly cell = substring;
   cell.position = {0.42, 1.0};
   cell.size = {0.15, 0.3};
-  ReportMerger hot("m1");
-  for (std::uint64_t seq = 1; seq <= 4; ++seq) {
-    hot.add(seen(g.field, substring, "uav1", seq, Eigen::Vector2d::Zero(), 0.99));
-    hot.add(seen(g.field, cell, "uav1", seq, {0.01, 0.0}, 0.99));
-  }
-  EXPECT_EQ(hot.take_changes().reports.size(), 2u);
+  const auto both = [&] {
+    return reported_together(g.field, {.anomaly = substring, .confidence = 0.99},
+                             {.anomaly = cell, .confidence = 0.99, .offset = {0.01, 0.0}}, 4);
+  };
+  EXPECT_EQ(both(), 2u);
   // The same two places as sand: the smaller is a piece of the drift the detector cut off.
   substring.anomaly_class = sf::AnomalyClass::soiling;
   cell.anomaly_class = sf::AnomalyClass::soiling;
-  ReportMerger sand("m1");
-  for (std::uint64_t seq = 1; seq <= 4; ++seq) {
-    sand.add(seen(g.field, substring, "uav1", seq, Eigen::Vector2d::Zero(), 0.99));
-    sand.add(seen(g.field, cell, "uav1", seq, {0.01, 0.0}, 0.99));
-  }
-  EXPECT_EQ(sand.take_changes().reports.size(), 1u);
+  EXPECT_EQ(both(), 1u);
 }
 
 TEST(Merge, ASecondRegionOfOneAnomalyInTheSameFrameIsNotASecondObservation) {

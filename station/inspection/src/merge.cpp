@@ -13,6 +13,14 @@ namespace {
 /// twice its length or more is two findings.
 constexpr double kSameSize = 2.0;
 
+/// The other class the detector reads the same small white mark as: a crack for a dropping, a
+/// dropping for a crack; none for the other classes.
+std::optional<field::AnomalyClass> other_reading(field::AnomalyClass c) {
+  if (c == field::AnomalyClass::crack) return field::AnomalyClass::bird;
+  if (c == field::AnomalyClass::bird) return field::AnomalyClass::crack;
+  return std::nullopt;
+}
+
 std::string describe(const Sighting& s) {
   return "sighting in frame " + std::to_string(s.frame_seq) + " of " + s.vehicle_id;
 }
@@ -255,12 +263,7 @@ void ReportMerger::set_thumbnail(std::string_view report_id, report_store::Thumb
   it->second.pending.new_thumbnail = true;
 }
 
-bool ReportMerger::rivals(const Entry& e, const Entry& other) const {
-  const auto white = [](field::AnomalyClass c) { return c == field::AnomalyClass::crack || c == field::AnomalyClass::bird; };
-  if (e.report.anomaly_class == other.report.anomaly_class || !white(e.report.anomaly_class) ||
-      !white(other.report.anomaly_class)) {
-    return false;
-  }
+bool ReportMerger::same_thing(const Entry& e, const Entry& other) const {
   if ((other.report.panel_uv - e.report.panel_uv).norm() > gate(e.extent_m, other.extent_m, e.report.anomaly_class)) return false;
   const auto [small, large] = std::minmax(e.extent_m, other.extent_m);
   return large <= kSameSize * small;
@@ -269,20 +272,22 @@ bool ReportMerger::rivals(const Entry& e, const Entry& other) const {
 bool ReportMerger::confirmable(const Entry& e) const {
   if (e.confirmed) return true;
   if (e.report.observations < config_.min_observations) return false;
+  const std::optional<field::AnomalyClass> rival_class = other_reading(e.report.anomaly_class);
+  if (!rival_class) return true;
+  const auto rivals = by_panel_.find({e.report.panel, *rival_class});
+  if (rivals == by_panel_.end()) return true;
   const auto evidence = [](const Entry& x) { return x.report.confidence * x.report.observations; };
-  for (const field::AnomalyClass c : report_store::kAnomalyClasses) {
-    const auto others = by_panel_.find({e.report.panel, c});
-    if (others == by_panel_.end()) continue;
-    for (const std::string& id : others->second) {
-      const Entry& other = entries_.at(id);
-      if (!rivals(e, other)) continue;
-      if (other.confirmed) {
-        if (evidence(e) < config_.dominance * evidence(other)) return false;
-        continue;
-      }
-      // Of two readings equally sure, the class named first is taken, so that the outcome does
-      // not depend on the order the reports are looked at in.
-      if (evidence(other) > evidence(e) || (evidence(other) == evidence(e) && c < e.report.anomaly_class)) return false;
+  for (const std::string& id : rivals->second) {
+    const Entry& other = entries_.at(id);
+    if (!same_thing(e, other)) continue;
+    if (other.confirmed) {
+      if (evidence(e) < config_.dominance * evidence(other)) return false;
+      continue;
+    }
+    // Of two readings equally sure, the class named first is taken, so that the outcome does
+    // not depend on the order the reports are looked at in.
+    if (evidence(other) > evidence(e) || (evidence(other) == evidence(e) && *rival_class < e.report.anomaly_class)) {
+      return false;
     }
   }
   return true;

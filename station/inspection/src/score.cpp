@@ -95,12 +95,16 @@ double Score::p95_error_m() const { return percentile(errors_m, 0.95); }
 Score score(const field::Field& field, const field::Truth& truth, std::span<const report_store::Report> reports,
             const ScoreConfig& config) {
   if (!(config.tolerance_m >= 0.0)) throw std::invalid_argument("score: tolerance must not be negative");
+  // The panels each anomaly touches, for the matching and for naming what lies near a false report.
+  std::vector<std::vector<field::AnomalyOnPanel>> parts;
+  parts.reserve(truth.anomalies.size());
+  for (const field::Anomaly& anomaly : truth.anomalies) parts.push_back(field::panels_touched(field, anomaly));
   // Every admissible (distance, anomaly, report) pair, on any panel the anomaly touches.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
   for (std::size_t a = 0; a < truth.anomalies.size(); ++a) {
     const field::Anomaly& anomaly = truth.anomalies[a];
     const Eigen::Vector2d reach = 0.5 * anomaly.size + Eigen::Vector2d::Constant(config.tolerance_m);
-    for (const field::AnomalyOnPanel& part : field::panels_touched(field, anomaly)) {
+    for (const field::AnomalyOnPanel& part : parts[a]) {
       const field::Panel panel = field::panel(field, part.panel);
       // The middle of the piece on this panel: where a report of that piece belongs.
       const Eigen::AlignedBox2d piece =
@@ -141,7 +145,7 @@ Score score(const field::Field& field, const field::Truth& truth, std::span<cons
     ++s.by_class[reports[r].anomaly_class].false_positives;
     Score::FalseReport wrong{.report = r, .nearest = std::nullopt, .nearest_m = 0.0};
     for (std::size_t a = 0; a < truth.anomalies.size(); ++a) {
-      for (const field::AnomalyOnPanel& part : field::panels_touched(field, truth.anomalies[a])) {
+      for (const field::AnomalyOnPanel& part : parts[a]) {
         if (part.panel != reports[r].panel) continue;
         const double d = (reports[r].panel_uv - part.position).norm();
         if (!wrong.nearest || d < wrong.nearest_m) wrong = {.report = r, .nearest = a, .nearest_m = d};

@@ -180,9 +180,8 @@ class ReportMerger {
   double gate(double extent_a, double extent_b, field::AnomalyClass c) const;
   /// Seen often enough, and the likeliest reading of its place: see the file comment.
   bool confirmable(const Entry& e) const;
-  /// `other` is another reading of what `e` saw: a crack for a dropping or the other way round, at
-  /// e's place, of about its size.
-  bool rivals(const Entry& e, const Entry& other) const;
+  /// `other` lies at e's place and is of about its size.
+  bool same_thing(const Entry& e, const Entry& other) const;
   std::string next_id(field::PanelId panel, field::AnomalyClass c);
   std::string prefix(field::PanelId panel, field::AnomalyClass c) const;
 
