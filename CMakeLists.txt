@@ -42,8 +42,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
-# RelWithDebInfo defaults to -O2; the 1 kHz model loop and the PSO want -O3.
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
+# RelWithDebInfo defaults to -O2; the 1 kHz model loop and the PSO want -O3. Line tables only
+# (-g1): backtraces and profiles keep file:line, and a build takes about a third of the disk that
+# full debug information does (which had filled a CI machine's disk).
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g1 -DNDEBUG")
 if(SUNFLEET_SANITIZE)
   # -O1 and line tables only: an instrumented build of every target compiles in far less time, and
   # reports keep exact file:line frames.
