@@ -16,6 +16,7 @@ namespace {
 namespace sf = sunfleet::field;
 namespace rs = sunfleet::report_store;
 using sunfleet::inspection::Changes;
+using sunfleet::inspection::Frames;
 using sunfleet::inspection::ReportMerger;
 using sunfleet::inspection::Sighting;
 
@@ -169,15 +170,16 @@ TEST(Merge, AClassSeenInAFewFramesWhereAnotherIsSeenInManyIsNotReported) {
   const sf::Anomaly bird = at_edge(sf::AnomalyClass::bird, 0.12), crack = at_edge(sf::AnomalyClass::crack, 0.12);
   ReportMerger merger("m1");
   for (std::uint64_t seq = 1; seq <= 8; ++seq) merger.add(seen(g.field, seq % 4 == 1 ? crack : bird, "uav1", seq, {0.004, 0.0}));
+  merger.saw_frame("uav1", 9);
   const auto changes = merger.take_changes();
   ASSERT_EQ(changes.reports.size(), 1u) << "2 crack sightings against 6 of a bird: the crack is not confirmed";
   EXPECT_EQ(changes.reports[0].anomaly_class, sf::AnomalyClass::bird);
   // Seen as a crack as often again, it stays one finding: a bird, confirmed first.
-  for (std::uint64_t seq = 9; seq <= 12; ++seq) merger.add(seen(g.field, crack, "uav1", seq, Eigen::Vector2d::Zero()));
+  for (std::uint64_t seq = 10; seq <= 13; ++seq) merger.add(seen(g.field, crack, "uav1", seq, Eigen::Vector2d::Zero()));
   EXPECT_TRUE(merger.take_changes().reports.empty());
   ASSERT_EQ(merger.reports().size(), 1u);
   // Seen as a crack in 12 frames against the bird's 6, the crack is a second finding there.
-  for (std::uint64_t seq = 13; seq <= 18; ++seq) merger.add(seen(g.field, crack, "uav1", seq, Eigen::Vector2d::Zero()));
+  for (std::uint64_t seq = 14; seq <= 19; ++seq) merger.add(seen(g.field, crack, "uav1", seq, Eigen::Vector2d::Zero()));
   ASSERT_EQ(merger.take_changes().reports.size(), 1u);
   EXPECT_EQ(merger.reports().size(), 2u);
 }
@@ -191,10 +193,14 @@ TEST(Merge, OfTwoReadingsOfOneThingInterleavedInABatchTheLikelierIsReported) {
   for (std::uint64_t seq = 1; seq <= 10; ++seq) {
     merger.add(seq % 2 == 0 ? seen(g.field, crack, "uav1", seq, {0.01, 0.0}, 0.9) : seen(g.field, bird, "uav1", seq, {-0.01, 0.02}, 0.7));
   }
+  const Changes in_view = merger.take_changes();
+  EXPECT_TRUE(in_view.reports.empty()) << "neither is reported while the camera is over it";
+  EXPECT_EQ(in_view.unconfirmed.size(), 10u) << "both readings' sightings are kept meanwhile";
+  merger.saw_frame("uav1", 11);
   const auto changes = merger.take_changes();
-  ASSERT_EQ(changes.reports.size(), 1u);
+  ASSERT_EQ(changes.reports.size(), 1u) << "decided once a frame saw neither";
   EXPECT_EQ(changes.reports[0].anomaly_class, sf::AnomalyClass::crack);
-  EXPECT_EQ(changes.unconfirmed.size(), 5u) << "the bird's sightings are kept, not reported";
+  EXPECT_EQ(changes.settled.size(), 1u) << "the crack's kept sightings are reported; the bird's stay kept";
   ASSERT_EQ(merger.reports().size(), 1u);
 
   // Equally sure, the outcome does not depend on which reading came first.
@@ -204,9 +210,43 @@ TEST(Merge, OfTwoReadingsOfOneThingInterleavedInABatchTheLikelierIsReported) {
       const bool as_bird = (seq % 2 == 1) == bird_first;
       tie.add(seen(g.field, as_bird ? bird : crack, "uav1", seq, Eigen::Vector2d::Zero(), 0.8));
     }
+    tie.take_changes(Frames::ended);
     ASSERT_EQ(tie.reports().size(), 1u) << bird_first;
     EXPECT_EQ(tie.reports()[0].anomaly_class, sf::AnomalyClass::crack) << "CRACK is named before BIRD";
   }
+}
+
+TEST(Merge, TwoReadingsOfOneThingAreDecidedWhenThePlaceIsOutOfViewNotOnThePassesFirstFrames) {
+  // A dropping read as a crack in the first frames of a pass and as a dropping in most of the
+  // others, in batches of three frames, the crack readings a little surer.
+  const sf::GeneratedField g = sf::generate(1, 2, 0, 1);
+  const sf::Anomaly crack = at_edge(sf::AnomalyClass::crack, 0.08), bird = at_edge(sf::AnomalyClass::bird, 0.08);
+  const std::string readings = "CCBCBBBBB";
+  const auto pass = [&](ReportMerger& merger, std::size_t frames) {
+    for (std::uint64_t seq = 1; seq <= frames; ++seq) {
+      const bool as_crack = readings[seq - 1] == 'C';
+      merger.add(seen(g.field, as_crack ? crack : bird, "uav1", seq, {0.005, 0.0}, as_crack ? 0.8 : 0.7));
+      if (seq % 3 == 0) {
+        EXPECT_TRUE(merger.take_changes().reports.empty()) << "frame " << seq << ": still in view";
+      }
+    }
+  };
+  ReportMerger merger("m1");
+  pass(merger, readings.size());
+  merger.add(seen(g.field, at_edge(sf::AnomalyClass::bird, 0.08), "uav2", 4, {0.3, 0.3}));
+  EXPECT_TRUE(merger.take_changes().reports.empty()) << "another drone's frames say nothing of uav1's view";
+  merger.saw_frame("uav1", 10);
+  const auto changes = merger.take_changes();
+  ASSERT_EQ(changes.reports.size(), 1u) << "a frame of uav1 with neither reading: it has moved on";
+  EXPECT_EQ(changes.reports[0].anomaly_class, sf::AnomalyClass::bird) << "6 x 0.7 against 3 x 0.8";
+  EXPECT_TRUE(merger.take_changes().reports.empty());
+
+  // Frames that end with the place in view: the last flush decides on what they saw.
+  ReportMerger cut_short("m1");
+  pass(cut_short, 6);
+  const auto last = cut_short.take_changes(Frames::ended);
+  ASSERT_EQ(last.reports.size(), 1u);
+  EXPECT_EQ(last.reports[0].anomaly_class, sf::AnomalyClass::crack) << "3 x 0.8 against 3 x 0.7";
 }
 
 TEST(Merge, ADroppingOnSandAndAHotSpotUnderACrackAreTwoFindingsEachThoughOneIsSeenFarMoreOften) {

@@ -150,7 +150,7 @@ struct InspectionNode::Impl {
         next_flush = std::chrono::steady_clock::now() + config.flush_period;
       }
     }
-    write_batch();
+    write_batch(Frames::ended);
   }
 
   void inspect(const Frame& frame) {
@@ -191,10 +191,10 @@ struct InspectionNode::Impl {
     }
   }
 
-  void write_batch() {
+  void write_batch(Frames frames = Frames::more_to_come) {
     std::vector<report_store::Report> changed;
     try {
-      changed = inspector.flush();
+      changed = inspector.flush(frames);
     } catch (const std::exception& e) {
       const std::lock_guard lock(stats_mutex);
       ++stats.store_failures;

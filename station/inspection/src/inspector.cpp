@@ -96,6 +96,7 @@ FrameOutcome Inspector::ingest(const Frame& frame, const FrameSeen& seen) {
     return {.used = false, .problem = e.what()};
   }
   batch_.vehicles[frame.vehicle_id] = wall_now();
+  merger_.saw_frame(frame.vehicle_id, frame.frame_seq);
   const std::vector<detector::Detection> detections = detector_.detect(image);
   const std::vector<Located> located = locate(field_, index_, frame, detections, config_.border_px);
   for (const Located& l : located) {
@@ -115,8 +116,8 @@ FrameOutcome Inspector::ingest(const Frame& frame, const FrameSeen& seen) {
           .panels_covered = panels};
 }
 
-std::vector<report_store::Report> Inspector::flush() {
-  Changes changes = merger_.take_changes();
+std::vector<report_store::Report> Inspector::flush(Frames frames) {
+  Changes changes = merger_.take_changes(frames);
   for (auto& s : changes.summaries) batch_.summaries.push_back(std::move(s));
   batch_.observations.insert(batch_.observations.end(), changes.observations.begin(), changes.observations.end());
   for (auto& r : changes.reports) batch_.changed.insert_or_assign(r.id, std::move(r));

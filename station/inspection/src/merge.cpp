@@ -171,6 +171,7 @@ Merged ReportMerger::add(const Sighting& s) {
   if (!s.uv.allFinite() || !s.position.allFinite() || !std::isfinite(s.stamp_s) || !(s.extent_m >= 0.0)) {
     throw std::invalid_argument(describe(s) + ": position, stamp and extent must be finite numbers");
   }
+  saw_frame(s.vehicle_id, s.frame_seq);
   Entry* e = nearest(s);
   if (e && e->frames.contains({s.vehicle_id, s.frame_seq})) return {.report_id = e->report.id, .repeated = true};
   if (!e) {
@@ -179,6 +180,11 @@ Merged ReportMerger::add(const Sighting& s) {
   }
   const bool best = accumulate(*e, s);
   return {.report_id = e->report.id, .best = best, .repeated = false};
+}
+
+void ReportMerger::saw_frame(const std::string& vehicle_id, std::uint64_t frame_seq) {
+  // The last one, not the highest: a restarted vehicle counts its frames from the start again.
+  latest_frame_[vehicle_id] = frame_seq;
 }
 
 ReportMerger::Entry& ReportMerger::create(const std::string& id, const Sighting& s) {
@@ -263,13 +269,17 @@ void ReportMerger::set_thumbnail(std::string_view report_id, report_store::Thumb
   it->second.pending.new_thumbnail = true;
 }
 
+bool ReportMerger::in_view(const Entry& e) const {
+  return std::ranges::any_of(latest_frame_, [&](const auto& latest) { return e.frames.contains(latest); });
+}
+
 bool ReportMerger::same_thing(const Entry& e, const Entry& other) const {
   if ((other.report.panel_uv - e.report.panel_uv).norm() > gate(e.extent_m, other.extent_m, e.report.anomaly_class)) return false;
   const auto [small, large] = std::minmax(e.extent_m, other.extent_m);
   return large <= kSameSize * small;
 }
 
-bool ReportMerger::confirmable(const Entry& e) const {
+bool ReportMerger::confirmable(const Entry& e, bool ended) const {
   if (e.confirmed) return true;
   if (e.report.observations < config_.min_observations) return false;
   const std::optional<field::AnomalyClass> rival_class = other_reading(e.report.anomaly_class);
@@ -284,6 +294,7 @@ bool ReportMerger::confirmable(const Entry& e) const {
       if (evidence(e) < config_.dominance * evidence(other)) return false;
       continue;
     }
+    if (!ended && (in_view(e) || in_view(other))) return false;
     // Of two readings equally sure, the class named first is taken, so that the outcome does
     // not depend on the order the reports are looked at in.
     if (evidence(other) > evidence(e) || (evidence(other) == evidence(e) && *rival_class < e.report.anomaly_class)) {
@@ -293,8 +304,8 @@ bool ReportMerger::confirmable(const Entry& e) const {
   return true;
 }
 
-Changes ReportMerger::take_changes() {
-  for (auto& [id, e] : entries_) e.confirmed = confirmable(e);
+Changes ReportMerger::take_changes(Frames frames) {
+  for (auto& [id, e] : entries_) e.confirmed = confirmable(e, frames == Frames::ended);
   Changes changes;
   for (auto& [id, e] : entries_) {
     Pending& p = e.pending;

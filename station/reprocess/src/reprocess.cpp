@@ -131,7 +131,7 @@ ReprocessResult reprocess(const recording::Reader& recording, const field::Field
       since_flush = 0;
     }
   }
-  inspector.flush();
+  inspector.flush(inspection::Frames::ended);
   result.reports = inspector.reports();
   for (const replay::ReportsLackingDeltaT& old : replay::report_topics_lacking_delta_t(recording)) {
     if (old.topic->name != kAnomaly) continue;

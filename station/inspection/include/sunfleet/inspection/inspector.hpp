@@ -72,8 +72,9 @@ class Inspector {
   /// vehicles heard, report summaries, their sightings, the sightings of reports not confirmed
   /// yet and the panels covered. Returns the reports
   /// it changed, as they now stand. When the store refuses, throws what it throws and keeps the
-  /// batch for the next flush: nothing is lost.
-  std::vector<report_store::Report> flush();
+  /// batch for the next flush: nothing is lost. Frames::ended after the last frame: the merger
+  /// decides what it left open while the camera was still over it (ReportMerger::take_changes).
+  std::vector<report_store::Report> flush(Frames frames = Frames::more_to_come);
 
   /// The confirmed reports (stored or to be stored at the next flush), by id.
   std::vector<report_store::Report> reports() const { return merger_.reports(); }

@@ -26,6 +26,11 @@
 // becomes a second finding only with dominance times its evidence. Sand is another colour (a
 // dropping on sand is two findings), and the thermal camera sees a hot spot under whatever lies
 // on the glass.
+// Such a contest is decided once the place is out of view: while the latest frame of a drone saw
+// one of the two readings, more frames of it are coming, and neither is confirmed yet. A confirmed
+// report cannot be withdrawn, and the first frames of a pass often lean the wrong way (3 frames
+// against 1 read as a crack, then 3 against 3 as a dropping). At the end of the frames
+// (Frames::ended) every contest is decided.
 // Confirmation is decided when the changes are taken, so the frames of one batch vote together. A
 // confirmed report stays confirmed.
 //
@@ -94,6 +99,9 @@ struct Merged {
   bool repeated = false;
 };
 
+/// Whether more frames will come after the changes taken now.
+enum class Frames { more_to_come, ended };
+
 /// What changed since the last take_changes(), for confirmed reports only.
 struct Changes {
   /// Per report, a summary of its new sightings in ReportStore::upsert_report's terms: their count,
@@ -128,11 +136,18 @@ class ReportMerger {
   /// Throws std::invalid_argument for a sighting of another mission or of a confirmed report.
   void restore_pending(std::span<const report_store::PendingSighting> sightings);
 
+  /// A frame of `vehicle_id` was looked at, whether or not it held sightings: what its drone's
+  /// earlier frames saw and this one does not is out of that drone's view (see the file comment).
+  /// add() counts the frame of its sighting as looked at.
+  void saw_frame(const std::string& vehicle_id, std::uint64_t frame_seq);
+
   Merged add(const Sighting& sighting);
   /// The thumbnail of a report, cut from the sighting add() called best.
   void set_thumbnail(std::string_view report_id, report_store::Thumbnail thumbnail);
 
-  Changes take_changes();
+  /// What changed since the last call. With Frames::ended, contested readings whose place was still
+  /// in view are decided too (see the file comment).
+  Changes take_changes(Frames frames = Frames::more_to_come);
 
   /// The confirmed reports as they stand, by id.
   std::vector<report_store::Report> reports() const;
@@ -178,8 +193,11 @@ class ReportMerger {
   /// Numbers after `id` for new reports of its panel and class, when it is of this scheme.
   void reserve(const std::string& id, field::PanelId panel, field::AnomalyClass c);
   double gate(double extent_a, double extent_b, field::AnomalyClass c) const;
-  /// Seen often enough, and the likeliest reading of its place: see the file comment.
-  bool confirmable(const Entry& e) const;
+  /// Seen often enough, and the likeliest reading of its place: see the file comment. `ended`: no
+  /// more frames will come, so no contest is still open.
+  bool confirmable(const Entry& e, bool ended = false) const;
+  /// The latest frame of some drone saw it.
+  bool in_view(const Entry& e) const;
   /// `other` lies at e's place and is of about its size.
   bool same_thing(const Entry& e, const Entry& other) const;
   std::string next_id(field::PanelId panel, field::AnomalyClass c);
@@ -191,6 +209,7 @@ class ReportMerger {
   /// Report ids by panel and class, the candidates of a sighting.
   std::map<std::pair<field::PanelId, field::AnomalyClass>, std::vector<std::string>> by_panel_;
   std::map<std::string, int> last_number_;  ///< by id prefix
+  std::map<std::string, std::uint64_t> latest_frame_;  ///< by vehicle id: the frame looked at last
 };
 
 }  // namespace sunfleet::inspection
