@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <set>
@@ -411,6 +412,79 @@ TEST(Merge, APieceOfASandStreakOrOfACrackedPatchJoinsTheWholesReportLiveAndAfter
               c == sf::AnomalyClass::crack)
         << sf::to_string(c);
   }
+}
+
+TEST(Merge, PiecesOfOneDriftOrCrackSeenBeforeTheWholeAreOneReportOnceLaterFramesSeeItWhole) {
+  const sf::GeneratedField g = sf::generate(1, 4, 0, 2);
+  // Class c seen over u0-u1, v0-v1 (m) on R01-P02 in frame `seq`.
+  const auto found = [&](sf::AnomalyClass c, double u0, double v0, double u1, double v1, std::uint64_t seq) {
+    const Eigen::AlignedBox2d box(Eigen::Vector2d(u0, v0), Eigen::Vector2d(u1, v1));
+    const sf::Panel panel = sf::panel(g.field, {1, 2});
+    return Sighting{.vehicle_id = "uav1",
+                    .frame_seq = seq,
+                    .stamp_s = 10.0 + static_cast<double>(seq),
+                    .anomaly_class = c,
+                    .panel = {1, 2},
+                    .uv = box.center(),
+                    .position = panel.point(box.center()),
+                    .extent_m = box.sizes().maxCoeff(),
+                    .footprint = box,
+                    .confidence = 0.9};
+  };
+  // Sand seen along a drift across v 1.70-1.95.
+  const auto sand = [&](double u0, double u1, std::uint64_t seq) {
+    return found(sf::AnomalyClass::soiling, u0, 1.70, u1, 1.95, seq);
+  };
+  ReportMerger merger("m1");
+  // A dropping on the drift cuts it in two in the first frames: two reports, too few sightings.
+  for (std::uint64_t seq = 1; seq <= 2; ++seq) {
+    EXPECT_EQ(merger.add(sand(0.05, 0.35, seq)).report_id, "m1/R01-P02/SOILING/1");
+    EXPECT_EQ(merger.add(sand(0.45, 0.75, seq)).report_id, "m1/R01-P02/SOILING/2");
+  }
+  EXPECT_EQ(merger.take_changes().unconfirmed.size(), 4u);
+  // Then frames see it whole, each joining the piece nearer to it.
+  EXPECT_EQ(merger.add(sand(0.10, 0.80, 3)).report_id, "m1/R01-P02/SOILING/2");
+  EXPECT_EQ(merger.add(sand(0.00, 0.70, 4)).report_id, "m1/R01-P02/SOILING/1");
+  const Changes changes = merger.take_changes();
+  ASSERT_EQ(changes.reports.size(), 1u) << "each footprint holds the other's centre: one drift";
+  const rs::Report& drift = changes.reports[0];
+  EXPECT_EQ(drift.id, "m1/R01-P02/SOILING/1");
+  EXPECT_EQ(drift.observations, 4) << "frames 1 and 2 saw both pieces and count once";
+  EXPECT_TRUE(drift.footprint.isApprox(Eigen::AlignedBox2d(Eigen::Vector2d(0.0, 1.70), Eigen::Vector2d(0.80, 1.95))));
+  EXPECT_EQ(changes.observations.size(), 4u);
+  EXPECT_TRUE(std::ranges::all_of(changes.observations, [&](const rs::Observation& o) { return o.report_id == drift.id; }));
+  EXPECT_EQ(changes.settled, (std::vector<std::string>{"m1/R01-P02/SOILING/2", "m1/R01-P02/SOILING/1"}))
+      << "the sightings kept of both are reported now, under the drift's id";
+  EXPECT_EQ(merger.add(sand(0.60, 0.75, 5)).report_id, drift.id);
+  EXPECT_EQ(merger.add(sand(0.05, 0.15, 5)).report_id, drift.id);
+  EXPECT_EQ(merger.reports().size(), 1u);
+
+  // Two blobs whose outlines touch are two: each waits while the camera is over them, then both
+  // are reported.
+  ReportMerger two("m2");
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) {
+    two.add(sand(0.05, 0.40, seq));
+    two.add(sand(0.35, 0.70, seq));
+  }
+  EXPECT_TRUE(two.take_changes().reports.empty()) << "their outlines meet and uav1 still sees them";
+  two.saw_frame("uav1", 4);
+  EXPECT_EQ(two.take_changes().reports.size(), 2u);
+
+  // A panel-wide shattered patch whose first frame saw only its lower half, and a piece of it
+  // beyond that half; the frames after see the whole patch, and the piece on its own again.
+  const auto crack = [&](double u0, double v0, double u1, double v1, std::uint64_t seq) {
+    return found(sf::AnomalyClass::crack, u0, v0, u1, v1, seq);
+  };
+  ReportMerger patch("m3");
+  EXPECT_EQ(patch.add(crack(0.05, 0.05, 0.95, 1.20, 1)).report_id, "m3/R01-P02/CRACK/1");
+  EXPECT_EQ(patch.add(crack(0.30, 1.50, 0.70, 1.90, 1)).report_id, "m3/R01-P02/CRACK/2");
+  for (std::uint64_t seq = 2; seq <= 3; ++seq) {
+    EXPECT_EQ(patch.add(crack(0.05, 0.05, 0.95, 1.95, seq)).report_id, "m3/R01-P02/CRACK/1");
+    EXPECT_EQ(patch.add(crack(0.30, 1.50, 0.70, 1.90, seq)).report_id, "m3/R01-P02/CRACK/2");
+  }
+  const Changes shattered = patch.take_changes();
+  ASSERT_EQ(shattered.reports.size(), 1u) << "the piece's outline lies in the patch's";
+  EXPECT_EQ(shattered.reports[0].observations, 3);
 }
 
 TEST(Merge, SightingsTooFewToReportAreHandedOutAndARestartedStationGoesOnCountingThem) {

@@ -25,6 +25,23 @@ std::string describe(const Sighting& s) {
   return "sighting in frame " + std::to_string(s.frame_seq) + " of " + s.vehicle_id;
 }
 
+/// Classes the detector sees in pieces where something lies on them or the glass ends.
+bool breaks_up(field::AnomalyClass c) { return c == field::AnomalyClass::soiling || c == field::AnomalyClass::crack; }
+
+Sighting as_sighting(const report_store::PendingSighting& p) {
+  return {.vehicle_id = p.vehicle_id,
+          .frame_seq = p.frame_seq,
+          .stamp_s = p.stamp_s,
+          .anomaly_class = p.anomaly_class,
+          .panel = p.panel,
+          .uv = p.panel_uv,
+          .position = p.position,
+          .extent_m = p.extent_m,
+          .footprint = p.footprint,
+          .confidence = p.confidence,
+          .delta_t_c = p.delta_t_c};
+}
+
 }  // namespace
 
 ReportMerger::ReportMerger(std::string mission_id, MergeConfig config)
@@ -74,8 +91,8 @@ void ReportMerger::restore(const report_store::Report& report,
           .confirmed = true,
           .frames = {},
           .pending = {},
-          .unsaved = {},
-          .saved = false};
+          .sightings = {},
+          .handed_out = 0};
   for (const auto& o : observations) e.frames.emplace(o.vehicle_id, o.frame_seq);
   reserve(report.id, report.panel, report.anomaly_class);
   by_panel_[{report.panel, report.anomaly_class}].push_back(report.id);
@@ -100,17 +117,7 @@ void ReportMerger::restore_pending(std::span<const report_store::PendingSighting
       throw std::invalid_argument("report merger of mission " + mission_id_ + ": pending sighting of report " +
                                   p.report_id + " belongs to mission " + p.mission_id);
     }
-    const Sighting s{.vehicle_id = p.vehicle_id,
-                     .frame_seq = p.frame_seq,
-                     .stamp_s = p.stamp_s,
-                     .anomaly_class = p.anomaly_class,
-                     .panel = p.panel,
-                     .uv = p.panel_uv,
-                     .position = p.position,
-                     .extent_m = p.extent_m,
-                     .footprint = p.footprint,
-                     .confidence = p.confidence,
-                     .delta_t_c = p.delta_t_c};
+    const Sighting s = as_sighting(p);
     const auto it = entries_.find(p.report_id);
     Entry* e = it == entries_.end() ? nullptr : &it->second;
     if (!e) {
@@ -125,8 +132,7 @@ void ReportMerger::restore_pending(std::span<const report_store::PendingSighting
     }
     if (e->frames.contains({s.vehicle_id, s.frame_seq})) continue;
     accumulate(*e, s);
-    e->unsaved.clear();
-    e->saved = true;
+    e->handed_out = e->sightings.size();
   }
   // Their thumbnails were not kept: the next sighting of each cuts one.
   for (auto& [id, e] : entries_) {
@@ -143,8 +149,7 @@ double ReportMerger::gate(double extent_a, double extent_b, field::AnomalyClass 
 
 bool ReportMerger::piece_of(const Sighting& s, const Entry& e) const {
   const Eigen::AlignedBox2d& whole = e.report.footprint;
-  const bool breaks_up = s.anomaly_class == field::AnomalyClass::soiling || s.anomaly_class == field::AnomalyClass::crack;
-  if (s.footprint.isEmpty() || whole.isEmpty() || !breaks_up) return false;
+  if (s.footprint.isEmpty() || whole.isEmpty() || !breaks_up(s.anomaly_class)) return false;
   return s.extent_m <= e.extent_m ? whole.contains(s.uv) : s.footprint.contains(e.report.panel_uv);
 }
 
@@ -242,7 +247,7 @@ bool ReportMerger::accumulate(Entry& e, const Sighting& s) {
                             .position = s.position,
                             .confidence = s.confidence});
   if (!e.confirmed) {
-    e.unsaved.push_back({.report_id = r.id,
+    e.sightings.push_back({.report_id = r.id,
                          .mission_id = mission_id_,
                          .anomaly_class = s.anomaly_class,
                          .panel = s.panel,
@@ -269,6 +274,60 @@ void ReportMerger::set_thumbnail(std::string_view report_id, report_store::Thumb
   it->second.pending.new_thumbnail = true;
 }
 
+std::vector<std::string> ReportMerger::join_pieces() {
+  std::vector<std::string> handed_out;
+  const auto one_thing = [](const Entry& a, const Entry& b) {
+    const Eigen::AlignedBox2d &fa = a.report.footprint, &fb = b.report.footprint;
+    if (fa.isEmpty() || fb.isEmpty()) return false;
+    const bool within = a.report.anomaly_class == field::AnomalyClass::crack && (fa.contains(fb) || fb.contains(fa));
+    return within || (fa.contains(b.report.panel_uv) && fb.contains(a.report.panel_uv));
+  };
+  for (auto& [key, ids] : by_panel_) {
+    if (!breaks_up(key.second)) continue;
+    for (bool joined = true; joined;) {
+      joined = false;
+      for (std::size_t i = 0; i < ids.size() && !joined; ++i) {
+        for (std::size_t j = i + 1; j < ids.size() && !joined; ++j) {
+          Entry* whole = &entries_.at(ids[i]);
+          Entry* piece = &entries_.at(ids[j]);
+          if ((whole->confirmed && piece->confirmed) || !one_thing(*whole, *piece)) continue;
+          if (piece->confirmed || (!whole->confirmed && evidence(*piece) > evidence(*whole))) std::swap(whole, piece);
+          const std::string piece_id = piece->report.id;
+          if (piece->handed_out > 0) handed_out.push_back(piece_id);
+          take_in(*whole, piece_id);
+          std::erase(ids, piece_id);
+          joined = true;
+        }
+      }
+    }
+  }
+  return handed_out;
+}
+
+void ReportMerger::take_in(Entry& whole, const std::string& piece_id) {
+  Entry& piece = entries_.at(piece_id);
+  const bool better_thumbnail = piece.report.thumbnail && piece.best_confidence > whole.best_confidence;
+  const double best_confidence = better_thumbnail ? piece.best_confidence : whole.best_confidence;
+  for (const report_store::PendingSighting& p : piece.sightings) {
+    const Sighting s = as_sighting(p);
+    if (whole.frames.contains({s.vehicle_id, s.frame_seq})) {
+      // The other piece of one frame: the frame is counted once, its outline whole.
+      whole.report.footprint.extend(s.footprint);
+      whole.extent_m = std::max(whole.extent_m, s.extent_m);
+    } else {
+      accumulate(whole, s);
+    }
+  }
+  whole.best_confidence = best_confidence;
+  if (better_thumbnail) {
+    whole.report.thumbnail = std::move(piece.report.thumbnail);
+    whole.pending.new_thumbnail = true;
+  }
+  entries_.erase(piece_id);
+}
+
+double ReportMerger::evidence(const Entry& e) { return e.report.confidence * e.report.observations; }
+
 bool ReportMerger::in_view(const Entry& e) const {
   return std::ranges::any_of(latest_frame_, [&](const auto& latest) { return e.frames.contains(latest); });
 }
@@ -282,11 +341,18 @@ bool ReportMerger::same_thing(const Entry& e, const Entry& other) const {
 bool ReportMerger::confirmable(const Entry& e, bool ended) const {
   if (e.confirmed) return true;
   if (e.report.observations < config_.min_observations) return false;
+  if (!ended && breaks_up(e.report.anomaly_class)) {
+    for (const std::string& id : by_panel_.at({e.report.panel, e.report.anomaly_class})) {
+      const Entry& other = entries_.at(id);
+      if (&other != &e && other.report.footprint.intersects(e.report.footprint) && (in_view(e) || in_view(other))) {
+        return false;
+      }
+    }
+  }
   const std::optional<field::AnomalyClass> rival_class = other_reading(e.report.anomaly_class);
   if (!rival_class) return true;
   const auto rivals = by_panel_.find({e.report.panel, *rival_class});
   if (rivals == by_panel_.end()) return true;
-  const auto evidence = [](const Entry& x) { return x.report.confidence * x.report.observations; };
   for (const std::string& id : rivals->second) {
     const Entry& other = entries_.at(id);
     if (!same_thing(e, other)) continue;
@@ -305,19 +371,20 @@ bool ReportMerger::confirmable(const Entry& e, bool ended) const {
 }
 
 Changes ReportMerger::take_changes(Frames frames) {
-  for (auto& [id, e] : entries_) e.confirmed = confirmable(e, frames == Frames::ended);
   Changes changes;
+  changes.settled = join_pieces();
+  for (auto& [id, e] : entries_) e.confirmed = confirmable(e, frames == Frames::ended);
   for (auto& [id, e] : entries_) {
     Pending& p = e.pending;
     if (!e.confirmed) {
-      changes.unconfirmed.insert(changes.unconfirmed.end(), e.unsaved.begin(), e.unsaved.end());
-      e.saved = e.saved || !e.unsaved.empty();
-      e.unsaved.clear();
+      const auto unsaved = e.sightings.begin() + static_cast<std::ptrdiff_t>(e.handed_out);
+      changes.unconfirmed.insert(changes.unconfirmed.end(), unsaved, e.sightings.end());
+      e.handed_out = e.sightings.size();
       continue;
     }
-    e.unsaved.clear();
-    if (e.saved) changes.settled.push_back(id);
-    e.saved = false;
+    if (e.handed_out > 0) changes.settled.push_back(id);
+    e.sightings.clear();
+    e.handed_out = 0;
     if (p.count == 0) continue;
     report_store::Report summary = e.report;
     summary.position = p.position_sum / p.count;

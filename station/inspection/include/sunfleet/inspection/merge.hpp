@@ -13,6 +13,16 @@
 // larger's footprint (the union of its sightings' bounding boxes on the panel). Droppings and
 // nests keep to the gate: a dropping next to a nest is two findings. Otherwise a sighting starts a
 // new report.
+// A piece seen before the whole starts a report of its own, and so do two pieces cut from one
+// frame (a drift split by the dropping on it); later frames that see the whole grow the
+// footprints. So two SOILING or CRACK reports of a panel are one thing when each footprint holds
+// the other's centre, and two CRACK reports also when one footprint lies wholly in the other (a
+// piece of a panel-wide shattered patch). A piece whose centre only lies in a larger footprint is
+// not enough: an axis-aligned box over a turned streak or a star crack covers sand or a shattered
+// patch beside it, and a turned streak's box even covers a drift whole. The one with more evidence
+// (the confirmed one, if one is) takes the other's sightings in; the other's id is not given again.
+// So that pieces are not confirmed apart first, a SOILING or CRACK report whose footprint meets
+// another's of its class waits until their place is out of view, as a contest does (below).
 //
 // A report is confirmed, and only then handed out to be stored and published, once
 // min_observations frames have seen it (a stray detection in one or two frames is not a finding)
@@ -113,8 +123,9 @@ struct Changes {
   std::vector<report_store::Report> reports;
   /// New sightings of reports not confirmed yet, to keep until they are.
   std::vector<report_store::PendingSighting> unconfirmed;
-  /// Reports confirmed now whose sightings were handed out in `unconfirmed` before: those are
-  /// in `observations` now and need not be kept apart any more.
+  /// Reports whose sightings were handed out in `unconfirmed` before and need not be kept apart
+  /// any more: confirmed now (they are in `observations`), or taken in by another report (they
+  /// are handed out again under its id).
   std::vector<std::string> settled;
   bool empty() const { return summaries.empty() && unconfirmed.empty() && settled.empty(); }
 };
@@ -177,9 +188,10 @@ class ReportMerger {
     bool confirmed = false;
     std::set<FrameKey> frames;
     Pending pending;
-    /// Sightings of the unconfirmed report not yet handed out in Changes::unconfirmed.
-    std::vector<report_store::PendingSighting> unsaved;
-    bool saved = false;  ///< some of its sightings were handed out as unconfirmed
+    /// Every sighting while it is unconfirmed: to be kept until it is, or handed to the report
+    /// that takes it in.
+    std::vector<report_store::PendingSighting> sightings;
+    std::size_t handed_out = 0;  ///< of `sightings`, handed out in Changes::unconfirmed or restored
   };
 
   Entry* nearest(const Sighting& s);
@@ -190,12 +202,19 @@ class ReportMerger {
   Entry& create(const std::string& id, const Sighting& s);
   /// Merges the sighting into the report; true when it is the most confident so far.
   bool accumulate(Entry& e, const Sighting& s);
+  /// Two SOILING or CRACK reports that are one thing become one (see the file comment). Returns
+  /// the reports taken in whose sightings were handed out.
+  std::vector<std::string> join_pieces();
+  /// `whole` takes in the sightings and the thumbnail of report `piece_id`, which is then forgotten.
+  void take_in(Entry& whole, const std::string& piece_id);
   /// Numbers after `id` for new reports of its panel and class, when it is of this scheme.
   void reserve(const std::string& id, field::PanelId panel, field::AnomalyClass c);
   double gate(double extent_a, double extent_b, field::AnomalyClass c) const;
   /// Seen often enough, and the likeliest reading of its place: see the file comment. `ended`: no
   /// more frames will come, so no contest is still open.
   bool confirmable(const Entry& e, bool ended = false) const;
+  /// The sum of its sightings' confidences.
+  static double evidence(const Entry& e);
   /// The latest frame of some drone saw it.
   bool in_view(const Entry& e) const;
   /// `other` lies at e's place and is of about its size.
