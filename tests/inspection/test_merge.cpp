@@ -21,21 +21,27 @@ using sunfleet::inspection::Frames;
 using sunfleet::inspection::ReportMerger;
 using sunfleet::inspection::Sighting;
 
-/// A sighting of `a` in frame `seq` of `vehicle`, off the truth by `offset` (m) on the panel.
-Sighting seen(const sf::Field& field, const sf::Anomaly& a, const std::string& vehicle, std::uint64_t seq,
-              Eigen::Vector2d offset, double confidence = 0.6) {
-  const sf::Panel panel = sf::panel(field, a.panel);
-  const Eigen::Vector2d uv = a.position + offset;
+/// A sighting of class `c` over `box` (m, on panel `id`) in frame `seq` of `vehicle`.
+Sighting over(const sf::Field& field, sf::AnomalyClass c, sf::PanelId id, const Eigen::AlignedBox2d& box,
+              const std::string& vehicle, std::uint64_t seq, double confidence) {
   return {.vehicle_id = vehicle,
           .frame_seq = seq,
           .stamp_s = 10.0 + static_cast<double>(seq),
-          .anomaly_class = a.anomaly_class,
-          .panel = a.panel,
-          .uv = uv,
-          .position = panel.point(uv),
-          .extent_m = a.size.maxCoeff(),
-          .footprint = Eigen::AlignedBox2d(uv - 0.5 * a.size, uv + 0.5 * a.size),
+          .anomaly_class = c,
+          .panel = id,
+          .uv = box.center(),
+          .position = sf::panel(field, id).point(box.center()),
+          .extent_m = box.sizes().maxCoeff(),
+          .footprint = box,
           .confidence = confidence};
+}
+
+/// A sighting of `a` in frame `seq` of `vehicle`, off the truth by `offset` (m) on the panel.
+Sighting seen(const sf::Field& field, const sf::Anomaly& a, const std::string& vehicle, std::uint64_t seq,
+              Eigen::Vector2d offset, double confidence = 0.6) {
+  const Eigen::Vector2d uv = a.position + offset;
+  return over(field, a.anomaly_class, a.panel, Eigen::AlignedBox2d(uv - 0.5 * a.size, uv + 0.5 * a.size), vehicle, seq,
+              confidence);
 }
 
 std::filesystem::path fresh_store(const std::string& name) {
@@ -418,18 +424,8 @@ TEST(Merge, PiecesOfOneDriftOrCrackSeenBeforeTheWholeAreOneReportOnceLaterFrames
   const sf::GeneratedField g = sf::generate(1, 4, 0, 2);
   // Class c seen over u0-u1, v0-v1 (m) on R01-P02 in frame `seq`.
   const auto found = [&](sf::AnomalyClass c, double u0, double v0, double u1, double v1, std::uint64_t seq) {
-    const Eigen::AlignedBox2d box(Eigen::Vector2d(u0, v0), Eigen::Vector2d(u1, v1));
-    const sf::Panel panel = sf::panel(g.field, {1, 2});
-    return Sighting{.vehicle_id = "uav1",
-                    .frame_seq = seq,
-                    .stamp_s = 10.0 + static_cast<double>(seq),
-                    .anomaly_class = c,
-                    .panel = {1, 2},
-                    .uv = box.center(),
-                    .position = panel.point(box.center()),
-                    .extent_m = box.sizes().maxCoeff(),
-                    .footprint = box,
-                    .confidence = 0.9};
+    return over(g.field, c, {1, 2}, Eigen::AlignedBox2d(Eigen::Vector2d(u0, v0), Eigen::Vector2d(u1, v1)), "uav1", seq,
+                0.9);
   };
   // Sand seen along a drift across v 1.70-1.95.
   const auto sand = [&](double u0, double u1, std::uint64_t seq) {
