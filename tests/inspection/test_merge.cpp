@@ -52,10 +52,13 @@ std::filesystem::path fresh_store(const std::string& name) {
   return file;
 }
 
+/// What Inspector::flush() writes of the changes.
 void write(rs::ReportStore& store, const Changes& c) {
   auto tx = store.transaction();
   for (const auto& s : c.summaries) store.upsert_report(s);
   store.add_observations(c.observations);
+  store.add_pending_sightings(c.unconfirmed);
+  store.remove_pending_sightings(c.settled);
   tx.commit();
 }
 
@@ -455,6 +458,32 @@ TEST(Merge, PiecesOfOneDriftOrCrackSeenBeforeTheWholeAreOneReportOnceLaterFrames
   EXPECT_EQ(merger.add(sand(0.05, 0.15, 5)).report_id, drift.id);
   EXPECT_EQ(merger.reports().size(), 1u);
 
+  // The same through a restart after frame 2: the pieces' kept sightings are taken up, joined,
+  // and reported under the drift's id, none left behind in the store.
+  const auto file = fresh_store("merge_pieces_restart");
+  {
+    rs::ReportStore store(file);
+    store.record_mission({.id = "m1", .name = "m1", .field_name = g.field.name});
+    ReportMerger live("m1");
+    for (std::uint64_t seq = 1; seq <= 2; ++seq) {
+      live.add(sand(0.05, 0.35, seq));
+      live.add(sand(0.45, 0.75, seq));
+    }
+    write(store, live.take_changes());
+  }
+  rs::ReportStore store(file);
+  ReportMerger restarted("m1");
+  restarted.restore_pending(store.pending_sightings("m1"));
+  restarted.add(sand(0.10, 0.80, 3));
+  restarted.add(sand(0.00, 0.70, 4));
+  write(store, restarted.take_changes());
+  EXPECT_TRUE(store.pending_sightings("m1").empty());
+  const auto stored = store.reports("m1");
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored[0].id, drift.id);
+  EXPECT_EQ(stored[0].observations, 4);
+  EXPECT_EQ(store.observations(drift.id).size(), 4u);
+
   // Two blobs whose outlines touch are two: each waits while the camera is over them, then both
   // are reported.
   ReportMerger two("m2");
@@ -500,7 +529,6 @@ TEST(Merge, SightingsTooFewToReportAreHandedOutAndARestartedStationGoesOnCountin
     EXPECT_TRUE(c.settled.empty());
     EXPECT_TRUE(merger.take_changes().empty()) << "handed out once";
     write(store, c);
-    store.add_pending_sightings(c.unconfirmed);
   }
   rs::ReportStore store(file);
   ReportMerger merger("m1");
@@ -550,7 +578,7 @@ TEST(Merge, AHotSpotsDeltaTIsTheLargestItsSightingsMeasuredThroughARestartAndThe
     const Changes c = merger.take_changes();
     ASSERT_EQ(c.unconfirmed.size(), 2u) << "seen twice: not reported yet";
     EXPECT_EQ(c.unconfirmed[1].delta_t_c, 12.25);
-    store.add_pending_sightings(c.unconfirmed);
+    write(store, c);
   }
   rs::ReportStore store(file);
   ReportMerger merger("m1");
