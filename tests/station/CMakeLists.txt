@@ -18,6 +18,6 @@ find_package(SQLite3 REQUIRED)
 # sunfleet-station inspect (camera frames over DDS into a store) and score, as processes.
 sunfleet_test(test_inspect_cli SOURCES test_inspect_cli.cpp
   DEPS sunfleet::process sunfleet::dds sunfleet::camera sunfleet::field sunfleet::report_store sunfleet::session
-    opencv::opencv nlohmann_json::nlohmann_json SQLite::SQLite3
+    opencv::opencv nlohmann_json::nlohmann_json SQLite::SQLite3 fmt::fmt
   TIMEOUT 120 LABELS station)
 add_dependencies(test_inspect_cli sunfleet-station)

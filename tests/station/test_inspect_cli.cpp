@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -115,13 +115,12 @@ TEST(ScoreCli, PrintsPrecisionRecallAndTheLocalisationErrorOfAStoreOrItsCsvExpor
       << table.output;
   const sf::Anomaly& last = g.truth.anomalies.back();
   const rs::Report& stray = reports.back();
-  char missed[160], wrong[200];
-  std::snprintf(missed, sizeof missed, "missed %s %s on %s at (%.2f, %.2f) m", last.id.c_str(),
-                std::string(sf::to_string(last.anomaly_class)).c_str(), sf::to_string(last.panel).c_str(),
-                last.position.x(), last.position.y());
-  std::snprintf(wrong, sizeof wrong,
-                "false m1/stray CRACK on %s at (0.50, 1.00) m, confidence 0.90, 1 observation; no anomaly on its panel",
-                sf::to_string(stray.panel).c_str());
+  const std::string missed = fmt::format("missed {} {} on {} at ({:.2f}, {:.2f}) m", last.id,
+                                         sf::to_string(last.anomaly_class), sf::to_string(last.panel),
+                                         last.position.x(), last.position.y());
+  const std::string wrong = fmt::format(
+      "false m1/stray CRACK on {} at (0.50, 1.00) m, confidence 0.90, 1 observation; no anomaly on its panel",
+      sf::to_string(stray.panel));
   EXPECT_NE(table.output.find(missed), std::string::npos) << table.output;
   EXPECT_NE(table.output.find(wrong), std::string::npos) << table.output;
 

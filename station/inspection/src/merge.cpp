@@ -275,30 +275,32 @@ void ReportMerger::set_thumbnail(std::string_view report_id, report_store::Thumb
 }
 
 std::vector<std::string> ReportMerger::join_pieces() {
-  std::vector<std::string> handed_out;
   const auto one_thing = [](const Entry& a, const Entry& b) {
     const Eigen::AlignedBox2d &fa = a.report.footprint, &fb = b.report.footprint;
-    if (fa.isEmpty() || fb.isEmpty()) return false;
+    if ((a.confirmed && b.confirmed) || fa.isEmpty() || fb.isEmpty()) return false;
     const bool within = a.report.anomaly_class == field::AnomalyClass::crack && (fa.contains(fb) || fb.contains(fa));
     return within || (fa.contains(b.report.panel_uv) && fb.contains(a.report.panel_uv));
   };
+  std::vector<std::string> handed_out;
   for (auto& [key, ids] : by_panel_) {
     if (!breaks_up(key.second)) continue;
-    for (bool joined = true; joined;) {
-      joined = false;
-      for (std::size_t i = 0; i < ids.size() && !joined; ++i) {
-        for (std::size_t j = i + 1; j < ids.size() && !joined; ++j) {
-          Entry* whole = &entries_.at(ids[i]);
-          Entry* piece = &entries_.at(ids[j]);
-          if ((whole->confirmed && piece->confirmed) || !one_thing(*whole, *piece)) continue;
-          if (piece->confirmed || (!whole->confirmed && evidence(*piece) > evidence(*whole))) std::swap(whole, piece);
-          const std::string piece_id = piece->report.id;
-          if (piece->handed_out > 0) handed_out.push_back(piece_id);
-          take_in(*whole, piece_id);
-          std::erase(ids, piece_id);
-          joined = true;
+    // Joining grows the keeper's footprint, so after each join the pairs are looked at afresh.
+    const auto pair = [&]() -> std::optional<std::pair<Entry*, Entry*>> {
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        for (std::size_t j = i + 1; j < ids.size(); ++j) {
+          Entry &a = entries_.at(ids[i]), &b = entries_.at(ids[j]);
+          if (one_thing(a, b)) return std::pair{&a, &b};
         }
       }
+      return std::nullopt;
+    };
+    while (auto found = pair()) {
+      auto [whole, piece] = *found;
+      if (piece->confirmed || (!whole->confirmed && evidence(*piece) > evidence(*whole))) std::swap(whole, piece);
+      const std::string piece_id = piece->report.id;
+      if (piece->handed_out > 0) handed_out.push_back(piece_id);
+      take_in(*whole, piece_id);
+      std::erase(ids, piece_id);
     }
   }
   return handed_out;
@@ -328,8 +330,11 @@ void ReportMerger::take_in(Entry& whole, const std::string& piece_id) {
 
 double ReportMerger::evidence(const Entry& e) { return e.report.confidence * e.report.observations; }
 
-bool ReportMerger::in_view(const Entry& e) const {
-  return std::ranges::any_of(latest_frame_, [&](const auto& latest) { return e.frames.contains(latest); });
+bool ReportMerger::open(const Entry& a, const Entry& b, bool ended) const {
+  const auto in_view = [&](const Entry& e) {
+    return std::ranges::any_of(latest_frame_, [&](const auto& latest) { return e.frames.contains(latest); });
+  };
+  return !ended && (in_view(a) || in_view(b));
 }
 
 bool ReportMerger::same_thing(const Entry& e, const Entry& other) const {
@@ -341,12 +346,10 @@ bool ReportMerger::same_thing(const Entry& e, const Entry& other) const {
 bool ReportMerger::confirmable(const Entry& e, bool ended) const {
   if (e.confirmed) return true;
   if (e.report.observations < config_.min_observations) return false;
-  if (!ended && breaks_up(e.report.anomaly_class)) {
+  if (breaks_up(e.report.anomaly_class)) {
     for (const std::string& id : by_panel_.at({e.report.panel, e.report.anomaly_class})) {
       const Entry& other = entries_.at(id);
-      if (&other != &e && other.report.footprint.intersects(e.report.footprint) && (in_view(e) || in_view(other))) {
-        return false;
-      }
+      if (&other != &e && other.report.footprint.intersects(e.report.footprint) && open(e, other, ended)) return false;
     }
   }
   const std::optional<field::AnomalyClass> rival_class = other_reading(e.report.anomaly_class);
@@ -360,7 +363,7 @@ bool ReportMerger::confirmable(const Entry& e, bool ended) const {
       if (evidence(e) < config_.dominance * evidence(other)) return false;
       continue;
     }
-    if (!ended && (in_view(e) || in_view(other))) return false;
+    if (open(e, other, ended)) return false;
     // Of two readings equally sure, the class named first is taken, so that the outcome does
     // not depend on the order the reports are looked at in.
     if (evidence(other) > evidence(e) || (evidence(other) == evidence(e) && *rival_class < e.report.anomaly_class)) {

@@ -215,8 +215,9 @@ class ReportMerger {
   bool confirmable(const Entry& e, bool ended = false) const;
   /// The sum of its sightings' confidences.
   static double evidence(const Entry& e);
-  /// The latest frame of some drone saw it.
-  bool in_view(const Entry& e) const;
+  /// Whether what lies at the place of `a` and `b` is still undecided: frames go on (not `ended`)
+  /// and the latest frame of some drone saw one of them.
+  bool open(const Entry& a, const Entry& b, bool ended) const;
   /// `other` lies at e's place and is of about its size.
   bool same_thing(const Entry& e, const Entry& other) const;
   std::string next_id(field::PanelId panel, field::AnomalyClass c);
